@@ -1,0 +1,2 @@
+//! Criterion benchmark of one state determination (trial solve + consistent tangent).
+fn main() {}

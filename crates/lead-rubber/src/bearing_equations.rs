@@ -1,0 +1,284 @@
+//! The bearing equations `R(X; u, w) = 0` of MODEL.md §2 and their analytic Jacobians
+//! `∂R/∂X` (7×7) and `∂R/∂d` (7×2, `d = (u, w)`), written once and used by both the local
+//! Newton solve and the static condensation of the tangent.
+//!
+//! Unknowns `X = (F, s, θ, v, P, F_L, z)`: shear force, shear-spring deformation, column
+//! tilt, geometric shortening, axial force (compression positive), lead force, Bouc–Wen
+//! variable. Rows:
+//! ```text
+//! R1 = F cosθ + P sinθ − k_s(u)·s − F_L cosθ          (4.3) shear equilibrium along the column
+//! R2 = F (h' − v) + P u − M2(θ, P)                    (4.4) moment equilibrium
+//! R3 = s cosθ + h' sinθ − u                           (4.5) horizontal compatibility
+//! R4 = h' (cosθ − 1) − s sinθ + v                     (4.6) vertical compatibility (tilt)
+//! R5 = v_p(P) + v − w                                 axial compatibility (P is an unknown)
+//! R6 = F_L − α k u − (1−α) k z                        (4.6b) lead force
+//! R7 = z − z0 − Δu·[1 − |z/uy|^n (β + γ sgn(zΔu))]    (4.7) backward Euler
+//! ```
+//! with `v_p = P·Tr/(Ab·Ec)` and `h' = H − v_p`. Without a lead core R6 = F_L and R7 = z.
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::error::StepError;
+use crate::params::BearingParams;
+use crate::section::SectionResponse;
+
+/// Number of local unknowns.
+pub const NX: usize = 7;
+/// Local unknown vector `X`.
+pub type Unknowns = SVector<f64, NX>;
+/// `∂R/∂X`.
+pub type Jacobian = SMatrix<f64, NX, NX>;
+/// `∂R/∂d` with `d = (u, w)`.
+pub type DriveJacobian = SMatrix<f64, NX, 2>;
+
+/// Positions of the unknowns in [`Unknowns`].
+pub mod idx {
+    /// Shear force `F`.
+    pub const F: usize = 0;
+    /// Shear-spring deformation `s`.
+    pub const S: usize = 1;
+    /// Column tilt `θ`.
+    pub const THETA: usize = 2;
+    /// Geometric shortening `v`.
+    pub const V: usize = 3;
+    /// Axial force `P` (compression positive).
+    pub const P: usize = 4;
+    /// Lead force `F_L`.
+    pub const FL: usize = 5;
+    /// Bouc–Wen variable `z`.
+    pub const Z: usize = 6;
+}
+
+/// Deformations imposed by the host: lateral `u` and vertical shortening `w`
+/// (compression positive) of the top plate relative to the bottom.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drive {
+    /// Lateral deformation `u`.
+    pub u: f64,
+    /// Vertical shortening `w`.
+    pub w: f64,
+}
+
+/// Committed history of the lead core: `u0`, `z0` at the last commit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LeadHistory {
+    /// Committed lateral deformation.
+    pub u0: f64,
+    /// Committed Bouc–Wen variable.
+    pub z0: f64,
+}
+
+/// Residual and Jacobians at one point, plus the section response and branch flags used
+/// to recognise kinks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Linearization {
+    /// `R(X; d)`.
+    pub residual: Unknowns,
+    /// `∂R/∂X`.
+    pub jacobian: Jacobian,
+    /// `∂R/∂d`.
+    pub drive_jacobian: DriveJacobian,
+    /// `M2` and its partials at `(θ, P)`.
+    pub section: SectionResponse,
+    /// Bouc–Wen branch `sgn(z·Δu)` (0 without lead).
+    pub lead_branch: i8,
+}
+
+/// Nominal magnitudes of the residual rows (force, moment, lengths), used to scale the
+/// convergence test and to equilibrate the rows before factorisation.
+pub fn row_scales(p: &BearingParams) -> Unknowns {
+    let f = p.force_scale();
+    let l = p.length_scale();
+    let h = p.derived().height;
+    let lz = p.lead().map_or(l, |c| c.yield_displacement);
+    Unknowns::from([f, f * h, l, l, l, f, lz])
+}
+
+/// Evaluates `R`, `∂R/∂X` and `∂R/∂d` at `x` (MODEL.md §2–3). Fails only when the section
+/// has no axial equilibrium at this `(θ, P)` ([`StepError::TensionCapacity`]).
+pub fn linearize(
+    p: &BearingParams,
+    x: &Unknowns,
+    d: Drive,
+    hist: LeadHistory,
+) -> Result<Linearization, StepError> {
+    let (f, s, th, v, pp, fl, z) = (
+        x[idx::F],
+        x[idx::S],
+        x[idx::THETA],
+        x[idx::V],
+        x[idx::P],
+        x[idx::FL],
+        x[idx::Z],
+    );
+    let der = p.derived();
+    let cp = der.axial_flexibility;
+    let (sn, cs) = th.sin_cos();
+    let hp = der.height - cp * pp; // h' = H − v_p(P)
+    let (ks, dks) = p.shear_spring().stiffness(d.u);
+    let sec = p.section().respond(th, pp)?;
+    let u = d.u;
+
+    let mut r = Unknowns::zeros();
+    let mut j = Jacobian::zeros();
+    let mut rd = DriveJacobian::zeros();
+
+    // R1 (4.3)
+    r[0] = f * cs + pp * sn - ks * s - fl * cs;
+    j[(0, idx::F)] = cs;
+    j[(0, idx::S)] = -ks;
+    j[(0, idx::THETA)] = -f * sn + pp * cs + fl * sn;
+    j[(0, idx::P)] = sn;
+    j[(0, idx::FL)] = -cs;
+    rd[(0, 0)] = -s * dks;
+
+    // R2 (4.4); ∂h'/∂P = −c_p.
+    r[1] = f * (hp - v) + pp * u - sec.m2;
+    j[(1, idx::F)] = hp - v;
+    j[(1, idx::THETA)] = -sec.dm2_dtheta;
+    j[(1, idx::V)] = -f;
+    j[(1, idx::P)] = -f * cp + u - sec.dm2_dp;
+    rd[(1, 0)] = pp;
+
+    // R3 (4.5)
+    r[2] = s * cs + hp * sn - u;
+    j[(2, idx::S)] = cs;
+    j[(2, idx::THETA)] = -s * sn + hp * cs;
+    j[(2, idx::P)] = -cp * sn;
+    rd[(2, 0)] = -1.0;
+
+    // R4 (4.6)
+    r[3] = hp * (cs - 1.0) - s * sn + v;
+    j[(3, idx::S)] = -sn;
+    j[(3, idx::THETA)] = -hp * sn - s * cs;
+    j[(3, idx::V)] = 1.0;
+    j[(3, idx::P)] = -cp * (cs - 1.0);
+
+    // R5: v_p(P) + v − w
+    r[4] = cp * pp + v - d.w;
+    j[(4, idx::V)] = 1.0;
+    j[(4, idx::P)] = cp;
+    rd[(4, 1)] = -1.0;
+
+    let lead_branch = match p.lead() {
+        Some(lead) => {
+            // R6 (4.6b)
+            r[5] = fl - lead.force(u, z);
+            j[(5, idx::FL)] = 1.0;
+            j[(5, idx::Z)] = -(1.0 - lead.alpha) * lead.stiffness;
+            rd[(5, 0)] = -lead.alpha * lead.stiffness;
+            // R7 (4.7)
+            let g = lead.residual(z, hist.z0, u - hist.u0);
+            r[6] = g.r;
+            j[(6, idx::Z)] = g.dr_dz;
+            rd[(6, 0)] = g.dr_du;
+            g.branch
+        }
+        None => {
+            r[5] = fl;
+            j[(5, idx::FL)] = 1.0;
+            r[6] = z;
+            j[(6, idx::Z)] = 1.0;
+            0
+        }
+    };
+
+    Ok(Linearization {
+        residual: r,
+        jacobian: j,
+        drive_jacobian: rd,
+        section: sec,
+        lead_branch,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every entry of `∂R/∂X` and `∂R/∂d` against central differences of `R`, at points
+    /// that are not solutions (the Jacobian must be right everywhere, not only at R = 0).
+    #[test]
+    fn jacobians_match_central_differences() {
+        for preset in crate::params::PRESETS {
+            let p = BearingParams::preset(preset).unwrap();
+            let points = [
+                (
+                    [3.0, 40.0, 0.2, 2.5, 150.0, 4.0, 9.0],
+                    (45.0, 5.0),
+                    (40.0, 8.0),
+                ),
+                (
+                    [-5.0, -70.0, -0.35, 6.0, 300.0, -4.5, -11.0],
+                    (-90.0, 9.0),
+                    (-85.0, -10.0),
+                ),
+                (
+                    [1.0, 10.0, 0.05, 0.1, -20.0, 1.0, 2.0],
+                    (12.0, -0.2),
+                    (20.0, 6.0),
+                ),
+                (
+                    [8.0, 100.0, 0.6, 15.0, 356.0, 5.0, 12.4],
+                    (140.0, 20.0),
+                    (141.0, 12.3),
+                ),
+            ];
+            for (xv, (u, w), (u0, z0)) in points {
+                let x = Unknowns::from(xv);
+                let d = Drive { u, w };
+                let h = LeadHistory { u0, z0 };
+                let lin = linearize(&p, &x, d, h).unwrap();
+                let scales = row_scales(&p);
+                let (fs, ls) = (p.force_scale(), p.length_scale());
+                let lz = p.lead().map_or(ls, |c| c.yield_displacement);
+                let col_scales = [fs, ls, 1.0, ls, fs, fs, lz];
+                for c in 0..NX {
+                    let step = 1e-6 * x[c].abs().max(col_scales[c]);
+                    let mut xp = x;
+                    xp[c] += step;
+                    let mut xm = x;
+                    xm[c] -= step;
+                    let rp = linearize(&p, &xp, d, h).unwrap();
+                    let rm = linearize(&p, &xm, d, h).unwrap();
+                    if rp.section.yielded != lin.section.yielded
+                        || rm.section.yielded != lin.section.yielded
+                    {
+                        continue;
+                    }
+                    for row in 0..NX {
+                        let fd = (rp.residual[row] - rm.residual[row]) / (2.0 * step);
+                        let an = lin.jacobian[(row, c)];
+                        // Relative 1e-6, with a floor at 1e-3 of the entry's natural size.
+                        let tol = 1e-6 * an.abs().max(1e-3 * scales[row] / col_scales[c]);
+                        assert!(
+                            (fd - an).abs() < tol,
+                            "{preset}: dR{}/dX{c}: fd {fd} vs {an}",
+                            row + 1
+                        );
+                    }
+                }
+                for c in 0..2 {
+                    let step = 1e-6;
+                    let (dp, dm) = if c == 0 {
+                        (Drive { u: u + step, w }, Drive { u: u - step, w })
+                    } else {
+                        (Drive { u, w: w + step }, Drive { u, w: w - step })
+                    };
+                    let rp = linearize(&p, &x, dp, h).unwrap();
+                    let rm = linearize(&p, &x, dm, h).unwrap();
+                    for row in 0..NX {
+                        let fd = (rp.residual[row] - rm.residual[row]) / (2.0 * step);
+                        let an = lin.drive_jacobian[(row, c)];
+                        let tol = 1e-6 * an.abs().max(1e-3 * scales[row] / ls);
+                        assert!(
+                            (fd - an).abs() < tol,
+                            "{preset}: dR{}/dd{c}: fd {fd} vs {an}",
+                            row + 1
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,125 @@
+//! Typed errors: invalid parameters, invalid inputs and failed local solves.
+//!
+//! Nothing in this crate panics on bad input or hands back a NaN; every failure is one of
+//! these values, and a failed trial never touches the committed state.
+
+use std::fmt;
+
+/// One violated constraint of a parameter set: the field (dotted path as in the TOML
+/// file) and the limit it broke.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamViolation {
+    /// Field path, e.g. `geometry.inner_diameter`.
+    pub field: String,
+    /// The limit, e.g. `must be < geometry.outer_diameter = 152`.
+    pub limit: String,
+    /// The offending value as written (or `NaN`, `inf`).
+    pub value: String,
+}
+
+impl fmt::Display for ParamViolation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} = {}: {}", self.field, self.value, self.limit)
+    }
+}
+
+/// Why a parameter set was refused. Validation reports every violated constraint, not
+/// only the first.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    /// The text did not parse (syntax, unknown field, wrong type).
+    #[error("cannot parse {format} parameters: {message}")]
+    Parse {
+        /// `TOML` or `JSON`.
+        format: &'static str,
+        /// The parser's message (names the line/field).
+        message: String,
+    },
+    /// The text parsed but values break the model's limits.
+    #[error("invalid parameters: {}", join(.0))]
+    Invalid(Vec<ParamViolation>),
+    /// No built-in preset of that name.
+    #[error("unknown preset `{0}` (known: {known})", known = crate::params::PRESETS.join(", "))]
+    UnknownPreset(String),
+}
+
+fn join(v: &[ParamViolation]) -> String {
+    v.iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Why a trial (state determination) failed. All variants leave the committed state
+/// untouched; [`StepError::is_recoverable`] says whether cutting the step may help.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum StepError {
+    /// An input deformation (or a state value read back) is NaN or infinite.
+    #[error("non-finite {field} = {value}")]
+    NonFinite {
+        /// Which input, e.g. `u`, `w`, `state.z`.
+        field: &'static str,
+        /// The value received.
+        value: f64,
+    },
+    /// The local Newton iteration did not converge, even with line search and sub-stepping.
+    #[error(
+        "local Newton did not converge after {iterations} iterations and {substeps} sub-steps \
+         (scaled residual {residual:.3e}) at u = {u} mm, w = {w} mm"
+    )]
+    NoConvergence {
+        /// Newton iterations spent in total.
+        iterations: u32,
+        /// Number of sub-steps of the increment in the last attempt.
+        substeps: u32,
+        /// Best scaled residual reached (dimensionless).
+        residual: f64,
+        /// Trial lateral deformation.
+        u: f64,
+        /// Trial vertical shortening.
+        w: f64,
+    },
+    /// The axial tension asked of the vertical springs exceeds what they can carry
+    /// (`a_t = 0` and `P < -Ab·σy`, MODEL.md §2): the section has no equilibrium.
+    #[error(
+        "axial tension {tension} kN exceeds the cavitation capacity Ab*sigma_y = {capacity} kN of the vertical springs"
+    )]
+    TensionCapacity {
+        /// Tension demanded (positive).
+        tension: f64,
+        /// `Ab·σy`.
+        capacity: f64,
+    },
+    /// A state record read from outside (checkpoint, host buffer) is inconsistent.
+    #[error("invalid state record: {0}")]
+    InvalidState(&'static str),
+}
+
+impl StepError {
+    /// True when a smaller load or time step may succeed (the host should cut the step);
+    /// false for errors that no step size can cure (NaN input, corrupt state).
+    pub fn is_recoverable(&self) -> bool {
+        matches!(
+            self,
+            StepError::NoConvergence { .. } | StepError::TensionCapacity { .. }
+        )
+    }
+}
+
+/// Errors of the two-node element layer (geometry and configuration).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ElementError {
+    /// The element configuration is invalid (names the field and the limit).
+    #[error("invalid element configuration: {field} = {value}: {limit}")]
+    Config {
+        /// Field, e.g. `shear_distance`.
+        field: &'static str,
+        /// Value given.
+        value: String,
+        /// Limit violated.
+        limit: &'static str,
+    },
+    /// A state determination failed.
+    #[error(transparent)]
+    Step(#[from] StepError),
+}
