@@ -70,7 +70,7 @@ pub struct LeadHistory {
 
 /// Residual and Jacobians at one point, plus the section response and branch flags used
 /// to recognise kinks.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Linearization {
     /// `R(X; d)`.
     pub residual: Unknowns,
@@ -102,6 +102,20 @@ pub fn linearize(
     d: Drive,
     hist: LeadHistory,
 ) -> Result<Linearization, StepError> {
+    let mut out = Linearization::default();
+    linearize_into(p, x, d, hist, &mut out)?;
+    Ok(out)
+}
+
+/// [`linearize`] into a caller-owned buffer (the hot path: no copies). On error `out` is
+/// left unspecified.
+pub fn linearize_into(
+    p: &BearingParams,
+    x: &Unknowns,
+    d: Drive,
+    hist: LeadHistory,
+    out: &mut Linearization,
+) -> Result<(), StepError> {
     let (f, s, th, v, pp, fl, z) = (
         x[idx::F],
         x[idx::S],
@@ -119,9 +133,12 @@ pub fn linearize(
     let sec = p.section().respond(th, pp)?;
     let u = d.u;
 
-    let mut r = Unknowns::zeros();
-    let mut j = Jacobian::zeros();
-    let mut rd = DriveJacobian::zeros();
+    out.residual = Unknowns::zeros();
+    out.jacobian = Jacobian::zeros();
+    out.drive_jacobian = DriveJacobian::zeros();
+    let r = &mut out.residual;
+    let j = &mut out.jacobian;
+    let rd = &mut out.drive_jacobian;
 
     // R1 (4.3)
     r[0] = f * cs + pp * sn - ks * s - fl * cs;
@@ -183,13 +200,9 @@ pub fn linearize(
         }
     };
 
-    Ok(Linearization {
-        residual: r,
-        jacobian: j,
-        drive_jacobian: rd,
-        section: sec,
-        lead_branch,
-    })
+    out.section = sec;
+    out.lead_branch = lead_branch;
+    Ok(())
 }
 
 #[cfg(test)]

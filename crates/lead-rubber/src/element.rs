@@ -43,7 +43,7 @@ impl LeadRubberElement {
     /// The virgin state solved exactly: every unknown zero, the initial tangent.
     fn virgin_step(params: &BearingParams) -> Step {
         Step {
-            state: State::initial(),
+            state: State::virgin(params),
             forces: Forces {
                 shear: 0.0,
                 axial: 0.0,

@@ -62,6 +62,15 @@ pub enum StepError {
         /// The value received.
         value: f64,
     },
+    /// A value of a state record read from outside (checkpoint, host buffer) is NaN or
+    /// infinite.
+    #[error("non-finite state value {field} = {value}")]
+    NonFiniteState {
+        /// Name of the entry in the flat record (`State::NAMES`).
+        field: &'static str,
+        /// The value found.
+        value: f64,
+    },
     /// The local Newton iteration did not converge, even with line search and sub-stepping.
     #[error(
         "local Newton did not converge after {iterations} iterations and {substeps} sub-steps \

@@ -15,9 +15,24 @@ use crate::error::StepError;
 use crate::local_newton::{self, NewtonOptions};
 use crate::params::BearingParams;
 
-/// Committed (or trial) state of one bearing: the deformation it was solved for and the
-/// converged local unknowns. Flat layout, in this order ([`State::NAMES`]); units kN, mm,
-/// rad. Nine `f64`, no hidden fields: it *is* the checkpoint.
+/// Names of the flat state record, in order: the deformation, the converged local
+/// unknowns, then the sensitivities `dX/dd` row by row (`d(X_i)/du`, `d(X_i)/dw`).
+const STATE_NAMES: [&str; 23] = [
+    "u", "w", "F", "s", "theta", "v", "P", "F_L", "z", //
+    "dF/du", "dF/dw", "ds/du", "ds/dw", "dtheta/du", "dtheta/dw", "dv/du", "dv/dw", //
+    "dP/du", "dP/dw", "dF_L/du", "dF_L/dw", "dz/du", "dz/dw",
+];
+
+/// Committed (or trial) state of one bearing: the deformation it was solved for, the
+/// converged local unknowns, and their sensitivities to the deformation. Flat layout in
+/// the order of [`State::NAMES`]; units kN, mm, rad. No hidden fields: it *is* the
+/// checkpoint.
+///
+/// The history that matters physically is `(u, z)` (the lead core). The other unknowns
+/// make the next Newton start exact to repeat, and the sensitivities `dX/dd` (the
+/// consistent tangent at this state) give the first-order predictor
+/// `X0 + (dX/dd)·Δd` of the next trial and the exact committed tangent after a restart.
+/// All-zero sensitivities are valid (no predictor).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct State {
@@ -39,15 +54,17 @@ pub struct State {
     pub lead_force: f64,
     /// Bouc–Wen variable `z` (mm).
     pub z: f64,
+    /// `dX/dd` at this state: row `i` is `[dX_i/du, dX_i/dw]`, rows in [`idx`] order.
+    pub sensitivities: [[f64; 2]; 7],
 }
 
 impl State {
     /// Number of `f64` in the flat record.
-    pub const LEN: usize = 9;
+    pub const LEN: usize = 23;
     /// Names of the flat record's entries, in order.
-    pub const NAMES: [&'static str; 9] = ["u", "w", "F", "s", "theta", "v", "P", "F_L", "z"];
+    pub const NAMES: [&'static str; 23] = STATE_NAMES;
 
-    /// The virgin state: undeformed, unloaded, `z = 0`.
+    /// The undeformed, unloaded state, `z = 0`, without sensitivities.
     pub const fn initial() -> State {
         State {
             u: 0.0,
@@ -59,12 +76,28 @@ impl State {
             axial_force: 0.0,
             lead_force: 0.0,
             z: 0.0,
+            sensitivities: [[0.0; 2]; 7],
         }
     }
 
+    /// The virgin state of a bearing: [`State::initial`] with the initial tangent's
+    /// sensitivities (the best predictor for the first trial).
+    pub fn virgin(p: &BearingParams) -> State {
+        State {
+            sensitivities: rows_of(&p.initial_tangent().sensitivities),
+            ..State::initial()
+        }
+    }
+
+    /// The sensitivities as a matrix.
+    pub fn sensitivity_matrix(&self) -> DriveJacobian {
+        DriveJacobian::from_fn(|i, j| self.sensitivities[i][j])
+    }
+
     /// The flat record.
-    pub fn to_flat(&self) -> [f64; 9] {
-        [
+    pub fn to_flat(&self) -> [f64; 23] {
+        let mut out = [0.0; 23];
+        out[..9].copy_from_slice(&[
             self.u,
             self.w,
             self.shear_force,
@@ -74,14 +107,23 @@ impl State {
             self.axial_force,
             self.lead_force,
             self.z,
-        ]
+        ]);
+        for (i, row) in self.sensitivities.iter().enumerate() {
+            out[9 + 2 * i] = row[0];
+            out[10 + 2 * i] = row[1];
+        }
+        out
     }
 
     /// Reads a flat record written by [`State::to_flat`], checking length, finiteness and
     /// the tilt range.
     pub fn from_flat(v: &[f64]) -> Result<State, StepError> {
         if v.len() != Self::LEN {
-            return Err(StepError::InvalidState("flat state must have 9 values"));
+            return Err(StepError::InvalidState("flat state must have 23 values"));
+        }
+        let mut sens = [[0.0; 2]; 7];
+        for (i, row) in sens.iter_mut().enumerate() {
+            *row = [v[9 + 2 * i], v[10 + 2 * i]];
         }
         let s = State {
             u: v[0],
@@ -93,6 +135,7 @@ impl State {
             axial_force: v[6],
             lead_force: v[7],
             z: v[8],
+            sensitivities: sens,
         };
         s.check()?;
         Ok(s)
@@ -102,10 +145,7 @@ impl State {
     pub fn check(&self) -> Result<(), StepError> {
         for (name, value) in Self::NAMES.iter().zip(self.to_flat()) {
             if !value.is_finite() {
-                return Err(StepError::NonFinite {
-                    field: state_field(name),
-                    value,
-                });
+                return Err(StepError::NonFiniteState { field: name, value });
             }
         }
         if self.rotation.abs() >= std::f64::consts::FRAC_PI_2 {
@@ -127,7 +167,18 @@ impl State {
         ])
     }
 
-    fn from_solution(d: Drive, x: &Unknowns) -> State {
+    /// First-order predictor of the unknowns at deformation `(u, w)`:
+    /// `X0 + (dX/dd)·(d − d0)`.
+    pub fn predict(&self, u: f64, w: f64) -> Unknowns {
+        let (du, dw) = (u - self.u, w - self.w);
+        let mut x = self.unknowns();
+        for (i, row) in self.sensitivities.iter().enumerate() {
+            x[i] += row[0] * du + row[1] * dw;
+        }
+        x
+    }
+
+    fn from_solution(d: Drive, x: &Unknowns, sensitivities: [[f64; 2]; 7]) -> State {
         State {
             u: d.u,
             w: d.w,
@@ -138,22 +189,18 @@ impl State {
             axial_force: x[idx::P],
             lead_force: x[idx::FL],
             z: x[idx::Z],
+            sensitivities,
         }
     }
 }
 
-fn state_field(name: &str) -> &'static str {
-    match name {
-        "u" => "state.u",
-        "w" => "state.w",
-        "F" => "state.F",
-        "s" => "state.s",
-        "theta" => "state.theta",
-        "v" => "state.v",
-        "P" => "state.P",
-        "F_L" => "state.F_L",
-        _ => "state.z",
+/// Rows of a 7×2 sensitivity matrix as the state's nested array.
+fn rows_of(m: &DriveJacobian) -> [[f64; 2]; 7] {
+    let mut out = [[0.0; 2]; 7];
+    for (i, row) in out.iter_mut().enumerate() {
+        *row = [m[(i, 0)], m[(i, 1)]];
     }
+    out
 }
 
 /// Trial deformations of the basic system.
@@ -308,10 +355,10 @@ pub fn integrate_with(
         u0: state0.u,
         z0: state0.z,
     };
-    let sol = local_newton::solve(p, &state0.unknowns(), d0, d, hist, opts)?;
+    let start = state0.predict(d.u, d.w);
+    let sol = local_newton::solve(p, &start, &state0.unknowns(), d0, d, hist, opts)?;
     let x = sol.x;
-    let state = State::from_solution(d, &x);
-    let m2 = sol.lin.section.m2;
+    let m2 = sol.section.m2;
     let forces = Forces {
         shear: x[idx::F],
         axial: x[idx::P],
@@ -320,16 +367,11 @@ pub fn integrate_with(
     let tangent = match kind {
         TangentKind::None => None,
         TangentKind::Elastic => Some(*p.initial_tangent()),
-        TangentKind::Consistent => {
-            Some(tangent_from(p, &sol.lin).ok_or(StepError::NoConvergence {
-                iterations: sol.iterations,
-                substeps: sol.substeps,
-                residual: sol.residual,
-                u: d.u,
-                w: d.w,
-            })?)
-        }
+        TangentKind::Consistent => Some(tangent_of(&sol.sensitivities, &sol.section)),
     };
+    // The finish of the local solve always yields the sensitivities (one factorisation
+    // serves the tangent and the final correction), so every state carries them.
+    let state = State::from_solution(d, &x, rows_of(&sol.sensitivities));
     let past_critical = matches!(kind, TangentKind::Consistent)
         && tangent.is_some_and(|t| t.lateral_stiffness_at_constant_axial_load() < 0.0);
     let step = Step {
@@ -341,8 +383,8 @@ pub fn integrate_with(
             substeps: sol.substeps,
             residual: sol.residual,
             regime: Regime {
-                yielded_springs: sol.lin.section.yielded,
-                lead_branch: sol.lin.lead_branch,
+                yielded_springs: sol.section.yielded,
+                lead_branch: sol.lead_branch,
                 u_sign: sign(d.u),
                 increment_sign: sign(d.u - d0.u),
             },
@@ -350,13 +392,13 @@ pub fn integrate_with(
         },
     };
     state.check()?;
-    if let Some(t) = &step.tangent {
-        if !(t.k.iter().all(|v| v.is_finite()) && t.moment.iter().all(|v| v.is_finite())) {
-            return Err(StepError::NonFinite {
-                field: "tangent",
-                value: f64::NAN,
-            });
-        }
+    if let Some(t) = &step.tangent
+        && !(t.k.iter().all(|v| v.is_finite()) && t.moment.iter().all(|v| v.is_finite()))
+    {
+        return Err(StepError::NonFinite {
+            field: "tangent",
+            value: f64::NAN,
+        });
     }
     Ok(step)
 }
@@ -367,20 +409,25 @@ pub(crate) fn tangent_from(
     lin: &crate::bearing_equations::Linearization,
 ) -> Option<Tangent> {
     let dx = local_newton::condense(p, lin)?;
+    Some(tangent_of(&dx, &lin.section))
+}
+
+/// The element tangent from the sensitivities `dX/dd`: rows `F` and `P`, and the end
+/// moment's row by the chain rule through `M2(θ, P)`.
+fn tangent_of(dx: &DriveJacobian, s: &crate::section::SectionResponse) -> Tangent {
     let k = Matrix2::new(
         dx[(idx::F, 0)],
         dx[(idx::F, 1)],
         dx[(idx::P, 0)],
         dx[(idx::P, 1)],
     );
-    let s = &lin.section;
     let moment = RowVector2::new(
         0.5 * (s.dm2_dtheta * dx[(idx::THETA, 0)] + s.dm2_dp * dx[(idx::P, 0)]),
         0.5 * (s.dm2_dtheta * dx[(idx::THETA, 1)] + s.dm2_dp * dx[(idx::P, 1)]),
     );
-    Some(Tangent {
+    Tangent {
         k,
         moment,
-        sensitivities: dx,
-    })
+        sensitivities: *dx,
+    }
 }

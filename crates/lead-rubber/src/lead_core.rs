@@ -73,10 +73,25 @@ impl LeadCore {
         self.alpha * self.stiffness * u + (1.0 - self.alpha) * self.stiffness * z
     }
 
+    /// `x^n` for `x ≥ 0`, by multiplication for the usual integer exponents.
+    #[inline]
+    fn pow_n(&self, x: f64) -> f64 {
+        let n = self.exponent;
+        if n == 2.0 {
+            x * x
+        } else if n == 1.0 {
+            x
+        } else if n.fract() == 0.0 && n <= 16.0 {
+            x.powi(n as i32)
+        } else {
+            x.powf(n)
+        }
+    }
+
     /// `f(z) = 1 − |z/uy|^n·(β + γ·sgn(z·Δu))` and `|z/uy|^n`, branch sign.
     #[inline]
     fn shape(&self, z: f64, du: f64) -> (f64, f64, f64) {
-        let a = (z / self.yield_displacement).abs().powf(self.exponent);
+        let a = self.pow_n((z / self.yield_displacement).abs());
         let branch = sgn(z * du);
         let psi = self.beta + self.gamma * branch;
         (1.0 - a * psi, a, branch)
@@ -108,9 +123,10 @@ impl LeadCore {
         let z_fe = z0 + du * self.shape(z0, du).0;
         let (mut lo, mut hi) = if z_fe < z0 { (z_fe, z0) } else { (z0, z_fe) };
         let mut z = z_fe;
-        for _ in 0..100 {
+        for _ in 0..200 {
             let g = self.residual(z, z0, du);
-            if g.r == 0.0 {
+            // g' ≥ 1, so |g| bounds the distance to the root.
+            if g.r.abs() <= tol {
                 return z;
             }
             if g.r > 0.0 {
@@ -119,10 +135,10 @@ impl LeadCore {
                 lo = z;
             }
             let mut next = z - g.r / g.dr_dz;
-            if !(next > lo && next < hi) || !next.is_finite() {
+            if !(next >= lo && next <= hi && next.is_finite()) {
                 next = 0.5 * (lo + hi);
             }
-            if (next - z).abs() <= tol || hi - lo <= tol {
+            if hi - lo <= tol {
                 return next;
             }
             z = next;

@@ -27,6 +27,7 @@
 #![warn(missing_docs)]
 
 pub mod bearing_equations;
+pub mod dense;
 pub mod drivers;
 pub mod element;
 pub mod element2d;

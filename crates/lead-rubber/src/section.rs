@@ -28,7 +28,7 @@ pub struct Section {
 }
 
 /// Response of the two spring sets at `(θ, P)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SectionResponse {
     /// Moment of both sets `M2 = −2·Σ A_j σ_j y_j` (MODEL.md §2).
     pub m2: f64,

@@ -25,7 +25,8 @@ use crate::rng::SplitMix64;
 pub struct TangentCheck {
     /// The consistent tangent `[[∂F/∂u, ∂F/∂w], [∂P/∂u, ∂P/∂w]]`.
     pub analytic: Matrix2<f64>,
-    /// Central finite differences of the converged `(F, P)`.
+    /// Finite differences of the converged `(F, P)`: central differences at `h` and `h/2`
+    /// combined by Richardson extrapolation (truncation error O(h⁴)).
     pub finite_difference: Matrix2<f64>,
     /// Relative error per entry, `|K − K_fd| / max(|K|, |K_fd|, floor)` with
     /// `floor = 1e-3·G0·Ab/Tr` (entries below 0.1 % of the bearing's own shear stiffness
@@ -39,8 +40,10 @@ pub struct TangentCheck {
     pub regime: Regime,
 }
 
-/// Default relative finite-difference step: `h = 1e-5·Tr` for both `u` and `w`.
-pub const DEFAULT_RELATIVE_STEP: f64 = 1e-5;
+/// Default relative finite-difference step: `h = 1e-4·Tr` for both `u` and `w` (with
+/// Richardson extrapolation the truncation error is ~(h/L)⁴, so a larger step that keeps
+/// round-off small is the better choice).
+pub const DEFAULT_RELATIVE_STEP: f64 = 1e-4;
 
 /// Checks the tangent at trial `input` from committed `state0`, with step
 /// `h = rel_step·Tr`.
@@ -53,25 +56,34 @@ pub fn check_tangent(
     let centre = integrate(p, state0, input, TangentKind::Consistent)?;
     let k = centre.tangent.expect("consistent tangent requested").k;
     let h = rel_step * p.length_scale();
-    let mut fd = Matrix2::zeros();
     let mut smooth = true;
-    for c in 0..2 {
-        let mut plus = *input;
-        let mut minus = *input;
-        if c == 0 {
-            plus.u += h;
-            minus.u -= h;
-        } else {
-            plus.w += h;
-            minus.w -= h;
+    // Central differences at h and h/2, combined by Richardson extrapolation
+    // (4·D(h/2) − D(h))/3, whose truncation error is O(h⁴): the comparison then measures
+    // the tangent, not the difference formula.
+    let mut central = |step: f64| -> Result<Matrix2<f64>, StepError> {
+        let mut fd = Matrix2::zeros();
+        for c in 0..2 {
+            let mut plus = *input;
+            let mut minus = *input;
+            if c == 0 {
+                plus.u += step;
+                minus.u -= step;
+            } else {
+                plus.w += step;
+                minus.w -= step;
+            }
+            let a = integrate(p, state0, &plus, TangentKind::None)?;
+            let b = integrate(p, state0, &minus, TangentKind::None)?;
+            smooth &= a.report.regime == centre.report.regime
+                && b.report.regime == centre.report.regime;
+            fd[(0, c)] = (a.forces.shear - b.forces.shear) / (2.0 * step);
+            fd[(1, c)] = (a.forces.axial - b.forces.axial) / (2.0 * step);
         }
-        let a = integrate(p, state0, &plus, TangentKind::None)?;
-        let b = integrate(p, state0, &minus, TangentKind::None)?;
-        smooth &=
-            a.report.regime == centre.report.regime && b.report.regime == centre.report.regime;
-        fd[(0, c)] = (a.forces.shear - b.forces.shear) / (2.0 * h);
-        fd[(1, c)] = (a.forces.axial - b.forces.axial) / (2.0 * h);
-    }
+        Ok(fd)
+    };
+    let coarse = central(h)?;
+    let fine = central(0.5 * h)?;
+    let fd = (fine * 4.0 - coarse) / 3.0;
     let floor = 1e-3 * p.derived().shear_stiffness;
     let rel = k.zip_map(&fd, |a, b| (a - b).abs() / a.abs().max(b.abs()).max(floor));
     Ok(TangentCheck {

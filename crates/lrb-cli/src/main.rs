@@ -1,1 +1,19 @@
-fn main() {}
+//! `lrb`: see the library crate [`lrb_cli`] for the commands.
+#![forbid(unsafe_code)]
+
+use std::io::Write as _;
+use std::process::ExitCode;
+
+use clap::Parser;
+use lrb_cli::{Cli, execute, one_line};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match execute(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "error: {}", one_line(&e));
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,396 @@
+//! Element semantics: symmetry, trial/commit/revert, checkpoints, errors, and the
+//! two-node 2-D element's kinematics (self-equilibrium, finite-difference stiffness).
+
+use std::sync::Arc;
+
+use lead_rubber::drivers::{AxialControl, cyclic_path, run_displacements, trial_at_axial_load};
+use lead_rubber::element2d::Vector6;
+use lead_rubber::{
+    BearingParams, Element2d, Element2dConfig, Input, LeadRubberElement, ParamError, State,
+    StepError, TangentKind, integrate,
+};
+
+fn preset(name: &str) -> Arc<BearingParams> {
+    Arc::new(BearingParams::preset(name).unwrap())
+}
+
+/// An element at axial load `p` pushed to `u` in 1 mm steps, committed.
+fn loaded(params: &Arc<BearingParams>, p: f64, u: f64) -> LeadRubberElement {
+    let ctl = AxialControl::default();
+    let mut el = LeadRubberElement::new(params.clone());
+    trial_at_axial_load(&mut el, 0.0, p, &ctl).unwrap();
+    el.commit();
+    let n = u.abs().ceil() as usize;
+    for i in 1..=n {
+        trial_at_axial_load(&mut el, u * i as f64 / n as f64, p, &ctl).unwrap();
+        el.commit();
+    }
+    el
+}
+
+#[test]
+fn elastomeric_response_is_odd_in_u() {
+    let p = preset("thesis-elastomeric");
+    for &w in &[0.0, 5.0, 20.0, 40.0] {
+        for &u in &[0.5, 10.0, 60.0, 120.0, 150.0] {
+            let a = integrate(&p, &State::virgin(&p), &Input { u, w }, TangentKind::Consistent)
+                .unwrap();
+            let b = integrate(&p, &State::virgin(&p), &Input { u: -u, w }, TangentKind::Consistent)
+                .unwrap();
+            let scale = a.forces.shear.abs() + 1e-9 * p.force_scale();
+            assert!((a.forces.shear + b.forces.shear).abs() <= 1e-12 * scale.max(1.0));
+            assert!((a.forces.axial - b.forces.axial).abs() <= 1e-12 * a.forces.axial.abs().max(1.0));
+            assert!((a.forces.moment + b.forces.moment).abs() <= 1e-11 * a.forces.moment.abs().max(1.0));
+            let (ka, kb) = (a.tangent.unwrap().k, b.tangent.unwrap().k);
+            // K_uu, K_ww even; K_uw, K_wu odd.
+            assert!((ka[(0, 0)] - kb[(0, 0)]).abs() <= 1e-9 * ka[(0, 0)].abs().max(1e-3));
+            assert!((ka[(1, 1)] - kb[(1, 1)]).abs() <= 1e-9 * ka[(1, 1)].abs());
+            assert!((ka[(0, 1)] + kb[(0, 1)]).abs() <= 1e-9 * ka[(1, 1)].abs());
+            assert!((ka[(1, 0)] + kb[(1, 0)]).abs() <= 1e-9 * ka[(1, 1)].abs());
+        }
+    }
+}
+
+#[test]
+fn revert_then_same_trial_is_bit_identical() {
+    let p = preset("thesis-lrb");
+    let mut el = loaded(&p, 178.0, 40.0);
+    let (u, w) = (el.committed().u + 1.3, el.committed().w + 0.01);
+    let first = *el.set_trial(u, w).unwrap();
+    // Some unrelated trials, then revert, then the same trial again.
+    el.set_trial(u + 20.0, w - 0.5).unwrap();
+    el.set_trial(u - 3.0, w).unwrap();
+    el.revert_to_last_commit();
+    let committed_forces = *el.forces();
+    let again = *el.set_trial(u, w).unwrap();
+    assert_eq!(first, again);
+    assert_eq!(first.state.to_flat().map(f64::to_bits), again.state.to_flat().map(f64::to_bits));
+    // A revert restores the committed forces exactly.
+    el.revert_to_last_commit();
+    assert_eq!(*el.forces(), committed_forces);
+    // Revert to start: virgin again, and the same first step gives the same result.
+    el.revert_to_start();
+    assert_eq!(*el.committed(), State::virgin(&p));
+    let fresh = LeadRubberElement::new(p.clone()).set_trial(3.0, 1.0).unwrap().state;
+    assert_eq!(el.set_trial(3.0, 1.0).unwrap().state, fresh);
+}
+
+#[test]
+fn checkpoint_restore_continues_bit_identically() {
+    let p = preset("thesis-lrb");
+    let path: Vec<(f64, f64)> = cyclic_path(&[30.0, 80.0], 1, 2.0)
+        .into_iter()
+        .map(|u| (u, 20.0 + 0.01 * u))
+        .collect();
+    let full = run_displacements(&p, &path).unwrap();
+    let cut = path.len() / 2;
+    let mut el = LeadRubberElement::new(p.clone());
+    for &(u, w) in &path[..cut] {
+        el.set_trial(u, w).unwrap();
+        el.commit();
+    }
+    // JSON checkpoint (serde_json with float_roundtrip) and the flat host record.
+    let json = serde_json::to_string(el.committed()).unwrap();
+    let from_json: State = serde_json::from_str(&json).unwrap();
+    let from_flat = State::from_flat(&el.committed().to_flat()).unwrap();
+    for restored in [from_json, from_flat] {
+        assert_eq!(
+            restored.to_flat().map(f64::to_bits),
+            el.committed().to_flat().map(f64::to_bits)
+        );
+        let mut again = LeadRubberElement::from_committed(p.clone(), restored).unwrap();
+        for (k, &(u, w)) in path[cut..].iter().enumerate() {
+            let step = *again.set_trial(u, w).unwrap();
+            again.commit();
+            assert_eq!(step.state, full[cut + k].step.state, "row {}", cut + k);
+            assert_eq!(step.forces, full[cut + k].step.forces);
+            assert_eq!(step.tangent, full[cut + k].step.tangent);
+        }
+    }
+}
+
+#[test]
+fn non_finite_inputs_and_states_are_typed_errors_and_leave_the_commit() {
+    let p = preset("thesis-lrb");
+    let mut el = loaded(&p, 178.0, 10.0);
+    let before = *el.committed();
+    for (u, w, field) in [
+        (f64::NAN, 1.0, "u"),
+        (1.0, f64::INFINITY, "w"),
+        (f64::NEG_INFINITY, 0.0, "u"),
+    ] {
+        match el.set_trial(u, w) {
+            Err(StepError::NonFinite { field: f, .. }) => assert_eq!(f, field),
+            other => panic!("expected NonFinite for {field}, got {other:?}"),
+        }
+        assert!(el.status().is_some());
+        assert_eq!(*el.committed(), before);
+    }
+    let mut flat = before.to_flat();
+    flat[8] = f64::NAN;
+    assert!(matches!(
+        State::from_flat(&flat),
+        Err(StepError::NonFiniteState { field: "z", .. })
+    ));
+    assert!(matches!(
+        State::from_flat(&flat[..5]),
+        Err(StepError::InvalidState(_))
+    ));
+    flat[8] = 0.0;
+    flat[4] = 2.0; // tilt beyond π/2
+    assert!(matches!(State::from_flat(&flat), Err(StepError::InvalidState(_))));
+}
+
+#[test]
+fn excessive_tension_is_a_recoverable_typed_error() {
+    let p = preset("thesis-elastomeric");
+    let mut el = LeadRubberElement::new(p.clone());
+    el.set_trial(5.0, 2.0).unwrap();
+    el.commit();
+    let before = *el.committed();
+    // Pulling the plates 3 mm apart asks ~400 kN of tension; the springs cavitate at
+    // Ab·σy ≈ 56.5 kN and a_t = 0 gives no tension stiffness beyond.
+    let err = el.set_trial(5.0, -3.0).unwrap_err();
+    assert!(
+        matches!(err, StepError::TensionCapacity { .. } | StepError::NoConvergence { .. }),
+        "{err:?}"
+    );
+    assert!(err.is_recoverable());
+    assert_eq!(*el.committed(), before);
+    // With post-cavitation stiffness the same trial has a solution.
+    let soft = Arc::new(
+        p.with_spec(|s| s.rubber.tension_post_yield_ratio = 0.05)
+            .unwrap(),
+    );
+    let mut el = LeadRubberElement::new(soft);
+    let step = el.set_trial(5.0, -3.0).unwrap();
+    assert!(step.forces.axial < -56.0, "{:?}", step.forces);
+}
+
+#[test]
+fn large_increments_are_sub_stepped_and_path_independent_without_lead() {
+    let p = preset("thesis-elastomeric");
+    // One jump vs. 1 mm steps to the same (u, w): the rubber has no memory, so the
+    // answers agree to the solver tolerance.
+    let (u, w) = (130.0, 40.0);
+    let jump = integrate(&p, &State::virgin(&p), &Input { u, w }, TangentKind::Consistent).unwrap();
+    let path: Vec<(f64, f64)> = (1..=130).map(|i| (i as f64, w * i as f64 / 130.0)).collect();
+    let steps = run_displacements(&p, &path).unwrap();
+    let last = steps.last().unwrap().step;
+    assert!((jump.forces.shear - last.forces.shear).abs() < 1e-9 * p.force_scale());
+    assert!((jump.forces.axial - last.forces.axial).abs() < 1e-9 * p.force_scale());
+    println!(
+        "jump: {} iterations, {} sub-steps",
+        jump.report.iterations, jump.report.substeps
+    );
+}
+
+#[test]
+fn invalid_parameters_name_field_and_limit() {
+    let good = BearingParams::preset("thesis-lrb").unwrap().to_toml_string();
+    let cases: &[(&str, &str, &str)] = &[
+        ("inner_diameter = 30.0", "inner_diameter = 200.0", "geometry.inner_diameter"),
+        ("outer_diameter = 152.0", "outer_diameter = -1.0", "geometry.outer_diameter"),
+        ("rubber_layers = 20", "rubber_layers = 0", "geometry.rubber_layers"),
+        ("rubber_layer_thickness = 3.0", "rubber_layer_thickness = 0.0", "geometry.rubber_layer_thickness"),
+        ("shim_thickness = 3.0", "shim_thickness = -3.0", "geometry.shim_thickness"),
+        ("springs = 20", "springs = 7", "section.springs"),
+        ("springs = 20", "springs = 2", "section.springs"),
+        ("alpha = 0.01", "alpha = 1.0", "lead.alpha"),
+        ("yield_displacement = 12.5", "yield_displacement = 0.0", "lead.yield_displacement"),
+        ("gamma = 0.9", "gamma = 0.05", "lead.gamma"),
+        ("beta = 0.1", "beta = -0.95", "lead.beta + lead.gamma"),
+        ("exponent = 2.0", "exponent = 0.0", "lead.exponent"),
+        ("shear_softening = 0.25", "shear_softening = 1.5", "rubber.shear_softening"),
+        ("shear_modulus = 0.00108", "shear_modulus = nan", "rubber.shear_modulus"),
+        ("stiffness = 0.4", "stiffness = inf", "lead.stiffness"),
+    ];
+    for (from, to, field) in cases {
+        assert!(good.contains(from), "preset TOML lacks `{from}`:\n{good}");
+        let text = good.replace(from, to);
+        match BearingParams::from_toml_str(&text) {
+            Err(ParamError::Invalid(v)) => {
+                assert!(
+                    v.iter().any(|x| x.field == *field),
+                    "{to}: violations {v:?} do not name {field}"
+                );
+                let msg = ParamError::Invalid(v).to_string();
+                assert!(msg.contains(field), "{msg}");
+            }
+            other => panic!("{to}: expected Invalid naming {field}, got {other:?}"),
+        }
+    }
+    // Unknown fields and wrong types are parse errors naming the key.
+    let unknown = good.replace("alpha = 0.01", "alpha = 0.01\nalfa = 0.02");
+    match BearingParams::from_toml_str(&unknown) {
+        Err(ParamError::Parse { message, .. }) => assert!(message.contains("alfa"), "{message}"),
+        other => panic!("{other:?}"),
+    }
+    let json = BearingParams::preset("thesis-elastomeric").unwrap().to_json_string();
+    let bad = json.replace("\"shim_thickness\"", "\"shim_thicknes\"");
+    assert!(matches!(
+        BearingParams::from_json_str(&bad),
+        Err(ParamError::Parse { .. })
+    ));
+    let bad = good.replace("shape_factor = \"lead-filled\"", "shape_factor = \"round\"");
+    assert!(matches!(
+        BearingParams::from_toml_str(&bad),
+        Err(ParamError::Parse { .. })
+    ));
+    // Several violations are all reported.
+    let two = good
+        .replace("alpha = 0.01", "alpha = 2.0")
+        .replace("springs = 20", "springs = 3");
+    match BearingParams::from_toml_str(&two) {
+        Err(ParamError::Invalid(v)) => assert!(v.len() >= 2, "{v:?}"),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn shipped_example_parameter_files_load() {
+    let docs = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/examples");
+    let mut n = 0;
+    for entry in std::fs::read_dir(docs).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let parsed = match path.extension().and_then(|e| e.to_str()) {
+            Some("toml") => BearingParams::from_toml_str(&text),
+            Some("json") => BearingParams::from_json_str(&text),
+            _ => continue,
+        };
+        parsed.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        n += 1;
+    }
+    assert!(n >= 2);
+}
+
+// ---------------------------------------------------------------- two-node element
+
+fn element(params: &Arc<BearingParams>, length: f64, angle: f64, sd: f64) -> Element2d {
+    let (c, s) = (angle.cos(), angle.sin());
+    let xi = [10.0, -4.0];
+    let xj = [xi[0] + length * c, xi[1] + length * s];
+    let cfg = Element2dConfig {
+        shear_distance: sd,
+        orientation: if length == 0.0 { Some([c, s]) } else { None },
+        ..Element2dConfig::default()
+    };
+    Element2d::new(params.clone(), xi, xj, cfg).unwrap()
+}
+
+/// Global displacements with the given local (axial, lateral) relative motion and end
+/// rotations, for an element at `angle`.
+fn global(angle: f64, base: [f64; 3], top: [f64; 3]) -> [f64; 6] {
+    let (c, s) = (angle.cos(), angle.sin());
+    let g = |l: [f64; 3]| [c * l[0] - s * l[1], s * l[0] + c * l[1], l[2]];
+    let (a, b) = (g(base), g(top));
+    [a[0], a[1], a[2], b[0], b[1], b[2]]
+}
+
+#[test]
+fn two_node_forces_are_self_equilibrated_in_the_deformed_configuration() {
+    let p = preset("thesis-lrb");
+    let h = p.derived().height;
+    for &(length, sd) in &[(h, 0.5), (h, 0.3), (0.0, 0.5), (0.0, 0.8)] {
+        for &angle in &[std::f64::consts::FRAC_PI_2, 0.3] {
+            let mut el = element(&p, length, angle, sd);
+            // Compression 20 mm, lateral 60 mm, small end rotations.
+            let ug = global(angle, [0.5, -1.0, 0.002], [0.5 - 20.0, 59.0, -0.001]);
+            el.set_trial_displacements(&ug).unwrap();
+            let f = el.resisting_force();
+            assert!((f[0] + f[3]).abs() < 1e-9 && (f[1] + f[4]).abs() < 1e-9);
+            // Moment about node I in the deformed configuration (global axes).
+            let (c, s) = (angle.cos(), angle.sin());
+            let dx = length * c + ug[3] - ug[0];
+            let dy = length * s + ug[4] - ug[1];
+            let m = f[2] + f[5] + dx * f[4] - dy * f[3];
+            assert!(m.abs() < 1e-8 * f[2].abs().max(1.0), "L={length} sD={sd}: {m}");
+            if length == h && sd == 0.5 {
+                // No nodal rotation: each end carries M2/2 of the model itself.
+                let ug0 = global(angle, [0.0; 3], [-20.0, 60.0, 0.0]);
+                el.set_trial_displacements(&ug0).unwrap();
+                let fm = el.basic().forces().moment;
+                let f0 = el.local_force();
+                assert!((f0[2] + fm).abs() < 1e-9 * fm.abs() && (f0[5] + fm).abs() < 1e-9 * fm.abs());
+            }
+        }
+    }
+}
+
+#[test]
+fn two_node_stiffness_matches_finite_differences() {
+    for name in ["thesis-elastomeric", "thesis-lrb"] {
+        let p = preset(name);
+        let h = p.derived().height;
+        for &(length, angle, sd) in &[(h, 1.2, 0.5), (0.0, 0.0, 0.4), (h, std::f64::consts::FRAC_PI_2, 0.2)] {
+            let mut el = element(&p, length, angle, sd);
+            // Commit a loaded state, then check a trial from it.
+            el.set_trial_displacements(&global(angle, [0.0; 3], [-15.0, 30.0, 0.0])).unwrap();
+            el.commit();
+            let ug = global(angle, [0.2, 0.1, 0.003], [-15.5, 34.0, -0.002]);
+            el.set_trial_displacements(&ug).unwrap();
+            let k = el.tangent();
+            let scale = k.abs().max();
+            for j in 0..6 {
+                let step = if j % 3 == 2 { 1e-6 } else { 1e-4 };
+                let mut up = ug;
+                up[j] += step;
+                let mut dn = ug;
+                dn[j] -= step;
+                let mut probe = el.clone();
+                probe.revert_to_last_commit();
+                probe.set_trial_displacements(&up).unwrap();
+                let fp: Vector6 = probe.resisting_force();
+                probe.set_trial_displacements(&dn).unwrap();
+                let fm: Vector6 = probe.resisting_force();
+                let col = (fp - fm) / (2.0 * step);
+                for i in 0..6 {
+                    let err = (col[i] - k[(i, j)]).abs();
+                    assert!(
+                        err <= 1e-6 * k[(i, j)].abs().max(1e-4 * scale),
+                        "{name} L={length}: K[{i}][{j}] = {} vs FD {}",
+                        k[(i, j)],
+                        col[i]
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn two_node_element_is_invariant_under_rotation_of_the_model() {
+    let p = preset("thesis-lrb");
+    let h = p.derived().height;
+    let mut a = element(&p, h, std::f64::consts::FRAC_PI_2, 0.5);
+    let mut b = element(&p, h, 0.7, 0.5);
+    let local = ([0.1, -0.3, 0.001], [-12.0, 45.0, 0.0005]);
+    a.set_trial_displacements(&global(std::f64::consts::FRAC_PI_2, local.0, local.1)).unwrap();
+    b.set_trial_displacements(&global(0.7, local.0, local.1)).unwrap();
+    let (fa, fb) = (a.local_force(), b.local_force());
+    assert!((fa - fb).abs().max() < 1e-9 * fa.abs().max());
+    let (qa, qb) = (a.basic_forces(), b.basic_forces());
+    for i in 0..3 {
+        assert!((qa[i] - qb[i]).abs() <= 1e-12 * qa[i].abs().max(1.0), "{qa:?} vs {qb:?}");
+    }
+}
+
+#[test]
+fn two_node_configuration_errors_name_the_field() {
+    let p = preset("thesis-lrb");
+    let cfg = Element2dConfig::default();
+    let e = Element2d::new(p.clone(), [0.0, 0.0], [0.0, 0.0], cfg).unwrap_err();
+    assert!(e.to_string().contains("orientation"), "{e}");
+    let bad = Element2dConfig { shear_distance: 1.5, ..cfg };
+    let e = Element2d::new(p.clone(), [0.0, 0.0], [0.0, 117.0], bad).unwrap_err();
+    assert!(e.to_string().contains("shear_distance"), "{e}");
+    let skew = Element2dConfig { orientation: Some([1.0, 0.0]), ..cfg };
+    let e = Element2d::new(p.clone(), [0.0, 0.0], [0.0, 117.0], skew).unwrap_err();
+    assert!(e.to_string().contains("orientation"), "{e}");
+    let mut el = Element2d::new(p, [0.0, 0.0], [0.0, 117.0], cfg).unwrap();
+    assert!(matches!(
+        el.set_trial_displacements(&[0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0]),
+        Err(StepError::NonFinite { .. })
+    ));
+}

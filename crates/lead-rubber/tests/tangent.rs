@@ -1,0 +1,67 @@
+//! The consistent tangent against finite differences from fixed committed states, on a
+//! thousand seeded random states per specimen (MODEL.md §3).
+
+use std::sync::Arc;
+
+use lead_rubber::BearingParams;
+use lead_rubber::tangent_check::check_random_states;
+
+fn run(preset: &str, lead: bool) {
+    let p = Arc::new(BearingParams::preset(preset).unwrap());
+    let r = check_random_states(&p, 1000, 20261212).unwrap();
+    let c = r.coverage;
+    println!(
+        "{preset}: checked {}, skipped near a kink {}, worst relative error {:.3e}\n  coverage {c:?}",
+        r.checked, r.skipped_near_kink, r.worst
+    );
+    if let Some((s, i, chk)) = &r.worst_case {
+        println!("  worst at {s:?}\n  trial {i:?}\n  {chk:?}");
+    }
+    assert!(r.checked >= 950, "too few states checked: {}", r.checked);
+    assert!(r.worst < 1e-6, "worst relative error {}", r.worst);
+    assert!(c.positive_u > 100 && c.negative_u > 100);
+    assert!(c.tension > 50 && c.compression > 50);
+    assert!(c.past_critical > 30, "past critical: {}", c.past_critical);
+    if lead {
+        assert!(c.loading > 50 && c.unloading > 50 && c.reloading > 50, "{c:?}");
+    }
+}
+
+#[test]
+fn elastomeric_tangent_matches_finite_differences() {
+    run("thesis-elastomeric", false);
+}
+
+#[test]
+fn lrb_tangent_matches_finite_differences() {
+    run("thesis-lrb", true);
+}
+
+/// A full-scale bearing (Do = 900 mm, LITERATURE.md §6 ranges): the scaled residual and
+/// step sizes must work at a very different size.
+#[test]
+fn full_scale_lrb_tangent_matches_finite_differences() {
+    let p = BearingParams::preset("thesis-lrb")
+        .unwrap()
+        .with_spec(|s| {
+            s.geometry.outer_diameter = 900.0;
+            s.geometry.inner_diameter = 180.0;
+            s.geometry.rubber_layer_thickness = 8.0;
+            s.geometry.rubber_layers = 25;
+            s.geometry.shim_thickness = 3.0;
+            s.rubber.shear_modulus = 0.4e-3;
+            let l = s.lead.as_mut().unwrap();
+            l.stiffness = 25.0;
+            l.alpha = 0.05;
+            l.yield_displacement = 10.0;
+        })
+        .unwrap();
+    let p = Arc::new(p);
+    let r = check_random_states(&p, 300, 7).unwrap();
+    println!(
+        "full scale: checked {}, skipped {}, worst {:.3e}, {:?}",
+        r.checked, r.skipped_near_kink, r.worst, r.coverage
+    );
+    assert!(r.checked >= 280);
+    assert!(r.worst < 1e-6, "worst relative error {}", r.worst);
+}

@@ -1,0 +1,112 @@
+//! Reproduction of the thesis (Lalwani 2017, Tables 5-1 and 5-2) and the two-spring
+//! small-displacement oracle (MODEL.md §4).
+
+use std::sync::Arc;
+
+use lead_rubber::BearingParams;
+use lead_rubber::drivers::{AxialControl, THESIS_AXIAL_LOADS, monotonic_sweep, trial_at_axial_load};
+use lead_rubber::element::LeadRubberElement;
+
+/// `(P kN, Fcr kN, ucr mm)` of the thesis's model columns.
+const ELASTOMERIC_MODEL: [(f64, f64, f64); 4] =
+    [(89.0, 25.0, 140.0), (178.0, 14.4, 95.0), (268.0, 7.7, 70.0), (356.0, 2.4, 50.0)];
+const LRB_MODEL: [(f64, f64, f64); 4] =
+    [(89.0, 31.2, 145.0), (178.0, 21.7, 102.0), (268.0, 15.6, 79.0), (356.0, 10.8, 61.0)];
+
+fn check_critical_points(preset: &str, table: &[(f64, f64, f64)]) {
+    let p = Arc::new(BearingParams::preset(preset).unwrap());
+    for &(load, fcr, ucr) in table {
+        let (_, cp) = monotonic_sweep(&p, load, 150.0, 1.0).unwrap();
+        let cp = cp.unwrap_or_else(|| panic!("{preset}: no critical point at P = {load}"));
+        let f_tol = (0.05 * fcr).max(0.15);
+        println!(
+            "{preset} P = {load}: Fcr {:.3} (thesis {fcr}), ucr {:.2} (thesis {ucr})",
+            cp.force, cp.u
+        );
+        assert!(
+            (cp.force - fcr).abs() <= f_tol,
+            "{preset} P = {load}: Fcr {} vs thesis {fcr} (tolerance {f_tol})",
+            cp.force
+        );
+        assert!(
+            (cp.u - ucr).abs() <= 5.0,
+            "{preset} P = {load}: ucr {} vs thesis {ucr}",
+            cp.u
+        );
+    }
+    let (recs, cp) = monotonic_sweep(&p, 0.0, 150.0, 1.0).unwrap();
+    assert!(cp.is_none(), "{preset}: critical point at P = 0: {cp:?}");
+    assert!(recs.iter().all(|r| r.lateral_stiffness() > 0.0));
+}
+
+#[test]
+fn elastomeric_critical_points_match_table_5_1() {
+    check_critical_points("thesis-elastomeric", &ELASTOMERIC_MODEL);
+}
+
+#[test]
+fn lrb_critical_points_match_table_5_2() {
+    check_critical_points("thesis-lrb", &LRB_MODEL);
+}
+
+/// Lateral stiffness at constant axial load at `u = 0`, from the condensed tangent.
+fn small_u_stiffness(p: &Arc<BearingParams>, load: f64) -> (f64, f64) {
+    let mut el = LeadRubberElement::new(p.clone());
+    trial_at_axial_load(&mut el, 0.0, load, &AxialControl::default()).unwrap();
+    let t = el.tangent();
+    let vp = load * p.derived().axial_flexibility;
+    (t.lateral_stiffness_at_constant_axial_load(), p.derived().height - vp)
+}
+
+/// Koh–Kelly two-spring lateral stiffness, MODEL.md §4, with a lead core of initial
+/// stiffness `k` in parallel (linearising R1–R3 with `F_L = k·u` adds `k·kθ` to the
+/// numerator; `k = 0` is the formula as printed).
+fn two_spring(ks: f64, kt: f64, h: f64, load: f64, k_lead: f64) -> f64 {
+    (ks * kt + k_lead * kt - load * ks * h - load * load) / (kt + ks * h * h + load * h)
+}
+
+#[test]
+fn small_displacement_stiffness_matches_two_spring_model() {
+    for preset in ["thesis-elastomeric", "thesis-lrb"] {
+        let base = BearingParams::preset(preset).unwrap();
+        // Linear shear spring (c = 0); with and without the lead core.
+        let with_lead = Arc::new(base.with_spec(|s| s.rubber.shear_softening = 0.0).unwrap());
+        let rubber_only = Arc::new(
+            base.with_spec(|s| {
+                s.rubber.shear_softening = 0.0;
+                s.lead = None;
+            })
+            .unwrap(),
+        );
+        for params in [&with_lead, &rubber_only] {
+            let d = params.derived();
+            let k_lead = params.lead().map_or(0.0, |l| l.stiffness);
+            for &load in &THESIS_AXIAL_LOADS {
+                let (k, h) = small_u_stiffness(params, load);
+                let expected =
+                    two_spring(d.shear_stiffness, d.rotational_stiffness, h, load, k_lead);
+                let rel = (k - expected).abs() / expected.abs();
+                println!("{preset} lead={} P={load}: K {k:.6} two-spring {expected:.6}", k_lead > 0.0);
+                assert!(rel < 5e-3, "{preset} P = {load}: {k} vs {expected} ({rel:.2e})");
+            }
+            // And the critical load where K_H vanishes (≈ 439 kN elastomeric at h = H; a
+            // little higher with h = h'(P)): root of the formula by bisection.
+            if k_lead == 0.0 {
+                let kh = |load: f64| {
+                    let h = d.height - load * d.axial_flexibility;
+                    two_spring(d.shear_stiffness, d.rotational_stiffness, h, load, 0.0)
+                };
+                let (mut lo, mut hi) = (0.5 * d.critical_load, 1.5 * d.critical_load);
+                for _ in 0..100 {
+                    let mid = 0.5 * (lo + hi);
+                    if kh(mid) > 0.0 { lo = mid } else { hi = mid }
+                }
+                let pcr = 0.5 * (lo + hi);
+                println!("{preset}: P_cr {pcr:.2} kN (h = H: {:.2})", d.critical_load);
+                let (k, _) = small_u_stiffness(params, 0.999 * pcr);
+                let (k2, _) = small_u_stiffness(params, 1.001 * pcr);
+                assert!(k > 0.0 && k2 < 0.0, "{preset}: K_H does not vanish at P_cr = {pcr}");
+            }
+        }
+    }
+}

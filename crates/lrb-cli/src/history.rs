@@ -1,0 +1,211 @@
+//! Reading a deformation history CSV for `lrb run`: a header row naming the columns,
+//! then one row per step. Needs `u` and `w` (prescribed shortening, mm) or `P`
+//! (prescribed axial compression, kN). Other columns are ignored (and not parsed); blank
+//! lines and lines starting with `#` are skipped. Errors name the file, line and column.
+
+use std::path::Path;
+
+use clap::ValueEnum;
+
+use crate::CliResult;
+
+/// Which axial quantity a history prescribes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AxialControl {
+    /// Vertical shortening `w` (mm, compression positive).
+    #[value(name = "w")]
+    Shortening,
+    /// Axial compression `P` (kN), held by Newton on `w`.
+    #[value(name = "P")]
+    Force,
+}
+
+/// One history row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HistoryRow {
+    /// 1-based line number in the file (for error messages).
+    pub line: usize,
+    /// Lateral deformation `u` (mm).
+    pub u: f64,
+    /// The prescribed `w` (mm) or `P` (kN), according to [`History::control`].
+    pub axial: f64,
+}
+
+/// A parsed history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct History {
+    /// What the second value of each row prescribes.
+    pub control: AxialControl,
+    /// The rows, in file order.
+    pub rows: Vec<HistoryRow>,
+}
+
+/// Splits a CSV line into trimmed cells (surrounding double quotes removed; no quoted
+/// commas, which a numeric history never needs).
+fn cells(line: &str) -> Vec<&str> {
+    line.split(',')
+        .map(|c| {
+            let c = c.trim();
+            c.strip_prefix('"')
+                .and_then(|c| c.strip_suffix('"'))
+                .unwrap_or(c)
+                .trim()
+        })
+        .collect()
+}
+
+/// Reads and parses a history file.
+pub fn read(path: &Path, prefer: Option<AxialControl>) -> CliResult<History> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read history file `{}`: {e}", path.display()))?;
+    parse(&text, &path.display().to_string(), prefer)
+}
+
+/// Parses history text; `name` labels error messages. When the header has both `w` and
+/// `P`, `prefer` must say which one drives the element.
+pub fn parse(text: &str, name: &str, prefer: Option<AxialControl>) -> CliResult<History> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(_, l)| {
+            let t = l.trim();
+            !t.is_empty() && !t.starts_with('#')
+        });
+    let (header_line, header) = lines
+        .next()
+        .ok_or_else(|| format!("{name}: empty history (expected a header row such as `u,w`)"))?;
+    let header = cells(header);
+    for (i, h) in header.iter().enumerate() {
+        if header[..i].contains(h) {
+            return Err(format!(
+                "{name} line {header_line}: duplicate column `{h}` in the header"
+            ));
+        }
+    }
+    let find = |col: &str| header.iter().position(|h| *h == col);
+    let columns = || header.join(", ");
+    let iu = find("u").ok_or_else(|| {
+        format!(
+            "{name} line {header_line}: the header has no `u` column (lateral deformation, mm); columns: {}",
+            columns()
+        )
+    })?;
+    let (control, ia) = match (find("w"), find("P"), prefer) {
+        (Some(iw), None, None | Some(AxialControl::Shortening)) => (AxialControl::Shortening, iw),
+        (None, Some(ip), None | Some(AxialControl::Force)) => (AxialControl::Force, ip),
+        (Some(iw), Some(_), Some(AxialControl::Shortening)) => (AxialControl::Shortening, iw),
+        (Some(_), Some(ip), Some(AxialControl::Force)) => (AxialControl::Force, ip),
+        (Some(_), Some(_), None) => {
+            return Err(format!(
+                "{name} line {header_line}: the header has both `w` and `P`; choose one with --axial w or --axial P"
+            ));
+        }
+        (None, None, _) => {
+            return Err(format!(
+                "{name} line {header_line}: the header needs a `w` column (shortening, mm) or a `P` column (axial compression, kN); columns: {}",
+                columns()
+            ));
+        }
+        (_, _, Some(c)) => {
+            let col = if c == AxialControl::Force { "P" } else { "w" };
+            return Err(format!(
+                "{name} line {header_line}: --axial {col} given but the header has no `{col}` column; columns: {}",
+                columns()
+            ));
+        }
+    };
+    let axial_name = header[ia];
+    let mut rows = Vec::new();
+    for (line, l) in lines {
+        let c = cells(l);
+        let value = |i: usize, col: &str| -> CliResult<f64> {
+            let cell = c.get(i).copied().unwrap_or("");
+            if cell.is_empty() {
+                return Err(format!(
+                    "{name} line {line}, column {} (`{col}`): missing value",
+                    i + 1
+                ));
+            }
+            match cell.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(format!(
+                    "{name} line {line}, column {} (`{col}`): `{cell}` is not a finite number",
+                    i + 1
+                )),
+            }
+        };
+        rows.push(HistoryRow {
+            line,
+            u: value(iu, "u")?,
+            axial: value(ia, axial_name)?,
+        });
+    }
+    if rows.is_empty() {
+        return Err(format!("{name}: the history has a header but no data rows"));
+    }
+    Ok(History { control, rows })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_comments_extra_columns_and_quotes() {
+        let h = parse(
+            "# comment\n\"t\", \"u\",P\n\n0, 1.5, 100\n# x\n1,-2,1e2\n",
+            "h",
+            None,
+        )
+        .unwrap();
+        assert_eq!(h.control, AxialControl::Force);
+        assert_eq!(h.rows.len(), 2);
+        assert_eq!(
+            (h.rows[1].line, h.rows[1].u, h.rows[1].axial),
+            (6, -2.0, 100.0)
+        );
+    }
+
+    #[test]
+    fn reports_line_and_column() {
+        let e = parse("u,w\n0,0\n1,abc\n", "h.csv", None).unwrap_err();
+        assert!(e.contains("h.csv line 3, column 2 (`w`)"), "{e}");
+        let e = parse("u,w\n0\n", "h.csv", None).unwrap_err();
+        assert!(e.contains("line 2, column 2"), "{e}");
+        let e = parse("u,w\nnan,0\n", "h.csv", None).unwrap_err();
+        assert!(e.contains("not a finite number"), "{e}");
+    }
+
+    #[test]
+    fn header_problems() {
+        assert!(
+            parse("x,w\n0,0\n", "h", None)
+                .unwrap_err()
+                .contains("no `u`")
+        );
+        assert!(
+            parse("u,x\n0,0\n", "h", None)
+                .unwrap_err()
+                .contains("`w` column")
+        );
+        assert!(
+            parse("u,w,P\n0,0,0\n", "h", None)
+                .unwrap_err()
+                .contains("--axial")
+        );
+        let h = parse("u,w,P\n0,1,2\n", "h", Some(AxialControl::Force)).unwrap();
+        assert_eq!(h.rows[0].axial, 2.0);
+        assert!(
+            parse("u,w\n", "h", None)
+                .unwrap_err()
+                .contains("no data rows")
+        );
+        assert!(
+            parse("u,u\n0,0\n", "h", None)
+                .unwrap_err()
+                .contains("duplicate")
+        );
+    }
+}

@@ -1,0 +1,123 @@
+//! `lrb`: the command line of the lead-rubber bearing element (crate `lead-rubber`).
+//!
+//! * `lrb thesis` reproduces the thesis simulations (monotonic sweeps and cyclic loops at
+//!   constant axial load), writes CSV curves, SVG figures and the critical points, and
+//!   compares them with the thesis's table ([`mod@reference`]);
+//! * `lrb run` drives one element through a deformation history read from CSV;
+//! * `lrb check-tangent` compares the consistent tangent with finite differences;
+//! * `lrb bench` times the state determination on the thesis's cyclic protocol.
+//!
+//! The binary is a thin `main` over [`execute`]; the library exists so that the
+//! integration tests can read the same reference table as the printout. Units: kN, mm, s.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod bench;
+pub mod check_tangent;
+pub mod history;
+pub mod output;
+pub mod params_source;
+pub mod plot;
+pub mod reference;
+pub mod run;
+pub mod thesis;
+
+use std::io::Write as _;
+
+use clap::{Parser, Subcommand};
+
+/// Every fallible CLI operation reports one human-readable message (printed as
+/// `error: …` by `main`).
+pub type CliResult<T> = Result<T, String>;
+
+/// Command-line arguments.
+#[derive(Debug, Parser)]
+#[command(
+    name = "lrb",
+    version,
+    about = "Mechanistic lead-rubber bearing element (Lalwani 2017): thesis runs, histories, tangent checks, benchmarks",
+    long_about = "Mechanistic lead-rubber bearing element (Lalwani 2017; Han & Warn 2014).\n\
+                  Units: kN, mm, s. Compression and shortening are positive."
+)]
+pub struct Cli {
+    /// Suppress progress messages on stderr.
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Reproduce the thesis simulations: CSV curves, SVG plots, critical points.
+    ///
+    /// Monotonic sweeps u = 0 -> 150 mm of both specimens at P = 0, 89, 178, 268, 356 kN
+    /// and the LRB cyclic runs of thesis 5.3.3, all at constant P; prints our critical
+    /// points beside the thesis model's and the experiments'.
+    Thesis(thesis::ThesisArgs),
+    /// Drive one element through a deformation history (CSV with `u` and `w` or `P`).
+    ///
+    /// Writes one CSV row per history row (forces, local unknowns, consistent tangent,
+    /// iterations), committing after each.
+    Run(run::RunArgs),
+    /// Compare the consistent tangent with central finite differences at random states.
+    ///
+    /// Exit code 1 when the worst relative error exceeds --max-error.
+    CheckTangent(check_tangent::CheckTangentArgs),
+    /// Time the state determination (median ns per converged trial).
+    ///
+    /// Protocol: constant P = 178 kN, amplitudes 25, 50, 100, 150 mm, two cycles each,
+    /// 1 mm steps; one warm-up, then the timed repeats.
+    Bench(bench::BenchArgs),
+}
+
+/// Progress messages on stderr, unless `--quiet`.
+#[derive(Debug, Clone, Copy)]
+pub struct Progress {
+    quiet: bool,
+}
+
+impl Progress {
+    /// A reporter that prints unless `quiet`.
+    pub fn new(quiet: bool) -> Self {
+        Progress { quiet }
+    }
+
+    /// Prints one progress line on stderr (a closed stderr is not worth failing for).
+    pub fn say(&self, msg: impl std::fmt::Display) {
+        if !self.quiet {
+            let _ = writeln!(std::io::stderr(), "{msg}");
+        }
+    }
+}
+
+/// Writes `text` to stdout. A closed pipe (`lrb … | head`) is not an error: the reader
+/// has what it wanted. Unlike `println!`, never panics.
+pub fn print_stdout(text: &str) -> CliResult<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(format!("cannot write to standard output: {e}"))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Runs a parsed command line.
+pub fn execute(cli: &Cli) -> CliResult<()> {
+    let progress = Progress::new(cli.quiet);
+    match &cli.command {
+        Command::Thesis(a) => thesis::run(a, progress),
+        Command::Run(a) => run::run(a, progress),
+        Command::CheckTangent(a) => check_tangent::run(a, progress),
+        Command::Bench(a) => bench::run(a, progress),
+    }
+}
+
+/// Collapses a message onto one line (parser messages may contain newlines), so every
+/// error is exactly one `error: …` line.
+pub fn one_line(msg: &str) -> String {
+    msg.split_whitespace().collect::<Vec<_>>().join(" ")
+}

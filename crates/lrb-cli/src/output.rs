@@ -1,0 +1,134 @@
+//! The per-step CSV row shared by `lrb run` and the curve files of `lrb thesis`.
+//! Numbers are written in their shortest round-trip form (lossless), switching to
+//! exponent notation for very small or very large magnitudes.
+
+use lead_rubber::Step;
+use lead_rubber::drivers::Record;
+
+/// Columns every output row has, in order (the `lrb run` contract).
+pub const REQUIRED_COLUMNS: [&str; 14] = [
+    "u",
+    "w",
+    "F",
+    "P",
+    "theta",
+    "s",
+    "v",
+    "F_L",
+    "z",
+    "K_uu",
+    "K_uw",
+    "K_wu",
+    "K_ww",
+    "iterations",
+];
+
+/// Appended diagnostics: end moment `M2/2` (kN·mm), `dF/du|_P` (kN/mm), past the
+/// critical point (0/1), local sub-steps, outer (axial-load) iterations (0 when `w` is
+/// prescribed), final scaled local residual.
+pub const EXTRA_COLUMNS: [&str; 6] = [
+    "M",
+    "dF_du_P",
+    "past_critical",
+    "substeps",
+    "outer_iterations",
+    "residual",
+];
+
+/// The header line (no newline).
+pub fn header() -> String {
+    REQUIRED_COLUMNS
+        .iter()
+        .chain(EXTRA_COLUMNS.iter())
+        .copied()
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// Formats a number losslessly and readably; non-finite values become empty cells.
+pub fn num(x: f64) -> String {
+    if !x.is_finite() {
+        String::new()
+    } else if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// One row (no newline) for a committed step: `iterations` local Newton iterations in
+/// total, `outer` axial-load iterations.
+pub fn row(step: &Step, iterations: u32, outer: u32) -> String {
+    let s = &step.state;
+    let (k, kp) = match &step.tangent {
+        Some(t) => (
+            [t.k[(0, 0)], t.k[(0, 1)], t.k[(1, 0)], t.k[(1, 1)]],
+            t.lateral_stiffness_at_constant_axial_load(),
+        ),
+        None => ([f64::NAN; 4], f64::NAN),
+    };
+    let values = [
+        s.u,
+        s.w,
+        step.forces.shear,
+        step.forces.axial,
+        s.rotation,
+        s.shear_deformation,
+        s.geometric_shortening,
+        s.lead_force,
+        s.z,
+        k[0],
+        k[1],
+        k[2],
+        k[3],
+    ];
+    let mut out: Vec<String> = values.iter().map(|&v| num(v)).collect();
+    out.push(iterations.to_string());
+    out.push(num(step.forces.moment));
+    out.push(num(kp));
+    out.push(u8::from(step.report.past_critical).to_string());
+    out.push(step.report.substeps.to_string());
+    out.push(outer.to_string());
+    out.push(num(step.report.residual));
+    out.join(",")
+}
+
+/// A whole driver record as CSV text (header and rows).
+pub fn records_csv(records: &[Record]) -> String {
+    let mut s = header();
+    s.push('\n');
+    for r in records {
+        s.push_str(&row(&r.step, r.local_iterations, r.axial_iterations));
+        s.push('\n');
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_round_trip() {
+        for x in [
+            0.0,
+            1.0,
+            -2.5,
+            0.1 + 0.2,
+            1e-12,
+            -3.3e-300,
+            1e20,
+            123456.789,
+        ] {
+            assert_eq!(num(x).parse::<f64>().unwrap(), x, "{}", num(x));
+        }
+        assert_eq!(num(1.0), "1");
+        assert_eq!(num(1e-12), "1e-12");
+        assert_eq!(num(f64::NAN), "");
+    }
+
+    #[test]
+    fn header_has_the_required_columns_first() {
+        assert!(header().starts_with("u,w,F,P,theta,s,v,F_L,z,K_uu,K_uw,K_wu,K_ww,iterations,"));
+    }
+}

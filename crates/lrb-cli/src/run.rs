@@ -1,0 +1,131 @@
+//! `lrb run`: one element through a deformation history, committing after every row.
+//! Rows prescribing `P` are held by the outer Newton on `w`
+//! ([`lead_rubber::drivers::trial_at_axial_load`]).
+
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use clap::Args;
+use lead_rubber::drivers::{AxialControl as OuterControl, trial_at_axial_load};
+use lead_rubber::{BearingParams, LeadRubberElement};
+
+use crate::history::{self, AxialControl, History};
+use crate::params_source::ParamsSource;
+use crate::{CliResult, Progress, output};
+
+/// Arguments of `lrb run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Bearing parameters.
+    #[command(flatten)]
+    pub params: ParamsSource,
+    /// History CSV: a header row, then rows with `u` (mm) and `w` (shortening, mm) or
+    /// `P` (axial compression, kN); other columns are ignored, `#` lines skipped.
+    #[arg(long, value_name = "FILE.csv")]
+    pub history: PathBuf,
+    /// Output CSV (default: standard output).
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+    /// Which column drives the axial direction when the history has both `w` and `P`.
+    #[arg(long, value_enum, value_name = "w|P")]
+    pub axial: Option<AxialControl>,
+}
+
+/// Histories at least this long report progress on stderr.
+const PROGRESS_ROWS: usize = 20_000;
+
+/// Why driving stopped early.
+enum Stop {
+    /// Writing the output failed.
+    Io(io::Error),
+    /// A history row did not converge: `(0-based row, rows written, message)`.
+    Step(usize, String),
+}
+
+impl From<io::Error> for Stop {
+    fn from(e: io::Error) -> Self {
+        Stop::Io(e)
+    }
+}
+
+/// Drives the element row by row, writing one CSV row per committed step.
+fn drive(
+    params: Arc<BearingParams>,
+    hist: &History,
+    out: &mut impl Write,
+    label: &str,
+    progress: Progress,
+) -> Result<(), Stop> {
+    writeln!(out, "{}", output::header())?;
+    let mut el = LeadRubberElement::new(params);
+    let ctl = OuterControl::default();
+    let n = hist.rows.len();
+    let long = n >= PROGRESS_ROWS;
+    if long {
+        progress.say(format!("run {label}: {n} history rows"));
+    }
+    for (i, row) in hist.rows.iter().enumerate() {
+        let solved = match hist.control {
+            AxialControl::Shortening => el
+                .set_trial(row.u, row.axial)
+                .map(|s| (s.report.iterations, 0)),
+            AxialControl::Force => trial_at_axial_load(&mut el, row.u, row.axial, &ctl)
+                .map(|(outer, local)| (local, outer)),
+        };
+        let (local, outer) = solved.map_err(|e| Stop::Step(i, e.to_string()))?;
+        el.commit();
+        writeln!(out, "{}", output::row(el.trial(), local, outer))?;
+        if long && (i + 1) % (n / 10).max(1) == 0 {
+            progress.say(format!("run {label}: {}/{n} rows", i + 1));
+        }
+    }
+    Ok(())
+}
+
+/// Runs `lrb run`.
+pub fn run(args: &RunArgs, progress: Progress) -> CliResult<()> {
+    let (params, label) = args.params.load()?;
+    let hist = history::read(&args.history, args.axial)?;
+    let target = args.out.as_ref().map_or_else(
+        || "standard output".to_string(),
+        |p| format!("`{}`", p.display()),
+    );
+    let sink: Box<dyn Write> = match &args.out {
+        Some(p) => Box::new(
+            File::create(p).map_err(|e| format!("cannot create output file {target}: {e}"))?,
+        ),
+        None => Box::new(io::stdout().lock()),
+    };
+    let mut out = BufWriter::new(sink);
+    let result = drive(params, &hist, &mut out, &label, progress);
+    // Rows done so far are kept even when a later row fails.
+    let flushed = out.flush();
+    let io_error = |e: io::Error| {
+        if args.out.is_none() && e.kind() == io::ErrorKind::BrokenPipe {
+            Ok(()) // the reader closed the pipe: it has what it wanted
+        } else {
+            Err(format!("cannot write {target}: {e}"))
+        }
+    };
+    match result {
+        Ok(()) => flushed.or_else(io_error),
+        Err(Stop::Io(e)) => io_error(e),
+        Err(Stop::Step(i, msg)) => {
+            let row = &hist.rows[i];
+            let axial = match hist.control {
+                AxialControl::Force => "P",
+                AxialControl::Shortening => "w",
+            };
+            Err(format!(
+                "history row {} ({} line {}, u = {}, {axial} = {}): {msg} ({i} rows written to {target})",
+                i + 1,
+                args.history.display(),
+                row.line,
+                row.u,
+                row.axial,
+            ))
+        }
+    }
+}
