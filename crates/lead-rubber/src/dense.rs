@@ -173,9 +173,11 @@ mod tests {
         assert!(r.abs().max() < 1e-13);
         let mut s = a;
         s.set_row(3, &(a.row(0) * 2.0));
-        assert!(Lu::new(&s).is_none() || {
-            let x = Lu::new(&s).unwrap().solve(&b);
-            !x.iter().all(|v| v.is_finite()) || (s * x - b).abs().max() > 1e-6
-        });
+        assert!(
+            Lu::new(&s).is_none() || {
+                let x = Lu::new(&s).unwrap().solve(&b);
+                !x.iter().all(|v| v.is_finite()) || (s * x - b).abs().max() > 1e-6
+            }
+        );
     }
 }

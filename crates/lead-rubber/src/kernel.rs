@@ -18,9 +18,29 @@ use crate::params::BearingParams;
 /// Names of the flat state record, in order: the deformation, the converged local
 /// unknowns, then the sensitivities `dX/dd` row by row (`d(X_i)/du`, `d(X_i)/dw`).
 const STATE_NAMES: [&str; 23] = [
-    "u", "w", "F", "s", "theta", "v", "P", "F_L", "z", //
-    "dF/du", "dF/dw", "ds/du", "ds/dw", "dtheta/du", "dtheta/dw", "dv/du", "dv/dw", //
-    "dP/du", "dP/dw", "dF_L/du", "dF_L/dw", "dz/du", "dz/dw",
+    "u",
+    "w",
+    "F",
+    "s",
+    "theta",
+    "v",
+    "P",
+    "F_L",
+    "z", //
+    "dF/du",
+    "dF/dw",
+    "ds/du",
+    "ds/dw",
+    "dtheta/du",
+    "dtheta/dw",
+    "dv/du",
+    "dv/dw", //
+    "dP/du",
+    "dP/dw",
+    "dF_L/du",
+    "dF_L/dw",
+    "dz/du",
+    "dz/dw",
 ];
 
 /// Committed (or trial) state of one bearing: the deformation it was solved for, the

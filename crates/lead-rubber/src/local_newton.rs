@@ -24,8 +24,7 @@
 use nalgebra::SMatrix;
 
 use crate::bearing_equations::{
-    Drive, DriveJacobian, LeadHistory, Linearization, NX, Unknowns, idx, linearize_into,
-    row_scales,
+    Drive, DriveJacobian, LeadHistory, Linearization, NX, Unknowns, idx, linearize_into, row_scales,
 };
 use crate::dense::Lu;
 use crate::error::StepError;

@@ -74,8 +74,8 @@ pub fn check_tangent(
             }
             let a = integrate(p, state0, &plus, TangentKind::None)?;
             let b = integrate(p, state0, &minus, TangentKind::None)?;
-            smooth &= a.report.regime == centre.report.regime
-                && b.report.regime == centre.report.regime;
+            smooth &=
+                a.report.regime == centre.report.regime && b.report.regime == centre.report.regime;
             fd[(0, c)] = (a.forces.shear - b.forces.shear) / (2.0 * step);
             fd[(1, c)] = (a.forces.axial - b.forces.axial) / (2.0 * step);
         }

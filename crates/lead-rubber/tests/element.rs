@@ -33,14 +33,28 @@ fn elastomeric_response_is_odd_in_u() {
     let p = preset("thesis-elastomeric");
     for &w in &[0.0, 5.0, 20.0, 40.0] {
         for &u in &[0.5, 10.0, 60.0, 120.0, 150.0] {
-            let a = integrate(&p, &State::virgin(&p), &Input { u, w }, TangentKind::Consistent)
-                .unwrap();
-            let b = integrate(&p, &State::virgin(&p), &Input { u: -u, w }, TangentKind::Consistent)
-                .unwrap();
+            let a = integrate(
+                &p,
+                &State::virgin(&p),
+                &Input { u, w },
+                TangentKind::Consistent,
+            )
+            .unwrap();
+            let b = integrate(
+                &p,
+                &State::virgin(&p),
+                &Input { u: -u, w },
+                TangentKind::Consistent,
+            )
+            .unwrap();
             let scale = a.forces.shear.abs() + 1e-9 * p.force_scale();
             assert!((a.forces.shear + b.forces.shear).abs() <= 1e-12 * scale.max(1.0));
-            assert!((a.forces.axial - b.forces.axial).abs() <= 1e-12 * a.forces.axial.abs().max(1.0));
-            assert!((a.forces.moment + b.forces.moment).abs() <= 1e-11 * a.forces.moment.abs().max(1.0));
+            assert!(
+                (a.forces.axial - b.forces.axial).abs() <= 1e-12 * a.forces.axial.abs().max(1.0)
+            );
+            assert!(
+                (a.forces.moment + b.forces.moment).abs() <= 1e-11 * a.forces.moment.abs().max(1.0)
+            );
             let (ka, kb) = (a.tangent.unwrap().k, b.tangent.unwrap().k);
             // K_uu, K_ww even; K_uw, K_wu odd.
             assert!((ka[(0, 0)] - kb[(0, 0)]).abs() <= 1e-9 * ka[(0, 0)].abs().max(1e-3));
@@ -64,14 +78,20 @@ fn revert_then_same_trial_is_bit_identical() {
     let committed_forces = *el.forces();
     let again = *el.set_trial(u, w).unwrap();
     assert_eq!(first, again);
-    assert_eq!(first.state.to_flat().map(f64::to_bits), again.state.to_flat().map(f64::to_bits));
+    assert_eq!(
+        first.state.to_flat().map(f64::to_bits),
+        again.state.to_flat().map(f64::to_bits)
+    );
     // A revert restores the committed forces exactly.
     el.revert_to_last_commit();
     assert_eq!(*el.forces(), committed_forces);
     // Revert to start: virgin again, and the same first step gives the same result.
     el.revert_to_start();
     assert_eq!(*el.committed(), State::virgin(&p));
-    let fresh = LeadRubberElement::new(p.clone()).set_trial(3.0, 1.0).unwrap().state;
+    let fresh = LeadRubberElement::new(p.clone())
+        .set_trial(3.0, 1.0)
+        .unwrap()
+        .state;
     assert_eq!(el.set_trial(3.0, 1.0).unwrap().state, fresh);
 }
 
@@ -138,7 +158,10 @@ fn non_finite_inputs_and_states_are_typed_errors_and_leave_the_commit() {
     ));
     flat[8] = 0.0;
     flat[4] = 2.0; // tilt beyond π/2
-    assert!(matches!(State::from_flat(&flat), Err(StepError::InvalidState(_))));
+    assert!(matches!(
+        State::from_flat(&flat),
+        Err(StepError::InvalidState(_))
+    ));
 }
 
 #[test]
@@ -152,7 +175,10 @@ fn excessive_tension_is_a_recoverable_typed_error() {
     // Ab·σy ≈ 56.5 kN and a_t = 0 gives no tension stiffness beyond.
     let err = el.set_trial(5.0, -3.0).unwrap_err();
     assert!(
-        matches!(err, StepError::TensionCapacity { .. } | StepError::NoConvergence { .. }),
+        matches!(
+            err,
+            StepError::TensionCapacity { .. } | StepError::NoConvergence { .. }
+        ),
         "{err:?}"
     );
     assert!(err.is_recoverable());
@@ -173,8 +199,16 @@ fn large_increments_are_sub_stepped_and_path_independent_without_lead() {
     // One jump vs. 1 mm steps to the same (u, w): the rubber has no memory, so the
     // answers agree to the solver tolerance.
     let (u, w) = (130.0, 40.0);
-    let jump = integrate(&p, &State::virgin(&p), &Input { u, w }, TangentKind::Consistent).unwrap();
-    let path: Vec<(f64, f64)> = (1..=130).map(|i| (i as f64, w * i as f64 / 130.0)).collect();
+    let jump = integrate(
+        &p,
+        &State::virgin(&p),
+        &Input { u, w },
+        TangentKind::Consistent,
+    )
+    .unwrap();
+    let path: Vec<(f64, f64)> = (1..=130)
+        .map(|i| (i as f64, w * i as f64 / 130.0))
+        .collect();
     let steps = run_displacements(&p, &path).unwrap();
     let last = steps.last().unwrap().step;
     assert!((jump.forces.shear - last.forces.shear).abs() < 1e-9 * p.force_scale());
@@ -187,22 +221,56 @@ fn large_increments_are_sub_stepped_and_path_independent_without_lead() {
 
 #[test]
 fn invalid_parameters_name_field_and_limit() {
-    let good = BearingParams::preset("thesis-lrb").unwrap().to_toml_string();
+    let good = BearingParams::preset("thesis-lrb")
+        .unwrap()
+        .to_toml_string();
     let cases: &[(&str, &str, &str)] = &[
-        ("inner_diameter = 30.0", "inner_diameter = 200.0", "geometry.inner_diameter"),
-        ("outer_diameter = 152.0", "outer_diameter = -1.0", "geometry.outer_diameter"),
-        ("rubber_layers = 20", "rubber_layers = 0", "geometry.rubber_layers"),
-        ("rubber_layer_thickness = 3.0", "rubber_layer_thickness = 0.0", "geometry.rubber_layer_thickness"),
-        ("shim_thickness = 3.0", "shim_thickness = -3.0", "geometry.shim_thickness"),
+        (
+            "inner_diameter = 30.0",
+            "inner_diameter = 200.0",
+            "geometry.inner_diameter",
+        ),
+        (
+            "outer_diameter = 152.0",
+            "outer_diameter = -1.0",
+            "geometry.outer_diameter",
+        ),
+        (
+            "rubber_layers = 20",
+            "rubber_layers = 0",
+            "geometry.rubber_layers",
+        ),
+        (
+            "rubber_layer_thickness = 3.0",
+            "rubber_layer_thickness = 0.0",
+            "geometry.rubber_layer_thickness",
+        ),
+        (
+            "shim_thickness = 3.0",
+            "shim_thickness = -3.0",
+            "geometry.shim_thickness",
+        ),
         ("springs = 20", "springs = 7", "section.springs"),
         ("springs = 20", "springs = 2", "section.springs"),
         ("alpha = 0.01", "alpha = 1.0", "lead.alpha"),
-        ("yield_displacement = 12.5", "yield_displacement = 0.0", "lead.yield_displacement"),
+        (
+            "yield_displacement = 12.5",
+            "yield_displacement = 0.0",
+            "lead.yield_displacement",
+        ),
         ("gamma = 0.9", "gamma = 0.05", "lead.gamma"),
         ("beta = 0.1", "beta = -0.95", "lead.beta + lead.gamma"),
         ("exponent = 2.0", "exponent = 0.0", "lead.exponent"),
-        ("shear_softening = 0.25", "shear_softening = 1.5", "rubber.shear_softening"),
-        ("shear_modulus = 0.00108", "shear_modulus = nan", "rubber.shear_modulus"),
+        (
+            "shear_softening = 0.25",
+            "shear_softening = 1.5",
+            "rubber.shear_softening",
+        ),
+        (
+            "shear_modulus = 0.00108",
+            "shear_modulus = nan",
+            "rubber.shear_modulus",
+        ),
         ("stiffness = 0.4", "stiffness = inf", "lead.stiffness"),
     ];
     for (from, to, field) in cases {
@@ -226,7 +294,9 @@ fn invalid_parameters_name_field_and_limit() {
         Err(ParamError::Parse { message, .. }) => assert!(message.contains("alfa"), "{message}"),
         other => panic!("{other:?}"),
     }
-    let json = BearingParams::preset("thesis-elastomeric").unwrap().to_json_string();
+    let json = BearingParams::preset("thesis-elastomeric")
+        .unwrap()
+        .to_json_string();
     let bad = json.replace("\"shim_thickness\"", "\"shim_thicknes\"");
     assert!(matches!(
         BearingParams::from_json_str(&bad),
@@ -305,14 +375,19 @@ fn two_node_forces_are_self_equilibrated_in_the_deformed_configuration() {
             let dx = length * c + ug[3] - ug[0];
             let dy = length * s + ug[4] - ug[1];
             let m = f[2] + f[5] + dx * f[4] - dy * f[3];
-            assert!(m.abs() < 1e-8 * f[2].abs().max(1.0), "L={length} sD={sd}: {m}");
+            assert!(
+                m.abs() < 1e-8 * f[2].abs().max(1.0),
+                "L={length} sD={sd}: {m}"
+            );
             if length == h && sd == 0.5 {
                 // No nodal rotation: each end carries M2/2 of the model itself.
                 let ug0 = global(angle, [0.0; 3], [-20.0, 60.0, 0.0]);
                 el.set_trial_displacements(&ug0).unwrap();
                 let fm = el.basic().forces().moment;
                 let f0 = el.local_force();
-                assert!((f0[2] + fm).abs() < 1e-9 * fm.abs() && (f0[5] + fm).abs() < 1e-9 * fm.abs());
+                assert!(
+                    (f0[2] + fm).abs() < 1e-9 * fm.abs() && (f0[5] + fm).abs() < 1e-9 * fm.abs()
+                );
             }
         }
     }
@@ -323,10 +398,15 @@ fn two_node_stiffness_matches_finite_differences() {
     for name in ["thesis-elastomeric", "thesis-lrb"] {
         let p = preset(name);
         let h = p.derived().height;
-        for &(length, angle, sd) in &[(h, 1.2, 0.5), (0.0, 0.0, 0.4), (h, std::f64::consts::FRAC_PI_2, 0.2)] {
+        for &(length, angle, sd) in &[
+            (h, 1.2, 0.5),
+            (0.0, 0.0, 0.4),
+            (h, std::f64::consts::FRAC_PI_2, 0.2),
+        ] {
             let mut el = element(&p, length, angle, sd);
             // Commit a loaded state, then check a trial from it.
-            el.set_trial_displacements(&global(angle, [0.0; 3], [-15.0, 30.0, 0.0])).unwrap();
+            el.set_trial_displacements(&global(angle, [0.0; 3], [-15.0, 30.0, 0.0]))
+                .unwrap();
             el.commit();
             let ug = global(angle, [0.2, 0.1, 0.003], [-15.5, 34.0, -0.002]);
             el.set_trial_displacements(&ug).unwrap();
@@ -366,13 +446,18 @@ fn two_node_element_is_invariant_under_rotation_of_the_model() {
     let mut a = element(&p, h, std::f64::consts::FRAC_PI_2, 0.5);
     let mut b = element(&p, h, 0.7, 0.5);
     let local = ([0.1, -0.3, 0.001], [-12.0, 45.0, 0.0005]);
-    a.set_trial_displacements(&global(std::f64::consts::FRAC_PI_2, local.0, local.1)).unwrap();
-    b.set_trial_displacements(&global(0.7, local.0, local.1)).unwrap();
+    a.set_trial_displacements(&global(std::f64::consts::FRAC_PI_2, local.0, local.1))
+        .unwrap();
+    b.set_trial_displacements(&global(0.7, local.0, local.1))
+        .unwrap();
     let (fa, fb) = (a.local_force(), b.local_force());
     assert!((fa - fb).abs().max() < 1e-9 * fa.abs().max());
     let (qa, qb) = (a.basic_forces(), b.basic_forces());
     for i in 0..3 {
-        assert!((qa[i] - qb[i]).abs() <= 1e-12 * qa[i].abs().max(1.0), "{qa:?} vs {qb:?}");
+        assert!(
+            (qa[i] - qb[i]).abs() <= 1e-12 * qa[i].abs().max(1.0),
+            "{qa:?} vs {qb:?}"
+        );
     }
 }
 
@@ -382,10 +467,16 @@ fn two_node_configuration_errors_name_the_field() {
     let cfg = Element2dConfig::default();
     let e = Element2d::new(p.clone(), [0.0, 0.0], [0.0, 0.0], cfg).unwrap_err();
     assert!(e.to_string().contains("orientation"), "{e}");
-    let bad = Element2dConfig { shear_distance: 1.5, ..cfg };
+    let bad = Element2dConfig {
+        shear_distance: 1.5,
+        ..cfg
+    };
     let e = Element2d::new(p.clone(), [0.0, 0.0], [0.0, 117.0], bad).unwrap_err();
     assert!(e.to_string().contains("shear_distance"), "{e}");
-    let skew = Element2dConfig { orientation: Some([1.0, 0.0]), ..cfg };
+    let skew = Element2dConfig {
+        orientation: Some([1.0, 0.0]),
+        ..cfg
+    };
     let e = Element2d::new(p.clone(), [0.0, 0.0], [0.0, 117.0], skew).unwrap_err();
     assert!(e.to_string().contains("orientation"), "{e}");
     let mut el = Element2d::new(p, [0.0, 0.0], [0.0, 117.0], cfg).unwrap();

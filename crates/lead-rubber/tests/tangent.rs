@@ -23,7 +23,10 @@ fn run(preset: &str, lead: bool) {
     assert!(c.tension > 50 && c.compression > 50);
     assert!(c.past_critical > 30, "past critical: {}", c.past_critical);
     if lead {
-        assert!(c.loading > 50 && c.unloading > 50 && c.reloading > 50, "{c:?}");
+        assert!(
+            c.loading > 50 && c.unloading > 50 && c.reloading > 50,
+            "{c:?}"
+        );
     }
 }
 

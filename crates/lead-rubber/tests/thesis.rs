@@ -4,14 +4,24 @@
 use std::sync::Arc;
 
 use lead_rubber::BearingParams;
-use lead_rubber::drivers::{AxialControl, THESIS_AXIAL_LOADS, monotonic_sweep, trial_at_axial_load};
+use lead_rubber::drivers::{
+    AxialControl, THESIS_AXIAL_LOADS, monotonic_sweep, trial_at_axial_load,
+};
 use lead_rubber::element::LeadRubberElement;
 
 /// `(P kN, Fcr kN, ucr mm)` of the thesis's model columns.
-const ELASTOMERIC_MODEL: [(f64, f64, f64); 4] =
-    [(89.0, 25.0, 140.0), (178.0, 14.4, 95.0), (268.0, 7.7, 70.0), (356.0, 2.4, 50.0)];
-const LRB_MODEL: [(f64, f64, f64); 4] =
-    [(89.0, 31.2, 145.0), (178.0, 21.7, 102.0), (268.0, 15.6, 79.0), (356.0, 10.8, 61.0)];
+const ELASTOMERIC_MODEL: [(f64, f64, f64); 4] = [
+    (89.0, 25.0, 140.0),
+    (178.0, 14.4, 95.0),
+    (268.0, 7.7, 70.0),
+    (356.0, 2.4, 50.0),
+];
+const LRB_MODEL: [(f64, f64, f64); 4] = [
+    (89.0, 31.2, 145.0),
+    (178.0, 21.7, 102.0),
+    (268.0, 15.6, 79.0),
+    (356.0, 10.8, 61.0),
+];
 
 fn check_critical_points(preset: &str, table: &[(f64, f64, f64)]) {
     let p = Arc::new(BearingParams::preset(preset).unwrap());
@@ -55,7 +65,10 @@ fn small_u_stiffness(p: &Arc<BearingParams>, load: f64) -> (f64, f64) {
     trial_at_axial_load(&mut el, 0.0, load, &AxialControl::default()).unwrap();
     let t = el.tangent();
     let vp = load * p.derived().axial_flexibility;
-    (t.lateral_stiffness_at_constant_axial_load(), p.derived().height - vp)
+    (
+        t.lateral_stiffness_at_constant_axial_load(),
+        p.derived().height - vp,
+    )
 }
 
 /// Koh–Kelly two-spring lateral stiffness, MODEL.md §4, with a lead core of initial
@@ -86,8 +99,14 @@ fn small_displacement_stiffness_matches_two_spring_model() {
                 let expected =
                     two_spring(d.shear_stiffness, d.rotational_stiffness, h, load, k_lead);
                 let rel = (k - expected).abs() / expected.abs();
-                println!("{preset} lead={} P={load}: K {k:.6} two-spring {expected:.6}", k_lead > 0.0);
-                assert!(rel < 5e-3, "{preset} P = {load}: {k} vs {expected} ({rel:.2e})");
+                println!(
+                    "{preset} lead={} P={load}: K {k:.6} two-spring {expected:.6}",
+                    k_lead > 0.0
+                );
+                assert!(
+                    rel < 5e-3,
+                    "{preset} P = {load}: {k} vs {expected} ({rel:.2e})"
+                );
             }
             // And the critical load where K_H vanishes (≈ 439 kN elastomeric at h = H; a
             // little higher with h = h'(P)): root of the formula by bisection.
@@ -105,7 +124,10 @@ fn small_displacement_stiffness_matches_two_spring_model() {
                 println!("{preset}: P_cr {pcr:.2} kN (h = H: {:.2})", d.critical_load);
                 let (k, _) = small_u_stiffness(params, 0.999 * pcr);
                 let (k2, _) = small_u_stiffness(params, 1.001 * pcr);
-                assert!(k > 0.0 && k2 < 0.0, "{preset}: K_H does not vanish at P_cr = {pcr}");
+                assert!(
+                    k > 0.0 && k2 < 0.0,
+                    "{preset}: K_H does not vanish at P_cr = {pcr}"
+                );
             }
         }
     }
