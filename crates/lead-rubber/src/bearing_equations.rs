@@ -16,9 +16,10 @@
 //! ```
 //! with `v_p = P·Tr/(Ab·Ec)` and `h' = H − v_p`. Without a lead core R6 = F_L and R7 = z.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{SMatrix, SVector, Vector2};
 
 use crate::error::StepError;
+use crate::local_newton::{Linearization as GenericLinearization, LocalSystem};
 use crate::params::BearingParams;
 use crate::section::SectionResponse;
 
@@ -30,6 +31,8 @@ pub type Unknowns = SVector<f64, NX>;
 pub type Jacobian = SMatrix<f64, NX, NX>;
 /// `∂R/∂d` with `d = (u, w)`.
 pub type DriveJacobian = SMatrix<f64, NX, 2>;
+/// Residual and Jacobians of the planar bearing at one point.
+pub type Linearization = GenericLinearization<NX, 2, PlanarExtra>;
 
 /// Positions of the unknowns in [`Unknowns`].
 pub mod idx {
@@ -59,6 +62,12 @@ pub struct Drive {
     pub w: f64,
 }
 
+impl Drive {
+    fn vector(self) -> Vector2<f64> {
+        Vector2::new(self.u, self.w)
+    }
+}
+
 /// Committed history of the lead core: `u0`, `z0` at the last commit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LeadHistory {
@@ -68,20 +77,92 @@ pub struct LeadHistory {
     pub z0: f64,
 }
 
-/// Residual and Jacobians at one point, plus the section response and branch flags used
-/// to recognise kinks.
+/// Model data of a planar linearization: the section response and the Bouc–Wen branch
+/// (used by the outputs and to recognise kinks).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Linearization {
-    /// `R(X; d)`.
-    pub residual: Unknowns,
-    /// `∂R/∂X`.
-    pub jacobian: Jacobian,
-    /// `∂R/∂d`.
-    pub drive_jacobian: DriveJacobian,
+pub struct PlanarExtra {
     /// `M2` and its partials at `(θ, P)`.
     pub section: SectionResponse,
     /// Bouc–Wen branch `sgn(z·Δu)` (0 without lead).
     pub lead_branch: i8,
+}
+
+/// The planar bearing of MODEL.md §2 as a [`LocalSystem`].
+#[derive(Debug, Clone, Copy)]
+pub struct PlanarBearing<'a>(pub &'a BearingParams);
+
+impl LocalSystem<NX, 5, 2, 2> for PlanarBearing<'_> {
+    type Extra = PlanarExtra;
+    type History = LeadHistory;
+
+    fn row_scales(&self) -> Unknowns {
+        row_scales(self.0)
+    }
+
+    fn linearize_into(
+        &self,
+        x: &Unknowns,
+        d: &Vector2<f64>,
+        hist: &LeadHistory,
+        out: &mut Linearization,
+    ) -> Result<(), StepError> {
+        linearize_into(self.0, x, Drive { u: d[0], w: d[1] }, *hist, out)
+    }
+
+    /// Sets `z` and `F_L` to the exact backward-Euler lead step for `u`.
+    fn solve_lead(
+        &self,
+        x: &mut Unknowns,
+        d: &Vector2<f64>,
+        hist: &LeadHistory,
+    ) -> Result<(), StepError> {
+        let u = d[0];
+        if let Some(lead) = self.0.lead() {
+            let z = lead.solve(hist.z0, u - hist.u0);
+            x[idx::Z] = z;
+            x[idx::FL] = lead.force(u, z);
+        } else {
+            x[idx::Z] = 0.0;
+            x[idx::FL] = 0.0;
+        }
+        Ok(())
+    }
+
+    fn admissible(&self, x: &Unknowns) -> bool {
+        x[idx::THETA].abs() < 0.49 * std::f64::consts::PI && x.iter().all(|v| v.is_finite())
+    }
+
+    fn correct_extra(&self, extra: &mut PlanarExtra, dx: &Unknowns) {
+        let s = &mut extra.section;
+        s.m2 += s.dm2_dtheta * dx[idx::THETA] + s.dm2_dp * dx[idx::P];
+    }
+}
+
+/// Solves the planar bearing for `d` from the committed `(x0, d0)` (see
+/// [`crate::local_newton::solve`]).
+pub fn solve(
+    p: &BearingParams,
+    start: &Unknowns,
+    x0: &Unknowns,
+    d0: Drive,
+    d: Drive,
+    hist: LeadHistory,
+    opts: &crate::local_newton::NewtonOptions,
+) -> Result<crate::local_newton::LocalSolution<NX, 2, PlanarExtra>, StepError> {
+    crate::local_newton::solve(
+        &PlanarBearing(p),
+        start,
+        x0,
+        &d0.vector(),
+        &d.vector(),
+        &hist,
+        opts,
+    )
+}
+
+/// Static condensation of a planar linearization, `dX/dd = −J⁻¹·∂R/∂d`.
+pub fn condense(p: &BearingParams, lin: &Linearization) -> Option<DriveJacobian> {
+    crate::local_newton::condense(&PlanarBearing(p), lin)
 }
 
 /// Nominal magnitudes of the residual rows (force, moment, lengths), used to scale the
@@ -200,8 +281,10 @@ pub fn linearize_into(
         }
     };
 
-    out.section = sec;
-    out.lead_branch = lead_branch;
+    out.extra = PlanarExtra {
+        section: sec,
+        lead_branch,
+    };
     Ok(())
 }
 
@@ -254,8 +337,8 @@ mod tests {
                     xm[c] -= step;
                     let rp = linearize(&p, &xp, d, h).unwrap();
                     let rm = linearize(&p, &xm, d, h).unwrap();
-                    if rp.section.yielded != lin.section.yielded
-                        || rm.section.yielded != lin.section.yielded
+                    if rp.extra.section.yielded != lin.extra.section.yielded
+                        || rm.extra.section.yielded != lin.extra.section.yielded
                     {
                         continue;
                     }

@@ -10,9 +10,9 @@
 use nalgebra::{Matrix2, RowVector2};
 use serde::{Deserialize, Serialize};
 
-use crate::bearing_equations::{Drive, DriveJacobian, LeadHistory, Unknowns, idx};
+use crate::bearing_equations::{self, Drive, DriveJacobian, LeadHistory, Unknowns, idx};
 use crate::error::StepError;
-use crate::local_newton::{self, NewtonOptions};
+use crate::local_newton::NewtonOptions;
 use crate::params::BearingParams;
 
 /// Names of the flat state record, in order: the deformation, the converged local
@@ -376,9 +376,9 @@ pub fn integrate_with(
         z0: state0.z,
     };
     let start = state0.predict(d.u, d.w);
-    let sol = local_newton::solve(p, &start, &state0.unknowns(), d0, d, hist, opts)?;
+    let sol = bearing_equations::solve(p, &start, &state0.unknowns(), d0, d, hist, opts)?;
     let x = sol.x;
-    let m2 = sol.section.m2;
+    let m2 = sol.extra.section.m2;
     let forces = Forces {
         shear: x[idx::F],
         axial: x[idx::P],
@@ -387,7 +387,7 @@ pub fn integrate_with(
     let tangent = match kind {
         TangentKind::None => None,
         TangentKind::Elastic => Some(*p.initial_tangent()),
-        TangentKind::Consistent => Some(tangent_of(&sol.sensitivities, &sol.section)),
+        TangentKind::Consistent => Some(tangent_of(&sol.sensitivities, &sol.extra.section)),
     };
     // The finish of the local solve always yields the sensitivities (one factorisation
     // serves the tangent and the final correction), so every state carries them.
@@ -403,8 +403,8 @@ pub fn integrate_with(
             substeps: sol.substeps,
             residual: sol.residual,
             regime: Regime {
-                yielded_springs: sol.section.yielded,
-                lead_branch: sol.lead_branch,
+                yielded_springs: sol.extra.section.yielded,
+                lead_branch: sol.extra.lead_branch,
                 u_sign: sign(d.u),
                 increment_sign: sign(d.u - d0.u),
             },
@@ -428,8 +428,8 @@ pub(crate) fn tangent_from(
     p: &BearingParams,
     lin: &crate::bearing_equations::Linearization,
 ) -> Option<Tangent> {
-    let dx = local_newton::condense(p, lin)?;
-    Some(tangent_of(&dx, &lin.section))
+    let dx = bearing_equations::condense(p, lin)?;
+    Some(tangent_of(&dx, &lin.extra.section))
 }
 
 /// The element tangent from the sensitivities `dX/dd`: rows `F` and `P`, and the end

@@ -14,6 +14,8 @@
 //! bracketed by `z0` and the explicit Euler predictor. [`LeadCore::solve`] finds it by
 //! safeguarded Newton.
 
+use nalgebra::{Matrix2, Vector2};
+
 /// Bouc–Wen lead core constants.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LeadCore {
@@ -147,6 +149,110 @@ impl LeadCore {
     }
 }
 
+/// Residual of the biaxial backward-Euler step and its 2×2 partials.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BiaxialResidual {
+    /// `G(z; Δu)`.
+    pub r: Vector2<f64>,
+    /// `∂G/∂z`.
+    pub dr_dz: Matrix2<f64>,
+    /// `∂G/∂u` (= `∂G/∂Δu`).
+    pub dr_du: Matrix2<f64>,
+    /// `sgn(z·Δu)`.
+    pub branch: i8,
+}
+
+/// Biaxial lead core: the Park, Wen & Ang (1986) coupling written invariantly,
+/// `ż = u̇ − |z|^(n−2)·z·[β·(z·u̇) + γ·|z·u̇|]/uy^n`, which is the uniaxial law of the
+/// module docs along any fixed direction, depends on the motion only through `z·u̇` and
+/// `|z|` (so a rotated orbit gives the rotated response, as a circular bearing must), and
+/// for `n = 2` coincides with the 3D-BASIS/Park–Wen form whenever the components' signs
+/// `sgn(u̇_i z_i)` agree (radial and circular orbits). Saturation `|z| = z_max` is a circle.
+impl LeadCore {
+    /// Backward-Euler residual `G = z − z0 − Δu + |z|^(n−2)·z·q·ψ/uy^n`, `q = z·Δu`,
+    /// `ψ = β + γ·sgn(q)` (branch at the new `z`), and its partials
+    /// `∂G/∂z = I + ψ·a·[q·I + z·Δuᵀ + (n−2)·q·z·zᵀ/|z|²]`, `∂G/∂Δu = −I + ψ·a·z·zᵀ`,
+    /// `a = |z|^(n−2)/uy^n`.
+    pub fn residual_biaxial(
+        &self,
+        z: &Vector2<f64>,
+        z0: &Vector2<f64>,
+        du: &Vector2<f64>,
+    ) -> BiaxialResidual {
+        let eye = Matrix2::identity();
+        let m = z.norm();
+        if m == 0.0 {
+            return BiaxialResidual {
+                r: z - z0 - du,
+                dr_dz: eye,
+                dr_du: -eye,
+                branch: 0,
+            };
+        }
+        let n = self.exponent;
+        let uy = self.yield_displacement;
+        // a = |z|^(n−2)/uy^n = (|z|/uy)^n/|z|².
+        let a = self.pow_n(m / uy) / (m * m);
+        let q = z.dot(du);
+        let branch = sgn(q);
+        let psi = self.beta + self.gamma * branch;
+        let zzt = z * z.transpose();
+        let r = z - z0 - du + z * (a * q * psi);
+        let dr_dz =
+            eye + (eye * q + z * du.transpose() + zzt * ((n - 2.0) * q / (m * m))) * (psi * a);
+        let dr_du = -eye + zzt * (psi * a);
+        BiaxialResidual {
+            r,
+            dr_dz,
+            dr_du,
+            branch: branch as i8,
+        }
+    }
+
+    /// Solves the biaxial backward-Euler step: Newton with backtracking on `|G|` from the
+    /// explicit Euler predictor; `None` if it fails (not seen for bounded parameters).
+    pub fn solve_biaxial(&self, z0: &Vector2<f64>, du: &Vector2<f64>) -> Option<Vector2<f64>> {
+        if du[0] == 0.0 && du[1] == 0.0 {
+            return Some(*z0);
+        }
+        let scale = self.yield_displacement.max(z0.norm());
+        let tol = 8.0 * f64::EPSILON * scale;
+        // Explicit Euler predictor: z0 − G(z0) evaluated with the step from z0.
+        let mut z = z0 - self.residual_biaxial(z0, z0, du).r;
+        let mut g = self.residual_biaxial(&z, z0, du);
+        for _ in 0..100 {
+            let norm = g.r.norm();
+            if norm <= tol {
+                return Some(z);
+            }
+            let step = g.dr_dz.try_inverse()? * g.r;
+            let mut lambda = 1.0;
+            let mut accepted = false;
+            for _ in 0..40 {
+                let zt = z - step * lambda;
+                let gt = self.residual_biaxial(&zt, z0, du);
+                if gt.r.norm() < (1.0 - 1e-4 * lambda) * norm || gt.r.norm() <= tol {
+                    z = zt;
+                    g = gt;
+                    accepted = true;
+                    break;
+                }
+                lambda *= 0.5;
+            }
+            if !accepted {
+                return (norm <= 1e3 * tol).then_some(z);
+            }
+        }
+        None
+    }
+
+    /// Lead force vector `F_L = α·k·u + (1−α)·k·z`.
+    #[inline]
+    pub fn force_biaxial(&self, u: &Vector2<f64>, z: &Vector2<f64>) -> Vector2<f64> {
+        u * (self.alpha * self.stiffness) + z * ((1.0 - self.alpha) * self.stiffness)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -205,6 +311,80 @@ mod tests {
                 assert!((fu - g.dr_du).abs() < 1e-7, "n={n} du {fu} vs {}", g.dr_du);
             }
         }
+    }
+
+    #[test]
+    fn biaxial_reduces_to_uniaxial_and_partials_match_fd() {
+        for n in [1.0, 2.0, 3.0] {
+            let l = LeadCore {
+                exponent: n,
+                ..thesis()
+            };
+            // Along any direction: the uniaxial residual.
+            for &ang in &[0.0, 0.7, 2.5, -1.9] {
+                let e = Vector2::new(f64::cos(ang), f64::sin(ang));
+                for &(z, z0, du) in &[(3.0, 1.0, 2.0), (-8.0, -2.0, -4.0), (6.0, 9.0, -3.0)] {
+                    let b = l.residual_biaxial(&(e * z), &(e * z0), &(e * du));
+                    let u = l.residual(z, z0, du);
+                    assert!((b.r - e * u.r).norm() < 1e-12);
+                    assert!((e.dot(&(b.dr_dz * e)) - u.dr_dz).abs() < 1e-12);
+                    assert!((e.dot(&(b.dr_du * e)) - u.dr_du).abs() < 1e-12);
+                    let zs = l.solve_biaxial(&(e * z0), &(e * du)).unwrap();
+                    assert!((zs - e * l.solve(z0, du)).norm() < 1e-10);
+                }
+            }
+            // Off-axis: partials against central differences.
+            let (z, z0, du) = (
+                Vector2::new(4.0, -7.0),
+                Vector2::new(1.0, -9.0),
+                Vector2::new(2.5, 1.5),
+            );
+            let g = l.residual_biaxial(&z, &z0, &du);
+            let h = 1e-6;
+            for c in 0..2 {
+                let mut e = Vector2::zeros();
+                e[c] = h;
+                let fz = (l.residual_biaxial(&(z + e), &z0, &du).r
+                    - l.residual_biaxial(&(z - e), &z0, &du).r)
+                    / (2.0 * h);
+                let fu = (l.residual_biaxial(&z, &z0, &(du + e)).r
+                    - l.residual_biaxial(&z, &z0, &(du - e)).r)
+                    / (2.0 * h);
+                assert!((fz - g.dr_dz.column(c)).norm() < 1e-7, "n={n}");
+                assert!((fu - g.dr_du.column(c)).norm() < 1e-7, "n={n}");
+            }
+        }
+    }
+
+    #[test]
+    fn circular_orbit_saturates_on_a_circle() {
+        let l = thesis();
+        let radius = 150.0;
+        let mut z = Vector2::zeros();
+        let mut u0 = Vector2::zeros();
+        let steps = 720;
+        let mut last = Vec::new();
+        for i in 1..=3 * steps {
+            // Ramp out along x, then circle.
+            let u = if i <= steps / 4 {
+                Vector2::new(radius * i as f64 / (steps / 4) as f64, 0.0)
+            } else {
+                let t = std::f64::consts::TAU * (i - steps / 4) as f64 / steps as f64;
+                Vector2::new(radius * t.cos(), radius * t.sin())
+            };
+            z = l.solve_biaxial(&z, &(u - u0)).unwrap();
+            u0 = u;
+            if i > 2 * steps {
+                last.push(z.norm());
+            }
+        }
+        let (lo, hi) = last
+            .iter()
+            .fold((f64::MAX, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+        assert!(
+            hi <= l.z_max() * (1.0 + 1e-9) && lo > 0.99 * l.z_max(),
+            "{lo} {hi}"
+        );
     }
 
     #[test]

@@ -27,13 +27,16 @@
 #![warn(missing_docs)]
 
 pub mod bearing_equations;
+pub mod bearing_equations_3d;
 pub mod dense;
 pub mod drivers;
 pub mod element;
 pub mod element2d;
+pub mod element3d;
 pub mod error;
 pub mod geometry;
 pub mod kernel;
+pub mod kernel3d;
 pub mod lead_core;
 pub mod local_newton;
 pub mod params;
@@ -44,6 +47,8 @@ pub mod tangent_check;
 
 pub use element::LeadRubberElement;
 pub use element2d::{Element2d, Element2dConfig};
+pub use element3d::{Element3d, Element3dConfig};
 pub use error::{ElementError, ParamError, StepError};
 pub use kernel::{Forces, Input, State, Step, StepReport, Tangent, TangentKind, integrate};
+pub use kernel3d::{Forces3d, Input3d, State3d, Step3d, Tangent3d, integrate3d};
 pub use params::BearingParams;

@@ -1,10 +1,11 @@
 //! Local Newton solve of the bearing equations and the consistent tangent by static
-//! condensation (MODEL.md §3).
+//! condensation (MODEL.md §3), written once for the planar (7 unknowns) and the spatial
+//! (12 unknowns) bearing through the [`LocalSystem`] trait.
 //!
-//! * The Bouc–Wen step depends only on `u` and `z`, so `z` is first solved exactly by the
-//!   lead core's own safeguarded scalar solve and `F_L` set from it; rows R6–R7 then hold
-//!   to round-off and Newton works on the mechanical unknowns (the Jacobian is
-//!   block-triangular, so the full 7×7 step leaves `z`, `F_L` where they are).
+//! * The Bouc–Wen step depends only on the lateral deformation and `z`, so the lead block
+//!   (`F_L`, `z`) is first solved exactly by the lead core's own solver; its rows then hold
+//!   to round-off and Newton works on the mechanical unknowns (the Jacobian is block upper
+//!   triangular, so the full step leaves the lead unknowns where they are).
 //! * Newton on the row-equilibrated system, convergence on the scaled residual
 //!   `‖D·R‖₂` with `D = 1/row_scales` (bearing force and length scales), backtracking line
 //!   search on the same merit.
@@ -19,17 +20,12 @@
 //! * If Newton fails from the start guess, the increment from the committed deformation is
 //!   cut into 2, 4, … `max_substeps` sub-steps, each solved from the previous one. The
 //!   mechanical part has no memory and the lead step is always taken from the committed
-//!   `(u0, z0)`, so sub-stepping changes only the start guess, never the answer.
+//!   history, so sub-stepping changes only the start guess, never the answer.
 
-use nalgebra::SMatrix;
+use nalgebra::{SMatrix, SVector};
 
-use crate::bearing_equations::{
-    Drive, DriveJacobian, LeadHistory, Linearization, NX, Unknowns, idx, linearize_into, row_scales,
-};
 use crate::dense::Lu;
 use crate::error::StepError;
-use crate::params::BearingParams;
-use crate::section::SectionResponse;
 
 /// Controls of the local solve. The defaults suit every bearing size because the
 /// residual is scaled by the bearing's own force and length scales.
@@ -57,17 +53,71 @@ impl Default for NewtonOptions {
     }
 }
 
+/// Residual `R(X; d)`, `∂R/∂X` and `∂R/∂d` at one point, plus model data `E` (section
+/// response, branch flags) used by the outputs and to recognise kinks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Linearization<const NX: usize, const ND: usize, E> {
+    /// `R(X; d)`.
+    pub residual: SVector<f64, NX>,
+    /// `∂R/∂X`.
+    pub jacobian: SMatrix<f64, NX, NX>,
+    /// `∂R/∂d`.
+    pub drive_jacobian: SMatrix<f64, NX, ND>,
+    /// Model data at this point.
+    pub extra: E,
+}
+
+impl<const NX: usize, const ND: usize, E: Default> Default for Linearization<NX, ND, E> {
+    fn default() -> Self {
+        Linearization {
+            residual: SVector::zeros(),
+            jacobian: SMatrix::zeros(),
+            drive_jacobian: SMatrix::zeros(),
+            extra: E::default(),
+        }
+    }
+}
+
+/// A bearing's local equations: `NX = NM + NL` unknowns, the first `NM` mechanical, the
+/// last `NL` the lead core's, driven by `ND` deformations. The Jacobian must be block
+/// upper triangular: the lead rows do not depend on the mechanical unknowns.
+pub trait LocalSystem<const NX: usize, const NM: usize, const NL: usize, const ND: usize> {
+    /// Model data carried with a linearization.
+    type Extra: Copy + Default;
+    /// Committed history the residual depends on (the lead core's).
+    type History: Copy;
+    /// Nominal magnitudes of the residual rows.
+    fn row_scales(&self) -> SVector<f64, NX>;
+    /// Evaluates `R`, `∂R/∂X`, `∂R/∂d` at `x` into `out` (fully overwritten).
+    fn linearize_into(
+        &self,
+        x: &SVector<f64, NX>,
+        d: &SVector<f64, ND>,
+        hist: &Self::History,
+        out: &mut Linearization<NX, ND, Self::Extra>,
+    ) -> Result<(), StepError>;
+    /// Solves the lead block exactly for deformation `d`, writing its unknowns into `x`.
+    fn solve_lead(
+        &self,
+        x: &mut SVector<f64, NX>,
+        d: &SVector<f64, ND>,
+        hist: &Self::History,
+    ) -> Result<(), StepError>;
+    /// Whether an iterate is admissible (finite, tilt below π/2, …).
+    fn admissible(&self, x: &SVector<f64, NX>) -> bool;
+    /// Carries the model data to first order through the final correction `dx`.
+    fn correct_extra(&self, extra: &mut Self::Extra, dx: &SVector<f64, NX>);
+}
+
 /// A converged local state.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LocalSolution {
+pub struct LocalSolution<const NX: usize, const ND: usize, E> {
     /// Converged unknowns (after the final correction).
-    pub x: Unknowns,
+    pub x: SVector<f64, NX>,
     /// Sensitivities `dX/dd` (the condensed tangent).
-    pub sensitivities: DriveJacobian,
-    /// Section response, `M2` corrected to first order to the returned `x`.
-    pub section: SectionResponse,
-    /// Bouc–Wen branch at the solution.
-    pub lead_branch: i8,
+    pub sensitivities: SMatrix<f64, NX, ND>,
+    /// Model data, corrected to first order to the returned `x`.
+    pub extra: E,
     /// Newton iterations spent, over all attempts.
     pub iterations: u32,
     /// Scaled residual at the last checked iterate (before the final correction, which
@@ -81,98 +131,122 @@ pub struct LocalSolution {
 struct Failure {
     iterations: u32,
     residual: f64,
-    capacity: Option<StepError>,
+    error: Option<StepError>,
 }
 
 #[inline]
-fn scaled_norm(r: &Unknowns, inv: &Unknowns) -> f64 {
+fn scaled_norm<const NX: usize>(r: &SVector<f64, NX>, inv: &SVector<f64, NX>) -> f64 {
     r.component_mul(inv).norm()
 }
 
-/// Number of mechanical unknowns `(F, s, θ, v, P)`; the lead unknowns `(F_L, z)` follow.
-const NM: usize = 5;
-
-/// Solves `J·X = B` for the bearing Jacobian, which is block upper-triangular: the lead
-/// rows R6–R7 do not depend on the mechanical unknowns, and R7 not on `F_L`
-/// (`J = [[A, B], [0, C]]`, `C` upper triangular). Back-substitutes the lead block, then
-/// one 5×5 LU with partial pivoting of the row-equilibrated `diag(inv)·A`. Exactly the
-/// solution of the full system, at a third of the cost of a dense 7×7 LU. `None` if `J`
-/// is singular.
-#[inline]
-fn solve_block<const M: usize>(
-    j: &SMatrix<f64, NX, NX>,
-    b: &SMatrix<f64, NX, M>,
-    inv: &Unknowns,
-) -> Option<SMatrix<f64, NX, M>> {
-    debug_assert!(
-        (NM..NX).all(|r| (0..NM).all(|c| j[(r, c)] == 0.0)) && j[(6, 5)] == 0.0,
-        "bearing Jacobian lost its block-triangular structure"
-    );
-    let (c55, c56, c66) = (j[(5, 5)], j[(5, 6)], j[(6, 6)]);
-    if c55 == 0.0 || c66 == 0.0 {
-        return None;
-    }
-    let mut rows = [[0.0; NM]; NM];
-    for (r, row) in rows.iter_mut().enumerate() {
-        for (c, v) in row.iter_mut().enumerate() {
-            *v = j[(r, c)] * inv[r];
-        }
-    }
-    let lu = Lu::from_rows(rows)?;
-    let mut x = SMatrix::<f64, NX, M>::zeros();
-    for c in 0..M {
-        let z = b[(6, c)] / c66;
-        let fl = (b[(5, c)] - c56 * z) / c55;
-        let mut rhs = [0.0; NM];
-        for (r, v) in rhs.iter_mut().enumerate() {
-            *v = (b[(r, c)] - j[(r, 5)] * fl - j[(r, 6)] * z) * inv[r];
-        }
-        lu.solve_in_place(&mut rhs);
-        for (r, v) in rhs.iter().enumerate() {
-            x[(r, c)] = *v;
-        }
-        x[(5, c)] = fl;
-        x[(6, c)] = z;
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
+/// Factorisation of a block upper-triangular `J = [[A, B], [0, C]]` (`A` mechanical
+/// `NM×NM`, `C` lead `NL×NL`), each diagonal block by LU with partial pivoting of its
+/// row-equilibrated form `diag(inv)·block`. Solving with it is exactly solving with `J`,
+/// at a fraction of the cost of a dense LU of `J`.
+pub(crate) struct BlockLu<'a, const NX: usize, const NM: usize, const NL: usize> {
+    j: &'a SMatrix<f64, NX, NX>,
+    inv: &'a SVector<f64, NX>,
+    lead: Lu<NL>,
+    mech: Lu<NM>,
 }
 
-/// Sets `z` and `F_L` of `x` to the exact backward-Euler lead step for `u`.
-#[inline]
-fn predict_lead(p: &BearingParams, x: &mut Unknowns, u: f64, hist: LeadHistory) {
-    if let Some(lead) = p.lead() {
-        let z = lead.solve(hist.z0, u - hist.u0);
-        x[idx::Z] = z;
-        x[idx::FL] = lead.force(u, z);
-    } else {
-        x[idx::Z] = 0.0;
-        x[idx::FL] = 0.0;
+impl<'a, const NX: usize, const NM: usize, const NL: usize> BlockLu<'a, NX, NM, NL> {
+    /// Factorises `j`; `None` if it is singular.
+    #[inline(always)]
+    pub(crate) fn new(j: &'a SMatrix<f64, NX, NX>, inv: &'a SVector<f64, NX>) -> Option<Self> {
+        const { assert!(NM + NL == NX) };
+        debug_assert!(
+            (NM..NX).all(|r| (0..NM).all(|c| j[(r, c)] == 0.0)),
+            "bearing Jacobian lost its block-triangular structure"
+        );
+        let mut lead = [[0.0; NL]; NL];
+        for (r, row) in lead.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = j[(NM + r, NM + c)] * inv[NM + r];
+            }
+        }
+        let mut mech = [[0.0; NM]; NM];
+        for (r, row) in mech.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = j[(r, c)] * inv[r];
+            }
+        }
+        Some(BlockLu {
+            j,
+            inv,
+            lead: Lu::from_rows(lead)?,
+            mech: Lu::from_rows(mech)?,
+        })
+    }
+
+    /// Solves `J·X = B` (lead block first, then the mechanical block); `None` if the
+    /// result is not finite.
+    #[inline(always)]
+    pub(crate) fn solve<const M: usize>(
+        &self,
+        b: &SMatrix<f64, NX, M>,
+    ) -> Option<SMatrix<f64, NX, M>> {
+        let (j, inv) = (self.j, self.inv);
+        let mut x = SMatrix::<f64, NX, M>::zeros();
+        for c in 0..M {
+            let mut xl = [0.0; NL];
+            for (r, v) in xl.iter_mut().enumerate() {
+                *v = b[(NM + r, c)] * inv[NM + r];
+            }
+            self.lead.solve_in_place(&mut xl);
+            let mut rhs = [0.0; NM];
+            for (r, v) in rhs.iter_mut().enumerate() {
+                let mut s = b[(r, c)];
+                for (k, xk) in xl.iter().enumerate() {
+                    s -= j[(r, NM + k)] * xk;
+                }
+                *v = s * inv[r];
+            }
+            self.mech.solve_in_place(&mut rhs);
+            for (r, v) in rhs.iter().enumerate() {
+                x[(r, c)] = *v;
+            }
+            for (k, v) in xl.iter().enumerate() {
+                x[(NM + k, c)] = *v;
+            }
+        }
+        x.iter().all(|v| v.is_finite()).then_some(x)
     }
 }
 
 /// Newton with line search from `start`. Works in two caller-owned linearization
-/// buffers that swap roles (no copies of the 7×7 Jacobian per iteration); returns the
+/// buffers that swap roles (no copies of the Jacobian per iteration); returns the
 /// converged unknowns, the index of the buffer holding their linearization, the
 /// iterations and the scaled residual.
-fn newton(
-    p: &BearingParams,
-    start: &Unknowns,
-    d: Drive,
-    hist: LeadHistory,
-    inv: &Unknowns,
+#[allow(clippy::type_complexity)]
+fn newton<
+    S: LocalSystem<NX, NM, NL, ND>,
+    const NX: usize,
+    const NM: usize,
+    const NL: usize,
+    const ND: usize,
+>(
+    sys: &S,
+    start: &SVector<f64, NX>,
+    d: &SVector<f64, ND>,
+    hist: &S::History,
+    inv: &SVector<f64, NX>,
     opts: &NewtonOptions,
-    bufs: &mut [Linearization; 2],
-) -> Result<(Unknowns, usize, u32, f64), Failure> {
+    bufs: &mut [Linearization<NX, ND, S::Extra>; 2],
+) -> Result<(SVector<f64, NX>, usize, u32, f64), Failure> {
+    let fail = |iterations, residual, error| Failure {
+        iterations,
+        residual,
+        error,
+    };
     let mut x = *start;
-    predict_lead(p, &mut x, d.u, hist);
+    sys.solve_lead(&mut x, d, hist)
+        .map_err(|e| fail(0, f64::INFINITY, Some(e)))?;
     let mut cur = 0usize;
-    linearize_into(p, &x, d, hist, &mut bufs[0]).map_err(|e| Failure {
-        iterations: 0,
-        residual: f64::INFINITY,
-        capacity: Some(e),
-    })?;
+    sys.linearize_into(&x, d, hist, &mut bufs[0])
+        .map_err(|e| fail(0, f64::INFINITY, Some(e)))?;
     let mut r = scaled_norm(&bufs[0].residual, inv);
-    let mut last_capacity = None;
+    let mut last_error = None;
     for it in 0..=opts.max_iterations {
         if r <= opts.tolerance {
             return Ok((x, cur, it, r));
@@ -182,12 +256,10 @@ fn newton(
         }
         // Row-equilibrated Newton step: (D J) Δx = −D R.
         let lin = &bufs[cur];
-        let Some(dx) = solve_block(&lin.jacobian, &(-lin.residual), inv) else {
-            return Err(Failure {
-                iterations: it,
-                residual: r,
-                capacity: None,
-            });
+        let step = BlockLu::<NX, NM, NL>::new(&lin.jacobian, inv)
+            .and_then(|lu| lu.solve(&(-lin.residual)));
+        let Some(dx) = step else {
+            return Err(fail(it, r, None));
         };
         // Backtracking line search on the scaled residual.
         let next = 1 - cur;
@@ -195,9 +267,8 @@ fn newton(
         let mut accepted = None;
         for _ in 0..=opts.max_backtracks {
             let xt = x + dx * lambda;
-            let th = xt[idx::THETA];
-            if th.abs() < 0.49 * std::f64::consts::PI && xt.iter().all(|v| v.is_finite()) {
-                match linearize_into(p, &xt, d, hist, &mut bufs[next]) {
+            if sys.admissible(&xt) {
+                match sys.linearize_into(&xt, d, hist, &mut bufs[next]) {
                     Ok(()) => {
                         let rt = scaled_norm(&bufs[next].residual, inv);
                         if rt <= (1.0 - 1e-4 * lambda) * r || rt <= opts.tolerance {
@@ -205,58 +276,48 @@ fn newton(
                             break;
                         }
                     }
-                    Err(e) => last_capacity = Some(e),
+                    Err(e) => last_error = Some(e),
                 }
             }
             lambda *= 0.5;
         }
         let Some((xt, rt)) = accepted else {
-            return Err(Failure {
-                iterations: it + 1,
-                residual: r,
-                capacity: last_capacity,
-            });
+            return Err(fail(it + 1, r, last_error));
         };
         x = xt;
         cur = next;
         r = rt;
     }
-    Err(Failure {
-        iterations: opts.max_iterations,
-        residual: r,
-        capacity: last_capacity,
-    })
+    Err(fail(opts.max_iterations, r, last_error))
 }
 
 /// The finish of the module docs: one factorisation of `J(X1)` gives the tangent and the
 /// final correction.
-fn finish(
-    x1: &Unknowns,
-    lin: &Linearization,
-    inv: &Unknowns,
-    iterations: u32,
-    residual: f64,
-    substeps: u32,
-) -> Option<LocalSolution> {
-    let mut rhs = SMatrix::<f64, NX, 3>::zeros();
-    for r in 0..NX {
-        rhs[(r, 0)] = -lin.residual[r];
-        rhs[(r, 1)] = -lin.drive_jacobian[(r, 0)];
-        rhs[(r, 2)] = -lin.drive_jacobian[(r, 1)];
-    }
-    let sol = solve_block(&lin.jacobian, &rhs, inv)?;
-    let dx = sol.column(0).into_owned();
-    let sens = sol.fixed_columns::<2>(1).into_owned();
-    let mut section = lin.section;
-    section.m2 += section.dm2_dtheta * dx[idx::THETA] + section.dm2_dp * dx[idx::P];
+fn finish<
+    S: LocalSystem<NX, NM, NL, ND>,
+    const NX: usize,
+    const NM: usize,
+    const NL: usize,
+    const ND: usize,
+>(
+    sys: &S,
+    x1: &SVector<f64, NX>,
+    lin: &Linearization<NX, ND, S::Extra>,
+    inv: &SVector<f64, NX>,
+    counts: (u32, f64, u32),
+) -> Option<LocalSolution<NX, ND, S::Extra>> {
+    let lu = BlockLu::<NX, NM, NL>::new(&lin.jacobian, inv)?;
+    let dx = lu.solve(&(-lin.residual))?;
+    let sensitivities = lu.solve(&(-lin.drive_jacobian))?;
+    let mut extra = lin.extra;
+    sys.correct_extra(&mut extra, &dx);
     Some(LocalSolution {
         x: x1 + dx,
-        sensitivities: sens,
-        section,
-        lead_branch: lin.lead_branch,
-        iterations,
-        residual,
-        substeps,
+        sensitivities,
+        extra,
+        iterations: counts.0,
+        residual: counts.1,
+        substeps: counts.2,
     })
 }
 
@@ -264,31 +325,39 @@ fn finish(
 /// (normally the predictor from the committed state), then, if that fails, by
 /// sub-stepping from the committed unknowns `x0` at the committed deformation `d0`, with
 /// line search throughout (module docs).
-pub fn solve(
-    p: &BearingParams,
-    start: &Unknowns,
-    x0: &Unknowns,
-    d0: Drive,
-    d: Drive,
-    hist: LeadHistory,
+#[allow(clippy::too_many_arguments)]
+pub fn solve<
+    S: LocalSystem<NX, NM, NL, ND>,
+    const NX: usize,
+    const NM: usize,
+    const NL: usize,
+    const ND: usize,
+>(
+    sys: &S,
+    start: &SVector<f64, NX>,
+    x0: &SVector<f64, NX>,
+    d0: &SVector<f64, ND>,
+    d: &SVector<f64, ND>,
+    hist: &S::History,
     opts: &NewtonOptions,
-) -> Result<LocalSolution, StepError> {
-    let inv = row_scales(p).map(|s| 1.0 / s);
+) -> Result<LocalSolution<NX, ND, S::Extra>, StepError> {
+    let inv = sys.row_scales().map(|s| 1.0 / s);
     let mut total = 0u32;
     let mut best = f64::INFINITY;
-    let mut capacity = None;
+    let mut error = None;
     let mut bufs = [Linearization::default(), Linearization::default()];
-    match newton(p, start, d, hist, &inv, opts, &mut bufs) {
+    let mut note = |f: Failure, total: &mut u32| {
+        *total += f.iterations;
+        best = best.min(f.residual);
+        error = error.or(f.error);
+    };
+    match newton(sys, start, d, hist, &inv, opts, &mut bufs) {
         Ok((x, cur, it, r)) => {
-            if let Some(sol) = finish(&x, &bufs[cur], &inv, it, r, 1) {
+            if let Some(sol) = finish(sys, &x, &bufs[cur], &inv, (it, r, 1)) {
                 return Ok(sol);
             }
         }
-        Err(f) => {
-            total += f.iterations;
-            best = best.min(f.residual);
-            capacity = capacity.or(f.capacity);
-        }
+        Err(f) => note(f, &mut total),
     }
     let mut m = 2u32;
     let mut last_m = 1;
@@ -298,11 +367,8 @@ pub fn solve(
         let mut done = None;
         for i in 1..=m {
             let t = f64::from(i) / f64::from(m);
-            let di = Drive {
-                u: d0.u + t * (d.u - d0.u),
-                w: d0.w + t * (d.w - d0.w),
-            };
-            match newton(p, &x, di, hist, &inv, opts, &mut bufs) {
+            let di = d0 + (d - d0) * t;
+            match newton(sys, &x, &di, hist, &inv, opts, &mut bufs) {
                 Ok((xi, cur, it, r)) => {
                     total += it;
                     x = xi;
@@ -311,20 +377,21 @@ pub fn solve(
                     }
                 }
                 Err(f) => {
-                    total += f.iterations;
-                    best = best.min(f.residual);
-                    capacity = capacity.or(f.capacity);
+                    note(f, &mut total);
                     break;
                 }
             }
         }
-        if let Some(sol) = done.and_then(|(cur, r)| finish(&x, &bufs[cur], &inv, total, r, m)) {
+        if let Some(sol) =
+            done.and_then(|(cur, r)| finish(sys, &x, &bufs[cur], &inv, (total, r, m)))
+        {
             return Ok(sol);
         }
         m *= 2;
     }
-    // A section without axial equilibrium anywhere near the target is the real cause.
-    if let Some(e @ StepError::TensionCapacity { .. }) = capacity
+    // A section without axial equilibrium (or a lead step without solution) anywhere
+    // near the target is the real cause.
+    if let Some(e) = error
         && !best.is_finite()
     {
         return Err(e);
@@ -333,14 +400,23 @@ pub fn solve(
         iterations: total,
         substeps: last_m,
         residual: best,
-        u: d.u,
-        w: d.w,
+        u: d[0],
+        w: d[ND - 1],
     })
 }
 
-/// Static condensation (MODEL.md §3): `dX/dd = −J⁻¹·∂R/∂d` at a converged point. Rows
-/// `F` and `P` of the result are the element tangent `K`. `None` if `J` is singular.
-pub fn condense(p: &BearingParams, lin: &Linearization) -> Option<DriveJacobian> {
-    let inv = row_scales(p).map(|s| 1.0 / s);
-    solve_block(&lin.jacobian, &(-lin.drive_jacobian), &inv)
+/// Static condensation (MODEL.md §3): `dX/dd = −J⁻¹·∂R/∂d` at a converged point. `None`
+/// if `J` is singular.
+pub fn condense<
+    S: LocalSystem<NX, NM, NL, ND>,
+    const NX: usize,
+    const NM: usize,
+    const NL: usize,
+    const ND: usize,
+>(
+    sys: &S,
+    lin: &Linearization<NX, ND, S::Extra>,
+) -> Option<SMatrix<f64, NX, ND>> {
+    let inv = sys.row_scales().map(|s| 1.0 / s);
+    BlockLu::<NX, NM, NL>::new(&lin.jacobian, &inv)?.solve(&(-lin.drive_jacobian))
 }

@@ -238,6 +238,7 @@ pub struct BearingParams {
     shear: ShearSpring,
     lead: Option<LeadCore>,
     initial_tangent: Tangent,
+    initial_sensitivities_3d: crate::bearing_equations_3d::DriveJacobian,
 }
 
 impl From<BearingParams> for BearingSpec {
@@ -499,6 +500,7 @@ impl BearingParams {
                 moment: nalgebra::RowVector2::zeros(),
                 sensitivities: nalgebra::SMatrix::zeros(),
             },
+            initial_sensitivities_3d: nalgebra::SMatrix::zeros(),
         };
         // The virgin state X = 0 solves R(X; 0) = 0 exactly; its condensed tangent is the
         // initial (elastic) tangent.
@@ -512,7 +514,30 @@ impl BearingParams {
         .expect("the unloaded section always has equilibrium");
         params.initial_tangent =
             tangent_from(&params, &lin).expect("the virgin Jacobian is regular");
+        let mut lin3 = crate::bearing_equations_3d::Linearization::default();
+        crate::bearing_equations_3d::linearize_into(
+            &params,
+            &nalgebra::SVector::zeros(),
+            &nalgebra::Vector3::zeros(),
+            &crate::bearing_equations_3d::LeadHistory3 {
+                u0: nalgebra::Vector2::zeros(),
+                z0: nalgebra::Vector2::zeros(),
+            },
+            &mut lin3,
+        )
+        .expect("the unloaded section always has equilibrium");
+        params.initial_sensitivities_3d = crate::local_newton::condense(
+            &crate::bearing_equations_3d::SpatialBearing(&params),
+            &lin3,
+        )
+        .expect("the virgin Jacobian is regular");
         params
+    }
+
+    /// Sensitivities `dX/dd` of the spatial bearing at the virgin state (its initial
+    /// tangent).
+    pub fn initial_tangent_3d(&self) -> &crate::bearing_equations_3d::DriveJacobian {
+        &self.initial_sensitivities_3d
     }
 
     /// The initial (elastic) tangent at the virgin state.

@@ -36,6 +36,9 @@ pub struct SectionResponse {
     pub dm2_dtheta: f64,
     /// `∂M2/∂P` at constant `θ` (positive once tension springs yield).
     pub dm2_dp: f64,
+    /// Intercept of the current linear piece: `M2 = m0 + (∂M2/∂θ)·θ` exactly within it
+    /// (zero while no spring has cavitated), computed directly, without cancellation.
+    pub m0: f64,
     /// Centroidal axial strain `ε0` solving `N = −P`.
     pub eps0: f64,
     /// Number of springs past the cavitation stress, signed: positive when they are on the
@@ -65,6 +68,13 @@ impl Section {
             p1[j + 1] = p1[j] + a * y;
             p2[j + 1] = p2[j] + a * y * y;
         }
+        // The strips of a circular section are exactly symmetric; summed in mirror pairs
+        // the first moment is exactly zero, so the unyielded section has M2(0) = 0 and an
+        // exactly linear M2(θ) near θ = 0 (the spatial bearing divides M2 by |θ|).
+        let pair_sum: f64 = (0..n / 2)
+            .map(|j| areas[j] * positions[j] + areas[n - 1 - j] * positions[n - 1 - j])
+            .sum();
+        p1[n] = pair_sum;
         Section {
             ec,
             sigma_y,
@@ -157,11 +167,13 @@ impl Section {
         let ls = self.spring_length;
         let dm2_dtheta = 2.0 * ec * (q2 - q1 * q1 / q0) / ls;
         let dm2_dp = 2.0 * q1 / q0;
+        let m0 = -2.0 * ((1.0 - a) * sy * y1 - q1 * (p + (1.0 - a) * sy * y0) / q0);
         let yielded = if positive { k as i32 } else { -(k as i32) };
         Ok(SectionResponse {
             m2,
             dm2_dtheta,
             dm2_dp,
+            m0,
             eps0,
             yielded,
         })
@@ -266,6 +278,28 @@ mod tests {
             Err(StepError::TensionCapacity { .. })
         ));
         assert!(s.respond(0.0, -0.99 * cap).is_ok());
+    }
+
+    #[test]
+    fn piece_intercept_is_exact_and_zero_before_cavitation() {
+        for a_t in [0.0, 0.05] {
+            let (s, _) = section(a_t);
+            for &theta in &[1e-9, 1e-4, 0.02, 0.1, 0.3] {
+                for &p in &[-30.0, 0.0, 178.0, 356.0] {
+                    let r = s.respond(theta, p).unwrap();
+                    let lin = r.m0 + r.dm2_dtheta * theta;
+                    assert!(
+                        (lin - r.m2).abs() <= 1e-10 * r.m2.abs().max(1.0),
+                        "{theta} {p}"
+                    );
+                    if r.yielded == 0 {
+                        assert_eq!(r.m0, 0.0);
+                        assert_eq!(r.dm2_dp, 0.0);
+                    }
+                }
+            }
+            assert_eq!(s.respond(0.0, 100.0).unwrap().m2, 0.0);
+        }
     }
 
     #[test]

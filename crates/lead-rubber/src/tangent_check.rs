@@ -11,27 +11,28 @@
 
 use std::sync::Arc;
 
-use nalgebra::Matrix2;
+use nalgebra::{SMatrix, SVector, Vector2, Vector3};
 
 use crate::drivers::{AxialControl, trial_at_axial_load};
 use crate::element::LeadRubberElement;
 use crate::error::StepError;
 use crate::kernel::{Input, Regime, State, TangentKind, integrate};
+use crate::kernel3d::{Input3d, State3d, integrate3d};
 use crate::params::BearingParams;
 use crate::rng::SplitMix64;
 
-/// Result of one tangent check.
+/// Result of one tangent check: `NF` forces against `ND` deformations.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TangentCheck {
-    /// The consistent tangent `[[∂F/∂u, ∂F/∂w], [∂P/∂u, ∂P/∂w]]`.
-    pub analytic: Matrix2<f64>,
-    /// Finite differences of the converged `(F, P)`: central differences at `h` and `h/2`
+pub struct Check<const NF: usize, const ND: usize> {
+    /// The consistent tangent.
+    pub analytic: SMatrix<f64, NF, ND>,
+    /// Finite differences of the converged forces: central differences at `h` and `h/2`
     /// combined by Richardson extrapolation (truncation error O(h⁴)).
-    pub finite_difference: Matrix2<f64>,
+    pub finite_difference: SMatrix<f64, NF, ND>,
     /// Relative error per entry, `|K − K_fd| / max(|K|, |K_fd|, floor)` with
     /// `floor = 1e-3·G0·Ab/Tr` (entries below 0.1 % of the bearing's own shear stiffness
     /// are compared at that level).
-    pub relative_error: Matrix2<f64>,
+    pub relative_error: SMatrix<f64, NF, ND>,
     /// Largest entry of `relative_error`.
     pub worst: f64,
     /// The stencil stays inside one smooth regime (no kink crossed).
@@ -40,12 +41,60 @@ pub struct TangentCheck {
     pub regime: Regime,
 }
 
-/// Default relative finite-difference step: `h = 1e-4·Tr` for both `u` and `w` (with
+/// Check of the planar tangent `[[∂F/∂u, ∂F/∂w], [∂P/∂u, ∂P/∂w]]`.
+pub type TangentCheck = Check<2, 2>;
+/// Check of the spatial tangent, rows `(F_y, F_z, P)`, columns `(u_y, u_z, w)`.
+pub type TangentCheck3d = Check<3, 3>;
+
+/// Default relative finite-difference step: `h = 1e-4·Tr` for every deformation (with
 /// Richardson extrapolation the truncation error is ~(h/L)⁴, so a larger step that keeps
 /// round-off small is the better choice).
 pub const DEFAULT_RELATIVE_STEP: f64 = 1e-4;
 
-/// Checks the tangent at trial `input` from committed `state0`, with step
+/// The finite-difference core shared by the planar and spatial checks: `eval` solves the
+/// trial at a deformation (always from the same committed state) and returns the forces
+/// and the regime.
+fn compare<const NF: usize, const ND: usize>(
+    p: &BearingParams,
+    analytic: SMatrix<f64, NF, ND>,
+    centre: Regime,
+    d: SVector<f64, ND>,
+    rel_step: f64,
+    mut eval: impl FnMut(&SVector<f64, ND>) -> Result<(SVector<f64, NF>, Regime), StepError>,
+) -> Result<Check<NF, ND>, StepError> {
+    let h = rel_step * p.length_scale();
+    let mut smooth = true;
+    // Central differences at h and h/2, combined by Richardson extrapolation
+    // (4·D(h/2) − D(h))/3: the comparison then measures the tangent, not the formula.
+    let mut central = |step: f64| -> Result<SMatrix<f64, NF, ND>, StepError> {
+        let mut fd = SMatrix::<f64, NF, ND>::zeros();
+        for c in 0..ND {
+            let (mut plus, mut minus) = (d, d);
+            plus[c] += step;
+            minus[c] -= step;
+            let (fp, rp) = eval(&plus)?;
+            let (fm, rm) = eval(&minus)?;
+            smooth &= rp == centre && rm == centre;
+            fd.set_column(c, &((fp - fm) / (2.0 * step)));
+        }
+        Ok(fd)
+    };
+    let coarse = central(h)?;
+    let fine = central(0.5 * h)?;
+    let fd = (fine * 4.0 - coarse) / 3.0;
+    let floor = 1e-3 * p.derived().shear_stiffness;
+    let rel = analytic.zip_map(&fd, |a, b| (a - b).abs() / a.abs().max(b.abs()).max(floor));
+    Ok(Check {
+        analytic,
+        finite_difference: fd,
+        relative_error: rel,
+        worst: rel.max(),
+        smooth,
+        regime: centre,
+    })
+}
+
+/// Checks the planar tangent at trial `input` from committed `state0`, with step
 /// `h = rel_step·Tr`.
 pub fn check_tangent(
     p: &BearingParams,
@@ -55,45 +104,50 @@ pub fn check_tangent(
 ) -> Result<TangentCheck, StepError> {
     let centre = integrate(p, state0, input, TangentKind::Consistent)?;
     let k = centre.tangent.expect("consistent tangent requested").k;
-    let h = rel_step * p.length_scale();
-    let mut smooth = true;
-    // Central differences at h and h/2, combined by Richardson extrapolation
-    // (4·D(h/2) − D(h))/3, whose truncation error is O(h⁴): the comparison then measures
-    // the tangent, not the difference formula.
-    let mut central = |step: f64| -> Result<Matrix2<f64>, StepError> {
-        let mut fd = Matrix2::zeros();
-        for c in 0..2 {
-            let mut plus = *input;
-            let mut minus = *input;
-            if c == 0 {
-                plus.u += step;
-                minus.u -= step;
-            } else {
-                plus.w += step;
-                minus.w -= step;
-            }
-            let a = integrate(p, state0, &plus, TangentKind::None)?;
-            let b = integrate(p, state0, &minus, TangentKind::None)?;
-            smooth &=
-                a.report.regime == centre.report.regime && b.report.regime == centre.report.regime;
-            fd[(0, c)] = (a.forces.shear - b.forces.shear) / (2.0 * step);
-            fd[(1, c)] = (a.forces.axial - b.forces.axial) / (2.0 * step);
-        }
-        Ok(fd)
-    };
-    let coarse = central(h)?;
-    let fine = central(0.5 * h)?;
-    let fd = (fine * 4.0 - coarse) / 3.0;
-    let floor = 1e-3 * p.derived().shear_stiffness;
-    let rel = k.zip_map(&fd, |a, b| (a - b).abs() / a.abs().max(b.abs()).max(floor));
-    Ok(TangentCheck {
-        analytic: k,
-        finite_difference: fd,
-        relative_error: rel,
-        worst: rel.max(),
-        smooth,
-        regime: centre.report.regime,
-    })
+    compare(
+        p,
+        k,
+        centre.report.regime,
+        Vector2::new(input.u, input.w),
+        rel_step,
+        |d| {
+            let s = integrate(p, state0, &Input { u: d[0], w: d[1] }, TangentKind::None)?;
+            Ok((
+                Vector2::new(s.forces.shear, s.forces.axial),
+                s.report.regime,
+            ))
+        },
+    )
+}
+
+/// Checks the spatial tangent at trial `input` from committed `state0`.
+pub fn check_tangent_3d(
+    p: &BearingParams,
+    state0: &State3d,
+    input: &Input3d,
+    rel_step: f64,
+) -> Result<TangentCheck3d, StepError> {
+    let centre = integrate3d(p, state0, input, TangentKind::Consistent)?;
+    let k = centre.tangent.expect("consistent tangent requested").k;
+    compare(
+        p,
+        k,
+        centre.report.regime,
+        Vector3::new(input.u[0], input.u[1], input.w),
+        rel_step,
+        |d| {
+            let trial = Input3d {
+                u: [d[0], d[1]],
+                w: d[2],
+            };
+            let s = integrate3d(p, state0, &trial, TangentKind::None)?;
+            let f = s.forces;
+            Ok((
+                Vector3::new(f.shear[0], f.shear[1], f.axial),
+                s.report.regime,
+            ))
+        },
+    )
 }
 
 /// What the random states covered.
@@ -117,9 +171,9 @@ pub struct Coverage {
     pub past_critical: usize,
 }
 
-/// Summary of [`check_random_states`].
+/// Summary of [`check_random_states`] (planar) and [`check_random_states_3d`].
 #[derive(Debug, Clone, PartialEq)]
-pub struct RandomCheck {
+pub struct RandomCheck<S = State, I = Input, C = TangentCheck> {
     /// States whose stencil was smooth and that were compared.
     pub checked: usize,
     /// States skipped because the stencil crossed a kink.
@@ -127,9 +181,78 @@ pub struct RandomCheck {
     /// Worst relative error over the checked states.
     pub worst: f64,
     /// The state, trial and check of the worst case.
-    pub worst_case: Option<(State, Input, TangentCheck)>,
+    pub worst_case: Option<(S, I, C)>,
     /// What the checked states covered.
     pub coverage: Coverage,
+}
+
+/// Summary of [`check_random_states_3d`].
+pub type RandomCheck3d = RandomCheck<State3d, Input3d, TangentCheck3d>;
+
+impl<S, I, C> RandomCheck<S, I, C> {
+    fn new() -> Self {
+        RandomCheck {
+            checked: 0,
+            skipped_near_kink: 0,
+            worst: 0.0,
+            worst_case: None,
+            coverage: Coverage::default(),
+        }
+    }
+
+    /// Books one checked state: coverage (lead branch, side, axial sign, past critical)
+    /// and the worst case.
+    #[allow(clippy::too_many_arguments)]
+    fn record(
+        &mut self,
+        worst: f64,
+        regime: Regime,
+        reloading: bool,
+        side: f64,
+        axial: f64,
+        past_critical: bool,
+        case: (S, I, C),
+    ) {
+        self.checked += 1;
+        let c = &mut self.coverage;
+        match regime.lead_branch {
+            1 if reloading => c.reloading += 1,
+            1 => c.loading += 1,
+            -1 => c.unloading += 1,
+            _ => {}
+        }
+        if side > 0.0 {
+            c.positive_u += 1;
+        } else if side < 0.0 {
+            c.negative_u += 1;
+        }
+        if axial < 0.0 {
+            c.tension += 1;
+        } else {
+            c.compression += 1;
+        }
+        if past_critical {
+            c.past_critical += 1;
+        }
+        if worst > self.worst || self.worst_case.is_none() {
+            self.worst = worst.max(self.worst);
+            self.worst_case = Some(case);
+        }
+    }
+}
+
+/// Committed states tilted more than this (rad) are not used: the column would have
+/// rolled over long before (the thesis's curves stay below 0.3 rad).
+const MAX_TILT: f64 = 0.6;
+
+/// A random axial load: tension (to half the cavitation capacity) one time in five,
+/// otherwise compression up to 80 % of the two-spring critical load.
+fn random_load(p: &BearingParams, rng: &mut SplitMix64) -> f64 {
+    if rng.unit() < 0.2 {
+        rng.uniform(-0.5 * p.section().cavitation_capacity(), 0.0)
+    } else {
+        rng.uniform(0.0, 0.8 * p.derived().critical_load)
+    }
 }
 
 /// Random committed states and trials (seeded, reproducible): each sample drives a fresh
@@ -145,15 +268,7 @@ pub fn check_random_states(
     let mut rng = SplitMix64::new(seed);
     let d = p.derived();
     let u_range = 1.2 * d.geometry.outer_diameter;
-    let p_min = -0.5 * p.section().cavitation_capacity();
-    let p_max = 0.8 * d.critical_load;
-    let mut out = RandomCheck {
-        checked: 0,
-        skipped_near_kink: 0,
-        worst: 0.0,
-        worst_case: None,
-        coverage: Coverage::default(),
-    };
+    let mut out = RandomCheck::new();
     let ctl = AxialControl::default();
     let mut attempts = 0usize;
     while out.checked + out.skipped_near_kink < samples {
@@ -161,11 +276,7 @@ pub fn check_random_states(
         if attempts > 20 * samples.max(1) {
             break;
         }
-        let load = if rng.unit() < 0.2 {
-            rng.uniform(p_min, 0.0)
-        } else {
-            rng.uniform(0.0, p_max)
-        };
+        let load = random_load(p, &mut rng);
         let mut el = LeadRubberElement::new(params.clone());
         if trial_at_axial_load(&mut el, 0.0, load, &ctl).is_err() {
             continue;
@@ -200,6 +311,9 @@ pub fn check_random_states(
             continue;
         }
         let s0 = *el.committed();
+        if s0.rotation.abs() > MAX_TILT {
+            continue;
+        }
         let du = rng.uniform(-1.0, 1.0) * 0.1 * d.rubber_thickness;
         let dw = rng.uniform(-1.0, 1.0) * 1e-3 * d.rubber_thickness;
         let input = Input {
@@ -213,32 +327,129 @@ pub fn check_random_states(
             out.skipped_near_kink += 1;
             continue;
         }
-        out.checked += 1;
         let step = integrate(p, &s0, &input, TangentKind::Consistent)?;
-        let c = &mut out.coverage;
-        match check.regime.lead_branch {
-            1 if reversed || s0.z * du < 0.0 => c.reloading += 1,
-            1 => c.loading += 1,
-            -1 => c.unloading += 1,
-            _ => {}
+        out.record(
+            check.worst,
+            check.regime,
+            reversed || s0.z * du < 0.0,
+            input.u,
+            step.forces.axial,
+            step.report.past_critical,
+            (s0, input, check),
+        );
+    }
+    Ok(out)
+}
+
+/// Random bidirectional states for the spatial tangent (seeded): a fresh bearing at a
+/// random axial load (held approximately by setting `w = c_p·P + v` from the last step)
+/// is driven through one to three legs — straight to a random point of the plane or along
+/// an arc about the origin, so the lead's `z` is not parallel to the motion — committed,
+/// then a random trial increment `(Δu_y, Δu_z, Δw)` is checked.
+pub fn check_random_states_3d(
+    params: &Arc<BearingParams>,
+    samples: usize,
+    seed: u64,
+) -> Result<RandomCheck3d, StepError> {
+    let p = params.as_ref();
+    let mut rng = SplitMix64::new(seed);
+    let d = p.derived();
+    let u_range = 1.2 * d.geometry.outer_diameter;
+    let cp = d.axial_flexibility;
+    let mut out = RandomCheck::new();
+    let mut attempts = 0usize;
+    while out.checked + out.skipped_near_kink < samples {
+        attempts += 1;
+        if attempts > 20 * samples.max(1) {
+            break;
         }
-        if input.u > 0.0 {
-            c.positive_u += 1;
-        } else if input.u < 0.0 {
-            c.negative_u += 1;
+        let load = random_load(p, &mut rng);
+        let mut s = State3d::virgin(p);
+        let mut ok = true;
+        let mut reversed = false;
+        let step_to = |s: &mut State3d, u: [f64; 2]| -> bool {
+            let w = cp * load + s.unknowns[crate::bearing_equations_3d::idx::V];
+            match integrate3d(p, s, &Input3d { u, w }, TangentKind::Consistent) {
+                Ok(step) => {
+                    *s = step.state;
+                    true
+                }
+                Err(_) => false,
+            }
+        };
+        ok &= step_to(&mut s, [0.0, 0.0]);
+        let legs = 1 + rng.below(3) as usize;
+        for _ in 0..legs {
+            if !ok {
+                break;
+            }
+            let from = s.u;
+            if rng.unit() < 0.5 {
+                let r = u_range * rng.unit().sqrt();
+                let a = rng.uniform(-std::f64::consts::PI, std::f64::consts::PI);
+                let to = [r * a.cos(), r * a.sin()];
+                let len = ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2)).sqrt();
+                reversed |= to[0] * from[0] + to[1] * from[1] < 0.0;
+                let n = (len / 2.0).ceil().max(1.0) as usize;
+                for i in 1..=n {
+                    let t = i as f64 / n as f64;
+                    let u = [
+                        from[0] + t * (to[0] - from[0]),
+                        from[1] + t * (to[1] - from[1]),
+                    ];
+                    ok &= step_to(&mut s, u);
+                    if !ok {
+                        break;
+                    }
+                }
+            } else {
+                let r = (from[0] * from[0] + from[1] * from[1]).sqrt();
+                let a0 = from[1].atan2(from[0]);
+                let sweep = rng.uniform(-3.0, 3.0);
+                let n = ((r * sweep.abs()) / 2.0).ceil().max(1.0) as usize;
+                reversed = true;
+                for i in 1..=n {
+                    let a = a0 + sweep * i as f64 / n as f64;
+                    ok &= step_to(&mut s, [r * a.cos(), r * a.sin()]);
+                    if !ok {
+                        break;
+                    }
+                }
+            }
         }
-        if step.forces.axial < 0.0 {
-            c.tension += 1;
-        } else {
-            c.compression += 1;
+        let phi = s.unknowns[crate::bearing_equations_3d::idx::PHI]
+            .hypot(s.unknowns[crate::bearing_equations_3d::idx::PHI + 1]);
+        if !ok || phi > MAX_TILT {
+            continue;
         }
-        if step.report.past_critical {
-            c.past_critical += 1;
+        let scale = 0.1 * d.rubber_thickness;
+        let du = [
+            rng.uniform(-1.0, 1.0) * scale,
+            rng.uniform(-1.0, 1.0) * scale,
+        ];
+        let dw = rng.uniform(-1.0, 1.0) * 1e-3 * d.rubber_thickness;
+        let input = Input3d {
+            u: [s.u[0] + du[0], s.u[1] + du[1]],
+            w: s.w + dw,
+        };
+        let Ok(check) = check_tangent_3d(p, &s, &input, DEFAULT_RELATIVE_STEP) else {
+            continue;
+        };
+        if !check.smooth {
+            out.skipped_near_kink += 1;
+            continue;
         }
-        if check.worst > out.worst || out.worst_case.is_none() {
-            out.worst = check.worst.max(out.worst);
-            out.worst_case = Some((s0, input, check));
-        }
+        let step = integrate3d(p, &s, &input, TangentKind::Consistent)?;
+        let z = s.z();
+        out.record(
+            check.worst,
+            check.regime,
+            reversed || z[0] * du[0] + z[1] * du[1] < 0.0,
+            input.u[0],
+            step.forces.axial,
+            step.report.past_critical,
+            (s, input, check),
+        );
     }
     Ok(out)
 }

@@ -1,0 +1,489 @@
+//! The spatial (bidirectional) bearing: the planar equations of MODEL.md §2 written for a
+//! rigid column that leans along a **tilt vector** `φ = (φ_y, φ_z)` on an isotropic
+//! vertical-spring section, with a biaxial lead core. See `docs/theory.md` §"3-D".
+//!
+//! The column axis is `a = (cos|φ|, sin|φ|·φ̂)` (x vertical); the shear spring deforms
+//! perpendicular to it, `R(φ)·(0, s)`, with `R(φ)` the rotation by `|φ|` about `e_x × φ̂`.
+//! The section of a circular bearing is axisymmetric, so its moment is parallel to the
+//! tilt and set by the planar strip section oriented across the tilt direction:
+//! `M = M2(|φ|, P)·φ̂` — exactly what a fibre section over the annulus gives in the
+//! continuum limit, and exactly rotation-invariant (a fibre grid would not be). Written
+//! with the smooth functions `S1 = sin ρ/ρ`, `C2 = (1−cos ρ)/ρ²`, `Mq = M2(ρ, P)/ρ`
+//! (`ρ = |φ|`), the equations have no singularity at `φ = 0`:
+//! ```text
+//! R1 = P·S1·φ + G − C2·(φ·G)·φ − k_s(|u|)·s,   G = F − F_L      shear equilibrium ⟂ column
+//! R2 = (h' − v)·F + P·u − Mq·φ                                  moment equilibrium
+//! R3 = s − C2·(φ·s)·φ + h'·S1·φ − u                             horizontal compatibility
+//! R4 = −h'·C2·ρ² − S1·(φ·s) + v                                 vertical compatibility
+//! R5 = c_p·P + v − w                                            axial compatibility
+//! R6 = F_L − α·k·u − (1−α)·k·z                                  lead force
+//! R7 = z − z0 − Δu + |z|^(n−2)·z·(z·Δu)·ψ/uy^n                  biaxial Bouc–Wen (BE)
+//! ```
+//! Along a fixed azimuth (`φ`, `s`, `F`, `z` all parallel to `u`) these are the planar rows
+//! rotated, so the spatial bearing reduces to the planar one.
+
+use nalgebra::{Matrix2, SMatrix, SVector, Vector2, Vector3};
+
+use crate::error::StepError;
+use crate::local_newton::{Linearization as GenericLinearization, LocalSolution, LocalSystem};
+use crate::params::BearingParams;
+use crate::section::SectionResponse;
+
+/// Number of local unknowns.
+pub const NX: usize = 12;
+/// Local unknown vector.
+pub type Unknowns = SVector<f64, NX>;
+/// `∂R/∂d`, `d = (u_y, u_z, w)`.
+pub type DriveJacobian = SMatrix<f64, NX, 3>;
+/// Residual and Jacobians of the spatial bearing at one point.
+pub type Linearization = GenericLinearization<NX, 3, SpatialExtra>;
+
+/// Positions of the unknowns (vectors take two consecutive slots, `y` then `z`).
+pub mod idx {
+    /// Shear force `F`.
+    pub const F: usize = 0;
+    /// Shear-spring deformation `s`.
+    pub const S: usize = 2;
+    /// Tilt vector `φ`.
+    pub const PHI: usize = 4;
+    /// Geometric shortening `v`.
+    pub const V: usize = 6;
+    /// Axial force `P`.
+    pub const P: usize = 7;
+    /// Lead force `F_L`.
+    pub const FL: usize = 8;
+    /// Bouc–Wen vector `z`.
+    pub const Z: usize = 10;
+}
+
+/// Committed history of the biaxial lead core.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LeadHistory3 {
+    /// Committed lateral deformation.
+    pub u0: Vector2<f64>,
+    /// Committed Bouc–Wen vector.
+    pub z0: Vector2<f64>,
+}
+
+/// Model data of a spatial linearization.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SpatialExtra {
+    /// Planar section response at `(|φ|, P)`.
+    pub section: SectionResponse,
+    /// Moment vector of both spring sets, `Mq·φ`.
+    pub moment: Vector2<f64>,
+    /// `∂(Mq·φ)/∂φ`.
+    pub dmoment_dphi: Matrix2<f64>,
+    /// `∂(Mq·φ)/∂P`.
+    pub dmoment_dp: Vector2<f64>,
+    /// Bouc–Wen branch `sgn(z·Δu)`.
+    pub lead_branch: i8,
+}
+
+/// `(S1, S3, C2, C4)`: `sin ρ/ρ`, `S1'/ρ`, `(1−cos ρ)/ρ²`, `C2'/ρ`. Below `ρ = 0.2` by
+/// their Taylor series (terms to ρ¹⁴, truncation < 1e-17; the closed forms of `S3` and
+/// `C4` cancel catastrophically there), above by the closed forms with
+/// `1 − cos ρ = 2 sin²(ρ/2)`.
+fn tilt_functions(rho: f64) -> (f64, f64, f64, f64) {
+    let r2 = rho * rho;
+    if rho < 0.2 {
+        // sin ρ/ρ = Σ (−1)^k ρ^2k/(2k+1)!,  (1−cos ρ)/ρ² = Σ (−1)^k ρ^2k/(2k+2)!,
+        // and their derivatives divided by ρ, term by term.
+        let (mut s1, mut s3, mut c2, mut c4) = (0.0, 0.0, 0.0, 0.0);
+        let mut pow = 1.0; // ρ^2k
+        let mut fs = 1.0; // (2k+1)!
+        let mut fc = 2.0; // (2k+2)!
+        for k in 0..8 {
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            s1 += sign * pow / fs;
+            c2 += sign * pow / fc;
+            if k >= 1 {
+                let dk = 2.0 * k as f64;
+                // d/dρ ρ^2k / ρ = 2k·ρ^(2k−2)
+                s3 += sign * dk * pow / r2 / fs;
+                c4 += sign * dk * pow / r2 / fc;
+            }
+            let m = 2.0 * k as f64;
+            fs *= (m + 2.0) * (m + 3.0);
+            fc *= (m + 3.0) * (m + 4.0);
+            pow *= r2;
+        }
+        if rho == 0.0 {
+            return (1.0, -1.0 / 3.0, 0.5, -1.0 / 12.0);
+        }
+        (s1, s3, c2, c4)
+    } else {
+        let (s, c) = rho.sin_cos();
+        let h = (0.5 * rho).sin();
+        let one_minus_cos = 2.0 * h * h;
+        (
+            s / rho,
+            (rho * c - s) / (r2 * rho),
+            one_minus_cos / r2,
+            (rho * s - 2.0 * one_minus_cos) / (r2 * r2),
+        )
+    }
+}
+
+/// Nominal magnitudes of the residual rows.
+pub fn row_scales(p: &BearingParams) -> Unknowns {
+    let f = p.force_scale();
+    let l = p.length_scale();
+    let h = p.derived().height;
+    let lz = p.lead().map_or(l, |c| c.yield_displacement);
+    Unknowns::from([f, f, f * h, f * h, l, l, l, l, f, f, lz, lz])
+}
+
+#[inline]
+fn v2(x: &Unknowns, i: usize) -> Vector2<f64> {
+    Vector2::new(x[i], x[i + 1])
+}
+
+#[inline]
+fn put(j: &mut SMatrix<f64, NX, NX>, r: usize, c: usize, m: &Matrix2<f64>) {
+    for a in 0..2 {
+        for b in 0..2 {
+            j[(r + a, c + b)] = m[(a, b)];
+        }
+    }
+}
+
+/// Evaluates `R`, `∂R/∂X` and `∂R/∂d` (module docs) at `x` into `out`.
+pub fn linearize_into(
+    p: &BearingParams,
+    x: &Unknowns,
+    d: &Vector3<f64>,
+    hist: &LeadHistory3,
+    out: &mut Linearization,
+) -> Result<(), StepError> {
+    let eye = Matrix2::identity();
+    let der = p.derived();
+    let cp = der.axial_flexibility;
+    let (f, s, phi) = (v2(x, idx::F), v2(x, idx::S), v2(x, idx::PHI));
+    let (v, pp) = (x[idx::V], x[idx::P]);
+    let (fl, z) = (v2(x, idx::FL), v2(x, idx::Z));
+    let u = Vector2::new(d[0], d[1]);
+    let w = d[2];
+
+    let rho = phi.norm();
+    let (s1, s3, c2, c4) = tilt_functions(rho);
+    let hp = der.height - cp * pp;
+    let ur = u.norm();
+    let (ks, dks) = p.shear_spring().stiffness(ur);
+    let uhat = if ur > 0.0 { u / ur } else { Vector2::zeros() };
+    let sec = p.section().respond(rho, pp)?;
+    // Mq = M2/ρ = m0/ρ + M2'; its derivative Mq'/ρ = −m0/ρ³; ∂Mq/∂P = (∂M2/∂P)/ρ. All
+    // three are exact within the section's current linear piece, and m0 = ∂M2/∂P = 0
+    // while no spring has cavitated (the only piece that reaches ρ = 0).
+    let (mq, mqr, mqp) = if rho > 0.0 {
+        (
+            sec.m0 / rho + sec.dm2_dtheta,
+            -sec.m0 / (rho * rho * rho),
+            sec.dm2_dp / rho,
+        )
+    } else {
+        (sec.dm2_dtheta, 0.0, 0.0)
+    };
+    let ppt = phi * phi.transpose();
+    let g = f - fl;
+    let pg = phi.dot(&g);
+    let ps = phi.dot(&s);
+
+    out.residual = Unknowns::zeros();
+    out.jacobian = SMatrix::zeros();
+    out.drive_jacobian = DriveJacobian::zeros();
+    let r = &mut out.residual;
+    let j = &mut out.jacobian;
+    let rd = &mut out.drive_jacobian;
+
+    // R1: shear equilibrium perpendicular to the column.
+    let r1 = phi * (pp * s1) + g - phi * (c2 * pg) - s * ks;
+    let proj = eye - ppt * c2;
+    put(j, 0, idx::F, &proj);
+    put(j, 0, idx::FL, &(-proj));
+    put(j, 0, idx::S, &(-eye * ks));
+    let d1 = (eye * s1 + ppt * s3) * pp - ((eye * pg + phi * g.transpose()) * c2 + ppt * (c4 * pg));
+    put(j, 0, idx::PHI, &d1);
+    let r1p = phi * s1;
+    let r1u = -(s * uhat.transpose()) * dks;
+
+    // R2: moment equilibrium.
+    let moment = phi * mq;
+    let dmoment_dphi = eye * mq + ppt * mqr;
+    let dmoment_dp = phi * mqp;
+    let r2 = f * (hp - v) + u * pp - moment;
+    put(j, 2, idx::F, &(eye * (hp - v)));
+    put(j, 2, idx::PHI, &(-dmoment_dphi));
+    let r2v = -f;
+    let r2p = -f * cp + u - dmoment_dp;
+
+    // R3: horizontal compatibility.
+    let r3 = s - phi * (c2 * ps) + phi * (hp * s1) - u;
+    put(j, 4, idx::S, &proj);
+    let d3 =
+        -((eye * ps + phi * s.transpose()) * c2 + ppt * (c4 * ps)) + (eye * s1 + ppt * s3) * hp;
+    put(j, 4, idx::PHI, &d3);
+    let r3p = -phi * (cp * s1);
+
+    for a in 0..2 {
+        r[a] = r1[a];
+        r[2 + a] = r2[a];
+        r[4 + a] = r3[a];
+        j[(a, idx::P)] = r1p[a];
+        j[(2 + a, idx::V)] = r2v[a];
+        j[(2 + a, idx::P)] = r2p[a];
+        j[(4 + a, idx::P)] = r3p[a];
+        for b in 0..2 {
+            rd[(a, b)] = r1u[(a, b)];
+        }
+        rd[(2 + a, a)] = pp;
+        rd[(4 + a, a)] = -1.0;
+    }
+
+    // R4: vertical compatibility.
+    r[6] = -hp * c2 * rho * rho - s1 * ps + v;
+    let d4 = -phi * (hp * (2.0 * c2 + rho * rho * c4)) - s * s1 - phi * (ps * s3);
+    for a in 0..2 {
+        j[(6, idx::S + a)] = -s1 * phi[a];
+        j[(6, idx::PHI + a)] = d4[a];
+    }
+    j[(6, idx::V)] = 1.0;
+    j[(6, idx::P)] = cp * c2 * rho * rho;
+
+    // R5: axial compatibility.
+    r[7] = cp * pp + v - w;
+    j[(7, idx::V)] = 1.0;
+    j[(7, idx::P)] = cp;
+    rd[(7, 2)] = -1.0;
+
+    // R6–R7: lead core (or identity rows without one).
+    let lead_branch = match p.lead() {
+        Some(lead) => {
+            let r6 = fl - lead.force_biaxial(&u, &z);
+            let g7 = lead.residual_biaxial(&z, &hist.z0, &(u - hist.u0));
+            put(j, 8, idx::FL, &eye);
+            put(
+                j,
+                8,
+                idx::Z,
+                &(-eye * ((1.0 - lead.alpha) * lead.stiffness)),
+            );
+            put(j, 10, idx::Z, &g7.dr_dz);
+            for a in 0..2 {
+                r[8 + a] = r6[a];
+                r[10 + a] = g7.r[a];
+                rd[(8 + a, a)] = -lead.alpha * lead.stiffness;
+                for b in 0..2 {
+                    rd[(10 + a, b)] = g7.dr_du[(a, b)];
+                }
+            }
+            g7.branch
+        }
+        None => {
+            for a in 0..2 {
+                r[8 + a] = fl[a];
+                r[10 + a] = z[a];
+            }
+            put(j, 8, idx::FL, &eye);
+            put(j, 10, idx::Z, &eye);
+            0
+        }
+    };
+    out.extra = SpatialExtra {
+        section: sec,
+        moment,
+        dmoment_dphi,
+        dmoment_dp,
+        lead_branch,
+    };
+    Ok(())
+}
+
+/// The spatial bearing as a [`LocalSystem`].
+#[derive(Debug, Clone, Copy)]
+pub struct SpatialBearing<'a>(pub &'a BearingParams);
+
+impl LocalSystem<NX, 8, 4, 3> for SpatialBearing<'_> {
+    type Extra = SpatialExtra;
+    type History = LeadHistory3;
+
+    fn row_scales(&self) -> Unknowns {
+        row_scales(self.0)
+    }
+
+    fn linearize_into(
+        &self,
+        x: &Unknowns,
+        d: &Vector3<f64>,
+        hist: &LeadHistory3,
+        out: &mut Linearization,
+    ) -> Result<(), StepError> {
+        linearize_into(self.0, x, d, hist, out)
+    }
+
+    fn solve_lead(
+        &self,
+        x: &mut Unknowns,
+        d: &Vector3<f64>,
+        hist: &LeadHistory3,
+    ) -> Result<(), StepError> {
+        let u = Vector2::new(d[0], d[1]);
+        let (z, fl) = match self.0.lead() {
+            Some(lead) => {
+                let z = lead.solve_biaxial(&hist.z0, &(u - hist.u0)).ok_or(
+                    StepError::NoConvergence {
+                        iterations: 100,
+                        substeps: 1,
+                        residual: f64::INFINITY,
+                        u: d[0],
+                        w: d[2],
+                    },
+                )?;
+                (z, lead.force_biaxial(&u, &z))
+            }
+            None => (Vector2::zeros(), Vector2::zeros()),
+        };
+        for a in 0..2 {
+            x[idx::Z + a] = z[a];
+            x[idx::FL + a] = fl[a];
+        }
+        Ok(())
+    }
+
+    fn admissible(&self, x: &Unknowns) -> bool {
+        v2(x, idx::PHI).norm() < 0.49 * std::f64::consts::PI && x.iter().all(|v| v.is_finite())
+    }
+
+    fn correct_extra(&self, extra: &mut SpatialExtra, dx: &Unknowns) {
+        let dphi = v2(dx, idx::PHI);
+        extra.moment += extra.dmoment_dphi * dphi + extra.dmoment_dp * dx[idx::P];
+    }
+}
+
+/// Solves the spatial bearing for `d` from the committed `(x0, d0)`.
+pub fn solve(
+    p: &BearingParams,
+    start: &Unknowns,
+    x0: &Unknowns,
+    d0: &Vector3<f64>,
+    d: &Vector3<f64>,
+    hist: &LeadHistory3,
+    opts: &crate::local_newton::NewtonOptions,
+) -> Result<LocalSolution<NX, 3, SpatialExtra>, StepError> {
+    crate::local_newton::solve(&SpatialBearing(p), start, x0, d0, d, hist, opts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tilt_functions_are_continuous_at_the_series_switch() {
+        let a = tilt_functions(0.2 - 1e-13);
+        let b = tilt_functions(0.2 + 1e-13);
+        for (x, y) in [(a.0, b.0), (a.1, b.1), (a.2, b.2), (a.3, b.3)] {
+            assert!((x - y).abs() < 1e-13, "{x} {y}");
+        }
+        // Against the closed forms where those are accurate.
+        let r = 0.15;
+        let (s1, _, c2, _) = tilt_functions(r);
+        assert!((s1 - f64::sin(r) / r).abs() < 1e-16);
+        assert!((c2 - (1.0 - f64::cos(r)) / (r * r)).abs() < 1e-14);
+        let z = tilt_functions(0.0);
+        assert_eq!(z, (1.0, -1.0 / 3.0, 0.5, -1.0 / 12.0));
+    }
+
+    /// Every entry of `∂R/∂X` and `∂R/∂d` against central differences, at generic
+    /// bidirectional points (not solutions), including a tiny tilt.
+    #[test]
+    fn jacobians_match_central_differences() {
+        for preset in crate::params::PRESETS {
+            let p = BearingParams::preset(preset).unwrap();
+            let scales = row_scales(&p);
+            let (fs, ls) = (p.force_scale(), p.length_scale());
+            let lz = p.lead().map_or(ls, |c| c.yield_displacement);
+            let col = [fs, fs, ls, ls, 1.0, 1.0, ls, fs, fs, fs, lz, lz];
+            let points: [([f64; 12], [f64; 3], [f64; 4]); 4] = [
+                (
+                    [
+                        3.0, -1.0, 40.0, 10.0, 0.2, -0.05, 2.5, 150.0, 4.0, -1.0, 9.0, -3.0,
+                    ],
+                    [45.0, -12.0, 5.0],
+                    [40.0, -10.0, 8.0, -2.0],
+                ),
+                (
+                    [
+                        -5.0, 2.0, -70.0, 30.0, -0.3, 0.15, 6.0, 300.0, -4.5, 2.0, -11.0, 4.0,
+                    ],
+                    [-90.0, 40.0, 9.0],
+                    [-85.0, 35.0, -10.0, 5.0],
+                ),
+                (
+                    [
+                        1.0, 0.5, 10.0, 2.0, 1e-4, 3e-5, 0.1, -20.0, 1.0, 0.5, 2.0, 1.0,
+                    ],
+                    [12.0, 3.0, -0.2],
+                    [20.0, 5.0, 6.0, 2.0],
+                ),
+                (
+                    [
+                        8.0, 3.0, 100.0, -20.0, 0.5, 0.25, 15.0, 356.0, 5.0, 1.0, 11.0, 4.0,
+                    ],
+                    [140.0, 60.0, 20.0],
+                    [141.0, 59.0, 11.5, 4.0],
+                ),
+            ];
+            for (xv, dv, hv) in points {
+                let x = Unknowns::from(xv);
+                let d = Vector3::from(dv);
+                let h = LeadHistory3 {
+                    u0: Vector2::new(hv[0], hv[1]),
+                    z0: Vector2::new(hv[2], hv[3]),
+                };
+                let mut lin = Linearization::default();
+                linearize_into(&p, &x, &d, &h, &mut lin).unwrap();
+                let mut lp = Linearization::default();
+                let mut lm = Linearization::default();
+                for c in 0..NX {
+                    let step = 1e-6 * x[c].abs().max(col[c]);
+                    let (mut xp, mut xm) = (x, x);
+                    xp[c] += step;
+                    xm[c] -= step;
+                    linearize_into(&p, &xp, &d, &h, &mut lp).unwrap();
+                    linearize_into(&p, &xm, &d, &h, &mut lm).unwrap();
+                    if lp.extra.section.yielded != lin.extra.section.yielded
+                        || lm.extra.section.yielded != lin.extra.section.yielded
+                    {
+                        continue;
+                    }
+                    for row in 0..NX {
+                        let fd = (lp.residual[row] - lm.residual[row]) / (2.0 * step);
+                        let an = lin.jacobian[(row, c)];
+                        let tol = 1e-6 * an.abs().max(1e-3 * scales[row] / col[c]);
+                        assert!(
+                            (fd - an).abs() < tol,
+                            "{preset}: dR[{row}]/dX[{c}]: fd {fd} vs {an}"
+                        );
+                    }
+                }
+                for c in 0..3 {
+                    let step = 1e-6 * ls;
+                    let (mut dp, mut dm) = (d, d);
+                    dp[c] += step;
+                    dm[c] -= step;
+                    linearize_into(&p, &x, &dp, &h, &mut lp).unwrap();
+                    linearize_into(&p, &x, &dm, &h, &mut lm).unwrap();
+                    for row in 0..NX {
+                        let fd = (lp.residual[row] - lm.residual[row]) / (2.0 * step);
+                        let an = lin.drive_jacobian[(row, c)];
+                        let tol = 1e-6 * an.abs().max(1e-3 * scales[row] / ls);
+                        assert!(
+                            (fd - an).abs() < tol,
+                            "{preset}: dR[{row}]/dd[{c}]: fd {fd} vs {an}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
