@@ -188,8 +188,9 @@ pub fn linearize(
     Ok(out)
 }
 
-/// [`linearize`] into a caller-owned buffer (the hot path: no copies). On error `out` is
-/// left unspecified.
+/// [`linearize`] into a caller-owned buffer (the hot path: no copies). `out` must be a
+/// buffer from `Linearization::default()` or an earlier call (structural zeros are not
+/// rewritten). On error `out` is left unspecified.
 pub fn linearize_into(
     p: &BearingParams,
     x: &Unknowns,
@@ -214,9 +215,9 @@ pub fn linearize_into(
     let sec = p.section().respond(th, pp)?;
     let u = d.u;
 
-    out.residual = Unknowns::zeros();
-    out.jacobian = Jacobian::zeros();
-    out.drive_jacobian = DriveJacobian::zeros();
+    // Every structurally non-zero entry is written below (the same set with and without a
+    // lead core); the structural zeros are never touched, so `out` must come from
+    // `Linearization::default()` or an earlier call (saves zeroing 63 entries per call).
     let r = &mut out.residual;
     let j = &mut out.jacobian;
     let rd = &mut out.drive_jacobian;
@@ -275,8 +276,11 @@ pub fn linearize_into(
         None => {
             r[5] = fl;
             j[(5, idx::FL)] = 1.0;
+            j[(5, idx::Z)] = 0.0;
+            rd[(5, 0)] = 0.0;
             r[6] = z;
             j[(6, idx::Z)] = 1.0;
+            rd[(6, 0)] = 0.0;
             0
         }
     };

@@ -319,20 +319,23 @@ fn invalid_parameters_name_field_and_limit() {
 
 #[test]
 fn shipped_example_parameter_files_load() {
-    let docs = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/examples");
-    let mut n = 0;
-    for entry in std::fs::read_dir(docs).unwrap() {
-        let path = entry.unwrap().path();
-        let text = std::fs::read_to_string(&path).unwrap();
-        let parsed = match path.extension().and_then(|e| e.to_str()) {
-            Some("toml") => BearingParams::from_toml_str(&text),
-            Some("json") => BearingParams::from_json_str(&text),
-            _ => continue,
-        };
-        parsed.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        n += 1;
-    }
-    assert!(n >= 2);
+    let docs = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/examples/");
+    let read = |name: &str| std::fs::read_to_string(format!("{docs}{name}")).unwrap();
+    let lrb = BearingParams::from_toml_str(&read("thesis-lrb.toml")).unwrap();
+    let elastomeric = BearingParams::from_json_str(&read("thesis-elastomeric.json")).unwrap();
+    let full = BearingParams::from_toml_str(&read("full-scale-lrb.toml")).unwrap();
+    // The thesis files are the presets written out.
+    assert_eq!(
+        lrb.derived(),
+        BearingParams::preset("thesis-lrb").unwrap().derived()
+    );
+    assert_eq!(
+        elastomeric.derived(),
+        BearingParams::preset("thesis-elastomeric")
+            .unwrap()
+            .derived()
+    );
+    assert!(full.derived().bonded_area > 5e5 && full.lead().is_some());
 }
 
 // ---------------------------------------------------------------- two-node element
