@@ -23,6 +23,20 @@
 //! * tools: [`tangent_check`] and the thesis [`drivers`].
 //!
 //! Units: any consistent set; everything shipped uses kN, mm, s.
+//!
+//! ```
+//! use std::sync::Arc;
+//! use lead_rubber::{BearingParams, LeadRubberElement};
+//!
+//! let params = Arc::new(BearingParams::preset("thesis-lrb")?);
+//! let mut bearing = LeadRubberElement::new(params);
+//! let step = bearing.set_trial(25.0, 1.0)?; // u = 25 mm lateral, w = 1 mm shortening
+//! let (f, p) = (step.forces.shear, step.forces.axial); // kN
+//! let k = step.tangent.unwrap().k; // [[dF/du, dF/dw], [dP/du, dP/dw]], kN/mm
+//! assert!(f > 0.0 && p > 0.0 && k[(1, 1)] > 0.0);
+//! bearing.commit();
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
