@@ -5,7 +5,9 @@
 //!   compares them with the thesis's table ([`mod@reference`]);
 //! * `lrb run` drives one element through a deformation history read from CSV;
 //! * `lrb check-tangent` compares the consistent tangent with finite differences;
-//! * `lrb bench` times the state determination on the thesis's cyclic protocol.
+//! * `lrb bench` times the state determination on the thesis's cyclic protocol;
+//! * `lrb building` runs a base-isolated building model under a recorded ground motion
+//!   (crate `lrb-solver`).
 //!
 //! The binary is a thin `main` over [`execute`]; the library exists so that the
 //! integration tests can read the same reference table as the printout. Units: kN, mm, s.
@@ -13,6 +15,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod building;
 pub mod check_tangent;
 pub mod history;
 pub mod output;
@@ -71,6 +74,13 @@ pub enum Command {
     /// Protocol: constant P = 178 kN, amplitudes 25, 50, 100, 150 mm, two cycles each,
     /// 1 mm steps; one warm-up, then the timed repeats.
     Bench(bench::BenchArgs),
+    /// Time-history analysis of a base-isolated building on mechanistic bearings.
+    ///
+    /// Gravity first, then the ground motion (Newmark average acceleration, full
+    /// Newton with the bearings' consistent tangents). Writes CSV histories (building,
+    /// each bearing), gravity state, peaks, convergence records, a summary, and SVG
+    /// figures (hysteresis, orbits in 3-D, axial forces, displacements) to --out.
+    Building(building::BuildingArgs),
 }
 
 /// Progress messages on stderr, unless `--quiet`.
@@ -113,6 +123,7 @@ pub fn execute(cli: &Cli) -> CliResult<()> {
         Command::Run(a) => run::run(a, progress),
         Command::CheckTangent(a) => check_tangent::run(a, progress),
         Command::Bench(a) => bench::run(a, progress),
+        Command::Building(a) => building::run(a, progress),
     }
 }
 

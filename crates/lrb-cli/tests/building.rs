@@ -1,0 +1,201 @@
+//! `lrb building` end to end: the sample models on short records write the promised
+//! files; bad inputs give one `error:` line.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn lrb(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lrb"))
+        .args(args)
+        .output()
+        .expect("the lrb binary runs")
+}
+
+fn examples(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../docs/examples")
+        .join(name)
+        .to_string_lossy()
+        .into_owned()
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("lrb-building-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse::<f64>().unwrap()).collect())
+        .collect();
+    for r in &rows {
+        assert_eq!(r.len(), header.len());
+        assert!(r.iter().all(|x| x.is_finite()));
+    }
+    (header, rows)
+}
+
+#[test]
+fn building_3d_writes_histories_peaks_convergence_and_figures() {
+    let out = temp("3d");
+    let o = lrb(&[
+        "building",
+        "--model",
+        &examples("building-3d.toml"),
+        "--record",
+        "FF01",
+        "--scale",
+        "p695",
+        "--duration",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("building: t = "), "progress on stderr: {err}");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("convergence:") && stdout.contains("peaks:"),
+        "{stdout}"
+    );
+    for f in [
+        "history.csv",
+        "displacements.csv",
+        "gravity.csv",
+        "peaks.csv",
+        "convergence.csv",
+        "summary.txt",
+        "hysteresis.svg",
+        "orbit.svg",
+        "axial.svg",
+        "displacement.svg",
+        "bearings/B1.csv",
+        "bearings/B16.csv",
+    ] {
+        let p = out.join(f);
+        assert!(p.is_file(), "missing {f}");
+        assert!(std::fs::metadata(&p).unwrap().len() > 100, "{f} is empty");
+    }
+    let (h, rows) = csv_rows(&out.join("history.csv"));
+    assert_eq!(
+        h,
+        [
+            "time_s",
+            "ag_x_g",
+            "ag_y_g",
+            "base_ux_mm",
+            "base_uy_mm",
+            "roof_ux_mm",
+            "roof_uy_mm",
+            "roof_abs_acc_x_g",
+            "roof_abs_acc_y_g",
+            "base_shear_x_kN",
+            "base_shear_y_kN",
+            "max_drift_ratio_x",
+            "max_drift_ratio_y"
+        ]
+    );
+    assert_eq!(rows.len(), 301);
+    let (bh, brows) = csv_rows(&out.join("bearings/B1.csv"));
+    assert_eq!(
+        bh,
+        [
+            "time_s",
+            "ux_mm",
+            "uy_mm",
+            "w_mm",
+            "Fx_kN",
+            "Fy_kN",
+            "P_kN",
+            "past_critical"
+        ]
+    );
+    assert!(brows[0][6] > 1000.0, "gravity load on B1");
+    let svg = std::fs::read_to_string(out.join("hysteresis.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("base shear vs base displacement"));
+    let peaks = std::fs::read_to_string(out.join("peaks.csv")).unwrap();
+    assert!(peaks.starts_with("quantity,value,unit,time_s,where\n"));
+    assert!(peaks.contains("bearing axial force P min (negative = uplift)"));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn building_2d_runs_one_component() {
+    let out = temp("2d");
+    let o = lrb(&[
+        "-q",
+        "building",
+        "--model",
+        &examples("building-2d.toml"),
+        "--record",
+        "FF07",
+        "--duration",
+        "2",
+        "--solver",
+        "sparse",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.stderr.is_empty(), "quiet");
+    let (h, _) = csv_rows(&out.join("history.csv"));
+    assert_eq!(h.len(), 7);
+    assert!(!out.join("orbit.svg").exists());
+    let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap();
+    assert!(summary.contains("sparse LU") && summary.contains("FF07a_KOBE_NIS000"));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn building_errors_are_one_line() {
+    let out = temp("err");
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["--model", "/nonexistent/model.toml", "--record", "FF01"],
+            "cannot read model file",
+        ),
+        (
+            &["--model", &examples("building-3d.toml"), "--record", "FF99"],
+            "no record `FF99`",
+        ),
+        (
+            &[
+                "--model",
+                &examples("building-3d.toml"),
+                "--record",
+                "FF01",
+                "--scale",
+                "big",
+            ],
+            "--scale `big`",
+        ),
+        (
+            &[
+                "--model",
+                &examples("full-scale-lrb.toml"),
+                "--record",
+                "FF01",
+            ],
+            "model file",
+        ),
+    ];
+    for (args, expect) in cases {
+        let mut all = vec!["building", "--out", out.to_str().unwrap()];
+        all.extend_from_slice(args);
+        let o = lrb(&all);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("building")).collect();
+        assert_eq!(lines.len(), 1, "{err}");
+        assert!(
+            lines[0].starts_with("error: ") && lines[0].contains(expect),
+            "{err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -1,0 +1,482 @@
+//! Result files: CSV time histories (building and one file per bearing), the gravity
+//! state, peak values, per-step convergence records and a text summary. Numbers are
+//! written in their shortest round-trip form. SVG plots are drawn by the CLI.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::analysis::{RATIO_FLOOR, Results};
+use crate::error::SolverError;
+use crate::ground_motion::G_MM_S2;
+
+/// Formats a number losslessly; non-finite values become empty cells.
+pub fn num(x: f64) -> String {
+    if !x.is_finite() {
+        String::new()
+    } else if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// One peak value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Peak {
+    /// What, e.g. `base displacement X`.
+    pub quantity: String,
+    /// Signed value at the peak (largest magnitude; for `P` min/max as named).
+    pub value: f64,
+    /// Unit.
+    pub unit: &'static str,
+    /// Time of the peak (s).
+    pub time: f64,
+    /// Where (bearing label), if it applies.
+    pub location: String,
+}
+
+/// Index and value of the largest `|f(i)|`.
+fn argmax_abs(n: usize, f: impl Fn(usize) -> f64) -> (usize, f64) {
+    (0..n).fold((0, 0.0), |(bi, bv), i| {
+        let v = f(i);
+        if v.abs() > bv.abs() { (i, v) } else { (bi, bv) }
+    })
+}
+
+impl Results {
+    /// Peak values of the time history (the gravity state at t = 0 included).
+    pub fn peaks(&self) -> Vec<Peak> {
+        let n = self.time.len();
+        let dirs: &[(usize, &str)] = if self.dimension == 3 {
+            &[(0, "X"), (1, "Y")]
+        } else {
+            &[(0, "X")]
+        };
+        let mut out = Vec::new();
+        let mut push = |q: String, (i, v): (usize, f64), unit, loc: String| {
+            out.push(Peak {
+                quantity: q,
+                value: v,
+                unit,
+                time: self.time.get(i).copied().unwrap_or(0.0),
+                location: loc,
+            })
+        };
+        for &(d, name) in dirs {
+            push(
+                format!("ground acceleration {name}"),
+                argmax_abs(n, |i| self.ground[i][d] / G_MM_S2),
+                "g",
+                String::new(),
+            );
+        }
+        for &(d, name) in dirs {
+            push(
+                format!("base displacement {name}"),
+                argmax_abs(n, |i| self.base[i][d]),
+                "mm",
+                String::new(),
+            );
+        }
+        if self.dimension == 3 {
+            push(
+                "base displacement resultant".into(),
+                argmax_abs(n, |i| self.base[i][0].hypot(self.base[i][1])),
+                "mm",
+                String::new(),
+            );
+        }
+        for &(d, name) in dirs {
+            push(
+                format!("roof displacement {name}"),
+                argmax_abs(n, |i| self.roof[i][d]),
+                "mm",
+                String::new(),
+            );
+        }
+        for &(d, name) in dirs {
+            push(
+                format!("roof absolute acceleration {name}"),
+                argmax_abs(n, |i| self.roof_acceleration[i][d] / G_MM_S2),
+                "g",
+                String::new(),
+            );
+        }
+        for &(d, name) in dirs {
+            push(
+                format!("storey drift ratio {name}"),
+                argmax_abs(n, |i| self.max_drift_ratio[i][d]),
+                "-",
+                String::new(),
+            );
+        }
+        for &(d, name) in dirs {
+            push(
+                format!("base shear {name}"),
+                argmax_abs(n, |i| self.base_shear[i][d]),
+                "kN",
+                String::new(),
+            );
+            push(
+                format!("base shear coefficient {name}"),
+                argmax_abs(n, |i| self.base_shear[i][d] / self.weight),
+                "W",
+                String::new(),
+            );
+        }
+        // Bearings: largest resultant shear displacement and the axial extremes.
+        let mut best_u = (0usize, 0usize, 0.0f64);
+        let mut max_p = (0usize, 0usize, f64::MIN);
+        let mut min_p = (0usize, 0usize, f64::MAX);
+        let mut past = 0usize;
+        for (bi, b) in self.bearings.iter().enumerate() {
+            for i in 0..n {
+                let u = b.shear[i][0].hypot(b.shear[i][1]);
+                if u > best_u.2 {
+                    best_u = (bi, i, u);
+                }
+                if b.axial[i] > max_p.2 {
+                    max_p = (bi, i, b.axial[i]);
+                }
+                if b.axial[i] < min_p.2 {
+                    min_p = (bi, i, b.axial[i]);
+                }
+                past += usize::from(b.past_critical[i]);
+            }
+        }
+        if !self.bearings.is_empty() {
+            let label = |bi: usize| self.bearings[bi].label.clone();
+            push(
+                "bearing shear displacement (resultant)".into(),
+                (best_u.1, best_u.2),
+                "mm",
+                label(best_u.0),
+            );
+            push(
+                "bearing axial force P max (compression)".into(),
+                (max_p.1, max_p.2),
+                "kN",
+                label(max_p.0),
+            );
+            push(
+                "bearing axial force P min (negative = uplift)".into(),
+                (min_p.1, min_p.2),
+                "kN",
+                label(min_p.0),
+            );
+            push(
+                "bearing steps past the critical point".into(),
+                (0, past as f64),
+                "-",
+                String::new(),
+            );
+        }
+        out
+    }
+}
+
+fn write(dir: &Path, name: &str, text: &str, written: &mut Vec<String>) -> Result<(), SolverError> {
+    let path = dir.join(name);
+    std::fs::write(&path, text)
+        .map_err(|e| SolverError::Io(format!("cannot write `{}`: {e}", path.display())))?;
+    written.push(name.to_string());
+    Ok(())
+}
+
+/// `history.csv`: building response per recorded step.
+pub fn history_csv(r: &Results) -> String {
+    let three = r.dimension == 3;
+    let mut s = String::from("time_s,ag_x_g");
+    if three {
+        s.push_str(",ag_y_g");
+    }
+    s.push_str(",base_ux_mm");
+    if three {
+        s.push_str(",base_uy_mm");
+    }
+    s.push_str(",roof_ux_mm");
+    if three {
+        s.push_str(",roof_uy_mm");
+    }
+    s.push_str(",roof_abs_acc_x_g");
+    if three {
+        s.push_str(",roof_abs_acc_y_g");
+    }
+    s.push_str(",base_shear_x_kN");
+    if three {
+        s.push_str(",base_shear_y_kN");
+    }
+    s.push_str(",max_drift_ratio_x");
+    if three {
+        s.push_str(",max_drift_ratio_y");
+    }
+    s.push('\n');
+    let nh = if three { 2 } else { 1 };
+    for i in 0..r.time.len() {
+        let mut row = vec![num(r.time[i])];
+        let mut add = |v: [f64; 2], f: f64| {
+            for x in v.iter().take(nh) {
+                row.push(num(x * f));
+            }
+        };
+        add(r.ground[i], 1.0 / G_MM_S2);
+        add(r.base[i], 1.0);
+        add(r.roof[i], 1.0);
+        add(r.roof_acceleration[i], 1.0 / G_MM_S2);
+        add(r.base_shear[i], 1.0);
+        add(r.max_drift_ratio[i], 1.0);
+        s.push_str(&row.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+/// `displacements.csv`: every global DOF per recorded step.
+pub fn dofs_csv(r: &Results) -> String {
+    let n = r.ndof();
+    let mut s = format!("time_s,{}\n", r.dof_names.join(","));
+    for (i, t) in r.time.iter().enumerate() {
+        let row: Vec<String> = r.displacement[i * n..(i + 1) * n]
+            .iter()
+            .map(|&x| num(x))
+            .collect();
+        let _ = writeln!(s, "{},{}", num(*t), row.join(","));
+    }
+    s
+}
+
+/// One bearing's history.
+pub fn bearing_csv(r: &Results, bi: usize) -> String {
+    let b = &r.bearings[bi];
+    let three = r.dimension == 3;
+    let mut s = String::from(if three {
+        "time_s,ux_mm,uy_mm,w_mm,Fx_kN,Fy_kN,P_kN,past_critical\n"
+    } else {
+        "time_s,ux_mm,w_mm,Fx_kN,P_kN,past_critical\n"
+    });
+    for i in 0..r.time.len() {
+        let row = if three {
+            vec![
+                num(r.time[i]),
+                num(b.shear[i][0]),
+                num(b.shear[i][1]),
+                num(b.shortening[i]),
+                num(b.force[i][0]),
+                num(b.force[i][1]),
+                num(b.axial[i]),
+                u8::from(b.past_critical[i]).to_string(),
+            ]
+        } else {
+            vec![
+                num(r.time[i]),
+                num(b.shear[i][0]),
+                num(b.shortening[i]),
+                num(b.force[i][0]),
+                num(b.axial[i]),
+                u8::from(b.past_critical[i]).to_string(),
+            ]
+        };
+        s.push_str(&row.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+/// `gravity.csv`: the state after the gravity analysis.
+pub fn gravity_csv(r: &Results) -> String {
+    let mut s = String::from("bearing,location,multiplicity,P_kN,w_mm\n");
+    for (i, b) in r.bearings.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{},\"{}\",{},{},{}",
+            b.label,
+            b.location,
+            num(b.multiplicity),
+            num(r.gravity.axial[i]),
+            num(r.gravity.shortening[i])
+        );
+    }
+    s
+}
+
+/// `peaks.csv`.
+pub fn peaks_csv(r: &Results) -> String {
+    let mut s = String::from("quantity,value,unit,time_s,where\n");
+    for p in r.peaks() {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{}",
+            p.quantity,
+            num(p.value),
+            p.unit,
+            num(p.time),
+            p.location
+        );
+    }
+    s
+}
+
+/// `convergence.csv`: per accepted step, iterations and the scaled residual sequence.
+pub fn convergence_csv(r: &Results) -> String {
+    let mut s = String::from("time_s,dt_s,cuts,iterations,max_ratio,residuals\n");
+    for st in &r.steps {
+        let ratio = st.ratios().into_iter().fold(f64::NAN, f64::max);
+        let res: Vec<String> = st.residuals.iter().map(|&x| format!("{x:.3e}")).collect();
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{}",
+            num(st.time),
+            num(st.dt),
+            st.cuts,
+            st.iterations,
+            if st.iterations >= 2 {
+                num(ratio)
+            } else {
+                String::new()
+            },
+            res.join(" ")
+        );
+    }
+    s
+}
+
+/// Human-readable summary.
+pub fn summary_text(r: &Results) -> String {
+    let mut s = String::new();
+    let i = &r.info;
+    let c = r.convergence();
+    let _ = writeln!(
+        s,
+        "model: {} ({}-D, {} DOFs, {} storeys, {} bearing elements = {} bearings, {} solver)",
+        r.model,
+        r.dimension,
+        i.ndof,
+        i.storeys,
+        i.bearings.0,
+        num(i.bearings.1),
+        if r.sparse { "sparse LU" } else { "dense LU" }
+    );
+    let periods: Vec<String> = i
+        .fixed_base_periods
+        .iter()
+        .take(6)
+        .map(|t| format!("{t:.3}"))
+        .collect();
+    let _ = writeln!(
+        s,
+        "fixed-base periods (s): {}",
+        if periods.is_empty() {
+            "rigid superstructure".into()
+        } else {
+            periods.join(", ")
+        }
+    );
+    let _ = writeln!(
+        s,
+        "isolation: T_d = 2*pi*sqrt(M/sum Kd) = {:.2} s, sum Qd / W = {:.3}; damping a0 = {:.4e} 1/s, a1 = {:.4e} s",
+        i.isolation.0, i.isolation.1, i.damping.0, i.damping.1
+    );
+    let _ = writeln!(
+        s,
+        "record: {} x {} (dt = {} s, {:.2} s analysed)",
+        r.records.join(" (X) + ") + if r.records.len() > 1 { " (Y)" } else { "" },
+        r.scale,
+        r.dt,
+        r.time.last().copied().unwrap_or(0.0)
+    );
+    let g = &r.gravity;
+    let (pmin, pmax) = g
+        .axial
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &p| (a.min(p), b.max(p)));
+    let _ = writeln!(
+        s,
+        "gravity: W = {:.1} kN, sum P = {:.6} kN (relative difference {:.2e}), P = {:.1} .. {:.1} kN per bearing, {} load steps",
+        g.weight,
+        g.sum_axial,
+        (g.sum_axial - g.weight) / g.weight,
+        pmin,
+        pmax,
+        g.steps.len()
+    );
+    let _ = writeln!(s, "peaks:");
+    for p in r.peaks() {
+        let _ = writeln!(
+            s,
+            "  {:<45} {:>12} {:<3} at t = {:>7.3} s {}",
+            p.quantity,
+            format!("{:.4}", p.value),
+            p.unit,
+            p.time,
+            p.location
+        );
+    }
+    let hist: Vec<String> = c
+        .histogram
+        .iter()
+        .map(|(k, v)| format!("{k}: {v}"))
+        .collect();
+    let _ = writeln!(
+        s,
+        "convergence: {} steps ({} after step cuts), iterations per step: mean {:.2}, max {}; histogram {{{}}}",
+        c.steps,
+        c.cut_steps,
+        c.mean_iterations,
+        c.max_iterations,
+        hist.join(", ")
+    );
+    match c.max_ratio {
+        Some((m, t)) => {
+            let _ = writeln!(
+                s,
+                "  max r_(k+1)/r_k^2 over steps with >= 2 iterations = {m:.3e} (at t = {t:.3} s; pairs with r_(k+1) > {RATIO_FLOOR:e})"
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "  no step needed two iterations above the round-off floor"
+            );
+        }
+    }
+    let t = &r.timing;
+    let _ = writeln!(
+        s,
+        "timing: wall {:.3} s (gravity {:.3} s, time history {:.3} s); {} bearing state determinations, {:.3} s = {:.2} us each; linear solves {:.3} s",
+        t.wall,
+        t.gravity,
+        t.earthquake,
+        t.state_determinations,
+        t.state_determination_time,
+        1e6 * t.state_determination_time / (t.state_determinations.max(1) as f64),
+        t.linear_solve_time
+    );
+    s
+}
+
+/// Writes every CSV and the summary into `dir` (created if missing); returns the file
+/// names written, relative to `dir`.
+pub fn write_all(r: &Results, dir: &Path) -> Result<Vec<String>, SolverError> {
+    let io = |e: std::io::Error, p: &Path| {
+        SolverError::Io(format!("cannot create directory `{}`: {e}", p.display()))
+    };
+    std::fs::create_dir_all(dir).map_err(|e| io(e, dir))?;
+    let bdir = dir.join("bearings");
+    std::fs::create_dir_all(&bdir).map_err(|e| io(e, &bdir))?;
+    let mut written = Vec::new();
+    write(dir, "history.csv", &history_csv(r), &mut written)?;
+    write(dir, "displacements.csv", &dofs_csv(r), &mut written)?;
+    write(dir, "gravity.csv", &gravity_csv(r), &mut written)?;
+    write(dir, "peaks.csv", &peaks_csv(r), &mut written)?;
+    write(dir, "convergence.csv", &convergence_csv(r), &mut written)?;
+    write(dir, "summary.txt", &summary_text(r), &mut written)?;
+    for (bi, b) in r.bearings.iter().enumerate() {
+        write(
+            dir,
+            &format!("bearings/{}.csv", b.label),
+            &bearing_csv(r, bi),
+            &mut written,
+        )?;
+    }
+    Ok(written)
+}

@@ -1,0 +1,453 @@
+//! Parameter handles: from TOML text, JSON text, a built-in preset or a flat array of
+//! doubles (for UMAT/UEL-style `PROPS` hosts). All go through the core validation
+//! (`BearingParams::new`), which names every violated limit.
+
+use std::ffi::c_char;
+use std::sync::Arc;
+
+use lead_rubber::BearingParams;
+use lead_rubber::params::{
+    BearingSpec, GeometrySpec, LeadSpec, RubberSpec, SectionSpec, ShapeFactor,
+};
+
+use crate::ptr::{self, Out};
+use crate::status::{
+    Error, LRB_ERR_BAD_LENGTH, LRB_ERR_INVALID_PARAMS, guard, guard_value, lrb_status,
+};
+
+/// Immutable, validated bearing parameters (opaque). Shareable: any number of elements
+/// and threads may use one `lrb_params` at the same time. Elements keep their own
+/// reference, so it may be freed while elements made from it are still alive.
+pub struct lrb_params {
+    pub(crate) params: Arc<BearingParams>,
+}
+
+/// Number of doubles of the flat parameter array with a lead core (`lrb_params_from_values`).
+pub const LRB_PARAM_VALUES_LEN: usize = 18;
+/// Number of doubles of the flat parameter array without a lead core (elastomeric bearing).
+pub const LRB_PARAM_VALUES_LEN_NO_LEAD: usize = 12;
+/// Flat parameter value 6 (shape factor) = -1: the rule `S = (Do - Di)/(4 tr)` (hole free
+/// to bulge).
+// Written as a subtraction so that the header's macro is parenthesised.
+pub const LRB_SHAPE_FACTOR_HOLE_FREE: f64 = 0.0 - 1.0;
+/// Flat parameter value 6 (shape factor) = -2: the rule `S = (Do^2 - Di^2)/(4 Do tr)`
+/// (lead-filled hole).
+pub const LRB_SHAPE_FACTOR_LEAD_FILLED: f64 = 0.0 - 2.0;
+
+/// The flat parameter order: the TOML field each index maps to (units kN, mm).
+pub(crate) const VALUE_FIELDS: [&str; LRB_PARAM_VALUES_LEN] = [
+    "geometry.outer_diameter",
+    "geometry.inner_diameter",
+    "geometry.rubber_layer_thickness",
+    "geometry.rubber_layers",
+    "geometry.shim_thickness",
+    "rubber.shear_modulus",
+    "rubber.shape_factor",
+    "rubber.bulk_modulus",
+    "rubber.shear_softening",
+    "rubber.cavitation_stress",
+    "rubber.tension_post_yield_ratio",
+    "section.springs",
+    "lead.stiffness",
+    "lead.alpha",
+    "lead.yield_displacement",
+    "lead.exponent",
+    "lead.beta",
+    "lead.gamma",
+];
+
+fn label(i: usize) -> String {
+    format!("values[{i}] ({})", VALUE_FIELDS[i])
+}
+
+fn integer(v: &[f64], i: usize) -> Result<i64, Error> {
+    let x = v[i];
+    if x.fract() != 0.0 || x.abs() > 9.0e15 {
+        return Err(Error::new(
+            LRB_ERR_INVALID_PARAMS,
+            format!("{} = {x}: must be an integer", label(i)),
+        ));
+    }
+    Ok(x as i64)
+}
+
+/// Builds the parameter spec from the flat array (documented in `docs/ffi.md` and at
+/// `lrb_params_from_values`), then validates it through `BearingParams::new`.
+fn length_error(len: usize) -> Error {
+    Error::new(
+        LRB_ERR_BAD_LENGTH,
+        format!(
+            "argument `values` has length {len}, expected {LRB_PARAM_VALUES_LEN} (with lead core) \
+             or {LRB_PARAM_VALUES_LEN_NO_LEAD} (without)"
+        ),
+    )
+}
+
+pub(crate) fn from_values(v: &[f64]) -> Result<BearingParams, Error> {
+    if v.len() != LRB_PARAM_VALUES_LEN && v.len() != LRB_PARAM_VALUES_LEN_NO_LEAD {
+        return Err(length_error(v.len()));
+    }
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        return Err(Error::non_finite(&label(i), v[i]));
+    }
+    let shape_factor = match v[6] {
+        x if x > 0.0 => ShapeFactor::Value(x),
+        LRB_SHAPE_FACTOR_HOLE_FREE => ShapeFactor::HoleFree,
+        LRB_SHAPE_FACTOR_LEAD_FILLED => ShapeFactor::LeadFilled,
+        x => {
+            return Err(Error::new(
+                LRB_ERR_INVALID_PARAMS,
+                format!(
+                    "{} = {x}: must be > 0 (a value), -1 (hole-free rule) or -2 (lead-filled rule)",
+                    label(6)
+                ),
+            ));
+        }
+    };
+    let optional = |x: f64| if x == 0.0 { None } else { Some(x) };
+    let lead = if v.len() == LRB_PARAM_VALUES_LEN && v[12] != 0.0 {
+        Some(LeadSpec {
+            stiffness: v[12],
+            alpha: v[13],
+            yield_displacement: v[14],
+            exponent: v[15],
+            beta: v[16],
+            gamma: v[17],
+        })
+    } else {
+        None
+    };
+    let spec = BearingSpec {
+        name: None,
+        units: "kN-mm-s".to_string(),
+        geometry: GeometrySpec {
+            outer_diameter: v[0],
+            inner_diameter: v[1],
+            rubber_layer_thickness: v[2],
+            rubber_layers: integer(v, 3)?,
+            shim_thickness: v[4],
+        },
+        rubber: RubberSpec {
+            shear_modulus: v[5],
+            shape_factor,
+            bulk_modulus: optional(v[7]),
+            shear_softening: v[8],
+            cavitation_stress: optional(v[9]),
+            tension_post_yield_ratio: v[10],
+        },
+        section: SectionSpec {
+            springs: integer(v, 11)?,
+        },
+        lead,
+    };
+    BearingParams::new(spec).map_err(|e| {
+        let mut err = Error::params(&e);
+        if let lead_rubber::ParamError::Invalid(list) = &e {
+            // Name the array index next to the field.
+            let parts: Vec<String> = list
+                .iter()
+                .map(|x| match VALUE_FIELDS.iter().position(|f| *f == x.field) {
+                    Some(i) => format!("{} = {}: {}", label(i), x.value, x.limit),
+                    None => x.to_string(),
+                })
+                .collect();
+            err.msg = format!("invalid parameters: {}", parts.join("; "));
+        }
+        err
+    })
+}
+
+/// The flat array of a parameter set (inverse of [`from_values`]).
+pub(crate) fn to_values(p: &BearingParams) -> [f64; LRB_PARAM_VALUES_LEN] {
+    let s = p.spec();
+    let (g, r) = (&s.geometry, &s.rubber);
+    let sf = match r.shape_factor {
+        ShapeFactor::HoleFree => LRB_SHAPE_FACTOR_HOLE_FREE,
+        ShapeFactor::LeadFilled => LRB_SHAPE_FACTOR_LEAD_FILLED,
+        ShapeFactor::Value(x) => x,
+    };
+    let l = s.lead.as_ref();
+    [
+        g.outer_diameter,
+        g.inner_diameter,
+        g.rubber_layer_thickness,
+        g.rubber_layers as f64,
+        g.shim_thickness,
+        r.shear_modulus,
+        sf,
+        r.bulk_modulus.unwrap_or(0.0),
+        r.shear_softening,
+        r.cavitation_stress.unwrap_or(0.0),
+        r.tension_post_yield_ratio,
+        s.section.springs as f64,
+        l.map_or(0.0, |l| l.stiffness),
+        l.map_or(0.0, |l| l.alpha),
+        l.map_or(0.0, |l| l.yield_displacement),
+        l.map_or(0.0, |l| l.exponent),
+        l.map_or(0.0, |l| l.beta),
+        l.map_or(0.0, |l| l.gamma),
+    ]
+}
+
+fn hand_out(out: Out<*mut lrb_params>, p: BearingParams) {
+    out.write(Box::into_raw(Box::new(lrb_params {
+        params: Arc::new(p),
+    })));
+}
+
+/// Parses and validates TOML parameter text (the schema of the core's `BearingSpec`, see
+/// docs/ffi.md; units kN, mm, moduli in kN/mm^2). Unknown fields are rejected. `text`
+/// need not be NUL-terminated; `len` is its length in bytes. On success
+/// `*out` receives a new handle, to be freed with `lrb_params_free`.
+/// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_PARSE` (syntax, unknown field, not UTF-8),
+/// `LRB_ERR_INVALID_PARAMS` (every violated limit listed in the message).
+///
+/// # Safety
+/// `text` must be valid for reading `len` bytes; `out` must be valid for writing one pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_params_from_toml(
+    text: *const c_char,
+    len: usize,
+    out: *mut *mut lrb_params,
+) -> lrb_status {
+    guard("lrb_params_from_toml", || {
+        // SAFETY: caller contract of this function.
+        let out = unsafe { Out::new(out, "out") }?;
+        // SAFETY: caller contract of this function.
+        let text = unsafe { ptr::text(text, len, "text") }?;
+        let p = BearingParams::from_toml_str(text).map_err(|e| Error::params(&e))?;
+        hand_out(out, p);
+        Ok(())
+    })
+}
+
+/// Parses and validates JSON parameter text (same schema as TOML). As
+/// `lrb_params_from_toml`.
+///
+/// # Safety
+/// `text` must be valid for reading `len` bytes; `out` must be valid for writing one pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_params_from_json(
+    text: *const c_char,
+    len: usize,
+    out: *mut *mut lrb_params,
+) -> lrb_status {
+    guard("lrb_params_from_json", || {
+        // SAFETY: caller contract of this function.
+        let out = unsafe { Out::new(out, "out") }?;
+        // SAFETY: caller contract of this function.
+        let text = unsafe { ptr::text(text, len, "text") }?;
+        let p = BearingParams::from_json_str(text).map_err(|e| Error::params(&e))?;
+        hand_out(out, p);
+        Ok(())
+    })
+}
+
+/// A built-in parameter set by NUL-terminated name: `"thesis-lrb"` (Lalwani 2017 Table
+/// 4-1 lead-rubber bearing) or `"thesis-elastomeric"` (Table 3-1 elastomeric bearing).
+/// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_UNKNOWN_NAME`.
+///
+/// # Safety
+/// `name` must be a NUL-terminated string; `out` must be valid for writing one pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_params_preset(
+    name: *const c_char,
+    out: *mut *mut lrb_params,
+) -> lrb_status {
+    guard("lrb_params_preset", || {
+        // SAFETY: caller contract of this function.
+        let out = unsafe { Out::new(out, "out") }?;
+        // SAFETY: caller contract of this function.
+        let name = unsafe { ptr::c_str(name, "name") }?;
+        let p = BearingParams::preset(name).map_err(|e| Error::params(&e))?;
+        hand_out(out, p);
+        Ok(())
+    })
+}
+
+/// Parameters from a flat array of `len` doubles, for hosts that pass material
+/// properties as numbers (Abaqus `PROPS`, OpenSees `-params`). `len` is
+/// `LRB_PARAM_VALUES_LEN` (18, with lead core) or `LRB_PARAM_VALUES_LEN_NO_LEAD` (12).
+/// Units kN, mm. Order (field of the TOML schema):
+///  0 geometry.outer_diameter Do (mm)
+///  1 geometry.inner_diameter Di (mm; lead core or hole, 0 = solid)
+///  2 geometry.rubber_layer_thickness tr (mm)
+///  3 geometry.rubber_layers N (an integer)
+///  4 geometry.shim_thickness ts (mm)
+///  5 rubber.shear_modulus G0 (kN/mm^2; 1 MPa = 1e-3)
+///  6 rubber.shape_factor S: > 0 a value, `LRB_SHAPE_FACTOR_HOLE_FREE` (-1) or
+///    `LRB_SHAPE_FACTOR_LEAD_FILLED` (-2) for the rules
+///  7 rubber.bulk_modulus K (kN/mm^2; 0 = incompressible)
+///  8 rubber.shear_softening c (thesis 0.25)
+///  9 rubber.cavitation_stress sigma_y (kN/mm^2; 0 = 3 G0)
+/// 10 rubber.tension_post_yield_ratio a_t (thesis 0)
+/// 11 section.springs n (an even integer, thesis 20)
+/// 12 lead.stiffness k (kN/mm; 0 = no lead core, entries 13 to 17 then ignored)
+/// 13 lead.alpha (post/pre-yield ratio)
+/// 14 lead.yield_displacement uy (mm)
+/// 15 lead.exponent n (thesis 2)
+/// 16 lead.beta (thesis 0.1)
+/// 17 lead.gamma (thesis 0.9)
+/// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_BAD_LENGTH`, `LRB_ERR_NON_FINITE` (names the
+/// index), `LRB_ERR_INVALID_PARAMS` (names index and field of every violation).
+///
+/// # Safety
+/// `values` must be valid for reading `len` doubles; `out` must be valid for writing one
+/// pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_params_from_values(
+    values: *const f64,
+    len: usize,
+    out: *mut *mut lrb_params,
+) -> lrb_status {
+    guard("lrb_params_from_values", || {
+        // SAFETY: caller contract of this function.
+        let out = unsafe { Out::new(out, "out") }?;
+        let p = match len {
+            LRB_PARAM_VALUES_LEN => {
+                // SAFETY: caller contract of this function.
+                from_values(&unsafe {
+                    ptr::read_array::<LRB_PARAM_VALUES_LEN>(values, len, "values")
+                }?)?
+            }
+            LRB_PARAM_VALUES_LEN_NO_LEAD => {
+                // SAFETY: caller contract of this function.
+                from_values(&unsafe {
+                    ptr::read_array::<LRB_PARAM_VALUES_LEN_NO_LEAD>(values, len, "values")
+                }?)?
+            }
+            _ if values.is_null() => return Err(Error::null("values")),
+            _ => return Err(length_error(len)),
+        };
+        hand_out(out, p);
+        Ok(())
+    })
+}
+
+/// Writes the flat array of `p` (the order of `lrb_params_from_values`) into `values`,
+/// which must have exactly `LRB_PARAM_VALUES_LEN` (18) entries; without a lead core,
+/// entries 12 to 17 are 0. Round-trips bit-exactly through `lrb_params_from_values`.
+///
+/// # Safety
+/// `p` must be a live parameter handle; `values` must be valid for writing `len` doubles.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_params_to_values(
+    p: *const lrb_params,
+    values: *mut f64,
+    len: usize,
+) -> lrb_status {
+    guard("lrb_params_to_values", || {
+        // SAFETY: caller contract of this function.
+        let p = unsafe { ptr::handle(p, "p") }?;
+        // SAFETY: caller contract of this function.
+        let out = unsafe { Out::<[f64; LRB_PARAM_VALUES_LEN]>::array(values, len, "values") }?;
+        out.write(to_values(&p.params));
+        Ok(())
+    })
+}
+
+/// Derived quantities of a parameter set (units kN, mm, rad).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct lrb_bearing_info {
+    /// Column height `H = N tr + (N - 1) ts` (mm).
+    pub height: f64,
+    /// Total rubber thickness `Tr = N tr` (mm).
+    pub rubber_thickness: f64,
+    /// Bonded area `Ab` (mm^2).
+    pub bonded_area: f64,
+    /// Rubber shear stiffness at zero displacement `G0 Ab / Tr` (kN/mm).
+    pub shear_stiffness: f64,
+    /// Elastic rotational stiffness `k_theta = pi^2 Eb I / Tr` (kN mm/rad).
+    pub rotational_stiffness: f64,
+    /// Two-spring critical load at zero displacement (kN).
+    pub critical_load: f64,
+    /// Characteristic strength of the lead core `(1 - alpha) k uy` (kN; 0 without lead).
+    pub characteristic_strength: f64,
+}
+
+/// Fills `*info` with the derived quantities of `p`.
+///
+/// # Safety
+/// `p` must be a live parameter handle; `info` must be valid for writing one
+/// `lrb_bearing_info`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_params_info(
+    p: *const lrb_params,
+    info: *mut lrb_bearing_info,
+) -> lrb_status {
+    guard("lrb_params_info", || {
+        // SAFETY: caller contract of this function.
+        let p = unsafe { ptr::handle(p, "p") }?;
+        // SAFETY: caller contract of this function.
+        let out = unsafe { Out::new(info, "info") }?;
+        let d = p.params.derived();
+        out.write(lrb_bearing_info {
+            height: d.height,
+            rubber_thickness: d.rubber_thickness,
+            bonded_area: d.bonded_area,
+            shear_stiffness: d.shear_stiffness,
+            rotational_stiffness: d.rotational_stiffness,
+            critical_load: d.critical_load,
+            characteristic_strength: p.params.lead().map_or(0.0, |l| l.characteristic_strength()),
+        });
+        Ok(())
+    })
+}
+
+/// Frees a parameter handle. NULL is a no-op. Elements made from it stay valid (they
+/// hold their own reference). Free each handle exactly once.
+///
+/// # Safety
+/// `p` must be NULL or a handle from `lrb_params_from_*`/`lrb_params_preset` that was
+/// not freed yet.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_params_free(p: *mut lrb_params) {
+    guard_value("lrb_params_free", (), || {
+        if !p.is_null() {
+            // SAFETY: `p` came from `Box::into_raw` in `hand_out` and is freed once
+            // (caller contract).
+            drop(unsafe { Box::from_raw(p) });
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flat_values_round_trip_the_presets() {
+        for name in lead_rubber::params::PRESETS {
+            let p = BearingParams::preset(name).unwrap();
+            let v = to_values(&p);
+            let q = from_values(&v).unwrap();
+            assert_eq!(q.derived(), p.derived(), "{name}");
+            assert_eq!(to_values(&q), v);
+            if p.lead().is_none() {
+                let q = from_values(&v[..LRB_PARAM_VALUES_LEN_NO_LEAD]).unwrap();
+                assert_eq!(q.derived(), p.derived());
+            }
+        }
+    }
+
+    #[test]
+    fn flat_values_errors_name_the_index() {
+        let mut v = to_values(&BearingParams::preset("thesis-lrb").unwrap());
+        v[13] = 1.5;
+        let e = from_values(&v).unwrap_err();
+        assert_eq!(e.code, LRB_ERR_INVALID_PARAMS);
+        assert!(e.msg.contains("values[13] (lead.alpha)"), "{}", e.msg);
+        v[13] = f64::NAN;
+        let e = from_values(&v).unwrap_err();
+        assert_eq!(e.code, crate::status::LRB_ERR_NON_FINITE);
+        assert!(e.msg.contains("values[13]"), "{}", e.msg);
+        v[13] = 0.01;
+        v[3] = 20.5;
+        assert!(from_values(&v).unwrap_err().msg.contains("values[3]"));
+        v[3] = 20.0;
+        v[6] = 0.0;
+        assert!(from_values(&v).unwrap_err().msg.contains("values[6]"));
+        assert_eq!(from_values(&v[..5]).unwrap_err().code, LRB_ERR_BAD_LENGTH);
+    }
+}

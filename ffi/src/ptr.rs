@@ -1,0 +1,235 @@
+//! The raw-pointer edge of the ABI: every read from and write to host memory goes through
+//! these few helpers.
+//!
+//! Design: inputs are *copied* out of host memory as soon as they are validated (a few
+//! doubles), and outputs are *written* through [`Out`] only after the whole computation
+//! succeeded. No Rust reference to host memory outlives a helper call (except the
+//! handles and the parameter text, which the caller owns for the duration of the call),
+//! so host buffers that alias each other cannot cause undefined behaviour in Rust; the
+//! one aliasing the API forbids (`state0`/`state1`) is checked explicitly.
+
+use std::ffi::{CStr, c_char};
+
+use crate::status::{Error, LRB_ERR_PARSE};
+
+/// A validated output pointer (non-NULL, aligned). Consumed by [`Out::write`], so every
+/// output is written at most once, at the end of a successful call.
+pub(crate) struct Out<T> {
+    ptr: *mut T,
+}
+
+impl<T> Out<T> {
+    /// Validates an output pointer.
+    ///
+    /// # Safety
+    /// If `p` is not NULL it must be valid for writing one `T` until this `Out` is
+    /// dropped or written (the C caller's contract for the argument).
+    #[inline(always)]
+    pub unsafe fn new(p: *mut T, arg: &str) -> Result<Self, Error> {
+        if p.is_null() {
+            return Err(Error::null(arg));
+        }
+        if !p.is_aligned() {
+            return Err(Error::invalid(arg, "is not suitably aligned"));
+        }
+        Ok(Out { ptr: p })
+    }
+
+    /// Writes the output.
+    #[inline(always)]
+    pub fn write(self, v: T) {
+        // SAFETY: non-NULL and aligned (checked in `new`), valid for writes (the
+        // constructor's contract). A raw write: no reference to host memory is made.
+        unsafe { self.ptr.write(v) }
+    }
+
+    /// Address range `[start, end)` of the output.
+    #[inline(always)]
+    pub fn range(&self) -> (usize, usize) {
+        let start = self.ptr as usize;
+        (start, start + std::mem::size_of::<T>())
+    }
+}
+
+impl<const N: usize> Out<[f64; N]> {
+    /// An output array of exactly `N` doubles given as pointer and length.
+    ///
+    /// # Safety
+    /// If `p` is not NULL it must be valid for writing `len` doubles.
+    #[inline(always)]
+    pub unsafe fn array(p: *mut f64, len: usize, arg: &str) -> Result<Self, Error> {
+        if p.is_null() {
+            return Err(Error::null(arg));
+        }
+        if len != N {
+            return Err(Error::length(arg, len, N));
+        }
+        // SAFETY: `len == N`, so `p` is valid for one `[f64; N]` (caller contract).
+        unsafe { Out::new(p.cast::<[f64; N]>(), arg) }
+    }
+
+    /// An output array of `N` doubles at a pointer whose length is fixed by the API.
+    ///
+    /// # Safety
+    /// If `p` is not NULL it must be valid for writing `N` doubles.
+    #[inline(always)]
+    pub unsafe fn fixed(p: *mut f64, arg: &str) -> Result<Self, Error> {
+        // SAFETY: forwarded contract.
+        unsafe { Out::new(p.cast::<[f64; N]>(), arg) }
+    }
+}
+
+/// Writes the first `n` of `values` to a host buffer of `len >= n` doubles.
+///
+/// # Safety
+/// If `p` is not NULL it must be valid for writing `len` doubles.
+pub(crate) unsafe fn write_prefix(
+    p: *mut f64,
+    len: usize,
+    values: &[f64],
+    arg: &str,
+) -> Result<(), Error> {
+    if p.is_null() {
+        return Err(Error::null(arg));
+    }
+    if len < values.len() {
+        return Err(Error::new(
+            crate::status::LRB_ERR_BAD_LENGTH,
+            format!(
+                "argument `{arg}` has length {len}, this response needs {}",
+                values.len()
+            ),
+        ));
+    }
+    if !p.is_aligned() {
+        return Err(Error::invalid(arg, "is not suitably aligned"));
+    }
+    // SAFETY: `p` is non-NULL, aligned and valid for `len >= values.len()` writes
+    // (caller contract); `values` is Rust memory, so the ranges do not overlap.
+    unsafe { std::ptr::copy_nonoverlapping(values.as_ptr(), p, values.len()) };
+    Ok(())
+}
+
+/// Copies one `T` out of host memory.
+///
+/// # Safety
+/// If `p` is not NULL it must be valid for reading one `T`.
+#[inline(always)]
+pub(crate) unsafe fn read<T: Copy>(p: *const T, arg: &str) -> Result<T, Error> {
+    if p.is_null() {
+        return Err(Error::null(arg));
+    }
+    if !p.is_aligned() {
+        return Err(Error::invalid(arg, "is not suitably aligned"));
+    }
+    // SAFETY: non-NULL, aligned, valid for reads (caller contract); `T: Copy`.
+    Ok(unsafe { p.read() })
+}
+
+/// Copies exactly `N` doubles given as pointer and length out of host memory.
+///
+/// # Safety
+/// If `p` is not NULL it must be valid for reading `len` doubles.
+#[inline(always)]
+pub(crate) unsafe fn read_array<const N: usize>(
+    p: *const f64,
+    len: usize,
+    arg: &str,
+) -> Result<[f64; N], Error> {
+    if p.is_null() {
+        return Err(Error::null(arg));
+    }
+    if len != N {
+        return Err(Error::length(arg, len, N));
+    }
+    // SAFETY: `len == N`, so `p` is valid for one `[f64; N]` (caller contract).
+    unsafe { read(p.cast::<[f64; N]>(), arg) }
+}
+
+/// Copies `N` doubles at a pointer whose length is fixed by the API.
+///
+/// # Safety
+/// If `p` is not NULL it must be valid for reading `N` doubles.
+#[inline(always)]
+pub(crate) unsafe fn read_fixed<const N: usize>(
+    p: *const f64,
+    arg: &str,
+) -> Result<[f64; N], Error> {
+    // SAFETY: forwarded contract.
+    unsafe { read(p.cast::<[f64; N]>(), arg) }
+}
+
+/// Borrows a handle.
+///
+/// # Safety
+/// If `p` is not NULL it must point to a live object made by this library, not mutated
+/// by another thread during the call.
+#[inline(always)]
+pub(crate) unsafe fn handle<'a, T>(p: *const T, arg: &str) -> Result<&'a T, Error> {
+    // SAFETY: forwarded contract; `as_ref` checks NULL.
+    unsafe { p.as_ref() }.ok_or_else(|| Error::null(arg))
+}
+
+/// Borrows a handle mutably.
+///
+/// # Safety
+/// If `p` is not NULL it must point to a live object made by this library, used by no
+/// other thread during the call.
+#[inline(always)]
+pub(crate) unsafe fn handle_mut<'a, T>(p: *mut T, arg: &str) -> Result<&'a mut T, Error> {
+    // SAFETY: forwarded contract; `as_mut` checks NULL.
+    unsafe { p.as_mut() }.ok_or_else(|| Error::null(arg))
+}
+
+/// Borrows `len` bytes of UTF-8 text (no NUL needed).
+///
+/// # Safety
+/// If `p` is not NULL it must be valid for reading `len` bytes, unchanged during the call.
+pub(crate) unsafe fn text<'a>(p: *const c_char, len: usize, arg: &str) -> Result<&'a str, Error> {
+    if p.is_null() {
+        return Err(Error::null(arg));
+    }
+    if len > isize::MAX as usize {
+        return Err(Error::length(arg, len, isize::MAX as usize));
+    }
+    // SAFETY: non-NULL, `len` readable bytes (caller contract), `len <= isize::MAX`;
+    // `u8` has alignment 1.
+    let bytes = unsafe { std::slice::from_raw_parts(p.cast::<u8>(), len) };
+    std::str::from_utf8(bytes).map_err(|e| {
+        Error::new(
+            LRB_ERR_PARSE,
+            format!("argument `{arg}` is not valid UTF-8: {e}"),
+        )
+    })
+}
+
+/// Borrows a NUL-terminated UTF-8 string.
+///
+/// # Safety
+/// If `p` is not NULL it must point to a NUL-terminated string, unchanged during the call.
+pub(crate) unsafe fn c_str<'a>(p: *const c_char, arg: &str) -> Result<&'a str, Error> {
+    if p.is_null() {
+        return Err(Error::null(arg));
+    }
+    // SAFETY: non-NULL and NUL-terminated (caller contract).
+    let s = unsafe { CStr::from_ptr(p) };
+    s.to_str().map_err(|e| {
+        Error::new(
+            LRB_ERR_PARSE,
+            format!("argument `{arg}` is not valid UTF-8: {e}"),
+        )
+    })
+}
+
+/// Whether `[a, a + na)` and `[b, b + nb)` (byte addresses) intersect.
+#[inline(always)]
+pub(crate) fn ranges_overlap(a: (usize, usize), b: (usize, usize)) -> bool {
+    a.0 < b.1 && b.0 < a.1
+}
+
+/// Address range of `n` doubles at `p`.
+#[inline(always)]
+pub(crate) fn f64_range(p: *const f64, n: usize) -> (usize, usize) {
+    let start = p as usize;
+    (start, start.saturating_add(n.saturating_mul(8)))
+}

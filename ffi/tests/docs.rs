@@ -1,0 +1,74 @@
+//! `docs/ffi.md` must agree with the library: its status-code table and its state-layout
+//! table are checked against what the library reports (doc comments and tables drift;
+//! MGIS documents `update` as `s1 = s0`).
+
+use std::ffi::{CStr, c_char};
+use std::path::PathBuf;
+
+fn doc() -> String {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../docs/ffi.md");
+    std::fs::read_to_string(p).expect("docs/ffi.md")
+}
+
+/// Rows of the table between `<!-- tag -->` and `<!-- /tag -->`, header rows dropped.
+fn rows(doc: &str, tag: &str) -> Vec<Vec<String>> {
+    let start = doc.find(&format!("<!-- {tag} -->")).expect("table start");
+    let end = doc.find(&format!("<!-- /{tag} -->")).expect("table end");
+    doc[start..end]
+        .lines()
+        .filter(|l| l.starts_with('|'))
+        .skip(2)
+        .map(|l| {
+            l.trim_matches('|')
+                .split('|')
+                .map(|c| c.trim().trim_matches('`').to_string())
+                .collect()
+        })
+        .collect()
+}
+
+fn c_str(p: *const c_char) -> String {
+    // SAFETY: the library returns static NUL-terminated strings.
+    unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_string()
+}
+
+#[test]
+fn status_table_matches_the_library() {
+    let table = rows(&doc(), "status-table");
+    let known: Vec<i32> = (-10..1000)
+        .filter(|&c| c_str(lrb::lrb_status_name(c)) != "LRB_UNKNOWN_STATUS")
+        .collect();
+    assert_eq!(
+        table.len(),
+        known.len(),
+        "every status code is documented once"
+    );
+    for row in &table {
+        let code: i32 = row[1].parse().unwrap();
+        assert_eq!(c_str(lrb::lrb_status_name(code)), row[0], "{row:?}");
+        assert_eq!(
+            row[3] == "**yes**",
+            lrb::lrb_status_is_recoverable(code),
+            "recoverable column of {}",
+            row[0]
+        );
+    }
+}
+
+#[test]
+fn state_table_matches_the_library() {
+    let table = rows(&doc(), "state-table");
+    assert_eq!(table.len(), lrb::lrb_state_len());
+    assert!(doc().contains(&format!("`LRB_STATE_LEN` = {}", lrb::LRB_STATE_LEN)));
+    for (i, row) in table.iter().enumerate() {
+        let (mut name, mut unit, mut descr, mut offset) =
+            (std::ptr::null(), std::ptr::null(), std::ptr::null(), 0usize);
+        // SAFETY: valid out-pointers.
+        let rc =
+            unsafe { lrb::lrb_state_variable(i, &mut name, &mut unit, &mut descr, &mut offset) };
+        assert_eq!(rc, lrb::LRB_OK);
+        assert_eq!(row[0].parse::<usize>().unwrap(), offset);
+        assert_eq!(row[1], c_str(name), "name of entry {i}");
+        assert_eq!(row[2], c_str(unit), "unit of entry {i}");
+    }
+}

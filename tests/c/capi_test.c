@@ -1,0 +1,732 @@
+/*
+ * C99 test program of the lrb C API, compiled with -std=c99 -pedantic -Wall -Wextra
+ * -Werror against the committed include/lrb.h (tests/build.rs) and driven from Rust
+ * (tests/tests/c_api.rs), which compares every number with the Rust API bit for bit.
+ */
+#include "lrb.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define LEN LRB_STATE_LEN
+
+/* ---------------------------------------------------------------- logging -- */
+
+typedef struct {
+    char *buf;
+    size_t len;
+    size_t used;
+    int failures;
+    int checks;
+} log_t;
+
+static void say(log_t *l, const char *fmt, ...) {
+    va_list ap;
+    int n;
+    if (l->buf == NULL || l->used + 1 >= l->len) {
+        return;
+    }
+    va_start(ap, fmt);
+    n = vsnprintf(l->buf + l->used, l->len - l->used, fmt, ap);
+    va_end(ap);
+    if (n > 0) {
+        l->used += (size_t)n;
+        if (l->used >= l->len) {
+            l->used = l->len - 1;
+        }
+    }
+}
+
+static void last_message(char *msg, size_t len) {
+    size_t full = lrb_last_error_message(msg, len);
+    (void)full;
+}
+
+static void check(log_t *l, int ok, const char *what) {
+    l->checks++;
+    if (!ok) {
+        l->failures++;
+    }
+    say(l, "%s %s\n", ok ? "ok  " : "FAIL", what);
+}
+
+/* Checks that `got` is `want` and that the thread's last message mentions `needle`. */
+static void expect(log_t *l, lrb_status got, lrb_status want, const char *needle,
+                   const char *what) {
+    char msg[1024];
+    int ok = got == want;
+    msg[0] = 0;
+    if (want != LRB_OK) {
+        last_message(msg, sizeof msg);
+        if (needle != NULL && strstr(msg, needle) == NULL) {
+            ok = 0;
+        }
+    }
+    l->checks++;
+    if (!ok) {
+        l->failures++;
+    }
+    say(l, "%s %s: %s (want %s) \"%s\"\n", ok ? "ok  " : "FAIL", what, lrb_status_name(got),
+        lrb_status_name(want), msg);
+}
+
+static int same(const double *a, const double *b, size_t n) {
+    return memcmp(a, b, n * sizeof(double)) == 0;
+}
+
+static lrb_params *thesis(void) {
+    lrb_params *p = NULL;
+    if (lrb_params_preset("thesis-lrb", &p) != LRB_OK) {
+        return NULL;
+    }
+    return p;
+}
+
+static lrb_geometry2d vertical(double height) {
+    lrb_geometry2d g;
+    g.node_i[0] = 0.0;
+    g.node_i[1] = 0.0;
+    g.node_j[0] = 0.0;
+    g.node_j[1] = height;
+    g.orientation[0] = 0.0;
+    g.orientation[1] = 0.0;
+    g.shear_distance = 0.5;
+    g.rotational_stiffness = -1.0; /* default k_theta */
+    return g;
+}
+
+/* ---------------------------------------------------------------- version -- */
+
+int ctest_version(char *buf, size_t len) {
+    log_t l = {0};
+    char want[64];
+    size_t i, offset;
+    const char *name, *unit, *descr;
+    l.buf = buf;
+    l.len = len;
+    check(&l, lrb_abi_version() == LRB_ABI_VERSION, "lrb_abi_version() == LRB_ABI_VERSION");
+    check(&l, LRB_ABI_VERSION == (((uint32_t)LRB_VERSION_MAJOR << 16) | LRB_VERSION_MINOR),
+          "LRB_ABI_VERSION is (MAJOR << 16) | MINOR");
+    snprintf(want, sizeof want, "%d.%d.%d", LRB_VERSION_MAJOR, LRB_VERSION_MINOR,
+             LRB_VERSION_PATCH);
+    check(&l, strcmp(lrb_version(), want) == 0, "lrb_version() matches the macros");
+    check(&l, lrb_state_len() == LRB_STATE_LEN, "lrb_state_len() == LRB_STATE_LEN");
+    for (i = 0; i < LRB_STATE_LEN; i++) {
+        size_t found = 999;
+        int ok = lrb_state_variable(i, &name, &unit, &descr, &offset) == LRB_OK &&
+                 offset == i && strlen(name) > 0 && strlen(unit) > 0 &&
+                 lrb_state_offset(name, &found) == LRB_OK && found == i;
+        check(&l, ok, "state variable: name, unit, offset and lookup agree");
+        say(&l, "     [%u] %s (%s): %s\n", (unsigned)i, name, unit, descr);
+    }
+    expect(&l, lrb_state_variable(LRB_STATE_LEN, &name, &unit, &descr, &offset),
+           LRB_ERR_INVALID_ARGUMENT, "index", "state variable index out of range");
+    expect(&l, lrb_state_offset("nope", &offset), LRB_ERR_UNKNOWN_NAME, "nope",
+           "unknown state variable");
+    check(&l, strcmp(lrb_status_name(LRB_ERR_NO_CONVERGENCE), "LRB_ERR_NO_CONVERGENCE") == 0,
+          "lrb_status_name");
+    check(&l, strcmp(lrb_status_name(12345), "LRB_UNKNOWN_STATUS") == 0,
+          "lrb_status_name of an unknown code");
+    check(&l, lrb_status_is_recoverable(LRB_ERR_NO_CONVERGENCE) &&
+                  lrb_status_is_recoverable(LRB_ERR_TENSION_CAPACITY) &&
+                  !lrb_status_is_recoverable(LRB_OK) &&
+                  !lrb_status_is_recoverable(LRB_ERR_NULL_ARGUMENT) &&
+                  !lrb_status_is_recoverable(LRB_ERR_NON_FINITE) &&
+                  !lrb_status_is_recoverable(LRB_ERR_PANIC),
+          "lrb_status_is_recoverable");
+    return l.failures;
+}
+
+/* ----------------------------------------------------------- protocols -- */
+
+int ctest_basic_handle(const double *u, const double *w, size_t n, double *force,
+                       double *tangent, double *state, uint32_t *flags) {
+    lrb_params *p = thesis();
+    lrb_element *e = NULL;
+    lrb_status rc;
+    size_t i;
+    if (p == NULL) {
+        return -1;
+    }
+    rc = lrb_element_new(p, &e);
+    lrb_params_free(p); /* the element keeps its own reference */
+    if (rc != LRB_OK) {
+        return rc;
+    }
+    if (lrb_element_input_len(e) != LRB_BASIC_INPUT_LEN ||
+        lrb_element_force_len(e) != LRB_BASIC_FORCE_LEN) {
+        lrb_element_free(e);
+        return -2;
+    }
+    for (i = 0; i < n; i++) {
+        double d[LRB_BASIC_INPUT_LEN];
+        lrb_step_report rep;
+        d[0] = u[i];
+        d[1] = w[i];
+        rep.dt_scale = 1.0;
+        if ((rc = lrb_element_set_trial(e, d, LRB_BASIC_INPUT_LEN, 0.01, &rep)) != LRB_OK ||
+            (rc = lrb_element_resisting_force(e, force + 3 * i, 3)) != LRB_OK ||
+            (rc = lrb_element_tangent(e, tangent + 6 * i, 6)) != LRB_OK ||
+            (rc = lrb_element_commit(e)) != LRB_OK ||
+            (rc = lrb_element_committed_state(e, state + LEN * i, LEN)) != LRB_OK ||
+            (rc = lrb_element_status(e)) != LRB_OK) {
+            break;
+        }
+        flags[i] = rep.flags;
+    }
+    lrb_element_free(e);
+    return rc;
+}
+
+int ctest_basic_kernel(const double *u, const double *w, size_t n, int in_place, double *force,
+                       double *tangent, double *state, uint32_t *flags) {
+    lrb_params *p = thesis();
+    double s0[LEN], s1[LEN];
+    lrb_status rc = LRB_OK;
+    size_t i;
+    if (p == NULL) {
+        return -1;
+    }
+    rc = lrb_state_init(p, s0, LEN);
+    for (i = 0; rc == LRB_OK && i < n; i++) {
+        double d[2], f[3], t[6];
+        lrb_step_report rep;
+        rep.dt_scale = 1.0;
+        if (i % 2 == 0 && !in_place) {
+            /* A discarded trial (a host Newton iteration that is not accepted): the next
+               trial from the same state0 must not depend on it. */
+            d[0] = u[i] + 0.75;
+            d[1] = w[i] * 1.01;
+            rc = lrb_integrate(p, s0, s1, LEN, d, 0.01, LRB_TANGENT_CONSISTENT, f, t, &rep);
+            if (rc != LRB_OK) {
+                break;
+            }
+            rep.dt_scale = 1.0;
+        }
+        d[0] = u[i];
+        d[1] = w[i];
+        if (in_place) {
+            rc = lrb_integrate_in_place(p, s0, LEN, d, 0.01, LRB_TANGENT_CONSISTENT,
+                                        force + 3 * i, tangent + 6 * i, &rep);
+        } else {
+            rc = lrb_integrate(p, s0, s1, LEN, d, 0.01, LRB_TANGENT_CONSISTENT, force + 3 * i,
+                               tangent + 6 * i, &rep);
+            memcpy(s0, s1, sizeof s0); /* commit */
+        }
+        memcpy(state + LEN * i, s0, sizeof s0);
+        flags[i] = rep.flags;
+    }
+    lrb_params_free(p);
+    return rc;
+}
+
+int ctest_2d_handle(double height, const double *ug, size_t n, double *force, double *stiffness,
+                    double *state) {
+    lrb_params *p = thesis();
+    lrb_element *e = NULL;
+    lrb_geometry2d g = vertical(height);
+    lrb_status rc;
+    size_t i;
+    if (p == NULL) {
+        return -1;
+    }
+    rc = lrb_element_new_2d(p, &g, &e);
+    lrb_params_free(p);
+    if (rc != LRB_OK) {
+        return rc;
+    }
+    if (lrb_element_input_len(e) != LRB_FRAME2D_DOF || lrb_element_force_len(e) != 6) {
+        lrb_element_free(e);
+        return -2;
+    }
+    for (i = 0; i < n; i++) {
+        if ((rc = lrb_element_set_trial(e, ug + 6 * i, 6, 0.01, NULL)) != LRB_OK ||
+            (rc = lrb_element_resisting_force(e, force + 6 * i, 6)) != LRB_OK ||
+            (rc = lrb_element_tangent(e, stiffness + 36 * i, 36)) != LRB_OK ||
+            (rc = lrb_element_commit(e)) != LRB_OK ||
+            (rc = lrb_element_committed_state(e, state + LEN * i, LEN)) != LRB_OK) {
+            break;
+        }
+    }
+    lrb_element_free(e);
+    return rc;
+}
+
+int ctest_2d_kernel(double height, const double *ug, size_t n, int in_place, double *force,
+                    double *stiffness, double *state) {
+    lrb_params *p = thesis();
+    lrb_geometry2d g = vertical(height);
+    double s0[LEN], s1[LEN];
+    lrb_status rc;
+    size_t i;
+    if (p == NULL) {
+        return -1;
+    }
+    rc = lrb_state_init(p, s0, LEN);
+    for (i = 0; rc == LRB_OK && i < n; i++) {
+        lrb_step_report rep;
+        rep.dt_scale = 2.0;
+        if (in_place) {
+            rc = lrb_integrate_2d_in_place(p, &g, s0, LEN, ug + 6 * i, 0.01,
+                                           LRB_TANGENT_CONSISTENT, force + 6 * i,
+                                           stiffness + 36 * i, &rep);
+        } else {
+            rc = lrb_integrate_2d(p, &g, s0, s1, LEN, ug + 6 * i, 0.01, LRB_TANGENT_CONSISTENT,
+                                  force + 6 * i, stiffness + 36 * i, &rep);
+            memcpy(s0, s1, sizeof s0);
+        }
+        if (rc == LRB_OK && rep.dt_scale > 2.0) {
+            rc = -3; /* dt_scale may only be lowered */
+        }
+        memcpy(state + LEN * i, s0, sizeof s0);
+    }
+    lrb_params_free(p);
+    return rc;
+}
+
+/* Export the committed state at `split`, import it into a fresh element made from the
+   flat parameter array, continue both; count the differences. */
+int ctest_restart(const double *u, const double *w, size_t n, size_t split) {
+    lrb_params *p = thesis(), *q = NULL;
+    lrb_element *a = NULL, *b = NULL;
+    double values[LRB_PARAM_VALUES_LEN], s[LEN], sa[LEN], sb[LEN];
+    int bad = 0;
+    size_t i;
+    if (p == NULL || lrb_params_to_values(p, values, LRB_PARAM_VALUES_LEN) != LRB_OK ||
+        lrb_params_from_values(values, LRB_PARAM_VALUES_LEN, &q) != LRB_OK ||
+        lrb_element_new(p, &a) != LRB_OK || lrb_element_new(q, &b) != LRB_OK) {
+        return 1000;
+    }
+    for (i = 0; i < n; i++) {
+        double d[2], fa[3], fb[3], ta[6], tb[6];
+        d[0] = u[i];
+        d[1] = w[i];
+        if (i == split) {
+            if (lrb_element_committed_state(a, s, LEN) != LRB_OK ||
+                lrb_element_set_committed_state(b, s, LEN) != LRB_OK ||
+                lrb_element_committed_state(b, sb, LEN) != LRB_OK || !same(s, sb, LEN)) {
+                bad += 100;
+            }
+        }
+        if (lrb_element_set_trial(a, d, 2, 0.0, NULL) != LRB_OK ||
+            lrb_element_commit(a) != LRB_OK) {
+            bad += 1000;
+            break;
+        }
+        if (i < split) {
+            continue;
+        }
+        if (lrb_element_set_trial(b, d, 2, 0.0, NULL) != LRB_OK ||
+            lrb_element_commit(b) != LRB_OK) {
+            bad += 1000;
+            break;
+        }
+        lrb_element_resisting_force(a, fa, 3);
+        lrb_element_resisting_force(b, fb, 3);
+        lrb_element_tangent(a, ta, 6);
+        lrb_element_tangent(b, tb, 6);
+        lrb_element_committed_state(a, sa, LEN);
+        lrb_element_committed_state(b, sb, LEN);
+        bad += !same(fa, fb, 3) + !same(ta, tb, 6) + !same(sa, sb, LEN);
+    }
+    lrb_element_free(a);
+    lrb_element_free(b);
+    lrb_params_free(p);
+    lrb_params_free(q);
+    return bad;
+}
+
+/* TOML, JSON and flat-array parameters give the same element as the preset. */
+int ctest_params(const char *toml, const char *json, char *buf, size_t len) {
+    log_t l = {0};
+    lrb_params *ps[4] = {NULL, NULL, NULL, NULL};
+    double values[LRB_PARAM_VALUES_LEN], back[LRB_PARAM_VALUES_LEN];
+    double ref_force[3], ref_state[LEN];
+    int k;
+    lrb_bearing_info info;
+    l.buf = buf;
+    l.len = len;
+    expect(&l, lrb_params_preset("thesis-lrb", &ps[0]), LRB_OK, NULL, "preset");
+    expect(&l, lrb_params_from_toml(toml, strlen(toml), &ps[1]), LRB_OK, NULL, "from TOML");
+    expect(&l, lrb_params_from_json(json, strlen(json), &ps[2]), LRB_OK, NULL, "from JSON");
+    expect(&l, lrb_params_to_values(ps[0], values, LRB_PARAM_VALUES_LEN), LRB_OK, NULL,
+           "to values");
+    expect(&l, lrb_params_from_values(values, LRB_PARAM_VALUES_LEN, &ps[3]), LRB_OK, NULL,
+           "from values");
+    expect(&l, lrb_params_to_values(ps[3], back, LRB_PARAM_VALUES_LEN), LRB_OK, NULL,
+           "values round trip");
+    check(&l, same(values, back, LRB_PARAM_VALUES_LEN), "flat values round-trip bit for bit");
+    check(&l, values[6] == LRB_SHAPE_FACTOR_LEAD_FILLED && values[12] == 0.4,
+          "flat values: lead-filled shape factor rule, lead stiffness 0.4");
+    expect(&l, lrb_params_info(ps[0], &info), LRB_OK, NULL, "info");
+    check(&l, info.height == 117.0 && info.rubber_thickness == 60.0 &&
+                  fabs(info.characteristic_strength - 4.95) < 1e-12,
+          "info: H = 117 mm, Tr = 60 mm, Qd = 4.95 kN");
+    for (k = 0; k < 4; k++) {
+        double s0[LEN], s1[LEN], d[2] = {30.0, 0.9}, f[3], t[6];
+        lrb_step_report rep;
+        rep.dt_scale = 1.0;
+        if (ps[k] == NULL) {
+            continue;
+        }
+        lrb_state_init(ps[k], s0, LEN);
+        expect(&l, lrb_integrate(ps[k], s0, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+               LRB_OK, NULL, "trial with these parameters");
+        if (k == 0) {
+            memcpy(ref_force, f, sizeof f);
+            memcpy(ref_state, s1, sizeof s1);
+        } else {
+            check(&l, same(f, ref_force, 3) && same(s1, ref_state, LEN),
+                  "same forces and state as the preset");
+        }
+    }
+    for (k = 0; k < 4; k++) {
+        lrb_params_free(ps[k]);
+    }
+    return l.failures;
+}
+
+/* ------------------------------------------------------------- bad input -- */
+
+#define SENTINEL 12345.678
+
+static void fill(double *a, size_t n) {
+    size_t i;
+    for (i = 0; i < n; i++) {
+        a[i] = SENTINEL;
+    }
+}
+
+static int untouched(const double *a, size_t n) {
+    size_t i;
+    for (i = 0; i < n; i++) {
+        if (a[i] != SENTINEL) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static const char *BAD_TOML_ALPHA =
+    "[geometry]\nouter_diameter = 152.0\ninner_diameter = 30.0\nrubber_layer_thickness = 3.0\n"
+    "rubber_layers = 20\nshim_thickness = 3.0\n[rubber]\nshear_modulus = 0.00108\n"
+    "shape_factor = \"lead-filled\"\n[lead]\nstiffness = 0.4\nalpha = 1.5\n"
+    "yield_displacement = 12.5\n";
+
+int ctest_bad_inputs(char *buf, size_t len) {
+    log_t l = {0};
+    lrb_params *p = thesis(), *q = NULL;
+    lrb_element *e = NULL, *e2 = NULL;
+    double s0[LEN], s1[LEN + 1], s_before[LEN], s_after[LEN], f[6], t[36], d[2], nan, inf;
+    double values[LRB_PARAM_VALUES_LEN];
+    lrb_step_report rep;
+    lrb_geometry2d g;
+    lrb_status rc;
+    char small[8];
+    size_t full, written = 0, n;
+    l.buf = buf;
+    l.len = len;
+    nan = strtod("nan", NULL);
+    inf = strtod("inf", NULL);
+    if (p == NULL) {
+        return 1;
+    }
+
+    /* Parameters. */
+    expect(&l, lrb_params_preset(NULL, &q), LRB_ERR_NULL_ARGUMENT, "`name`", "preset NULL name");
+    expect(&l, lrb_params_preset("thesis-lrb", NULL), LRB_ERR_NULL_ARGUMENT, "`out`",
+           "preset NULL out");
+    expect(&l, lrb_params_preset("nope", &q), LRB_ERR_UNKNOWN_NAME, "nope", "unknown preset");
+    expect(&l, lrb_params_from_toml("geometry = [", 12, &q), LRB_ERR_PARSE, "TOML",
+           "TOML syntax error");
+    expect(&l, lrb_params_from_toml(NULL, 3, &q), LRB_ERR_NULL_ARGUMENT, "`text`",
+           "TOML NULL text");
+    expect(&l, lrb_params_from_toml("\xff\xfe", 2, &q), LRB_ERR_PARSE, "UTF-8",
+           "TOML not UTF-8");
+    expect(&l, lrb_params_from_toml(BAD_TOML_ALPHA, strlen(BAD_TOML_ALPHA), &q),
+           LRB_ERR_INVALID_PARAMS, "lead.alpha", "TOML alpha out of range");
+    expect(&l, lrb_params_from_json("{}", 2, &q), LRB_ERR_PARSE, "geometry",
+           "JSON missing field");
+    {
+        const char *bad = "{\"geometry\": 1, \"bogus\": 2}";
+        expect(&l, lrb_params_from_json(bad, strlen(bad), &q), LRB_ERR_PARSE, "JSON",
+               "JSON invalid field");
+    }
+    lrb_params_to_values(p, values, LRB_PARAM_VALUES_LEN);
+    expect(&l, lrb_params_from_values(values, 5, &q), LRB_ERR_BAD_LENGTH, "`values`",
+           "values wrong length");
+    expect(&l, lrb_params_from_values(NULL, LRB_PARAM_VALUES_LEN, &q), LRB_ERR_NULL_ARGUMENT,
+           "`values`", "values NULL");
+    values[13] = nan;
+    expect(&l, lrb_params_from_values(values, LRB_PARAM_VALUES_LEN, &q), LRB_ERR_NON_FINITE,
+           "values[13] (lead.alpha)", "values NaN");
+    values[13] = 1.5;
+    expect(&l, lrb_params_from_values(values, LRB_PARAM_VALUES_LEN, &q), LRB_ERR_INVALID_PARAMS,
+           "values[13] (lead.alpha)", "values alpha out of range");
+    check(&l, q == NULL, "no parameter handle was handed out by the failed calls");
+    expect(&l, lrb_params_to_values(p, values, 3), LRB_ERR_BAD_LENGTH, "`values`",
+           "to_values short buffer");
+
+    /* Kernel. */
+    lrb_state_init(p, s0, LEN);
+    memcpy(s_before, s0, sizeof s0);
+    d[0] = 10.0;
+    d[1] = 0.9;
+#define KERNEL(P, S0, S1, SL, D, DT, KIND, F, T, R) \
+    (fill(f, 6), fill(t, 36), fill(s1, LEN + 1), lrb_integrate(P, S0, S1, SL, D, DT, KIND, F, T, R))
+    rep.dt_scale = 1.0;
+    expect(&l, KERNEL(NULL, s0, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_NULL_ARGUMENT, "`params`", "kernel NULL params");
+    expect(&l, KERNEL(p, NULL, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_NULL_ARGUMENT, "`state0`", "kernel NULL state0");
+    expect(&l, KERNEL(p, s0, NULL, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_NULL_ARGUMENT, "`state1`", "kernel NULL state1");
+    expect(&l, KERNEL(p, s0, s1, LEN - 1, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_BAD_LENGTH, "`state_len` = 22", "kernel state_len too short");
+    expect(&l, KERNEL(p, s0, s1, LEN + 1, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_BAD_LENGTH, "`state_len`", "kernel state_len too long");
+    expect(&l, KERNEL(p, s1, s1 + 1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_OVERLAP, "overlap", "kernel overlapping state0/state1");
+    expect(&l, KERNEL(p, s0, s0, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_OVERLAP, "in_place", "kernel state1 == state0");
+    expect(&l, KERNEL(p, s0, s1, LEN, NULL, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_NULL_ARGUMENT, "`deformation`", "kernel NULL deformation");
+    d[0] = nan;
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_NON_FINITE, "deformation[0] (u)", "kernel NaN u");
+    d[0] = 10.0;
+    d[1] = -inf;
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_NON_FINITE, "deformation[1] (w)", "kernel -inf w");
+    d[1] = 0.9;
+    expect(&l, KERNEL(p, s0, s1, LEN, d, nan, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_NON_FINITE, "`dt`", "kernel NaN dt");
+    expect(&l, KERNEL(p, s0, s1, LEN, d, -1.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_INVALID_ARGUMENT, "`dt`", "kernel negative dt");
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, 2, f, t, &rep), LRB_ERR_UNKNOWN_ENUM,
+           "`tangent_kind` = 2", "kernel tangent kind 2 (secant, not provided)");
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, -7, f, t, &rep), LRB_ERR_UNKNOWN_ENUM,
+           "`tangent_kind` = -7", "kernel tangent kind -7");
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, NULL, t, &rep),
+           LRB_ERR_NULL_ARGUMENT, "`force`", "kernel NULL force");
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, NULL, &rep),
+           LRB_ERR_NULL_ARGUMENT, "`tangent`", "kernel NULL tangent with a tangent requested");
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, NULL),
+           LRB_ERR_NULL_ARGUMENT, "`report`", "kernel NULL report");
+    check(&l, untouched(f, 6) && untouched(t, 36) && untouched(s1, LEN),
+          "no output written by the rejected calls");
+    rep.dt_scale = 0.0;
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_INVALID_ARGUMENT, "dt_scale", "kernel dt_scale 0");
+    rep.dt_scale = nan;
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_NON_FINITE, "dt_scale", "kernel dt_scale NaN");
+    rep.dt_scale = 1.0;
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, LRB_TANGENT_NONE, f, NULL, &rep), LRB_OK, NULL,
+           "kernel NULL tangent allowed with LRB_TANGENT_NONE");
+    check(&l, untouched(t, 36) && !untouched(f, 3), "NONE: force written, tangent untouched");
+    s0[8] = nan;
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_NON_FINITE, "state0[8] (z)", "kernel NaN in state0");
+    s0[8] = 0.0;
+    s0[4] = 2.0;
+    expect(&l, KERNEL(p, s0, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, t, &rep),
+           LRB_ERR_INVALID_STATE, "theta", "kernel tilt out of range in state0");
+    s0[4] = 0.0;
+    check(&l, same(s0, s_before, LEN), "state0 never modified");
+
+    /* A recoverable failure: an uplift the bearing cannot follow. */
+    d[0] = 0.0;
+    d[1] = -1000.0; /* 1 m of uplift: no equilibrium */
+    rep.dt_scale = 1.5;
+    rc = KERNEL(p, s0, s1, LEN, d, 0.01, LRB_TANGENT_CONSISTENT, f, t, &rep);
+    check(&l, rc != LRB_OK && lrb_status_is_recoverable(rc),
+          "kernel: step failure is recoverable");
+    say(&l, "     -> %s, dt_scale %g, %u iterations\n", lrb_status_name(rc), rep.dt_scale,
+        rep.local_iterations);
+    check(&l, rep.dt_scale < 1.0, "kernel: dt_scale < 1 after a recoverable failure");
+    check(&l, untouched(f, 6) && untouched(t, 36) && untouched(s1, LEN),
+          "kernel: nothing but the report written after a step failure");
+    check(&l, same(s0, s_before, LEN), "kernel: state0 unchanged after a step failure");
+
+    /* In place: unchanged on failure. */
+    rep.dt_scale = 1.0;
+    rc = lrb_integrate_in_place(p, s0, LEN, d, 0.01, LRB_TANGENT_CONSISTENT, f, t, &rep);
+    check(&l, lrb_status_is_recoverable(rc) && same(s0, s_before, LEN),
+          "in place: state unchanged after a recoverable failure");
+    expect(&l, lrb_integrate_in_place(p, s0, LEN - 2, d, 0.0, 4, f, t, &rep), LRB_ERR_BAD_LENGTH,
+           "`state`", "in place wrong length");
+
+    /* 2-D kernel. */
+    g = vertical(117.0);
+    {
+        double ug[6] = {0.0, 0.0, 0.0, 5.0, -0.9, 0.0};
+        rep.dt_scale = 1.0;
+        expect(&l, lrb_integrate_2d(p, NULL, s0, s1, LEN, ug, 0.0, 4, f, t, &rep),
+               LRB_ERR_NULL_ARGUMENT, "`geometry`", "2-D kernel NULL geometry");
+        ug[4] = nan;
+        expect(&l, lrb_integrate_2d(p, &g, s0, s1, LEN, ug, 0.0, 4, f, t, &rep),
+               LRB_ERR_NON_FINITE, "displacement[4] (uy_J)", "2-D kernel NaN displacement");
+        ug[4] = -0.9;
+        g.shear_distance = 1.5;
+        expect(&l, lrb_integrate_2d(p, &g, s0, s1, LEN, ug, 0.0, 4, f, t, &rep),
+               LRB_ERR_INVALID_ARGUMENT, "geometry.shear_distance", "2-D kernel bad geometry");
+        g = vertical(117.0);
+        expect(&l, lrb_integrate_2d(p, &g, s0, s1, LEN, ug, 0.0, 3, f, t, &rep),
+               LRB_ERR_UNKNOWN_ENUM, "tangent_kind", "2-D kernel tangent kind 3");
+        expect(&l, lrb_integrate_2d(p, &g, s0, s1, LEN, ug, 0.0, LRB_TANGENT_ELASTIC, f, t, &rep),
+               LRB_OK, NULL, "2-D kernel elastic tangent");
+        {
+            double k0[36];
+            lrb_initial_tangent_2d(p, &g, k0);
+            check(&l, same(k0, t, 36), "2-D elastic tangent is the initial stiffness");
+        }
+    }
+
+    /* Handle. */
+    expect(&l, lrb_element_new(NULL, &e), LRB_ERR_NULL_ARGUMENT, "`params`", "new NULL params");
+    expect(&l, lrb_element_new(p, &e), LRB_OK, NULL, "new");
+    d[0] = 20.0;
+    d[1] = 0.9;
+    expect(&l, lrb_element_set_trial(NULL, d, 2, 0.0, NULL), LRB_ERR_NULL_ARGUMENT, "`e`",
+           "set_trial NULL element");
+    expect(&l, lrb_element_set_trial(e, d, 2, 0.0, NULL), LRB_OK, NULL, "set_trial");
+    expect(&l, lrb_element_commit(e), LRB_OK, NULL, "commit");
+    lrb_element_committed_state(e, s_before, LEN);
+    {
+        double f_before[3], t_before[6];
+        lrb_element_resisting_force(e, f_before, 3);
+        lrb_element_tangent(e, t_before, 6);
+        expect(&l, lrb_element_set_trial(e, d, 3, 0.0, NULL), LRB_ERR_BAD_LENGTH, "`input`",
+               "set_trial wrong length for a basic element");
+        expect(&l, lrb_element_set_trial(e, NULL, 2, 0.0, NULL), LRB_ERR_NULL_ARGUMENT,
+               "`input`", "set_trial NULL input");
+        d[1] = nan;
+        expect(&l, lrb_element_set_trial(e, d, 2, 0.0, NULL), LRB_ERR_NON_FINITE,
+               "input[1] (w)", "set_trial NaN");
+        d[1] = 0.9;
+        expect(&l, lrb_element_set_trial(e, d, 2, inf, NULL), LRB_ERR_NON_FINITE, "`dt`",
+               "set_trial infinite dt");
+        d[0] = 0.0;
+        d[1] = -1000.0; /* 1 m of uplift: no equilibrium */
+        rep.dt_scale = 1.0;
+        rc = lrb_element_set_trial(e, d, 2, 0.01, &rep);
+        check(&l, rc != LRB_OK && lrb_status_is_recoverable(rc) && rep.dt_scale < 1.0,
+              "set_trial: recoverable failure with dt_scale < 1");
+        check(&l, lrb_element_status(e) == rc, "sticky status holds the failure");
+        expect(&l, lrb_element_commit(e), LRB_ERR_TRIAL_FAILED, "set_trial failed",
+               "commit refused after a failed trial");
+        lrb_element_committed_state(e, s_after, LEN);
+        check(&l, same(s_before, s_after, LEN), "committed state unchanged by the failed trial");
+        lrb_element_resisting_force(e, f, 3);
+        lrb_element_tangent(e, t, 6);
+        check(&l, same(f, f_before, 3) && same(t, t_before, 6),
+              "force and tangent still those of the last successful trial");
+        expect(&l, lrb_element_revert_to_last_commit(e), LRB_OK, NULL, "revert");
+        check(&l, lrb_element_status(e) == LRB_OK, "revert clears the sticky status");
+        check(&l, lrb_element_status(NULL) == LRB_ERR_NULL_ARGUMENT, "status of NULL");
+    }
+    expect(&l, lrb_element_resisting_force(e, f, 6), LRB_ERR_BAD_LENGTH, "`force`",
+           "resisting_force wrong length");
+    expect(&l, lrb_element_tangent(e, t, 36), LRB_ERR_BAD_LENGTH, "`tangent`",
+           "tangent wrong length");
+    expect(&l, lrb_element_tangent(e, NULL, 6), LRB_ERR_NULL_ARGUMENT, "`tangent`",
+           "tangent NULL");
+    expect(&l, lrb_element_committed_state(e, s1, LEN + 1), LRB_ERR_BAD_LENGTH, "`state`",
+           "committed_state wrong length");
+    memcpy(s1, s_before, sizeof s_before);
+    s1[2] = inf;
+    expect(&l, lrb_element_set_committed_state(e, s1, LEN), LRB_ERR_NON_FINITE, "state[2] (F)",
+           "import non-finite state");
+    lrb_element_committed_state(e, s_after, LEN);
+    check(&l, same(s_before, s_after, LEN), "element unchanged by the rejected import");
+
+    /* Responses. */
+    check(&l, lrb_response_id("noSuchThing") == -1, "unknown response name gives -1");
+    last_message(small, sizeof small);
+    full = lrb_last_error_message(NULL, 0);
+    check(&l, full > sizeof small && strlen(small) == sizeof small - 1,
+          "last error message truncated to the buffer, NUL-terminated, full length returned");
+    check(&l, lrb_response_id(NULL) == -1, "NULL response name gives -1");
+    expect(&l, lrb_element_response(e, 999, f, 6, &written), LRB_ERR_UNKNOWN_ENUM, "`id` = 999",
+           "unknown response id");
+    expect(&l, lrb_element_response(e, lrb_response_id("localForce"), f, 6, &written),
+           LRB_ERR_INVALID_ARGUMENT, "2-D", "localForce of a basic element");
+    expect(&l, lrb_element_response(e, lrb_response_id("tangent"), f, 2, &written),
+           LRB_ERR_BAD_LENGTH, "needs 6", "response buffer too small");
+    expect(&l, lrb_element_response(e, lrb_response_id("z"), f, 6, NULL), LRB_ERR_NULL_ARGUMENT,
+           "`written`", "response NULL written");
+    expect(&l, lrb_element_response(e, lrb_response_id("basicForce"), f, 6, &written), LRB_OK,
+           NULL, "basicForce");
+    {
+        double force3[3];
+        lrb_element_resisting_force(e, force3, 3);
+        check(&l, written == 3 && same(f, force3, 3), "basicForce of a basic element is (F, P, M)");
+    }
+    expect(&l, lrb_element_response_len(e, lrb_response_id("committedState"), &n), LRB_OK, NULL,
+           "response_len");
+    check(&l, n == LEN, "committedState has LRB_STATE_LEN entries");
+    expect(&l, lrb_element_response(e, lrb_response_id("z"), f, 1, &written), LRB_OK, NULL, "z");
+    check(&l, written == 1 && f[0] == s_before[8], "z is the state's z");
+
+    /* 2-D handle. */
+    g.node_j[1] = 0.0; /* coincident nodes need an orientation */
+    expect(&l, lrb_element_new_2d(p, &g, &e2), LRB_ERR_INVALID_ARGUMENT, "geometry.orientation",
+           "2-D element with coincident nodes and no orientation");
+    g.orientation[1] = 1.0;
+    expect(&l, lrb_element_new_2d(p, &g, &e2), LRB_OK, NULL, "zero-length 2-D element");
+    {
+        double ug[6] = {0.0, 0.0, 0.0, 5.0, -0.9, 0.0}, loc[6];
+        expect(&l, lrb_element_set_trial(e2, ug, 2, 0.0, NULL), LRB_ERR_BAD_LENGTH, "2-D",
+               "set_trial: 2 inputs for a 2-D element");
+        expect(&l, lrb_element_set_trial(e2, ug, 6, 0.0, NULL), LRB_OK, NULL, "2-D set_trial");
+        expect(&l, lrb_element_resisting_force(e2, f, 3), LRB_ERR_BAD_LENGTH, "needs 6",
+               "2-D resisting_force with 3");
+        expect(&l, lrb_element_response(e2, lrb_response_id("localForce"), loc, 6, &written),
+               LRB_OK, NULL, "2-D localForce");
+        expect(&l, lrb_element_response(e2, lrb_response_id("basicDeformation"), loc, 6, &written),
+               LRB_OK, NULL, "2-D basicDeformation");
+        check(&l, written == 3 && loc[0] == -0.9 && loc[1] == -5.0,
+              "2-D basic deformations (axial, shear, rotation) of node J moved by (5, -0.9)");
+    }
+    lrb_element_free(e2);
+    lrb_element_free(e);
+    lrb_element_free(NULL);
+    lrb_params_free(NULL);
+    lrb_params_free(p);
+    say(&l, "%d of %d checks failed\n", l.failures, l.checks);
+    return l.failures;
+}
+
+/* ----------------------------------------------------------------- panic -- */
+
+int ctest_panic(char *buf, size_t len) {
+    log_t l = {0};
+    lrb_params *p = thesis();
+    lrb_element *e = NULL;
+    double d[2] = {10.0, 0.9}, f[3];
+    l.buf = buf;
+    l.len = len;
+    expect(&l, lrb_debug_panic(), LRB_ERR_PANIC, "deliberate panic",
+           "lrb_debug_panic is caught and reported");
+    expect(&l, lrb_element_new(p, &e), LRB_OK, NULL, "new");
+    expect(&l, lrb_element_set_trial(e, d, 2, 0.0, NULL), LRB_OK, NULL, "set_trial");
+    expect(&l, lrb_element_commit(e), LRB_OK, NULL, "commit");
+    expect(&l, lrb_element_debug_panic(e), LRB_ERR_PANIC, "lrb_element_debug_panic",
+           "panic inside an element call");
+    check(&l, lrb_element_status(e) == LRB_ERR_POISONED, "the element is poisoned");
+    expect(&l, lrb_element_set_trial(e, d, 2, 0.0, NULL), LRB_ERR_POISONED, "poisoned",
+           "set_trial on a poisoned element");
+    expect(&l, lrb_element_commit(e), LRB_ERR_POISONED, "poisoned", "commit on a poisoned element");
+    expect(&l, lrb_element_revert_to_last_commit(e), LRB_OK, NULL, "revert clears the poison");
+    check(&l, lrb_element_status(e) == LRB_OK, "status OK after the revert");
+    expect(&l, lrb_element_set_trial(e, d, 2, 0.0, NULL), LRB_OK, NULL,
+           "set_trial works again after the revert");
+    expect(&l, lrb_element_resisting_force(e, f, 3), LRB_OK, NULL, "force after the revert");
+    lrb_element_free(e);
+    lrb_params_free(p);
+    return l.failures;
+}

@@ -1,0 +1,303 @@
+//! Integration tests of the C ABI (`lead-rubber-ffi`, `liblrb`), run by
+//! `cargo test --workspace --release`:
+//!
+//! * `c/capi_test.c` (C99, `-std=c99 -pedantic -Wall -Wextra -Werror`) and
+//!   `cpp/capi_test.cpp` (C++17, same warnings) are compiled against the committed
+//!   `include/lrb.h` by `build.rs` (cc crate) and linked into this crate; their `lrb_*`
+//!   references resolve against the ffi rlib linked into the same test binary, so no
+//!   artifact path is needed. The tests drive them from Rust and compare every result bit
+//!   for bit with the Rust API (`tests/c_api.rs`, `tests/cpp_api.rs`).
+//! * `tests/dlopen.rs` loads the release `cdylib` at run time with libloading (what a
+//!   host that `dlopen`s plugins does), `tests/example.rs` builds and runs the C example
+//!   host `ffi/examples/sdof.c` with the system C compiler, and `tests/install.rs` runs
+//!   `ffi/install.sh` into a scratch prefix and builds the example against it with
+//!   pkg-config. They find `liblrb.so` / `liblrb.a` next to the test executable
+//!   (`target/<profile>/deps/`, where cargo puts the ffi crate's outputs when it builds
+//!   it as a dependency of this crate).
+
+use std::ffi::c_char;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use lead_rubber::drivers::{AxialControl, cyclic_path, trial_at_axial_load};
+use lead_rubber::{BearingParams, Element2d, Element2dConfig, LeadRubberElement, State};
+// Link the ffi rlib: the C objects' `lrb_*` references resolve against it.
+pub use lrb;
+
+/// Flat state length.
+pub const LEN: usize = State::LEN;
+
+/// Length of the C side's message buffer.
+pub const LOG_LEN: usize = 16384;
+
+unsafe extern "C" {
+    /// Library/ABI version checks (C). Returns the number of failed checks.
+    pub fn ctest_version(log: *mut c_char, log_len: usize) -> i32;
+    /// Basic protocol through the handle API (C): per step `force[3]`, `tangent[6]`,
+    /// committed state, report flags. Returns 0 or the failing status.
+    pub fn ctest_basic_handle(
+        u: *const f64,
+        w: *const f64,
+        n: usize,
+        force: *mut f64,
+        tangent: *mut f64,
+        state: *mut f64,
+        flags: *mut u32,
+    ) -> i32;
+    /// Basic protocol through the kernel (C); `in_place` selects `lrb_integrate_in_place`.
+    pub fn ctest_basic_kernel(
+        u: *const f64,
+        w: *const f64,
+        n: usize,
+        in_place: i32,
+        force: *mut f64,
+        tangent: *mut f64,
+        state: *mut f64,
+        flags: *mut u32,
+    ) -> i32;
+    /// 2-D protocol (vertical bearing of height `height`) through the handle API (C).
+    pub fn ctest_2d_handle(
+        height: f64,
+        ug: *const f64,
+        n: usize,
+        force: *mut f64,
+        stiffness: *mut f64,
+        state: *mut f64,
+    ) -> i32;
+    /// 2-D protocol through the kernel (C).
+    pub fn ctest_2d_kernel(
+        height: f64,
+        ug: *const f64,
+        n: usize,
+        in_place: i32,
+        force: *mut f64,
+        stiffness: *mut f64,
+        state: *mut f64,
+    ) -> i32;
+    /// Every bad-input case (C). Returns the number of failed checks; `log` gets a line
+    /// per check.
+    pub fn ctest_bad_inputs(log: *mut c_char, log_len: usize) -> i32;
+    /// A deliberate panic, caught and reported (C). Returns the number of failed checks.
+    pub fn ctest_panic(log: *mut c_char, log_len: usize) -> i32;
+    /// TOML, JSON and flat parameters give the same element as the preset (C). Returns
+    /// the number of failed checks.
+    pub fn ctest_params(
+        toml: *const c_char,
+        json: *const c_char,
+        log: *mut c_char,
+        log_len: usize,
+    ) -> i32;
+    /// Restart: export the committed state mid-protocol, import it into a new element and
+    /// continue; returns the number of mismatches against the uninterrupted run (C).
+    pub fn ctest_restart(u: *const f64, w: *const f64, n: usize, split: usize) -> i32;
+
+    /// C++17: the kernel protocol on `threads` threads at once on disjoint buffers, each
+    /// compared bit for bit with `ref_state` (committed states, `LEN` per step), plus a
+    /// thread-local error message check per thread. Returns the number of failures.
+    pub fn cpptest_threads(
+        u: *const f64,
+        w: *const f64,
+        n: usize,
+        ref_state: *const f64,
+        threads: i32,
+    ) -> i32;
+    /// C++17: the basic protocol through RAII wrappers of the handle API; writes forces.
+    pub fn cpptest_handle(u: *const f64, w: *const f64, n: usize, force: *mut f64) -> i32;
+    /// C++17: error handling through exceptions built on the status codes; returns the
+    /// number of failed checks.
+    pub fn cpptest_errors(log: *mut c_char, log_len: usize) -> i32;
+}
+
+/// The thesis-lrb parameters.
+pub fn thesis_lrb() -> Arc<BearingParams> {
+    Arc::new(BearingParams::preset("thesis-lrb").expect("preset"))
+}
+
+/// The vertical shortening that gives `P = 178 kN` at `u = 0` (thesis cyclic run 1),
+/// found by the core's axial-load driver.
+pub fn w_for_178kn(params: &Arc<BearingParams>) -> f64 {
+    let mut el = LeadRubberElement::new(params.clone());
+    trial_at_axial_load(&mut el, 0.0, 178.0, &AxialControl::default()).expect("P = 178 kN");
+    el.trial().state.w
+}
+
+/// The thesis cyclic protocol with the vertical shortening prescribed: `w` fixed at the
+/// value that gives 178 kN at `u = 0`, `u` cycling 0 → ±25, ±50, ±100, ±150 mm in 1 mm
+/// steps (1302 steps: the first applies the axial load at `u = 0`).
+pub fn thesis_protocol(params: &Arc<BearingParams>) -> (Vec<f64>, Vec<f64>) {
+    let w0 = w_for_178kn(params);
+    let mut u = vec![0.0];
+    u.extend(cyclic_path(&[25.0, 50.0, 100.0, 150.0], 1, 1.0));
+    let w = vec![w0; u.len()];
+    (u, w)
+}
+
+/// Per-step results of the Rust API: forces `(F, P, M)`, tangent (3×2 column-major),
+/// committed state.
+pub struct BasicReference {
+    /// `3 n` forces.
+    pub force: Vec<f64>,
+    /// `6 n` tangents.
+    pub tangent: Vec<f64>,
+    /// `LEN n` committed states.
+    pub state: Vec<f64>,
+    /// Past-critical flag per step.
+    pub past_critical: Vec<bool>,
+}
+
+/// Runs the protocol through the Rust `LeadRubberElement` (set trial, commit).
+pub fn reference_basic(params: &Arc<BearingParams>, u: &[f64], w: &[f64]) -> BasicReference {
+    let mut el = LeadRubberElement::new(params.clone());
+    let mut r = BasicReference {
+        force: Vec::new(),
+        tangent: Vec::new(),
+        state: Vec::new(),
+        past_critical: Vec::new(),
+    };
+    for (&u, &w) in u.iter().zip(w) {
+        let step = *el.set_trial(u, w).expect("reference trial");
+        el.commit();
+        let t = step.tangent.expect("consistent tangent");
+        r.force
+            .extend([step.forces.shear, step.forces.axial, step.forces.moment]);
+        r.tangent.extend([
+            t.k[(0, 0)],
+            t.k[(1, 0)],
+            t.moment[0],
+            t.k[(0, 1)],
+            t.k[(1, 1)],
+            t.moment[1],
+        ]);
+        r.state.extend(el.committed().to_flat());
+        r.past_critical.push(step.report.past_critical);
+    }
+    r
+}
+
+/// A 2-D protocol for a vertical bearing (node I at the origin, node J at `(0, H)`):
+/// node J moves laterally by `u`, down by `w` and rotates slightly.
+pub fn protocol_2d(u: &[f64], w: &[f64]) -> Vec<f64> {
+    u.iter()
+        .zip(w)
+        .enumerate()
+        .flat_map(|(i, (&u, &w))| {
+            let rz = 2.0e-4 * (i as f64 / 40.0).sin();
+            [0.0, 0.0, 0.1 * rz, u, -w, rz]
+        })
+        .collect()
+}
+
+/// Per-step results of the core `Element2d`: global force (6), global stiffness (36,
+/// column-major), committed state.
+pub fn reference_2d(params: &Arc<BearingParams>, ug: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let h = params.derived().height;
+    let mut el = Element2d::new(
+        params.clone(),
+        [0.0, 0.0],
+        [0.0, h],
+        Element2dConfig::default(),
+    )
+    .expect("element");
+    let (mut f, mut k, mut s) = (Vec::new(), Vec::new(), Vec::new());
+    for d in ug.chunks_exact(6) {
+        el.set_trial_displacements(d.try_into().unwrap())
+            .expect("reference 2-D trial");
+        el.commit();
+        f.extend(el.resisting_force().iter());
+        k.extend(el.tangent().as_slice());
+        s.extend(el.committed_state().to_flat());
+    }
+    (f, k, s)
+}
+
+/// Asserts bit-for-bit equality of two arrays, naming the first difference.
+pub fn assert_bits_eq(what: &str, got: &[f64], want: &[f64]) {
+    assert_eq!(got.len(), want.len(), "{what}: lengths differ");
+    if let Some(i) = got
+        .iter()
+        .zip(want)
+        .position(|(a, b)| a.to_bits() != b.to_bits())
+    {
+        panic!(
+            "{what}: first difference at index {i}: C/ABI {:e} vs Rust {:e}",
+            got[i], want[i]
+        );
+    }
+}
+
+/// The text written by a C test into its log buffer.
+pub fn log_text(buf: &[c_char]) -> String {
+    let bytes: Vec<u8> = buf
+        .iter()
+        .take_while(|&&c| c != 0)
+        .map(|&c| c as u8)
+        .collect();
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+/// Directory holding the ffi crate's outputs (`liblrb.so`, `liblrb.a`): the `deps`
+/// directory of the running test executable.
+pub fn artifact_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("current_exe");
+    exe.parent().expect("exe dir").to_path_buf()
+}
+
+fn artifact(name: &str) -> PathBuf {
+    let dir = artifact_dir();
+    for d in [dir.clone(), dir.join("..")] {
+        let p = d.join(name);
+        if p.exists() {
+            return p;
+        }
+    }
+    panic!(
+        "{name} not found in {} (cargo builds it with the lead-rubber-ffi crate; run the \
+         tests through cargo test)",
+        dir.display()
+    );
+}
+
+/// The release (or current profile) `cdylib`.
+pub fn cdylib_path() -> PathBuf {
+    artifact(if cfg!(target_os = "macos") {
+        "liblrb.dylib"
+    } else {
+        "liblrb.so"
+    })
+}
+
+/// The `staticlib`.
+pub fn staticlib_path() -> PathBuf {
+    artifact("liblrb.a")
+}
+
+/// System libraries a C program linking `liblrb.a` needs (`rustc --print
+/// native-static-libs` on Linux).
+pub const NATIVE_STATIC_LIBS: &[&str] = &[
+    "-lgcc_s",
+    "-lutil",
+    "-lrt",
+    "-lpthread",
+    "-lm",
+    "-ldl",
+    "-lc",
+];
+
+/// Repository root.
+pub fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The C compiler: `$CC` or `cc`.
+pub fn c_compiler() -> String {
+    std::env::var("CC").unwrap_or_else(|_| "cc".to_string())
+}
+
+/// A scratch directory `name` for one test under `base` (pass
+/// `env!("CARGO_TARGET_TMPDIR")`, cargo's per-target temp dir for integration tests).
+pub fn scratch_dir(base: &str, name: &str) -> PathBuf {
+    let d = Path::new(base).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch dir");
+    d
+}

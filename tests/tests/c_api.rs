@@ -1,0 +1,186 @@
+//! The C99 program (`c/capi_test.c`) against the Rust API, bit for bit.
+
+use std::ffi::{CString, c_char};
+
+use lead_rubber_ffi_tests::*;
+
+fn run_logged(f: unsafe extern "C" fn(*mut c_char, usize) -> i32) -> (i32, String) {
+    let mut log = vec![0 as c_char; LOG_LEN];
+    // SAFETY: the C function writes at most `LOG_LEN` bytes into `log`.
+    let failures = unsafe { f(log.as_mut_ptr(), log.len()) };
+    (failures, log_text(&log))
+}
+
+#[test]
+fn versions_layout_and_status_names() {
+    let (failures, log) = run_logged(ctest_version);
+    println!("{log}");
+    assert_eq!(failures, 0, "{log}");
+}
+
+#[test]
+fn basic_protocol_handle_and_kernel_match_rust_bit_for_bit() {
+    let params = thesis_lrb();
+    let (u, w) = thesis_protocol(&params);
+    let n = u.len();
+    let r = reference_basic(&params, &u, &w);
+    for mode in ["handle", "kernel", "kernel in place"] {
+        let (mut f, mut t, mut s) = (vec![0.0; 3 * n], vec![0.0; 6 * n], vec![0.0; LEN * n]);
+        let mut flags = vec![0u32; n];
+        // SAFETY: the buffers have the sizes the C functions document.
+        let rc = unsafe {
+            match mode {
+                "handle" => ctest_basic_handle(
+                    u.as_ptr(),
+                    w.as_ptr(),
+                    n,
+                    f.as_mut_ptr(),
+                    t.as_mut_ptr(),
+                    s.as_mut_ptr(),
+                    flags.as_mut_ptr(),
+                ),
+                _ => ctest_basic_kernel(
+                    u.as_ptr(),
+                    w.as_ptr(),
+                    n,
+                    i32::from(mode == "kernel in place"),
+                    f.as_mut_ptr(),
+                    t.as_mut_ptr(),
+                    s.as_mut_ptr(),
+                    flags.as_mut_ptr(),
+                ),
+            }
+        };
+        assert_eq!(rc, 0, "{mode}: C returned {rc}");
+        assert_bits_eq(&format!("{mode}: forces"), &f, &r.force);
+        assert_bits_eq(&format!("{mode}: tangents"), &t, &r.tangent);
+        assert_bits_eq(&format!("{mode}: committed states"), &s, &r.state);
+        let pc: Vec<bool> = flags
+            .iter()
+            .map(|f| f & lrb::LRB_FLAG_PAST_CRITICAL != 0)
+            .collect();
+        assert_eq!(pc, r.past_critical, "{mode}: past-critical flags");
+    }
+    // The protocol is the thesis run: P = 178 kN at u = 0, u up to ±150 mm.
+    assert!((r.force[1] - 178.0).abs() < 1e-6);
+    let umax = u.iter().cloned().fold(0.0, f64::max);
+    assert_eq!(umax, 150.0);
+}
+
+#[test]
+fn two_d_protocol_handle_and_kernel_match_rust_bit_for_bit() {
+    let params = thesis_lrb();
+    let (u, w) = thesis_protocol(&params);
+    let ug = protocol_2d(&u, &w);
+    let n = u.len();
+    let (rf, rk, rs) = reference_2d(&params, &ug);
+    let h = params.derived().height;
+    for mode in ["handle", "kernel", "kernel in place"] {
+        let (mut f, mut k, mut s) = (vec![0.0; 6 * n], vec![0.0; 36 * n], vec![0.0; LEN * n]);
+        // SAFETY: the buffers have the sizes the C functions document.
+        let rc = unsafe {
+            match mode {
+                "handle" => ctest_2d_handle(
+                    h,
+                    ug.as_ptr(),
+                    n,
+                    f.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    s.as_mut_ptr(),
+                ),
+                _ => ctest_2d_kernel(
+                    h,
+                    ug.as_ptr(),
+                    n,
+                    i32::from(mode == "kernel in place"),
+                    f.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    s.as_mut_ptr(),
+                ),
+            }
+        };
+        assert_eq!(rc, 0, "{mode}: C returned {rc}");
+        assert_bits_eq(&format!("2-D {mode}: global forces"), &f, &rf);
+        assert_bits_eq(&format!("2-D {mode}: global stiffness"), &k, &rk);
+        assert_bits_eq(&format!("2-D {mode}: committed states"), &s, &rs);
+    }
+}
+
+#[test]
+fn restart_from_an_exported_state_is_bit_identical() {
+    let params = thesis_lrb();
+    let (u, w) = thesis_protocol(&params);
+    for split in [1, 137, 700] {
+        // SAFETY: `u` and `w` have `u.len()` entries.
+        let bad = unsafe { ctest_restart(u.as_ptr(), w.as_ptr(), u.len(), split) };
+        assert_eq!(bad, 0, "restart at step {split}: {bad} mismatches");
+    }
+}
+
+#[test]
+fn toml_json_and_flat_parameters_agree_with_the_preset() {
+    let p = thesis_lrb();
+    let toml = CString::new(p.to_toml_string()).unwrap();
+    let json = CString::new(p.to_json_string()).unwrap();
+    let mut log = vec![0 as c_char; LOG_LEN];
+    // SAFETY: NUL-terminated texts; the log buffer has `LOG_LEN` bytes.
+    let failures =
+        unsafe { ctest_params(toml.as_ptr(), json.as_ptr(), log.as_mut_ptr(), log.len()) };
+    let log = log_text(&log);
+    println!("{log}");
+    assert_eq!(failures, 0, "{log}");
+}
+
+#[test]
+fn every_bad_input_is_rejected_with_its_code_and_a_message_naming_the_argument() {
+    let (failures, log) = run_logged(ctest_bad_inputs);
+    println!("{log}");
+    assert_eq!(failures, 0, "{log}");
+    assert!(log.contains("checks failed"), "{log}");
+}
+
+#[test]
+fn a_panic_is_caught_reported_and_poisons_the_element() {
+    let (failures, log) = run_logged(ctest_panic);
+    println!("{log}");
+    assert_eq!(failures, 0, "{log}");
+}
+
+#[test]
+fn kernel_from_several_threads_on_disjoint_buffers() {
+    let params = thesis_lrb();
+    let (u, w) = thesis_protocol(&params);
+    let n = u.len();
+    let r = reference_basic(&params, &u, &w);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..4)
+            .map(|_| {
+                scope.spawn(|| {
+                    let (mut f, mut t, mut s) =
+                        (vec![0.0; 3 * n], vec![0.0; 6 * n], vec![0.0; LEN * n]);
+                    let mut flags = vec![0u32; n];
+                    // SAFETY: per-thread buffers of the documented sizes.
+                    let rc = unsafe {
+                        ctest_basic_kernel(
+                            u.as_ptr(),
+                            w.as_ptr(),
+                            n,
+                            0,
+                            f.as_mut_ptr(),
+                            t.as_mut_ptr(),
+                            s.as_mut_ptr(),
+                            flags.as_mut_ptr(),
+                        )
+                    };
+                    (rc, f, s)
+                })
+            })
+            .collect();
+        for h in handles {
+            let (rc, f, s) = h.join().unwrap();
+            assert_eq!(rc, 0);
+            assert_bits_eq("threaded kernel: forces", &f, &r.force);
+            assert_bits_eq("threaded kernel: states", &s, &r.state);
+        }
+    });
+}
