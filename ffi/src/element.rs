@@ -783,7 +783,7 @@ fn response(el: &lrb_element, id: i32) -> Result<Values, Error> {
                 Values::of(&[
                     -trial.forces.axial,
                     trial.forces.shear,
-                    f.frame.rotational_stiffness * d[2],
+                    f.frame.rotational_stiffness() * d[2],
                 ])
             }
         }),

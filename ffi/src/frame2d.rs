@@ -1,18 +1,14 @@
-//! Two-node 2-D kinematics (6 global DOF), the same conventions and floating-point
-//! operations as `lead_rubber::Element2d` (MODEL.md §5), but stateless: the C kernel
-//! (`lrb_integrate_2d`) needs it over a host-owned state record, and the 2-D handle needs
-//! committed-state import, neither of which the core's `Element2d` exposes. The tests
-//! check bit-for-bit agreement with `Element2d`.
+//! Two-node 2-D geometry of the C ABI: the C struct `lrb_geometry2d` and its validation
+//! into the core's stateless `Kinematics2d` (MODEL.md §5), which the C kernel
+//! (`lrb_integrate_2d`) runs over a host-owned state record. The tests check bit-for-bit
+//! agreement with `Element2d`.
 
-use lead_rubber::BearingParams;
-use nalgebra::{Matrix2, SMatrix, SVector};
+use lead_rubber::element2d::Kinematics2d;
+use lead_rubber::{BearingParams, Element2dConfig, ElementError};
 
 use crate::status::Error;
 
-/// 6-vector of nodal quantities `(ux_I, uy_I, rz_I, ux_J, uy_J, rz_J)`.
-pub(crate) type Vector6 = SVector<f64, 6>;
-/// 6x6 nodal matrix.
-pub(crate) type Matrix6 = SMatrix<f64, 6, 6>;
+pub(crate) use lead_rubber::element2d::{Matrix6, Vector6};
 
 /// Geometry of a two-node element (global coordinates, mm).
 ///
@@ -37,187 +33,42 @@ pub struct lrb_geometry2d {
     pub rotational_stiffness: f64,
 }
 
-/// Validated kinematics.
+/// Validated kinematics: the core's [`Kinematics2d`] (the same code `Element2d` runs),
+/// plus the restart helper of the handle API.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Frame2d {
-    pub shear_distance: f64,
-    pub rotational_stiffness: f64,
-    pub length: f64,
-    cos: f64,
-    sin: f64,
+pub(crate) struct Frame2d(Kinematics2d);
+
+impl std::ops::Deref for Frame2d {
+    type Target = Kinematics2d;
+    fn deref(&self) -> &Kinematics2d {
+        &self.0
+    }
 }
 
 impl Frame2d {
-    /// Validates a geometry (the limits of `Element2d::new`).
+    /// Validates a geometry (through `Kinematics2d::new`, the limits of `Element2d`);
+    /// errors name the argument's field.
     pub fn new(p: &BearingParams, g: &lrb_geometry2d, arg: &str) -> Result<Self, Error> {
-        let field = |f: &str| format!("{arg}.{f}");
-        let sd = g.shear_distance;
-        if !sd.is_finite() {
-            return Err(Error::non_finite(&field("shear_distance"), sd));
-        }
-        if !(0.0..=1.0).contains(&sd) {
-            return Err(Error::invalid(
-                &field("shear_distance"),
-                format!("= {sd} must be in [0, 1]"),
-            ));
-        }
-        let kr = g.rotational_stiffness;
-        if !kr.is_finite() {
-            return Err(Error::non_finite(&field("rotational_stiffness"), kr));
-        }
-        let k_rot = if kr < 0.0 {
-            p.derived().rotational_stiffness
-        } else {
-            kr
+        let cfg = Element2dConfig {
+            shear_distance: g.shear_distance,
+            rotational_stiffness: (!g.rotational_stiffness.is_finite()
+                || g.rotational_stiffness >= 0.0)
+                .then_some(g.rotational_stiffness),
+            orientation: (g.orientation != [0.0, 0.0]).then_some(g.orientation),
         };
-        for (name, v) in [
-            ("node_i", g.node_i),
-            ("node_j", g.node_j),
-            ("orientation", g.orientation),
-        ] {
-            if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-                return Err(Error::non_finite(&field(name), *x));
-            }
-        }
-        let (xi, xj) = (g.node_i, g.node_j);
-        let dx = [xj[0] - xi[0], xj[1] - xi[1]];
-        let dist = dx[0].hypot(dx[1]);
-        let o = g.orientation;
-        let (cos, sin, length) = if o != [0.0, 0.0] {
-            let n = o[0].hypot(o[1]);
-            if !(n.is_finite() && n > 0.0) {
-                return Err(Error::invalid(
-                    &field("orientation"),
-                    format!("= {o:?} must be a finite non-zero vector"),
-                ));
-            }
-            let (c, s) = (o[0] / n, o[1] / n);
-            let along = dx[0] * c + dx[1] * s;
-            let across = -dx[0] * s + dx[1] * c;
-            if across.abs() > 1e-9 * dist.max(1.0) || along < 0.0 {
-                return Err(Error::invalid(
-                    &field("orientation"),
-                    format!("= {o:?} must point from node I to node J when the nodes are apart"),
-                ));
-            }
-            (c, s, along)
-        } else {
-            if dist <= 1e-12 * (1.0 + xi[0].abs().max(xi[1].abs())) {
-                return Err(Error::invalid(
-                    &field("orientation"),
-                    "is required (non-zero) when the nodes coincide (zero-length element)",
-                ));
-            }
-            (dx[0] / dist, dx[1] / dist, dist)
-        };
-        Ok(Frame2d {
-            shear_distance: sd,
-            rotational_stiffness: k_rot,
-            length,
-            cos,
-            sin,
-        })
-    }
-
-    pub fn local_of(&self, g: &Vector6) -> Vector6 {
-        let (c, s) = (self.cos, self.sin);
-        Vector6::from([
-            c * g[0] + s * g[1],
-            -s * g[0] + c * g[1],
-            g[2],
-            c * g[3] + s * g[4],
-            -s * g[3] + c * g[4],
-            g[5],
-        ])
-    }
-
-    pub fn transformation(&self) -> Matrix6 {
-        let (c, s) = (self.cos, self.sin);
-        let mut t = Matrix6::zeros();
-        for b in [0, 3] {
-            t[(b, b)] = c;
-            t[(b, b + 1)] = s;
-            t[(b + 1, b)] = -s;
-            t[(b + 1, b + 1)] = c;
-            t[(b + 2, b + 2)] = 1.0;
-        }
-        t
-    }
-
-    /// Basic deformations `(axial, shear, rotation)` of local displacements.
-    pub fn basic_of(&self, ul: &Vector6) -> [f64; 3] {
-        let (l, sd) = (self.length, self.shear_distance);
-        [
-            ul[3] - ul[0],
-            ul[4] - ul[1] - sd * l * ul[2] - (1.0 - sd) * l * ul[5],
-            ul[5] - ul[2],
-        ]
-    }
-
-    /// Local force vector for local displacements `ul` and basic forces `(F, P)`.
-    pub fn local_force(&self, ul: &Vector6, f: f64, p: f64) -> Vector6 {
-        let (l, sd, kr) = (self.length, self.shear_distance, self.rotational_stiffness);
-        let b = self.basic_of(ul);
-        let w = -b[0];
-        let duy = ul[4] - ul[1];
-        let q2 = kr * b[2];
-        let m = f * (l - w) + p * duy;
-        Vector6::from([p, -f, -sd * m - q2, -p, f, -(1.0 - sd) * m + q2])
-    }
-
-    /// Local force vector and its exact derivative, given the basic forces `(F, P)` and
-    /// their 2x2 tangent `k` with respect to `(u, w)`.
-    pub fn local_response(
-        &self,
-        ul: &Vector6,
-        f: f64,
-        p: f64,
-        k: &Matrix2<f64>,
-    ) -> (Vector6, Matrix6) {
-        let (l, sd, kr) = (self.length, self.shear_distance, self.rotational_stiffness);
-        let force = self.local_force(ul, f, p);
-        let b = self.basic_of(ul);
-        let w = -b[0];
-        let duy = ul[4] - ul[1];
-        let du = Vector6::from([0.0, -1.0, -sd * l, 0.0, 1.0, -(1.0 - sd) * l]);
-        let dw = Vector6::from([1.0, 0.0, 0.0, -1.0, 0.0, 0.0]);
-        let dduy = Vector6::from([0.0, -1.0, 0.0, 0.0, 1.0, 0.0]);
-        let drot = Vector6::from([0.0, 0.0, -1.0, 0.0, 0.0, 1.0]);
-        let df = du * k[(0, 0)] + dw * k[(0, 1)];
-        let dp = du * k[(1, 0)] + dw * k[(1, 1)];
-        let dm = df * (l - w) - dw * f + dp * duy + dduy * p;
-        let mut km = Matrix6::zeros();
-        km.set_row(0, &dp.transpose());
-        km.set_row(1, &(-df).transpose());
-        km.set_row(2, &(-dm * sd - drot * kr).transpose());
-        km.set_row(3, &(-dp).transpose());
-        km.set_row(4, &df.transpose());
-        km.set_row(5, &(-dm * (1.0 - sd) + drot * kr).transpose());
-        (force, km)
-    }
-
-    /// Global force of a local force vector.
-    pub fn global_force(&self, fl: &Vector6) -> Vector6 {
-        self.transformation().transpose() * fl
-    }
-
-    /// Global stiffness of a local stiffness.
-    pub fn global_stiffness(&self, kl: &Matrix6) -> Matrix6 {
-        let t = self.transformation();
-        t.transpose() * kl * t
-    }
-
-    /// The initial (elastic) global stiffness: the virgin state, zero displacements.
-    pub fn initial_stiffness(&self, p: &BearingParams) -> Matrix6 {
-        let (_, k) = self.local_response(&Vector6::zeros(), 0.0, 0.0, &p.initial_tangent().k);
-        self.global_stiffness(&k)
-    }
-
-    /// Basic trial input `(u, w)` of global displacements, with the local ones.
-    pub fn trial_input(&self, ug: &[f64; 6]) -> (Vector6, f64, f64) {
-        let ul = self.local_of(&Vector6::from(*ug));
-        let b = self.basic_of(&ul);
-        (ul, b[1], -b[0])
+        Kinematics2d::new(p, g.node_i, g.node_j, &cfg)
+            .map(Frame2d)
+            .map_err(|e| match e {
+                ElementError::NonFinite { field, value } => {
+                    Error::non_finite(&format!("{arg}.{field}"), value)
+                }
+                ElementError::Config {
+                    field,
+                    value,
+                    limit,
+                } => Error::invalid(&format!("{arg}.{field}"), format!("= {value} {limit}")),
+                ElementError::Step(s) => Error::step(&s),
+            })
     }
 
     /// Local displacements that represent a bearing state `(u, w)` after a restart:
@@ -264,7 +115,7 @@ mod tests {
             let fr = Frame2d::new(&params, &geo, "geometry").unwrap();
             assert_eq!(fr.initial_stiffness(&params), core.initial_tangent());
             let mut basic = LeadRubberElement::new(params.clone());
-            let (c, s) = (fr.cos, fr.sin);
+            let (c, s) = fr.direction();
             for i in 0..60 {
                 let t = i as f64 / 10.0;
                 let (u, w) = (40.0 * t.sin(), 1.2 + 0.1 * t.cos());

@@ -9,7 +9,7 @@
 use lead_rubber::{Input, State, Step, StepError, TangentKind, integrate};
 
 use crate::frame2d::{Frame2d, Vector6, lrb_geometry2d};
-use crate::layout::{LRB_STATE_LEN, flat_of, read_state};
+use crate::layout::{LRB_STATE_LEN, read_state};
 use crate::params::lrb_params;
 use crate::ptr::{self, Out, f64_range, ranges_overlap};
 use crate::status::{Error, LRB_ERR_OVERLAP, LRB_ERR_UNKNOWN_ENUM, guard, lrb_status};
@@ -333,7 +333,7 @@ fn basic_run(
     let result = integrate(&p.params, s0, &call.input, call.kind);
     match &result {
         Ok(step) => {
-            write_state(flat_of(&step.state));
+            write_state(step.state.to_flat());
             call.force.write(basic_forces(step));
             if let (Some(out), Some(t)) = (call.tangent, step.tangent.as_ref()) {
                 out.write(basic_tangent(t));

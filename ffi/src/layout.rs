@@ -204,61 +204,9 @@ pub(crate) unsafe fn read_state(p: *const f64, len: usize, arg: &str) -> Result<
     // SAFETY: non-NULL, aligned, `len` readable doubles (caller contract); the borrow
     // ends with this function and nothing writes the buffer meanwhile.
     let v: &[f64; LRB_STATE_LEN] = unsafe { &*p.cast::<[f64; LRB_STATE_LEN]>() };
-    // Fast path (the kernel's hot path): one pass over the contiguous record, then the
-    // record by fields. Anything unusual goes through the core's checked `from_flat`,
-    // which gives the precise error.
-    if v.iter().all(|x| x.is_finite()) && v[THETA].abs() < std::f64::consts::FRAC_PI_2 {
-        return Ok(state_of(v));
-    }
+    // One pass over the contiguous record (the core's `from_flat`); the error path names
+    // the offending entry by index and name.
     State::from_flat(v).map_err(|e| state_error(v, arg, &e))
-}
-
-/// Offset of the tilt in the record.
-const THETA: usize = 4;
-
-/// The flat record of a `State`, field by field (same as `State::to_flat`, inlined into
-/// the kernel so that the record is written straight into the host's buffer).
-#[inline(always)]
-pub(crate) fn flat_of(s: &State) -> [f64; LRB_STATE_LEN] {
-    let mut v = [0.0; LRB_STATE_LEN];
-    v[..9].copy_from_slice(&[
-        s.u,
-        s.w,
-        s.shear_force,
-        s.shear_deformation,
-        s.rotation,
-        s.geometric_shortening,
-        s.axial_force,
-        s.lead_force,
-        s.z,
-    ]);
-    for (i, row) in s.sensitivities.iter().enumerate() {
-        v[9 + 2 * i] = row[0];
-        v[10 + 2 * i] = row[1];
-    }
-    v
-}
-
-/// The core's `State` of a flat record, field by field (the inverse of `State::to_flat`;
-/// the tests check both directions, so a layout change in the core cannot go unnoticed).
-#[inline(always)]
-pub(crate) fn state_of(v: &[f64; LRB_STATE_LEN]) -> State {
-    let mut sensitivities = [[0.0; 2]; 7];
-    for (i, row) in sensitivities.iter_mut().enumerate() {
-        *row = [v[9 + 2 * i], v[10 + 2 * i]];
-    }
-    State {
-        u: v[0],
-        w: v[1],
-        shear_force: v[2],
-        shear_deformation: v[3],
-        rotation: v[THETA],
-        geometric_shortening: v[5],
-        axial_force: v[6],
-        lead_force: v[7],
-        z: v[8],
-        sensitivities,
-    }
 }
 
 #[cold]
@@ -277,15 +225,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn fast_state_reader_is_the_inverse_of_to_flat() {
+    fn state_reader_is_the_inverse_of_to_flat() {
         let mut v = [0.0; LRB_STATE_LEN];
         for (i, x) in v.iter_mut().enumerate() {
             *x = 0.01 * (i as f64 + 1.0);
         }
-        let s = state_of(&v);
+        let s = State::from_flat(&v).unwrap();
         assert_eq!(s.to_flat(), v);
-        assert_eq!(flat_of(&s), v);
-        assert_eq!(State::from_flat(&v).unwrap(), s);
+        const THETA: usize = 4;
         assert_eq!(State::NAMES[THETA], "theta");
         // SAFETY: `v` is a live array of LRB_STATE_LEN doubles.
         assert_eq!(unsafe { read_state(v.as_ptr(), v.len(), "s") }.unwrap(), s);

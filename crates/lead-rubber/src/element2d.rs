@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::element::LeadRubberElement;
 use crate::error::{ElementError, StepError};
-use crate::kernel::{State, Tangent};
+use crate::kernel::State;
 use crate::params::BearingParams;
 
 /// 6-vector of nodal quantities `(ux_I, uy_I, rz_I, ux_J, uy_J, rz_J)`.
@@ -62,70 +62,67 @@ impl Default for Element2dConfig {
     }
 }
 
-/// The two-node element: basic-level [`LeadRubberElement`] plus kinematics.
-#[derive(Debug, Clone)]
-pub struct Element2d {
-    basic: LeadRubberElement,
+/// The stateless kinematics of the two-node element (module docs): validated geometry,
+/// the map from nodal displacements to the basic deformations, and the nodal force
+/// vector with its exact derivative given a solved basic step. [`Element2d`] is this plus
+/// a [`LeadRubberElement`]; hosts that keep the bearing state themselves (the C kernel)
+/// use it directly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kinematics2d {
     shear_distance: f64,
     rotational_stiffness: f64,
     length: f64,
     /// Direction cosines of local x.
     cos: f64,
     sin: f64,
-    trial_local: Vector6,
-    trial_force: Vector6,
-    trial_stiffness: Matrix6,
-    committed: (Vector6, Vector6, Matrix6),
-    start: (Vector6, Vector6, Matrix6),
 }
 
-impl Element2d {
-    /// An element between nodes at `xi` and `xj` (global coordinates, mm).
+fn bad<T>(field: &'static str, value: String, limit: &'static str) -> Result<T, ElementError> {
+    Err(ElementError::Config {
+        field,
+        value,
+        limit,
+    })
+}
+
+fn finite(field: &'static str, values: &[f64]) -> Result<(), ElementError> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(&value) => Err(ElementError::NonFinite { field, value }),
+        None => Ok(()),
+    }
+}
+
+impl Kinematics2d {
+    /// Validates the geometry of an element between nodes at `xi` and `xj` (global
+    /// coordinates, mm).
     pub fn new(
-        params: Arc<BearingParams>,
+        params: &BearingParams,
         xi: [f64; 2],
         xj: [f64; 2],
-        cfg: Element2dConfig,
+        cfg: &Element2dConfig,
     ) -> Result<Self, ElementError> {
-        let bad = |field: &'static str, value: String, limit: &'static str| {
-            Err(ElementError::Config {
-                field,
-                value,
-                limit,
-            })
-        };
         let sd = cfg.shear_distance;
-        if !(sd.is_finite() && (0.0..=1.0).contains(&sd)) {
+        finite("shear_distance", &[sd])?;
+        if !(0.0..=1.0).contains(&sd) {
             return bad("shear_distance", sd.to_string(), "must be in [0, 1]");
         }
         let k_rot = cfg
             .rotational_stiffness
             .unwrap_or(params.derived().rotational_stiffness);
-        if !(k_rot.is_finite() && k_rot >= 0.0) {
-            return bad(
-                "rotational_stiffness",
-                k_rot.to_string(),
-                "must be finite and >= 0",
-            );
+        finite("rotational_stiffness", &[k_rot])?;
+        if k_rot < 0.0 {
+            return bad("rotational_stiffness", k_rot.to_string(), "must be >= 0");
         }
-        if !xi.iter().chain(&xj).all(|v| v.is_finite()) {
-            return bad(
-                "nodes",
-                format!("{xi:?} {xj:?}"),
-                "coordinates must be finite",
-            );
-        }
+        finite("node_i", &xi)?;
+        finite("node_j", &xj)?;
         let dx = [xj[0] - xi[0], xj[1] - xi[1]];
         let dist = dx[0].hypot(dx[1]);
         let (cos, sin, length) = match cfg.orientation {
             Some(o) => {
+                finite("orientation", &o)?;
                 let n = o[0].hypot(o[1]);
-                if !(n.is_finite() && n > 0.0) {
-                    return bad(
-                        "orientation",
-                        format!("{o:?}"),
-                        "must be a finite non-zero vector",
-                    );
+                if n <= 0.0 {
+                    return bad("orientation", format!("{o:?}"), "must be a non-zero vector");
                 }
                 let (c, s) = (o[0] / n, o[1] / n);
                 let along = dx[0] * c + dx[1] * s;
@@ -150,40 +147,37 @@ impl Element2d {
                 (dx[0] / dist, dx[1] / dist, dist)
             }
         };
-        let basic = LeadRubberElement::new(params);
-        let mut el = Element2d {
-            basic,
+        Ok(Kinematics2d {
             shear_distance: sd,
             rotational_stiffness: k_rot,
             length,
             cos,
             sin,
-            trial_local: Vector6::zeros(),
-            trial_force: Vector6::zeros(),
-            trial_stiffness: Matrix6::zeros(),
-            committed: (Vector6::zeros(), Vector6::zeros(), Matrix6::zeros()),
-            start: (Vector6::zeros(), Vector6::zeros(), Matrix6::zeros()),
-        };
-        let t = *el.basic.tangent();
-        let (f, k) = el.local_response(&Vector6::zeros(), &t);
-        el.trial_force = f;
-        el.trial_stiffness = k;
-        el.start = (Vector6::zeros(), f, k);
-        el.committed = el.start;
-        Ok(el)
+        })
     }
 
-    /// Element length `L` between the nodes along local x (0 for a zero-length element).
+    /// Element length `L` along local x (0 for a zero-length element).
     pub fn length(&self) -> f64 {
         self.length
     }
 
-    /// The basic-level element.
-    pub fn basic(&self) -> &LeadRubberElement {
-        &self.basic
+    /// Shear distance ratio `sD`.
+    pub fn shear_distance(&self) -> f64 {
+        self.shear_distance
     }
 
-    fn to_local(&self, g: &Vector6) -> Vector6 {
+    /// Stiffness of the elastic rotational spring.
+    pub fn rotational_stiffness(&self) -> f64 {
+        self.rotational_stiffness
+    }
+
+    /// Direction cosines `(cos, sin)` of local x.
+    pub fn direction(&self) -> (f64, f64) {
+        (self.cos, self.sin)
+    }
+
+    /// Local displacements of global ones (each node rotated by the local axes).
+    pub fn local_of(&self, g: &Vector6) -> Vector6 {
         let (c, s) = (self.cos, self.sin);
         Vector6::from([
             c * g[0] + s * g[1],
@@ -195,21 +189,36 @@ impl Element2d {
         ])
     }
 
-    fn transformation(&self) -> Matrix6 {
+    /// Global vector of a local one (the transpose rotation, node by node).
+    pub fn global_force(&self, fl: &Vector6) -> Vector6 {
         let (c, s) = (self.cos, self.sin);
-        let mut t = Matrix6::zeros();
-        for b in [0, 3] {
-            t[(b, b)] = c;
-            t[(b, b + 1)] = s;
-            t[(b + 1, b)] = -s;
-            t[(b + 1, b + 1)] = c;
-            t[(b + 2, b + 2)] = 1.0;
+        Vector6::from([
+            c * fl[0] - s * fl[1],
+            s * fl[0] + c * fl[1],
+            fl[2],
+            c * fl[3] - s * fl[4],
+            s * fl[3] + c * fl[4],
+            fl[5],
+        ])
+    }
+
+    /// Global stiffness `Tᵀ·K_l·T`, computed block by block (`T` is block diagonal).
+    pub fn global_stiffness(&self, kl: &Matrix6) -> Matrix6 {
+        let (c, s) = (self.cos, self.sin);
+        let r = nalgebra::Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0);
+        let rt = r.transpose();
+        let mut kg = Matrix6::zeros();
+        for a in [0, 3] {
+            for b in [0, 3] {
+                let blk = rt * kl.fixed_view::<3, 3>(a, b) * r;
+                kg.fixed_view_mut::<3, 3>(a, b).copy_from(&blk);
+            }
         }
-        t
+        kg
     }
 
     /// Basic deformations `(axial, shear, rotation)` of local displacements.
-    fn basic_of(&self, ul: &Vector6) -> [f64; 3] {
+    pub fn basic_of(&self, ul: &Vector6) -> [f64; 3] {
         let (l, sd) = (self.length, self.shear_distance);
         [
             ul[3] - ul[0],
@@ -218,24 +227,43 @@ impl Element2d {
         ]
     }
 
-    /// Local force vector and its exact derivative for local displacements `ul`, given
-    /// the basic response already solved at those displacements.
-    fn local_response(&self, ul: &Vector6, t: &Tangent) -> (Vector6, Matrix6) {
+    /// The basic trial input `(u, w)` of global displacements, with the local ones.
+    pub fn trial_input(&self, ug: &[f64; 6]) -> (Vector6, f64, f64) {
+        let ul = self.local_of(&Vector6::from(*ug));
+        let b = self.basic_of(&ul);
+        (ul, b[1], -b[0])
+    }
+
+    /// Local force vector for local displacements `ul` and basic forces `(F, P)`.
+    pub fn local_force(&self, ul: &Vector6, f: f64, p: f64) -> Vector6 {
         let (l, sd, kr) = (self.length, self.shear_distance, self.rotational_stiffness);
-        let fr = self.basic.forces();
-        let (f, p) = (fr.shear, fr.axial);
         let b = self.basic_of(ul);
         let w = -b[0];
         let duy = ul[4] - ul[1];
         let q2 = kr * b[2];
         let m = f * (l - w) + p * duy;
-        let force = Vector6::from([p, -f, -sd * m - q2, -p, f, -(1.0 - sd) * m + q2]);
+        Vector6::from([p, -f, -sd * m - q2, -p, f, -(1.0 - sd) * m + q2])
+    }
+
+    /// Local force vector and its exact derivative, given the basic forces `(F, P)` and
+    /// their 2×2 tangent `k` with respect to `(u, w)`.
+    pub fn local_response(
+        &self,
+        ul: &Vector6,
+        f: f64,
+        p: f64,
+        k: &nalgebra::Matrix2<f64>,
+    ) -> (Vector6, Matrix6) {
+        let (l, sd, kr) = (self.length, self.shear_distance, self.rotational_stiffness);
+        let force = self.local_force(ul, f, p);
+        let b = self.basic_of(ul);
+        let w = -b[0];
+        let duy = ul[4] - ul[1];
         // Gradients with respect to the local displacements.
         let du = Vector6::from([0.0, -1.0, -sd * l, 0.0, 1.0, -(1.0 - sd) * l]);
         let dw = Vector6::from([1.0, 0.0, 0.0, -1.0, 0.0, 0.0]);
         let dduy = Vector6::from([0.0, -1.0, 0.0, 0.0, 1.0, 0.0]);
         let drot = Vector6::from([0.0, 0.0, -1.0, 0.0, 0.0, 1.0]);
-        let k = &t.k;
         let df = du * k[(0, 0)] + dw * k[(0, 1)];
         let dp = du * k[(1, 0)] + dw * k[(1, 1)];
         let dm = df * (l - w) - dw * f + dp * duy + dduy * p;
@@ -249,23 +277,116 @@ impl Element2d {
         (force, km)
     }
 
+    /// The initial (elastic) global stiffness: virgin state, zero displacements.
+    pub fn initial_stiffness(&self, p: &BearingParams) -> Matrix6 {
+        let (_, k) = self.local_response(&Vector6::zeros(), 0.0, 0.0, &p.initial_tangent().k);
+        self.global_stiffness(&k)
+    }
+}
+
+/// The two-node element: [`Kinematics2d`] over a basic-level [`LeadRubberElement`].
+#[derive(Debug, Clone)]
+pub struct Element2d {
+    basic: LeadRubberElement,
+    kin: Kinematics2d,
+    trial_local: Vector6,
+    trial_force: Vector6,
+    trial_stiffness: Matrix6,
+    committed: (Vector6, Vector6, Matrix6),
+    start: (Vector6, Vector6, Matrix6),
+}
+
+impl Element2d {
+    /// An element between nodes at `xi` and `xj` (global coordinates, mm).
+    pub fn new(
+        params: Arc<BearingParams>,
+        xi: [f64; 2],
+        xj: [f64; 2],
+        cfg: Element2dConfig,
+    ) -> Result<Self, ElementError> {
+        let kin = Kinematics2d::new(&params, xi, xj, &cfg)?;
+        let basic = LeadRubberElement::new(params);
+        let t = *basic.tangent();
+        let (f, k) = kin.local_response(&Vector6::zeros(), 0.0, 0.0, &t.k);
+        let start = (Vector6::zeros(), f, k);
+        Ok(Element2d {
+            basic,
+            kin,
+            trial_local: Vector6::zeros(),
+            trial_force: f,
+            trial_stiffness: k,
+            committed: start,
+            start,
+        })
+    }
+
+    /// Restarts from a committed bearing record (checkpoint) and the committed global
+    /// nodal displacements `ug` (which fix the end rotations and the chord of the force
+    /// vector). The bearing record must be the one solved at the basic deformation of
+    /// `ug`.
+    pub fn from_committed(
+        params: Arc<BearingParams>,
+        xi: [f64; 2],
+        xj: [f64; 2],
+        cfg: Element2dConfig,
+        state: State,
+        ug: &[f64; 6],
+    ) -> Result<Self, ElementError> {
+        let mut el = Self::new(params.clone(), xi, xj, cfg)?;
+        el.basic = LeadRubberElement::from_committed(params, state)?;
+        let (ul, u, w) = el.kin.trial_input(ug);
+        let scale = 1e-9 * (1.0 + u.abs() + w.abs());
+        if (u - state.u).abs() > scale || (w - state.w).abs() > scale {
+            return bad(
+                "ug",
+                format!("{ug:?}"),
+                "must have the basic deformation of the committed bearing state",
+            );
+        }
+        let step = el.basic.trial();
+        let t = step
+            .tangent
+            .expect("basic steps carry a consistent tangent");
+        let (f, k) = el
+            .kin
+            .local_response(&ul, step.forces.shear, step.forces.axial, &t.k);
+        el.committed = (ul, f, k);
+        (el.trial_local, el.trial_force, el.trial_stiffness) = el.committed;
+        Ok(el)
+    }
+
+    /// The kinematics.
+    pub fn kinematics(&self) -> &Kinematics2d {
+        &self.kin
+    }
+
+    /// Element length `L` between the nodes along local x (0 for a zero-length element).
+    pub fn length(&self) -> f64 {
+        self.kin.length
+    }
+
+    /// The basic-level element.
+    pub fn basic(&self) -> &LeadRubberElement {
+        &self.basic
+    }
+
     /// Solves the trial for global nodal displacements `ug`. On error the committed
     /// state and the previous trial are kept.
     pub fn set_trial_displacements(&mut self, ug: &[f64; 6]) -> Result<(), StepError> {
-        let g = Vector6::from(*ug);
-        if let Some(v) = g.iter().find(|v| !v.is_finite()) {
+        if let Some(v) = ug.iter().find(|v| !v.is_finite()) {
             return Err(StepError::NonFinite {
                 field: "nodal displacement",
                 value: *v,
             });
         }
-        let ul = self.to_local(&g);
-        let b = self.basic_of(&ul);
-        let step = *self.basic.set_trial(b[1], -b[0])?;
+        let (ul, u, w) = self.kin.trial_input(ug);
+        let step = *self.basic.set_trial(u, w)?;
         let t = step
             .tangent
             .expect("basic trials carry a consistent tangent");
-        let (fl, kl) = self.local_response(&ul, &t);
+        let (fl, kl) = self
+            .kin
+            .local_response(&ul, step.forces.shear, step.forces.axial, &t.k);
         self.trial_local = ul;
         self.trial_force = fl;
         self.trial_stiffness = kl;
@@ -274,24 +395,22 @@ impl Element2d {
 
     /// Resisting force in global coordinates.
     pub fn resisting_force(&self) -> Vector6 {
-        self.transformation().transpose() * self.trial_force
+        self.kin.global_force(&self.trial_force)
     }
 
     /// Consistent tangent stiffness in global coordinates.
     pub fn tangent(&self) -> Matrix6 {
-        let t = self.transformation();
-        t.transpose() * self.trial_stiffness * t
+        self.kin.global_stiffness(&self.trial_stiffness)
     }
 
     /// Initial (elastic) stiffness in global coordinates.
     pub fn initial_tangent(&self) -> Matrix6 {
-        let t = self.transformation();
-        t.transpose() * self.start.2 * t
+        self.kin.global_stiffness(&self.start.2)
     }
 
     /// Basic deformations `(axial, shear, rotation)` of the trial.
     pub fn basic_deformations(&self) -> [f64; 3] {
-        self.basic_of(&self.trial_local)
+        self.kin.basic_of(&self.trial_local)
     }
 
     /// Basic forces `(N = −P, F, M_rot)` of the trial.
@@ -300,7 +419,7 @@ impl Element2d {
         [
             -f.axial,
             f.shear,
-            self.rotational_stiffness * self.basic_deformations()[2],
+            self.kin.rotational_stiffness * self.basic_deformations()[2],
         ]
     }
 
@@ -331,5 +450,10 @@ impl Element2d {
     /// Committed state of the bearing (checkpoint record).
     pub fn committed_state(&self) -> &State {
         self.basic.committed()
+    }
+
+    /// Committed local nodal displacements.
+    pub fn committed_local_displacements(&self) -> &Vector6 {
+        &self.committed.0
     }
 }

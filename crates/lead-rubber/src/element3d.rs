@@ -69,28 +69,17 @@ impl Default for Element3dConfig {
     }
 }
 
-#[derive(Debug, Clone, Copy)]
-struct Snapshot {
-    step: Step3d,
-    local: Vector12,
-    force: Vector12,
-    stiffness: Matrix12,
-}
-
-/// The 3-D two-node bearing element.
-#[derive(Debug, Clone)]
-pub struct Element3d {
-    params: Arc<BearingParams>,
-    options: NewtonOptions,
+/// The stateless kinematics of the 3-D two-node element (module docs): validated local
+/// axes, the map to the basic deformations, and the nodal force vector with its exact
+/// derivative for a solved basic step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kinematics3d {
     shear_distance: f64,
     k_rot: f64,
     k_tor: f64,
     length: f64,
     /// Rows: local x, y, z in global coordinates.
     axes: Matrix3<f64>,
-    trial: Snapshot,
-    committed: Snapshot,
-    start: Snapshot,
 }
 
 fn bad<T>(field: &'static str, value: String, limit: &'static str) -> Result<T, ElementError> {
@@ -101,26 +90,32 @@ fn bad<T>(field: &'static str, value: String, limit: &'static str) -> Result<T, 
     })
 }
 
-impl Element3d {
-    /// An element between nodes at `xi` and `xj` (global coordinates, mm).
+fn finite(field: &'static str, values: &[f64]) -> Result<(), ElementError> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(&value) => Err(ElementError::NonFinite { field, value }),
+        None => Ok(()),
+    }
+}
+
+impl Kinematics3d {
+    /// Validates the geometry of an element between nodes at `xi` and `xj` (global
+    /// coordinates, mm).
     pub fn new(
-        params: Arc<BearingParams>,
+        params: &BearingParams,
         xi: [f64; 3],
         xj: [f64; 3],
-        cfg: Element3dConfig,
+        cfg: &Element3dConfig,
     ) -> Result<Self, ElementError> {
         let sd = cfg.shear_distance;
-        if !(sd.is_finite() && (0.0..=1.0).contains(&sd)) {
+        finite("shear_distance", &[sd])?;
+        if !(0.0..=1.0).contains(&sd) {
             return bad("shear_distance", sd.to_string(), "must be in [0, 1]");
         }
         let der = params.derived();
         let k_rot = cfg.rotational_stiffness.unwrap_or(der.rotational_stiffness);
-        if !(k_rot.is_finite() && k_rot >= 0.0) {
-            return bad(
-                "rotational_stiffness",
-                k_rot.to_string(),
-                "must be finite and >= 0",
-            );
+        finite("rotational_stiffness", &[k_rot])?;
+        if k_rot < 0.0 {
+            return bad("rotational_stiffness", k_rot.to_string(), "must be >= 0");
         }
         let g = der.geometry;
         let polar =
@@ -128,32 +123,21 @@ impl Element3d {
         let k_tor = cfg
             .torsional_stiffness
             .unwrap_or(params.spec().rubber.shear_modulus * polar / der.rubber_thickness);
-        if !(k_tor.is_finite() && k_tor >= 0.0) {
-            return bad(
-                "torsional_stiffness",
-                k_tor.to_string(),
-                "must be finite and >= 0",
-            );
+        finite("torsional_stiffness", &[k_tor])?;
+        if k_tor < 0.0 {
+            return bad("torsional_stiffness", k_tor.to_string(), "must be >= 0");
         }
-        if !xi.iter().chain(&xj).all(|v| v.is_finite()) {
-            return bad(
-                "nodes",
-                format!("{xi:?} {xj:?}"),
-                "coordinates must be finite",
-            );
-        }
+        finite("node_i", &xi)?;
+        finite("node_j", &xj)?;
         let d = Vector3::from(xj) - Vector3::from(xi);
         let dist = d.norm();
         let ex = match cfg.orientation {
             Some(o) => {
+                finite("orientation", &o)?;
                 let o = Vector3::from(o);
                 let n = o.norm();
-                if !(n.is_finite() && n > 0.0) {
-                    return bad(
-                        "orientation",
-                        format!("{o:?}"),
-                        "must be a finite non-zero vector",
-                    );
+                if n <= 0.0 {
+                    return bad("orientation", format!("{o:?}"), "must be a non-zero vector");
                 }
                 let ex = o / n;
                 if (d - ex * d.dot(&ex)).norm() > 1e-9 * dist.max(1.0) || d.dot(&ex) < 0.0 {
@@ -178,78 +162,30 @@ impl Element3d {
             }
         };
         let yv = match cfg.local_y {
-            Some(y) => Vector3::from(y),
+            Some(y) => {
+                finite("local_y", &y)?;
+                Vector3::from(y)
+            }
             None if ex.y.abs() > 0.99 => Vector3::x(),
             None => Vector3::y(),
         };
         let ey = yv - ex * yv.dot(&ex);
-        if !(ey.norm() > 1e-9 * yv.norm().max(1e-300) && ey.norm().is_finite()) {
+        if ey.norm() <= 1e-9 * yv.norm() || ey.norm() == 0.0 {
             return bad(
                 "local_y",
                 format!("{:?}", cfg.local_y.unwrap_or_default()),
-                "must be finite and not parallel to local x",
+                "must not be parallel to local x",
             );
         }
         let ey = ey.normalize();
         let ez = ex.cross(&ey);
-        let axes = Matrix3::from_rows(&[ex.transpose(), ey.transpose(), ez.transpose()]);
-        let start_step = Step3d {
-            state: State3d::virgin(&params),
-            forces: crate::kernel3d::Forces3d {
-                shear: [0.0; 2],
-                axial: 0.0,
-                moment: [0.0; 2],
-            },
-            tangent: Some(tangent_of(
-                params.initial_tangent_3d(),
-                &crate::bearing_equations_3d::SpatialExtra::default(),
-            )),
-            report: crate::kernel::StepReport {
-                iterations: 0,
-                substeps: 1,
-                residual: 0.0,
-                regime: crate::kernel::Regime {
-                    yielded_springs: 0,
-                    lead_branch: 0,
-                    u_sign: 0,
-                    increment_sign: 0,
-                },
-                past_critical: false,
-            },
-        };
-        let mut el = Element3d {
-            params,
-            options: NewtonOptions::default(),
+        Ok(Kinematics3d {
             shear_distance: sd,
             k_rot,
             k_tor,
             length: d.dot(&ex),
-            axes,
-            trial: Snapshot {
-                step: start_step,
-                local: Vector12::zeros(),
-                force: Vector12::zeros(),
-                stiffness: Matrix12::zeros(),
-            },
-            committed: Snapshot {
-                step: start_step,
-                local: Vector12::zeros(),
-                force: Vector12::zeros(),
-                stiffness: Matrix12::zeros(),
-            },
-            start: Snapshot {
-                step: start_step,
-                local: Vector12::zeros(),
-                force: Vector12::zeros(),
-                stiffness: Matrix12::zeros(),
-            },
-        };
-        let (f, k) = el.local_response(&Vector12::zeros(), &start_step);
-        el.start.force = f;
-        el.start.stiffness = k;
-        el.trial = el.start;
-        el.committed = el.start;
-        Ok(el)
+            axes: Matrix3::from_rows(&[ex.transpose(), ey.transpose(), ez.transpose()]),
+        })
     }
 
     /// Element length along local x (0 for a zero-length element).
@@ -262,21 +198,47 @@ impl Element3d {
         &self.axes
     }
 
-    /// The parameters.
-    pub fn params(&self) -> &Arc<BearingParams> {
-        &self.params
+    /// Stiffnesses of the elastic `(torsion, bending)` springs.
+    pub fn spring_stiffnesses(&self) -> (f64, f64) {
+        (self.k_tor, self.k_rot)
     }
 
-    fn transformation(&self) -> Matrix12 {
-        let mut t = Matrix12::zeros();
+    /// Local displacements of global ones (`R·u` per node and rotation triple).
+    pub fn local_of(&self, g: &Vector12) -> Vector12 {
+        let mut l = Vector12::zeros();
         for b in 0..4 {
-            t.fixed_view_mut::<3, 3>(3 * b, 3 * b).copy_from(&self.axes);
+            let v = self.axes * g.fixed_rows::<3>(3 * b);
+            l.fixed_rows_mut::<3>(3 * b).copy_from(&v);
         }
-        t
+        l
+    }
+
+    /// Global vector of a local one (`Rᵀ` per triple).
+    pub fn global_force(&self, fl: &Vector12) -> Vector12 {
+        let rt = self.axes.transpose();
+        let mut g = Vector12::zeros();
+        for b in 0..4 {
+            let v = rt * fl.fixed_rows::<3>(3 * b);
+            g.fixed_rows_mut::<3>(3 * b).copy_from(&v);
+        }
+        g
+    }
+
+    /// Global stiffness `Tᵀ·K_l·T`, block by block (`T` is block diagonal with `R`).
+    pub fn global_stiffness(&self, kl: &Matrix12) -> Matrix12 {
+        let (r, rt) = (self.axes, self.axes.transpose());
+        let mut kg = Matrix12::zeros();
+        for a in 0..4 {
+            for b in 0..4 {
+                let blk = rt * kl.fixed_view::<3, 3>(3 * a, 3 * b) * r;
+                kg.fixed_view_mut::<3, 3>(3 * a, 3 * b).copy_from(&blk);
+            }
+        }
+        kg
     }
 
     /// Basic deformations `(axial, u_y, u_z, torsion, rot_y, rot_z)`.
-    fn basic_of(&self, ul: &Vector12) -> [f64; 6] {
+    pub fn basic_of(&self, ul: &Vector12) -> [f64; 6] {
         let (l, sd) = (self.length, self.shear_distance);
         [
             ul[6] - ul[0],
@@ -288,8 +250,36 @@ impl Element3d {
         ]
     }
 
-    /// Local force vector and its exact derivative (module docs).
-    fn local_response(&self, ul: &Vector12, step: &Step3d) -> (Vector12, Matrix12) {
+    /// The basic trial input of global displacements, with the local ones.
+    pub fn trial_input(&self, ug: &[f64; 12]) -> (Vector12, Input3d) {
+        let ul = self.local_of(&Vector12::from(*ug));
+        let b = self.basic_of(&ul);
+        (
+            ul,
+            Input3d {
+                u: [b[1], b[2]],
+                w: -b[0],
+            },
+        )
+    }
+
+    /// Basic forces `(N = −P, F_y, F_z, T, M_y, M_z)` for local displacements `ul`.
+    pub fn basic_forces(&self, ul: &Vector12, step: &Step3d) -> [f64; 6] {
+        let b = self.basic_of(ul);
+        let f = &step.forces;
+        [
+            -f.axial,
+            f.shear[0],
+            f.shear[1],
+            self.k_tor * b[3],
+            self.k_rot * b[4],
+            self.k_rot * b[5],
+        ]
+    }
+
+    /// Local force vector and its exact derivative (module docs) for local displacements
+    /// `ul` and the solved basic step (which must carry a tangent).
+    pub fn local_response(&self, ul: &Vector12, step: &Step3d) -> (Vector12, Matrix12) {
         let (l, sd) = (self.length, self.shear_distance);
         let t: &Tangent3d = step.tangent.as_ref().expect("trials carry a tangent");
         let k = &t.k;
@@ -349,30 +339,164 @@ impl Element3d {
         }
         (f, km)
     }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Snapshot {
+    step: Step3d,
+    local: Vector12,
+    force: Vector12,
+    stiffness: Matrix12,
+}
+
+/// The 3-D two-node bearing element: [`Kinematics3d`] over the spatial kernel, with a
+/// committed and a trial snapshot.
+#[derive(Debug, Clone)]
+pub struct Element3d {
+    params: Arc<BearingParams>,
+    options: NewtonOptions,
+    kin: Kinematics3d,
+    trial: Snapshot,
+    committed: Snapshot,
+    start: Snapshot,
+}
+
+impl Element3d {
+    /// An element between nodes at `xi` and `xj` (global coordinates, mm).
+    pub fn new(
+        params: Arc<BearingParams>,
+        xi: [f64; 3],
+        xj: [f64; 3],
+        cfg: Element3dConfig,
+    ) -> Result<Self, ElementError> {
+        let kin = Kinematics3d::new(&params, xi, xj, &cfg)?;
+        let step = Step3d {
+            state: State3d::virgin(&params),
+            forces: crate::kernel3d::Forces3d {
+                shear: [0.0; 2],
+                axial: 0.0,
+                moment: [0.0; 2],
+            },
+            tangent: Some(tangent_of(
+                params.initial_tangent_3d(),
+                &crate::bearing_equations_3d::SpatialExtra::default(),
+            )),
+            report: crate::kernel::StepReport {
+                iterations: 0,
+                substeps: 1,
+                residual: 0.0,
+                regime: crate::kernel::Regime {
+                    yielded_springs: 0,
+                    lead_branch: 0,
+                    u_sign: 0,
+                    increment_sign: 0,
+                },
+                past_critical: false,
+            },
+        };
+        let (force, stiffness) = kin.local_response(&Vector12::zeros(), &step);
+        let start = Snapshot {
+            step,
+            local: Vector12::zeros(),
+            force,
+            stiffness,
+        };
+        Ok(Element3d {
+            params,
+            options: NewtonOptions::default(),
+            kin,
+            trial: start,
+            committed: start,
+            start,
+        })
+    }
+
+    /// Restarts from a committed bearing record (checkpoint) and the committed global
+    /// nodal displacements `ug`, whose basic deformation must be the record's.
+    pub fn from_committed(
+        params: Arc<BearingParams>,
+        xi: [f64; 3],
+        xj: [f64; 3],
+        cfg: Element3dConfig,
+        state: State3d,
+        ug: &[f64; 12],
+    ) -> Result<Self, ElementError> {
+        state.check()?;
+        let mut el = Self::new(params, xi, xj, cfg)?;
+        let (ul, input) = el.kin.trial_input(ug);
+        let scale = 1e-9 * (1.0 + input.u[0].abs() + input.u[1].abs() + input.w.abs());
+        if (input.u[0] - state.u[0]).abs() > scale
+            || (input.u[1] - state.u[1]).abs() > scale
+            || (input.w - state.w).abs() > scale
+        {
+            return bad(
+                "ug",
+                format!("{ug:?}"),
+                "must have the basic deformation of the committed bearing state",
+            );
+        }
+        let input = Input3d {
+            u: state.u,
+            w: state.w,
+        };
+        let step = integrate3d_with(
+            &el.params,
+            &state,
+            &input,
+            TangentKind::Consistent,
+            &el.options,
+        )?;
+        // Keep the record exactly as given (the zero-increment re-solve may polish it).
+        let step = Step3d { state, ..step };
+        let (force, stiffness) = el.kin.local_response(&ul, &step);
+        el.committed = Snapshot {
+            step,
+            local: ul,
+            force,
+            stiffness,
+        };
+        el.trial = el.committed;
+        Ok(el)
+    }
+
+    /// The kinematics.
+    pub fn kinematics(&self) -> &Kinematics3d {
+        &self.kin
+    }
+
+    /// Element length along local x (0 for a zero-length element).
+    pub fn length(&self) -> f64 {
+        self.kin.length
+    }
+
+    /// Local axes (rows x, y, z in global coordinates).
+    pub fn axes(&self) -> &Matrix3<f64> {
+        &self.kin.axes
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Arc<BearingParams> {
+        &self.params
+    }
 
     /// Solves the trial for global nodal displacements `ug`; on error the committed state
     /// and the previous trial are kept.
     pub fn set_trial_displacements(&mut self, ug: &[f64; 12]) -> Result<(), StepError> {
-        let g = Vector12::from(*ug);
-        if let Some(v) = g.iter().find(|v| !v.is_finite()) {
+        if let Some(v) = ug.iter().find(|v| !v.is_finite()) {
             return Err(StepError::NonFinite {
                 field: "nodal displacement",
                 value: *v,
             });
         }
-        let ul = self.transformation() * g;
-        let b = self.basic_of(&ul);
+        let (ul, input) = self.kin.trial_input(ug);
         let step = integrate3d_with(
             &self.params,
             &self.committed.step.state,
-            &Input3d {
-                u: [b[1], b[2]],
-                w: -b[0],
-            },
+            &input,
             TangentKind::Consistent,
             &self.options,
         )?;
-        let (force, stiffness) = self.local_response(&ul, &step);
+        let (force, stiffness) = self.kin.local_response(&ul, &step);
         self.trial = Snapshot {
             step,
             local: ul,
@@ -384,19 +508,17 @@ impl Element3d {
 
     /// Resisting force in global coordinates.
     pub fn resisting_force(&self) -> Vector12 {
-        self.transformation().transpose() * self.trial.force
+        self.kin.global_force(&self.trial.force)
     }
 
     /// Consistent tangent stiffness in global coordinates.
     pub fn tangent(&self) -> Matrix12 {
-        let t = self.transformation();
-        t.transpose() * self.trial.stiffness * t
+        self.kin.global_stiffness(&self.trial.stiffness)
     }
 
     /// Initial (elastic) stiffness in global coordinates.
     pub fn initial_tangent(&self) -> Matrix12 {
-        let t = self.transformation();
-        t.transpose() * self.start.stiffness * t
+        self.kin.global_stiffness(&self.start.stiffness)
     }
 
     /// Local force vector of the trial.
@@ -406,22 +528,13 @@ impl Element3d {
 
     /// Basic deformations `(axial, u_y, u_z, torsion, rot_y, rot_z)` of the trial.
     pub fn basic_deformations(&self) -> [f64; 6] {
-        self.basic_of(&self.trial.local)
+        self.kin.basic_of(&self.trial.local)
     }
 
     /// Basic forces `(N = −P, F_y, F_z, T, M_y, M_z)` of the trial (the last three are the
     /// elastic springs' moments).
     pub fn basic_forces(&self) -> [f64; 6] {
-        let b = self.basic_deformations();
-        let f = &self.trial.step.forces;
-        [
-            -f.axial,
-            f.shear[0],
-            f.shear[1],
-            self.k_tor * b[3],
-            self.k_rot * b[4],
-            self.k_rot * b[5],
-        ]
+        self.kin.basic_forces(&self.trial.local, &self.trial.step)
     }
 
     /// Axial force `P` (compression positive).

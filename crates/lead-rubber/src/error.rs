@@ -83,7 +83,7 @@ pub enum StepError {
         substeps: u32,
         /// Best scaled residual reached (dimensionless).
         residual: f64,
-        /// Trial lateral deformation.
+        /// Trial lateral deformation (its magnitude for the spatial bearing).
         u: f64,
         /// Trial vertical shortening.
         w: f64,
@@ -127,6 +127,14 @@ pub enum ElementError {
         value: String,
         /// Limit violated.
         limit: &'static str,
+    },
+    /// A configuration value is NaN or infinite.
+    #[error("non-finite element configuration {field} = {value}")]
+    NonFinite {
+        /// Field, e.g. `node_i`.
+        field: &'static str,
+        /// Value given.
+        value: f64,
     },
     /// A state determination failed.
     #[error(transparent)]

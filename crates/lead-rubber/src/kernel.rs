@@ -115,6 +115,7 @@ impl State {
     }
 
     /// The flat record.
+    #[inline]
     pub fn to_flat(&self) -> [f64; 23] {
         let mut out = [0.0; 23];
         out[..9].copy_from_slice(&[
@@ -135,17 +136,27 @@ impl State {
         out
     }
 
-    /// Reads a flat record written by [`State::to_flat`], checking length, finiteness and
-    /// the tilt range.
+    /// Reads a flat record written by [`State::to_flat`] in one pass over the slice,
+    /// checking length, finiteness (naming the first bad entry) and the tilt range.
+    #[inline]
     pub fn from_flat(v: &[f64]) -> Result<State, StepError> {
-        if v.len() != Self::LEN {
-            return Err(StepError::InvalidState("flat state must have 23 values"));
+        let v: &[f64; 23] = v
+            .try_into()
+            .map_err(|_| StepError::InvalidState("flat state must have 23 values"))?;
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(StepError::NonFiniteState {
+                field: Self::NAMES[i],
+                value: v[i],
+            });
         }
-        let mut sens = [[0.0; 2]; 7];
-        for (i, row) in sens.iter_mut().enumerate() {
+        if v[4].abs() >= std::f64::consts::FRAC_PI_2 {
+            return Err(StepError::InvalidState("state.theta outside (-pi/2, pi/2)"));
+        }
+        let mut sensitivities = [[0.0; 2]; 7];
+        for (i, row) in sensitivities.iter_mut().enumerate() {
             *row = [v[9 + 2 * i], v[10 + 2 * i]];
         }
-        let s = State {
+        Ok(State {
             u: v[0],
             w: v[1],
             shear_force: v[2],
@@ -155,10 +166,8 @@ impl State {
             axial_force: v[6],
             lead_force: v[7],
             z: v[8],
-            sensitivities: sens,
-        };
-        s.check()?;
-        Ok(s)
+            sensitivities,
+        })
     }
 
     /// Checks that every entry is finite and the tilt is in `(−π/2, π/2)`.

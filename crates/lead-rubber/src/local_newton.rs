@@ -396,11 +396,18 @@ pub fn solve<
     {
         return Err(e);
     }
+    // Lateral deformation: signed for the planar bearing, the magnitude of (u_y, u_z) for
+    // the spatial one.
+    let u = if ND == 2 {
+        d[0]
+    } else {
+        d.rows(0, ND - 1).norm()
+    };
     Err(StepError::NoConvergence {
         iterations: total,
         substeps: last_m,
         residual: best,
-        u: d[0],
+        u,
         w: d[ND - 1],
     })
 }

@@ -488,3 +488,41 @@ fn two_node_configuration_errors_name_the_field() {
         Err(StepError::NonFinite { .. })
     ));
 }
+
+#[test]
+fn two_node_element_restarts_from_a_checkpoint() {
+    let p = preset("thesis-lrb");
+    let h = p.derived().height;
+    let (xi, xj) = ([0.0, 0.0], [0.0, h]);
+    let cfg = Element2dConfig::default();
+    let mut a = Element2d::new(p.clone(), xi, xj, cfg).unwrap();
+    let ug = |k: usize| {
+        let t = k as f64 / 10.0;
+        [
+            0.0,
+            0.0,
+            0.0,
+            30.0 * t.sin(),
+            -1.0 - 0.1 * t.cos(),
+            0.0001 * t,
+        ]
+    };
+    for k in 0..25 {
+        a.set_trial_displacements(&ug(k)).unwrap();
+        a.commit();
+    }
+    let mut b =
+        Element2d::from_committed(p.clone(), xi, xj, cfg, *a.committed_state(), &ug(24)).unwrap();
+    assert_eq!(a.resisting_force(), b.resisting_force());
+    for k in 25..40 {
+        a.set_trial_displacements(&ug(k)).unwrap();
+        b.set_trial_displacements(&ug(k)).unwrap();
+        assert_eq!(a.resisting_force(), b.resisting_force());
+        assert_eq!(a.tangent(), b.tangent());
+        a.commit();
+        b.commit();
+    }
+    // Displacements that do not match the record are refused, naming the argument.
+    let e = Element2d::from_committed(p, xi, xj, cfg, *a.committed_state(), &ug(3)).unwrap_err();
+    assert!(e.to_string().contains("ug"), "{e}");
+}

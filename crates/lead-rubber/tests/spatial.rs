@@ -386,3 +386,36 @@ fn element3d_configuration_errors_name_the_field() {
     };
     assert!(Element3d::new(p, [0.0; 3], [0.0, 0.0, 117.0], cfg).is_err());
 }
+
+#[test]
+fn element3d_restarts_from_a_checkpoint() {
+    let p = preset("thesis-lrb");
+    let h = p.derived().height;
+    let cfg = Element3dConfig::default();
+    let (xi, xj) = ([0.0; 3], [0.0, 0.0, h]);
+    let mut a = Element3d::new(p.clone(), xi, xj, cfg).unwrap();
+    let ug = |k: usize| {
+        let t = k as f64 / 8.0;
+        let mut g = [0.0; 12];
+        g[6] = 40.0 * t.sin();
+        g[7] = 25.0 * (2.0 * t).sin();
+        g[8] = -1.0;
+        g[10] = 0.0005 * t;
+        g
+    };
+    for k in 0..30 {
+        a.set_trial_displacements(&ug(k)).unwrap();
+        a.commit();
+    }
+    let s = *a.committed_state();
+    let mut b = Element3d::from_committed(p.clone(), xi, xj, cfg, s, &ug(29)).unwrap();
+    for k in 30..45 {
+        a.set_trial_displacements(&ug(k)).unwrap();
+        b.set_trial_displacements(&ug(k)).unwrap();
+        assert_eq!(a.resisting_force(), b.resisting_force());
+        assert_eq!(a.tangent(), b.tangent());
+        a.commit();
+        b.commit();
+    }
+    assert!(Element3d::from_committed(p, xi, xj, cfg, s, &ug(5)).is_err());
+}
