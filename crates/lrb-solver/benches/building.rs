@@ -1,7 +1,7 @@
 //! Solver benchmark (`cargo bench -p lrb-solver --bench building`): wall time of one
 //! full record on the 3-D sample building, the cost per bearing state determination
 //! inside it, and how both grow with the number of bearings and storeys. Prints
-//! markdown tables (docs/solver-performance.md).
+//! markdown tables (docs/performance.md §4).
 //!
 //! Scaling models: the sample's 30 m x 30 m plan and 900 mm bearings on an n x n grid;
 //! the weight is 3756 kN per bearing (~6 MPa), 20 % in the slab and the rest spread over
