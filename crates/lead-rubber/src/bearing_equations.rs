@@ -16,6 +16,8 @@
 //! ```
 //! with `v_p = P·Tr/(Ab·Ec)` and `h' = H − v_p`. Without a lead core R6 = F_L and R7 = z.
 
+use std::cell::Cell;
+
 use nalgebra::{SMatrix, SVector, Vector2};
 
 use crate::error::StepError;
@@ -87,16 +89,29 @@ pub struct PlanarExtra {
     pub lead_branch: i8,
 }
 
-/// The planar bearing of MODEL.md §2 as a [`LocalSystem`].
-#[derive(Debug, Clone, Copy)]
-pub struct PlanarBearing<'a>(pub &'a BearingParams);
+/// The planar bearing of MODEL.md §2 as a [`LocalSystem`], with the cache of one solve.
+#[derive(Debug)]
+pub struct PlanarBearing<'a> {
+    params: &'a BearingParams,
+    cache: SolveCache,
+}
+
+impl<'a> PlanarBearing<'a> {
+    /// The system of `params`, with an empty cache.
+    pub fn new(params: &'a BearingParams) -> Self {
+        PlanarBearing {
+            params,
+            cache: SolveCache::default(),
+        }
+    }
+}
 
 impl LocalSystem<NX, 5, 2, 2> for PlanarBearing<'_> {
     type Extra = PlanarExtra;
     type History = LeadHistory;
 
     fn row_scales(&self) -> Unknowns {
-        row_scales(self.0)
+        row_scales(self.params)
     }
 
     fn linearize_into(
@@ -106,7 +121,8 @@ impl LocalSystem<NX, 5, 2, 2> for PlanarBearing<'_> {
         hist: &LeadHistory,
         out: &mut Linearization,
     ) -> Result<(), StepError> {
-        linearize_into(self.0, x, Drive { u: d[0], w: d[1] }, *hist, out)
+        let drive = Drive { u: d[0], w: d[1] };
+        linearize_with(self.params, x, drive, *hist, out, &self.cache)
     }
 
     /// Sets `z` and `F_L` to the exact backward-Euler lead step for `u`.
@@ -117,7 +133,7 @@ impl LocalSystem<NX, 5, 2, 2> for PlanarBearing<'_> {
         hist: &LeadHistory,
     ) -> Result<(), StepError> {
         let u = d[0];
-        if let Some(lead) = self.0.lead() {
+        if let Some(lead) = self.params.lead() {
             let z = lead.solve(hist.z0, u - hist.u0);
             x[idx::Z] = z;
             x[idx::FL] = lead.force(u, z);
@@ -150,7 +166,7 @@ pub fn solve(
     opts: &crate::local_newton::NewtonOptions,
 ) -> Result<crate::local_newton::LocalSolution<NX, 2, PlanarExtra>, StepError> {
     crate::local_newton::solve(
-        &PlanarBearing(p),
+        &PlanarBearing::new(p),
         start,
         x0,
         &d0.vector(),
@@ -162,7 +178,7 @@ pub fn solve(
 
 /// Static condensation of a planar linearization, `dX/dd = −J⁻¹·∂R/∂d`.
 pub fn condense(p: &BearingParams, lin: &Linearization) -> Option<DriveJacobian> {
-    crate::local_newton::condense(&PlanarBearing(p), lin)
+    crate::local_newton::condense(&PlanarBearing::new(p), lin)
 }
 
 /// Nominal magnitudes of the residual rows (force, moment, lengths), used to scale the
@@ -198,6 +214,25 @@ pub fn linearize_into(
     hist: LeadHistory,
     out: &mut Linearization,
 ) -> Result<(), StepError> {
+    linearize_with(p, x, d, hist, out, &SolveCache::default())
+}
+
+/// What stays valid between the evaluations of one local solve: the shear spring at the
+/// last `u` (it depends on `u` only, which is fixed during a solve). Saves two `tanh`
+/// per state determination.
+#[derive(Debug, Default)]
+pub struct SolveCache {
+    shear: Cell<Option<(f64, f64, f64)>>,
+}
+
+fn linearize_with(
+    p: &BearingParams,
+    x: &Unknowns,
+    d: Drive,
+    hist: LeadHistory,
+    out: &mut Linearization,
+    cache: &SolveCache,
+) -> Result<(), StepError> {
     let (f, s, th, v, pp, fl, z) = (
         x[idx::F],
         x[idx::S],
@@ -211,7 +246,14 @@ pub fn linearize_into(
     let cp = der.axial_flexibility;
     let (sn, cs) = th.sin_cos();
     let hp = der.height - cp * pp; // h' = H − v_p(P)
-    let (ks, dks) = p.shear_spring().stiffness(d.u);
+    let (ks, dks) = match cache.shear.get() {
+        Some((u, ks, dks)) if u == d.u => (ks, dks),
+        _ => {
+            let (ks, dks) = p.shear_spring().stiffness(d.u);
+            cache.shear.set(Some((d.u, ks, dks)));
+            (ks, dks)
+        }
+    };
     let sec = p.section().respond(th, pp)?;
     let u = d.u;
 
