@@ -148,7 +148,8 @@ fn put(j: &mut SMatrix<f64, NX, NX>, r: usize, c: usize, m: &Matrix2<f64>) {
     }
 }
 
-/// Evaluates `R`, `∂R/∂X` and `∂R/∂d` (module docs) at `x` into `out`.
+/// Evaluates `R`, `∂R/∂X` and `∂R/∂d` (module docs) at `x` into `out`, a buffer from
+/// `Linearization::default()` or an earlier call (structural zeros are not rewritten).
 pub fn linearize_into(
     p: &BearingParams,
     x: &Unknowns,
@@ -189,9 +190,9 @@ pub fn linearize_into(
     let pg = phi.dot(&g);
     let ps = phi.dot(&s);
 
-    out.residual = Unknowns::zeros();
-    out.jacobian = SMatrix::zeros();
-    out.drive_jacobian = DriveJacobian::zeros();
+    // Every structurally non-zero entry is written below (the same set with and without a
+    // lead core); structural zeros are never touched, so `out` must come from
+    // `Linearization::default()` or an earlier call.
     let r = &mut out.residual;
     let j = &mut out.jacobian;
     let rd = &mut out.drive_jacobian;
@@ -283,8 +284,13 @@ pub fn linearize_into(
             for a in 0..2 {
                 r[8 + a] = fl[a];
                 r[10 + a] = z[a];
+                for b in 0..2 {
+                    rd[(8 + a, b)] = 0.0;
+                    rd[(10 + a, b)] = 0.0;
+                }
             }
             put(j, 8, idx::FL, &eye);
+            put(j, 8, idx::Z, &Matrix2::zeros());
             put(j, 10, idx::Z, &eye);
             0
         }
