@@ -1,11 +1,12 @@
 //! `lrb check-tangent`: the consistent tangent against central finite differences at
-//! seeded random states ([`lead_rubber::tangent_check::check_random_states`]). Fast
-//! (about 0.2 ms per state), so it prints no progress.
+//! seeded random states ([`lead_rubber::tangent_check::check_random_states`], or
+//! [`lead_rubber::tangent_check::check_random_states_3d`] for the spatial bearing with
+//! `--spatial`). Fast (about 0.2 ms per state), so it prints no progress.
 
 use std::fmt::Write as _;
 
 use clap::Args;
-use lead_rubber::tangent_check::check_random_states;
+use lead_rubber::tangent_check::{Coverage, check_random_states, check_random_states_3d};
 
 use crate::params_source::ParamsSource;
 use crate::{CliResult, Progress, print_stdout};
@@ -25,6 +26,10 @@ pub struct CheckTangentArgs {
     /// Largest acceptable relative error; exit code 1 above it.
     #[arg(long, default_value = "1e-6", value_parser = positive_number)]
     pub max_error: f64,
+    /// Check the spatial (bidirectional) bearing's 3×3 tangent on random orbits instead
+    /// of the planar 2×2 one.
+    #[arg(long)]
+    pub spatial: bool,
 }
 
 /// A finite number > 0 (clap value parser).
@@ -35,28 +40,20 @@ pub fn positive_number(s: &str) -> Result<f64, String> {
     }
 }
 
-fn matrix(k: &[[f64; 2]; 2]) -> String {
-    format!(
-        "[[{:.9e}, {:.9e}], [{:.9e}, {:.9e}]]",
-        k[0][0], k[0][1], k[1][0], k[1][1]
-    )
+/// A small matrix as `[[a, b], [c, d]]`.
+fn matrix<const R: usize, const C: usize>(k: &nalgebra::SMatrix<f64, R, C>) -> String {
+    let rows: Vec<String> = (0..R)
+        .map(|i| {
+            let row: Vec<String> = (0..C).map(|j| format!("{:.9e}", k[(i, j)])).collect();
+            format!("[{}]", row.join(", "))
+        })
+        .collect();
+    format!("[{}]", rows.join(", "))
 }
 
-/// Runs `lrb check-tangent`.
-pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
-    let (params, label) = args.params.load()?;
-    let samples = usize::try_from(args.samples).map_err(|_| "--samples is too large")?;
-    let r = check_random_states(&params, samples, args.seed).map_err(|e| e.to_string())?;
-    let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "{label}: worst relative error {:.3e} (max allowed {:e}) over {} checked states, {} skipped near kinks (seed {})",
-        r.worst, args.max_error, r.checked, r.skipped_near_kink, args.seed
-    );
-    let c = &r.coverage;
-    let _ = writeln!(
-        out,
-        "coverage: loading {}, unloading {}, reloading {}, u>0 {}, u<0 {}, compression {}, tension {}, past critical {}",
+fn coverage_line(c: &Coverage, side: &str) -> String {
+    format!(
+        "coverage: loading {}, unloading {}, reloading {}, {side}>0 {}, {side}<0 {}, compression {}, tension {}, past critical {}",
         c.loading,
         c.unloading,
         c.reloading,
@@ -65,37 +62,74 @@ pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
         c.compression,
         c.tension,
         c.past_critical
-    );
-    if let Some((s0, input, check)) = &r.worst_case {
+    )
+}
+
+/// Runs `lrb check-tangent`.
+pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
+    let (params, label) = args.params.load()?;
+    let samples = usize::try_from(args.samples).map_err(|_| "--samples is too large")?;
+    let mut out = String::new();
+    let (worst, checked, skipped) = if args.spatial {
+        let r = check_random_states_3d(&params, samples, args.seed).map_err(|e| e.to_string())?;
         let _ = writeln!(
             out,
-            "worst case: committed u = {:.6} mm, w = {:.6} mm, P = {:.6} kN, z = {:.6} mm; trial u = {:.6} mm, w = {:.6} mm",
-            s0.u, s0.w, s0.axial_force, s0.z, input.u, input.w
+            "{label} (spatial): worst relative error {:.3e} (max allowed {:e}) over {} checked states, {} skipped near kinks (seed {})",
+            r.worst, args.max_error, r.checked, r.skipped_near_kink, args.seed
         );
-        let a = check.analytic;
-        let f = check.finite_difference;
+        let _ = writeln!(out, "{}", coverage_line(&r.coverage, "u_y"));
+        if let Some((s0, input, check)) = &r.worst_case {
+            let _ = writeln!(
+                out,
+                "worst case: committed u = {:?} mm, w = {:.6} mm, P = {:.6} kN, z = {:?} mm; trial u = {:?} mm, w = {:.6} mm",
+                s0.u,
+                s0.w,
+                s0.axial_force(),
+                s0.z(),
+                input.u,
+                input.w
+            );
+            let _ = writeln!(out, "  K consistent  = {}", matrix(&check.analytic));
+            let _ = writeln!(
+                out,
+                "  K finite diff = {}",
+                matrix(&check.finite_difference)
+            );
+        }
+        (r.worst, r.checked, r.skipped_near_kink)
+    } else {
+        let r = check_random_states(&params, samples, args.seed).map_err(|e| e.to_string())?;
         let _ = writeln!(
             out,
-            "  K consistent  = {}",
-            matrix(&[[a[(0, 0)], a[(0, 1)]], [a[(1, 0)], a[(1, 1)]]])
+            "{label}: worst relative error {:.3e} (max allowed {:e}) over {} checked states, {} skipped near kinks (seed {})",
+            r.worst, args.max_error, r.checked, r.skipped_near_kink, args.seed
         );
-        let _ = writeln!(
-            out,
-            "  K finite diff = {}",
-            matrix(&[[f[(0, 0)], f[(0, 1)]], [f[(1, 0)], f[(1, 1)]]])
-        );
-    }
+        let _ = writeln!(out, "{}", coverage_line(&r.coverage, "u"));
+        if let Some((s0, input, check)) = &r.worst_case {
+            let _ = writeln!(
+                out,
+                "worst case: committed u = {:.6} mm, w = {:.6} mm, P = {:.6} kN, z = {:.6} mm; trial u = {:.6} mm, w = {:.6} mm",
+                s0.u, s0.w, s0.axial_force, s0.z, input.u, input.w
+            );
+            let _ = writeln!(out, "  K consistent  = {}", matrix(&check.analytic));
+            let _ = writeln!(
+                out,
+                "  K finite diff = {}",
+                matrix(&check.finite_difference)
+            );
+        }
+        (r.worst, r.checked, r.skipped_near_kink)
+    };
     print_stdout(&out)?;
-    if r.checked == 0 {
+    if checked == 0 {
         return Err(format!(
-            "no state could be checked ({} drawn, {} near kinks)",
-            samples, r.skipped_near_kink
+            "no state could be checked ({samples} drawn, {skipped} near kinks)"
         ));
     }
-    if r.worst.is_nan() || r.worst > args.max_error {
+    if worst.is_nan() || worst > args.max_error {
         return Err(format!(
-            "worst relative tangent error {:.3e} exceeds --max-error {:e}",
-            r.worst, args.max_error
+            "worst relative tangent error {worst:.3e} exceeds --max-error {:e}",
+            args.max_error
         ));
     }
     Ok(())

@@ -509,3 +509,25 @@ fn every_subcommand_has_help() {
         assert!(text(&out.stdout).contains("Usage: lrb"), "{args:?}");
     }
 }
+
+#[test]
+fn check_tangent_of_the_spatial_bearing() {
+    let out = lrb(&[
+        "check-tangent",
+        "--preset",
+        "thesis-lrb",
+        "--samples",
+        "100",
+        "--spatial",
+    ]);
+    assert_success(&out, "check-tangent --spatial");
+    let s = text(&out.stdout);
+    assert!(s.contains("(spatial)") && s.contains("coverage:"), "{s}");
+    let worst: f64 = s
+        .split("worst relative error ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("no worst error in {s}"));
+    assert!((0.0..=1e-6).contains(&worst), "{worst}");
+}
