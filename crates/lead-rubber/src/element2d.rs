@@ -24,7 +24,9 @@ use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use crate::element::LeadRubberElement;
-use crate::error::{ElementError, StepError};
+use crate::error::{
+    ElementError, StepError, check_finite, check_shear_distance_and_spring, config_error,
+};
 use crate::kernel::State;
 use crate::params::BearingParams;
 
@@ -77,21 +79,6 @@ pub struct Kinematics2d {
     sin: f64,
 }
 
-fn bad<T>(field: &'static str, value: String, limit: &'static str) -> Result<T, ElementError> {
-    Err(ElementError::Config {
-        field,
-        value,
-        limit,
-    })
-}
-
-fn finite(field: &'static str, values: &[f64]) -> Result<(), ElementError> {
-    match values.iter().find(|v| !v.is_finite()) {
-        Some(&value) => Err(ElementError::NonFinite { field, value }),
-        None => Ok(()),
-    }
-}
-
 impl Kinematics2d {
     /// Validates the geometry of an element between nodes at `xi` and `xj` (global
     /// coordinates, mm).
@@ -102,33 +89,32 @@ impl Kinematics2d {
         cfg: &Element2dConfig,
     ) -> Result<Self, ElementError> {
         let sd = cfg.shear_distance;
-        finite("shear_distance", &[sd])?;
-        if !(0.0..=1.0).contains(&sd) {
-            return bad("shear_distance", sd.to_string(), "must be in [0, 1]");
-        }
-        let k_rot = cfg
-            .rotational_stiffness
-            .unwrap_or(params.derived().rotational_stiffness);
-        finite("rotational_stiffness", &[k_rot])?;
-        if k_rot < 0.0 {
-            return bad("rotational_stiffness", k_rot.to_string(), "must be >= 0");
-        }
-        finite("node_i", &xi)?;
-        finite("node_j", &xj)?;
+        let k_rot = check_shear_distance_and_spring(
+            sd,
+            cfg.rotational_stiffness,
+            "rotational_stiffness",
+            params.derived().rotational_stiffness,
+        )?;
+        check_finite("node_i", &xi)?;
+        check_finite("node_j", &xj)?;
         let dx = [xj[0] - xi[0], xj[1] - xi[1]];
         let dist = dx[0].hypot(dx[1]);
         let (cos, sin, length) = match cfg.orientation {
             Some(o) => {
-                finite("orientation", &o)?;
+                check_finite("orientation", &o)?;
                 let n = o[0].hypot(o[1]);
                 if n <= 0.0 {
-                    return bad("orientation", format!("{o:?}"), "must be a non-zero vector");
+                    return config_error(
+                        "orientation",
+                        format!("{o:?}"),
+                        "must be a non-zero vector",
+                    );
                 }
                 let (c, s) = (o[0] / n, o[1] / n);
                 let along = dx[0] * c + dx[1] * s;
                 let across = -dx[0] * s + dx[1] * c;
                 if across.abs() > 1e-9 * dist.max(1.0) || along < 0.0 {
-                    return bad(
+                    return config_error(
                         "orientation",
                         format!("{o:?}"),
                         "must point from node I to node J when the nodes are apart",
@@ -138,7 +124,7 @@ impl Kinematics2d {
             }
             None => {
                 if dist <= 1e-12 * (1.0 + xi[0].abs().max(xi[1].abs())) {
-                    return bad(
+                    return config_error(
                         "orientation",
                         "none".into(),
                         "is required when the nodes coincide (zero-length element)",
@@ -337,7 +323,7 @@ impl Element2d {
         let (ul, u, w) = el.kin.trial_input(ug);
         let scale = 1e-9 * (1.0 + u.abs() + w.abs());
         if (u - state.u).abs() > scale || (w - state.w).abs() > scale {
-            return bad(
+            return config_error(
                 "ug",
                 format!("{ug:?}"),
                 "must have the basic deformation of the committed bearing state",

@@ -21,7 +21,9 @@ use std::sync::Arc;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{ElementError, StepError};
+use crate::error::{
+    ElementError, StepError, check_finite, check_shear_distance_and_spring, config_error,
+};
 use crate::kernel::TangentKind;
 use crate::kernel3d::{Input3d, State3d, Step3d, Tangent3d, integrate3d_with, tangent_of};
 use crate::local_newton::NewtonOptions;
@@ -82,21 +84,6 @@ pub struct Kinematics3d {
     axes: Matrix3<f64>,
 }
 
-fn bad<T>(field: &'static str, value: String, limit: &'static str) -> Result<T, ElementError> {
-    Err(ElementError::Config {
-        field,
-        value,
-        limit,
-    })
-}
-
-fn finite(field: &'static str, values: &[f64]) -> Result<(), ElementError> {
-    match values.iter().find(|v| !v.is_finite()) {
-        Some(&value) => Err(ElementError::NonFinite { field, value }),
-        None => Ok(()),
-    }
-}
-
 impl Kinematics3d {
     /// Validates the geometry of an element between nodes at `xi` and `xj` (global
     /// coordinates, mm).
@@ -107,41 +94,42 @@ impl Kinematics3d {
         cfg: &Element3dConfig,
     ) -> Result<Self, ElementError> {
         let sd = cfg.shear_distance;
-        finite("shear_distance", &[sd])?;
-        if !(0.0..=1.0).contains(&sd) {
-            return bad("shear_distance", sd.to_string(), "must be in [0, 1]");
-        }
         let der = params.derived();
-        let k_rot = cfg.rotational_stiffness.unwrap_or(der.rotational_stiffness);
-        finite("rotational_stiffness", &[k_rot])?;
-        if k_rot < 0.0 {
-            return bad("rotational_stiffness", k_rot.to_string(), "must be >= 0");
-        }
+        let k_rot = check_shear_distance_and_spring(
+            sd,
+            cfg.rotational_stiffness,
+            "rotational_stiffness",
+            der.rotational_stiffness,
+        )?;
         let g = der.geometry;
         let polar =
             std::f64::consts::PI * (g.outer_diameter.powi(4) - g.inner_diameter.powi(4)) / 32.0;
         let k_tor = cfg
             .torsional_stiffness
             .unwrap_or(params.spec().rubber.shear_modulus * polar / der.rubber_thickness);
-        finite("torsional_stiffness", &[k_tor])?;
+        check_finite("torsional_stiffness", &[k_tor])?;
         if k_tor < 0.0 {
-            return bad("torsional_stiffness", k_tor.to_string(), "must be >= 0");
+            return config_error("torsional_stiffness", k_tor.to_string(), "must be >= 0");
         }
-        finite("node_i", &xi)?;
-        finite("node_j", &xj)?;
+        check_finite("node_i", &xi)?;
+        check_finite("node_j", &xj)?;
         let d = Vector3::from(xj) - Vector3::from(xi);
         let dist = d.norm();
         let ex = match cfg.orientation {
             Some(o) => {
-                finite("orientation", &o)?;
+                check_finite("orientation", &o)?;
                 let o = Vector3::from(o);
                 let n = o.norm();
                 if n <= 0.0 {
-                    return bad("orientation", format!("{o:?}"), "must be a non-zero vector");
+                    return config_error(
+                        "orientation",
+                        format!("{o:?}"),
+                        "must be a non-zero vector",
+                    );
                 }
                 let ex = o / n;
                 if (d - ex * d.dot(&ex)).norm() > 1e-9 * dist.max(1.0) || d.dot(&ex) < 0.0 {
-                    return bad(
+                    return config_error(
                         "orientation",
                         format!("{:?}", cfg.orientation.unwrap_or_default()),
                         "must point from node I to node J when the nodes are apart",
@@ -152,7 +140,7 @@ impl Kinematics3d {
             None => {
                 let scale = 1.0 + xi.iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 if dist <= 1e-12 * scale {
-                    return bad(
+                    return config_error(
                         "orientation",
                         "none".into(),
                         "is required when the nodes coincide (zero-length element)",
@@ -163,7 +151,7 @@ impl Kinematics3d {
         };
         let yv = match cfg.local_y {
             Some(y) => {
-                finite("local_y", &y)?;
+                check_finite("local_y", &y)?;
                 Vector3::from(y)
             }
             None if ex.y.abs() > 0.99 => Vector3::x(),
@@ -171,7 +159,7 @@ impl Kinematics3d {
         };
         let ey = yv - ex * yv.dot(&ex);
         if ey.norm() <= 1e-9 * yv.norm() || ey.norm() == 0.0 {
-            return bad(
+            return config_error(
                 "local_y",
                 format!("{:?}", cfg.local_y.unwrap_or_default()),
                 "must not be parallel to local x",
@@ -429,7 +417,7 @@ impl Element3d {
             || (input.u[1] - state.u[1]).abs() > scale
             || (input.w - state.w).abs() > scale
         {
-            return bad(
+            return config_error(
                 "ug",
                 format!("{ug:?}"),
                 "must have the basic deformation of the committed bearing state",

@@ -115,6 +115,51 @@ impl StepError {
     }
 }
 
+/// `Err(ElementError::Config)` naming the field, the value and the limit.
+pub(crate) fn config_error<T>(
+    field: &'static str,
+    value: String,
+    limit: &'static str,
+) -> Result<T, ElementError> {
+    Err(ElementError::Config {
+        field,
+        value,
+        limit,
+    })
+}
+
+/// `Err(ElementError::NonFinite)` for the first NaN or infinite entry of `values`.
+pub(crate) fn check_finite(field: &'static str, values: &[f64]) -> Result<(), ElementError> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(&value) => Err(ElementError::NonFinite { field, value }),
+        None => Ok(()),
+    }
+}
+
+/// The shear distance (in `[0, 1]`) and an elastic spring stiffness (≥ 0, `default` when
+/// absent) shared by the two-node elements' configurations.
+pub(crate) fn check_shear_distance_and_spring(
+    shear_distance: f64,
+    spring: Option<f64>,
+    spring_field: &'static str,
+    default: f64,
+) -> Result<f64, ElementError> {
+    check_finite("shear_distance", &[shear_distance])?;
+    if !(0.0..=1.0).contains(&shear_distance) {
+        return config_error(
+            "shear_distance",
+            shear_distance.to_string(),
+            "must be in [0, 1]",
+        );
+    }
+    let k = spring.unwrap_or(default);
+    check_finite(spring_field, &[k])?;
+    if k < 0.0 {
+        return config_error(spring_field, k.to_string(), "must be >= 0");
+    }
+    Ok(k)
+}
+
 /// Errors of the two-node element layer (geometry and configuration).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ElementError {
