@@ -29,9 +29,9 @@ pub struct Check<const NF: usize, const ND: usize> {
     /// Finite differences of the converged forces: central differences at `h` and `h/2`
     /// combined by Richardson extrapolation (truncation error O(h⁴)).
     pub finite_difference: SMatrix<f64, NF, ND>,
-    /// Relative error per entry, `|K − K_fd| / max(|K|, |K_fd|, floor)` with
-    /// `floor = 1e-3·G0·Ab/Tr` (entries below 0.1 % of the bearing's own shear stiffness
-    /// are compared at that level).
+    /// Relative error per entry, `|K − K_fd| / max(|K|, |K_fd|, floor)`; the floor of row
+    /// `i` is 0.1 % of the larger of the bearing's shear stiffness `G0·Ab/Tr` and the row's
+    /// largest entry (entries far below their row's scale are compared at that level).
     pub relative_error: SMatrix<f64, NF, ND>,
     /// Largest entry of `relative_error`.
     pub worst: f64,
@@ -82,8 +82,19 @@ fn compare<const NF: usize, const ND: usize>(
     let coarse = central(h)?;
     let fine = central(0.5 * h)?;
     let fd = (fine * 4.0 - coarse) / 3.0;
-    let floor = 1e-3 * p.derived().shear_stiffness;
-    let rel = analytic.zip_map(&fd, |a, b| (a - b).abs() / a.abs().max(b.abs()).max(floor));
+    // Floor of the comparison per row: 0.1 % of the bearing's shear stiffness, or of the
+    // row's largest entry if that is larger (a force's finite differences carry round-off
+    // of order ε·|force|/h, so entries far below the row's own scale cannot be resolved).
+    let base = 1e-3 * p.derived().shear_stiffness;
+    let mut rel = SMatrix::<f64, NF, ND>::zeros();
+    for i in 0..NF {
+        let row_max = (0..ND).fold(0.0f64, |m, j| m.max(analytic[(i, j)].abs()));
+        let floor = base.max(1e-3 * row_max);
+        for j in 0..ND {
+            let (a, b) = (analytic[(i, j)], fd[(i, j)]);
+            rel[(i, j)] = (a - b).abs() / a.abs().max(b.abs()).max(floor);
+        }
+    }
     Ok(Check {
         analytic,
         finite_difference: fd,

@@ -68,3 +68,35 @@ fn full_scale_lrb_tangent_matches_finite_differences() {
     assert!(r.checked >= 280);
     assert!(r.worst < 1e-6, "worst relative error {}", r.worst);
 }
+
+/// Other Bouc–Wen shapes: a non-integer exponent (the `powf` path), `n = 1`, and the
+/// Park–Wen symmetric choice β = γ = 0.5 (linear unloading).
+#[test]
+fn other_bouc_wen_shapes_have_consistent_tangents() {
+    for (n, beta, gamma) in [
+        (1.5, 0.1, 0.9),
+        (1.0, 0.1, 0.9),
+        (2.0, 0.5, 0.5),
+        (3.0, 0.25, 0.75),
+    ] {
+        let p = BearingParams::preset("thesis-lrb")
+            .unwrap()
+            .with_spec(|s| {
+                let l = s.lead.as_mut().unwrap();
+                l.exponent = n;
+                l.beta = beta;
+                l.gamma = gamma;
+            })
+            .unwrap();
+        let r = check_random_states(&Arc::new(p), 200, 3).unwrap();
+        println!(
+            "n = {n}, beta = {beta}, gamma = {gamma}: checked {}, skipped {}, worst {:.3e}",
+            r.checked, r.skipped_near_kink, r.worst
+        );
+        if let Some((s, i, c)) = &r.worst_case {
+            println!("  worst at {s:?}\n  trial {i:?}\n  {c:?}");
+        }
+        assert!(r.checked >= 180);
+        assert!(r.worst < 1e-6, "n = {n}: worst {}", r.worst);
+    }
+}
