@@ -16,7 +16,8 @@
  *  - handle API (lrb_element_*): the element keeps committed and trial state
  *    (OpenSees style): set_trial, resisting_force, tangent, commit, revert_to_last_commit,
  *    revert_to_start, sticky status, committed-state export/import, named responses.
- *    Basic level (inputs u, w; forces F, P, M) and two-node 2-D (6 global DOF).
+ *    Basic level (inputs u, w; forces F, P, M), two-node 2-D (6 global DOF) and
+ *    two-node 3-D (12 global DOF, state record of LRB_STATE3D_LEN doubles).
  *
  * Ownership: lrb_params_* and lrb_element_new* return new handles that the caller frees
  * exactly once with lrb_params_free / lrb_element_free (NULL is a no-op). An element keeps
@@ -109,59 +110,75 @@
 // Step report flag: some vertical springs are cavitated (past the tensile yield).
 #define LRB_FLAG_CAVITATED 4
 
+// Nodal DOFs of the two-node 3-D element: `(ux, uy, uz, rx, ry, rz)` of node I, then of
+// node J (mm, rad), global coordinates.
+#define LRB_FRAME3D_DOF 12
+
+// Length of the 3-D stiffness: 12x12 column-major, `k[i + 12*j] = d force_i / d u_j`.
+#define LRB_FRAME3D_TANGENT_LEN 144
+
+// Number of doubles in the state record of a 3-D element (`lrb_element_state_len`):
+// the deformation `(u_y, u_z, w)`, the 12 converged unknowns
+// `(F_y, F_z, s_y, s_z, phi_y, phi_z, v, P, F_L_y, F_L_z, z_y, z_z)` and their
+// sensitivities to the deformation (12x3, row by row).
+#define LRB_STATE3D_LEN 51
+
 // Response ids (`lrb_response_id`); lengths depend on the element kind.
-// Resisting force: basic `(F, P, M)` (3), 2-D global (6).
+// Resisting force: basic `(F, P, M)` (3), 2-D global (6), 3-D global (12).
 #define LRB_RESPONSE_FORCE 0
 
-// Basic forces: basic `(F, P, M)` (3); 2-D `(N, F, M_rot)`, `N = -P` tension positive (3).
+// Basic forces: basic `(F, P, M)` (3); 2-D `(N, F, M_rot)`, `N = -P` tension positive (3);
+// 3-D `(N, F_y, F_z, T, M_y, M_z)` (6).
 #define LRB_RESPONSE_BASIC_FORCE 1
 
-// Basic deformations: basic `(u, w)` (2); 2-D `(axial, shear, rotation)` (3).
+// Basic deformations: basic `(u, w)` (2); 2-D `(axial, shear, rotation)` (3); 3-D
+// `(axial, shear_y, shear_z, torsion, rot_y, rot_z)` (6).
 #define LRB_RESPONSE_BASIC_DEFORMATION 2
 
-// Local nodal force vector, 2-D only (6).
+// Local nodal force vector, 2-D (6) and 3-D (12) only.
 #define LRB_RESPONSE_LOCAL_FORCE 3
 
-// Consistent tangent, column-major: basic 3x2 (6), 2-D 6x6 global (36).
+// Consistent tangent, column-major: basic 3x2 (6), 2-D 6x6 global (36), 3-D 12x12 global
+// (144).
 #define LRB_RESPONSE_TANGENT 4
 
-// Trial state record (`LRB_STATE_LEN`).
+// Trial state record (`lrb_element_state_len`).
 #define LRB_RESPONSE_STATE 5
 
-// Committed state record (`LRB_STATE_LEN`).
+// Committed state record (`lrb_element_state_len`).
 #define LRB_RESPONSE_COMMITTED_STATE 6
 
-// Bouc-Wen variable `z` (mm) (1).
+// Bouc-Wen variable `z` (mm): 1 value, `(z_y, z_z)` for a 3-D element.
 #define LRB_RESPONSE_Z 7
 
-// Column tilt `theta` (rad) (1).
+// Column tilt `theta` (rad): 1 value, `(phi_y, phi_z)` for a 3-D element.
 #define LRB_RESPONSE_THETA 8
 
 // Axial force `P`, compression positive (kN) (1).
 #define LRB_RESPONSE_P 9
 
-// Shear force `F` (kN) (1).
+// Shear force `F` (kN): 1 value, `(F_y, F_z)` for a 3-D element.
 #define LRB_RESPONSE_F 10
 
-// Lead-core force `F_L` (kN) (1).
+// Lead-core force `F_L` (kN): 1 value, `(F_L_y, F_L_z)` for a 3-D element.
 #define LRB_RESPONSE_LEAD_FORCE 11
 
-// Shear-spring deformation `s` (mm) (1).
+// Shear-spring deformation `s` (mm): 1 value, `(s_y, s_z)` for a 3-D element.
 #define LRB_RESPONSE_SHEAR_DEFORMATION 12
 
 // Geometric shortening `v` (mm) (1).
 #define LRB_RESPONSE_GEOMETRIC_SHORTENING 13
 
-// Lateral stiffness at constant axial load `dF/du|_P` (kN/mm) (1); negative past the
-// critical point.
+// Lateral stiffness at constant axial load `dF/du|_P` (kN/mm): 1 value, negative past
+// the critical point; for a 3-D element the 2x2 matrix `dF_i/du_j|_P`, column-major (4).
 #define LRB_RESPONSE_LATERAL_STIFFNESS 14
 
 // `(local iterations, sub-steps, scaled residual)` of the last trial (3).
 #define LRB_RESPONSE_LOCAL_SOLVE 15
 
 // A bearing element with its own committed and trial state (opaque). Made by
-// `lrb_element_new` (basic level) or `lrb_element_new_2d` (two-node 2-D), freed by
-// `lrb_element_free`. Not thread-safe: one thread at a time per element (different
+// `lrb_element_new` (basic level), `lrb_element_new_2d` (two-node 2-D) or
+// `lrb_element_new_3d` (two-node 3-D), freed by `lrb_element_free`. Not thread-safe: one thread at a time per element (different
 // elements may be used from different threads).
 typedef struct lrb_element lrb_element;
 
@@ -248,6 +265,35 @@ typedef struct lrb_geometry2d {
     // the default `k_theta = pi^2 Eb I / Tr` of the parameters.
     double rotational_stiffness;
 } lrb_geometry2d;
+
+// Geometry of a two-node 3-D element (global coordinates, mm).
+//
+// Local x (axial) runs from node I (bottom plate) to node J (top plate), or along
+// `orientation`; local y is `local_y` projected normal to x (default: global Y, or
+// global X when x is along Y); local z = x cross y. Basic deformations: axial
+// `u_xJ - u_xI` (so `w = -axial`), shear y `du_y - sD L rz_I - (1 - sD) L rz_J`, shear z
+// `du_z + sD L ry_I + (1 - sD) L ry_J`, torsion `rx_J - rx_I`, rotations `ry_J - ry_I`,
+// `rz_J - rz_I` (elastic springs).
+typedef struct lrb_geometry3d {
+    // Coordinates `(x, y, z)` of node I, the bottom plate (mm).
+    double node_i[3];
+    // Coordinates `(x, y, z)` of node J, the top plate (mm).
+    double node_j[3];
+    // Local x axis in global coordinates; `{0, 0, 0}` = from node I to node J
+    // (required, i.e. non-zero, when the nodes coincide: zero-length element).
+    double orientation[3];
+    // A vector in the local x-y plane (OpenSees `-orient` y vector); `{0, 0, 0}` = the
+    // default (global Y, or global X when local x is along global Y).
+    double local_y[3];
+    // Shear distance ratio `sD` from node I, in [0, 1] (OpenSees `-shearDist`; 0.5).
+    double shear_distance;
+    // Stiffness of the two elastic bending springs (kN mm/rad); any negative value
+    // selects the default `k_theta = pi^2 Eb I / Tr` of the parameters.
+    double rotational_stiffness;
+    // Stiffness of the elastic torsion spring (kN mm/rad); any negative value selects
+    // the default `G0 J / Tr` of the rubber annulus.
+    double torsional_stiffness;
+} lrb_geometry3d;
 
 // Success.
 #define LRB_OK 0
@@ -598,29 +644,51 @@ lrb_status lrb_element_new_2d(const struct lrb_params *params,
                               const struct lrb_geometry2d *geometry,
                               struct lrb_element **out);
 
+// A new two-node 3-D element (12 global DOF, see `lrb_geometry3d`) in the virgin state:
+// the spatial bearing (both shear directions coupled, biaxial lead core) with elastic
+// torsion and bending springs. Errors: as `lrb_element_new`, plus
+// `LRB_ERR_INVALID_ARGUMENT`/`LRB_ERR_NON_FINITE` for a bad geometry (the message names
+// the field).
+//
+// # Safety
+// `params` a live handle; `geometry` readable; `out` writable for one pointer.
+lrb_status lrb_element_new_3d(const struct lrb_params *params,
+                              const struct lrb_geometry3d *geometry,
+                              struct lrb_element **out);
+
 // Frees an element. NULL is a no-op. Free each element exactly once.
 //
 // # Safety
 // `e` must be NULL or an element from `lrb_element_new*` that was not freed yet.
 void lrb_element_free(struct lrb_element *e);
 
-// Number of trial inputs of the element: 2 (basic: `u`, `w`) or 6 (2-D: nodal
-// displacements); 0 if `e` is NULL. The force has `lrb_element_force_len` entries and
-// the tangent `input_len * force_len`.
+// Number of trial inputs of the element: 2 (basic: `u`, `w`), 6 (2-D) or 12 (3-D:
+// nodal displacements); 0 if `e` is NULL. The force has `lrb_element_force_len` entries
+// and the tangent `input_len * force_len`.
 //
 // # Safety
 // `e` must be NULL or a live element.
 size_t lrb_element_input_len(const struct lrb_element *e);
 
-// Number of force entries of the element: 3 (basic: `F`, `P`, `M`) or 6 (2-D: global
-// nodal forces); 0 if `e` is NULL.
+// Number of force entries of the element: 3 (basic: `F`, `P`, `M`), 6 (2-D) or 12
+// (3-D: global nodal forces); 0 if `e` is NULL.
 //
 // # Safety
 // `e` must be NULL or a live element.
 size_t lrb_element_force_len(const struct lrb_element *e);
 
+// Number of doubles in the element's state record (`lrb_element_committed_state`,
+// `lrb_element_set_committed_state`, responses `state` and `committedState`):
+// `LRB_STATE_LEN` (23) for the basic and 2-D elements, `LRB_STATE3D_LEN` (51) for the
+// 3-D element; 0 if `e` is NULL.
+//
+// # Safety
+// `e` must be NULL or a live element.
+size_t lrb_element_state_len(const struct lrb_element *e);
+
 // Solves a trial from the committed state: `input` has `len` = `lrb_element_input_len`
-// entries (basic: `(u, w)` in mm; 2-D: global nodal displacements in mm and rad). The
+// entries (basic: `(u, w)` in mm; 2-D and 3-D: global nodal displacements in mm and
+// rad). The
 // consistent tangent is always formed. `dt` (s) is unused by the model but must be
 // finite and >= 0. `report` may be NULL; if given it is in/out as for `lrb_integrate`.
 // On failure the previous trial and the committed state are kept, the code is stored
@@ -638,14 +706,14 @@ lrb_status lrb_element_set_trial(struct lrb_element *e,
 
 // The resisting force of the current trial (after the last successful `set_trial`, or
 // the committed one after a commit or revert): basic `(F, P, M)` (kN, kN, kN mm), `len`
-// 3; 2-D global nodal forces, `len` 6.
+// 3; 2-D and 3-D global nodal forces, `len` 6 or 12.
 //
 // # Safety
 // `e` a live element; `force` writable for `len` doubles.
 lrb_status lrb_element_resisting_force(struct lrb_element *e, double *force, size_t len);
 
 // The consistent tangent of the current trial, column-major: basic 3x2 (`len` 6,
-// layout of `lrb_integrate`), 2-D 6x6 global (`len` 36).
+// layout of `lrb_integrate`), 2-D 6x6 global (`len` 36), 3-D 12x12 global (`len` 144).
 //
 // # Safety
 // `e` a live element; `tangent` writable for `len` doubles.
@@ -688,8 +756,9 @@ lrb_status lrb_element_revert_to_start(struct lrb_element *e);
 // `e` must be NULL or a live element.
 lrb_status lrb_element_status(const struct lrb_element *e);
 
-// Exports the committed state record (`len` = `LRB_STATE_LEN`) for a checkpoint,
-// parallel transfer or inspection. Allowed on a poisoned element (the committed state is
+// Exports the committed state record (`len` = `lrb_element_state_len`: `LRB_STATE_LEN`,
+// or `LRB_STATE3D_LEN` for a 3-D element) for a checkpoint, parallel transfer or
+// inspection. Allowed on a poisoned element (the committed state is
 // only changed by commit, revert and import, which cannot be interrupted half way).
 //
 // # Safety
@@ -699,10 +768,12 @@ lrb_status lrb_element_committed_state(struct lrb_element *e, double *state, siz
 // Imports a committed state record (restart): validates it (finite, tilt in range),
 // re-solves forces and tangent at the committed deformation and makes it both the
 // committed state and the current trial. Later trials are bit-identical to those of an
-// uninterrupted run. For a 2-D element the nodal displacements are not part of the
+// uninterrupted run. `len` is `lrb_element_state_len` (`LRB_STATE3D_LEN` for a 3-D
+// element). For the 2-D and 3-D elements the nodal displacements are not part of the
 // record: until the next `set_trial` the force and tangent are those of node I fixed
-// and node J displaced by `(-w, u)` in local axes, without rotations. Clears the
-// sticky status and the poisoning. On error the element is unchanged.
+// and node J displaced by `(-w, u)` (2-D) or `(-w, u_y, u_z)` (3-D) in local axes,
+// without rotations. Clears the sticky status and the poisoning. On error the element
+// is unchanged.
 //
 // # Safety
 // `e` a live element used by this thread only; `state` readable for `len` doubles.

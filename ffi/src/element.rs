@@ -1,20 +1,24 @@
 //! The handle API (OpenSees style): the element keeps its committed and trial state.
-//! One opaque `lrb_element` type covers the basic-level element (inputs `(u, w)`) and the
-//! two-node 2-D element (6 global DOF); array lengths are passed explicitly and checked
-//! against the kind.
+//! One opaque `lrb_element` type covers the basic-level element (inputs `(u, w)`), the
+//! two-node 2-D element (6 global DOF) and the two-node 3-D element (12 global DOF);
+//! array lengths are passed explicitly and checked against the kind.
 
 use std::ffi::c_char;
 use std::sync::Arc;
 
-use lead_rubber::{BearingParams, LeadRubberElement, State, Step, StepError};
+use lead_rubber::{BearingParams, Element3d, LeadRubberElement, State, State3d, Step, StepError};
 
 use crate::frame2d::{Frame2d, Matrix6, Vector6, lrb_geometry2d};
+use crate::frame3d::{
+    Frame3d, LRB_FRAME3D_DOF, LRB_FRAME3D_TANGENT_LEN, LRB_STATE3D_LEN, lrb_geometry3d, mat12,
+    vec12,
+};
 use crate::kernel::{
     LRB_BASIC_FORCE_LEN, LRB_BASIC_INPUT_LEN, LRB_BASIC_TANGENT_LEN, LRB_FRAME2D_DOF,
     LRB_FRAME2D_TANGENT_LEN, basic_forces, basic_tangent, check_dt, lrb_step_report, mat6,
     report_arg, report_err, report_ok, vec6,
 };
-use crate::layout::{LRB_STATE_LEN, read_state};
+use crate::layout::{LRB_STATE_LEN, read_state, read_state3d};
 use crate::params::lrb_params;
 use crate::ptr::{self, Out};
 use crate::status::{
@@ -23,8 +27,8 @@ use crate::status::{
 };
 
 /// A bearing element with its own committed and trial state (opaque). Made by
-/// `lrb_element_new` (basic level) or `lrb_element_new_2d` (two-node 2-D), freed by
-/// `lrb_element_free`. Not thread-safe: one thread at a time per element (different
+/// `lrb_element_new` (basic level), `lrb_element_new_2d` (two-node 2-D) or
+/// `lrb_element_new_3d` (two-node 3-D), freed by `lrb_element_free`. Not thread-safe: one thread at a time per element (different
 /// elements may be used from different threads).
 pub struct lrb_element {
     kind: Kind,
@@ -36,11 +40,19 @@ pub struct lrb_element {
 }
 
 // The basic element is stored inline (it is the hot path; `lrb_element` itself is
-// already on the heap), the larger 2-D element boxed.
+// already on the heap), the larger 2-D and 3-D elements boxed.
 #[allow(clippy::large_enum_variant)]
 enum Kind {
     Basic(LeadRubberElement),
     Frame(Box<FrameElement>),
+    Spatial(Box<SpatialElement>),
+}
+
+/// The 3-D element: the core's `Element3d` as it is, with its validated geometry (for
+/// restarts).
+struct SpatialElement {
+    frame: Frame3d,
+    el: Element3d,
 }
 
 /// Local displacements, local force and local stiffness of one 2-D trial.
@@ -59,15 +71,15 @@ struct FrameElement {
     start: FrameTrial,
 }
 
-/// A small output vector (at most a 6x6 matrix) without heap allocation.
+/// A small output vector (at most a 12x12 matrix) without heap allocation.
 struct Values {
-    a: [f64; 36],
+    a: [f64; 144],
     n: usize,
 }
 
 impl Values {
     fn of(v: &[f64]) -> Values {
-        let mut a = [0.0; 36];
+        let mut a = [0.0; 144];
         a[..v.len()].copy_from_slice(v);
         Values { a, n: v.len() }
     }
@@ -143,10 +155,12 @@ impl FrameElement {
 }
 
 impl lrb_element {
-    fn basic(&self) -> &LeadRubberElement {
+    /// The planar bearing of a basic or 2-D element (`None` for a 3-D element).
+    fn planar(&self) -> Option<&LeadRubberElement> {
         match &self.kind {
-            Kind::Basic(b) => b,
-            Kind::Frame(f) => &f.basic,
+            Kind::Basic(b) => Some(b),
+            Kind::Frame(f) => Some(&f.basic),
+            Kind::Spatial(_) => None,
         }
     }
 
@@ -154,6 +168,7 @@ impl lrb_element {
         match self.kind {
             Kind::Basic(_) => LRB_BASIC_INPUT_LEN,
             Kind::Frame(_) => LRB_FRAME2D_DOF,
+            Kind::Spatial(_) => LRB_FRAME3D_DOF,
         }
     }
 
@@ -161,6 +176,22 @@ impl lrb_element {
         match self.kind {
             Kind::Basic(_) => LRB_BASIC_FORCE_LEN,
             Kind::Frame(_) => LRB_FRAME2D_DOF,
+            Kind::Spatial(_) => LRB_FRAME3D_DOF,
+        }
+    }
+
+    fn tangent_len(&self) -> usize {
+        match self.kind {
+            Kind::Basic(_) => LRB_BASIC_TANGENT_LEN,
+            Kind::Frame(_) => LRB_FRAME2D_TANGENT_LEN,
+            Kind::Spatial(_) => LRB_FRAME3D_TANGENT_LEN,
+        }
+    }
+
+    fn state_len(&self) -> usize {
+        match self.kind {
+            Kind::Basic(_) | Kind::Frame(_) => LRB_STATE_LEN,
+            Kind::Spatial(_) => LRB_STATE3D_LEN,
         }
     }
 
@@ -168,6 +199,16 @@ impl lrb_element {
         match self.kind {
             Kind::Basic(_) => "basic",
             Kind::Frame(_) => "2-D",
+            Kind::Spatial(_) => "3-D",
+        }
+    }
+
+    /// The committed state record (23 or 51 doubles).
+    fn committed_record(&self) -> Values {
+        match &self.kind {
+            Kind::Basic(b) => Values::of(&b.committed().to_flat()),
+            Kind::Frame(f) => Values::of(&f.basic.committed().to_flat()),
+            Kind::Spatial(s) => Values::of(&s.el.committed_state().to_flat()),
         }
     }
 
@@ -187,6 +228,7 @@ impl lrb_element {
         match &self.kind {
             Kind::Basic(b) => Values::of(&basic_forces(b.trial())),
             Kind::Frame(f) => Values::of(&vec6(&f.frame.global_force(&f.trial.force))),
+            Kind::Spatial(s) => Values::of(&vec12(&s.el.resisting_force())),
         }
     }
 
@@ -194,6 +236,7 @@ impl lrb_element {
         Ok(match &self.kind {
             Kind::Basic(b) => Values::of(&basic_tangent(consistent(b.trial())?)),
             Kind::Frame(f) => Values::of(&mat6(&f.frame.global_stiffness(&f.trial.stiffness))),
+            Kind::Spatial(s) => Values::of(&mat12(&s.el.tangent())),
         })
     }
 
@@ -201,6 +244,7 @@ impl lrb_element {
         match &self.kind {
             Kind::Basic(b) => Values::of(&basic_tangent(b.initial_tangent())),
             Kind::Frame(f) => Values::of(&mat6(&f.frame.global_stiffness(&f.start.stiffness))),
+            Kind::Spatial(s) => Values::of(&mat12(&s.el.initial_tangent())),
         }
     }
 
@@ -306,6 +350,34 @@ pub unsafe extern "C" fn lrb_element_new_2d(
     })
 }
 
+/// A new two-node 3-D element (12 global DOF, see `lrb_geometry3d`) in the virgin state:
+/// the spatial bearing (both shear directions coupled, biaxial lead core) with elastic
+/// torsion and bending springs. Errors: as `lrb_element_new`, plus
+/// `LRB_ERR_INVALID_ARGUMENT`/`LRB_ERR_NON_FINITE` for a bad geometry (the message names
+/// the field).
+///
+/// # Safety
+/// `params` a live handle; `geometry` readable; `out` writable for one pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_element_new_3d(
+    params: *const lrb_params,
+    geometry: *const lrb_geometry3d,
+    out: *mut *mut lrb_element,
+) -> lrb_status {
+    guard("lrb_element_new_3d", || {
+        // SAFETY: caller contract of this function.
+        let out = unsafe { Out::new(out, "out") }?;
+        // SAFETY: caller contract of this function.
+        let p = unsafe { ptr::handle(params, "params") }?;
+        // SAFETY: caller contract of this function.
+        let geo = unsafe { ptr::read(geometry, "geometry") }?;
+        let frame = Frame3d::new(&p.params, &geo, "geometry")?;
+        let el = frame.element(p.params.clone())?;
+        hand_out(out, Kind::Spatial(Box::new(SpatialElement { frame, el })));
+        Ok(())
+    })
+}
+
 /// Frees an element. NULL is a no-op. Free each element exactly once.
 ///
 /// # Safety
@@ -321,9 +393,9 @@ pub unsafe extern "C" fn lrb_element_free(e: *mut lrb_element) {
     })
 }
 
-/// Number of trial inputs of the element: 2 (basic: `u`, `w`) or 6 (2-D: nodal
-/// displacements); 0 if `e` is NULL. The force has `lrb_element_force_len` entries and
-/// the tangent `input_len * force_len`.
+/// Number of trial inputs of the element: 2 (basic: `u`, `w`), 6 (2-D) or 12 (3-D:
+/// nodal displacements); 0 if `e` is NULL. The force has `lrb_element_force_len` entries
+/// and the tangent `input_len * force_len`.
 ///
 /// # Safety
 /// `e` must be NULL or a live element.
@@ -335,8 +407,8 @@ pub unsafe extern "C" fn lrb_element_input_len(e: *const lrb_element) -> usize {
     })
 }
 
-/// Number of force entries of the element: 3 (basic: `F`, `P`, `M`) or 6 (2-D: global
-/// nodal forces); 0 if `e` is NULL.
+/// Number of force entries of the element: 3 (basic: `F`, `P`, `M`), 6 (2-D) or 12
+/// (3-D: global nodal forces); 0 if `e` is NULL.
 ///
 /// # Safety
 /// `e` must be NULL or a live element.
@@ -348,8 +420,24 @@ pub unsafe extern "C" fn lrb_element_force_len(e: *const lrb_element) -> usize {
     })
 }
 
+/// Number of doubles in the element's state record (`lrb_element_committed_state`,
+/// `lrb_element_set_committed_state`, responses `state` and `committedState`):
+/// `LRB_STATE_LEN` (23) for the basic and 2-D elements, `LRB_STATE3D_LEN` (51) for the
+/// 3-D element; 0 if `e` is NULL.
+///
+/// # Safety
+/// `e` must be NULL or a live element.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_element_state_len(e: *const lrb_element) -> usize {
+    guard_value("lrb_element_state_len", 0, || {
+        // SAFETY: caller contract of this function.
+        unsafe { e.as_ref() }.map_or(0, |el| el.state_len())
+    })
+}
+
 /// Solves a trial from the committed state: `input` has `len` = `lrb_element_input_len`
-/// entries (basic: `(u, w)` in mm; 2-D: global nodal displacements in mm and rad). The
+/// entries (basic: `(u, w)` in mm; 2-D and 3-D: global nodal displacements in mm and
+/// rad). The
 /// consistent tangent is always formed. `dt` (s) is unused by the model but must be
 /// finite and >= 0. `report` may be NULL; if given it is in/out as for `lrb_integrate`.
 /// On failure the previous trial and the committed state are kept, the code is stored
@@ -394,11 +482,23 @@ pub unsafe extern "C" fn lrb_element_set_trial(
                     finite(&d, &["ux_I", "uy_I", "rz_I", "ux_J", "uy_J", "rz_J"])?;
                     f.set_trial(&d)
                 }
+                Kind::Spatial(s) => {
+                    // SAFETY: caller contract of this function.
+                    let d = unsafe { ptr::read_array::<LRB_FRAME3D_DOF>(input, len, "input") }
+                        .map_err(|e| with_kind(e, "3-D"))?;
+                    finite(&d, &NODAL_NAMES_3D)?;
+                    s.el.set_trial_displacements(&d)
+                }
             };
             match outcome {
                 Ok(()) => {
                     if let Some((out, dt_in)) = report {
-                        out.write(report_ok(el.basic().trial(), dt_in));
+                        let r = match &el.kind {
+                            Kind::Basic(b) => &b.trial().report,
+                            Kind::Frame(f) => &f.basic.trial().report,
+                            Kind::Spatial(s) => &s.el.trial().report,
+                        };
+                        out.write(report_ok(r, dt_in));
                     }
                     Ok(())
                 }
@@ -417,6 +517,10 @@ pub unsafe extern "C" fn lrb_element_set_trial(
         result
     })
 }
+
+const NODAL_NAMES_3D: [&str; 12] = [
+    "ux_I", "uy_I", "uz_I", "rx_I", "ry_I", "rz_I", "ux_J", "uy_J", "uz_J", "rx_J", "ry_J", "rz_J",
+];
 
 fn with_kind(mut e: Error, kind: &str) -> Error {
     if e.code == LRB_ERR_BAD_LENGTH {
@@ -437,7 +541,7 @@ fn finite(v: &[f64], names: &[&str]) -> Result<(), Error> {
 
 /// The resisting force of the current trial (after the last successful `set_trial`, or
 /// the committed one after a commit or revert): basic `(F, P, M)` (kN, kN, kN mm), `len`
-/// 3; 2-D global nodal forces, `len` 6.
+/// 3; 2-D and 3-D global nodal forces, `len` 6 or 12.
 ///
 /// # Safety
 /// `e` a live element; `force` writable for `len` doubles.
@@ -457,15 +561,12 @@ pub unsafe extern "C" fn lrb_element_resisting_force(
             // (checked above).
             unsafe { ptr::write_prefix(force, len, v, "force") }
         };
-        match &el.kind {
-            Kind::Basic(b) => write(&basic_forces(b.trial())),
-            Kind::Frame(f) => write(&vec6(&f.frame.global_force(&f.trial.force))),
-        }
+        write(el.force().as_slice())
     })
 }
 
 /// The consistent tangent of the current trial, column-major: basic 3x2 (`len` 6,
-/// layout of `lrb_integrate`), 2-D 6x6 global (`len` 36).
+/// layout of `lrb_integrate`), 2-D 6x6 global (`len` 36), 3-D 12x12 global (`len` 144).
 ///
 /// # Safety
 /// `e` a live element; `tangent` writable for `len` doubles.
@@ -479,20 +580,11 @@ pub unsafe extern "C" fn lrb_element_tangent(
         if tangent.is_null() {
             return Err(Error::null("tangent"));
         }
-        let want = match el.kind {
-            Kind::Basic(_) => LRB_BASIC_TANGENT_LEN,
-            Kind::Frame(_) => LRB_FRAME2D_TANGENT_LEN,
-        };
-        out_len("tangent", len, want, el.kind_name())?;
-        let write = |v: &[f64]| {
-            // SAFETY: caller contract of this function; `len` equals the length written
-            // (checked above).
-            unsafe { ptr::write_prefix(tangent, len, v, "tangent") }
-        };
-        match &el.kind {
-            Kind::Basic(b) => write(&basic_tangent(consistent(b.trial())?)),
-            Kind::Frame(f) => write(&mat6(&f.frame.global_stiffness(&f.trial.stiffness))),
-        }
+        out_len("tangent", len, el.tangent_len(), el.kind_name())?;
+        let v = el.tangent()?;
+        // SAFETY: caller contract of this function; `len` equals the length written
+        // (checked above).
+        unsafe { ptr::write_prefix(tangent, len, v.as_slice(), "tangent") }
     })
 }
 
@@ -511,11 +603,7 @@ pub unsafe extern "C" fn lrb_element_initial_tangent(
         if tangent.is_null() {
             return Err(Error::null("tangent"));
         }
-        let want = match el.kind {
-            Kind::Basic(_) => LRB_BASIC_TANGENT_LEN,
-            Kind::Frame(_) => LRB_FRAME2D_TANGENT_LEN,
-        };
-        out_len("tangent", len, want, el.kind_name())?;
+        out_len("tangent", len, el.tangent_len(), el.kind_name())?;
         let v = el.initial_tangent();
         // SAFETY: caller contract; `len == v.len()` checked.
         unsafe { ptr::write_prefix(tangent, len, v.as_slice(), "tangent") }
@@ -550,6 +638,7 @@ pub unsafe extern "C" fn lrb_element_commit(e: *mut lrb_element) -> lrb_status {
                 f.basic.commit();
                 f.committed = f.trial;
             }
+            Kind::Spatial(s) => s.el.commit(),
         }
         el.clear();
         Ok(())
@@ -570,6 +659,7 @@ pub unsafe extern "C" fn lrb_element_revert_to_last_commit(e: *mut lrb_element) 
                 f.basic.revert_to_last_commit();
                 f.trial = f.committed;
             }
+            Kind::Spatial(s) => s.el.revert_to_last_commit(),
         }
         el.clear();
         Ok(())
@@ -590,6 +680,7 @@ pub unsafe extern "C" fn lrb_element_revert_to_start(e: *mut lrb_element) -> lrb
                 f.committed = f.start;
                 f.trial = f.start;
             }
+            Kind::Spatial(s) => s.el.revert_to_start(),
         }
         el.clear();
         Ok(())
@@ -618,8 +709,9 @@ pub unsafe extern "C" fn lrb_element_status(e: *const lrb_element) -> lrb_status
     })
 }
 
-/// Exports the committed state record (`len` = `LRB_STATE_LEN`) for a checkpoint,
-/// parallel transfer or inspection. Allowed on a poisoned element (the committed state is
+/// Exports the committed state record (`len` = `lrb_element_state_len`: `LRB_STATE_LEN`,
+/// or `LRB_STATE3D_LEN` for a 3-D element) for a checkpoint, parallel transfer or
+/// inspection. Allowed on a poisoned element (the committed state is
 /// only changed by commit, revert and import, which cannot be interrupted half way).
 ///
 /// # Safety
@@ -631,20 +723,25 @@ pub unsafe extern "C" fn lrb_element_committed_state(
     len: usize,
 ) -> lrb_status {
     with_element("lrb_element_committed_state", e, true, |el| {
-        // SAFETY: caller contract of this function.
-        let out = unsafe { Out::<[f64; LRB_STATE_LEN]>::array(state, len, "state") }?;
-        out.write(el.basic().committed().to_flat());
-        Ok(())
+        if state.is_null() {
+            return Err(Error::null("state"));
+        }
+        out_len("state", len, el.state_len(), el.kind_name())?;
+        let v = el.committed_record();
+        // SAFETY: caller contract of this function; `len` equals the length written.
+        unsafe { ptr::write_prefix(state, len, v.as_slice(), "state") }
     })
 }
 
 /// Imports a committed state record (restart): validates it (finite, tilt in range),
 /// re-solves forces and tangent at the committed deformation and makes it both the
 /// committed state and the current trial. Later trials are bit-identical to those of an
-/// uninterrupted run. For a 2-D element the nodal displacements are not part of the
+/// uninterrupted run. `len` is `lrb_element_state_len` (`LRB_STATE3D_LEN` for a 3-D
+/// element). For the 2-D and 3-D elements the nodal displacements are not part of the
 /// record: until the next `set_trial` the force and tangent are those of node I fixed
-/// and node J displaced by `(-w, u)` in local axes, without rotations. Clears the
-/// sticky status and the poisoning. On error the element is unchanged.
+/// and node J displaced by `(-w, u)` (2-D) or `(-w, u_y, u_z)` (3-D) in local axes,
+/// without rotations. Clears the sticky status and the poisoning. On error the element
+/// is unchanged.
 ///
 /// # Safety
 /// `e` a live element used by this thread only; `state` readable for `len` doubles.
@@ -655,14 +752,25 @@ pub unsafe extern "C" fn lrb_element_set_committed_state(
     len: usize,
 ) -> lrb_status {
     with_element("lrb_element_set_committed_state", e, true, |el| {
-        // SAFETY: caller contract of this function.
-        let s = unsafe { read_state(state, len, "state") }?;
         match &mut el.kind {
             Kind::Basic(b) => {
+                // SAFETY: caller contract of this function.
+                let s = unsafe { read_state(state, len, "state") }?;
                 *b = LeadRubberElement::from_committed(b.params().clone(), s)
                     .map_err(|e| Error::step(&e))?;
             }
-            Kind::Frame(f) => f.import(s)?,
+            Kind::Frame(f) => {
+                // SAFETY: caller contract of this function.
+                let s = unsafe { read_state(state, len, "state") }?;
+                f.import(s)?
+            }
+            Kind::Spatial(sp) => {
+                // SAFETY: caller contract of this function.
+                let s = unsafe { read_state3d(state, len, "state") }?;
+                sp.el = sp
+                    .frame
+                    .restart(sp.el.params().clone(), sp.el.kinematics(), s)?;
+            }
         }
         el.clear();
         Ok(())
@@ -670,36 +778,39 @@ pub unsafe extern "C" fn lrb_element_set_committed_state(
 }
 
 /// Response ids (`lrb_response_id`); lengths depend on the element kind.
-/// Resisting force: basic `(F, P, M)` (3), 2-D global (6).
+/// Resisting force: basic `(F, P, M)` (3), 2-D global (6), 3-D global (12).
 pub const LRB_RESPONSE_FORCE: i32 = 0;
-/// Basic forces: basic `(F, P, M)` (3); 2-D `(N, F, M_rot)`, `N = -P` tension positive (3).
+/// Basic forces: basic `(F, P, M)` (3); 2-D `(N, F, M_rot)`, `N = -P` tension positive (3);
+/// 3-D `(N, F_y, F_z, T, M_y, M_z)` (6).
 pub const LRB_RESPONSE_BASIC_FORCE: i32 = 1;
-/// Basic deformations: basic `(u, w)` (2); 2-D `(axial, shear, rotation)` (3).
+/// Basic deformations: basic `(u, w)` (2); 2-D `(axial, shear, rotation)` (3); 3-D
+/// `(axial, shear_y, shear_z, torsion, rot_y, rot_z)` (6).
 pub const LRB_RESPONSE_BASIC_DEFORMATION: i32 = 2;
-/// Local nodal force vector, 2-D only (6).
+/// Local nodal force vector, 2-D (6) and 3-D (12) only.
 pub const LRB_RESPONSE_LOCAL_FORCE: i32 = 3;
-/// Consistent tangent, column-major: basic 3x2 (6), 2-D 6x6 global (36).
+/// Consistent tangent, column-major: basic 3x2 (6), 2-D 6x6 global (36), 3-D 12x12 global
+/// (144).
 pub const LRB_RESPONSE_TANGENT: i32 = 4;
-/// Trial state record (`LRB_STATE_LEN`).
+/// Trial state record (`lrb_element_state_len`).
 pub const LRB_RESPONSE_STATE: i32 = 5;
-/// Committed state record (`LRB_STATE_LEN`).
+/// Committed state record (`lrb_element_state_len`).
 pub const LRB_RESPONSE_COMMITTED_STATE: i32 = 6;
-/// Bouc-Wen variable `z` (mm) (1).
+/// Bouc-Wen variable `z` (mm): 1 value, `(z_y, z_z)` for a 3-D element.
 pub const LRB_RESPONSE_Z: i32 = 7;
-/// Column tilt `theta` (rad) (1).
+/// Column tilt `theta` (rad): 1 value, `(phi_y, phi_z)` for a 3-D element.
 pub const LRB_RESPONSE_THETA: i32 = 8;
 /// Axial force `P`, compression positive (kN) (1).
 pub const LRB_RESPONSE_P: i32 = 9;
-/// Shear force `F` (kN) (1).
+/// Shear force `F` (kN): 1 value, `(F_y, F_z)` for a 3-D element.
 pub const LRB_RESPONSE_F: i32 = 10;
-/// Lead-core force `F_L` (kN) (1).
+/// Lead-core force `F_L` (kN): 1 value, `(F_L_y, F_L_z)` for a 3-D element.
 pub const LRB_RESPONSE_LEAD_FORCE: i32 = 11;
-/// Shear-spring deformation `s` (mm) (1).
+/// Shear-spring deformation `s` (mm): 1 value, `(s_y, s_z)` for a 3-D element.
 pub const LRB_RESPONSE_SHEAR_DEFORMATION: i32 = 12;
 /// Geometric shortening `v` (mm) (1).
 pub const LRB_RESPONSE_GEOMETRIC_SHORTENING: i32 = 13;
-/// Lateral stiffness at constant axial load `dF/du|_P` (kN/mm) (1); negative past the
-/// critical point.
+/// Lateral stiffness at constant axial load `dF/du|_P` (kN/mm): 1 value, negative past
+/// the critical point; for a 3-D element the 2x2 matrix `dF_i/du_j|_P`, column-major (4).
 pub const LRB_RESPONSE_LATERAL_STIFFNESS: i32 = 14;
 /// `(local iterations, sub-steps, scaled residual)` of the last trial (3).
 pub const LRB_RESPONSE_LOCAL_SOLVE: i32 = 15;
@@ -769,8 +880,21 @@ pub unsafe extern "C" fn lrb_response_id(name: *const c_char) -> i32 {
     })
 }
 
+fn local_force_unavailable() -> Error {
+    Error::new(
+        LRB_ERR_INVALID_ARGUMENT,
+        "argument `id` = LRB_RESPONSE_LOCAL_FORCE (localForce) is only available for a 2-D \
+         or 3-D element",
+    )
+}
+
 fn response(el: &lrb_element, id: i32) -> Result<Values, Error> {
-    let b = el.basic();
+    let Some(b) = el.planar() else {
+        return match &el.kind {
+            Kind::Spatial(s) => response_3d(el, &s.el, id),
+            _ => unreachable!("planar() is None only for a 3-D element"),
+        };
+    };
     let trial = b.trial();
     let s = &trial.state;
     let one = |x: f64| Ok(Values::of(&[x]));
@@ -786,18 +910,16 @@ fn response(el: &lrb_element, id: i32) -> Result<Values, Error> {
                     f.frame.rotational_stiffness() * d[2],
                 ])
             }
+            Kind::Spatial(_) => unreachable!("a 3-D element is not planar"),
         }),
         LRB_RESPONSE_BASIC_DEFORMATION => Ok(match &el.kind {
             Kind::Basic(_) => Values::of(&[s.u, s.w]),
             Kind::Frame(f) => Values::of(&f.frame.basic_of(&f.trial.local)),
+            Kind::Spatial(_) => unreachable!("a 3-D element is not planar"),
         }),
         LRB_RESPONSE_LOCAL_FORCE => match &el.kind {
-            Kind::Basic(_) => Err(Error::new(
-                LRB_ERR_INVALID_ARGUMENT,
-                "argument `id` = LRB_RESPONSE_LOCAL_FORCE (localForce) is only available for a \
-                 2-D element",
-            )),
             Kind::Frame(f) => Ok(Values::of(&vec6(&f.trial.force))),
+            _ => Err(local_force_unavailable()),
         },
         LRB_RESPONSE_TANGENT => el.tangent(),
         LRB_RESPONSE_STATE => Ok(Values::of(&s.to_flat())),
@@ -811,6 +933,51 @@ fn response(el: &lrb_element, id: i32) -> Result<Values, Error> {
         LRB_RESPONSE_GEOMETRIC_SHORTENING => one(s.geometric_shortening),
         LRB_RESPONSE_LATERAL_STIFFNESS => {
             one(consistent(trial)?.lateral_stiffness_at_constant_axial_load())
+        }
+        LRB_RESPONSE_LOCAL_SOLVE => Ok(Values::of(&[
+            f64::from(trial.report.iterations),
+            f64::from(trial.report.substeps),
+            trial.report.residual,
+        ])),
+        other => Err(Error::new(
+            LRB_ERR_UNKNOWN_ENUM,
+            format!("argument `id` = {other} is not a response id (see lrb_response_id)"),
+        )),
+    }
+}
+
+/// The responses of a 3-D element (the 2-vectors of the planar responses, in local
+/// `(y, z)` components).
+fn response_3d(el: &lrb_element, e: &Element3d, id: i32) -> Result<Values, Error> {
+    use lead_rubber::bearing_equations_3d::idx;
+    let trial = e.trial();
+    let s: &State3d = &trial.state;
+    let pair = |i: usize| Ok(Values::of(&s.unknowns[i..i + 2]));
+    match id {
+        LRB_RESPONSE_FORCE => Ok(el.force()),
+        LRB_RESPONSE_BASIC_FORCE => Ok(Values::of(&e.basic_forces())),
+        LRB_RESPONSE_BASIC_DEFORMATION => Ok(Values::of(&e.basic_deformations())),
+        LRB_RESPONSE_LOCAL_FORCE => Ok(Values::of(&vec12(&e.local_force()))),
+        LRB_RESPONSE_TANGENT => el.tangent(),
+        LRB_RESPONSE_STATE => Ok(Values::of(&s.to_flat())),
+        LRB_RESPONSE_COMMITTED_STATE => Ok(el.committed_record()),
+        LRB_RESPONSE_Z => pair(idx::Z),
+        LRB_RESPONSE_THETA => pair(idx::PHI),
+        LRB_RESPONSE_P => Ok(Values::of(&[s.axial_force()])),
+        LRB_RESPONSE_F => pair(idx::F),
+        LRB_RESPONSE_LEAD_FORCE => pair(idx::FL),
+        LRB_RESPONSE_SHEAR_DEFORMATION => pair(idx::S),
+        LRB_RESPONSE_GEOMETRIC_SHORTENING => Ok(Values::of(&[s.unknowns[idx::V]])),
+        LRB_RESPONSE_LATERAL_STIFFNESS => {
+            let t = trial.tangent.as_ref().ok_or_else(|| {
+                Error::new(
+                    LRB_ERR_INVALID_STATE,
+                    "internal: a handle trial has no consistent tangent",
+                )
+            })?;
+            Ok(Values::of(
+                t.lateral_stiffness_at_constant_axial_load().as_slice(),
+            ))
         }
         LRB_RESPONSE_LOCAL_SOLVE => Ok(Values::of(&[
             f64::from(trial.report.iterations),

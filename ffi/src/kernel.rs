@@ -134,8 +134,7 @@ pub(crate) unsafe fn report_arg(
 }
 
 #[inline(always)]
-pub(crate) fn report_ok(step: &Step, dt_in: f64) -> lrb_step_report {
-    let r = &step.report;
+pub(crate) fn report_ok(r: &lead_rubber::StepReport, dt_in: f64) -> lrb_step_report {
     let mut flags = 0;
     if r.past_critical {
         flags |= LRB_FLAG_PAST_CRITICAL;
@@ -338,7 +337,7 @@ fn basic_run(
             if let (Some(out), Some(t)) = (call.tangent, step.tangent.as_ref()) {
                 out.write(basic_tangent(t));
             }
-            call.report.write(report_ok(step, call.dt_scale));
+            call.report.write(report_ok(&step.report, call.dt_scale));
             Ok(())
         }
         Err(e) => {
@@ -535,7 +534,7 @@ fn frame_run(
             if let (Some(out), Some(k)) = (call.stiffness, k) {
                 out.write(mat6(&k));
             }
-            call.report.write(report_ok(&step, call.dt_scale));
+            call.report.write(report_ok(&step.report, call.dt_scale));
             Ok(())
         }
         Err(e) => {

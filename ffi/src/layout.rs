@@ -209,6 +209,44 @@ pub(crate) unsafe fn read_state(p: *const f64, len: usize, arg: &str) -> Result<
     State::from_flat(v).map_err(|e| state_error(v, arg, &e))
 }
 
+/// Reads and validates a 3-D state record of `len` (= `LRB_STATE3D_LEN`) doubles at `p`
+/// (finite entries, tilt in range).
+///
+/// # Safety
+/// If `p` is not NULL it must be valid for reading `len` doubles, not written during the
+/// call.
+pub(crate) unsafe fn read_state3d(
+    p: *const f64,
+    len: usize,
+    arg: &str,
+) -> Result<lead_rubber::State3d, Error> {
+    use crate::frame3d::LRB_STATE3D_LEN;
+    use lead_rubber::State3d;
+    if p.is_null() {
+        return Err(Error::null(arg));
+    }
+    if len != LRB_STATE3D_LEN {
+        return Err(Error::new(
+            crate::status::LRB_ERR_BAD_LENGTH,
+            format!("argument `{arg}` has length {len}, a 3-D element needs {LRB_STATE3D_LEN}"),
+        ));
+    }
+    if !p.is_aligned() {
+        return Err(Error::invalid(arg, "is not suitably aligned"));
+    }
+    // SAFETY: non-NULL, aligned, `len` readable doubles (caller contract); the borrow
+    // ends with this function and nothing writes the buffer meanwhile.
+    let v: &[f64; LRB_STATE3D_LEN] = unsafe { &*p.cast::<[f64; LRB_STATE3D_LEN]>() };
+    State3d::from_flat(v).map_err(|e| {
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Error::non_finite(&format!("{arg}[{i}] ({})", State3d::NAMES[i]), v[i]);
+        }
+        let mut err = Error::step(&e);
+        err.msg = format!("argument `{arg}`: {e}");
+        err
+    })
+}
+
 #[cold]
 #[inline(never)]
 fn state_error(v: &[f64], arg: &str, e: &lead_rubber::StepError) -> Error {

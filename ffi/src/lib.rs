@@ -9,7 +9,8 @@
 //!   `_in_place` variants) over host-owned flat state records, with state layout
 //!   introspection ([`lrb_state_len`], [`lrb_state_variable`], [`lrb_state_offset`]);
 //! * a **handle API** (`lrb_element_*`), OpenSees style, for hosts that let the element
-//!   keep its state: set-trial / commit / revert, sticky status, restart, responses.
+//!   keep its state: set-trial / commit / revert, sticky status, restart, responses;
+//!   basic level, two-node 2-D (6 DOF) and two-node 3-D (12 DOF).
 //!
 //! Conventions (rustls-ffi style; `docs/ffi.md` has the full rules): every fallible
 //! function returns an `int32_t` [`lrb_status`], outputs are written only on success,
@@ -32,6 +33,8 @@ mod layout;
 mod kernel;
 // 5. 2-D kinematics (the geometry struct)
 mod frame2d;
+// 5b. 3-D geometry (the geometry struct, DOF and state lengths)
+mod frame3d;
 // 6. handle API
 mod element;
 // raw-pointer helpers (nothing exported)
@@ -41,6 +44,7 @@ use std::ffi::{CStr, c_char};
 
 pub use element::*;
 pub use frame2d::lrb_geometry2d;
+pub use frame3d::{LRB_FRAME3D_DOF, LRB_FRAME3D_TANGENT_LEN, LRB_STATE3D_LEN, lrb_geometry3d};
 pub use kernel::*;
 pub use layout::*;
 pub use params::*;

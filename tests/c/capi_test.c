@@ -287,6 +287,322 @@ int ctest_2d_kernel(double height, const double *ug, size_t n, int in_place, dou
     return rc;
 }
 
+/* ------------------------------------------------------------------ 3-D -- */
+
+#define LEN3 LRB_STATE3D_LEN
+#define DOF3 LRB_FRAME3D_DOF
+#define TAN3 LRB_FRAME3D_TANGENT_LEN
+
+/* A vertical 3-D bearing: node I at the origin, node J at (0, 0, height), local x along
+   global Z, default local y (global Y), so local z = -global X. */
+static lrb_geometry3d vertical3d(double height) {
+    lrb_geometry3d g;
+    int i;
+    for (i = 0; i < 3; i++) {
+        g.node_i[i] = 0.0;
+        g.node_j[i] = 0.0;
+        g.orientation[i] = 0.0;
+        g.local_y[i] = 0.0;
+    }
+    g.node_j[2] = height;
+    g.shear_distance = 0.5;
+    g.rotational_stiffness = -1.0; /* default k_theta */
+    g.torsional_stiffness = -1.0;  /* default G0 J / Tr */
+    return g;
+}
+
+static lrb_status new_3d(double height, lrb_element **e) {
+    lrb_params *p = thesis();
+    lrb_geometry3d g = vertical3d(height);
+    lrb_status rc;
+    if (p == NULL) {
+        return -1;
+    }
+    rc = lrb_element_new_3d(p, &g, e);
+    lrb_params_free(p); /* the element keeps its own reference */
+    return rc;
+}
+
+/* The 3-D protocol through the handle API: per step the global force (12), the global
+   stiffness (144, column-major) and the committed state (LRB_STATE3D_LEN). */
+int ctest_3d_handle(double height, const double *ug, size_t n, double *force, double *stiffness,
+                    double *state) {
+    lrb_element *e = NULL;
+    lrb_status rc = new_3d(height, &e);
+    size_t i;
+    if (rc != LRB_OK) {
+        return rc;
+    }
+    if (lrb_element_input_len(e) != DOF3 || lrb_element_force_len(e) != DOF3 ||
+        lrb_element_state_len(e) != LEN3) {
+        lrb_element_free(e);
+        return -2;
+    }
+    for (i = 0; i < n; i++) {
+        lrb_step_report rep;
+        rep.dt_scale = 1.0;
+        if (i % 3 == 1) {
+            /* A discarded trial, then a revert: the next trial must not depend on it. */
+            double other[DOF3];
+            memcpy(other, ug + DOF3 * i, sizeof other);
+            other[6] += 3.0;
+            other[7] -= 2.0;
+            if ((rc = lrb_element_set_trial(e, other, DOF3, 0.01, &rep)) != LRB_OK ||
+                (rc = lrb_element_revert_to_last_commit(e)) != LRB_OK) {
+                break;
+            }
+            rep.dt_scale = 1.0;
+        }
+        if ((rc = lrb_element_set_trial(e, ug + DOF3 * i, DOF3, 0.01, &rep)) != LRB_OK ||
+            (rc = lrb_element_resisting_force(e, force + DOF3 * i, DOF3)) != LRB_OK ||
+            (rc = lrb_element_tangent(e, stiffness + TAN3 * i, TAN3)) != LRB_OK ||
+            (rc = lrb_element_commit(e)) != LRB_OK ||
+            (rc = lrb_element_committed_state(e, state + LEN3 * i, LEN3)) != LRB_OK ||
+            (rc = lrb_element_status(e)) != LRB_OK) {
+            break;
+        }
+        if (rep.local_iterations == 0 && rep.substeps == 0) {
+            rc = -3; /* the report was not written */
+            break;
+        }
+    }
+    lrb_element_free(e);
+    return rc;
+}
+
+/* Restart of a 3-D element: export the committed state at `split`, import it into a
+   fresh element, continue both; count the differences (forces, stiffness, states). */
+int ctest_3d_restart(double height, const double *ug, size_t n, size_t split) {
+    lrb_element *a = NULL, *b = NULL;
+    double s[LEN3], sa[LEN3], sb[LEN3], fa[DOF3], fb[DOF3];
+    static double ka[TAN3], kb[TAN3];
+    int bad = 0;
+    size_t i;
+    if (new_3d(height, &a) != LRB_OK || new_3d(height, &b) != LRB_OK) {
+        return 1000;
+    }
+    for (i = 0; i < n; i++) {
+        if (i == split) {
+            if (lrb_element_committed_state(a, s, LEN3) != LRB_OK ||
+                lrb_element_set_committed_state(b, s, LEN3) != LRB_OK ||
+                lrb_element_committed_state(b, sb, LEN3) != LRB_OK || !same(s, sb, LEN3)) {
+                bad += 100;
+            }
+        }
+        if (lrb_element_set_trial(a, ug + DOF3 * i, DOF3, 0.0, NULL) != LRB_OK ||
+            lrb_element_commit(a) != LRB_OK) {
+            bad += 1000;
+            break;
+        }
+        if (i < split) {
+            continue;
+        }
+        if (lrb_element_set_trial(b, ug + DOF3 * i, DOF3, 0.0, NULL) != LRB_OK ||
+            lrb_element_commit(b) != LRB_OK) {
+            bad += 1000;
+            break;
+        }
+        lrb_element_resisting_force(a, fa, DOF3);
+        lrb_element_resisting_force(b, fb, DOF3);
+        lrb_element_tangent(a, ka, TAN3);
+        lrb_element_tangent(b, kb, TAN3);
+        lrb_element_committed_state(a, sa, LEN3);
+        lrb_element_committed_state(b, sb, LEN3);
+        bad += !same(fa, fb, DOF3) + !same(ka, kb, TAN3) + !same(sa, sb, LEN3);
+    }
+    lrb_element_free(a);
+    lrb_element_free(b);
+    return bad;
+}
+
+/* Responses of a 3-D element after one trial `ug` (committed): name -> values, written
+   one after another into `out` (at most `out_len` doubles); `lens[k]` gets the length of
+   response k. Returns 0 or the failing status. */
+int ctest_3d_responses(double height, const double *ug, const char *const *names, size_t count,
+                       double *out, size_t out_len, size_t *lens) {
+    lrb_element *e = NULL;
+    lrb_status rc = new_3d(height, &e);
+    size_t k, used = 0;
+    if (rc != LRB_OK) {
+        return rc;
+    }
+    if ((rc = lrb_element_set_trial(e, ug, DOF3, 0.0, NULL)) != LRB_OK ||
+        (rc = lrb_element_commit(e)) != LRB_OK) {
+        lrb_element_free(e);
+        return rc;
+    }
+    for (k = 0; k < count; k++) {
+        size_t n = 0, written = 0;
+        int id = lrb_response_id(names[k]);
+        if (id < 0) {
+            rc = -10;
+            break;
+        }
+        if ((rc = lrb_element_response_len(e, id, &n)) != LRB_OK) {
+            break;
+        }
+        if (used + n > out_len) {
+            rc = -11;
+            break;
+        }
+        if ((rc = lrb_element_response(e, id, out + used, n, &written)) != LRB_OK) {
+            break;
+        }
+        if (written != n) {
+            rc = -12;
+            break;
+        }
+        lens[k] = n;
+        used += n;
+    }
+    lrb_element_free(e);
+    return rc;
+}
+
+/* Every bad-input case of the 3-D handle. Returns the number of failed checks. */
+int ctest_3d_bad_inputs(char *buf, size_t len) {
+    log_t l = {0};
+    lrb_params *p = thesis();
+    lrb_element *e = NULL, *e2 = NULL;
+    lrb_geometry3d g = vertical3d(117.0);
+    double ug[DOF3], f[DOF3], s_before[LEN3], s_after[LEN3], s[LEN3 + 1], nan, inf;
+    static double k[TAN3], k_before[TAN3], f_before[DOF3];
+    lrb_step_report rep;
+    lrb_status rc;
+    size_t i, written;
+    l.buf = buf;
+    l.len = len;
+    nan = strtod("nan", NULL);
+    inf = strtod("inf", NULL);
+    if (p == NULL) {
+        return 1;
+    }
+    for (i = 0; i < DOF3; i++) {
+        ug[i] = 0.0;
+    }
+    ug[7] = 20.0;  /* node J: 20 mm along global Y (local y) */
+    ug[8] = -0.9;  /* and 0.9 mm down (shortening) */
+
+    /* Construction. */
+    expect(&l, lrb_element_new_3d(NULL, &g, &e), LRB_ERR_NULL_ARGUMENT, "`params`",
+           "3-D new NULL params");
+    expect(&l, lrb_element_new_3d(p, NULL, &e), LRB_ERR_NULL_ARGUMENT, "`geometry`",
+           "3-D new NULL geometry");
+    expect(&l, lrb_element_new_3d(p, &g, NULL), LRB_ERR_NULL_ARGUMENT, "`out`",
+           "3-D new NULL out");
+    g.node_j[2] = 0.0;
+    expect(&l, lrb_element_new_3d(p, &g, &e), LRB_ERR_INVALID_ARGUMENT, "geometry.orientation",
+           "3-D coincident nodes without an orientation");
+    g = vertical3d(117.0);
+    g.local_y[2] = 1.0;
+    expect(&l, lrb_element_new_3d(p, &g, &e), LRB_ERR_INVALID_ARGUMENT, "geometry.local_y",
+           "3-D local_y parallel to local x");
+    g = vertical3d(117.0);
+    g.shear_distance = -0.5;
+    expect(&l, lrb_element_new_3d(p, &g, &e), LRB_ERR_INVALID_ARGUMENT,
+           "geometry.shear_distance", "3-D shear distance out of range");
+    g = vertical3d(117.0);
+    g.node_i[1] = nan;
+    expect(&l, lrb_element_new_3d(p, &g, &e), LRB_ERR_NON_FINITE, "geometry.node_i",
+           "3-D NaN node coordinate");
+    g = vertical3d(117.0);
+    g.torsional_stiffness = inf;
+    expect(&l, lrb_element_new_3d(p, &g, &e), LRB_ERR_NON_FINITE,
+           "geometry.torsional_stiffness", "3-D infinite torsional stiffness");
+    check(&l, e == NULL, "no element was handed out by the failed calls");
+    g = vertical3d(117.0);
+    expect(&l, lrb_element_new_3d(p, &g, &e), LRB_OK, NULL, "3-D new");
+
+    /* Trials. */
+    expect(&l, lrb_element_set_trial(e, ug, 6, 0.0, NULL), LRB_ERR_BAD_LENGTH, "3-D",
+           "3-D set_trial with 6 inputs");
+    expect(&l, lrb_element_set_trial(e, NULL, DOF3, 0.0, NULL), LRB_ERR_NULL_ARGUMENT,
+           "`input`", "3-D set_trial NULL input");
+    ug[10] = nan;
+    expect(&l, lrb_element_set_trial(e, ug, DOF3, 0.0, NULL), LRB_ERR_NON_FINITE,
+           "input[10] (ry_J)", "3-D set_trial NaN rotation");
+    ug[10] = 0.0;
+    expect(&l, lrb_element_set_trial(e, ug, DOF3, -1.0, NULL), LRB_ERR_INVALID_ARGUMENT, "`dt`",
+           "3-D set_trial negative dt");
+    expect(&l, lrb_element_set_trial(e, ug, DOF3, 0.0, NULL), LRB_OK, NULL, "3-D set_trial");
+    expect(&l, lrb_element_commit(e), LRB_OK, NULL, "3-D commit");
+    lrb_element_committed_state(e, s_before, LEN3);
+    lrb_element_resisting_force(e, f_before, DOF3);
+    lrb_element_tangent(e, k_before, TAN3);
+
+    /* A recoverable failure: 1 m of uplift, no equilibrium. */
+    ug[8] = 1000.0;
+    rep.dt_scale = 1.0;
+    rc = lrb_element_set_trial(e, ug, DOF3, 0.01, &rep);
+    check(&l, rc != LRB_OK && lrb_status_is_recoverable(rc) && rep.dt_scale < 1.0,
+          "3-D set_trial: recoverable failure with dt_scale < 1");
+    check(&l, lrb_element_status(e) == rc, "3-D sticky status holds the failure");
+    expect(&l, lrb_element_commit(e), LRB_ERR_TRIAL_FAILED, "set_trial failed",
+           "3-D commit refused after a failed trial");
+    lrb_element_committed_state(e, s_after, LEN3);
+    lrb_element_resisting_force(e, f, DOF3);
+    lrb_element_tangent(e, k, TAN3);
+    check(&l, same(s_before, s_after, LEN3) && same(f, f_before, DOF3) && same(k, k_before, TAN3),
+          "3-D: committed state, force and tangent unchanged by the failed trial");
+    expect(&l, lrb_element_revert_to_last_commit(e), LRB_OK, NULL, "3-D revert");
+    check(&l, lrb_element_status(e) == LRB_OK, "3-D revert clears the sticky status");
+
+    /* Output lengths. */
+    expect(&l, lrb_element_resisting_force(e, f, 6), LRB_ERR_BAD_LENGTH, "needs 12",
+           "3-D resisting_force with 6");
+    expect(&l, lrb_element_tangent(e, k, 36), LRB_ERR_BAD_LENGTH, "needs 144",
+           "3-D tangent with 36");
+    expect(&l, lrb_element_initial_tangent(e, k, 143), LRB_ERR_BAD_LENGTH, "needs 144",
+           "3-D initial tangent with 143");
+    expect(&l, lrb_element_committed_state(e, s, LRB_STATE_LEN), LRB_ERR_BAD_LENGTH, "needs 51",
+           "3-D committed state with the 2-D length");
+    expect(&l, lrb_element_committed_state(e, NULL, LEN3), LRB_ERR_NULL_ARGUMENT, "`state`",
+           "3-D committed state NULL");
+
+    /* Import. */
+    memcpy(s, s_before, sizeof s_before);
+    expect(&l, lrb_element_set_committed_state(e, s, LRB_STATE_LEN), LRB_ERR_BAD_LENGTH,
+           "needs 51", "3-D import with the 2-D length");
+    s[13] = nan;
+    expect(&l, lrb_element_set_committed_state(e, s, LEN3), LRB_ERR_NON_FINITE, "state[13] (z_y)",
+           "3-D import NaN z_y");
+    s[13] = s_before[13];
+    s[7] = 1.0;
+    s[8] = 1.3; /* |phi| = 1.64 > pi/2 */
+    expect(&l, lrb_element_set_committed_state(e, s, LEN3), LRB_ERR_INVALID_STATE, "phi",
+           "3-D import tilt out of range");
+    lrb_element_committed_state(e, s_after, LEN3);
+    check(&l, same(s_before, s_after, LEN3), "3-D element unchanged by the rejected imports");
+    expect(&l, lrb_element_set_committed_state(e, s_before, LEN3), LRB_OK, NULL, "3-D import");
+    lrb_element_committed_state(e, s_after, LEN3);
+    check(&l, same(s_before, s_after, LEN3), "3-D import round-trips the record bit for bit");
+
+    /* Responses. */
+    expect(&l, lrb_element_response(e, lrb_response_id("z"), f, 1, &written), LRB_ERR_BAD_LENGTH,
+           "needs 2", "3-D z response into 1 double");
+    expect(&l, lrb_element_response(e, lrb_response_id("basicForce"), f, DOF3, &written), LRB_OK,
+           NULL, "3-D basicForce");
+    check(&l, written == 6 && f[0] == -s_before[10], "3-D basicForce has 6 values, N = -P");
+    expect(&l, lrb_element_response(e, 999, f, DOF3, &written), LRB_ERR_UNKNOWN_ENUM, "`id` = 999",
+           "3-D unknown response id");
+
+    /* Poisoning. */
+    expect(&l, lrb_element_debug_panic(e), LRB_ERR_PANIC, "deliberate panic",
+           "3-D panic inside an element call");
+    expect(&l, lrb_element_set_trial(e, ug, DOF3, 0.0, NULL), LRB_ERR_POISONED, "poisoned",
+           "3-D set_trial on a poisoned element");
+    expect(&l, lrb_element_revert_to_start(e), LRB_OK, NULL, "3-D revert to start clears it");
+    lrb_element_committed_state(e, s_after, LEN3);
+    expect(&l, lrb_element_new_3d(p, &g, &e2), LRB_OK, NULL, "3-D second element");
+    lrb_element_committed_state(e2, s, LEN3);
+    check(&l, same(s, s_after, LEN3), "3-D revert to start gives the virgin record");
+    lrb_element_free(e2);
+    lrb_element_free(e);
+    lrb_params_free(p);
+    say(&l, "%d of %d checks failed\n", l.failures, l.checks);
+    return l.failures;
+}
+
 /* Export the committed state at `split`, import it into a fresh element made from the
    flat parameter array, continue both; count the differences. */
 int ctest_restart(const double *u, const double *w, size_t n, size_t split) {

@@ -20,12 +20,18 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use lead_rubber::drivers::{AxialControl, cyclic_path, trial_at_axial_load};
-use lead_rubber::{BearingParams, Element2d, Element2dConfig, LeadRubberElement, State};
+use lead_rubber::{
+    BearingParams, Element2d, Element2dConfig, Element3d, Element3dConfig, LeadRubberElement,
+    State, State3d,
+};
 // Link the ffi rlib: the C objects' `lrb_*` references resolve against it.
 pub use lrb;
 
 /// Flat state length.
 pub const LEN: usize = State::LEN;
+
+/// Flat 3-D state length.
+pub const LEN3: usize = State3d::LEN;
 
 /// Length of the C side's message buffer.
 pub const LOG_LEN: usize = 16384;
@@ -77,6 +83,32 @@ unsafe extern "C" {
     /// Every bad-input case (C). Returns the number of failed checks; `log` gets a line
     /// per check.
     pub fn ctest_bad_inputs(log: *mut c_char, log_len: usize) -> i32;
+    /// 3-D protocol (vertical bearing along global Z of height `height`) through the
+    /// handle API (C): per step `force[12]`, `stiffness[144]`, committed `state[51]`.
+    /// Returns 0 or the failing status.
+    pub fn ctest_3d_handle(
+        height: f64,
+        ug: *const f64,
+        n: usize,
+        force: *mut f64,
+        stiffness: *mut f64,
+        state: *mut f64,
+    ) -> i32;
+    /// 3-D restart at step `split`; returns the number of mismatches (C).
+    pub fn ctest_3d_restart(height: f64, ug: *const f64, n: usize, split: usize) -> i32;
+    /// Named responses of a 3-D element after one committed trial (C): values written
+    /// one after another into `out`, lengths into `lens`. Returns 0 or the failing status.
+    pub fn ctest_3d_responses(
+        height: f64,
+        ug: *const f64,
+        names: *const *const c_char,
+        count: usize,
+        out: *mut f64,
+        out_len: usize,
+        lens: *mut usize,
+    ) -> i32;
+    /// Every bad-input case of the 3-D handle (C). Returns the number of failed checks.
+    pub fn ctest_3d_bad_inputs(log: *mut c_char, log_len: usize) -> i32;
     /// A deliberate panic, caught and reported (C). Returns the number of failed checks.
     pub fn ctest_panic(log: *mut c_char, log_len: usize) -> i32;
     /// TOML, JSON and flat parameters give the same element as the preset (C). Returns
@@ -202,6 +234,63 @@ pub fn reference_2d(params: &Arc<BearingParams>, ug: &[f64]) -> (Vec<f64>, Vec<f
     for d in ug.chunks_exact(6) {
         el.set_trial_displacements(d.try_into().unwrap())
             .expect("reference 2-D trial");
+        el.commit();
+        f.extend(el.resisting_force().iter());
+        k.extend(el.tangent().as_slice());
+        s.extend(el.committed_state().to_flat());
+    }
+    (f, k, s)
+}
+
+/// A bidirectional 3-D protocol for a vertical bearing along global Z (node I at the
+/// origin, node J at `(0, 0, H)`, default local y = global Y, local z = −global X): at
+/// the shortening `w`, node J runs a figure-of-eight orbit with lateral amplitude
+/// `amplitude` (out to 150 mm for the thesis runs, past the critical point), with small
+/// end rotations about both horizontal axes and a little torsion (12 values per step).
+pub fn protocol_3d(w: f64, amplitude: f64, steps: usize) -> Vec<f64> {
+    (0..steps)
+        .flat_map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / steps as f64 * 2.0;
+            let ramp = (i as f64 / (steps as f64 / 4.0)).min(1.0);
+            let (ux, uy) = (
+                ramp * amplitude * (0.5 * t).sin(),
+                ramp * 0.6 * amplitude * t.sin(),
+            );
+            let r = 1.5e-4 * (0.3 * t).sin();
+            [
+                0.0,
+                0.0,
+                0.0,
+                0.2 * r,
+                -0.1 * r,
+                0.0,
+                ux,
+                uy,
+                -w,
+                0.5 * r,
+                r,
+                -0.7 * r,
+            ]
+        })
+        .collect()
+}
+
+/// Per-step results of the core `Element3d` (vertical, height `H`, default
+/// configuration): global force (12), global stiffness (144, column-major), committed
+/// state (51).
+pub fn reference_3d(params: &Arc<BearingParams>, ug: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let h = params.derived().height;
+    let mut el = Element3d::new(
+        params.clone(),
+        [0.0; 3],
+        [0.0, 0.0, h],
+        Element3dConfig::default(),
+    )
+    .expect("element");
+    let (mut f, mut k, mut s) = (Vec::new(), Vec::new(), Vec::new());
+    for d in ug.chunks_exact(12) {
+        el.set_trial_displacements(d.try_into().unwrap())
+            .expect("reference 3-D trial");
         el.commit();
         f.extend(el.resisting_force().iter());
         k.extend(el.tangent().as_slice());

@@ -184,3 +184,135 @@ fn kernel_from_several_threads_on_disjoint_buffers() {
         }
     });
 }
+
+/// The bidirectional 3-D protocol (figure-of-eight orbit to ±150 mm at the 178 kN
+/// shortening, end rotations, torsion; discarded trials reverted in between) through the
+/// C handle API is the core `Element3d` bit for bit: forces, 12x12 stiffness, states.
+#[test]
+fn three_d_protocol_through_the_handle_matches_rust_bit_for_bit() {
+    let params = thesis_lrb();
+    let w = w_for_178kn(&params);
+    let ug = protocol_3d(w, 150.0, 600);
+    let n = ug.len() / 12;
+    let (rf, rk, rs) = reference_3d(&params, &ug);
+    let h = params.derived().height;
+    let (mut f, mut k, mut s) = (vec![0.0; 12 * n], vec![0.0; 144 * n], vec![0.0; LEN3 * n]);
+    // SAFETY: the buffers have the sizes the C function documents.
+    let rc = unsafe {
+        ctest_3d_handle(
+            h,
+            ug.as_ptr(),
+            n,
+            f.as_mut_ptr(),
+            k.as_mut_ptr(),
+            s.as_mut_ptr(),
+        )
+    };
+    assert_eq!(rc, 0, "C returned {rc}");
+    assert_bits_eq("3-D handle: global forces", &f, &rf);
+    assert_bits_eq("3-D handle: global stiffness", &k, &rk);
+    assert_bits_eq("3-D handle: committed states", &s, &rs);
+    // The orbit is bidirectional and reaches the thesis amplitude.
+    let max = |i: usize| (0..n).map(|j| ug[12 * j + i].abs()).fold(0.0, f64::max);
+    assert!(max(6) > 149.0 && max(7) > 89.0, "{} {}", max(6), max(7));
+}
+
+#[test]
+fn three_d_restart_from_an_exported_state_is_bit_identical() {
+    let params = thesis_lrb();
+    let ug = protocol_3d(w_for_178kn(&params), 150.0, 300);
+    let h = params.derived().height;
+    for split in [1, 77, 200] {
+        // SAFETY: `ug` has 12 values per step.
+        let bad = unsafe { ctest_3d_restart(h, ug.as_ptr(), ug.len() / 12, split) };
+        assert_eq!(bad, 0, "3-D restart at step {split}: {bad} mismatches");
+    }
+}
+
+/// The named responses of a 3-D element are those of the Rust API.
+#[test]
+fn three_d_responses_match_the_rust_api() {
+    let params = thesis_lrb();
+    let h = params.derived().height;
+    let ug: [f64; 12] = [
+        0.0, 0.0, 0.0, 1e-4, 0.0, 0.0, 40.0, -25.0, -0.9, 0.0, 2e-4, 1e-4,
+    ];
+    let names = [
+        "globalForce",
+        "basicForce",
+        "basicDeformation",
+        "localForce",
+        "tangent",
+        "committedState",
+        "z",
+        "theta",
+        "P",
+        "F",
+        "leadForce",
+        "shearDeformation",
+        "geometricShortening",
+        "lateralStiffness",
+        "localSolve",
+    ];
+    let cnames: Vec<CString> = names.iter().map(|n| CString::new(*n).unwrap()).collect();
+    let ptrs: Vec<*const c_char> = cnames.iter().map(|c| c.as_ptr()).collect();
+    let mut out = vec![0.0; 512];
+    let mut lens = vec![0usize; names.len()];
+    // SAFETY: NUL-terminated names; `out` and `lens` have the lengths passed.
+    let rc = unsafe {
+        ctest_3d_responses(
+            h,
+            ug.as_ptr(),
+            ptrs.as_ptr(),
+            names.len(),
+            out.as_mut_ptr(),
+            out.len(),
+            lens.as_mut_ptr(),
+        )
+    };
+    assert_eq!(rc, 0, "C returned {rc}");
+    let mut el = lead_rubber::Element3d::new(
+        params.clone(),
+        [0.0; 3],
+        [0.0, 0.0, h],
+        lead_rubber::Element3dConfig::default(),
+    )
+    .unwrap();
+    el.set_trial_displacements(&ug).unwrap();
+    el.commit();
+    let st = el.committed_state();
+    let t = el.trial().tangent.unwrap();
+    let lateral = t.lateral_stiffness_at_constant_axial_load();
+    let r = el.trial().report;
+    let want: Vec<Vec<f64>> = vec![
+        el.resisting_force().iter().copied().collect(),
+        el.basic_forces().to_vec(),
+        el.basic_deformations().to_vec(),
+        el.local_force().iter().copied().collect(),
+        el.tangent().as_slice().to_vec(),
+        st.to_flat().to_vec(),
+        st.z().to_vec(),
+        st.unknowns[4..6].to_vec(),
+        vec![st.axial_force()],
+        st.shear_force().to_vec(),
+        st.unknowns[8..10].to_vec(),
+        st.unknowns[2..4].to_vec(),
+        vec![st.unknowns[6]],
+        lateral.as_slice().to_vec(),
+        vec![f64::from(r.iterations), f64::from(r.substeps), r.residual],
+    ];
+    let mut at = 0;
+    for ((name, want), &len) in names.iter().zip(&want).zip(&lens) {
+        assert_eq!(len, want.len(), "{name}: length");
+        assert_bits_eq(name, &out[at..at + len], want);
+        at += len;
+    }
+}
+
+#[test]
+fn every_bad_3d_input_is_rejected_with_its_code_and_a_message_naming_the_argument() {
+    let (failures, log) = run_logged(ctest_3d_bad_inputs);
+    println!("{log}");
+    assert_eq!(failures, 0, "{log}");
+    assert!(log.contains("checks failed"), "{log}");
+}

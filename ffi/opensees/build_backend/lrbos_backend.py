@@ -1,0 +1,237 @@
+"""In-tree PEP 517 build backend of ``lead-rubber-opensees`` (``pip install ./ffi/opensees``).
+
+It needs nothing from PyPI at build time. Building the wheel:
+
+1. finds the repository (this file lives in ``ffi/opensees/build_backend/``; override with
+   ``LRB_REPO_ROOT``);
+2. takes the Rust C-ABI library ``liblrb.so``: ``LRB_OPENSEES_LIB`` if set, else
+   ``target/release/liblrb.so`` when it is newer than the Rust sources it is built from,
+   else it runs ``cargo build --release -p lead-rubber-ffi`` (``CARGO_TARGET_DIR`` is
+   honoured);
+3. compiles the C++ shim ``src/shim.cpp`` with the system C++ compiler (``CXX``, default
+   ``g++``) against ``include/lrb.h`` and our own OpenSees declarations
+   ``src/ops_min_abi.h``. It links the host library by name only: a two-line stub called
+   ``opensees.so`` stands in for it at link time, so that the shim records
+   ``DT_NEEDED opensees.so`` with the run path ``$ORIGIN/../openseespylinux`` and, at load
+   time, binds to the very ``opensees.so`` that openseespy loaded (the runtime guard checks
+   that). No OpenSees file is needed to build;
+4. writes a ``py3-none-linux_x86_64`` wheel holding the Python package, the shim and
+   ``liblrb.so.MAJOR.MINOR`` (the shim's ``DT_NEEDED``, found through ``$ORIGIN``).
+"""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import zipfile
+from pathlib import Path
+
+NAME = "lead_rubber_opensees"
+DIST = "lead-rubber-opensees"
+VERSION = "0.1.0"
+OPENSEESPY = "3.7.1.2"
+TAG = "py3-none-linux_x86_64"
+
+HERE = Path(__file__).resolve().parent
+PKG_ROOT = HERE.parent  # ffi/opensees
+
+
+def _log(msg: str) -> None:
+    print(f"[lead-rubber-opensees build] {msg}", file=sys.stderr, flush=True)
+
+
+def _repo_root() -> Path:
+    root = Path(os.environ.get("LRB_REPO_ROOT", PKG_ROOT.parent.parent)).resolve()
+    if not (root / "include" / "lrb.h").is_file() or not (root / "ffi" / "Cargo.toml").is_file():
+        raise RuntimeError(
+            f"{root} is not the lead-rubber repository (no include/lrb.h, ffi/Cargo.toml): "
+            "build from a checkout (pip install ./ffi/opensees) or set LRB_REPO_ROOT"
+        )
+    return root
+
+
+def _newest_source(root: Path) -> float:
+    """Modification time of the newest input of liblrb (Rust sources and manifests)."""
+    newest = 0.0
+    for d in ("ffi/src", "crates/lead-rubber/src"):
+        for p in (root / d).rglob("*.rs"):
+            newest = max(newest, p.stat().st_mtime)
+    for f in ("Cargo.toml", "Cargo.lock", "ffi/Cargo.toml", "ffi/build.rs",
+              "crates/lead-rubber/Cargo.toml"):
+        p = root / f
+        if p.exists():
+            newest = max(newest, p.stat().st_mtime)
+    return newest
+
+
+def _liblrb(root: Path) -> Path:
+    explicit = os.environ.get("LRB_OPENSEES_LIB")
+    if explicit:
+        lib = Path(explicit).resolve()
+        if not lib.is_file():
+            raise RuntimeError(f"LRB_OPENSEES_LIB={explicit} does not exist")
+        _log(f"using {lib} (LRB_OPENSEES_LIB)")
+        return lib
+    target = Path(os.environ.get("CARGO_TARGET_DIR", root / "target"))
+    if not target.is_absolute():
+        target = root / target
+    lib = target / "release" / "liblrb.so"
+    if lib.is_file() and lib.stat().st_mtime >= _newest_source(root):
+        _log(f"reusing {lib} (newer than the Rust sources)")
+        return lib
+    cargo = shutil.which("cargo")
+    if cargo is None:
+        raise RuntimeError(
+            f"{lib} is missing or older than the Rust sources, and cargo is not on PATH: "
+            "build it with `cargo build --release -p lead-rubber-ffi` first"
+        )
+    _log("building liblrb: cargo build --release -p lead-rubber-ffi")
+    subprocess.run([cargo, "build", "--release", "-p", "lead-rubber-ffi"], cwd=root,
+                   check=True, stdout=sys.stderr)
+    if not lib.is_file():
+        raise RuntimeError(f"cargo did not produce {lib}")
+    return lib
+
+
+def _soname(lib: Path) -> str:
+    out = subprocess.run(["readelf", "-d", str(lib)], capture_output=True, text=True)
+    m = re.search(r"\(SONAME\)\s+Library soname: \[([^\]]+)\]", out.stdout)
+    if not m:
+        raise RuntimeError(f"{lib} has no SONAME (readelf -d)")
+    return m.group(1)
+
+
+def compile_shim(root: Path, libdir: Path, soname: str, out: Path,
+                 extra_flags: list[str] | None = None) -> None:
+    """Compiles the shim into `out`, linking `libdir/<soname>` and a stub opensees.so."""
+    cxx = os.environ.get("CXX", "g++")
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        stub_src = tmp / "stub.c"
+        stub_src.write_text("/* link-time stand-in for openseespylinux/opensees.so */\n"
+                            "void lrbos_link_stub(void) {}\n")
+        (tmp / "stub").mkdir()
+        subprocess.run([cxx, "-x", "c", "-shared", "-fPIC", str(stub_src), "-o",
+                        str(tmp / "stub" / "opensees.so")], check=True)
+        (tmp / "lrb").mkdir()
+        shutil.copy2(libdir / soname, tmp / "lrb" / soname)
+        (tmp / "lrb" / "liblrb.so").symlink_to(soname)
+        cmd = [
+            cxx, "-std=c++11", "-O2", "-fPIC", "-shared", "-fvisibility=hidden",
+            "-Wall", "-Wextra", "-Werror",
+            *(extra_flags or []),
+            f"-I{root / 'include'}", f"-I{PKG_ROOT / 'src'}",
+            str(PKG_ROOT / "src" / "shim.cpp"), "-o", str(out),
+            f"-L{tmp / 'stub'}", "-Wl,--no-as-needed", "-l:opensees.so", "-Wl,--as-needed",
+            f"-L{tmp / 'lrb'}", "-llrb",
+            "-Wl,-rpath,$ORIGIN:$ORIGIN/../openseespylinux", "-ldl",
+        ]
+        _log(" ".join(cmd))
+        subprocess.run(cmd, check=True)
+
+
+def _metadata() -> str:
+    return (
+        "Metadata-Version: 2.1\n"
+        f"Name: {DIST}\n"
+        f"Version: {VERSION}\n"
+        "Summary: The mechanistic lead-rubber bearing element (Lalwani 2017) inside openseespy\n"
+        "License: MIT OR Apache-2.0\n"
+        "Requires-Python: >=3.8\n"
+        f"Requires-Dist: openseespy=={OPENSEESPY}\n"
+    )
+
+
+def _wheel_file() -> str:
+    return ("Wheel-Version: 1.0\n"
+            "Generator: lrbos_backend (in-tree)\n"
+            "Root-Is-Purelib: false\n"
+            f"Tag: {TAG}\n")
+
+
+def _record_line(name: str, data: bytes) -> str:
+    digest = base64.urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
+    return f"{name},sha256={digest},{len(data)}"
+
+
+def _files(root: Path, build: Path) -> dict[str, bytes]:
+    lib = _liblrb(root)
+    soname = _soname(lib)
+    libdir = build / "lib"
+    libdir.mkdir()
+    shutil.copy2(lib, libdir / soname)
+    shim = build / "liblrb_opensees.so"
+    compile_shim(root, libdir, soname, shim)
+    files: dict[str, bytes] = {}
+    for py in sorted((PKG_ROOT / NAME).glob("*.py")):
+        files[f"{NAME}/{py.name}"] = py.read_bytes()
+    files[f"{NAME}/liblrb_opensees.so"] = shim.read_bytes()
+    files[f"{NAME}/{soname}"] = (libdir / soname).read_bytes()
+    info = {"openseespy": OPENSEESPY, "liblrb_soname": soname, "version": VERSION,
+            "shim": "liblrb_opensees.so"}
+    files[f"{NAME}/build_info.json"] = (json.dumps(info, indent=2) + "\n").encode()
+    return files
+
+
+def _write_wheel(wheel_directory: str, files: dict[str, bytes]) -> str:
+    dist_info = f"{NAME}-{VERSION}.dist-info"
+    files = dict(files)
+    files[f"{dist_info}/METADATA"] = _metadata().encode()
+    files[f"{dist_info}/WHEEL"] = _wheel_file().encode()
+    files[f"{dist_info}/top_level.txt"] = f"{NAME}\n".encode()
+    record = [_record_line(n, d) for n, d in files.items()] + [f"{dist_info}/RECORD,,"]
+    files[f"{dist_info}/RECORD"] = ("\n".join(record) + "\n").encode()
+    wheel_name = f"{NAME}-{VERSION}-{TAG}.whl"
+    path = Path(wheel_directory) / wheel_name
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as z:
+        for name, data in files.items():
+            zi = zipfile.ZipInfo(name, date_time=(2024, 1, 1, 0, 0, 0))
+            zi.external_attr = (0o755 if name.endswith(".so") or ".so." in name else 0o644) << 16
+            zi.compress_type = zipfile.ZIP_DEFLATED
+            z.writestr(zi, data)
+    return wheel_name
+
+
+# ---------------------------------------------------------------- PEP 517 hooks --
+
+def get_requires_for_build_wheel(config_settings=None):
+    return []
+
+
+def prepare_metadata_for_build_wheel(metadata_directory, config_settings=None):
+    dist_info = Path(metadata_directory) / f"{NAME}-{VERSION}.dist-info"
+    dist_info.mkdir(parents=True, exist_ok=True)
+    (dist_info / "METADATA").write_text(_metadata())
+    (dist_info / "WHEEL").write_text(_wheel_file())
+    (dist_info / "top_level.txt").write_text(f"{NAME}\n")
+    return dist_info.name
+
+
+def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
+    root = _repo_root()
+    with tempfile.TemporaryDirectory() as tmp:
+        files = _files(root, Path(tmp))
+    return _write_wheel(wheel_directory, files)
+
+
+def get_requires_for_build_sdist(config_settings=None):
+    return []
+
+
+def build_sdist(sdist_directory, config_settings=None):
+    raise RuntimeError(
+        "lead-rubber-opensees has no source distribution: it is built from the repository "
+        "(pip install ./ffi/opensees), which holds the Rust library it wraps"
+    )
+
+
+if __name__ == "__main__":  # manual use: python lrbos_backend.py OUT_DIR
+    out = sys.argv[1] if len(sys.argv) > 1 else "."
+    print(build_wheel(out))

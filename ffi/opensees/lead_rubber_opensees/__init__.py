@@ -1,0 +1,249 @@
+"""The mechanistic lead-rubber bearing element (Lalwani 2017) inside openseespy.
+
+::
+
+    import openseespy.opensees as ops
+    from lead_rubber_opensees import lead_rubber_element
+
+    ops.model("basic", "-ndm", 2, "-ndf", 3)          # units: kN, mm, s
+    ops.node(1, 0.0, 0.0); ops.node(2, 0.0, 117.0)
+    ops.fix(1, 1, 1, 1)
+    lead_rubber_element(1, 1, 2, preset="thesis-lrb")  # instead of ops.element(...)
+    # ... then plain openseespy: patterns, analyses, eleResponse(1, "basicForce"), recorders
+
+The element is added to openseespy's own domain by a C++ shim (loaded on first use, after
+a runtime check of OpenSees's binary layout) and computed by the Rust library ``liblrb``.
+2-D models (``-ndm 2 -ndf 3``) and 3-D models (``-ndm 3 -ndf 6``); local x runs from node
+I (bottom plate) to node J (top plate). Responses for ``eleResponse`` and ``Element``
+recorders: :data:`RESPONSES`. See docs/opensees.md.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import json
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+from ._loader import (
+    SUPPORTED_OPENSEESPY,
+    AbiGuardError,
+    GeometryError,
+    LeadRubberError,
+    Library,
+    ModelError,
+    OpenSeesImportError,
+    OpenSeesVersionError,
+    ParameterError,
+    _Spec,
+    build_info,
+    load,
+    run_guard,
+)
+
+__all__ = [
+    "lead_rubber_element",
+    "library",
+    "guard_report",
+    "last_error",
+    "is_lead_rubber_element",
+    "live_elements",
+    "state_determinations",
+    "reset_state_determinations",
+    "set_warnings",
+    "set_timing",
+    "element_seconds",
+    "RESPONSES",
+    "PRESETS",
+    "SUPPORTED_OPENSEESPY",
+    "LeadRubberError",
+    "OpenSeesImportError",
+    "OpenSeesVersionError",
+    "AbiGuardError",
+    "ModelError",
+    "ParameterError",
+    "GeometryError",
+    "build_info",
+]
+
+__version__ = "0.1.0"
+
+PRESETS = ("thesis-lrb", "thesis-elastomeric")
+"""Built-in parameter sets (the thesis specimens, 152 mm, kN-mm)."""
+
+RESPONSES = (
+    "globalForce", "force", "basicForce", "basicDeformation", "localForce", "tangent",
+    "state", "committedState", "z", "theta", "P", "F", "leadForce", "shearDeformation",
+    "geometricShortening", "lateralStiffness", "localSolve",
+)
+"""Response names for ``ops.eleResponse`` and ``Element`` recorders (docs/ffi.md has the
+lengths: 2-D ``basicForce`` is (N, V, M), 3-D (N, Vy, Vz, T, My, Mz); ``z``, ``theta``,
+``F``... are 2-vectors in 3-D)."""
+
+_lib: Library | None = None
+
+
+def library() -> Library:
+    """The loaded shim (loads and checks it on first use; see :func:`load`)."""
+    global _lib
+    if _lib is None:
+        _lib = load()
+    return _lib
+
+
+def guard_report(verbose: bool = True) -> str:
+    """The ABI guard's report for the loaded host (every check with ``verbose``)."""
+    return run_guard(library().lib, verbose=verbose)[1]
+
+
+def _vector(name: str, v, n: int) -> list[float]:
+    try:
+        out = [float(x) for x in v]
+    except TypeError as e:
+        raise GeometryError(f"{name} must be a sequence of {n} numbers, got {v!r}") from e
+    if len(out) != n:
+        raise GeometryError(f"{name} must have {n} components, got {len(out)}")
+    return out
+
+
+def _params_source(preset, params) -> tuple[int, bytes | None, list[float] | None]:
+    """(kind, text, values) for lrbos_element_spec: 0 preset, 1 TOML, 2 JSON, 3 flat."""
+    if (preset is None) == (params is None):
+        raise ParameterError("give exactly one of preset=... and params=...")
+    if preset is not None:
+        if not isinstance(preset, str):
+            raise ParameterError(f"preset must be a name, one of {PRESETS}, got {preset!r}")
+        return 0, preset.encode(), None
+    if isinstance(params, Mapping):
+        return 2, json.dumps(params).encode(), None
+    if isinstance(params, (str, os.PathLike)):
+        text = str(params)
+        path = Path(text)
+        if "\n" not in text and path.suffix.lower() in (".toml", ".json"):
+            if not path.is_file():
+                raise ParameterError(f"parameter file {path} does not exist")
+            return (2 if path.suffix.lower() == ".json" else 1), path.read_bytes(), None
+        return 1, text.encode(), None  # TOML text
+    if isinstance(params, Sequence) or hasattr(params, "__len__"):
+        try:
+            return 3, None, [float(x) for x in params]
+        except (TypeError, ValueError) as e:
+            raise ParameterError(f"flat parameter values must be numbers: {e}") from e
+    raise ParameterError(
+        "params must be a mapping (the TOML/JSON schema), a .toml/.json path, TOML text or "
+        f"the flat value array, got {type(params).__name__}"
+    )
+
+
+def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None = None,
+                        params=None, orient: Sequence[float] | None = None,
+                        shear_dist: float = 0.5, mass: float = 0.0, do_rayleigh: bool = False,
+                        rot_stiffness: float | None = None,
+                        tor_stiffness: float | None = None) -> int:
+    """Adds a lead-rubber bearing element between nodes ``iNode`` (bottom plate) and
+    ``jNode`` (top plate) to the current openseespy model, in place of ``ops.element``.
+
+    The model must be in kN, mm, s and 2-D (``-ndm 2 -ndf 3``) or 3-D (``-ndm 3 -ndf 6``);
+    both nodes must exist.
+
+    * ``preset``: ``"thesis-lrb"`` or ``"thesis-elastomeric"``; or ``params``: a mapping in
+      the parameter schema (sections ``geometry``, ``rubber``, ``section``, ``lead``, as
+      ``docs/examples/thesis-lrb.toml``), a ``.toml``/``.json`` path, TOML text, or the flat
+      array of 18 (12 without lead) values of ``lrb_params_from_values``.
+    * ``orient``: local axes. 2-D: ``(x1, x2)`` the local x axis, or OpenSees's six values
+      ``(x1, x2, x3, y1, y2, y3)`` (only the x part is used: local y is x turned +90 deg).
+      3-D: ``(y1, y2, y3)`` a vector in the local x-y plane (as ``ElastomericX``'s
+      ``-orient``), or ``(x1, x2, x3, y1, y2, y3)``. Default: local x from node I to node J
+      (required when the nodes coincide), local y global Y (global X if x is along Y).
+    * ``shear_dist``: shear distance ratio from node I (OpenSees ``-shearDist``).
+    * ``mass``: total mass (kN s^2/mm), lumped half on each node's translations.
+    * ``do_rayleigh``: the domain's Rayleigh damping applies to the element (OpenSees
+      bearings' ``-doRayleigh``); without it the element adds no damping.
+    * ``rot_stiffness``, ``tor_stiffness``: elastic bending and torsion springs (kN mm/rad);
+      default the parameters' ``k_theta`` and ``G0 J / Tr``.
+
+    Raises :class:`ModelError`, :class:`ParameterError` or :class:`GeometryError` with the
+    library's message; the element is not added then. Returns ``tag``.
+    """
+    lib = library()
+    kind, text, values = _params_source(preset, params)
+    s = _Spec()
+    s.ndm = 0  # from node I's coordinates
+    s.tag, s.node_i, s.node_j = int(tag), int(iNode), int(jNode)
+    s.params_kind = kind
+    s.text = text
+    s.text_len = len(text) if text is not None else 0
+    keep = None
+    if values is not None:
+        keep = (ctypes.c_double * len(values))(*values)
+        s.values = ctypes.cast(keep, ctypes.POINTER(ctypes.c_double))
+        s.n_values = len(values)
+    if orient is not None:
+        o = list(orient)
+        if len(o) == 2:
+            x = _vector("orient", o, 2) + [0.0]
+            s.has_orient_x, s.orient_x = 1, (ctypes.c_double * 3)(*x)
+        elif len(o) == 3:
+            s.has_orient_y, s.orient_y = 1, (ctypes.c_double * 3)(*_vector("orient", o, 3))
+        elif len(o) == 6:
+            v = _vector("orient", o, 6)
+            s.has_orient_x, s.orient_x = 1, (ctypes.c_double * 3)(*v[:3])
+            s.has_orient_y, s.orient_y = 1, (ctypes.c_double * 3)(*v[3:])
+        else:
+            raise GeometryError(f"orient must have 2, 3 or 6 components, got {len(o)}")
+    s.shear_dist = float(shear_dist)
+    s.rot_stiffness = -1.0 if rot_stiffness is None else float(rot_stiffness)
+    s.tor_stiffness = -1.0 if tor_stiffness is None else float(tor_stiffness)
+    if rot_stiffness is not None and s.rot_stiffness < 0:
+        raise GeometryError(f"rot_stiffness = {rot_stiffness} must be >= 0")
+    if tor_stiffness is not None and s.tor_stiffness < 0:
+        raise GeometryError(f"tor_stiffness = {tor_stiffness} must be >= 0")
+    s.mass = float(mass)
+    s.do_rayleigh = 1 if do_rayleigh else 0
+    lib.add_element(s)
+    del keep
+    return int(tag)
+
+
+def last_error(tag: int) -> str:
+    """The last failure message of element ``tag`` (e.g. why an ``update`` failed)."""
+    buf = ctypes.create_string_buffer(4096)
+    library().lib.lrbos_element_last_error(int(tag), buf, len(buf))
+    return buf.value.decode(errors="replace")
+
+
+def is_lead_rubber_element(tag: int) -> bool:
+    """Whether element ``tag`` exists and is one of ours."""
+    return bool(library().lib.lrbos_is_lead_rubber_element(int(tag)))
+
+
+def live_elements() -> int:
+    """Number of our elements alive in the process (``remove``/``wipe`` delete them)."""
+    return int(library().lib.lrbos_live_elements())
+
+
+def state_determinations() -> int:
+    """Element state determinations (``update`` calls) since the last reset."""
+    return int(library().lib.lrbos_state_determinations())
+
+
+def reset_state_determinations() -> None:
+    """Resets the state-determination counter and the element timer."""
+    library().lib.lrbos_reset_state_determinations()
+
+
+def set_timing(on: bool) -> None:
+    """Measure the time spent in liblrb by our elements (update, tangent, force); read it
+    with :func:`element_seconds`, reset it with :func:`reset_state_determinations`."""
+    library().lib.lrbos_set_timing(1 if on else 0)
+
+
+def element_seconds() -> float:
+    """Seconds spent in liblrb by our elements since the last reset (timing on only)."""
+    return float(library().lib.lrbos_element_seconds())
+
+
+def set_warnings(on: bool) -> None:
+    """Print a warning on stderr when a state determination fails (default on)."""
+    library().lib.lrbos_set_warnings(1 if on else 0)

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# All tests: the Rust workspace (core, CLI, solver, C ABI with its C/C++/dlopen tests),
+# then the element inside OpenSees (openseespy, pinned, in a virtualenv it installs).
+# This is the README's test command; .ci/run calls it after fmt and clippy.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+echo "== cargo test --workspace --release"
+cargo test --workspace --release
+echo "== OpenSees (ffi/opensees/ci.sh)"
+bash ffi/opensees/ci.sh
+echo "== all tests passed"
