@@ -4,11 +4,10 @@
 //! array lengths are passed explicitly and checked against the kind.
 
 use std::ffi::c_char;
-use std::sync::Arc;
 
-use lead_rubber::{BearingParams, Element3d, LeadRubberElement, State, State3d, Step, StepError};
+use lead_rubber::{Element2d, Element3d, LeadRubberElement, State3d, Step};
 
-use crate::frame2d::{Frame2d, Matrix6, Vector6, lrb_geometry2d};
+use crate::frame2d::{Frame2d, lrb_geometry2d};
 use crate::frame3d::{
     Frame3d, LRB_FRAME3D_DOF, LRB_FRAME3D_TANGENT_LEN, LRB_STATE3D_LEN, lrb_geometry3d, mat12,
     vec12,
@@ -55,20 +54,11 @@ struct SpatialElement {
     el: Element3d,
 }
 
-/// Local displacements, local force and local stiffness of one 2-D trial.
-#[derive(Clone, Copy)]
-struct FrameTrial {
-    local: Vector6,
-    force: Vector6,
-    stiffness: Matrix6,
-}
-
+/// The 2-D element: the core's `Element2d` as it is, with its validated geometry (for
+/// restarts).
 struct FrameElement {
     frame: Frame2d,
-    basic: LeadRubberElement,
-    trial: FrameTrial,
-    committed: FrameTrial,
-    start: FrameTrial,
+    el: Element2d,
 }
 
 /// A small output vector (at most a 12x12 matrix) without heap allocation.
@@ -98,68 +88,12 @@ fn consistent(step: &Step) -> Result<&lead_rubber::Tangent, Error> {
     })
 }
 
-impl FrameElement {
-    fn new(params: Arc<BearingParams>, frame: Frame2d) -> Self {
-        let start = FrameTrial {
-            local: Vector6::zeros(),
-            force: Vector6::zeros(),
-            stiffness: frame
-                .local_response(&Vector6::zeros(), 0.0, 0.0, &params.initial_tangent().k)
-                .1,
-        };
-        FrameElement {
-            frame,
-            basic: LeadRubberElement::new(params),
-            trial: start,
-            committed: start,
-            start,
-        }
-    }
-
-    fn set_trial(&mut self, ug: &[f64; 6]) -> Result<(), StepError> {
-        let (ul, u, w) = self.frame.trial_input(ug);
-        let step = self.basic.set_trial(u, w)?;
-        let t = step.tangent.as_ref().ok_or(StepError::InvalidState(
-            "internal: a handle trial has no consistent tangent",
-        ))?;
-        let (fl, kl) = self
-            .frame
-            .local_response(&ul, step.forces.shear, step.forces.axial, &t.k);
-        self.trial = FrameTrial {
-            local: ul,
-            force: fl,
-            stiffness: kl,
-        };
-        Ok(())
-    }
-
-    fn import(&mut self, s: State) -> Result<(), Error> {
-        let basic = LeadRubberElement::from_committed(self.basic.params().clone(), s)
-            .map_err(|e| Error::step(&e))?;
-        let ul = self.frame.representative_local(s.u, s.w);
-        let step = basic.trial();
-        let k = consistent(step)?.k;
-        let (fl, kl) = self
-            .frame
-            .local_response(&ul, step.forces.shear, step.forces.axial, &k);
-        let t = FrameTrial {
-            local: ul,
-            force: fl,
-            stiffness: kl,
-        };
-        self.basic = basic;
-        self.trial = t;
-        self.committed = t;
-        Ok(())
-    }
-}
-
 impl lrb_element {
     /// The planar bearing of a basic or 2-D element (`None` for a 3-D element).
     fn planar(&self) -> Option<&LeadRubberElement> {
         match &self.kind {
             Kind::Basic(b) => Some(b),
-            Kind::Frame(f) => Some(&f.basic),
+            Kind::Frame(f) => Some(f.el.basic()),
             Kind::Spatial(_) => None,
         }
     }
@@ -207,7 +141,7 @@ impl lrb_element {
     fn committed_record(&self) -> Values {
         match &self.kind {
             Kind::Basic(b) => Values::of(&b.committed().to_flat()),
-            Kind::Frame(f) => Values::of(&f.basic.committed().to_flat()),
+            Kind::Frame(f) => Values::of(&f.el.committed_state().to_flat()),
             Kind::Spatial(s) => Values::of(&s.el.committed_state().to_flat()),
         }
     }
@@ -227,7 +161,7 @@ impl lrb_element {
     fn force(&self) -> Values {
         match &self.kind {
             Kind::Basic(b) => Values::of(&basic_forces(b.trial())),
-            Kind::Frame(f) => Values::of(&vec6(&f.frame.global_force(&f.trial.force))),
+            Kind::Frame(f) => Values::of(&vec6(&f.el.resisting_force())),
             Kind::Spatial(s) => Values::of(&vec12(&s.el.resisting_force())),
         }
     }
@@ -235,7 +169,7 @@ impl lrb_element {
     fn tangent(&self) -> Result<Values, Error> {
         Ok(match &self.kind {
             Kind::Basic(b) => Values::of(&basic_tangent(consistent(b.trial())?)),
-            Kind::Frame(f) => Values::of(&mat6(&f.frame.global_stiffness(&f.trial.stiffness))),
+            Kind::Frame(f) => Values::of(&mat6(&f.el.tangent())),
             Kind::Spatial(s) => Values::of(&mat12(&s.el.tangent())),
         })
     }
@@ -243,7 +177,7 @@ impl lrb_element {
     fn initial_tangent(&self) -> Values {
         match &self.kind {
             Kind::Basic(b) => Values::of(&basic_tangent(b.initial_tangent())),
-            Kind::Frame(f) => Values::of(&mat6(&f.frame.global_stiffness(&f.start.stiffness))),
+            Kind::Frame(f) => Values::of(&mat6(&f.el.initial_tangent())),
             Kind::Spatial(s) => Values::of(&mat12(&s.el.initial_tangent())),
         }
     }
@@ -342,10 +276,8 @@ pub unsafe extern "C" fn lrb_element_new_2d(
         // SAFETY: caller contract of this function.
         let geo = unsafe { ptr::read(geometry, "geometry") }?;
         let frame = Frame2d::new(&p.params, &geo, "geometry")?;
-        hand_out(
-            out,
-            Kind::Frame(Box::new(FrameElement::new(p.params.clone(), frame))),
-        );
+        let el = frame.element(p.params.clone())?;
+        hand_out(out, Kind::Frame(Box::new(FrameElement { frame, el })));
         Ok(())
     })
 }
@@ -480,7 +412,7 @@ pub unsafe extern "C" fn lrb_element_set_trial(
                     let d = unsafe { ptr::read_array::<LRB_FRAME2D_DOF>(input, len, "input") }
                         .map_err(|e| with_kind(e, "2-D"))?;
                     finite(&d, &["ux_I", "uy_I", "rz_I", "ux_J", "uy_J", "rz_J"])?;
-                    f.set_trial(&d)
+                    f.el.set_trial_displacements(&d)
                 }
                 Kind::Spatial(s) => {
                     // SAFETY: caller contract of this function.
@@ -495,7 +427,7 @@ pub unsafe extern "C" fn lrb_element_set_trial(
                     if let Some((out, dt_in)) = report {
                         let r = match &el.kind {
                             Kind::Basic(b) => &b.trial().report,
-                            Kind::Frame(f) => &f.basic.trial().report,
+                            Kind::Frame(f) => &f.el.basic().trial().report,
                             Kind::Spatial(s) => &s.el.trial().report,
                         };
                         out.write(report_ok(r, dt_in));
@@ -634,10 +566,7 @@ pub unsafe extern "C" fn lrb_element_commit(e: *mut lrb_element) -> lrb_status {
         }
         match &mut el.kind {
             Kind::Basic(b) => b.commit(),
-            Kind::Frame(f) => {
-                f.basic.commit();
-                f.committed = f.trial;
-            }
+            Kind::Frame(f) => f.el.commit(),
             Kind::Spatial(s) => s.el.commit(),
         }
         el.clear();
@@ -655,10 +584,7 @@ pub unsafe extern "C" fn lrb_element_revert_to_last_commit(e: *mut lrb_element) 
     with_element("lrb_element_revert_to_last_commit", e, true, |el| {
         match &mut el.kind {
             Kind::Basic(b) => b.revert_to_last_commit(),
-            Kind::Frame(f) => {
-                f.basic.revert_to_last_commit();
-                f.trial = f.committed;
-            }
+            Kind::Frame(f) => f.el.revert_to_last_commit(),
             Kind::Spatial(s) => s.el.revert_to_last_commit(),
         }
         el.clear();
@@ -675,11 +601,7 @@ pub unsafe extern "C" fn lrb_element_revert_to_start(e: *mut lrb_element) -> lrb
     with_element("lrb_element_revert_to_start", e, true, |el| {
         match &mut el.kind {
             Kind::Basic(b) => b.revert_to_start(),
-            Kind::Frame(f) => {
-                f.basic.revert_to_start();
-                f.committed = f.start;
-                f.trial = f.start;
-            }
+            Kind::Frame(f) => f.el.revert_to_start(),
             Kind::Spatial(s) => s.el.revert_to_start(),
         }
         el.clear();
@@ -762,7 +684,7 @@ pub unsafe extern "C" fn lrb_element_set_committed_state(
             Kind::Frame(f) => {
                 // SAFETY: caller contract of this function.
                 let s = unsafe { read_state(state, len, "state") }?;
-                f.import(s)?
+                f.el = f.frame.restart(f.el.basic().params().clone(), s)?;
             }
             Kind::Spatial(sp) => {
                 // SAFETY: caller contract of this function.
@@ -902,23 +824,16 @@ fn response(el: &lrb_element, id: i32) -> Result<Values, Error> {
         LRB_RESPONSE_FORCE => Ok(el.force()),
         LRB_RESPONSE_BASIC_FORCE => Ok(match &el.kind {
             Kind::Basic(_) => Values::of(&basic_forces(trial)),
-            Kind::Frame(f) => {
-                let d = f.frame.basic_of(&f.trial.local);
-                Values::of(&[
-                    -trial.forces.axial,
-                    trial.forces.shear,
-                    f.frame.rotational_stiffness() * d[2],
-                ])
-            }
+            Kind::Frame(f) => Values::of(&f.el.basic_forces()),
             Kind::Spatial(_) => unreachable!("a 3-D element is not planar"),
         }),
         LRB_RESPONSE_BASIC_DEFORMATION => Ok(match &el.kind {
             Kind::Basic(_) => Values::of(&[s.u, s.w]),
-            Kind::Frame(f) => Values::of(&f.frame.basic_of(&f.trial.local)),
+            Kind::Frame(f) => Values::of(&f.el.basic_deformations()),
             Kind::Spatial(_) => unreachable!("a 3-D element is not planar"),
         }),
         LRB_RESPONSE_LOCAL_FORCE => match &el.kind {
-            Kind::Frame(f) => Ok(Values::of(&vec6(&f.trial.force))),
+            Kind::Frame(f) => Ok(Values::of(&vec6(&f.el.local_force()))),
             _ => Err(local_force_unavailable()),
         },
         LRB_RESPONSE_TANGENT => el.tangent(),

@@ -3,8 +3,10 @@
 //! (`lrb_integrate_2d`) runs over a host-owned state record. The tests check bit-for-bit
 //! agreement with `Element2d`.
 
+use std::sync::Arc;
+
 use lead_rubber::element2d::Kinematics2d;
-use lead_rubber::{BearingParams, Element2dConfig, ElementError};
+use lead_rubber::{BearingParams, Element2d, Element2dConfig, ElementError, State};
 
 use crate::status::Error;
 
@@ -33,15 +35,34 @@ pub struct lrb_geometry2d {
     pub rotational_stiffness: f64,
 }
 
-/// Validated kinematics: the core's [`Kinematics2d`] (the same code `Element2d` runs),
-/// plus the restart helper of the handle API.
+/// Validated geometry: the core's [`Kinematics2d`] (the same code `Element2d` runs), and
+/// what it was made from, to build and restart `Element2d` handles.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Frame2d(Kinematics2d);
+pub(crate) struct Frame2d {
+    kin: Kinematics2d,
+    xi: [f64; 2],
+    xj: [f64; 2],
+    cfg: Element2dConfig,
+}
 
 impl std::ops::Deref for Frame2d {
     type Target = Kinematics2d;
     fn deref(&self) -> &Kinematics2d {
-        &self.0
+        &self.kin
+    }
+}
+
+fn element_error(arg: &str, e: ElementError) -> Error {
+    match e {
+        ElementError::NonFinite { field, value } => {
+            Error::non_finite(&format!("{arg}.{field}"), value)
+        }
+        ElementError::Config {
+            field,
+            value,
+            limit,
+        } => Error::invalid(&format!("{arg}.{field}"), format!("= {value} {limit}")),
+        ElementError::Step(s) => Error::step(&s),
     }
 }
 
@@ -56,25 +77,33 @@ impl Frame2d {
                 .then_some(g.rotational_stiffness),
             orientation: (g.orientation != [0.0, 0.0]).then_some(g.orientation),
         };
-        Kinematics2d::new(p, g.node_i, g.node_j, &cfg)
-            .map(Frame2d)
-            .map_err(|e| match e {
-                ElementError::NonFinite { field, value } => {
-                    Error::non_finite(&format!("{arg}.{field}"), value)
-                }
-                ElementError::Config {
-                    field,
-                    value,
-                    limit,
-                } => Error::invalid(&format!("{arg}.{field}"), format!("= {value} {limit}")),
-                ElementError::Step(s) => Error::step(&s),
-            })
+        let kin =
+            Kinematics2d::new(p, g.node_i, g.node_j, &cfg).map_err(|e| element_error(arg, e))?;
+        Ok(Frame2d {
+            kin,
+            xi: g.node_i,
+            xj: g.node_j,
+            cfg,
+        })
     }
 
-    /// Local displacements that represent a bearing state `(u, w)` after a restart:
-    /// node I fixed, node J moved by `(-w, u)` in local axes, no rotations.
-    pub fn representative_local(&self, u: f64, w: f64) -> Vector6 {
-        Vector6::from([0.0, 0.0, 0.0, -w, u, 0.0])
+    /// A virgin `Element2d` of this geometry.
+    pub fn element(&self, params: Arc<BearingParams>) -> Result<Element2d, Error> {
+        Element2d::new(params, self.xi, self.xj, self.cfg).map_err(|e| element_error("geometry", e))
+    }
+
+    /// An element restarted from a committed bearing record. The nodal displacements are
+    /// not history: node I is taken fixed and node J displaced by `(-w, u)` in local axes,
+    /// without rotations.
+    pub fn restart(&self, params: Arc<BearingParams>, s: State) -> Result<Element2d, Error> {
+        let local = Vector6::from([0.0, 0.0, 0.0, -s.w, s.u, 0.0]);
+        let g = self.kin.global_force(&local);
+        let mut ug = [0.0; 6];
+        ug.copy_from_slice(g.as_slice());
+        Element2d::from_committed(params, self.xi, self.xj, self.cfg, s, &ug).map_err(|e| match e {
+            ElementError::Step(s) => Error::step(&s),
+            other => element_error("state", other),
+        })
     }
 }
 
