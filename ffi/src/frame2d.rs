@@ -6,9 +6,9 @@
 use std::sync::Arc;
 
 use lead_rubber::element2d::Kinematics2d;
-use lead_rubber::{BearingParams, Element2d, Element2dConfig, ElementError, State};
+use lead_rubber::{BearingParams, Element2d, Element2dConfig, State};
 
-use crate::status::Error;
+use crate::status::{Error, element_error};
 
 pub(crate) use lead_rubber::element2d::{Matrix6, Vector6};
 
@@ -52,20 +52,6 @@ impl std::ops::Deref for Frame2d {
     }
 }
 
-fn element_error(arg: &str, e: ElementError) -> Error {
-    match e {
-        ElementError::NonFinite { field, value } => {
-            Error::non_finite(&format!("{arg}.{field}"), value)
-        }
-        ElementError::Config {
-            field,
-            value,
-            limit,
-        } => Error::invalid(&format!("{arg}.{field}"), format!("= {value} {limit}")),
-        ElementError::Step(s) => Error::step(&s),
-    }
-}
-
 impl Frame2d {
     /// Validates a geometry (through `Kinematics2d::new`, the limits of `Element2d`);
     /// errors name the argument's field.
@@ -100,10 +86,8 @@ impl Frame2d {
         let g = self.kin.global_force(&local);
         let mut ug = [0.0; 6];
         ug.copy_from_slice(g.as_slice());
-        Element2d::from_committed(params, self.xi, self.xj, self.cfg, s, &ug).map_err(|e| match e {
-            ElementError::Step(s) => Error::step(&s),
-            other => element_error("state", other),
-        })
+        Element2d::from_committed(params, self.xi, self.xj, self.cfg, s, &ug)
+            .map_err(|e| element_error("state", e))
     }
 }
 

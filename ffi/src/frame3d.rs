@@ -5,9 +5,9 @@
 use std::sync::Arc;
 
 use lead_rubber::element3d::{Kinematics3d, Matrix12, Vector12};
-use lead_rubber::{BearingParams, Element3d, Element3dConfig, ElementError, State3d};
+use lead_rubber::{BearingParams, Element3d, Element3dConfig, State3d};
 
-use crate::status::Error;
+use crate::status::{Error, element_error};
 
 /// Nodal DOFs of the two-node 3-D element: `(ux, uy, uz, rx, ry, rz)` of node I, then of
 /// node J (mm, rad), global coordinates.
@@ -72,20 +72,6 @@ fn optional_vector(v: [f64; 3]) -> Option<[f64; 3]> {
     (v != [0.0; 3]).then_some(v)
 }
 
-pub(crate) fn element_error(arg: &str, e: ElementError) -> Error {
-    match e {
-        ElementError::NonFinite { field, value } => {
-            Error::non_finite(&format!("{arg}.{field}"), value)
-        }
-        ElementError::Config {
-            field,
-            value,
-            limit,
-        } => Error::invalid(&format!("{arg}.{field}"), format!("= {value} {limit}")),
-        ElementError::Step(s) => Error::step(&s),
-    }
-}
-
 impl Frame3d {
     /// Validates a geometry (through `Kinematics3d::new`, the limits of `Element3d`);
     /// errors name the argument's field.
@@ -120,10 +106,8 @@ impl Frame3d {
         s: State3d,
     ) -> Result<Element3d, Error> {
         let ug = representative_global(kin, &s);
-        Element3d::from_committed(params, self.xi, self.xj, self.cfg, s, &ug).map_err(|e| match e {
-            ElementError::Step(s) => Error::step(&s),
-            other => element_error("state", other),
-        })
+        Element3d::from_committed(params, self.xi, self.xj, self.cfg, s, &ug)
+            .map_err(|e| element_error("state", e))
     }
 }
 

@@ -284,3 +284,20 @@ pub(crate) fn guard_value<T>(func: &'static str, default: T, body: impl FnOnce()
         }
     }
 }
+
+/// An element-configuration error of the core as a status, the field prefixed by the C
+/// argument's name (e.g. `geometry.shear_distance`).
+pub(crate) fn element_error(arg: &str, e: lead_rubber::ElementError) -> Error {
+    use lead_rubber::ElementError;
+    match e {
+        ElementError::NonFinite { field, value } => {
+            Error::non_finite(&format!("{arg}.{field}"), value)
+        }
+        ElementError::Config {
+            field,
+            value,
+            limit,
+        } => Error::invalid(&format!("{arg}.{field}"), format!("= {value} {limit}")),
+        ElementError::Step(s) => Error::step(&s),
+    }
+}
