@@ -499,6 +499,23 @@ impl Builder {
             self.gravity.push((i, -weight * c));
         }
     }
+
+    /// A floor of the shear building: like [`Self::body`], but its own horizontal and
+    /// twist inertia also count as superstructure mass for damping.
+    fn floor(&mut self, dim: usize, motion: &[Combo], inertia: &[f64], weight: f64) {
+        // Only the floor's own horizontal/twist inertia counts as superstructure
+        // mass for damping; its vertical and rocking inertia ride on the bearings.
+        let own: Vec<usize> = if dim == 2 { vec![0] } else { vec![0, 1, 5] };
+        for (i, (a, &mi)) in motion.iter().zip(inertia).enumerate() {
+            Self::outer(&mut self.mass, mi, a);
+            if own.contains(&i) {
+                Self::outer(&mut self.damping_mass, mi, a);
+            }
+        }
+        for &(i, cc) in &motion[dim - 1] {
+            self.gravity.push((i, -weight * cc));
+        }
+    }
 }
 
 impl ModelSpec {
@@ -527,234 +544,14 @@ impl Model {
     }
 
     /// Builds a model from a parsed spec; `dir` resolves parameter file paths.
+    ///
+    /// The spec is validated first (every violated constraint reported at once), then
+    /// assembled: slab DOFs, the bodies and storeys above them, the bearings, and the
+    /// load, influence and damping terms.
     pub fn build(spec: &ModelSpec, dir: &Path) -> Result<Self, SolverError> {
-        let mut c = Check(Vec::new());
-        let dim = spec.dimension as usize;
-        if dim != 2 && dim != 3 {
-            return Err(SolverError::Model(format!(
-                "dimension = {}: must be 2 or 3",
-                spec.dimension
-            )));
-        }
-        let nh = dim - 1; // horizontal directions
-        let plan = spec.plan.to_vec();
-        if plan.len() != nh {
-            c.fail(format!(
-                "plan: must have {nh} value(s) ({}) in a {dim}-D model, found {}",
-                if dim == 2 { "Lx" } else { "[Lx, Ly]" },
-                plan.len()
-            ));
-        }
-        for (i, v) in plan.iter().enumerate() {
-            c.pos(&format!("plan[{i}]"), *v);
-        }
-        let (lx, ly) = (
-            plan.first().copied().unwrap_or(1.0),
-            plan.get(1).copied().unwrap_or(0.0),
-        );
-        let ecc = |c: &mut Check, field: &str, e: &Option<Numbers>| -> [f64; 2] {
-            let v = e.as_ref().map_or_else(|| vec![0.0; nh], Numbers::to_vec);
-            if v.len() != nh {
-                c.fail(format!(
-                    "{field}: must have {nh} value(s) in a {dim}-D model, found {}",
-                    v.len()
-                ));
-                return [0.0; 2];
-            }
-            for (i, x) in v.iter().enumerate() {
-                c.finite(&format!("{field}[{i}]"), *x);
-            }
-            [v[0], v.get(1).copied().unwrap_or(0.0)]
-        };
-        c.pos("base.weight", spec.base.weight);
-        let base_ecc = ecc(&mut c, "base.eccentricity", &spec.base.eccentricity);
-        match (&spec.rigid_superstructure, spec.storeys.is_empty()) {
-            (Some(_), false) => {
-                c.fail("storeys and rigid_superstructure: give one or the other, not both".into())
-            }
-            (None, true) => c.fail(
-                "storeys: at least one storey is required (or a rigid_superstructure)".into(),
-            ),
-            _ => {}
-        }
-        let mut storey_data = Vec::new();
-        for (k, s) in spec.storeys.iter().enumerate() {
-            let f = |n: &str| format!("storeys[{k}].{n}");
-            c.pos(&f("weight"), s.weight);
-            c.pos(&f("height"), s.height);
-            let kk = s.stiffness.to_vec();
-            if kk.len() != nh {
-                c.fail(format!(
-                    "{}: must have {nh} value(s) ({}) in a {dim}-D model, found {}",
-                    f("stiffness"),
-                    if dim == 2 { "k" } else { "[kx, ky]" },
-                    kk.len()
-                ));
-            }
-            for (i, v) in kk.iter().enumerate() {
-                c.pos(&format!("{}[{i}]", f("stiffness")), *v);
-            }
-            if let Some(t) = s.torsional_stiffness {
-                if dim == 2 {
-                    c.fail(format!("{}: only in a 3-D model", f("torsional_stiffness")));
-                }
-                c.pos(&f("torsional_stiffness"), t);
-            }
-            let e = ecc(&mut c, &f("eccentricity"), &s.eccentricity);
-            storey_data.push((kk, e));
-        }
-        let rigid_ecc = spec.rigid_superstructure.as_ref().map(|r| {
-            c.pos("rigid_superstructure.weight", r.weight);
-            c.pos("rigid_superstructure.height", r.height);
-            ecc(&mut c, "rigid_superstructure.eccentricity", &r.eccentricity)
-        });
-        // Damping and analysis options.
-        let d = &spec.damping;
-        c.nonneg("damping.ratio", d.ratio);
-        if let Some(p) = &d.periods {
-            let need = match d.kind {
-                DampingKind::Rayleigh => 2,
-                DampingKind::Stiffness => 1,
-                DampingKind::None => p.len(),
-            };
-            if p.len() != need {
-                c.fail(format!(
-                    "damping.periods: must have {need} value(s) for kind {:?}, found {}",
-                    d.kind,
-                    p.len()
-                ));
-            }
-            for (i, v) in p.iter().enumerate() {
-                c.pos(&format!("damping.periods[{i}]"), *v);
-            }
-        }
-        let a = &spec.analysis;
-        if let Some(dt) = a.dt {
-            c.pos("analysis.dt", dt);
-        }
-        if let Some(t) = a.duration {
-            c.pos("analysis.duration", t);
-        }
-        if a.gravity_steps == 0 {
-            c.fail("analysis.gravity_steps = 0: must be >= 1".into());
-        }
-        if !(a.tolerance.is_finite() && a.tolerance > 0.0 && a.tolerance < 1e-2) {
-            c.fail(format!(
-                "analysis.tolerance = {}: must be in (0, 1e-2)",
-                a.tolerance
-            ));
-        }
-        if a.max_iterations == 0 {
-            c.fail("analysis.max_iterations = 0: must be >= 1".into());
-        }
-        if a.max_step_cuts > 20 {
-            c.fail(format!(
-                "analysis.max_step_cuts = {}: must be <= 20",
-                a.max_step_cuts
-            ));
-        }
-        // Bearing groups.
-        if spec.bearings.is_empty() {
-            c.fail("bearings: at least one bearing group is required".into());
-        }
-        let mut params_cache: HashMap<PathBuf, Arc<BearingParams>> = HashMap::new();
-        type Source = (Option<Arc<BearingParams>>, Option<LinearStiffness>);
-        let mut groups: Vec<(String, Source, Vec<[f64; 2]>)> = Vec::new();
-        for (g, b) in spec.bearings.iter().enumerate() {
-            let f = |n: &str| format!("bearings[{g}].{n}");
-            let name = b.name.clone().unwrap_or_else(|| format!("group{}", g + 1));
-            let sources = [b.preset.is_some(), b.params.is_some(), b.linear.is_some()];
-            let mut source: Source = (None, None);
-            if sources.iter().filter(|x| **x).count() != 1 {
-                c.fail(format!(
-                    "bearings[{g}]: give exactly one of preset, params or linear"
-                ));
-            } else if let Some(p) = &b.preset {
-                match BearingParams::preset(p) {
-                    Ok(p) => source.0 = Some(Arc::new(p)),
-                    Err(e) => c.fail(format!("{}: {e}", f("preset"))),
-                }
-            } else if let Some(p) = &b.params {
-                let path = dir.join(p);
-                if let Some(hit) = params_cache.get(&path) {
-                    source.0 = Some(hit.clone());
-                } else {
-                    match read_params(&path) {
-                        Ok(pp) => {
-                            let pp = Arc::new(pp);
-                            params_cache.insert(path, pp.clone());
-                            source.0 = Some(pp);
-                        }
-                        Err(e) => c.fail(format!("{}: {e}", f("params"))),
-                    }
-                }
-            } else if let Some(l) = &b.linear {
-                c.pos(&f("linear.horizontal_stiffness"), l.horizontal_stiffness);
-                c.pos(&f("linear.vertical_stiffness"), l.vertical_stiffness);
-                let rot = l.rotational_stiffness.unwrap_or(1e9);
-                let tor = l.torsional_stiffness.unwrap_or(1e9);
-                let h = l.height.unwrap_or(300.0);
-                c.pos(&f("linear.rotational_stiffness"), rot);
-                c.pos(&f("linear.torsional_stiffness"), tor);
-                c.pos(&f("linear.height"), h);
-                source.1 = Some(LinearStiffness {
-                    horizontal: l.horizontal_stiffness,
-                    vertical: l.vertical_stiffness,
-                    rotational: rot,
-                    torsional: tor,
-                    height: h,
-                });
-            }
-            let mut pos = Vec::new();
-            match (dim, &b.x, &b.y, &b.positions) {
-                (2, Some(xs), None, None) => pos.extend(xs.iter().map(|&x| [x, 0.0])),
-                (2, _, _, _) => c.fail(format!(
-                    "bearings[{g}]: a 2-D group gives its plan positions as x = [...] (no y, no positions)"
-                )),
-                (3, Some(xs), Some(ys), None) => {
-                    for &y in ys {
-                        pos.extend(xs.iter().map(|&x| [x, y]));
-                    }
-                }
-                (3, None, None, Some(p)) => pos.extend(p.iter().copied()),
-                _ => c.fail(format!(
-                    "bearings[{g}]: a 3-D group gives either x = [...] and y = [...] (a grid) or positions = [[x, y], ...]"
-                )),
-            }
-            if pos.is_empty() && !c.0.iter().any(|m| m.starts_with(&format!("bearings[{g}]"))) {
-                c.fail(format!("bearings[{g}]: no bearing positions"));
-            }
-            for (i, p) in pos.iter().enumerate() {
-                c.finite(&format!("{}[{i}]", f("positions")), p[0]);
-                c.finite(&format!("{}[{i}]", f("positions")), p[1]);
-            }
-            if let Some(m) = b.multiplicity {
-                if dim == 3 {
-                    c.fail(format!("{}: only in a 2-D model", f("multiplicity")));
-                }
-                c.pos(&f("multiplicity"), m);
-            }
-            if let Some(sd) = b.shear_distance
-                && !(sd.is_finite() && (0.0..=1.0).contains(&sd))
-            {
-                c.fail(format!("{} = {sd}: must be in [0, 1]", f("shear_distance")));
-            }
-            if let Some(k) = b.rotational_stiffness {
-                c.nonneg(&f("rotational_stiffness"), k);
-            }
-            if let Some(k) = b.torsional_stiffness {
-                if dim == 2 {
-                    c.fail(format!("{}: only in a 3-D model", f("torsional_stiffness")));
-                }
-                c.nonneg(&f("torsional_stiffness"), k);
-            }
-            groups.push((name, source, pos));
-        }
-        if !c.0.is_empty() {
-            return Err(SolverError::Model(c.0.join("; ")));
-        }
-
-        let lref = 0.5 * lx.max(ly);
+        let v = validate(spec, dir)?;
+        let dim = v.dim;
+        let lref = 0.5 * v.lx.max(v.ly);
         let mut b = Builder {
             names: Vec::new(),
             scale: Vec::new(),
@@ -763,296 +560,23 @@ impl Model {
             stiffness: Vec::new(),
             gravity: Vec::new(),
         };
-        // Base slab DOFs.
-        let hx = b.dof("base.ux".into(), false, lref);
-        let hy = (dim == 3).then(|| b.dof("base.uy".into(), false, lref));
-        let vz = b.dof(
-            if dim == 2 { "base.uy" } else { "base.uz" }.into(),
-            false,
-            lref,
-        );
-        let mut rocking = Vec::new();
-        if spec.base.rocking {
-            if dim == 2 {
-                rocking.push(b.dof("base.rz".into(), true, lref));
-            } else {
-                rocking.push(b.dof("base.rx".into(), true, lref));
-                rocking.push(b.dof("base.ry".into(), true, lref));
-            }
-        }
-        let torsion = (dim == 3).then(|| b.dof("base.rz".into(), true, lref));
-        let rk = |i: usize| rocking.get(i).copied();
-        // The vertical motion of a plan point `e` of the slab or superstructure.
-        let vertical_at = |e: [f64; 2]| {
-            if dim == 2 {
-                combo(&[(Some(vz), 1.0), (rk(0), e[0])])
-            } else {
-                combo(&[(Some(vz), 1.0), (rk(0), e[1]), (rk(1), -e[0])])
-            }
-        };
-        // Base slab body.
-        let mb = spec.base.weight / G_MM_S2;
-        {
-            let e = base_ecc;
-            let (motion, inertia) = if dim == 2 {
-                (
-                    vec![
-                        combo(&[(Some(hx), 1.0)]),
-                        vertical_at(e),
-                        combo(&[(rk(0), 1.0)]),
-                    ],
-                    vec![mb, mb, mb * lx * lx / 12.0],
-                )
-            } else {
-                (
-                    vec![
-                        combo(&[(Some(hx), 1.0), (torsion, -e[1])]),
-                        combo(&[(hy, 1.0), (torsion, e[0])]),
-                        vertical_at(e),
-                        combo(&[(rk(0), 1.0)]),
-                        combo(&[(rk(1), 1.0)]),
-                        combo(&[(torsion, 1.0)]),
-                    ],
-                    vec![
-                        mb,
-                        mb,
-                        mb,
-                        mb * ly * ly / 12.0,
-                        mb * lx * lx / 12.0,
-                        mb * (lx * lx + ly * ly) / 12.0,
-                    ],
-                )
-            };
-            b.body(&motion, &inertia, dim - 1, spec.base.weight);
-        }
+        let f = Frame::new(&mut b, dim, spec.base.rocking, (v.lx, v.ly), lref);
+        let (motion, inertia) = f.base_slab(spec.base.weight, v.base_ecc);
+        b.body(&motion, &inertia, dim - 1, spec.base.weight);
+        // Total weight: slab, then rigid superstructure or floors bottom up.
         let mut weight = spec.base.weight;
-        let mut storeys = Vec::new();
-        if let (Some(r), Some(e)) = (&spec.rigid_superstructure, rigid_ecc) {
-            let m = r.weight / G_MM_S2;
-            let hc = 0.5 * r.height;
-            let hh = r.height * r.height;
-            let (motion, inertia) = if dim == 2 {
-                (
-                    vec![
-                        combo(&[(Some(hx), 1.0), (rk(0), -hc)]),
-                        vertical_at(e),
-                        combo(&[(rk(0), 1.0)]),
-                    ],
-                    vec![m, m, m * (lx * lx + hh) / 12.0],
-                )
-            } else {
-                (
-                    vec![
-                        combo(&[(Some(hx), 1.0), (torsion, -e[1]), (rk(1), hc)]),
-                        combo(&[(hy, 1.0), (torsion, e[0]), (rk(0), -hc)]),
-                        vertical_at(e),
-                        combo(&[(rk(0), 1.0)]),
-                        combo(&[(rk(1), 1.0)]),
-                        combo(&[(torsion, 1.0)]),
-                    ],
-                    vec![
-                        m,
-                        m,
-                        m,
-                        m * (ly * ly + hh) / 12.0,
-                        m * (lx * lx + hh) / 12.0,
-                        m * (lx * lx + ly * ly) / 12.0,
-                    ],
-                )
-            };
+        if let (Some(r), Some(e)) = (&spec.rigid_superstructure, v.rigid_ecc) {
+            let (motion, inertia) = f.rigid_superstructure(r, e);
             b.body(&motion, &inertia, dim - 1, r.weight);
             weight += r.weight;
         }
-        // Storeys.
-        let mut below: Vec<usize> = if dim == 2 {
-            vec![hx]
-        } else {
-            vec![hx, hy.unwrap_or(hx), torsion.unwrap_or(hx)]
-        };
-        let mut elevation = 0.0;
-        for (k, (s, (kk, e))) in spec.storeys.iter().zip(&storey_data).enumerate() {
-            let n = k + 1;
-            let m = s.weight / G_MM_S2;
-            elevation += s.height;
-            let dh = s.height;
-            let floor: Vec<usize> = if dim == 2 {
-                vec![b.dof(format!("floor{n}.ux"), false, lref)]
-            } else {
-                vec![
-                    b.dof(format!("floor{n}.ux"), false, lref),
-                    b.dof(format!("floor{n}.uy"), false, lref),
-                    b.dof(format!("floor{n}.rz"), true, lref),
-                ]
-            };
-            let (motion, inertia, drift) = if dim == 2 {
-                let drift = combo(&[(Some(floor[0]), 1.0), (Some(below[0]), -1.0), (rk(0), dh)]);
-                Builder::outer(&mut b.stiffness, kk[0], &drift);
-                (
-                    vec![
-                        combo(&[(Some(floor[0]), 1.0)]),
-                        vertical_at(*e),
-                        combo(&[(rk(0), 1.0)]),
-                    ],
-                    vec![m, m, m * lx * lx / 12.0],
-                    vec![drift],
-                )
-            } else {
-                let dx = combo(&[(Some(floor[0]), 1.0), (Some(below[0]), -1.0), (rk(1), -dh)]);
-                let dy = combo(&[(Some(floor[1]), 1.0), (Some(below[1]), -1.0), (rk(0), dh)]);
-                let dt = combo(&[(Some(floor[2]), 1.0), (Some(below[2]), -1.0)]);
-                let kt = s
-                    .torsional_stiffness
-                    .unwrap_or((kk[0] * ly * ly + kk[1] * lx * lx) / 12.0);
-                Builder::outer(&mut b.stiffness, kk[0], &dx);
-                Builder::outer(&mut b.stiffness, kk[1], &dy);
-                Builder::outer(&mut b.stiffness, kt, &dt);
-                (
-                    vec![
-                        combo(&[(Some(floor[0]), 1.0), (Some(floor[2]), -e[1])]),
-                        combo(&[(Some(floor[1]), 1.0), (Some(floor[2]), e[0])]),
-                        vertical_at(*e),
-                        combo(&[(rk(0), 1.0)]),
-                        combo(&[(rk(1), 1.0)]),
-                        combo(&[(Some(floor[2]), 1.0)]),
-                    ],
-                    vec![
-                        m,
-                        m,
-                        m,
-                        m * ly * ly / 12.0,
-                        m * lx * lx / 12.0,
-                        m * (lx * lx + ly * ly) / 12.0,
-                    ],
-                    vec![dx, dy],
-                )
-            };
-            // Only the floor's own horizontal/twist inertia counts as superstructure
-            // mass for damping; its vertical and rocking inertia ride on the bearings.
-            let own: Vec<usize> = if dim == 2 { vec![0] } else { vec![0, 1, 5] };
-            for (i, (a, &mi)) in motion.iter().zip(&inertia).enumerate() {
-                Builder::outer(&mut b.mass, mi, a);
-                if own.contains(&i) {
-                    Builder::outer(&mut b.damping_mass, mi, a);
-                }
-            }
-            for &(i, cc) in &motion[dim - 1] {
-                b.gravity.push((i, -s.weight * cc));
-            }
+        let storeys = add_storeys(&mut b, &f, &spec.storeys, &v.storey_data, lref);
+        for s in &spec.storeys {
             weight += s.weight;
-            storeys.push(Storey {
-                floor: floor.clone(),
-                drift,
-                height: s.height,
-                elevation,
-            });
-            below = floor;
         }
         let ndof = b.names.len();
-        // Bearings: the top node follows the slab.
-        let mut bearings = Vec::new();
-        let mut base_dofs: Vec<usize> = vec![hx];
-        base_dofs.extend(hy);
-        base_dofs.push(vz);
-        base_dofs.extend(&rocking);
-        base_dofs.extend(torsion);
-        let col = |d: usize| base_dofs.iter().position(|&x| x == d);
-        let mut label = 0;
-        for ((gname, source, positions), gspec) in groups.iter().zip(&spec.bearings) {
-            for p in positions {
-                label += 1;
-                let (r_x, r_y) = (p[0], p[1]);
-                let (element, qd_kd): (Box<dyn Bearing>, (f64, f64)) = match source {
-                    (Some(params), _) => {
-                        let el = if dim == 2 {
-                            bearing::mechanistic_2d(
-                                params.clone(),
-                                r_x,
-                                Element2dConfig {
-                                    shear_distance: gspec.shear_distance.unwrap_or(0.5),
-                                    rotational_stiffness: gspec.rotational_stiffness,
-                                    orientation: None,
-                                },
-                            )
-                        } else {
-                            bearing::mechanistic_3d(
-                                params.clone(),
-                                r_x,
-                                r_y,
-                                lead_rubber::Element3dConfig {
-                                    shear_distance: gspec.shear_distance.unwrap_or(0.5),
-                                    orientation: None,
-                                    local_y: None,
-                                    rotational_stiffness: gspec.rotational_stiffness,
-                                    torsional_stiffness: gspec.torsional_stiffness,
-                                },
-                            )
-                        }
-                        .map_err(|e| SolverError::Model(format!("bearing group `{gname}`: {e}")))?;
-                        let kd = params.derived().shear_stiffness
-                            + params.lead().map_or(0.0, |l| l.alpha * l.stiffness);
-                        let qd = params.lead().map_or(0.0, |l| l.characteristic_strength());
-                        (el, (qd, kd))
-                    }
-                    (None, Some(s)) => (
-                        Box::new(LinearBearing::new(dim, *s)) as Box<dyn Bearing>,
-                        (0.0, s.horizontal),
-                    ),
-                    (None, None) => unreachable!("validated: one source per group"),
-                };
-                let nde = element.ndof();
-                let nb = base_dofs.len();
-                let mut map = vec![0.0; nde * nb];
-                let mut set = |row: usize, d: Option<usize>, v: f64| {
-                    if let Some(j) = d.and_then(col) {
-                        map[row + j * nde] += v;
-                    }
-                };
-                let (top_h, top_v) = if dim == 2 {
-                    // J = (ux, uy, rz) at element DOFs 3, 4, 5.
-                    set(3, Some(hx), 1.0);
-                    set(4, Some(vz), 1.0);
-                    set(4, rk(0), r_x);
-                    set(5, rk(0), 1.0);
-                    (vec![3], 4)
-                } else {
-                    // J = (ux, uy, uz, rx, ry, rz) at element DOFs 6..12.
-                    set(6, Some(hx), 1.0);
-                    set(6, torsion, -r_y);
-                    set(7, hy, 1.0);
-                    set(7, torsion, r_x);
-                    set(8, Some(vz), 1.0);
-                    set(8, rk(0), r_y);
-                    set(8, rk(1), -r_x);
-                    set(9, rk(0), 1.0);
-                    set(10, rk(1), 1.0);
-                    set(11, torsion, 1.0);
-                    (vec![6, 7], 8)
-                };
-                bearings.push(BearingSlot {
-                    label: format!("B{label}"),
-                    group: gname.clone(),
-                    position: *p,
-                    multiplicity: gspec.multiplicity.unwrap_or(1.0),
-                    element,
-                    dofs: base_dofs.clone(),
-                    map,
-                    top_horizontal: top_h,
-                    top_vertical: top_v,
-                    qd_kd,
-                });
-            }
-        }
-        // Influence vectors: a rigid ground translation along X (Y) moves the slab and
-        // every floor along X (Y).
-        let mut influence = Vec::new();
-        for d in 0..nh {
-            let mut v = vec![0.0; ndof];
-            v[if d == 0 { hx } else { hy.unwrap_or(hx) }] = 1.0;
-            for s in &storeys {
-                v[s.floor[d]] = 1.0;
-            }
-            influence.push(v);
-        }
+        let bearings = place_bearings(&f, &v.groups, &spec.bearings)?;
+        let influence = f.influence_vectors(&storeys, ndof);
         let mut gravity = vec![0.0; ndof];
         for (i, v) in &b.gravity {
             gravity[*i] += v;
@@ -1063,17 +587,7 @@ impl Model {
             fixed_base_periods(&b.mass, &b.stiffness, &floor_dofs).map_err(SolverError::Model)?;
         let damping =
             damping_coefficients(&spec.damping, &fixed_base_periods).map_err(SolverError::Model)?;
-        let mut damping_matrix = Vec::new();
-        if damping.a0 != 0.0 {
-            damping_matrix.extend(
-                b.damping_mass
-                    .iter()
-                    .map(|&(i, j, v)| (i, j, damping.a0 * v)),
-            );
-        }
-        if damping.a1 != 0.0 {
-            damping_matrix.extend(b.stiffness.iter().map(|&(i, j, v)| (i, j, damping.a1 * v)));
-        }
+        let damping_matrix = damping_matrix(damping, &b.damping_mass, &b.stiffness);
         Ok(Model {
             name: spec.name.clone().unwrap_or_else(|| "building".into()),
             dimension: dim,
@@ -1087,12 +601,7 @@ impl Model {
             gravity,
             influence,
             bearings,
-            base: BaseDofs {
-                horizontal: std::iter::once(hx).chain(hy).collect(),
-                vertical: vz,
-                rocking,
-                torsion,
-            },
+            base: f.base_dofs(),
             storeys,
             weight,
             fixed_base_periods,
@@ -1120,6 +629,788 @@ impl Model {
             qd / self.weight,
         )
     }
+}
+
+/// Where a bearing group's elements come from: mechanistic parameters or a linear
+/// stand-in (validation leaves exactly one).
+type Source = (Option<Arc<BearingParams>>, Option<LinearStiffness>);
+
+/// A validated bearing group.
+struct Group {
+    /// Group name.
+    name: String,
+    /// Element source.
+    source: Source,
+    /// Plan positions (mm), one per bearing.
+    positions: Vec<[f64; 2]>,
+}
+
+/// The spec after validation, in the form the assembly uses.
+struct Validated {
+    /// 2 or 3.
+    dim: usize,
+    /// Plan dimensions (mm); `ly = 0` in 2-D.
+    lx: f64,
+    ly: f64,
+    /// Base slab mass-centre offset.
+    base_ecc: [f64; 2],
+    /// Per storey: shear stiffnesses and floor mass-centre offset.
+    storey_data: Vec<(Vec<f64>, [f64; 2])>,
+    /// Mass-centre offset of the rigid superstructure, if there is one.
+    rigid_ecc: Option<[f64; 2]>,
+    /// Bearing groups in file order.
+    groups: Vec<Group>,
+}
+
+/// Checks the whole spec and reports every violated constraint in one error.
+fn validate(spec: &ModelSpec, dir: &Path) -> Result<Validated, SolverError> {
+    let mut c = Check(Vec::new());
+    let dim = spec.dimension as usize;
+    if dim != 2 && dim != 3 {
+        return Err(SolverError::Model(format!(
+            "dimension = {}: must be 2 or 3",
+            spec.dimension
+        )));
+    }
+    let (lx, ly) = check_plan(&mut c, dim, &spec.plan);
+    c.pos("base.weight", spec.base.weight);
+    let base_ecc = eccentricity(&mut c, dim, "base.eccentricity", &spec.base.eccentricity);
+    match (&spec.rigid_superstructure, spec.storeys.is_empty()) {
+        (Some(_), false) => {
+            c.fail("storeys and rigid_superstructure: give one or the other, not both".into())
+        }
+        (None, true) => {
+            c.fail("storeys: at least one storey is required (or a rigid_superstructure)".into())
+        }
+        _ => {}
+    }
+    let storey_data = spec
+        .storeys
+        .iter()
+        .enumerate()
+        .map(|(k, s)| check_storey(&mut c, dim, k, s))
+        .collect();
+    let rigid_ecc = spec.rigid_superstructure.as_ref().map(|r| {
+        c.pos("rigid_superstructure.weight", r.weight);
+        c.pos("rigid_superstructure.height", r.height);
+        eccentricity(
+            &mut c,
+            dim,
+            "rigid_superstructure.eccentricity",
+            &r.eccentricity,
+        )
+    });
+    check_damping(&mut c, &spec.damping);
+    check_analysis(&mut c, &spec.analysis);
+    let groups = check_bearing_groups(&mut c, dim, &spec.bearings, dir);
+    if !c.0.is_empty() {
+        return Err(SolverError::Model(c.0.join("; ")));
+    }
+    Ok(Validated {
+        dim,
+        lx,
+        ly,
+        base_ecc,
+        storey_data,
+        rigid_ecc,
+        groups,
+    })
+}
+
+/// Checks `plan` and returns `(Lx, Ly)` (`Ly = 0` in 2-D; placeholders if invalid).
+fn check_plan(c: &mut Check, dim: usize, plan: &Numbers) -> (f64, f64) {
+    let nh = dim - 1; // horizontal directions
+    let plan = plan.to_vec();
+    if plan.len() != nh {
+        c.fail(format!(
+            "plan: must have {nh} value(s) ({}) in a {dim}-D model, found {}",
+            if dim == 2 { "Lx" } else { "[Lx, Ly]" },
+            plan.len()
+        ));
+    }
+    for (i, v) in plan.iter().enumerate() {
+        c.pos(&format!("plan[{i}]"), *v);
+    }
+    (
+        plan.first().copied().unwrap_or(1.0),
+        plan.get(1).copied().unwrap_or(0.0),
+    )
+}
+
+/// Checks a mass-centre offset (`ex`, or `[ex, ey]` in 3-D; default zero) and returns
+/// it as `[ex, ey]`.
+fn eccentricity(c: &mut Check, dim: usize, field: &str, e: &Option<Numbers>) -> [f64; 2] {
+    let nh = dim - 1;
+    let v = e.as_ref().map_or_else(|| vec![0.0; nh], Numbers::to_vec);
+    if v.len() != nh {
+        c.fail(format!(
+            "{field}: must have {nh} value(s) in a {dim}-D model, found {}",
+            v.len()
+        ));
+        return [0.0; 2];
+    }
+    for (i, x) in v.iter().enumerate() {
+        c.finite(&format!("{field}[{i}]"), *x);
+    }
+    [v[0], v.get(1).copied().unwrap_or(0.0)]
+}
+
+/// Checks storey `k`; returns its shear stiffnesses and floor eccentricity.
+fn check_storey(c: &mut Check, dim: usize, k: usize, s: &StoreySpec) -> (Vec<f64>, [f64; 2]) {
+    let nh = dim - 1;
+    let f = |n: &str| format!("storeys[{k}].{n}");
+    c.pos(&f("weight"), s.weight);
+    c.pos(&f("height"), s.height);
+    let kk = s.stiffness.to_vec();
+    if kk.len() != nh {
+        c.fail(format!(
+            "{}: must have {nh} value(s) ({}) in a {dim}-D model, found {}",
+            f("stiffness"),
+            if dim == 2 { "k" } else { "[kx, ky]" },
+            kk.len()
+        ));
+    }
+    for (i, v) in kk.iter().enumerate() {
+        c.pos(&format!("{}[{i}]", f("stiffness")), *v);
+    }
+    if let Some(t) = s.torsional_stiffness {
+        if dim == 2 {
+            c.fail(format!("{}: only in a 3-D model", f("torsional_stiffness")));
+        }
+        c.pos(&f("torsional_stiffness"), t);
+    }
+    let e = eccentricity(c, dim, &f("eccentricity"), &s.eccentricity);
+    (kk, e)
+}
+
+/// Checks the damping options (the matching periods, if given, fit the kind).
+fn check_damping(c: &mut Check, d: &DampingSpec) {
+    c.nonneg("damping.ratio", d.ratio);
+    if let Some(p) = &d.periods {
+        let need = match d.kind {
+            DampingKind::Rayleigh => 2,
+            DampingKind::Stiffness => 1,
+            DampingKind::None => p.len(),
+        };
+        if p.len() != need {
+            c.fail(format!(
+                "damping.periods: must have {need} value(s) for kind {:?}, found {}",
+                d.kind,
+                p.len()
+            ));
+        }
+        for (i, v) in p.iter().enumerate() {
+            c.pos(&format!("damping.periods[{i}]"), *v);
+        }
+    }
+}
+
+/// Checks the analysis options.
+fn check_analysis(c: &mut Check, a: &AnalysisSpec) {
+    if let Some(dt) = a.dt {
+        c.pos("analysis.dt", dt);
+    }
+    if let Some(t) = a.duration {
+        c.pos("analysis.duration", t);
+    }
+    if a.gravity_steps == 0 {
+        c.fail("analysis.gravity_steps = 0: must be >= 1".into());
+    }
+    if !(a.tolerance.is_finite() && a.tolerance > 0.0 && a.tolerance < 1e-2) {
+        c.fail(format!(
+            "analysis.tolerance = {}: must be in (0, 1e-2)",
+            a.tolerance
+        ));
+    }
+    if a.max_iterations == 0 {
+        c.fail("analysis.max_iterations = 0: must be >= 1".into());
+    }
+    if a.max_step_cuts > 20 {
+        c.fail(format!(
+            "analysis.max_step_cuts = {}: must be <= 20",
+            a.max_step_cuts
+        ));
+    }
+}
+
+/// Checks the bearing groups; a parameter file named by several groups is read once.
+fn check_bearing_groups(
+    c: &mut Check,
+    dim: usize,
+    specs: &[BearingGroupSpec],
+    dir: &Path,
+) -> Vec<Group> {
+    if specs.is_empty() {
+        c.fail("bearings: at least one bearing group is required".into());
+    }
+    let mut params_cache: HashMap<PathBuf, Arc<BearingParams>> = HashMap::new();
+    let mut groups = Vec::new();
+    for (g, b) in specs.iter().enumerate() {
+        let name = b.name.clone().unwrap_or_else(|| format!("group{}", g + 1));
+        let source = bearing_source(c, g, b, dir, &mut params_cache);
+        let positions = bearing_positions(c, dim, g, b);
+        check_bearing_options(c, dim, g, b);
+        groups.push(Group {
+            name,
+            source,
+            positions,
+        });
+    }
+    groups
+}
+
+/// Checks and resolves the element source of group `g`: a preset, a parameter file
+/// (through `cache`) or a linear stand-in, exactly one of them.
+fn bearing_source(
+    c: &mut Check,
+    g: usize,
+    b: &BearingGroupSpec,
+    dir: &Path,
+    params_cache: &mut HashMap<PathBuf, Arc<BearingParams>>,
+) -> Source {
+    let f = |n: &str| format!("bearings[{g}].{n}");
+    let sources = [b.preset.is_some(), b.params.is_some(), b.linear.is_some()];
+    let mut source: Source = (None, None);
+    if sources.iter().filter(|x| **x).count() != 1 {
+        c.fail(format!(
+            "bearings[{g}]: give exactly one of preset, params or linear"
+        ));
+    } else if let Some(p) = &b.preset {
+        match BearingParams::preset(p) {
+            Ok(p) => source.0 = Some(Arc::new(p)),
+            Err(e) => c.fail(format!("{}: {e}", f("preset"))),
+        }
+    } else if let Some(p) = &b.params {
+        let path = dir.join(p);
+        if let Some(hit) = params_cache.get(&path) {
+            source.0 = Some(hit.clone());
+        } else {
+            match read_params(&path) {
+                Ok(pp) => {
+                    let pp = Arc::new(pp);
+                    params_cache.insert(path, pp.clone());
+                    source.0 = Some(pp);
+                }
+                Err(e) => c.fail(format!("{}: {e}", f("params"))),
+            }
+        }
+    } else if let Some(l) = &b.linear {
+        c.pos(&f("linear.horizontal_stiffness"), l.horizontal_stiffness);
+        c.pos(&f("linear.vertical_stiffness"), l.vertical_stiffness);
+        let rot = l.rotational_stiffness.unwrap_or(1e9);
+        let tor = l.torsional_stiffness.unwrap_or(1e9);
+        let h = l.height.unwrap_or(300.0);
+        c.pos(&f("linear.rotational_stiffness"), rot);
+        c.pos(&f("linear.torsional_stiffness"), tor);
+        c.pos(&f("linear.height"), h);
+        source.1 = Some(LinearStiffness {
+            horizontal: l.horizontal_stiffness,
+            vertical: l.vertical_stiffness,
+            rotational: rot,
+            torsional: tor,
+            height: h,
+        });
+    }
+    source
+}
+
+/// Checks and expands the plan positions of group `g` (2-D: `x`; 3-D: an `x`–`y` grid
+/// or explicit `positions`).
+fn bearing_positions(c: &mut Check, dim: usize, g: usize, b: &BearingGroupSpec) -> Vec<[f64; 2]> {
+    let f = |n: &str| format!("bearings[{g}].{n}");
+    let mut pos = Vec::new();
+    match (dim, &b.x, &b.y, &b.positions) {
+        (2, Some(xs), None, None) => pos.extend(xs.iter().map(|&x| [x, 0.0])),
+        (2, _, _, _) => c.fail(format!(
+            "bearings[{g}]: a 2-D group gives its plan positions as x = [...] (no y, no positions)"
+        )),
+        (3, Some(xs), Some(ys), None) => {
+            for &y in ys {
+                pos.extend(xs.iter().map(|&x| [x, y]));
+            }
+        }
+        (3, None, None, Some(p)) => pos.extend(p.iter().copied()),
+        _ => c.fail(format!(
+            "bearings[{g}]: a 3-D group gives either x = [...] and y = [...] (a grid) or positions = [[x, y], ...]"
+        )),
+    }
+    if pos.is_empty() && !c.0.iter().any(|m| m.starts_with(&format!("bearings[{g}]"))) {
+        c.fail(format!("bearings[{g}]: no bearing positions"));
+    }
+    for (i, p) in pos.iter().enumerate() {
+        c.finite(&format!("{}[{i}]", f("positions")), p[0]);
+        c.finite(&format!("{}[{i}]", f("positions")), p[1]);
+    }
+    pos
+}
+
+/// Checks the element options of group `g` (multiplicity, shear distance, springs).
+fn check_bearing_options(c: &mut Check, dim: usize, g: usize, b: &BearingGroupSpec) {
+    let f = |n: &str| format!("bearings[{g}].{n}");
+    if let Some(m) = b.multiplicity {
+        if dim == 3 {
+            c.fail(format!("{}: only in a 2-D model", f("multiplicity")));
+        }
+        c.pos(&f("multiplicity"), m);
+    }
+    if let Some(sd) = b.shear_distance
+        && !(sd.is_finite() && (0.0..=1.0).contains(&sd))
+    {
+        c.fail(format!("{} = {sd}: must be in [0, 1]", f("shear_distance")));
+    }
+    if let Some(k) = b.rotational_stiffness {
+        c.nonneg(&f("rotational_stiffness"), k);
+    }
+    if let Some(k) = b.torsional_stiffness {
+        if dim == 2 {
+            c.fail(format!("{}: only in a 3-D model", f("torsional_stiffness")));
+        }
+        c.nonneg(&f("torsional_stiffness"), k);
+    }
+}
+
+/// The dimension, the plan size and the base slab DOFs: what every body, storey and
+/// bearing of the model is attached through.
+struct Frame {
+    dim: usize,
+    lx: f64,
+    ly: f64,
+    /// Slab translation along X.
+    hx: usize,
+    /// Slab translation along Y (3-D).
+    hy: Option<usize>,
+    /// Slab vertical translation.
+    vz: usize,
+    /// Slab rocking rotations, if free.
+    rocking: Vec<usize>,
+    /// Slab torsion (3-D).
+    torsion: Option<usize>,
+}
+
+impl Frame {
+    /// Numbers the base slab DOFs: translations, rocking (if free), torsion (3-D).
+    fn new(b: &mut Builder, dim: usize, rocking: bool, (lx, ly): (f64, f64), lref: f64) -> Self {
+        let hx = b.dof("base.ux".into(), false, lref);
+        let hy = (dim == 3).then(|| b.dof("base.uy".into(), false, lref));
+        let vz = b.dof(
+            if dim == 2 { "base.uy" } else { "base.uz" }.into(),
+            false,
+            lref,
+        );
+        let mut rk = Vec::new();
+        if rocking {
+            if dim == 2 {
+                rk.push(b.dof("base.rz".into(), true, lref));
+            } else {
+                rk.push(b.dof("base.rx".into(), true, lref));
+                rk.push(b.dof("base.ry".into(), true, lref));
+            }
+        }
+        let torsion = (dim == 3).then(|| b.dof("base.rz".into(), true, lref));
+        Frame {
+            dim,
+            lx,
+            ly,
+            hx,
+            hy,
+            vz,
+            rocking: rk,
+            torsion,
+        }
+    }
+
+    /// Rocking DOF `i`, if the slab may rock.
+    fn rk(&self, i: usize) -> Option<usize> {
+        self.rocking.get(i).copied()
+    }
+
+    /// The vertical motion of a plan point `e` of the slab or superstructure.
+    fn vertical_at(&self, e: [f64; 2]) -> Combo {
+        let rk = |i| self.rk(i);
+        if self.dim == 2 {
+            combo(&[(Some(self.vz), 1.0), (rk(0), e[0])])
+        } else {
+            combo(&[(Some(self.vz), 1.0), (rk(0), e[1]), (rk(1), -e[0])])
+        }
+    }
+
+    /// Body motions and inertias of the base slab (weight `weight`, mass centre `e`).
+    fn base_slab(&self, weight: f64, e: [f64; 2]) -> (Vec<Combo>, Vec<f64>) {
+        let (hx, hy, torsion, lx, ly) = (self.hx, self.hy, self.torsion, self.lx, self.ly);
+        let rk = |i| self.rk(i);
+        let mb = weight / G_MM_S2;
+        if self.dim == 2 {
+            (
+                vec![
+                    combo(&[(Some(hx), 1.0)]),
+                    self.vertical_at(e),
+                    combo(&[(rk(0), 1.0)]),
+                ],
+                vec![mb, mb, mb * lx * lx / 12.0],
+            )
+        } else {
+            (
+                vec![
+                    combo(&[(Some(hx), 1.0), (torsion, -e[1])]),
+                    combo(&[(hy, 1.0), (torsion, e[0])]),
+                    self.vertical_at(e),
+                    combo(&[(rk(0), 1.0)]),
+                    combo(&[(rk(1), 1.0)]),
+                    combo(&[(torsion, 1.0)]),
+                ],
+                vec![
+                    mb,
+                    mb,
+                    mb,
+                    mb * ly * ly / 12.0,
+                    mb * lx * lx / 12.0,
+                    mb * (lx * lx + ly * ly) / 12.0,
+                ],
+            )
+        }
+    }
+
+    /// Body motions and inertias of a rigid superstructure (mass centre at half its
+    /// height above the slab, offset `e` in plan).
+    fn rigid_superstructure(&self, r: &RigidSpec, e: [f64; 2]) -> (Vec<Combo>, Vec<f64>) {
+        let (hx, hy, torsion, lx, ly) = (self.hx, self.hy, self.torsion, self.lx, self.ly);
+        let rk = |i| self.rk(i);
+        let m = r.weight / G_MM_S2;
+        let hc = 0.5 * r.height;
+        let hh = r.height * r.height;
+        if self.dim == 2 {
+            (
+                vec![
+                    combo(&[(Some(hx), 1.0), (rk(0), -hc)]),
+                    self.vertical_at(e),
+                    combo(&[(rk(0), 1.0)]),
+                ],
+                vec![m, m, m * (lx * lx + hh) / 12.0],
+            )
+        } else {
+            (
+                vec![
+                    combo(&[(Some(hx), 1.0), (torsion, -e[1]), (rk(1), hc)]),
+                    combo(&[(hy, 1.0), (torsion, e[0]), (rk(0), -hc)]),
+                    self.vertical_at(e),
+                    combo(&[(rk(0), 1.0)]),
+                    combo(&[(rk(1), 1.0)]),
+                    combo(&[(torsion, 1.0)]),
+                ],
+                vec![
+                    m,
+                    m,
+                    m,
+                    m * (ly * ly + hh) / 12.0,
+                    m * (lx * lx + hh) / 12.0,
+                    m * (lx * lx + ly * ly) / 12.0,
+                ],
+            )
+        }
+    }
+
+    /// 2-D storey below `floor`: adds its spring to `stiffness`; returns the floor's
+    /// body motions, inertias and the storey drift.
+    fn storey_2d(
+        &self,
+        stiffness: &mut Triplets,
+        s: &StoreySpec,
+        kk: &[f64],
+        e: [f64; 2],
+        floor: &[usize],
+        below: &[usize],
+    ) -> (Vec<Combo>, Vec<f64>, Vec<Combo>) {
+        let rk = |i| self.rk(i);
+        let m = s.weight / G_MM_S2;
+        let dh = s.height;
+        let lx = self.lx;
+        let drift = combo(&[(Some(floor[0]), 1.0), (Some(below[0]), -1.0), (rk(0), dh)]);
+        Builder::outer(stiffness, kk[0], &drift);
+        (
+            vec![
+                combo(&[(Some(floor[0]), 1.0)]),
+                self.vertical_at(e),
+                combo(&[(rk(0), 1.0)]),
+            ],
+            vec![m, m, m * lx * lx / 12.0],
+            vec![drift],
+        )
+    }
+
+    /// 3-D storey below `floor`: adds its X, Y and torsion springs to `stiffness`;
+    /// returns the floor's body motions, inertias and the X and Y storey drifts.
+    fn storey_3d(
+        &self,
+        stiffness: &mut Triplets,
+        s: &StoreySpec,
+        kk: &[f64],
+        e: [f64; 2],
+        floor: &[usize],
+        below: &[usize],
+    ) -> (Vec<Combo>, Vec<f64>, Vec<Combo>) {
+        let rk = |i| self.rk(i);
+        let m = s.weight / G_MM_S2;
+        let dh = s.height;
+        let (lx, ly) = (self.lx, self.ly);
+        let dx = combo(&[(Some(floor[0]), 1.0), (Some(below[0]), -1.0), (rk(1), -dh)]);
+        let dy = combo(&[(Some(floor[1]), 1.0), (Some(below[1]), -1.0), (rk(0), dh)]);
+        let dt = combo(&[(Some(floor[2]), 1.0), (Some(below[2]), -1.0)]);
+        let kt = s
+            .torsional_stiffness
+            .unwrap_or((kk[0] * ly * ly + kk[1] * lx * lx) / 12.0);
+        Builder::outer(stiffness, kk[0], &dx);
+        Builder::outer(stiffness, kk[1], &dy);
+        Builder::outer(stiffness, kt, &dt);
+        (
+            vec![
+                combo(&[(Some(floor[0]), 1.0), (Some(floor[2]), -e[1])]),
+                combo(&[(Some(floor[1]), 1.0), (Some(floor[2]), e[0])]),
+                self.vertical_at(e),
+                combo(&[(rk(0), 1.0)]),
+                combo(&[(rk(1), 1.0)]),
+                combo(&[(Some(floor[2]), 1.0)]),
+            ],
+            vec![
+                m,
+                m,
+                m,
+                m * ly * ly / 12.0,
+                m * lx * lx / 12.0,
+                m * (lx * lx + ly * ly) / 12.0,
+            ],
+            vec![dx, dy],
+        )
+    }
+
+    /// The slab DOFs a bearing's top node follows, in map column order.
+    fn slab_dofs(&self) -> Vec<usize> {
+        let mut base_dofs: Vec<usize> = vec![self.hx];
+        base_dofs.extend(self.hy);
+        base_dofs.push(self.vz);
+        base_dofs.extend(&self.rocking);
+        base_dofs.extend(self.torsion);
+        base_dofs
+    }
+
+    /// The map `u_e = map · q[base_dofs]` of a bearing at plan point `(r_x, r_y)` with
+    /// `nde` element DOFs (its top node follows the slab), and the element DOFs of the
+    /// top node's horizontal and vertical translations.
+    fn top_node_map(
+        &self,
+        base_dofs: &[usize],
+        nde: usize,
+        r_x: f64,
+        r_y: f64,
+    ) -> (Vec<f64>, Vec<usize>, usize) {
+        let (hx, hy, vz, torsion) = (self.hx, self.hy, self.vz, self.torsion);
+        let rk = |i| self.rk(i);
+        let col = |d: usize| base_dofs.iter().position(|&x| x == d);
+        let nb = base_dofs.len();
+        let mut map = vec![0.0; nde * nb];
+        let mut set = |row: usize, d: Option<usize>, v: f64| {
+            if let Some(j) = d.and_then(col) {
+                map[row + j * nde] += v;
+            }
+        };
+        let (top_h, top_v) = if self.dim == 2 {
+            // J = (ux, uy, rz) at element DOFs 3, 4, 5.
+            set(3, Some(hx), 1.0);
+            set(4, Some(vz), 1.0);
+            set(4, rk(0), r_x);
+            set(5, rk(0), 1.0);
+            (vec![3], 4)
+        } else {
+            // J = (ux, uy, uz, rx, ry, rz) at element DOFs 6..12.
+            set(6, Some(hx), 1.0);
+            set(6, torsion, -r_y);
+            set(7, hy, 1.0);
+            set(7, torsion, r_x);
+            set(8, Some(vz), 1.0);
+            set(8, rk(0), r_y);
+            set(8, rk(1), -r_x);
+            set(9, rk(0), 1.0);
+            set(10, rk(1), 1.0);
+            set(11, torsion, 1.0);
+            (vec![6, 7], 8)
+        };
+        (map, top_h, top_v)
+    }
+
+    /// Influence vectors: a rigid ground translation along X (Y) moves the slab and
+    /// every floor along X (Y).
+    fn influence_vectors(&self, storeys: &[Storey], ndof: usize) -> Vec<Vec<f64>> {
+        let (hx, hy) = (self.hx, self.hy);
+        let mut influence = Vec::new();
+        for d in 0..self.dim - 1 {
+            let mut v = vec![0.0; ndof];
+            v[if d == 0 { hx } else { hy.unwrap_or(hx) }] = 1.0;
+            for s in storeys {
+                v[s.floor[d]] = 1.0;
+            }
+            influence.push(v);
+        }
+        influence
+    }
+
+    /// The public description of the slab DOFs.
+    fn base_dofs(&self) -> BaseDofs {
+        BaseDofs {
+            horizontal: std::iter::once(self.hx).chain(self.hy).collect(),
+            vertical: self.vz,
+            rocking: self.rocking.clone(),
+            torsion: self.torsion,
+        }
+    }
+}
+
+/// Adds the storeys bottom up (floor DOFs, storey springs, floor masses and weights);
+/// floor `k` moves relative to floor `k − 1`, the first one relative to the slab.
+fn add_storeys(
+    b: &mut Builder,
+    f: &Frame,
+    specs: &[StoreySpec],
+    storey_data: &[(Vec<f64>, [f64; 2])],
+    lref: f64,
+) -> Vec<Storey> {
+    let dim = f.dim;
+    let mut storeys = Vec::new();
+    let mut below: Vec<usize> = if dim == 2 {
+        vec![f.hx]
+    } else {
+        vec![f.hx, f.hy.unwrap_or(f.hx), f.torsion.unwrap_or(f.hx)]
+    };
+    let mut elevation = 0.0;
+    for (k, (s, (kk, e))) in specs.iter().zip(storey_data).enumerate() {
+        let n = k + 1;
+        elevation += s.height;
+        let floor: Vec<usize> = if dim == 2 {
+            vec![b.dof(format!("floor{n}.ux"), false, lref)]
+        } else {
+            vec![
+                b.dof(format!("floor{n}.ux"), false, lref),
+                b.dof(format!("floor{n}.uy"), false, lref),
+                b.dof(format!("floor{n}.rz"), true, lref),
+            ]
+        };
+        let (motion, inertia, drift) = if dim == 2 {
+            f.storey_2d(&mut b.stiffness, s, kk, *e, &floor, &below)
+        } else {
+            f.storey_3d(&mut b.stiffness, s, kk, *e, &floor, &below)
+        };
+        b.floor(dim, &motion, &inertia, s.weight);
+        storeys.push(Storey {
+            floor: floor.clone(),
+            drift,
+            height: s.height,
+            elevation,
+        });
+        below = floor;
+    }
+    storeys
+}
+
+/// Places every bearing of every group, labelled `B1`, `B2`, … in group order; the
+/// top node of each follows the slab.
+fn place_bearings(
+    f: &Frame,
+    groups: &[Group],
+    specs: &[BearingGroupSpec],
+) -> Result<Vec<BearingSlot>, SolverError> {
+    let dim = f.dim;
+    let mut bearings = Vec::new();
+    let base_dofs = f.slab_dofs();
+    let mut label = 0;
+    for (group, gspec) in groups.iter().zip(specs) {
+        let (gname, source) = (&group.name, &group.source);
+        for p in &group.positions {
+            label += 1;
+            let (r_x, r_y) = (p[0], p[1]);
+            let (element, qd_kd) = bearing_element(source, gspec, gname, dim, r_x, r_y)?;
+            let nde = element.ndof();
+            let (map, top_h, top_v) = f.top_node_map(&base_dofs, nde, r_x, r_y);
+            bearings.push(BearingSlot {
+                label: format!("B{label}"),
+                group: gname.clone(),
+                position: *p,
+                multiplicity: gspec.multiplicity.unwrap_or(1.0),
+                element,
+                dofs: base_dofs.clone(),
+                map,
+                top_horizontal: top_h,
+                top_vertical: top_v,
+                qd_kd,
+            });
+        }
+    }
+    Ok(bearings)
+}
+
+/// A bearing element and the characteristic strength and post-yield stiffness
+/// `(Qd, Kd)` of one bearing.
+type ElementAndStrength = (Box<dyn Bearing>, (f64, f64));
+
+/// The element of one bearing at plan point `(r_x, r_y)`, and its `(Qd, Kd)` for the
+/// summary.
+fn bearing_element(
+    source: &Source,
+    gspec: &BearingGroupSpec,
+    gname: &str,
+    dim: usize,
+    r_x: f64,
+    r_y: f64,
+) -> Result<ElementAndStrength, SolverError> {
+    let (element, qd_kd): (Box<dyn Bearing>, (f64, f64)) = match source {
+        (Some(params), _) => {
+            let el = if dim == 2 {
+                bearing::mechanistic_2d(
+                    params.clone(),
+                    r_x,
+                    Element2dConfig {
+                        shear_distance: gspec.shear_distance.unwrap_or(0.5),
+                        rotational_stiffness: gspec.rotational_stiffness,
+                        orientation: None,
+                    },
+                )
+            } else {
+                bearing::mechanistic_3d(
+                    params.clone(),
+                    r_x,
+                    r_y,
+                    lead_rubber::Element3dConfig {
+                        shear_distance: gspec.shear_distance.unwrap_or(0.5),
+                        orientation: None,
+                        local_y: None,
+                        rotational_stiffness: gspec.rotational_stiffness,
+                        torsional_stiffness: gspec.torsional_stiffness,
+                    },
+                )
+            }
+            .map_err(|e| SolverError::Model(format!("bearing group `{gname}`: {e}")))?;
+            let kd = params.derived().shear_stiffness
+                + params.lead().map_or(0.0, |l| l.alpha * l.stiffness);
+            let qd = params.lead().map_or(0.0, |l| l.characteristic_strength());
+            (el, (qd, kd))
+        }
+        (None, Some(s)) => (
+            Box::new(LinearBearing::new(dim, *s)) as Box<dyn Bearing>,
+            (0.0, s.horizontal),
+        ),
+        (None, None) => unreachable!("validated: one source per group"),
+    };
+    Ok((element, qd_kd))
+}
+
+/// Superstructure damping matrix `a0·M_s + a1·K_s` (terms with a zero coefficient
+/// left out).
+fn damping_matrix(damping: Damping, damping_mass: &Triplets, stiffness: &Triplets) -> Triplets {
+    let mut damping_matrix = Vec::new();
+    if damping.a0 != 0.0 {
+        damping_matrix.extend(damping_mass.iter().map(|&(i, j, v)| (i, j, damping.a0 * v)));
+    }
+    if damping.a1 != 0.0 {
+        damping_matrix.extend(stiffness.iter().map(|&(i, j, v)| (i, j, damping.a1 * v)));
+    }
+    damping_matrix
 }
 
 /// Periods of the superstructure on a fixed base: the floor DOFs' block of `K` and `M`.
