@@ -787,6 +787,47 @@ impl<'m> Solver<'m> {
             reproducer,
         }))
     }
+
+    /// The gravity analysis: `analysis.gravity_steps` equal load increments, each
+    /// committed; then the bearings' axial forces and shortenings.
+    fn gravity(&mut self) -> Result<GravityResult, SolverError> {
+        let ng = self.model.analysis.gravity_steps;
+        let mut gsteps = Vec::new();
+        for i in 0..ng {
+            let l0 = f64::from(i) / f64::from(ng);
+            self.advance(Phase::Gravity, l0, 1.0 / f64::from(ng), 0, &mut |_, s| {
+                gsteps.push(s)
+            })?;
+        }
+        let m = &*self.model;
+        let axial: Vec<f64> = m.bearings.iter().map(|b| b.element.axial_force()).collect();
+        let shortening = (0..m.bearings.len())
+            .map(|i| self.deformation(i, &self.ue[i]).1)
+            .collect();
+        let sum_axial = m
+            .bearings
+            .iter()
+            .zip(&axial)
+            .map(|(b, p)| b.multiplicity * p)
+            .sum();
+        Ok(GravityResult {
+            axial,
+            shortening,
+            sum_axial,
+            weight: m.weight,
+            steps: gsteps,
+        })
+    }
+
+    /// At rest on the gravity state: the relative acceleration balances the ground's.
+    fn rest_on_gravity_state(&mut self) {
+        for d in 0..self.m_iota.len() {
+            let ag = self.ground(d, 0.0);
+            for (a, iota) in self.a.iter_mut().zip(&self.model.influence[d]) {
+                *a -= iota * ag;
+            }
+        }
+    }
 }
 
 /// Recorder of the per-step outputs.
@@ -797,6 +838,54 @@ struct Recorder {
 }
 
 impl Recorder {
+    /// An empty record of the run: the gravity state, the model's properties and one
+    /// empty history per bearing.
+    fn new(s: &Solver<'_>, scale: f64, dt: f64, gravity: GravityResult) -> Self {
+        let model = &*s.model;
+        let roof = model
+            .storeys
+            .last()
+            .map_or(model.base.horizontal.clone(), |s| s.floor.clone());
+        let bearings = model
+            .bearings
+            .iter()
+            .map(|b| BearingHistory {
+                label: b.label.clone(),
+                location: b.location(model.dimension),
+                multiplicity: b.multiplicity,
+                ..Default::default()
+            })
+            .collect();
+        Recorder {
+            res: Results {
+                model: model.name.clone(),
+                dimension: model.dimension,
+                records: s.motions.iter().map(|m| m.name.clone()).collect(),
+                scale,
+                dt,
+                sparse: s.matrix.is_sparse(),
+                dof_names: model.dof_names.clone(),
+                gravity,
+                time: Vec::new(),
+                ground: Vec::new(),
+                displacement: Vec::new(),
+                acceleration: Vec::new(),
+                base: Vec::new(),
+                roof: Vec::new(),
+                roof_acceleration: Vec::new(),
+                base_shear: Vec::new(),
+                max_drift_ratio: Vec::new(),
+                bearings,
+                steps: Vec::new(),
+                timing: Timing::default(),
+                weight: model.weight,
+                info: ModelInfo::of(model),
+            },
+            roof,
+            nh: model.dimension - 1,
+        }
+    }
+
     fn record(&mut self, s: &Solver<'_>, t: f64) {
         let m = &*s.model;
         let nh = self.nh;
@@ -848,6 +937,23 @@ impl Recorder {
     }
 }
 
+impl ModelInfo {
+    /// The model's properties reported with the results.
+    fn of(model: &Model) -> Self {
+        ModelInfo {
+            ndof: model.ndof,
+            bearings: (
+                model.bearings.len(),
+                model.bearings.iter().map(|b| b.multiplicity).sum(),
+            ),
+            storeys: model.storeys.len(),
+            fixed_base_periods: model.fixed_base_periods.clone(),
+            isolation: model.isolation_estimate(),
+            damping: (model.damping.a0, model.damping.a1),
+        }
+    }
+}
+
 /// Runs gravity and then the ground motion: `motions[0]` along X, `motions[1]` (3-D
 /// only, optional) along Y. `progress(t, t_end)` is called about every 10 % of the
 /// record. The model's bearings are reset to their virgin state first.
@@ -858,6 +964,41 @@ pub fn run(
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<Results, SolverError> {
     let wall = Instant::now();
+    let (dt, duration) = step_and_duration(model, motions, opts)?;
+    for b in &mut model.bearings {
+        b.element.revert_to_start();
+    }
+    let mut solver = Solver::new(model, motions.to_vec(), opts)?;
+
+    let t_gravity = Instant::now();
+    let gravity = solver.gravity()?;
+    let gravity_time = t_gravity.elapsed().as_secs_f64();
+
+    let mut rec = Recorder::new(&solver, opts.scale, dt, gravity);
+    solver.rest_on_gravity_state();
+    rec.record(&solver, 0.0);
+    let t_eq = Instant::now();
+    if !opts.gravity_only {
+        time_history(&mut solver, &mut rec, dt, duration, progress)?;
+    }
+    rec.res.timing = Timing {
+        wall: wall.elapsed().as_secs_f64(),
+        gravity: gravity_time,
+        earthquake: t_eq.elapsed().as_secs_f64(),
+        state_determinations: solver.sd_calls,
+        state_determination_time: solver.sd_time.as_secs_f64(),
+        linear_solve_time: solver.lin_time.as_secs_f64(),
+    };
+    Ok(rec.res)
+}
+
+/// Checks the run options against the model and the motions; returns the nominal time
+/// step and the analysed duration (the record's length unless shortened).
+fn step_and_duration(
+    model: &Model,
+    motions: &[GroundMotion],
+    opts: &RunOptions,
+) -> Result<(f64, f64), SolverError> {
     if !(opts.scale.is_finite()) {
         return Err(SolverError::Options(format!(
             "scale = {}: must be finite",
@@ -893,131 +1034,33 @@ pub fn run(
     {
         return Err(SolverError::Options(format!("duration = {d}: must be > 0")));
     }
-    for b in &mut model.bearings {
-        b.element.revert_to_start();
-    }
-    let roof = model
-        .storeys
-        .last()
-        .map_or(model.base.horizontal.clone(), |s| s.floor.clone());
-    let bearings = model
-        .bearings
-        .iter()
-        .map(|b| BearingHistory {
-            label: b.label.clone(),
-            location: b.location(model.dimension),
-            multiplicity: b.multiplicity,
-            ..Default::default()
-        })
-        .collect();
-    let records = motions.iter().map(|m| m.name.clone()).collect();
-    let weight = model.weight;
-    let mut solver = Solver::new(model, motions.to_vec(), opts)?;
-    let sparse = solver.matrix.is_sparse();
+    Ok((dt, duration))
+}
 
-    // Gravity.
-    let t_gravity = Instant::now();
-    let ng = solver.model.analysis.gravity_steps;
-    let mut gsteps = Vec::new();
-    for i in 0..ng {
-        let l0 = f64::from(i) / f64::from(ng);
-        solver.advance(Phase::Gravity, l0, 1.0 / f64::from(ng), 0, &mut |_, s| {
-            gsteps.push(s)
+/// The ground-motion steps of nominal size `dt` up to `duration` (the last one
+/// shorter if needed); every accepted (sub-)step is recorded, `progress` is called
+/// about every 10 %.
+fn time_history(
+    solver: &mut Solver<'_>,
+    rec: &mut Recorder,
+    dt: f64,
+    duration: f64,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<(), SolverError> {
+    let nsteps = (duration / dt - 1e-9).ceil().max(0.0) as usize;
+    let mut next_report = 0.1;
+    for k in 0..nsteps {
+        let t0 = k as f64 * dt;
+        let h = (duration - t0).min(dt);
+        solver.advance(Phase::Earthquake, t0, h, 0, &mut |s, stats| {
+            rec.record(s, stats.time);
+            rec.res.steps.push(stats);
         })?;
-    }
-    let gravity = {
-        let m = &*solver.model;
-        let axial: Vec<f64> = m.bearings.iter().map(|b| b.element.axial_force()).collect();
-        let shortening = (0..m.bearings.len())
-            .map(|i| solver.deformation(i, &solver.ue[i]).1)
-            .collect();
-        let sum_axial = m
-            .bearings
-            .iter()
-            .zip(&axial)
-            .map(|(b, p)| b.multiplicity * p)
-            .sum();
-        GravityResult {
-            axial,
-            shortening,
-            sum_axial,
-            weight,
-            steps: gsteps,
-        }
-    };
-    let gravity_time = t_gravity.elapsed().as_secs_f64();
-
-    let mut rec = Recorder {
-        res: Results {
-            model: solver.model.name.clone(),
-            dimension: solver.model.dimension,
-            records,
-            scale: opts.scale,
-            dt,
-            sparse,
-            dof_names: solver.model.dof_names.clone(),
-            gravity,
-            time: Vec::new(),
-            ground: Vec::new(),
-            displacement: Vec::new(),
-            acceleration: Vec::new(),
-            base: Vec::new(),
-            roof: Vec::new(),
-            roof_acceleration: Vec::new(),
-            base_shear: Vec::new(),
-            max_drift_ratio: Vec::new(),
-            bearings,
-            steps: Vec::new(),
-            timing: Timing::default(),
-            weight,
-            info: ModelInfo {
-                ndof: solver.model.ndof,
-                bearings: (
-                    solver.model.bearings.len(),
-                    solver.model.bearings.iter().map(|b| b.multiplicity).sum(),
-                ),
-                storeys: solver.model.storeys.len(),
-                fixed_base_periods: solver.model.fixed_base_periods.clone(),
-                isolation: solver.model.isolation_estimate(),
-                damping: (solver.model.damping.a0, solver.model.damping.a1),
-            },
-        },
-        roof,
-        nh,
-    };
-    // At rest on the gravity state: the relative acceleration balances the ground's.
-    for d in 0..solver.m_iota.len() {
-        let ag = solver.ground(d, 0.0);
-        for (a, iota) in solver.a.iter_mut().zip(&solver.model.influence[d]) {
-            *a -= iota * ag;
+        let frac = (k + 1) as f64 / nsteps as f64;
+        if frac >= next_report {
+            progress(t0 + h, duration);
+            next_report += 0.1;
         }
     }
-    rec.record(&solver, 0.0);
-    let t_eq = Instant::now();
-    if !opts.gravity_only {
-        let nsteps = (duration / dt - 1e-9).ceil().max(0.0) as usize;
-        let mut next_report = 0.1;
-        for k in 0..nsteps {
-            let t0 = k as f64 * dt;
-            let h = (duration - t0).min(dt);
-            solver.advance(Phase::Earthquake, t0, h, 0, &mut |s, stats| {
-                rec.record(s, stats.time);
-                rec.res.steps.push(stats);
-            })?;
-            let frac = (k + 1) as f64 / nsteps as f64;
-            if frac >= next_report {
-                progress(t0 + h, duration);
-                next_report += 0.1;
-            }
-        }
-    }
-    rec.res.timing = Timing {
-        wall: wall.elapsed().as_secs_f64(),
-        gravity: gravity_time,
-        earthquake: t_eq.elapsed().as_secs_f64(),
-        state_determinations: solver.sd_calls,
-        state_determination_time: solver.sd_time.as_secs_f64(),
-        linear_solve_time: solver.lin_time.as_secs_f64(),
-    };
-    Ok(rec.res)
+    Ok(())
 }
