@@ -43,88 +43,149 @@ fn argmax_abs(n: usize, f: impl Fn(usize) -> f64) -> (usize, f64) {
     })
 }
 
+/// Peaks collected in order, each timed by its step index.
+struct Peaks<'a> {
+    time: &'a [f64],
+    out: Vec<Peak>,
+}
+
+impl Peaks<'_> {
+    fn push(&mut self, quantity: String, (i, v): (usize, f64), unit: &'static str, loc: String) {
+        self.out.push(Peak {
+            quantity,
+            value: v,
+            unit,
+            time: self.time.get(i).copied().unwrap_or(0.0),
+            location: loc,
+        })
+    }
+}
+
+/// Extremes over every bearing and step: `(bearing, step, value)` of the largest
+/// resultant shear displacement and of the largest and smallest axial force, and the
+/// number of bearing-steps past the critical point.
+struct BearingExtremes {
+    shear: (usize, usize, f64),
+    max_p: (usize, usize, f64),
+    min_p: (usize, usize, f64),
+    past_critical: usize,
+}
+
 impl Results {
     /// Peak values of the time history (the gravity state at t = 0 included).
     pub fn peaks(&self) -> Vec<Peak> {
-        let n = self.time.len();
-        let dirs: &[(usize, &str)] = if self.dimension == 3 {
+        let mut peaks = Peaks {
+            time: &self.time,
+            out: Vec::new(),
+        };
+        self.building_peaks(&mut peaks);
+        self.bearing_peaks(&mut peaks);
+        peaks.out
+    }
+
+    /// Horizontal directions with their names.
+    fn directions(&self) -> &'static [(usize, &'static str)] {
+        if self.dimension == 3 {
             &[(0, "X"), (1, "Y")]
         } else {
             &[(0, "X")]
-        };
-        let mut out = Vec::new();
-        let mut push = |q: String, (i, v): (usize, f64), unit, loc: String| {
-            out.push(Peak {
-                quantity: q,
-                value: v,
+        }
+    }
+
+    /// `what X` (and `what Y`): the largest `|f(step, direction)|` per direction.
+    fn per_direction(
+        &self,
+        peaks: &mut Peaks<'_>,
+        what: &str,
+        unit: &'static str,
+        f: impl Fn(usize, usize) -> f64,
+    ) {
+        let n = self.time.len();
+        for &(d, name) in self.directions() {
+            peaks.push(
+                format!("{what} {name}"),
+                argmax_abs(n, |i| f(i, d)),
                 unit,
-                time: self.time.get(i).copied().unwrap_or(0.0),
-                location: loc,
-            })
-        };
-        for &(d, name) in dirs {
-            push(
-                format!("ground acceleration {name}"),
-                argmax_abs(n, |i| self.ground[i][d] / G_MM_S2),
-                "g",
                 String::new(),
             );
         }
-        for &(d, name) in dirs {
-            push(
-                format!("base displacement {name}"),
-                argmax_abs(n, |i| self.base[i][d]),
-                "mm",
-                String::new(),
-            );
-        }
+    }
+
+    /// Ground, base, roof, drift and base-shear peaks.
+    fn building_peaks(&self, peaks: &mut Peaks<'_>) {
+        let n = self.time.len();
+        self.per_direction(peaks, "ground acceleration", "g", |i, d| {
+            self.ground[i][d] / G_MM_S2
+        });
+        self.per_direction(peaks, "base displacement", "mm", |i, d| self.base[i][d]);
         if self.dimension == 3 {
-            push(
+            peaks.push(
                 "base displacement resultant".into(),
                 argmax_abs(n, |i| self.base[i][0].hypot(self.base[i][1])),
                 "mm",
                 String::new(),
             );
         }
-        for &(d, name) in dirs {
-            push(
-                format!("roof displacement {name}"),
-                argmax_abs(n, |i| self.roof[i][d]),
-                "mm",
-                String::new(),
-            );
-        }
-        for &(d, name) in dirs {
-            push(
-                format!("roof absolute acceleration {name}"),
-                argmax_abs(n, |i| self.roof_acceleration[i][d] / G_MM_S2),
-                "g",
-                String::new(),
-            );
-        }
-        for &(d, name) in dirs {
-            push(
-                format!("storey drift ratio {name}"),
-                argmax_abs(n, |i| self.max_drift_ratio[i][d]),
-                "-",
-                String::new(),
-            );
-        }
-        for &(d, name) in dirs {
-            push(
+        self.per_direction(peaks, "roof displacement", "mm", |i, d| self.roof[i][d]);
+        self.per_direction(peaks, "roof absolute acceleration", "g", |i, d| {
+            self.roof_acceleration[i][d] / G_MM_S2
+        });
+        self.per_direction(peaks, "storey drift ratio", "-", |i, d| {
+            self.max_drift_ratio[i][d]
+        });
+        for &(d, name) in self.directions() {
+            peaks.push(
                 format!("base shear {name}"),
                 argmax_abs(n, |i| self.base_shear[i][d]),
                 "kN",
                 String::new(),
             );
-            push(
+            peaks.push(
                 format!("base shear coefficient {name}"),
                 argmax_abs(n, |i| self.base_shear[i][d] / self.weight),
                 "W",
                 String::new(),
             );
         }
-        // Bearings: largest resultant shear displacement and the axial extremes.
+    }
+
+    /// Bearings: largest resultant shear displacement, the axial extremes and the
+    /// bearing-steps past the critical point.
+    fn bearing_peaks(&self, peaks: &mut Peaks<'_>) {
+        if self.bearings.is_empty() {
+            return;
+        }
+        let x = self.bearing_extremes();
+        let label = |bi: usize| self.bearings[bi].label.clone();
+        peaks.push(
+            "bearing shear displacement (resultant)".into(),
+            (x.shear.1, x.shear.2),
+            "mm",
+            label(x.shear.0),
+        );
+        peaks.push(
+            "bearing axial force P max (compression)".into(),
+            (x.max_p.1, x.max_p.2),
+            "kN",
+            label(x.max_p.0),
+        );
+        peaks.push(
+            "bearing axial force P min (negative = uplift)".into(),
+            (x.min_p.1, x.min_p.2),
+            "kN",
+            label(x.min_p.0),
+        );
+        peaks.push(
+            "bearing steps past the critical point".into(),
+            (0, x.past_critical as f64),
+            "-",
+            String::new(),
+        );
+    }
+
+    /// Scans every bearing and step (first occurrence wins ties).
+    fn bearing_extremes(&self) -> BearingExtremes {
+        let n = self.time.len();
         let mut best_u = (0usize, 0usize, 0.0f64);
         let mut max_p = (0usize, 0usize, f64::MIN);
         let mut min_p = (0usize, 0usize, f64::MAX);
@@ -144,34 +205,12 @@ impl Results {
                 past += usize::from(b.past_critical[i]);
             }
         }
-        if !self.bearings.is_empty() {
-            let label = |bi: usize| self.bearings[bi].label.clone();
-            push(
-                "bearing shear displacement (resultant)".into(),
-                (best_u.1, best_u.2),
-                "mm",
-                label(best_u.0),
-            );
-            push(
-                "bearing axial force P max (compression)".into(),
-                (max_p.1, max_p.2),
-                "kN",
-                label(max_p.0),
-            );
-            push(
-                "bearing axial force P min (negative = uplift)".into(),
-                (min_p.1, min_p.2),
-                "kN",
-                label(min_p.0),
-            );
-            push(
-                "bearing steps past the critical point".into(),
-                (0, past as f64),
-                "-",
-                String::new(),
-            );
+        BearingExtremes {
+            shear: best_u,
+            max_p,
+            min_p,
+            past_critical: past,
         }
-        out
     }
 }
 
