@@ -235,8 +235,29 @@ pub fn figures(r: &Results) -> CliResult<Vec<(String, String)>> {
         output::num(r.scale)
     );
     let mut out = Vec::new();
+    out.push((
+        "hysteresis.svg".to_string(),
+        hysteresis_svg(r, dirs, &sel, &title)?,
+    ));
+    if three {
+        out.push(("orbit.svg".to_string(), orbit_svg(r, &sel, &title)?));
+    }
+    out.push(("axial.svg".to_string(), axial_svg(r, &sel, &title)?));
+    out.push((
+        "displacement.svg".to_string(),
+        displacement_svg(r, dirs, &title)?,
+    ));
+    Ok(out)
+}
+
+/// Hysteresis: base shear and the selected bearings, per direction.
+fn hysteresis_svg(
+    r: &Results,
+    dirs: &[(usize, &str)],
+    sel: &[usize],
+    title: &str,
+) -> CliResult<String> {
     let n = r.time.len();
-    // Hysteresis: base shear and the selected bearings, per direction.
     let mut panels = Vec::new();
     for &(d, dn) in dirs {
         panels.push(panel(
@@ -267,54 +288,54 @@ pub fn figures(r: &Results) -> CliResult<Vec<(String, String)>> {
         ));
     }
     let layout = (dirs.len(), 2);
-    out.push((
-        "hysteresis.svg".to_string(),
-        render_svg(
-            Some(&title),
-            &panels,
-            layout,
-            (1400, 560 * dirs.len() as u32),
-        )?,
-    ));
-    if three {
-        let orbit = vec![
-            panel(
-                "base slab orbit".into(),
-                "ux [mm]",
-                "uy [mm]",
-                vec![series(
-                    "base slab".into(),
-                    0,
-                    r.base.iter().map(|u| (u[0], u[1])).collect(),
-                )],
-            ),
-            panel(
-                "bearing orbits".into(),
-                "ux [mm]",
-                "uy [mm]",
-                sel.iter()
-                    .enumerate()
-                    .map(|(k, &b)| {
-                        let h = &r.bearings[b];
-                        series(
-                            h.label.clone(),
-                            k + 1,
-                            h.shear.iter().map(|u| (u[0], u[1])).collect(),
-                        )
-                    })
-                    .collect(),
-            ),
-        ];
-        out.push((
-            "orbit.svg".to_string(),
-            render_svg(Some(&title), &orbit, (1, 2), (1400, 680))?,
-        ));
-    }
-    // Axial forces: every bearing when few, else the selected ones.
+    render_svg(
+        Some(title),
+        &panels,
+        layout,
+        (1400, 560 * dirs.len() as u32),
+    )
+}
+
+/// Plan orbits (3-D): the base slab and the selected bearings.
+fn orbit_svg(r: &Results, sel: &[usize], title: &str) -> CliResult<String> {
+    let orbit = vec![
+        panel(
+            "base slab orbit".into(),
+            "ux [mm]",
+            "uy [mm]",
+            vec![series(
+                "base slab".into(),
+                0,
+                r.base.iter().map(|u| (u[0], u[1])).collect(),
+            )],
+        ),
+        panel(
+            "bearing orbits".into(),
+            "ux [mm]",
+            "uy [mm]",
+            sel.iter()
+                .enumerate()
+                .map(|(k, &b)| {
+                    let h = &r.bearings[b];
+                    series(
+                        h.label.clone(),
+                        k + 1,
+                        h.shear.iter().map(|u| (u[0], u[1])).collect(),
+                    )
+                })
+                .collect(),
+        ),
+    ];
+    render_svg(Some(title), &orbit, (1, 2), (1400, 680))
+}
+
+/// Axial forces: every bearing when few, else the selected ones.
+fn axial_svg(r: &Results, sel: &[usize], title: &str) -> CliResult<String> {
+    let n = r.time.len();
     let shown: Vec<usize> = if r.bearings.len() <= COLORS.len() {
         (0..r.bearings.len()).collect()
     } else {
-        sel.clone()
+        sel.to_vec()
     };
     let axial = panel(
         "bearing axial force (compression +, uplift -)".into(),
@@ -333,11 +354,12 @@ pub fn figures(r: &Results) -> CliResult<Vec<(String, String)>> {
             })
             .collect(),
     );
-    out.push((
-        "axial.svg".to_string(),
-        render_svg(Some(&title), &[axial], (1, 1), (1200, 560))?,
-    ));
-    // Displacement histories.
+    render_svg(Some(title), &[axial], (1, 1), (1200, 560))
+}
+
+/// Displacement histories of the base slab and the roof, with the ground acceleration.
+fn displacement_svg(r: &Results, dirs: &[(usize, &str)], title: &str) -> CliResult<String> {
+    let n = r.time.len();
     let disp: Vec<Panel> = dirs
         .iter()
         .map(|&(d, dn)| {
@@ -367,14 +389,10 @@ pub fn figures(r: &Results) -> CliResult<Vec<(String, String)>> {
             )
         })
         .collect();
-    out.push((
-        "displacement.svg".to_string(),
-        render_svg(
-            Some(&title),
-            &disp,
-            (dirs.len(), 1),
-            (1200, 480 * dirs.len() as u32),
-        )?,
-    ));
-    Ok(out)
+    render_svg(
+        Some(title),
+        &disp,
+        (dirs.len(), 1),
+        (1200, 480 * dirs.len() as u32),
+    )
 }
