@@ -197,19 +197,18 @@ fn assert_clear_failure(e: &SolverError) {
     assert!(!msg.contains('\n'));
 }
 
-/// Over-scaled records: the run either completes with finite results or stops with a
-/// message naming the bearing, the time and its displacement.
+/// A building four times as heavy (about 25 MPa on the bearings, P/Pcr ~ 0.9 at the
+/// displacement peaks) under three times FF01a: the run completes with finite results
+/// and drives bearings past their critical point (93 bearing-steps when measured).
 #[test]
-fn overloaded_runs_complete_or_fail_clearly() {
-    // A building four times as heavy (about 25 MPa on the bearings, P/Pcr ~ 0.9 at the
-    // displacement peaks) drives the bearings past their critical point.
+fn heavy_building_completes_with_bearing_steps_past_critical() {
     let heavy = sample_text(SAMPLE_2D)
         .replace("weight = 9900.0", "weight = 39600.0")
         .replace("weight = 8500.0", "weight = 34000.0")
         .replace("weight = 12000.0", "weight = 48000.0");
     let mut model = model_from(&heavy);
     let rec = record("FF01a");
-    match run(
+    let r = run(
         &mut model,
         &rec,
         &RunOptions {
@@ -218,26 +217,26 @@ fn overloaded_runs_complete_or_fail_clearly() {
             ..Default::default()
         },
         &mut |_, _| {},
-    ) {
-        Ok(r) => {
-            assert!(r.all_finite());
-            let past: usize = r
-                .bearings
-                .iter()
-                .map(|b| b.past_critical.iter().filter(|&&p| p).count())
-                .sum();
-            eprintln!(
-                "heavy x 3: completed, {past} bearing-steps past the critical point, peak {:.1} mm",
-                peak(r.base.iter().map(|b| b[0]))
-            );
-            assert!(past > 0, "expected to pass the critical point");
-        }
-        Err(e) => {
-            eprintln!("heavy x 3: {e}");
-            assert_clear_failure(&e);
-        }
-    }
-    // Uplift: the sample under four times the record.
+    )
+    .unwrap_or_else(|e| panic!("heavy x 3: expected the run to complete: {e}"));
+    assert!(r.all_finite());
+    let past: usize = r
+        .bearings
+        .iter()
+        .map(|b| b.past_critical.iter().filter(|&&p| p).count())
+        .sum();
+    eprintln!(
+        "heavy x 3: completed, {past} bearing-steps past the critical point, peak {:.1} mm",
+        peak(r.base.iter().map(|b| b[0]))
+    );
+    assert!(past > 0, "expected bearing-steps past the critical point");
+}
+
+/// Uplift, the samples under four times the record: the run either completes with
+/// finite results or stops with a message naming the bearing, the time and its
+/// displacement.
+#[test]
+fn uplift_runs_complete_or_fail_clearly() {
     for (name, rec) in [(SAMPLE_2D, "FF07a"), (SAMPLE_3D, "FF01")] {
         let mut model = sample(name);
         let rec = record(rec);
