@@ -8,10 +8,10 @@ It needs nothing from PyPI at build time. Building the wheel:
    ``target/release/liblrb.so`` when it is newer than the Rust sources it is built from,
    else it runs ``cargo build --release -p lead-rubber-ffi`` (``CARGO_TARGET_DIR`` is
    honoured);
-3. compiles the C++ shim ``src/shim.cpp`` with the system C++ compiler (``CXX``, default
-   ``g++``) against ``include/lrb.h`` and our own OpenSees declarations
-   ``src/ops_min_abi.h``. It links the host library by name only: a two-line stub called
-   ``opensees.so`` stands in for it at link time, so that the shim records
+3. compiles the C++ shim (the sources :data:`SHIM_SOURCES` in ``src/``) with the system
+   C++ compiler (``CXX``, default ``g++``) against ``include/lrb.h`` and our own OpenSees
+   declarations ``src/ops_min_abi.h``. It links the host library by name only: a two-line
+   stub called ``opensees.so`` stands in for it at link time, so that the shim records
    ``DT_NEEDED opensees.so`` with the run path ``$ORIGIN/../openseespylinux`` and, at load
    time, binds to the very ``opensees.so`` that openseespy loaded (the runtime guard checks
    that). No OpenSees file is needed to build;
@@ -41,6 +41,15 @@ TAG = "py3-none-linux_x86_64"
 
 HERE = Path(__file__).resolve().parent
 PKG_ROOT = HERE.parent  # ffi/opensees
+
+SHIM_SOURCES = (
+    "common.cpp",       # string helpers, host look-ups, output to host streams
+    "element.cpp",      # the element class (state determination, responses, Print)
+    "abi_guard.cpp",    # the runtime ABI guard (vtable slots, data layout)
+    "add_element.cpp",  # an lrbos_element_spec -> an element in the domain
+    "api.cpp",          # the exported lrbos_* functions
+)
+"""The shim's translation units in ``src/`` (all compiled into one shared object)."""
 
 
 def _log(msg: str) -> None:
@@ -108,10 +117,25 @@ def _soname(lib: Path) -> str:
     return m.group(1)
 
 
+def shim_sources() -> list[Path]:
+    """The paths of :data:`SHIM_SOURCES`; fails if ``src/`` holds a ``.cpp`` that is not
+    listed (it would silently be left out of the build) or misses a listed one."""
+    src = PKG_ROOT / "src"
+    present = {p.name for p in src.glob("*.cpp")}
+    listed = set(SHIM_SOURCES)
+    if present != listed:
+        raise RuntimeError(
+            f"the C++ sources in {src} ({sorted(present)}) are not the ones SHIM_SOURCES in "
+            f"{Path(__file__).name} lists ({sorted(listed)}): update the list"
+        )
+    return [src / name for name in SHIM_SOURCES]
+
+
 def compile_shim(root: Path, libdir: Path, soname: str, out: Path,
                  extra_flags: list[str] | None = None) -> None:
     """Compiles the shim into `out`, linking `libdir/<soname>` and a stub opensees.so."""
     cxx = os.environ.get("CXX", "g++")
+    sources = shim_sources()
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         stub_src = tmp / "stub.c"
@@ -128,7 +152,7 @@ def compile_shim(root: Path, libdir: Path, soname: str, out: Path,
             "-Wall", "-Wextra", "-Werror",
             *(extra_flags or []),
             f"-I{root / 'include'}", f"-I{PKG_ROOT / 'src'}",
-            str(PKG_ROOT / "src" / "shim.cpp"), "-o", str(out),
+            *(str(p) for p in sources), "-o", str(out),
             f"-L{tmp / 'stub'}", "-Wl,--no-as-needed", "-l:opensees.so", "-Wl,--as-needed",
             f"-L{tmp / 'lrb'}", "-llrb",
             "-Wl,-rpath,$ORIGIN:$ORIGIN/../openseespylinux", "-ldl",

@@ -64,7 +64,7 @@ class GeometryError(LeadRubberError, ValueError):
 
 
 class _Spec(ctypes.Structure):
-    """``lrbos_element_spec`` of shim.cpp."""
+    """``lrbos_element_spec`` of src/shim_internal.h."""
 
     _fields_ = [
         ("ndm", ctypes.c_int),

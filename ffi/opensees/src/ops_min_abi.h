@@ -5,9 +5,9 @@
  * Written for this project from what the wheel itself exposes: its exported symbol names,
  * the slot order of its vtables (ffi/opensees/tools/dump_vtable.py prints them) and the
  * class sizes and member offsets in its debug information. It contains no OpenSees source
- * or header text. It is tied to that one binary layout; shim.cpp's runtime guard
- * (lrbos_abi_check) compares every slot and offset used here with the loaded host and
- * refuses to run on any difference.
+ * or header text. It is tied to that one binary layout; the shim's runtime guard
+ * (abi_guard.cpp, lrbos_abi_check) compares every slot and offset used here with the
+ * loaded host and refuses to run on any difference.
  *
  * Conventions:
  *  - The polymorphic bases of our element (TaggedObject, MovableObject, DomainComponent,
@@ -17,7 +17,7 @@
  *    methods we call are declared NON-virtual, so calls bind to the exported symbol of the
  *    base implementation and never go through a host vtable (symbols do not move between
  *    releases; vtable slots do). This is valid for the plain Node, Domain and Information
- *    objects openseespy uses; shim.cpp checks the dynamic type (typeinfo) before relying on
+ *    objects openseespy uses; the shim checks the dynamic type (typeinfo) before relying on
  *    it. The one virtual call into a host object (OPS_Stream::operator<< for Print) goes
  *    through a slot that is discovered at run time from the host's own vtable.
  *  - Vector, Matrix and ID have no vtable: they are declared with their data layout and the
@@ -126,7 +126,7 @@ class Information {
     Information();
 };
 
-/* The host's response object for element responses (80 bytes in the host; shim.cpp
+/* The host's response object for element responses (80 bytes in the host; element.cpp
    allocates it with room to spare and checks the extent at load time). */
 class ElementResponse {
   public:

@@ -1,0 +1,89 @@
+/*
+ * common.cpp -- helpers every part of the shim uses: string formatting and copying, the
+ * look-ups of the loaded host library (the OpenSees inside openseespy), and output to a
+ * host stream.
+ */
+#include "shim_internal.h"
+
+#include <dlfcn.h>
+
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+
+namespace lrbos {
+
+int g_stream_cstr_slot = -1;
+
+/* ------------------------------------------------------------- strings -- */
+
+std::string format(const char *fmt, ...) {
+    char buf[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    return buf;
+}
+
+std::string lrb_message() {
+    char buf[2048];
+    lrb_last_error_message(buf, sizeof buf);
+    return buf;
+}
+
+void copy_out(const std::string &s, char *buf, size_t len) {
+    if (buf == NULL || len == 0) {
+        return;
+    }
+    size_t n = s.size() < len - 1 ? s.size() : len - 1;
+    memcpy(buf, s.data(), n);
+    buf[n] = 0;
+}
+
+/* --------------------------------------------------------- host look-ups -- */
+
+void *host_handle() {
+    static void *h = NULL;
+    if (h == NULL) {
+        Dl_info info;
+        if (dladdr(reinterpret_cast<void *>(&ops_getdomain_), &info) != 0 &&
+            info.dli_fname != NULL) {
+            h = dlopen(info.dli_fname, RTLD_NOW | RTLD_NOLOAD);
+        }
+    }
+    return h;
+}
+
+void *host_sym(const char *name) {
+    void *h = host_handle();
+    return h == NULL ? NULL : dlsym(h, name);
+}
+
+const std::string &host_path() {
+    static std::string path;
+    Dl_info info;
+    if (path.empty() && dladdr(reinterpret_cast<void *>(&ops_getdomain_), &info) != 0 &&
+        info.dli_fname != NULL) {
+        path = info.dli_fname;
+    }
+    return path;
+}
+
+const void *typeinfo_of(const void *object) {
+    void *const *vptr = *reinterpret_cast<void *const *const *>(object);
+    return vptr[-1];
+}
+
+/* ------------------------------------------------------- host streams -- */
+
+void stream_puts(OPS_Stream &s, const char *text) {
+    if (g_stream_cstr_slot < 0) {
+        return;
+    }
+    typedef OPS_Stream &(*put_fn)(OPS_Stream *, const char *);
+    void *const *vptr = *reinterpret_cast<void *const *const *>(&s);
+    reinterpret_cast<put_fn>(vptr[g_stream_cstr_slot])(&s, text);
+}
+
+} // namespace lrbos

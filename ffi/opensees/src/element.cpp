@@ -1,0 +1,323 @@
+/*
+ * element.cpp -- LeadRubberElement, the bearing as an OpenSees Element: topology, state
+ * determination (update / commit / revert), stiffness, mass, damping and forces, element
+ * responses, and Print. Every computation is liblrb's (include/lrb.h); this class maps
+ * OpenSees's calls onto the element handle and keeps the host's matrices and vectors.
+ */
+#include "shim_internal.h"
+
+#include <time.h>
+
+#include <cstdio>
+#include <cstring>
+#include <new>
+
+namespace lrbos {
+
+int g_warnings = 1;
+long long g_state_determinations = 0;
+int g_timing = 0;
+long long g_element_ns = 0;
+std::set<LeadRubberElement *> g_live;
+
+namespace {
+
+const int kClassTag = 0x4c5242; /* "LRB": no OpenSees class tag is this large */
+
+long long now_ns() {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (long long)t.tv_sec * 1000000000LL + t.tv_nsec;
+}
+
+/* Adds the time of its scope to g_element_ns when timing is on. */
+struct ScopeTimer {
+    long long t0;
+    ScopeTimer() : t0(g_timing ? now_ns() : 0) {}
+    ~ScopeTimer() {
+        if (g_timing) {
+            g_element_ns += now_ns() - t0;
+        }
+    }
+};
+
+} // namespace
+
+LeadRubberElement *find_element(int tag) {
+    for (std::set<LeadRubberElement *>::iterator it = g_live.begin(); it != g_live.end();
+         ++it) {
+        if ((*it)->theTag == tag) {
+            return *it;
+        }
+    }
+    return NULL;
+}
+
+/* ------------------------------------------------- construction, identity -- */
+
+LeadRubberElement::LeadRubberElement(int tag, int ndm, int nodeI, int nodeJ, lrb_element *lrb,
+                                     double mass, bool doRayleigh)
+    : Element(tag, kClassTag), lrb_(lrb), ndm_(ndm), ndf_(ndm == 2 ? 3 : 6),
+      ndof_(2 * (ndm == 2 ? 3 : 6)), mass_(mass), doRayleigh_(doRayleigh), connected_(2),
+      K_(NULL), K0_(NULL), M_(NULL), C0_(NULL), R_(NULL), RI_(NULL), load_(NULL) {
+    theNodes_[0] = theNodes_[1] = NULL;
+    connected_.data[0] = nodeI;
+    connected_.data[1] = nodeJ;
+    K_ = new Matrix(ndof_, ndof_);
+    K0_ = new Matrix(ndof_, ndof_);
+    M_ = new Matrix(ndof_, ndof_);
+    C0_ = new Matrix(ndof_, ndof_);
+    R_ = new Vector(ndof_);
+    RI_ = new Vector(ndof_);
+    load_ = new Vector(ndof_);
+    /* Lumped mass: half on each node's translational DOFs (as the built-in bearings). */
+    for (int node = 0; node < 2; node++) {
+        for (int i = 0; i < ndm_; i++) {
+            int k = node * ndf_ + i;
+            M_->data[k + ndof_ * k] = 0.5 * mass_;
+        }
+    }
+    lrb_element_initial_tangent(lrb_, K0_->data, (size_t)(ndof_ * ndof_));
+    lrb_element_tangent(lrb_, K_->data, (size_t)(ndof_ * ndof_));
+    lrb_element_resisting_force(lrb_, R_->theData, (size_t)ndof_);
+    g_live.insert(this);
+}
+
+LeadRubberElement::~LeadRubberElement() {
+    g_live.erase(this);
+    lrb_element_free(lrb_);
+    delete K_;
+    delete K0_;
+    delete M_;
+    delete C0_;
+    delete R_;
+    delete RI_;
+    delete load_;
+}
+
+const char *LeadRubberElement::getClassType() const {
+    return ndm_ == 2 ? "LeadRubberMechanistic2d" : "LeadRubberMechanistic3d";
+}
+int LeadRubberElement::getNumExternalNodes() const { return 2; }
+const ID &LeadRubberElement::getExternalNodes() { return connected_; }
+Node **LeadRubberElement::getNodePtrs() { return theNodes_; }
+int LeadRubberElement::getNumDOF() { return ndof_; }
+
+void LeadRubberElement::setDomain(Domain *domain) {
+    theNodes_[0] = theNodes_[1] = NULL;
+    if (domain != NULL) {
+        for (int i = 0; i < 2; i++) {
+            Node *n = domain->getNode(connected_.data[i]);
+            if (n == NULL || typeinfo_of(n) != host_sym("_ZTI4Node") ||
+                n->getNumberDOF() != ndf_) {
+                fail(format("setDomain: node %d is missing, not a plain Node or has the "
+                            "wrong number of DOFs",
+                            connected_.data[i]));
+                return;
+            }
+            theNodes_[i] = n;
+        }
+    }
+    this->DomainComponent::setDomain(domain);
+}
+
+/* ------------------------------------------------------------------ state -- */
+
+int LeadRubberElement::update() {
+    if (theNodes_[0] == NULL || theNodes_[1] == NULL) {
+        return -1;
+    }
+    const Vector &d1 = theNodes_[0]->getTrialDisp();
+    const Vector &d2 = theNodes_[1]->getTrialDisp();
+    if (d1.sz != ndf_ || d2.sz != ndf_) {
+        return -1;
+    }
+    double ug[12];
+    for (int i = 0; i < ndf_; i++) {
+        ug[i] = d1.theData[i];
+        ug[ndf_ + i] = d2.theData[i];
+    }
+    g_state_determinations++;
+    lrb_status rc;
+    {
+        ScopeTimer timer;
+        rc = lrb_element_set_trial(lrb_, ug, (size_t)ndof_, 0.0, NULL);
+    }
+    if (rc != LRB_OK) {
+        /* The handle keeps the previous trial and the committed state; OpenSees sees
+           a failed update and cuts or reverts the step. */
+        fail(format("update: %s", lrb_message().c_str()));
+        return -1;
+    }
+    return 0;
+}
+
+int LeadRubberElement::commitState() {
+    lrb_status rc = lrb_element_commit(lrb_);
+    if (rc != LRB_OK) {
+        fail(format("commitState: %s", lrb_message().c_str()));
+        return -1;
+    }
+    /* The host's part: keeps the committed stiffness for Rayleigh beta_Kc. */
+    return this->Element::commitState();
+}
+
+int LeadRubberElement::revertToLastCommit() {
+    return lrb_element_revert_to_last_commit(lrb_) == LRB_OK ? 0 : -1;
+}
+
+int LeadRubberElement::revertToStart() {
+    if (lrb_element_revert_to_start(lrb_) != LRB_OK) {
+        return -1;
+    }
+    return this->Element::revertToStart();
+}
+
+/* --------------------------------------- stiffness, mass, damping, forces -- */
+
+const Matrix &LeadRubberElement::getTangentStiff() {
+    ScopeTimer timer;
+    lrb_element_tangent(lrb_, K_->data, (size_t)(ndof_ * ndof_));
+    return *K_;
+}
+
+const Matrix &LeadRubberElement::getInitialStiff() { return *K0_; }
+
+const Matrix &LeadRubberElement::getMass() { return *M_; }
+
+const Matrix &LeadRubberElement::getDamp() {
+    /* Rayleigh damping only when asked for (-doRayleigh of the built-in bearings). */
+    if (doRayleigh_) {
+        return this->Element::getDamp();
+    }
+    return *C0_;
+}
+
+const Vector &LeadRubberElement::getResistingForce() {
+    ScopeTimer timer;
+    lrb_element_resisting_force(lrb_, R_->theData, (size_t)ndof_);
+    return *R_;
+}
+
+const Vector &LeadRubberElement::getResistingForceIncInertia() {
+    const Vector &r = getResistingForce();
+    for (int i = 0; i < ndof_; i++) {
+        RI_->theData[i] = r.theData[i] - load_->theData[i];
+    }
+    if (doRayleigh_ && (alphaM != 0.0 || betaK != 0.0 || betaK0 != 0.0 || betaKc != 0.0)) {
+        const Vector &c = this->getRayleighDampingForces();
+        for (int i = 0; i < ndof_ && i < c.sz; i++) {
+            RI_->theData[i] += c.theData[i];
+        }
+    }
+    if (mass_ != 0.0 && theNodes_[0] != NULL && theNodes_[1] != NULL) {
+        for (int node = 0; node < 2; node++) {
+            const Vector &a = theNodes_[node]->getTrialAccel();
+            for (int i = 0; i < ndm_ && i < a.sz; i++) {
+                RI_->theData[node * ndf_ + i] += 0.5 * mass_ * a.theData[i];
+            }
+        }
+    }
+    return *RI_;
+}
+
+void LeadRubberElement::zeroLoad() {
+    for (int i = 0; i < ndof_; i++) {
+        load_->theData[i] = 0.0;
+    }
+}
+
+int LeadRubberElement::addLoad(ElementalLoad *, double) {
+    fail("addLoad: element loads are not supported (apply nodal loads)");
+    return -1;
+}
+
+int LeadRubberElement::addInertiaLoadToUnbalance(const Vector &accel) {
+    if (mass_ == 0.0 || theNodes_[0] == NULL || theNodes_[1] == NULL) {
+        return 0;
+    }
+    for (int node = 0; node < 2; node++) {
+        const Vector &ra = theNodes_[node]->getRV(accel);
+        if (ra.sz != ndf_) {
+            fail("addInertiaLoadToUnbalance: the ground-motion vector does not match the "
+                 "nodes' DOFs");
+            return -1;
+        }
+        for (int i = 0; i < ndm_; i++) {
+            load_->theData[node * ndf_ + i] -= 0.5 * mass_ * ra.theData[i];
+        }
+    }
+    return 0;
+}
+
+/* -------------------------------------------------------------- responses -- */
+
+Response *LeadRubberElement::setResponse(const char **argv, int argc, OPS_Stream &) {
+    if (argc < 1 || argv == NULL || argv[0] == NULL) {
+        return NULL;
+    }
+    int id = lrb_response_id(argv[0]);
+    size_t n = 0;
+    if (id < 0 || lrb_element_response_len(lrb_, id, &n) != LRB_OK || n == 0) {
+        return NULL;
+    }
+    Vector shape((int)n);
+    void *mem = ::operator new(kResponseAlloc);
+    memset(mem, 0, kResponseAlloc);
+    ElementResponse *r = new (mem) ElementResponse(this, id, shape);
+    return reinterpret_cast<Response *>(r);
+}
+
+int LeadRubberElement::getResponse(int id, Information &info) {
+    size_t written = 0;
+    if (lrb_element_response(lrb_, id, out_, sizeof out_ / sizeof out_[0], &written) !=
+        LRB_OK) {
+        fail(format("getResponse: %s", lrb_message().c_str()));
+        return -1;
+    }
+    Vector v(out_, (int)written);
+    return info.setVector(v);
+}
+
+/* --------------------------------------------------- the rest of the interface -- */
+
+void LeadRubberElement::Print(OPS_Stream &s, int) {
+    double f[12];
+    std::string text = format("Element: %d type: %s iNode: %d jNode: %d mass: %g "
+                              "doRayleigh: %d\n",
+                              this->theTag, getClassType(), connected_.data[0],
+                              connected_.data[1], mass_, doRayleigh_ ? 1 : 0);
+    if (lrb_element_resisting_force(lrb_, f, (size_t)ndof_) == LRB_OK) {
+        text += "  resisting force:";
+        for (int i = 0; i < ndof_; i++) {
+            text += format(" %.6g", f[i]);
+        }
+        text += "\n";
+    }
+    stream_puts(s, text.c_str());
+}
+
+int LeadRubberElement::displaySelf(Renderer &, int, float, const char **, int) { return 0; }
+
+int LeadRubberElement::sendSelf(int, Channel &) {
+    fail("sendSelf: not supported (no parallel or database use)");
+    return -1;
+}
+
+int LeadRubberElement::recvSelf(int, Channel &, FEM_ObjectBroker &) {
+    fail("recvSelf: not supported (no parallel or database use)");
+    return -1;
+}
+
+#ifdef LRBOS_TEST_EXTRA_VIRTUAL
+int LeadRubberElement::lrbosTestExtraSlot() { return 0; }
+#endif
+
+void LeadRubberElement::fail(const std::string &msg) {
+    lastError_ = msg;
+    if (g_warnings) {
+        fprintf(stderr, "WARNING lead_rubber_element %d: %s\n", this->theTag, msg.c_str());
+    }
+}
+
+} // namespace lrbos
