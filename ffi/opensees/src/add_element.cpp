@@ -155,11 +155,22 @@ int make_lrb_element(const lrbos_element_spec &s, int ndm, const lrb_params *p,
     return 0;
 }
 
+/* What Print shows of the bearing: the parameters of `p` and the spec's geometry. */
+BearingDescription describe_bearing(const lrbos_element_spec &s, const lrb_params *p) {
+    BearingDescription b;
+    b.known = lrb_params_to_values(p, b.values, LRB_PARAM_VALUES_LEN) == LRB_OK &&
+              lrb_params_info(p, &b.info) == LRB_OK;
+    b.shear_dist = s.shear_dist;
+    b.rot_stiffness = s.rot_stiffness;
+    b.tor_stiffness = s.tor_stiffness;
+    return b;
+}
+
 /* Wraps `e` (owned from here on) in a LeadRubberElement and hands it to the domain. */
 int add_to_domain(Domain *d, const lrbos_element_spec &s, int ndm, lrb_element *e,
-                  std::string *err) {
-    LeadRubberElement *ele =
-        new LeadRubberElement(s.tag, ndm, s.node_i, s.node_j, e, s.mass, s.do_rayleigh != 0);
+                  const BearingDescription &bearing, std::string *err) {
+    LeadRubberElement *ele = new LeadRubberElement(s.tag, ndm, s.node_i, s.node_j, e, s.mass,
+                                                   s.do_rayleigh != 0, bearing);
     if (!d->addElement(ele)) {
         delete ele;
         *err = format("the domain refused element %d", s.tag);
@@ -196,11 +207,12 @@ int add_element(const lrbos_element_spec *spec, std::string *err) {
     }
     lrb_element *e = NULL;
     rc = make_lrb_element(s, ndm, p, coords, &e, err);
+    const BearingDescription bearing = describe_bearing(s, p);
     lrb_params_free(p); /* the element keeps its own reference */
     if (rc != 0) {
         return rc;
     }
-    return add_to_domain(d, s, ndm, e, err);
+    return add_to_domain(d, s, ndm, e, bearing, err);
 }
 
 } // namespace lrbos

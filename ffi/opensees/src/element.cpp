@@ -8,7 +8,9 @@
 
 #include <time.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <new>
 
@@ -41,6 +43,74 @@ struct ScopeTimer {
     }
 };
 
+/* The shortest decimal form of `x` that reads back as the same double (in positional
+   notation where %g would use an exponent for a whole number: 30, not 3e+01). */
+std::string shortest(double x) {
+    char buf[40];
+    int digits = 1;
+    for (; digits < 17; digits++) {
+        snprintf(buf, sizeof buf, "%.*g", digits, x);
+        if (strtod(buf, NULL) == x) {
+            break;
+        }
+    }
+    const double a = fabs(x);
+    if (a >= 1.0 && a < 1e15) {
+        const int whole = (int)floor(log10(a)) + 1;
+        digits = whole > digits ? whole : digits;
+    }
+    snprintf(buf, sizeof buf, "%.*g", digits, x);
+    return buf;
+}
+
+/* "  shearDist: ... rotStiffness: ... [torStiffness: ...]" (kN mm/rad). */
+std::string geometry_text(const BearingDescription &b, int ndm) {
+    std::string text = format("  shearDist: %g rotStiffness: ", b.shear_dist);
+    text += b.rot_stiffness < 0.0
+                ? format("%g (the parameters' k_theta)", b.info.rotational_stiffness)
+                : format("%g", b.rot_stiffness);
+    if (ndm == 3) {
+        text += b.tor_stiffness < 0.0 ? " torStiffness: G0 J / Tr"
+                                      : format(" torStiffness: %g", b.tor_stiffness);
+    }
+    return text + "\n";
+}
+
+/* The parameters by section of the schema (units kN, mm), the derived quantities, and the
+   flat values (lrb_params_from_values order, shortest round-trip form). */
+std::string parameters_text(const BearingDescription &b) {
+    const double *v = b.values;
+    std::string text = format("  geometry: outer_diameter %g mm, inner_diameter %g mm, "
+                              "rubber_layer_thickness %g mm, rubber_layers %g, "
+                              "shim_thickness %g mm\n",
+                              v[0], v[1], v[2], v[3], v[4]);
+    std::string shape = v[6] == LRB_SHAPE_FACTOR_HOLE_FREE     ? std::string("hole-free")
+                        : v[6] == LRB_SHAPE_FACTOR_LEAD_FILLED ? std::string("lead-filled")
+                                                               : format("%g", v[6]);
+    std::string bulk = v[7] == 0.0 ? std::string("incompressible") : format("%g kN/mm^2", v[7]);
+    std::string cavitation =
+        v[9] == 0.0 ? std::string("3 G0") : format("%g kN/mm^2", v[9]);
+    text += format("  rubber: shear_modulus %g kN/mm^2, shape_factor %s, bulk_modulus %s, "
+                   "shear_softening %g, cavitation_stress %s, tension_post_yield_ratio %g\n",
+                   v[5], shape.c_str(), bulk.c_str(), v[8], cavitation.c_str(), v[10]);
+    text += format("  section: springs %g\n", v[11]);
+    text += v[12] == 0.0 ? std::string("  lead: none\n")
+                         : format("  lead: stiffness %g kN/mm, alpha %g, yield_displacement %g "
+                                  "mm, exponent %g, beta %g, gamma %g\n",
+                                  v[12], v[13], v[14], v[15], v[16], v[17]);
+    const lrb_bearing_info &d = b.info;
+    text += format("  derived: height %g mm, rubber_thickness %g mm, bonded_area %g mm^2, "
+                   "shear_stiffness %g kN/mm, rotational_stiffness %g kN mm/rad, "
+                   "critical_load %g kN, characteristic_strength %g kN\n",
+                   d.height, d.rubber_thickness, d.bonded_area, d.shear_stiffness,
+                   d.rotational_stiffness, d.critical_load, d.characteristic_strength);
+    text += "  flat values:";
+    for (int i = 0; i < LRB_PARAM_VALUES_LEN; i++) {
+        text += " " + shortest(v[i]);
+    }
+    return text + "\n";
+}
+
 } // namespace
 
 LeadRubberElement *find_element(int tag) {
@@ -56,10 +126,12 @@ LeadRubberElement *find_element(int tag) {
 /* ------------------------------------------------- construction, identity -- */
 
 LeadRubberElement::LeadRubberElement(int tag, int ndm, int nodeI, int nodeJ, lrb_element *lrb,
-                                     double mass, bool doRayleigh)
+                                     double mass, bool doRayleigh,
+                                     const BearingDescription &bearing)
     : Element(tag, kClassTag), lrb_(lrb), ndm_(ndm), ndf_(ndm == 2 ? 3 : 6),
       ndof_(2 * (ndm == 2 ? 3 : 6)), mass_(mass), doRayleigh_(doRayleigh), connected_(2),
-      K_(NULL), K0_(NULL), M_(NULL), C0_(NULL), R_(NULL), RI_(NULL), load_(NULL) {
+      K_(NULL), K0_(NULL), M_(NULL), C0_(NULL), R_(NULL), RI_(NULL), load_(NULL),
+      bearing_(bearing) {
     theNodes_[0] = theNodes_[1] = NULL;
     connected_.data[0] = nodeI;
     connected_.data[1] = nodeJ;
@@ -281,12 +353,21 @@ int LeadRubberElement::getResponse(int id, Information &info) {
 
 /* --------------------------------------------------- the rest of the interface -- */
 
-void LeadRubberElement::Print(OPS_Stream &s, int) {
-    double f[12];
+void LeadRubberElement::Print(OPS_Stream &s, int) { stream_puts(s, printText().c_str()); }
+
+/* Print's text: the element, its geometry, the bearing's parameters (by their names in
+   the parameter schema, and as the flat values that make the same bearing), the derived
+   quantities and the current resisting force. */
+std::string LeadRubberElement::printText() {
     std::string text = format("Element: %d type: %s iNode: %d jNode: %d mass: %g "
                               "doRayleigh: %d\n",
                               this->theTag, getClassType(), connected_.data[0],
                               connected_.data[1], mass_, doRayleigh_ ? 1 : 0);
+    if (bearing_.known) {
+        text += geometry_text(bearing_, ndm_);
+        text += parameters_text(bearing_);
+    }
+    double f[12];
     if (lrb_element_resisting_force(lrb_, f, (size_t)ndof_) == LRB_OK) {
         text += "  resisting force:";
         for (int i = 0; i < ndof_; i++) {
@@ -294,7 +375,7 @@ void LeadRubberElement::Print(OPS_Stream &s, int) {
         }
         text += "\n";
     }
-    stream_puts(s, text.c_str());
+    return text;
 }
 
 int LeadRubberElement::displaySelf(Renderer &, int, float, const char **, int) { return 0; }

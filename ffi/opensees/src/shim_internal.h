@@ -128,12 +128,23 @@ void stream_puts(OPS_Stream &s, const char *text);
 
 /* ----------------------------------------------------------- element.cpp -- */
 
+/* What Print shows of the bearing. liblrb has no getter for an element's parameters, so
+   add_element captures them from the parameter handle the element was made from. */
+struct BearingDescription {
+    bool known;                          /* the two calls below succeeded */
+    double values[LRB_PARAM_VALUES_LEN]; /* lrb_params_to_values */
+    lrb_bearing_info info;               /* lrb_params_info */
+    double shear_dist;                   /* the geometry as given */
+    double rot_stiffness;                /* < 0: the parameters' k_theta */
+    double tor_stiffness;                /* < 0: G0 J / Tr (3-D only) */
+};
+
 /* The lead-rubber bearing element: every virtual forwards to the liblrb element handle. */
 class LeadRubberElement : public Element {
   public:
     /* Takes ownership of `lrb`. */
     LeadRubberElement(int tag, int ndm, int nodeI, int nodeJ, lrb_element *lrb, double mass,
-                      bool doRayleigh);
+                      bool doRayleigh, const BearingDescription &bearing);
     ~LeadRubberElement() override;
 
     /* identity and topology */
@@ -179,6 +190,8 @@ class LeadRubberElement : public Element {
 
   private:
     void fail(const std::string &msg);
+    std::string printText();
+
 
     lrb_element *lrb_; /* first member: 8-aligned, right after the host's 104 bytes */
     int ndm_, ndf_, ndof_;
@@ -190,6 +203,7 @@ class LeadRubberElement : public Element {
     Vector *R_, *RI_, *load_;
     double out_[LRB_FRAME3D_TANGENT_LEN];
     std::string lastError_;
+    BearingDescription bearing_;
 };
 
 /* Every element made by this library, alive (the destructor removes it). */
