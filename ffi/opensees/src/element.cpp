@@ -111,6 +111,55 @@ std::string parameters_text(const BearingDescription &b) {
     return text + "\n";
 }
 
+/* ", \"shearDist\": ..., \"rotStiffness\": ...[, \"torStiffness\": ...]" (the effective
+   bending stiffness; torsion null for G0 J / Tr). */
+std::string geometry_json(const BearingDescription &b, int ndm) {
+    const double rot =
+        b.rot_stiffness < 0.0 ? b.info.rotational_stiffness : b.rot_stiffness;
+    std::string text = ", \"shearDist\": " + shortest(b.shear_dist) +
+                       ", \"rotStiffness\": " + shortest(rot);
+    if (ndm == 3) {
+        text += ", \"torStiffness\": " +
+                (b.tor_stiffness < 0.0 ? std::string("null") : shortest(b.tor_stiffness));
+    }
+    return text;
+}
+
+/* ", \"params\": {...}, \"flatValues\": [...]": the parameter schema's sections (optional
+   fields only when set, "lead" only with a lead core) and the flat array. */
+std::string parameters_json(const BearingDescription &b) {
+    const double *v = b.values;
+    std::string shape = v[6] == LRB_SHAPE_FACTOR_HOLE_FREE     ? std::string("\"hole-free\"")
+                        : v[6] == LRB_SHAPE_FACTOR_LEAD_FILLED ? std::string("\"lead-filled\"")
+                                                               : shortest(v[6]);
+    std::string text = ", \"params\": {\"units\": \"kN-mm-s\", \"geometry\": {";
+    text += "\"outer_diameter\": " + shortest(v[0]) + ", \"inner_diameter\": " +
+            shortest(v[1]) + ", \"rubber_layer_thickness\": " + shortest(v[2]) +
+            ", \"rubber_layers\": " + shortest(v[3]) + ", \"shim_thickness\": " +
+            shortest(v[4]) + "}, \"rubber\": {\"shear_modulus\": " + shortest(v[5]) +
+            ", \"shape_factor\": " + shape;
+    if (v[7] != 0.0) {
+        text += ", \"bulk_modulus\": " + shortest(v[7]);
+    }
+    text += ", \"shear_softening\": " + shortest(v[8]);
+    if (v[9] != 0.0) {
+        text += ", \"cavitation_stress\": " + shortest(v[9]);
+    }
+    text += ", \"tension_post_yield_ratio\": " + shortest(v[10]) +
+            "}, \"section\": {\"springs\": " + shortest(v[11]) + "}";
+    if (v[12] != 0.0) {
+        text += ", \"lead\": {\"stiffness\": " + shortest(v[12]) + ", \"alpha\": " +
+                shortest(v[13]) + ", \"yield_displacement\": " + shortest(v[14]) +
+                ", \"exponent\": " + shortest(v[15]) + ", \"beta\": " + shortest(v[16]) +
+                ", \"gamma\": " + shortest(v[17]) + "}";
+    }
+    text += "}, \"flatValues\": [";
+    for (int i = 0; i < LRB_PARAM_VALUES_LEN; i++) {
+        text += (i == 0 ? "" : ", ") + shortest(v[i]);
+    }
+    return text + "]";
+}
+
 } // namespace
 
 LeadRubberElement *find_element(int tag) {
@@ -353,7 +402,23 @@ int LeadRubberElement::getResponse(int id, Information &info) {
 
 /* --------------------------------------------------- the rest of the interface -- */
 
-void LeadRubberElement::Print(OPS_Stream &s, int) { stream_puts(s, printText().c_str()); }
+void LeadRubberElement::Print(OPS_Stream &s, int flag) {
+    stream_puts(s, (flag == LRBOS_HOST_PRINT_JSON ? printJson() : printText()).c_str());
+}
+
+/* Print's JSON object for printModel('-JSON'): the element, its geometry, and the
+   bearing's parameters in the parameter schema (a valid `params` mapping for
+   lead_rubber_element) and as flat values, all in the shortest round-trip form. */
+std::string LeadRubberElement::printJson() {
+    std::string text = format("\t\t\t{\"name\": %d, \"type\": \"%s\", \"nodes\": [%d, %d], "
+                              "\"mass\": %s, \"doRayleigh\": %d",
+                              this->theTag, getClassType(), connected_.data[0],
+                              connected_.data[1], shortest(mass_).c_str(), doRayleigh_ ? 1 : 0);
+    if (bearing_.known) {
+        text += geometry_json(bearing_, ndm_) + parameters_json(bearing_);
+    }
+    return text + "}";
+}
 
 /* Print's text: the element, its geometry, the bearing's parameters (by their names in
    the parameter schema, and as the flat values that make the same bearing), the derived

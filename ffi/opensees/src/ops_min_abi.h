@@ -255,5 +255,8 @@ class Element : public DomainComponent {
 #define LRBOS_HOST_SIZEOF_ELEMENT 104
 #define LRBOS_HOST_SIZEOF_ELEMENT_RESPONSE 80
 #define LRBOS_HOST_OFFSET_MOVABLE 16
+/* The `flag` printModel('-JSON') passes to Print: the element then writes one JSON object
+   (the Domain writes the separators between elements). Any other flag: plain text. */
+#define LRBOS_HOST_PRINT_JSON 25000
 
 #endif /* LRB_OPS_MIN_ABI_H */

@@ -191,6 +191,7 @@ class LeadRubberElement : public Element {
   private:
     void fail(const std::string &msg);
     std::string printText();
+    std::string printJson();
 
 
     lrb_element *lrb_; /* first member: 8-aligned, right after the host's 104 bytes */
