@@ -56,6 +56,7 @@ __all__ = [
     "element_seconds",
     "RESPONSES",
     "PRESETS",
+    "FLAT_PARAMS",
     "SUPPORTED_OPENSEESPY",
     "LeadRubberError",
     "OpenSeesImportError",
@@ -80,6 +81,19 @@ RESPONSES = (
 """Response names for ``ops.eleResponse`` and ``Element`` recorders (docs/ffi.md has the
 lengths: 2-D ``basicForce`` is (N, V, M), 3-D (N, Vy, Vz, T, My, Mz); ``z``, ``theta``,
 ``F``... are 2-vectors in 3-D)."""
+
+FLAT_PARAMS = (
+    "geometry.outer_diameter", "geometry.inner_diameter", "geometry.rubber_layer_thickness",
+    "geometry.rubber_layers", "geometry.shim_thickness", "rubber.shear_modulus",
+    "rubber.shape_factor", "rubber.bulk_modulus", "rubber.shear_softening",
+    "rubber.cavitation_stress", "rubber.tension_post_yield_ratio", "section.springs",
+    "lead.stiffness", "lead.alpha", "lead.yield_displacement", "lead.exponent", "lead.beta",
+    "lead.gamma",
+)
+"""The order of the flat parameter values (``params=[...]``): the schema field of each
+entry, as ``lrb_params_from_values`` in include/lrb.h (units kN, mm; 12 entries without a
+lead core, 18 with; shape factor -1 and -2 select the hole-free and lead-filled rules,
+bulk modulus and cavitation stress 0 their defaults)."""
 
 _lib: Library | None = None
 
@@ -126,14 +140,26 @@ def _params_source(preset, params) -> tuple[int, bytes | None, list[float] | Non
             return (2 if path.suffix.lower() == ".json" else 1), path.read_bytes(), None
         return 1, text.encode(), None  # TOML text
     if isinstance(params, Sequence) or hasattr(params, "__len__"):
-        try:
-            return 3, None, [float(x) for x in params]
-        except (TypeError, ValueError) as e:
-            raise ParameterError(f"flat parameter values must be numbers: {e}") from e
+        return 3, None, _flat_values(params)
     raise ParameterError(
         "params must be a mapping (the TOML/JSON schema), a .toml/.json path, TOML text or "
         f"the flat value array, got {type(params).__name__}"
     )
+
+
+def _flat_values(params) -> list[float]:
+    """The flat values as floats; a non-number is named by its index and field (the library
+    names the entries it rejects in the same form, values[i] (field))."""
+    out = []
+    for i, x in enumerate(params):
+        try:
+            out.append(float(x))
+        except (TypeError, ValueError) as e:
+            field = f" ({FLAT_PARAMS[i]})" if i < len(FLAT_PARAMS) else ""
+            raise ParameterError(
+                f"flat parameter values[{i}]{field} = {x!r} is not a number"
+            ) from e
+    return out
 
 
 def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None = None,
