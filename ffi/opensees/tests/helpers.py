@@ -197,6 +197,17 @@ class Lrb:
         L.lrb_element_tangent.argtypes = [vp, dp, sz]
         L.lrb_element_initial_tangent.argtypes = [vp, dp, sz]
         L.lrb_element_commit.argtypes = [vp]
+        L.lrb_params_to_values.argtypes = [vp, dp, sz]
+
+    def preset_values(self, preset: str) -> list[float]:
+        """The flat values (lrb_params_to_values, 18 entries) of a preset."""
+        p = ctypes.c_void_p()
+        assert self.lib.lrb_params_preset(preset.encode(), ctypes.byref(p)) == 0
+        v = (ctypes.c_double * 18)()
+        rc = self.lib.lrb_params_to_values(p, v, 18)
+        self.lib.lrb_params_free(p)
+        assert rc == 0
+        return list(v)
 
     def element_2d(self, params_toml: Path | None, preset: str | None, h: float):
         p = ctypes.c_void_p()

@@ -1,13 +1,19 @@
 """What OpenSees users rely on: responses and recorders, reset/remove/wipe, trial/commit/
-revert, failed trials and step cutting, and clear errors for bad input."""
+revert, failed trials and step cutting, clear errors for bad input, the bearing given as
+flat parameter values, and what Print (printModel) shows."""
 
 from __future__ import annotations
+
+import json
+import math
+import tempfile
+from pathlib import Path
 
 import openseespy.opensees as ops
 import pytest
 
 import lead_rubber_opensees as lro
-from helpers import analysis_static, bearing_2d, cyclic_path, our_record_2d, push
+from helpers import Lrb, analysis_static, bearing_2d, cyclic_path, our_record_2d, push
 
 
 def test_element_is_a_first_class_opensees_element(tmp_path):
@@ -108,13 +114,6 @@ def test_remove_and_wipe_delete_the_element():
     assert lro.live_elements() == before
 
 
-def test_print_model_shows_the_element(capfd):
-    bearing_2d("thesis-lrb", 100.0)
-    ops.printModel("-ele", 1)
-    out = capfd.readouterr()
-    assert "LeadRubberMechanistic2d" in out.out + out.err
-
-
 def two_nodes(ndm=2, ndf=3, coincident=False):
     ops.model("basic", "-ndm", ndm, "-ndf", ndf)
     ops.node(1, *([0.0] * ndm))
@@ -143,7 +142,7 @@ def test_bad_parameters_raise_clear_errors(kwargs, error, needle):
     assert ops.getEleTags() == []
 
 
-def test_a_toml_parameter_file_and_flat_values_work(tmp_path):
+def test_a_toml_parameter_file_and_toml_text_both_make_an_element():
     from helpers import FULL_SCALE
     two_nodes()
     lro.lead_rubber_element(1, 1, 2, params=FULL_SCALE)
@@ -204,3 +203,222 @@ def test_rayleigh_damping_only_with_do_rayleigh():
         v = ops.nodeVel(2, 1)
         damping = -(r_dyn - r_static)  # the element's damping force at node 1 is -c v_J
         assert damping == pytest.approx(-expect * 0.01 * kxx * v * -1.0, rel=1e-6, abs=1e-12)
+
+
+# ------------------------------------------------------- flat parameter values --
+
+# The thesis specimens as flat values (the order of lro.FLAT_PARAMS), typed from the thesis
+# tables (docs/examples/thesis-lrb.toml): shape factor -2 / -1 = the lead-filled /
+# hole-free rule, bulk modulus and cavitation stress 0 = their defaults.
+FLAT = {
+    "thesis-lrb": [152.0, 30.0, 3.0, 20, 3.0, 1.08e-3, -2, 0, 0.25, 0, 0.0, 20,
+                   0.4, 0.01, 12.5, 2.0, 0.1, 0.9],
+    "thesis-elastomeric": [152.0, 30.0, 3.0, 20, 3.0, 1.08e-3, -1, 0, 0.25, 0, 0.0, 20],
+}
+
+
+class FlatValues:
+    """bearing_2d's `element`: our element from flat parameter values."""
+
+    height = 117.0
+
+    def __init__(self, values):
+        self.values = values
+
+    def __call__(self, tag, i, j):
+        lro.lead_rubber_element(tag, i, j, params=self.values)
+
+
+def run_cycle(preset: str, element=None) -> list[list[float]]:
+    """The thesis test: P = 178 kN, then one cycle to +/-60 mm (100 % shear strain, past
+    the lead's 12.5 mm yield) at 2 mm steps. Per step: the element's global force (6), its
+    tangent (36), its state record (23) and node 2's displacements (3)."""
+    bearing_2d(preset, 178.0, element=element)
+    path = cyclic_path([60.0], 1, 2.0)
+    rows = push(path, record=lambda: (ops.eleForce(1) + ops.eleResponse(1, "tangent")
+                                      + ops.eleResponse(1, "state") + ops.nodeDisp(2)))
+    assert len(rows) == len(path) == 120
+    return rows
+
+
+def bits(rows) -> list[str]:
+    """Every number as its bit pattern (float.hex: signed zeros and the last ulp count)."""
+    return [float(x).hex() for row in rows for x in row]
+
+
+def test_the_thesis_flat_values_are_the_presets_own_values_to_the_bit():
+    lrb = Lrb()
+    for preset, values in FLAT.items():
+        padded = [float(x) for x in values] + [0.0] * (18 - len(values))
+        assert [x.hex() for x in lrb.preset_values(preset)] == [x.hex() for x in padded]
+
+
+@pytest.mark.parametrize("preset", ["thesis-lrb", "thesis-elastomeric"])
+def test_an_element_from_flat_values_is_bit_identical_to_its_preset_over_a_cycle(preset):
+    """No conversion is involved: the Python floats reach lrb_params_from_values as the
+    same doubles, which build the preset's parameter set. So forces, tangents, state
+    records and the equilibrium displacements are equal to the bit at every step (120
+    steps x 68 numbers), and Print says the same."""
+    reference = run_cycle(preset)
+    ref_print = element_block(print_text(), 1)
+    flat = run_cycle(preset, element=FlatValues(FLAT[preset]))
+    a, b = bits(reference), bits(flat)
+    differing = sum(x != y for x, y in zip(a, b))
+    print(f"{preset}: {len(a)} numbers compared, {differing} differ")
+    assert len(a) == len(b) == 120 * 68
+    assert a == b
+    assert element_block(print_text(), 1) == ref_print
+
+
+def test_flat_values_with_the_shape_factor_as_a_number_match_the_rule_to_1e_12():
+    """A conversion: the lead-filled rule S = (Do^2 - Di^2)/(4 Do tr) replaced by the
+    number Python computes for it (12.173245614035087). Bound 1e-12 relative (1 kN / 1 mm
+    floor); measured: 0 (the same double, the inputs are exact integers), printed."""
+    values = list(FLAT["thesis-lrb"])
+    do, di, tr = values[0], values[1], values[2]
+    values[6] = (do * do - di * di) / (4.0 * do * tr)
+    reference = run_cycle("thesis-lrb")
+    converted = run_cycle("thesis-lrb", element=FlatValues(values))
+    worst = 0.0
+    for ra, rb in zip(reference, converted):
+        for x, y in zip(ra, rb):
+            worst = max(worst, abs(x - y) / max(abs(x), 1.0))
+    print(f"S = {values[6]!r}: largest relative difference {worst:.3g}")
+    assert worst <= 1e-12
+
+
+@pytest.mark.parametrize("index,value,needle", [
+    (5, "soft", "values[5] (rubber.shear_modulus) = 'soft' is not a number"),
+    (0, None, "values[0] (geometry.outer_diameter) = None is not a number"),
+    (2, math.nan, "values[2] (geometry.rubber_layer_thickness)` is not finite (NaN)"),
+    (12, math.inf, "values[12] (lead.stiffness)` is not finite (inf)"),
+    (0, -152.0, "values[0] (geometry.outer_diameter) = -152: must be > 0"),
+    (3, 20.5, "values[3] (geometry.rubber_layers) = 20.5: must be an integer"),
+    (6, -3.0, "values[6] (rubber.shape_factor) = -3: must be > 0"),
+    (11, 21, "values[11] (section.springs) = 21: must be an even integer"),
+    (13, 1.5, "values[13] (lead.alpha) = 1.5: must satisfy 0 <= alpha < 1"),
+    (None, 17, "argument `values` has length 17, expected 18 (with lead core) or 12"),
+])
+def test_a_bad_flat_value_raises_a_parameter_error_naming_its_entry(index, value, needle):
+    values = list(FLAT["thesis-lrb"])
+    if index is None:
+        values = values[:value]
+    else:
+        values[index] = value
+    two_nodes()
+    with pytest.raises(lro.ParameterError) as e:
+        lro.lead_rubber_element(1, 1, 2, params=values)
+    assert needle in str(e.value)
+    assert ops.getEleTags() == []
+
+
+def test_flat_params_names_each_entry_as_the_library_does():
+    """lro.FLAT_PARAMS (the order Python users read) is the library's own: a NaN at entry
+    i is reported as values[i] (FLAT_PARAMS[i])."""
+    two_nodes()
+    assert len(lro.FLAT_PARAMS) == 18
+    for i, field in enumerate(lro.FLAT_PARAMS):
+        values = list(FLAT["thesis-lrb"])
+        values[i] = math.nan
+        with pytest.raises(lro.ParameterError, match=r"values\[\d+\] \([a-z_.]+\)") as e:
+            lro.lead_rubber_element(1, 1, 2, params=values)
+        assert f"values[{i}] ({field})` is not finite" in str(e.value)
+
+
+# ----------------------------------------------------------------------- Print --
+
+def print_text() -> str:
+    """printModel of the whole model through a file (a host DataFileStream; the host's
+    parser does not take "-file" together with "-ele")."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "print.txt"
+        ops.printModel("-file", str(path))
+        return path.read_text()
+
+
+def element_block(text: str, tag: int) -> list[str]:
+    """The lines Print wrote for element `tag` (its "Element:" line and the indented ones)."""
+    lines = text.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith(f"Element: {tag} "))
+    block = [lines[start]]
+    for line in lines[start + 1:]:
+        if not line.startswith("  "):
+            break
+        block.append(line)
+    return block
+
+
+def test_print_shows_the_tag_nodes_geometry_parameters_and_current_force():
+    """Element 7 between nodes 3 and 4 (not 1 and 2, so tags cannot be confused), a mass,
+    shear distance 0.25, after a 30 mm push: every key parameter of thesis-lrb by its
+    schema name, the derived values, the flat values (equal to the bit) and the force."""
+    ops.model("basic", "-ndm", 2, "-ndf", 3)
+    ops.node(3, 0.0, 0.0)
+    ops.node(4, 0.0, 117.0)
+    ops.fix(3, 1, 1, 1)
+    ops.fix(4, 0, 1, 1)
+    lro.lead_rubber_element(7, 3, 4, preset="thesis-lrb", mass=0.002, shear_dist=0.25)
+    ops.timeSeries("Linear", 1)
+    ops.pattern("Plain", 1, 1)
+    ops.load(4, 1.0, 0.0, 0.0)
+    analysis_static()
+    push([2.0 * i for i in range(1, 16)], node=4)
+    block = element_block(print_text(), 7)
+    text = "\n".join(block)
+    assert block[0] == ("Element: 7 type: LeadRubberMechanistic2d iNode: 3 jNode: 4 "
+                        "mass: 0.002 doRayleigh: 0")
+    for needle in (
+        "shearDist: 0.25 rotStiffness: 955169 (the parameters' k_theta)",
+        "geometry: outer_diameter 152 mm, inner_diameter 30 mm, rubber_layer_thickness 3 mm, "
+        "rubber_layers 20, shim_thickness 3 mm",
+        "rubber: shear_modulus 0.00108 kN/mm^2, shape_factor lead-filled, bulk_modulus "
+        "incompressible, shear_softening 0.25, cavitation_stress 3 G0, "
+        "tension_post_yield_ratio 0",
+        "section: springs 20",
+        "lead: stiffness 0.4 kN/mm, alpha 0.01, yield_displacement 12.5 mm, exponent 2, "
+        "beta 0.1, gamma 0.9",
+        "height 117 mm", "rubber_thickness 60 mm", "characteristic_strength 4.95 kN",
+    ):
+        assert needle in text, needle
+    flat = next(line for line in block if line.startswith("  flat values:"))
+    printed = [float(x) for x in flat.split(":")[1].split()]
+    assert [x.hex() for x in printed] == [float(x).hex() for x in FLAT["thesis-lrb"]]
+    force = next(line for line in block if line.startswith("  resisting force:"))
+    printed = [float(x) for x in force.split(":")[1].split()]
+    assert printed == pytest.approx(ops.eleForce(7), rel=1e-5, abs=1e-9)  # 6 digits
+    assert abs(printed[0]) > 5.0  # the lead has yielded: a real force, not zeros
+
+
+def test_print_of_a_bearing_without_lead_says_so_and_shows_its_springs():
+    two_nodes()
+    lro.lead_rubber_element(1, 1, 2, preset="thesis-elastomeric", rot_stiffness=1.0e5)
+    block = element_block(print_text(), 1)
+    assert "  shearDist: 0.5 rotStiffness: 100000" in block
+    assert "  lead: none" in block
+    assert any("shape_factor hole-free" in line for line in block)
+    assert any("characteristic_strength 0 kN" in line for line in block)
+
+
+def test_print_model_json_is_valid_json_whose_params_rebuild_the_bearing(tmp_path):
+    """printModel('-JSON') asks each element for one JSON object (flag 25000); ours gives
+    its tag, nodes, geometry, the parameters as a `params` mapping and the flat values,
+    next to a built-in element, and the whole file parses."""
+    two_nodes()
+    lro.lead_rubber_element(1, 1, 2, preset="thesis-lrb", mass=0.002, shear_dist=0.25)
+    ops.uniaxialMaterial("Elastic", 1, 1.0)
+    ops.element("twoNodeLink", 2, 1, 2, "-mat", 1, "-dir", 1)
+    path = tmp_path / "model.json"
+    ops.printModel("-JSON", "-file", str(path))
+    model = json.loads(path.read_text())  # valid JSON, with our element in it
+    elements = {e["name"]: e for e in model["StructuralAnalysisModel"]["geometry"]["elements"]}
+    assert elements[2]["type"] == "TwoNodeLink"
+    ours = elements[1]
+    assert (ours["type"], ours["nodes"], ours["mass"], ours["doRayleigh"], ours["shearDist"]) \
+        == ("LeadRubberMechanistic2d", [1, 2], 0.002, 0, 0.25)
+    assert ours["params"]["lead"]["yield_displacement"] == 12.5
+    assert ours["params"]["rubber"]["shape_factor"] == "lead-filled"
+    assert [x.hex() for x in map(float, ours["flatValues"])] \
+        == [float(x).hex() for x in FLAT["thesis-lrb"]]
+    lro.lead_rubber_element(3, 1, 2, params=ours["params"])  # the schema mapping builds it
+    text = print_text()
+    assert element_block(text, 3)[2:] == element_block(text, 1)[2:]
