@@ -30,6 +30,7 @@ values and derived quantities); docs/opensees.md tabulates it.
 from __future__ import annotations
 
 import argparse
+import csv
 import ctypes
 import math
 import statistics
@@ -46,17 +47,27 @@ import openseespy.opensees as ops  # noqa: E402
 import lead_rubber_opensees as lro  # noqa: E402
 
 LOADS = (89.0, 178.0, 268.0, 356.0)
-# Thesis Tables 5-1 / 5-2 (MODEL.md section 4): P -> (Fcr kN, ucr mm) or None.
-THESIS_MODEL = {
-    "thesis-elastomeric": {89.0: (25.0, 140), 178.0: (14.4, 95), 268.0: (7.7, 70),
-                           356.0: (2.4, 50)},
-    "thesis-lrb": {89.0: (31.2, 145), 178.0: (21.7, 102), 268.0: (15.6, 79),
-                   356.0: (10.8, 61)},
-}
-EXPERIMENT = {
-    "thesis-elastomeric": {178.0: (14.1, 90), 268.0: (7.0, 74), 356.0: (2.5, 50)},
-    "thesis-lrb": {178.0: (21.0, 106), 268.0: (15.3, 70), 356.0: (12.0, 35)},
-}
+# Thesis Tables 5-1 / 5-2: the one copy in the repository (also read by lrb-cli and the
+# core's thesis test).
+THESIS_TABLE = _HERE.parent.parent / "docs" / "data" / "thesis-critical-points.csv"
+
+
+def read_thesis_table(path=THESIS_TABLE):
+    """(model, experiment) from the thesis-table CSV: each {preset: {P: (Fcr kN, ucr mm)}},
+    with only the loads where the thesis reports a point."""
+    model, experiment = {}, {}
+    with open(path, newline="") as f:
+        rows = csv.DictReader(line for line in f if line.strip() and not line.startswith("#"))
+        for r in rows:
+            p = float(r["P_kN"])
+            for table, key in ((model, "model"), (experiment, "experiment")):
+                fcr, ucr = r[f"{key}_Fcr_kN"].strip(), r[f"{key}_ucr_mm"].strip()
+                if fcr or ucr:
+                    table.setdefault(r["preset"], {})[p] = (float(fcr), float(ucr))
+    return model, experiment
+
+
+THESIS_MODEL, EXPERIMENT = read_thesis_table()
 TOL_MM = 1e-8  # Newton: displacement increment norm (mm) for every element and run
 MAX_ITER = 200
 

@@ -1,5 +1,5 @@
 //! The consistent tangent against finite differences from fixed committed states, on a
-//! thousand seeded random states per specimen (MODEL.md §3).
+//! thousand seeded random states per specimen (docs/theory.md §6).
 
 use std::sync::Arc;
 
@@ -40,8 +40,8 @@ fn lrb_tangent_matches_finite_differences() {
     run("thesis-lrb", true);
 }
 
-/// A full-scale bearing (Do = 900 mm, LITERATURE.md §6 ranges): the scaled residual and
-/// step sizes must work at a very different size.
+/// A full-scale bearing (Do = 900 mm, within the ranges of docs/theory.md §1, "Sizes of
+/// real bearings"): the scaled residual and step sizes must work at a very different size.
 #[test]
 fn full_scale_lrb_tangent_matches_finite_differences() {
     let p = BearingParams::preset("thesis-lrb")

@@ -1,5 +1,5 @@
-//! Reproduction of the thesis (Lalwani 2017, Tables 5-1 and 5-2) and the two-spring
-//! small-displacement oracle (MODEL.md §4).
+//! Reproduction of the thesis (Lalwani 2017, Tables 5-1 and 5-2; docs/validation.md §1) and
+//! the two-spring small-displacement oracle (docs/theory.md §6, docs/validation.md §2).
 
 use std::sync::Arc;
 
@@ -9,19 +9,30 @@ use lead_rubber::drivers::{
 };
 use lead_rubber::element::LeadRubberElement;
 
-/// `(P kN, Fcr kN, ucr mm)` of the thesis's model columns.
-const ELASTOMERIC_MODEL: [(f64, f64, f64); 4] = [
-    (89.0, 25.0, 140.0),
-    (178.0, 14.4, 95.0),
-    (268.0, 7.7, 70.0),
-    (356.0, 2.4, 50.0),
-];
-const LRB_MODEL: [(f64, f64, f64); 4] = [
-    (89.0, 31.2, 145.0),
-    (178.0, 21.7, 102.0),
-    (268.0, 15.6, 79.0),
-    (356.0, 10.8, 61.0),
-];
+/// The thesis's critical-point tables, the one copy in the repository.
+const THESIS_TABLE: &str = include_str!("../../../docs/data/thesis-critical-points.csv");
+
+/// `(P kN, Fcr kN, ucr mm)` of the thesis model's column for `preset`, for the loads where
+/// the thesis reports a critical point (all but P = 0).
+fn thesis_model(preset: &str) -> Vec<(f64, f64, f64)> {
+    let mut rows = THESIS_TABLE
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'));
+    assert_eq!(
+        rows.next(),
+        Some("preset,P_kN,experiment_Fcr_kN,experiment_ucr_mm,model_Fcr_kN,model_ucr_mm")
+    );
+    let table: Vec<(f64, f64, f64)> = rows
+        .map(|l| l.split(',').map(str::trim).collect::<Vec<_>>())
+        .filter(|c| c[0] == preset && !c[4].is_empty())
+        .map(|c| {
+            let num = |s: &str| s.parse::<f64>().unwrap_or_else(|e| panic!("{s:?}: {e}"));
+            (num(c[1]), num(c[4]), num(c[5]))
+        })
+        .collect();
+    assert_eq!(table.len(), 4, "{preset}: {table:?}");
+    table
+}
 
 fn check_critical_points(preset: &str, table: &[(f64, f64, f64)]) {
     let p = Arc::new(BearingParams::preset(preset).unwrap());
@@ -51,12 +62,12 @@ fn check_critical_points(preset: &str, table: &[(f64, f64, f64)]) {
 
 #[test]
 fn elastomeric_critical_points_match_table_5_1() {
-    check_critical_points("thesis-elastomeric", &ELASTOMERIC_MODEL);
+    check_critical_points("thesis-elastomeric", &thesis_model("thesis-elastomeric"));
 }
 
 #[test]
 fn lrb_critical_points_match_table_5_2() {
-    check_critical_points("thesis-lrb", &LRB_MODEL);
+    check_critical_points("thesis-lrb", &thesis_model("thesis-lrb"));
 }
 
 /// Lateral stiffness at constant axial load at `u = 0`, from the condensed tangent.
@@ -71,7 +82,7 @@ fn small_u_stiffness(p: &Arc<BearingParams>, load: f64) -> (f64, f64) {
     )
 }
 
-/// Koh–Kelly two-spring lateral stiffness, MODEL.md §4, with a lead core of initial
+/// Koh–Kelly two-spring lateral stiffness (docs/theory.md §6), with a lead core of initial
 /// stiffness `k` in parallel (linearising R1–R3 with `F_L = k·u` adds `k·kθ` to the
 /// numerator; `k = 0` is the formula as printed).
 fn two_spring(ks: f64, kt: f64, h: f64, load: f64, k_lead: f64) -> f64 {

@@ -1,4 +1,4 @@
-//! `lrb thesis`: the thesis simulations (MODEL.md §4). Monotonic sweeps of both
+//! `lrb thesis`: the thesis simulations (docs/validation.md §1). Monotonic sweeps of both
 //! specimens at every thesis axial load, the LRB cyclic runs of §5.3.3, one CSV per
 //! curve, `critical_points.csv`, SVG figures, and a table of our critical points beside
 //! the thesis model and the experiments ([`crate::reference`]).

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use lrb_cli::reference::{Specimen, THESIS_CRITICAL_POINTS};
+use lrb_cli::reference::{Specimen, thesis_critical_points};
 
 /// The output columns promised by `lrb run` (the contract, written out here on purpose
 /// rather than imported).
@@ -166,7 +166,7 @@ fn thesis_reproduces_the_reference_table_and_writes_every_file() {
     assert_eq!(lines.next(), Some("model,P_kN,Fcr_kN,ucr_mm"));
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 10, "{cp}");
-    for reference in &THESIS_CRITICAL_POINTS {
+    for reference in thesis_critical_points() {
         let key = reference.specimen.key();
         let matching: Vec<_> = rows
             .iter()

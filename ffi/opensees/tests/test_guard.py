@@ -85,8 +85,10 @@ def _load_in_subprocess(shim: Path, expected_host: str | None = None) -> str:
 
 
 def test_a_shim_built_with_one_virtual_more_is_refused(tmp_path):
-    """The failure mode of stale or foreign headers (OPENSEES.md experiment D): every slot
-    after update() moves by one. The shim compiles and loads, and the guard refuses it."""
+    """The failure mode of stale or foreign headers (docs/opensees.md, "Why side-loading": a
+    shim built against OpenSees's DEVELOPER/core headers loads and reports zero forces):
+    every slot after update() moves by one. The shim compiles and loads, and the guard
+    refuses it."""
     host_dir = Path(_loader._import_openseespy()[1].__file__).parent
     pkg = _site_like(tmp_path, host_dir)
     shim = pkg / "liblrb_opensees_shifted.so"
@@ -117,8 +119,9 @@ def test_a_wrong_host_path_is_refused():
 
 
 def test_a_second_copy_of_opensees_is_refused_before_anything_runs(tmp_path):
-    """OPENSEES.md experiment C''': a shim whose run path leads to a copy of opensees.so
-    loads that second, uninitialised OpenSees; the host-path check names it."""
+    """A shim whose run path leads to a copy of opensees.so loads that second,
+    uninitialised OpenSees, in which adding an element segfaults (docs/opensees.md, "Why
+    side-loading"); the host-path check names it before anything runs."""
     host = Path(lro.library().host_file)
     copy_dir = tmp_path / "copy"
     copy_dir.mkdir()
