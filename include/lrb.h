@@ -74,13 +74,22 @@
 // (lead-filled hole).
 #define LRB_SHAPE_FACTOR_LEAD_FILLED (0.0 - 2.0)
 
-// Number of doubles in one state record (fixed for this ABI version). Entries, in order
-// (see `lrb_state_variable` for names and units): the deformation `u`, `w` (mm) the
-// record was solved for; the converged local unknowns `F` (kN), `s` (mm), `theta`
-// (rad), `v` (mm), `P` (kN), `F_L` (kN), `z` (mm); then their sensitivities to the
-// deformation, row by row (`dF/du`, `dF/dw`, `ds/du`, ..., `dz/dw`), i.e. the consistent
-// tangent at this state, used as the predictor of the next trial.
+// Number of doubles in one 2-D state record (the kernels `lrb_integrate`,
+// `lrb_integrate_2d` and the basic and 2-D handles' bearing part; fixed for this ABI
+// version). Entries, in order (see `lrb_state_variable` for names and units): the
+// deformation `u`, `w` (mm) the record was solved for; the converged local unknowns
+// `F` (kN), `s` (mm), `theta` (rad), `v` (mm), `P` (kN), `F_L` (kN), `z` (mm); then
+// their sensitivities to the deformation, row by row (`dF/du`, `dF/dw`, `ds/du`, ...,
+// `dz/dw`), i.e. the consistent tangent at this state, used as the predictor of the
+// next trial.
 #define LRB_STATE_LEN 23
+
+// Number of doubles in one 3-D state record (`lrb_integrate_3d`; the 3-D handle's
+// bearing part): the deformation `(u_y, u_z, w)`, the 12 converged unknowns
+// `(F_y, F_z, s_y, s_z, phi_y, phi_z, v, P, F_L_y, F_L_z, z_y, z_z)` and their
+// sensitivities to the deformation (12x3, row by row). Names and units:
+// `lrb_state3d_variable`.
+#define LRB_STATE3D_LEN 51
 
 // Number of basic trial inputs: `(u, w)` = lateral deformation and vertical
 // shortening, compression positive (mm).
@@ -93,13 +102,6 @@
 // Length of the basic tangent: 3x2 column-major, `t[i + 3*j] = d force_i / d input_j`.
 #define LRB_BASIC_TANGENT_LEN 6
 
-// Nodal DOFs of the two-node 2-D element: `(ux_I, uy_I, rz_I, ux_J, uy_J, rz_J)`
-// (mm, rad), global coordinates.
-#define LRB_FRAME2D_DOF 6
-
-// Length of the 2-D stiffness: 6x6 column-major, `k[i + 6*j] = d force_i / d u_j`.
-#define LRB_FRAME2D_TANGENT_LEN 36
-
 // Step report flag: `dF/du` at constant axial load is negative (past the critical
 // point). Only evaluated when the consistent tangent was requested.
 #define LRB_FLAG_PAST_CRITICAL 1
@@ -110,6 +112,17 @@
 // Step report flag: some vertical springs are cavitated (past the tensile yield).
 #define LRB_FLAG_CAVITATED 4
 
+// Nodal DOFs of the two-node 2-D element: `(ux_I, uy_I, rz_I, ux_J, uy_J, rz_J)`
+// (mm, rad), global coordinates.
+#define LRB_FRAME2D_DOF 6
+
+// Length of the 2-D stiffness: 6x6 column-major, `k[i + 6*j] = d force_i / d u_j`.
+#define LRB_FRAME2D_TANGENT_LEN 36
+
+// Number of doubles in the record of a 2-D handle (`lrb_element_state_len`): the 2-D
+// bearing record (`LRB_STATE_LEN`), then the committed global nodal displacements (6).
+#define LRB_ELEMENT2D_STATE_LEN 29
+
 // Nodal DOFs of the two-node 3-D element: `(ux, uy, uz, rx, ry, rz)` of node I, then of
 // node J (mm, rad), global coordinates.
 #define LRB_FRAME3D_DOF 12
@@ -117,11 +130,10 @@
 // Length of the 3-D stiffness: 12x12 column-major, `k[i + 12*j] = d force_i / d u_j`.
 #define LRB_FRAME3D_TANGENT_LEN 144
 
-// Number of doubles in the state record of a 3-D element (`lrb_element_state_len`):
-// the deformation `(u_y, u_z, w)`, the 12 converged unknowns
-// `(F_y, F_z, s_y, s_z, phi_y, phi_z, v, P, F_L_y, F_L_z, z_y, z_z)` and their
-// sensitivities to the deformation (12x3, row by row).
-#define LRB_STATE3D_LEN 51
+// Number of doubles in the record of a 3-D handle (`lrb_element_state_len`): the 3-D
+// bearing record (`LRB_STATE3D_LEN`), then the committed global nodal displacements
+// (12).
+#define LRB_ELEMENT3D_STATE_LEN 63
 
 // Response ids (`lrb_response_id`); lengths depend on the element kind.
 // Resisting force: basic `(F, P, M)` (3), 2-D global (6), 3-D global (12).
@@ -178,8 +190,9 @@
 
 // A bearing element with its own committed and trial state (opaque). Made by
 // `lrb_element_new` (basic level), `lrb_element_new_2d` (two-node 2-D) or
-// `lrb_element_new_3d` (two-node 3-D), freed by `lrb_element_free`. Not thread-safe: one thread at a time per element (different
-// elements may be used from different threads).
+// `lrb_element_new_3d` (two-node 3-D), freed by `lrb_element_free`. Not thread-safe:
+// one thread at a time per element (different elements may be used from different
+// threads).
 typedef struct lrb_element lrb_element;
 
 // Immutable, validated bearing parameters (opaque). Shareable: any number of elements
@@ -480,11 +493,11 @@ lrb_status lrb_params_info(const struct lrb_params *p, struct lrb_bearing_info *
 // not freed yet.
 void lrb_params_free(struct lrb_params *p);
 
-// Number of doubles in one state record, `LRB_STATE_LEN`. The layout does not depend on
-// the parameters.
+// Number of doubles in one 2-D state record, `LRB_STATE_LEN`. The layout does not
+// depend on the parameters.
 size_t lrb_state_len(void);
 
-// Describes state entry `index` (0 to `LRB_STATE_LEN - 1`): its name (as used by
+// Describes 2-D state entry `index` (0 to `LRB_STATE_LEN - 1`): its name (as used by
 // `lrb_state_offset`, e.g. `"z"`, `"dP/dw"`), unit (`"mm"`, `"kN/mm"`, `"1"` for
 // dimensionless) and a one-line description, all static NUL-terminated strings (never
 // free them), and its offset in the record (= `index`; every entry is one double).
@@ -498,21 +511,49 @@ lrb_status lrb_state_variable(size_t index,
                               const char **description,
                               size_t *offset);
 
-// Offset of the state entry called `name` (NUL-terminated, e.g. `"z"`, `"theta"`, `"P"`).
-// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_UNKNOWN_NAME`.
+// Offset of the 2-D state entry called `name` (NUL-terminated, e.g. `"z"`, `"theta"`,
+// `"P"`). Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_UNKNOWN_NAME`.
 //
 // # Safety
 // `name` must be a NUL-terminated string; `offset` must be valid for one write.
 lrb_status lrb_state_offset(const char *name, size_t *offset);
 
-// Writes the virgin state of a bearing with parameters `p` into `state`, which must have
-// exactly `LRB_STATE_LEN` entries: undeformed and unloaded (deformation and unknowns 0),
-// with the sensitivities of the initial tangent. This is the `revert_to_start` state
-// and the `state0` of a host's first step.
+// Writes the virgin 2-D state of a bearing with parameters `p` into `state`, which must
+// have exactly `LRB_STATE_LEN` entries: undeformed and unloaded (deformation and
+// unknowns 0), with the sensitivities of the initial tangent. This is the
+// `revert_to_start` state and the `state0` of a host's first step.
 //
 // # Safety
 // `p` must be a live parameter handle; `state` valid for writing `len` doubles.
 lrb_status lrb_state_init(const struct lrb_params *p, double *state, size_t len);
+
+// Number of doubles in one 3-D state record, `LRB_STATE3D_LEN`.
+size_t lrb_state3d_len(void);
+
+// Describes 3-D state entry `index` (0 to `LRB_STATE3D_LEN - 1`), as
+// `lrb_state_variable` does for the 2-D record (names such as `"u_y"`, `"phi_z"`,
+// `"dP/du_y"`).
+//
+// # Safety
+// `name`, `unit`, `description` and `offset` must each be valid for one write.
+lrb_status lrb_state3d_variable(size_t index,
+                                const char **name,
+                                const char **unit,
+                                const char **description,
+                                size_t *offset);
+
+// Offset of the 3-D state entry called `name` (e.g. `"z_y"`, `"P"`).
+//
+// # Safety
+// `name` must be a NUL-terminated string; `offset` must be valid for one write.
+lrb_status lrb_state3d_offset(const char *name, size_t *offset);
+
+// Writes the virgin 3-D state of a bearing with parameters `p` into `state`
+// (`LRB_STATE3D_LEN` entries), as `lrb_state_init` does for the 2-D record.
+//
+// # Safety
+// `p` must be a live parameter handle; `state` valid for writing `len` doubles.
+lrb_status lrb_state3d_init(const struct lrb_params *p, double *state, size_t len);
 
 // Basic-level state determination: solves the trial deformation `deformation[2]` =
 // `(u, w)` (mm) from the committed record `state0` and writes the trial record to
@@ -627,6 +668,58 @@ lrb_status lrb_initial_tangent_2d(const struct lrb_params *params,
                                   const struct lrb_geometry2d *geometry,
                                   double *stiffness);
 
+// Two-node 3-D state determination (12 DOF, global coordinates): solves the trial nodal
+// displacements `displacement[12]` = `(ux, uy, uz, rx, ry, rz)` of node I then node J
+// (mm, rad) of the element described by `geometry` from the committed 3-D bearing
+// record `state0` (`state_len` = `LRB_STATE3D_LEN`), and writes the trial record to
+// `state1`, the global resisting force `force[12]` (kN, kN mm) and, unless the kind is
+// NONE, the global stiffness `stiffness[144]`, 12x12 column-major:
+// `stiffness[i + 12*j] = d force_i / d displacement_j`. `LRB_TANGENT_ELASTIC` gives the
+// initial stiffness (virgin bearing, zero displacement). `dt`, the report, the
+// overlap rule, the thread safety and the errors are those of `lrb_integrate_2d`.
+//
+// # Safety
+// `params` a live handle; `geometry` readable; `state0` readable and `state1` writable
+// for `state_len` doubles; `displacement` readable for 12 doubles; `force` writable for
+// 12; `stiffness` writable for 144 (may be NULL when the kind is NONE); `report`
+// readable and writable.
+lrb_status lrb_integrate_3d(const struct lrb_params *params,
+                            const struct lrb_geometry3d *geometry,
+                            const double *state0,
+                            double *state1,
+                            size_t state_len,
+                            const double *displacement,
+                            double dt,
+                            lrb_tangent_kind tangent_kind,
+                            double *force,
+                            double *stiffness,
+                            struct lrb_step_report *report);
+
+// `lrb_integrate_3d` with a single state array (committed on entry, trial on success,
+// unchanged on failure).
+//
+// # Safety
+// As `lrb_integrate_3d`, with `state` readable and writable for `state_len` doubles.
+lrb_status lrb_integrate_3d_in_place(const struct lrb_params *params,
+                                     const struct lrb_geometry3d *geometry,
+                                     double *state,
+                                     size_t state_len,
+                                     const double *displacement,
+                                     double dt,
+                                     lrb_tangent_kind tangent_kind,
+                                     double *force,
+                                     double *stiffness,
+                                     struct lrb_step_report *report);
+
+// The initial (elastic) global stiffness `stiffness[144]` of a two-node 3-D element
+// (virgin bearing, zero displacements), column-major.
+//
+// # Safety
+// `params` a live handle; `geometry` readable; `stiffness` writable for 144 doubles.
+lrb_status lrb_initial_tangent_3d(const struct lrb_params *params,
+                                  const struct lrb_geometry3d *geometry,
+                                  double *stiffness);
+
 // A new basic-level element (inputs `(u, w)`, forces `(F, P, M)`) in the virgin state.
 // It keeps its own reference to `params`. Free it with `lrb_element_free`.
 //
@@ -677,23 +770,40 @@ size_t lrb_element_input_len(const struct lrb_element *e);
 // `e` must be NULL or a live element.
 size_t lrb_element_force_len(const struct lrb_element *e);
 
-// Number of doubles in the element's state record (`lrb_element_committed_state`,
-// `lrb_element_set_committed_state`, responses `state` and `committedState`):
-// `LRB_STATE_LEN` (23) for the basic and 2-D elements, `LRB_STATE3D_LEN` (51) for the
-// 3-D element; 0 if `e` is NULL.
+// Number of doubles in the element's own record (`lrb_element_committed_state`,
+// `lrb_element_set_committed_state`, responses `state` and `committedState`): the
+// bearing record (`LRB_STATE_LEN` = 23 for the basic and 2-D elements,
+// `LRB_STATE3D_LEN` = 51 for the 3-D element), followed for the two-node elements by
+// the committed global nodal displacements (6 or 12), which fix the end rotations and
+// the chord of the force vector after a restart: 23, 29 or 63. Entries are named by
+// `lrb_element_state_variable`. 0 if `e` is NULL.
 //
 // # Safety
 // `e` must be NULL or a live element.
 size_t lrb_element_state_len(const struct lrb_element *e);
+
+// Describes entry `index` (0 to `lrb_element_state_len - 1`) of the element's record,
+// as `lrb_state_variable` does for the bearing records: name (e.g. `"z"`, `"uy_J"`),
+// unit, description (static strings) and offset (= `index`).
+//
+// # Safety
+// `e` a live element; `name`, `unit`, `description` and `offset` valid for one write.
+lrb_status lrb_element_state_variable(struct lrb_element *e,
+                                      size_t index,
+                                      const char **name,
+                                      const char **unit,
+                                      const char **description,
+                                      size_t *offset);
 
 // Solves a trial from the committed state: `input` has `len` = `lrb_element_input_len`
 // entries (basic: `(u, w)` in mm; 2-D and 3-D: global nodal displacements in mm and
 // rad). The
 // consistent tangent is always formed. `dt` (s) is unused by the model but must be
 // finite and >= 0. `report` may be NULL; if given it is in/out as for `lrb_integrate`.
-// On failure the previous trial and the committed state are kept, the code is stored
-// as the sticky status (`lrb_element_status`) and `lrb_element_commit` is refused
-// until the next successful trial or a revert.
+// On failure of the state determination (or a wrong `len`) the previous trial and the
+// committed state are kept, the code is stored as the sticky status
+// (`lrb_element_status`) and `lrb_element_commit` is refused until the next successful
+// trial or a revert.
 //
 // # Safety
 // `e` a live element used by this thread only; `input` readable for `len` doubles;
@@ -765,15 +875,14 @@ lrb_status lrb_element_status(const struct lrb_element *e);
 // `e` a live element; `state` writable for `len` doubles.
 lrb_status lrb_element_committed_state(struct lrb_element *e, double *state, size_t len);
 
-// Imports a committed state record (restart): validates it (finite, tilt in range),
-// re-solves forces and tangent at the committed deformation and makes it both the
+// Imports a committed record (restart) as `lrb_element_committed_state` wrote it
+// (`len` = `lrb_element_state_len`): validates it (finite, tilt in range, and for a
+// two-node element that the bearing record's deformation is that of the stored nodal
+// displacements, `LRB_ERR_INVALID_STATE` otherwise), re-solves forces and tangent at
+// the committed deformation with the element's own kinematics, and makes it both the
 // committed state and the current trial. Later trials are bit-identical to those of an
-// uninterrupted run. `len` is `lrb_element_state_len` (`LRB_STATE3D_LEN` for a 3-D
-// element). For the 2-D and 3-D elements the nodal displacements are not part of the
-// record: until the next `set_trial` the force and tangent are those of node I fixed
-// and node J displaced by `(-w, u)` (2-D) or `(-w, u_y, u_z)` (3-D) in local axes,
-// without rotations. Clears the sticky status and the poisoning. On error the element
-// is unchanged.
+// uninterrupted run. Clears the sticky status and the poisoning. On error the element is
+// unchanged.
 //
 // # Safety
 // `e` a live element used by this thread only; `state` readable for `len` doubles.

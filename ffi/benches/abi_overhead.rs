@@ -8,7 +8,7 @@
 //! * `kernel`: `lead_rubber::integrate` on `State` values (Rust) against `lrb_integrate`
 //!   on flat host buffers (validation, copies, panic boundary, report), called through
 //!   the C ABI exactly as a C host calls it;
-//! * `handle`: the whole protocol through `LeadRubberElement` (set trial, read force and
+//! * `handle`: the whole protocol through `BasicElement2d` (set trial, read force and
 //!   tangent, commit) against `lrb_element_*`.
 //!
 //! The Rust and C-ABI passes are *interleaved* (A, B, A, B, ...) and the overhead is the
@@ -23,24 +23,27 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use lead_rubber::drivers::{AxialControl, cyclic_path, trial_at_axial_load};
-use lead_rubber::{BearingParams, Input, LeadRubberElement, State, TangentKind, integrate};
+use lead_rubber::{
+    BasicElement2d, Bearing2d, BearingParams, Input2d, State2d, TangentKind, initial_step,
+    integrate,
+};
 use lrb::*;
 
 fn protocol(params: &Arc<BearingParams>) -> Vec<(f64, f64)> {
-    let mut el = LeadRubberElement::new(params.clone());
+    let mut el = BasicElement2d::new(params.clone()).unwrap();
     trial_at_axial_load(&mut el, 0.0, 178.0, &AxialControl::default()).unwrap();
-    let w0 = el.trial().state.w;
+    let w0 = el.trial().state.w();
     let mut u = vec![0.0];
     u.extend(cyclic_path(&[25.0, 50.0, 100.0, 150.0], 1, 1.0));
     u.into_iter().map(|u| (u, w0)).collect()
 }
 
 /// The `(state0, input)` pairs of the protocol.
-fn workload(params: &Arc<BearingParams>, path: &[(f64, f64)]) -> Vec<(State, Input)> {
-    let mut s = State::virgin(params);
+fn workload(params: &Arc<BearingParams>, path: &[(f64, f64)]) -> Vec<(State2d, Input2d)> {
+    let mut s = initial_step::<Bearing2d>(params).unwrap().state;
     path.iter()
         .map(|&(u, w)| {
-            let input = Input { u, w };
+            let input = Input2d { u, w };
             let pair = (s, input);
             s = integrate(params, &s, &input, TangentKind::Consistent)
                 .unwrap()
@@ -152,12 +155,12 @@ fn main() {
     let kernel = ab(rounds, n, &mut rust_kernel, &mut c_kernel);
 
     let mut rust_handle = || {
-        let mut el = LeadRubberElement::new(params.clone());
+        let mut el = BasicElement2d::new(params.clone()).unwrap();
         for &(u, w) in &path {
-            el.set_trial(u, w).unwrap();
+            el.set_trial_basic(&Input2d { u, w }).unwrap();
             black_box(el.forces());
-            black_box(el.tangent());
-            el.commit();
+            black_box(el.basic_tangent());
+            el.commit().unwrap();
         }
     };
     let (mut f2, mut t2) = ([0.0; 3], [0.0; 6]);

@@ -1,151 +1,42 @@
 //! The handle API (OpenSees style): the element keeps its committed and trial state.
-//! One opaque `lrb_element` type covers the basic-level element (inputs `(u, w)`), the
-//! two-node 2-D element (6 global DOF) and the two-node 3-D element (12 global DOF);
-//! array lengths are passed explicitly and checked against the kind.
+//! One opaque `lrb_element` holds one core element behind the core's object-safe
+//! `BearingElement` (basic level with inputs `(u, w)`, two-node 2-D with 6 global DOF,
+//! two-node 3-D with 12), so every call is the same code for every kind: the state
+//! machine, the sticky status, the restart and the responses are the core's. Array
+//! lengths are passed explicitly and checked against the element.
 
 use std::ffi::c_char;
+use std::sync::Arc;
 
-use lead_rubber::{Element2d, Element3d, LeadRubberElement, State3d, Step};
+use lead_rubber::{
+    BasicElement2d, BearingElement, BearingParams, Element, ElementError, Kinematics, Response,
+};
 
-use crate::frame2d::{Frame2d, lrb_geometry2d};
-use crate::frame3d::{
-    Frame3d, LRB_FRAME3D_DOF, LRB_FRAME3D_TANGENT_LEN, LRB_STATE3D_LEN, lrb_geometry3d, mat12,
-    vec12,
-};
-use crate::kernel::{
-    LRB_BASIC_FORCE_LEN, LRB_BASIC_INPUT_LEN, LRB_BASIC_TANGENT_LEN, LRB_FRAME2D_DOF,
-    LRB_FRAME2D_TANGENT_LEN, basic_forces, basic_tangent, check_dt, lrb_step_report, mat6,
-    report_arg, report_err, report_ok, vec6,
-};
-use crate::layout::{LRB_STATE_LEN, read_state, read_state3d};
+use crate::frame2d::{self, lrb_geometry2d};
+use crate::frame3d::{self, lrb_geometry3d};
+use crate::kernel::{check_dt, lrb_step_report, report_arg, report_err, report_ok};
+use crate::layout::describe_entry;
 use crate::params::lrb_params;
 use crate::ptr::{self, Out};
 use crate::status::{
-    Error, LRB_ERR_BAD_LENGTH, LRB_ERR_INVALID_ARGUMENT, LRB_ERR_INVALID_STATE, LRB_ERR_POISONED,
-    LRB_ERR_TRIAL_FAILED, LRB_ERR_UNKNOWN_ENUM, LRB_OK, guard, guard_value, guard_with, lrb_status,
+    Error, LRB_ERR_BAD_LENGTH, LRB_ERR_POISONED, LRB_ERR_UNKNOWN_ENUM, LRB_OK, element_code,
+    element_error, guard, guard_value, guard_with, lrb_status,
 };
 
 /// A bearing element with its own committed and trial state (opaque). Made by
 /// `lrb_element_new` (basic level), `lrb_element_new_2d` (two-node 2-D) or
-/// `lrb_element_new_3d` (two-node 3-D), freed by `lrb_element_free`. Not thread-safe: one thread at a time per element (different
-/// elements may be used from different threads).
+/// `lrb_element_new_3d` (two-node 3-D), freed by `lrb_element_free`. Not thread-safe:
+/// one thread at a time per element (different elements may be used from different
+/// threads).
 pub struct lrb_element {
-    kind: Kind,
-    /// Sticky status: the outcome of the last `set_trial` (cleared by commit, reverts
-    /// and import).
-    status: lrb_status,
+    inner: Box<dyn BearingElement>,
     /// Set when a panic was caught inside a call on this element.
     poisoned: bool,
-}
-
-// The basic element is stored inline (it is the hot path; `lrb_element` itself is
-// already on the heap), the larger 2-D and 3-D elements boxed.
-#[allow(clippy::large_enum_variant)]
-enum Kind {
-    Basic(LeadRubberElement),
-    Frame(Box<FrameElement>),
-    Spatial(Box<SpatialElement>),
-}
-
-/// The 3-D element: the core's `Element3d` as it is, with its validated geometry (for
-/// restarts).
-struct SpatialElement {
-    frame: Frame3d,
-    el: Element3d,
-}
-
-/// The 2-D element: the core's `Element2d` as it is, with its validated geometry (for
-/// restarts).
-struct FrameElement {
-    frame: Frame2d,
-    el: Element2d,
-}
-
-/// A small output vector (at most a 12x12 matrix) without heap allocation.
-struct Values {
-    a: [f64; 144],
-    n: usize,
-}
-
-impl Values {
-    fn of(v: &[f64]) -> Values {
-        let mut a = [0.0; 144];
-        a[..v.len()].copy_from_slice(v);
-        Values { a, n: v.len() }
-    }
-
-    fn as_slice(&self) -> &[f64] {
-        &self.a[..self.n]
-    }
-}
-
-fn consistent(step: &Step) -> Result<&lead_rubber::Tangent, Error> {
-    step.tangent.as_ref().ok_or_else(|| {
-        Error::new(
-            LRB_ERR_INVALID_STATE,
-            "internal: a handle trial has no consistent tangent",
-        )
-    })
+    /// Scratch for responses (reused: no allocation after the first call).
+    scratch: Vec<f64>,
 }
 
 impl lrb_element {
-    /// The planar bearing of a basic or 2-D element (`None` for a 3-D element).
-    fn planar(&self) -> Option<&LeadRubberElement> {
-        match &self.kind {
-            Kind::Basic(b) => Some(b),
-            Kind::Frame(f) => Some(f.el.basic()),
-            Kind::Spatial(_) => None,
-        }
-    }
-
-    fn input_len(&self) -> usize {
-        match self.kind {
-            Kind::Basic(_) => LRB_BASIC_INPUT_LEN,
-            Kind::Frame(_) => LRB_FRAME2D_DOF,
-            Kind::Spatial(_) => LRB_FRAME3D_DOF,
-        }
-    }
-
-    fn force_len(&self) -> usize {
-        match self.kind {
-            Kind::Basic(_) => LRB_BASIC_FORCE_LEN,
-            Kind::Frame(_) => LRB_FRAME2D_DOF,
-            Kind::Spatial(_) => LRB_FRAME3D_DOF,
-        }
-    }
-
-    fn tangent_len(&self) -> usize {
-        match self.kind {
-            Kind::Basic(_) => LRB_BASIC_TANGENT_LEN,
-            Kind::Frame(_) => LRB_FRAME2D_TANGENT_LEN,
-            Kind::Spatial(_) => LRB_FRAME3D_TANGENT_LEN,
-        }
-    }
-
-    fn state_len(&self) -> usize {
-        match self.kind {
-            Kind::Basic(_) | Kind::Frame(_) => LRB_STATE_LEN,
-            Kind::Spatial(_) => LRB_STATE3D_LEN,
-        }
-    }
-
-    fn kind_name(&self) -> &'static str {
-        match self.kind {
-            Kind::Basic(_) => "basic",
-            Kind::Frame(_) => "2-D",
-            Kind::Spatial(_) => "3-D",
-        }
-    }
-
-    /// The committed state record (23 or 51 doubles).
-    fn committed_record(&self) -> Values {
-        match &self.kind {
-            Kind::Basic(b) => Values::of(&b.committed().to_flat()),
-            Kind::Frame(f) => Values::of(&f.el.committed_state().to_flat()),
-            Kind::Spatial(s) => Values::of(&s.el.committed_state().to_flat()),
-        }
-    }
-
     fn usable(&self) -> Result<(), Error> {
         if self.poisoned {
             Err(Error::new(
@@ -158,44 +49,22 @@ impl lrb_element {
         }
     }
 
-    fn force(&self) -> Values {
-        match &self.kind {
-            Kind::Basic(b) => Values::of(&basic_forces(b.trial())),
-            Kind::Frame(f) => Values::of(&vec6(&f.el.resisting_force())),
-            Kind::Spatial(s) => Values::of(&vec12(&s.el.resisting_force())),
+    fn check_len(&self, arg: &str, len: usize, want: usize) -> Result<(), Error> {
+        if len != want {
+            return Err(Error::new(
+                LRB_ERR_BAD_LENGTH,
+                format!(
+                    "argument `{arg}` has length {len}, a {} element needs {want}",
+                    self.inner.kind()
+                ),
+            ));
         }
+        Ok(())
     }
 
-    fn tangent(&self) -> Result<Values, Error> {
-        Ok(match &self.kind {
-            Kind::Basic(b) => Values::of(&basic_tangent(consistent(b.trial())?)),
-            Kind::Frame(f) => Values::of(&mat6(&f.el.tangent())),
-            Kind::Spatial(s) => Values::of(&mat12(&s.el.tangent())),
-        })
+    fn record_len(&self) -> usize {
+        self.inner.record_names().len()
     }
-
-    fn initial_tangent(&self) -> Values {
-        match &self.kind {
-            Kind::Basic(b) => Values::of(&basic_tangent(b.initial_tangent())),
-            Kind::Frame(f) => Values::of(&mat6(&f.el.initial_tangent())),
-            Kind::Spatial(s) => Values::of(&mat12(&s.el.initial_tangent())),
-        }
-    }
-
-    fn clear(&mut self) {
-        self.status = LRB_OK;
-        self.poisoned = false;
-    }
-}
-
-fn out_len(arg: &str, len: usize, want: usize, kind: &str) -> Result<(), Error> {
-    if len != want {
-        return Err(Error::new(
-            LRB_ERR_BAD_LENGTH,
-            format!("argument `{arg}` has length {len}, a {kind} element needs {want}"),
-        ));
-    }
-    Ok(())
 }
 
 /// Body of a call on an element: borrows the handle, checks poisoning (unless
@@ -213,7 +82,6 @@ fn with_element(
             // body ended when it unwound, so this is the only access.
             if let Some(el) = unsafe { e.as_mut() } {
                 el.poisoned = true;
-                el.status = LRB_ERR_POISONED;
             }
         },
         || {
@@ -228,12 +96,26 @@ fn with_element(
     )
 }
 
-fn hand_out(out: Out<*mut lrb_element>, kind: Kind) {
+/// Hands a new element to the caller.
+fn hand_out(out: Out<*mut lrb_element>, inner: Box<dyn BearingElement>) {
     out.write(Box::into_raw(Box::new(lrb_element {
-        kind,
-        status: LRB_OK,
+        inner,
         poisoned: false,
+        scratch: Vec::new(),
     })));
+}
+
+/// A virgin element over kinematics `kin`.
+fn element<K: Kinematics>(
+    params: &Arc<BearingParams>,
+    kin: K,
+) -> Result<Box<dyn BearingElement>, Error>
+where
+    Element<K>: BearingElement,
+{
+    let el =
+        Element::with_kinematics(params.clone(), kin).map_err(|e| element_error("params", &e))?;
+    Ok(Box::new(el))
 }
 
 /// A new basic-level element (inputs `(u, w)`, forces `(F, P, M)`) in the virgin state.
@@ -251,7 +133,8 @@ pub unsafe extern "C" fn lrb_element_new(
         let out = unsafe { Out::new(out, "out") }?;
         // SAFETY: caller contract of this function.
         let p = unsafe { ptr::handle(params, "params") }?;
-        hand_out(out, Kind::Basic(LeadRubberElement::new(p.params.clone())));
+        let el = BasicElement2d::new(p.params.clone()).map_err(|e| element_error("params", &e))?;
+        hand_out(out, Box::new(el));
         Ok(())
     })
 }
@@ -275,9 +158,8 @@ pub unsafe extern "C" fn lrb_element_new_2d(
         let p = unsafe { ptr::handle(params, "params") }?;
         // SAFETY: caller contract of this function.
         let geo = unsafe { ptr::read(geometry, "geometry") }?;
-        let frame = Frame2d::new(&p.params, &geo, "geometry")?;
-        let el = frame.element(p.params.clone())?;
-        hand_out(out, Kind::Frame(Box::new(FrameElement { frame, el })));
+        let kin = frame2d::kinematics(&p.params, &geo, "geometry")?;
+        hand_out(out, element(&p.params, kin)?);
         Ok(())
     })
 }
@@ -303,9 +185,8 @@ pub unsafe extern "C" fn lrb_element_new_3d(
         let p = unsafe { ptr::handle(params, "params") }?;
         // SAFETY: caller contract of this function.
         let geo = unsafe { ptr::read(geometry, "geometry") }?;
-        let frame = Frame3d::new(&p.params, &geo, "geometry")?;
-        let el = frame.element(p.params.clone())?;
-        hand_out(out, Kind::Spatial(Box::new(SpatialElement { frame, el })));
+        let kin = frame3d::kinematics(&p.params, &geo, "geometry")?;
+        hand_out(out, element(&p.params, kin)?);
         Ok(())
     })
 }
@@ -325,6 +206,21 @@ pub unsafe extern "C" fn lrb_element_free(e: *mut lrb_element) {
     })
 }
 
+/// A length of a live element, 0 for NULL.
+///
+/// # Safety
+/// `e` must be NULL or a live element.
+unsafe fn len_of(
+    func: &'static str,
+    e: *const lrb_element,
+    f: impl FnOnce(&lrb_element) -> usize,
+) -> usize {
+    guard_value(func, 0, || {
+        // SAFETY: caller contract.
+        unsafe { e.as_ref() }.map_or(0, f)
+    })
+}
+
 /// Number of trial inputs of the element: 2 (basic: `u`, `w`), 6 (2-D) or 12 (3-D:
 /// nodal displacements); 0 if `e` is NULL. The force has `lrb_element_force_len` entries
 /// and the tangent `input_len * force_len`.
@@ -333,10 +229,8 @@ pub unsafe extern "C" fn lrb_element_free(e: *mut lrb_element) {
 /// `e` must be NULL or a live element.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn lrb_element_input_len(e: *const lrb_element) -> usize {
-    guard_value("lrb_element_input_len", 0, || {
-        // SAFETY: caller contract of this function.
-        unsafe { e.as_ref() }.map_or(0, |el| el.input_len())
-    })
+    // SAFETY: caller contract of this function.
+    unsafe { len_of("lrb_element_input_len", e, |el| el.inner.input_len()) }
 }
 
 /// Number of force entries of the element: 3 (basic: `F`, `P`, `M`), 6 (2-D) or 12
@@ -346,24 +240,45 @@ pub unsafe extern "C" fn lrb_element_input_len(e: *const lrb_element) -> usize {
 /// `e` must be NULL or a live element.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn lrb_element_force_len(e: *const lrb_element) -> usize {
-    guard_value("lrb_element_force_len", 0, || {
-        // SAFETY: caller contract of this function.
-        unsafe { e.as_ref() }.map_or(0, |el| el.force_len())
-    })
+    // SAFETY: caller contract of this function.
+    unsafe { len_of("lrb_element_force_len", e, |el| el.inner.force_len()) }
 }
 
-/// Number of doubles in the element's state record (`lrb_element_committed_state`,
-/// `lrb_element_set_committed_state`, responses `state` and `committedState`):
-/// `LRB_STATE_LEN` (23) for the basic and 2-D elements, `LRB_STATE3D_LEN` (51) for the
-/// 3-D element; 0 if `e` is NULL.
+/// Number of doubles in the element's own record (`lrb_element_committed_state`,
+/// `lrb_element_set_committed_state`, responses `state` and `committedState`): the
+/// bearing record (`LRB_STATE_LEN` = 23 for the basic and 2-D elements,
+/// `LRB_STATE3D_LEN` = 51 for the 3-D element), followed for the two-node elements by
+/// the committed global nodal displacements (6 or 12), which fix the end rotations and
+/// the chord of the force vector after a restart: 23, 29 or 63. Entries are named by
+/// `lrb_element_state_variable`. 0 if `e` is NULL.
 ///
 /// # Safety
 /// `e` must be NULL or a live element.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn lrb_element_state_len(e: *const lrb_element) -> usize {
-    guard_value("lrb_element_state_len", 0, || {
+    // SAFETY: caller contract of this function.
+    unsafe { len_of("lrb_element_state_len", e, |el| el.record_len()) }
+}
+
+/// Describes entry `index` (0 to `lrb_element_state_len - 1`) of the element's record,
+/// as `lrb_state_variable` does for the bearing records: name (e.g. `"z"`, `"uy_J"`),
+/// unit, description (static strings) and offset (= `index`).
+///
+/// # Safety
+/// `e` a live element; `name`, `unit`, `description` and `offset` valid for one write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_element_state_variable(
+    e: *mut lrb_element,
+    index: usize,
+    name: *mut *const c_char,
+    unit: *mut *const c_char,
+    description: *mut *const c_char,
+    offset: *mut usize,
+) -> lrb_status {
+    with_element("lrb_element_state_variable", e, true, |el| {
+        let names = el.inner.record_names();
         // SAFETY: caller contract of this function.
-        unsafe { e.as_ref() }.map_or(0, |el| el.state_len())
+        unsafe { describe_entry(names, index, name, unit, description, offset) }
     })
 }
 
@@ -372,9 +287,10 @@ pub unsafe extern "C" fn lrb_element_state_len(e: *const lrb_element) -> usize {
 /// rad). The
 /// consistent tangent is always formed. `dt` (s) is unused by the model but must be
 /// finite and >= 0. `report` may be NULL; if given it is in/out as for `lrb_integrate`.
-/// On failure the previous trial and the committed state are kept, the code is stored
-/// as the sticky status (`lrb_element_status`) and `lrb_element_commit` is refused
-/// until the next successful trial or a revert.
+/// On failure of the state determination (or a wrong `len`) the previous trial and the
+/// committed state are kept, the code is stored as the sticky status
+/// (`lrb_element_status`) and `lrb_element_commit` is refused until the next successful
+/// trial or a revert.
 ///
 /// # Safety
 /// `e` a live element used by this thread only; `input` readable for `len` doubles;
@@ -388,87 +304,61 @@ pub unsafe extern "C" fn lrb_element_set_trial(
     report: *mut lrb_step_report,
 ) -> lrb_status {
     with_element("lrb_element_set_trial", e, false, |el| {
-        let result = (|| {
-            let report = if report.is_null() {
-                None
-            } else {
-                // SAFETY: caller contract of this function.
-                Some(unsafe { report_arg(report, "report") }?)
-            };
-            check_dt(dt)?;
-            if input.is_null() {
-                return Err(Error::null("input"));
-            }
-            let outcome = match &mut el.kind {
-                Kind::Basic(b) => {
-                    // SAFETY: caller contract of this function.
-                    let d = unsafe { ptr::read_array::<LRB_BASIC_INPUT_LEN>(input, len, "input") }
-                        .map_err(|e| with_kind(e, "basic"))?;
-                    finite(&d, &["u", "w"])?;
-                    b.set_trial(d[0], d[1]).map(|_| ())
-                }
-                Kind::Frame(f) => {
-                    // SAFETY: caller contract of this function.
-                    let d = unsafe { ptr::read_array::<LRB_FRAME2D_DOF>(input, len, "input") }
-                        .map_err(|e| with_kind(e, "2-D"))?;
-                    finite(&d, &["ux_I", "uy_I", "rz_I", "ux_J", "uy_J", "rz_J"])?;
-                    f.el.set_trial_displacements(&d)
-                }
-                Kind::Spatial(s) => {
-                    // SAFETY: caller contract of this function.
-                    let d = unsafe { ptr::read_array::<LRB_FRAME3D_DOF>(input, len, "input") }
-                        .map_err(|e| with_kind(e, "3-D"))?;
-                    finite(&d, &NODAL_NAMES_3D)?;
-                    s.el.set_trial_displacements(&d)
-                }
-            };
-            match outcome {
-                Ok(()) => {
-                    if let Some((out, dt_in)) = report {
-                        let r = match &el.kind {
-                            Kind::Basic(b) => &b.trial().report,
-                            Kind::Frame(f) => &f.el.basic().trial().report,
-                            Kind::Spatial(s) => &s.el.trial().report,
-                        };
-                        out.write(report_ok(r, dt_in));
-                    }
-                    Ok(())
-                }
-                Err(err) => {
-                    if let Some((out, dt_in)) = report {
-                        out.write(report_err(&err, dt_in));
-                    }
-                    Err(Error::step(&err))
-                }
-            }
-        })();
-        el.status = match &result {
-            Ok(()) => LRB_OK,
-            Err(e) => e.code,
+        let report = if report.is_null() {
+            None
+        } else {
+            // SAFETY: caller contract of this function.
+            Some(unsafe { report_arg(report, "report") }?)
         };
-        result
+        check_dt(dt)?;
+        // SAFETY: caller contract of this function (`input` readable for `len` doubles).
+        let outcome =
+            unsafe { ptr::with_slice(input, len, "input", |v| el.inner.set_trial(v).copied()) }?;
+        match outcome {
+            Ok(r) => {
+                if let Some((out, dt_in)) = report {
+                    out.write(report_ok(&r, dt_in));
+                }
+                Ok(())
+            }
+            Err(err) => {
+                if let (Some((out, dt_in)), ElementError::Step(s)) = (report, &err) {
+                    out.write(report_err(s, dt_in));
+                }
+                Err(trial_error(&err, el.inner.input_names()))
+            }
+        }
     })
 }
 
-const NODAL_NAMES_3D: [&str; 12] = [
-    "ux_I", "uy_I", "uz_I", "rx_I", "ry_I", "rz_I", "ux_J", "uy_J", "uz_J", "rx_J", "ry_J", "rz_J",
-];
-
-fn with_kind(mut e: Error, kind: &str) -> Error {
-    if e.code == LRB_ERR_BAD_LENGTH {
-        e.msg = format!("{} (a {kind} element)", e.msg);
+/// A failed trial; a non-finite input is named by index and name.
+#[cold]
+fn trial_error(e: &ElementError, names: &[&str]) -> Error {
+    if let ElementError::Step(lead_rubber::StepError::NonFinite { field, value }) = e
+        && let Some(i) = names.iter().position(|n| n == field)
+    {
+        return Error::non_finite(&format!("input[{i}] ({field})"), *value);
     }
-    e
+    element_error("input", e)
 }
 
-fn finite(v: &[f64], names: &[&str]) -> Result<(), Error> {
-    match v.iter().position(|x| !x.is_finite()) {
-        Some(i) => Err(Error::non_finite(
-            &format!("input[{i}] ({})", names[i]),
-            v[i],
-        )),
-        None => Ok(()),
+/// Writes one of the element's slices to a host buffer of exactly its length.
+///
+/// # Safety
+/// `out` NULL or writable for `len` doubles.
+unsafe fn write_exact(
+    el: &lrb_element,
+    values: &[f64],
+    out: *mut f64,
+    len: usize,
+    arg: &str,
+) -> Result<(), Error> {
+    if out.is_null() {
+        return Err(Error::null(arg));
     }
+    el.check_len(arg, len, values.len())?;
+    // SAFETY: caller contract; `len` equals the length written (checked above).
+    unsafe { ptr::write_prefix(out, len, values, arg) }
 }
 
 /// The resisting force of the current trial (after the last successful `set_trial`, or
@@ -484,16 +374,8 @@ pub unsafe extern "C" fn lrb_element_resisting_force(
     len: usize,
 ) -> lrb_status {
     with_element("lrb_element_resisting_force", e, false, |el| {
-        if force.is_null() {
-            return Err(Error::null("force"));
-        }
-        out_len("force", len, el.force_len(), el.kind_name())?;
-        let write = |v: &[f64]| {
-            // SAFETY: caller contract of this function; `len` equals the length written
-            // (checked above).
-            unsafe { ptr::write_prefix(force, len, v, "force") }
-        };
-        write(el.force().as_slice())
+        // SAFETY: caller contract of this function.
+        unsafe { write_exact(el, el.inner.resisting_force(), force, len, "force") }
     })
 }
 
@@ -509,14 +391,8 @@ pub unsafe extern "C" fn lrb_element_tangent(
     len: usize,
 ) -> lrb_status {
     with_element("lrb_element_tangent", e, false, |el| {
-        if tangent.is_null() {
-            return Err(Error::null("tangent"));
-        }
-        out_len("tangent", len, el.tangent_len(), el.kind_name())?;
-        let v = el.tangent()?;
-        // SAFETY: caller contract of this function; `len` equals the length written
-        // (checked above).
-        unsafe { ptr::write_prefix(tangent, len, v.as_slice(), "tangent") }
+        // SAFETY: caller contract of this function.
+        unsafe { write_exact(el, el.inner.tangent(), tangent, len, "tangent") }
     })
 }
 
@@ -532,13 +408,8 @@ pub unsafe extern "C" fn lrb_element_initial_tangent(
     len: usize,
 ) -> lrb_status {
     with_element("lrb_element_initial_tangent", e, true, |el| {
-        if tangent.is_null() {
-            return Err(Error::null("tangent"));
-        }
-        out_len("tangent", len, el.tangent_len(), el.kind_name())?;
-        let v = el.initial_tangent();
-        // SAFETY: caller contract; `len == v.len()` checked.
-        unsafe { ptr::write_prefix(tangent, len, v.as_slice(), "tangent") }
+        // SAFETY: caller contract of this function.
+        unsafe { write_exact(el, el.inner.initial_tangent(), tangent, len, "tangent") }
     })
 }
 
@@ -551,26 +422,7 @@ pub unsafe extern "C" fn lrb_element_initial_tangent(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn lrb_element_commit(e: *mut lrb_element) -> lrb_status {
     with_element("lrb_element_commit", e, false, |el| {
-        if el.status != LRB_OK {
-            return Err(Error::new(
-                LRB_ERR_TRIAL_FAILED,
-                format!(
-                    "the last set_trial failed ({}); revert or set a successful trial before \
-                     committing",
-                    crate::status::STATUS_NAMES
-                        .iter()
-                        .find(|(c, _)| *c == el.status)
-                        .map_or("?", |(_, n)| n.to_str().unwrap_or("?"))
-                ),
-            ));
-        }
-        match &mut el.kind {
-            Kind::Basic(b) => b.commit(),
-            Kind::Frame(f) => f.el.commit(),
-            Kind::Spatial(s) => s.el.commit(),
-        }
-        el.clear();
-        Ok(())
+        el.inner.commit().map_err(|e| element_error("e", &e))
     })
 }
 
@@ -582,12 +434,8 @@ pub unsafe extern "C" fn lrb_element_commit(e: *mut lrb_element) -> lrb_status {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn lrb_element_revert_to_last_commit(e: *mut lrb_element) -> lrb_status {
     with_element("lrb_element_revert_to_last_commit", e, true, |el| {
-        match &mut el.kind {
-            Kind::Basic(b) => b.revert_to_last_commit(),
-            Kind::Frame(f) => f.el.revert_to_last_commit(),
-            Kind::Spatial(s) => s.el.revert_to_last_commit(),
-        }
-        el.clear();
+        el.inner.revert_to_last_commit();
+        el.poisoned = false;
         Ok(())
     })
 }
@@ -599,12 +447,8 @@ pub unsafe extern "C" fn lrb_element_revert_to_last_commit(e: *mut lrb_element) 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn lrb_element_revert_to_start(e: *mut lrb_element) -> lrb_status {
     with_element("lrb_element_revert_to_start", e, true, |el| {
-        match &mut el.kind {
-            Kind::Basic(b) => b.revert_to_start(),
-            Kind::Frame(f) => f.el.revert_to_start(),
-            Kind::Spatial(s) => s.el.revert_to_start(),
-        }
-        el.clear();
+        el.inner.revert_to_start();
+        el.poisoned = false;
         Ok(())
     })
 }
@@ -626,7 +470,7 @@ pub unsafe extern "C" fn lrb_element_status(e: *const lrb_element) -> lrb_status
                 crate::status::LRB_ERR_NULL_ARGUMENT
             }
             Some(el) if el.poisoned => LRB_ERR_POISONED,
-            Some(el) => el.status,
+            Some(el) => el.inner.status().map_or(LRB_OK, element_code),
         }
     })
 }
@@ -645,25 +489,20 @@ pub unsafe extern "C" fn lrb_element_committed_state(
     len: usize,
 ) -> lrb_status {
     with_element("lrb_element_committed_state", e, true, |el| {
-        if state.is_null() {
-            return Err(Error::null("state"));
-        }
-        out_len("state", len, el.state_len(), el.kind_name())?;
-        let v = el.committed_record();
-        // SAFETY: caller contract of this function; `len` equals the length written.
-        unsafe { ptr::write_prefix(state, len, v.as_slice(), "state") }
+        let record = el.inner.committed_record();
+        // SAFETY: caller contract of this function.
+        unsafe { write_exact(el, &record, state, len, "state") }
     })
 }
 
-/// Imports a committed state record (restart): validates it (finite, tilt in range),
-/// re-solves forces and tangent at the committed deformation and makes it both the
+/// Imports a committed record (restart) as `lrb_element_committed_state` wrote it
+/// (`len` = `lrb_element_state_len`): validates it (finite, tilt in range, and for a
+/// two-node element that the bearing record's deformation is that of the stored nodal
+/// displacements, `LRB_ERR_INVALID_STATE` otherwise), re-solves forces and tangent at
+/// the committed deformation with the element's own kinematics, and makes it both the
 /// committed state and the current trial. Later trials are bit-identical to those of an
-/// uninterrupted run. `len` is `lrb_element_state_len` (`LRB_STATE3D_LEN` for a 3-D
-/// element). For the 2-D and 3-D elements the nodal displacements are not part of the
-/// record: until the next `set_trial` the force and tangent are those of node I fixed
-/// and node J displaced by `(-w, u)` (2-D) or `(-w, u_y, u_z)` (3-D) in local axes,
-/// without rotations. Clears the sticky status and the poisoning. On error the element
-/// is unchanged.
+/// uninterrupted run. Clears the sticky status and the poisoning. On error the element is
+/// unchanged.
 ///
 /// # Safety
 /// `e` a live element used by this thread only; `state` readable for `len` doubles.
@@ -674,29 +513,34 @@ pub unsafe extern "C" fn lrb_element_set_committed_state(
     len: usize,
 ) -> lrb_status {
     with_element("lrb_element_set_committed_state", e, true, |el| {
-        match &mut el.kind {
-            Kind::Basic(b) => {
-                // SAFETY: caller contract of this function.
-                let s = unsafe { read_state(state, len, "state") }?;
-                *b = LeadRubberElement::from_committed(b.params().clone(), s)
-                    .map_err(|e| Error::step(&e))?;
-            }
-            Kind::Frame(f) => {
-                // SAFETY: caller contract of this function.
-                let s = unsafe { read_state(state, len, "state") }?;
-                f.el = f.frame.restart(f.el.basic().params().clone(), s)?;
-            }
-            Kind::Spatial(sp) => {
-                // SAFETY: caller contract of this function.
-                let s = unsafe { read_state3d(state, len, "state") }?;
-                sp.el = sp
-                    .frame
-                    .restart(sp.el.params().clone(), sp.el.kinematics(), s)?;
-            }
-        }
-        el.clear();
+        el.check_len("state", len, el.record_len())?;
+        let names = el.inner.record_names();
+        // SAFETY: caller contract of this function (`state` readable for `len` doubles).
+        unsafe {
+            ptr::with_slice(state, len, "state", |v| {
+                el.inner.restart(v).map_err(|e| restart_error(&e, v, names))
+            })
+        }??;
+        el.poisoned = false;
         Ok(())
     })
+}
+
+/// A refused restart record, the offending entry named by index and name where there is
+/// one.
+#[cold]
+fn restart_error(e: &ElementError, record: &[f64], names: &[&str]) -> Error {
+    if let Some(i) = record.iter().position(|v| !v.is_finite()) {
+        return Error::non_finite(&format!("state[{i}] ({})", names[i]), record[i]);
+    }
+    match e {
+        ElementError::Step(s) => {
+            let mut err = Error::step(s);
+            err.msg = format!("argument `state`: {s}");
+            err
+        }
+        other => element_error("state", other),
+    }
 }
 
 /// Response ids (`lrb_response_id`); lengths depend on the element kind.
@@ -737,37 +581,41 @@ pub const LRB_RESPONSE_LATERAL_STIFFNESS: i32 = 14;
 /// `(local iterations, sub-steps, scaled residual)` of the last trial (3).
 pub const LRB_RESPONSE_LOCAL_SOLVE: i32 = 15;
 
-const RESPONSE_NAMES: &[(&str, i32)] = &[
-    ("force", LRB_RESPONSE_FORCE),
-    ("forces", LRB_RESPONSE_FORCE),
-    ("globalForce", LRB_RESPONSE_FORCE),
-    ("globalForces", LRB_RESPONSE_FORCE),
-    ("basicForce", LRB_RESPONSE_BASIC_FORCE),
-    ("basicForces", LRB_RESPONSE_BASIC_FORCE),
-    ("basicDeformation", LRB_RESPONSE_BASIC_DEFORMATION),
-    ("basicDeformations", LRB_RESPONSE_BASIC_DEFORMATION),
-    ("deformation", LRB_RESPONSE_BASIC_DEFORMATION),
-    ("localForce", LRB_RESPONSE_LOCAL_FORCE),
-    ("localForces", LRB_RESPONSE_LOCAL_FORCE),
-    ("tangent", LRB_RESPONSE_TANGENT),
-    ("stiffness", LRB_RESPONSE_TANGENT),
-    ("state", LRB_RESPONSE_STATE),
-    ("committedState", LRB_RESPONSE_COMMITTED_STATE),
-    ("z", LRB_RESPONSE_Z),
-    ("theta", LRB_RESPONSE_THETA),
-    ("P", LRB_RESPONSE_P),
-    ("axialForce", LRB_RESPONSE_P),
-    ("F", LRB_RESPONSE_F),
-    ("shearForce", LRB_RESPONSE_F),
-    ("F_L", LRB_RESPONSE_LEAD_FORCE),
-    ("leadForce", LRB_RESPONSE_LEAD_FORCE),
-    ("s", LRB_RESPONSE_SHEAR_DEFORMATION),
-    ("shearDeformation", LRB_RESPONSE_SHEAR_DEFORMATION),
-    ("v", LRB_RESPONSE_GEOMETRIC_SHORTENING),
-    ("geometricShortening", LRB_RESPONSE_GEOMETRIC_SHORTENING),
-    ("lateralStiffness", LRB_RESPONSE_LATERAL_STIFFNESS),
-    ("localSolve", LRB_RESPONSE_LOCAL_SOLVE),
+/// The C response ids and the core responses they stand for.
+const RESPONSE_IDS: [(i32, Response); 16] = [
+    (LRB_RESPONSE_FORCE, Response::Force),
+    (LRB_RESPONSE_BASIC_FORCE, Response::BasicForce),
+    (LRB_RESPONSE_BASIC_DEFORMATION, Response::BasicDeformation),
+    (LRB_RESPONSE_LOCAL_FORCE, Response::LocalForce),
+    (LRB_RESPONSE_TANGENT, Response::Tangent),
+    (LRB_RESPONSE_STATE, Response::State),
+    (LRB_RESPONSE_COMMITTED_STATE, Response::CommittedState),
+    (LRB_RESPONSE_Z, Response::Z),
+    (LRB_RESPONSE_THETA, Response::Theta),
+    (LRB_RESPONSE_P, Response::AxialForce),
+    (LRB_RESPONSE_F, Response::ShearForce),
+    (LRB_RESPONSE_LEAD_FORCE, Response::LeadForce),
+    (LRB_RESPONSE_SHEAR_DEFORMATION, Response::ShearDeformation),
+    (
+        LRB_RESPONSE_GEOMETRIC_SHORTENING,
+        Response::GeometricShortening,
+    ),
+    (LRB_RESPONSE_LATERAL_STIFFNESS, Response::LateralStiffness),
+    (LRB_RESPONSE_LOCAL_SOLVE, Response::LocalSolve),
 ];
+
+fn response_of(id: i32) -> Result<Response, Error> {
+    RESPONSE_IDS
+        .iter()
+        .find(|(i, _)| *i == id)
+        .map(|(_, r)| *r)
+        .ok_or_else(|| {
+            Error::new(
+                LRB_ERR_UNKNOWN_ENUM,
+                format!("argument `id` = {id} is not a response id (see lrb_response_id)"),
+            )
+        })
+}
 
 /// The id of a named response (NUL-terminated, case-sensitive; OpenSees names where they
 /// exist): `"force"`/`"globalForce"`, `"basicForce"`, `"basicDeformation"`,
@@ -790,120 +638,23 @@ pub unsafe extern "C" fn lrb_response_id(name: *const c_char) -> i32 {
                 return -1;
             }
         };
-        match RESPONSE_NAMES.iter().find(|(n, _)| *n == name) {
-            Some((_, id)) => *id,
-            None => {
-                crate::status::set_last_error(format!(
-                    "lrb_response_id: argument `name`: no response called {name:?}"
-                ));
-                -1
-            }
-        }
+        let id = Response::from_name(name)
+            .and_then(|r| RESPONSE_IDS.iter().find(|(_, x)| *x == r).map(|(i, _)| *i));
+        id.unwrap_or_else(|| {
+            crate::status::set_last_error(format!(
+                "lrb_response_id: argument `name`: no response called {name:?}"
+            ));
+            -1
+        })
     })
 }
 
-fn local_force_unavailable() -> Error {
-    Error::new(
-        LRB_ERR_INVALID_ARGUMENT,
-        "argument `id` = LRB_RESPONSE_LOCAL_FORCE (localForce) is only available for a 2-D \
-         or 3-D element",
-    )
-}
-
-fn response(el: &lrb_element, id: i32) -> Result<Values, Error> {
-    let Some(b) = el.planar() else {
-        return match &el.kind {
-            Kind::Spatial(s) => response_3d(el, &s.el, id),
-            _ => unreachable!("planar() is None only for a 3-D element"),
-        };
-    };
-    let trial = b.trial();
-    let s = &trial.state;
-    let one = |x: f64| Ok(Values::of(&[x]));
-    match id {
-        LRB_RESPONSE_FORCE => Ok(el.force()),
-        LRB_RESPONSE_BASIC_FORCE => Ok(match &el.kind {
-            Kind::Basic(_) => Values::of(&basic_forces(trial)),
-            Kind::Frame(f) => Values::of(&f.el.basic_forces()),
-            Kind::Spatial(_) => unreachable!("a 3-D element is not planar"),
-        }),
-        LRB_RESPONSE_BASIC_DEFORMATION => Ok(match &el.kind {
-            Kind::Basic(_) => Values::of(&[s.u, s.w]),
-            Kind::Frame(f) => Values::of(&f.el.basic_deformations()),
-            Kind::Spatial(_) => unreachable!("a 3-D element is not planar"),
-        }),
-        LRB_RESPONSE_LOCAL_FORCE => match &el.kind {
-            Kind::Frame(f) => Ok(Values::of(&vec6(&f.el.local_force()))),
-            _ => Err(local_force_unavailable()),
-        },
-        LRB_RESPONSE_TANGENT => el.tangent(),
-        LRB_RESPONSE_STATE => Ok(Values::of(&s.to_flat())),
-        LRB_RESPONSE_COMMITTED_STATE => Ok(Values::of(&b.committed().to_flat())),
-        LRB_RESPONSE_Z => one(s.z),
-        LRB_RESPONSE_THETA => one(s.rotation),
-        LRB_RESPONSE_P => one(s.axial_force),
-        LRB_RESPONSE_F => one(s.shear_force),
-        LRB_RESPONSE_LEAD_FORCE => one(s.lead_force),
-        LRB_RESPONSE_SHEAR_DEFORMATION => one(s.shear_deformation),
-        LRB_RESPONSE_GEOMETRIC_SHORTENING => one(s.geometric_shortening),
-        LRB_RESPONSE_LATERAL_STIFFNESS => {
-            one(consistent(trial)?.lateral_stiffness_at_constant_axial_load())
-        }
-        LRB_RESPONSE_LOCAL_SOLVE => Ok(Values::of(&[
-            f64::from(trial.report.iterations),
-            f64::from(trial.report.substeps),
-            trial.report.residual,
-        ])),
-        other => Err(Error::new(
-            LRB_ERR_UNKNOWN_ENUM,
-            format!("argument `id` = {other} is not a response id (see lrb_response_id)"),
-        )),
-    }
-}
-
-/// The responses of a 3-D element (the 2-vectors of the planar responses, in local
-/// `(y, z)` components).
-fn response_3d(el: &lrb_element, e: &Element3d, id: i32) -> Result<Values, Error> {
-    use lead_rubber::bearing_equations_3d::idx;
-    let trial = e.trial();
-    let s: &State3d = &trial.state;
-    let pair = |i: usize| Ok(Values::of(&s.unknowns[i..i + 2]));
-    match id {
-        LRB_RESPONSE_FORCE => Ok(el.force()),
-        LRB_RESPONSE_BASIC_FORCE => Ok(Values::of(&e.basic_forces())),
-        LRB_RESPONSE_BASIC_DEFORMATION => Ok(Values::of(&e.basic_deformations())),
-        LRB_RESPONSE_LOCAL_FORCE => Ok(Values::of(&vec12(&e.local_force()))),
-        LRB_RESPONSE_TANGENT => el.tangent(),
-        LRB_RESPONSE_STATE => Ok(Values::of(&s.to_flat())),
-        LRB_RESPONSE_COMMITTED_STATE => Ok(el.committed_record()),
-        LRB_RESPONSE_Z => pair(idx::Z),
-        LRB_RESPONSE_THETA => pair(idx::PHI),
-        LRB_RESPONSE_P => Ok(Values::of(&[s.axial_force()])),
-        LRB_RESPONSE_F => pair(idx::F),
-        LRB_RESPONSE_LEAD_FORCE => pair(idx::FL),
-        LRB_RESPONSE_SHEAR_DEFORMATION => pair(idx::S),
-        LRB_RESPONSE_GEOMETRIC_SHORTENING => Ok(Values::of(&[s.unknowns[idx::V]])),
-        LRB_RESPONSE_LATERAL_STIFFNESS => {
-            let t = trial.tangent.as_ref().ok_or_else(|| {
-                Error::new(
-                    LRB_ERR_INVALID_STATE,
-                    "internal: a handle trial has no consistent tangent",
-                )
-            })?;
-            Ok(Values::of(
-                t.lateral_stiffness_at_constant_axial_load().as_slice(),
-            ))
-        }
-        LRB_RESPONSE_LOCAL_SOLVE => Ok(Values::of(&[
-            f64::from(trial.report.iterations),
-            f64::from(trial.report.substeps),
-            trial.report.residual,
-        ])),
-        other => Err(Error::new(
-            LRB_ERR_UNKNOWN_ENUM,
-            format!("argument `id` = {other} is not a response id (see lrb_response_id)"),
-        )),
-    }
+/// Computes response `id` into the element's scratch buffer.
+fn compute(el: &mut lrb_element, id: i32) -> Result<(), Error> {
+    let r = response_of(id)?;
+    el.inner
+        .response(r, &mut el.scratch)
+        .map_err(|e| element_error("id", &e))
 }
 
 /// The number of doubles response `id` has for this element.
@@ -919,7 +670,8 @@ pub unsafe extern "C" fn lrb_element_response_len(
     with_element("lrb_element_response_len", e, false, |el| {
         // SAFETY: caller contract of this function.
         let out = unsafe { Out::new(len, "len") }?;
-        out.write(response(el, id)?.n);
+        compute(el, id)?;
+        out.write(el.scratch.len());
         Ok(())
     })
 }
@@ -945,10 +697,10 @@ pub unsafe extern "C" fn lrb_element_response(
         if buf.is_null() {
             return Err(Error::null("buf"));
         }
-        let v = response(el, id)?;
+        compute(el, id)?;
         // SAFETY: caller contract of this function; the length is checked inside.
-        unsafe { ptr::write_prefix(buf, len, v.as_slice(), "buf") }?;
-        written.write(v.n);
+        unsafe { ptr::write_prefix(buf, len, &el.scratch, "buf") }?;
+        written.write(el.scratch.len());
         Ok(())
     })
 }

@@ -1,17 +1,24 @@
 //! The stateless kernel over host-owned state buffers (MGIS `s0`/`s1`, Abaqus `SVARS`,
-//! OpenSees `cState`/`tState`): basic level (`u`, `w`) and two-node 2-D (6 global DOF).
+//! OpenSees `cState`/`tState`): basic level (`u`, `w`), two-node 2-D (6 global DOF) and
+//! two-node 3-D (12 global DOF). All three are the core's one element pipeline
+//! (`integrate_element`) over a kinematics; the arguments are validated once, here.
 //!
 //! Committing is copying `state1` over `state0`; reverting is discarding `state1`. The
 //! result depends only on `(params, state0, input)`, so a repeated trial is
 //! bit-identical whatever the host did in between, and any number of threads may call the
 //! kernel at once on disjoint buffers.
 
-use lead_rubber::{Input, State, Step, StepError, TangentKind, integrate};
+use lead_rubber::element::{Basic, Values};
+use lead_rubber::{
+    Bearing2d, Geometry, Kinematics, NewtonOptions, State, StepError, TangentKind,
+    integrate_element,
+};
 
-use crate::frame2d::{Frame2d, Vector6, lrb_geometry2d};
-use crate::layout::{LRB_STATE_LEN, read_state};
+use crate::frame2d::{self, lrb_geometry2d};
+use crate::frame3d::{self, lrb_geometry3d};
+use crate::layout::{len_macro, read_state};
 use crate::params::lrb_params;
-use crate::ptr::{self, Out, f64_range, ranges_overlap};
+use crate::ptr::{self, Out, OutSlice, f64_range, ranges_overlap};
 use crate::status::{Error, LRB_ERR_OVERLAP, LRB_ERR_UNKNOWN_ENUM, guard, lrb_status};
 
 /// Which tangent a state determination returns (`int32_t`; MGIS numbering, so 2 and 3
@@ -33,11 +40,6 @@ pub const LRB_BASIC_INPUT_LEN: usize = 2;
 pub const LRB_BASIC_FORCE_LEN: usize = 3;
 /// Length of the basic tangent: 3x2 column-major, `t[i + 3*j] = d force_i / d input_j`.
 pub const LRB_BASIC_TANGENT_LEN: usize = 6;
-/// Nodal DOFs of the two-node 2-D element: `(ux_I, uy_I, rz_I, ux_J, uy_J, rz_J)`
-/// (mm, rad), global coordinates.
-pub const LRB_FRAME2D_DOF: usize = 6;
-/// Length of the 2-D stiffness: 6x6 column-major, `k[i + 6*j] = d force_i / d u_j`.
-pub const LRB_FRAME2D_TANGENT_LEN: usize = 36;
 
 /// Step report flag: `dF/du` at constant axial load is negative (past the critical
 /// point). Only evaluated when the consistent tangent was requested.
@@ -179,8 +181,8 @@ pub(crate) fn report_err(e: &StepError, dt_in: f64) -> lrb_step_report {
     }
 }
 
-#[inline(always)]
-fn check_finite<const N: usize>(v: &[f64; N], arg: &str, names: &[&str]) -> Result<(), Error> {
+/// The input entries, checked finite (naming the first that is not by index and name).
+fn check_finite(v: &[f64], arg: &str, names: &[&str]) -> Result<(), Error> {
     match v.iter().position(|x| !x.is_finite()) {
         Some(i) => Err(Error::non_finite(
             &format!("{arg}[{i}] ({})", names[i]),
@@ -190,48 +192,16 @@ fn check_finite<const N: usize>(v: &[f64; N], arg: &str, names: &[&str]) -> Resu
     }
 }
 
-const BASIC_INPUT_NAMES: [&str; 2] = ["u", "w"];
-const NODAL_NAMES: [&str; 6] = ["ux_I", "uy_I", "rz_I", "ux_J", "uy_J", "rz_J"];
-
-/// The basic forces `(F, P, M)`.
-#[inline(always)]
-pub(crate) fn basic_forces(step: &Step) -> [f64; 3] {
-    [step.forces.shear, step.forces.axial, step.forces.moment]
-}
-
-/// The basic tangent, 3x2 column-major.
-#[inline(always)]
-pub(crate) fn basic_tangent(t: &lead_rubber::Tangent) -> [f64; 6] {
-    [
-        t.k[(0, 0)],
-        t.k[(1, 0)],
-        t.moment[0],
-        t.k[(0, 1)],
-        t.k[(1, 1)],
-        t.moment[1],
-    ]
-}
-
-pub(crate) fn vec6(v: &Vector6) -> [f64; 6] {
-    let mut a = [0.0; 6];
-    a.copy_from_slice(v.as_slice());
-    a
-}
-
-pub(crate) fn mat6(m: &crate::frame2d::Matrix6) -> [f64; 36] {
-    let mut a = [0.0; 36];
-    a.copy_from_slice(m.as_slice());
-    a
-}
-
 #[cold]
 #[inline(never)]
-fn state_len_error(len: usize) -> Error {
+fn state_len_error<G: Geometry>(len: usize) -> Error {
     Error::new(
         crate::status::LRB_ERR_BAD_LENGTH,
         format!(
-            "argument `state_len` = {len}, expected LRB_STATE_LEN = {LRB_STATE_LEN} (the \
-             length of `state0` and `state1`)"
+            "argument `state_len` = {len}, expected {} = {} (the length of `state0` and \
+             `state1`)",
+            len_macro::<G>(),
+            G::STATE_LEN
         ),
     )
 }
@@ -241,7 +211,7 @@ fn state_len_error(len: usize) -> Error {
 fn overlap_error() -> Error {
     Error::new(
         LRB_ERR_OVERLAP,
-        "arguments `state0` and `state1` overlap (use lrb_integrate_in_place for a single \
+        "arguments `state0` and `state1` overlap (use the `_in_place` variant for a single \
          state buffer)",
     )
 }
@@ -251,68 +221,110 @@ fn overlap_error() -> Error {
 /// # Safety
 /// `state0` must be valid for reading, `state1` for writing, `len` doubles each.
 #[inline(always)]
-unsafe fn state_pair(
+unsafe fn state_pair<G: Geometry>(
     state0: *const f64,
     state1: *mut f64,
     len: usize,
-) -> Result<(State, Out<[f64; LRB_STATE_LEN]>), Error> {
+) -> Result<(State<G>, OutSlice), Error> {
     if state0.is_null() {
         return Err(Error::null("state0"));
     }
     if state1.is_null() {
         return Err(Error::null("state1"));
     }
-    if len != LRB_STATE_LEN {
-        return Err(state_len_error(len));
+    if len != G::STATE_LEN {
+        return Err(state_len_error::<G>(len));
     }
     // SAFETY: forwarded contract.
-    let s1 = unsafe { Out::<[f64; LRB_STATE_LEN]>::array(state1, len, "state1") }?;
+    let s1 = unsafe { OutSlice::new(state1, len, "state1") }?;
     if ranges_overlap(f64_range(state0, len), s1.range()) {
         return Err(overlap_error());
     }
     // SAFETY: forwarded contract; checked not to overlap `state1`, which is only written
     // after this copy.
-    let s0 = unsafe { read_state(state0, len, "state0") }?;
+    let s0 = unsafe { read_state::<G>(state0, len, "state0") }?;
     Ok((s0, s1))
 }
 
-/// The arguments of a basic state determination after validation.
-struct BasicCall {
-    input: Input,
+/// A single state buffer: read now (copied), written at the end on success.
+///
+/// # Safety
+/// `state` must be valid for reading and writing `len` doubles.
+#[inline(always)]
+unsafe fn state_in_place<G: Geometry>(
+    state: *mut f64,
+    len: usize,
+) -> Result<(State<G>, OutSlice), Error> {
+    // SAFETY: forwarded contract (read now, copied).
+    let s0 = unsafe { read_state::<G>(state, len, "state") }?;
+    // SAFETY: forwarded contract (written at the end).
+    let out = unsafe { OutSlice::new(state, len, "state") }?;
+    Ok((s0, out))
+}
+
+/// Argument names of a kernel flavour (for messages): the input, the force and the
+/// tangent.
+struct Names {
+    input: &'static str,
+    force: &'static str,
+    tangent: &'static str,
+}
+
+const BASIC: Names = Names {
+    input: "deformation",
+    force: "force",
+    tangent: "tangent",
+};
+const NODAL: Names = Names {
+    input: "displacement",
+    force: "force",
+    tangent: "stiffness",
+};
+
+/// The validated arguments of one kernel call.
+struct Call<K: Kinematics> {
+    input: K::Input,
     kind: TangentKind,
-    force: Out<[f64; 3]>,
-    tangent: Option<Out<[f64; 6]>>,
+    force: OutSlice,
+    tangent: Option<OutSlice>,
     report: Out<lrb_step_report>,
     dt_scale: f64,
 }
 
+/// Validates the input, tangent kind, outputs, report and `dt` of a kernel call (in
+/// this order, so the first bad argument is the one reported).
+///
 /// # Safety
-/// The pointer contracts of `lrb_integrate`.
+/// The pointer contracts of the `lrb_integrate*` functions: `input` readable for the
+/// kinematics' input length, `force` and (unless the kind is NONE) `tangent` writable
+/// for the force and tangent lengths, `report` readable and writable.
 #[inline(always)]
-unsafe fn basic_args(
-    deformation: *const f64,
+unsafe fn call_args<K: Kinematics>(
+    names: &Names,
+    input: *const f64,
     dt: f64,
     kind: lrb_tangent_kind,
     force: *mut f64,
     tangent: *mut f64,
     report: *mut lrb_step_report,
-) -> Result<BasicCall, Error> {
-    // SAFETY: forwarded contract (2 doubles).
-    let d = unsafe { ptr::read_fixed::<LRB_BASIC_INPUT_LEN>(deformation, "deformation") }?;
+) -> Result<Call<K>, Error> {
+    let mut d = K::Input::zeros();
+    // SAFETY: forwarded contract.
+    unsafe { ptr::read_into(input, d.values_mut(), names.input) }?;
     let kind = tangent_kind(kind)?;
-    // SAFETY: forwarded contract (3 doubles).
-    let force = unsafe { Out::<[f64; 3]>::fixed(force, "force") }?;
+    // SAFETY: forwarded contract.
+    let force = unsafe { OutSlice::new(force, K::Force::LEN, names.force) }?;
     let tangent = match kind {
         TangentKind::None => None,
-        // SAFETY: forwarded contract (6 doubles unless the kind is NONE).
-        _ => Some(unsafe { Out::<[f64; 6]>::fixed(tangent, "tangent") }?),
+        // SAFETY: forwarded contract (the tangent length unless the kind is NONE).
+        _ => Some(unsafe { OutSlice::new(tangent, K::Stiffness::LEN, names.tangent) }?),
     };
     // SAFETY: forwarded contract.
     let (report, dt_scale) = unsafe { report_arg(report, "report") }?;
     check_dt(dt)?;
-    check_finite(&d, "deformation", &BASIC_INPUT_NAMES)?;
-    Ok(BasicCall {
-        input: Input { u: d[0], w: d[1] },
+    check_finite(d.values(), names.input, K::INPUT_NAMES)?;
+    Ok(Call {
+        input: d,
         kind,
         force,
         tangent,
@@ -321,31 +333,36 @@ unsafe fn basic_args(
     })
 }
 
-/// Runs a validated basic call; `write_state` stores the trial state on success.
+/// Runs a validated call through the core's element pipeline; `state1` receives the
+/// trial record on success.
 #[inline(always)]
-fn basic_run(
+fn run<K: Kinematics>(
     p: &lrb_params,
-    s0: &State,
-    call: BasicCall,
-    write_state: impl FnOnce([f64; LRB_STATE_LEN]),
+    kin: &K,
+    s0: &State<K::Geometry>,
+    call: Call<K>,
+    state1: OutSlice,
 ) -> Result<(), Error> {
-    let result = integrate(&p.params, s0, &call.input, call.kind);
-    match &result {
-        Ok(step) => {
-            write_state(step.state.to_flat());
-            call.force.write(basic_forces(step));
-            if let (Some(out), Some(t)) = (call.tangent, step.tangent.as_ref()) {
-                out.write(basic_tangent(t));
+    let opts = NewtonOptions::default();
+    match integrate_element(kin, &p.params, s0, &call.input, call.kind, &opts) {
+        Ok(s) => {
+            state1.write(s.step.state.as_flat());
+            call.force.write(s.force.values());
+            if let (Some(out), Some(k)) = (call.tangent, s.stiffness) {
+                out.write(k.values());
             }
-            call.report.write(report_ok(&step.report, call.dt_scale));
+            call.report.write(report_ok(&s.step.report, call.dt_scale));
             Ok(())
         }
         Err(e) => {
-            call.report.write(report_err(e, call.dt_scale));
-            Err(Error::step(e))
+            call.report.write(report_err(&e, call.dt_scale));
+            Err(Error::step(&e))
         }
     }
 }
+
+/// The basic 2-D kinematics (the bearing's own deformations and forces).
+const BASIC_2D: Basic<Bearing2d> = Basic::new();
 
 /// Basic-level state determination: solves the trial deformation `deformation[2]` =
 /// `(u, w)` (mm) from the committed record `state0` and writes the trial record to
@@ -393,8 +410,18 @@ pub unsafe extern "C" fn lrb_integrate(
         // SAFETY: caller contract of this function.
         let (s0, s1) = unsafe { state_pair(state0, state1, state_len) }?;
         // SAFETY: caller contract of this function.
-        let call = unsafe { basic_args(deformation, dt, tangent_kind, force, tangent, report) }?;
-        basic_run(p, &s0, call, |s| s1.write(s))
+        let call = unsafe {
+            call_args(
+                &BASIC,
+                deformation,
+                dt,
+                tangent_kind,
+                force,
+                tangent,
+                report,
+            )
+        }?;
+        run(p, &BASIC_2D, &s0, call, s1)
     })
 }
 
@@ -419,14 +446,30 @@ pub unsafe extern "C" fn lrb_integrate_in_place(
     guard("lrb_integrate_in_place", || {
         // SAFETY: caller contract of this function.
         let p = unsafe { ptr::handle(params, "params") }?;
-        // SAFETY: caller contract of this function (read now, copied).
-        let s0 = unsafe { read_state(state, state_len, "state") }?;
-        // SAFETY: caller contract of this function (written at the end).
-        let out = unsafe { Out::<[f64; LRB_STATE_LEN]>::array(state, state_len, "state") }?;
         // SAFETY: caller contract of this function.
-        let call = unsafe { basic_args(deformation, dt, tangent_kind, force, tangent, report) }?;
-        basic_run(p, &s0, call, |s| out.write(s))
+        let (s0, out) = unsafe { state_in_place(state, state_len) }?;
+        // SAFETY: caller contract of this function.
+        let call = unsafe {
+            call_args(
+                &BASIC,
+                deformation,
+                dt,
+                tangent_kind,
+                force,
+                tangent,
+                report,
+            )
+        }?;
+        run(p, &BASIC_2D, &s0, call, out)
     })
+}
+
+/// Writes the initial (elastic) stiffness of kinematics `kin` (virgin bearing, zero
+/// input) to `out`.
+fn initial<K: Kinematics>(p: &lrb_params, kin: &K, out: OutSlice) -> Result<(), Error> {
+    let k = lead_rubber::element::initial_stiffness(kin, &p.params).map_err(|e| Error::step(&e))?;
+    out.write(k.values());
+    Ok(())
 }
 
 /// The initial (elastic) basic tangent of the virgin bearing, `tangent[6]`, same layout
@@ -443,105 +486,32 @@ pub unsafe extern "C" fn lrb_initial_tangent(
         // SAFETY: caller contract of this function.
         let p = unsafe { ptr::handle(params, "params") }?;
         // SAFETY: caller contract of this function.
-        let out = unsafe { Out::<[f64; 6]>::fixed(tangent, "tangent") }?;
-        out.write(basic_tangent(p.params.initial_tangent()));
-        Ok(())
+        let out = unsafe { OutSlice::new(tangent, LRB_BASIC_TANGENT_LEN, "tangent") }?;
+        initial(p, &BASIC_2D, out)
     })
 }
 
-/// The arguments of a 2-D state determination after validation.
-struct FrameCall {
-    frame: Frame2d,
-    ug: [f64; 6],
-    kind: TangentKind,
-    force: Out<[f64; 6]>,
-    stiffness: Option<Out<[f64; 36]>>,
-    report: Out<lrb_step_report>,
-    dt_scale: f64,
-}
-
+/// The validated arguments of a two-node call, with its geometry read (validated last,
+/// after the other arguments).
+///
 /// # Safety
-/// The pointer contracts of `lrb_integrate_2d`.
+/// The pointer contracts of `lrb_integrate_2d` / `_3d`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-unsafe fn frame_args(
-    p: &lrb_params,
-    geometry: *const lrb_geometry2d,
+unsafe fn nodal_args<K: Kinematics, G: Copy>(
+    geometry: *const G,
     displacement: *const f64,
     dt: f64,
     kind: lrb_tangent_kind,
     force: *mut f64,
     stiffness: *mut f64,
     report: *mut lrb_step_report,
-) -> Result<FrameCall, Error> {
+) -> Result<(G, Call<K>), Error> {
     // SAFETY: forwarded contract.
     let geo = unsafe { ptr::read(geometry, "geometry") }?;
-    // SAFETY: forwarded contract (6 doubles).
-    let ug = unsafe { ptr::read_fixed::<LRB_FRAME2D_DOF>(displacement, "displacement") }?;
-    let kind = tangent_kind(kind)?;
-    // SAFETY: forwarded contract (6 doubles).
-    let force = unsafe { Out::<[f64; 6]>::fixed(force, "force") }?;
-    let stiffness = match kind {
-        TangentKind::None => None,
-        // SAFETY: forwarded contract (36 doubles unless the kind is NONE).
-        _ => Some(unsafe { Out::<[f64; 36]>::fixed(stiffness, "stiffness") }?),
-    };
     // SAFETY: forwarded contract.
-    let (report, dt_scale) = unsafe { report_arg(report, "report") }?;
-    check_dt(dt)?;
-    check_finite(&ug, "displacement", &NODAL_NAMES)?;
-    let frame = Frame2d::new(&p.params, &geo, "geometry")?;
-    Ok(FrameCall {
-        frame,
-        ug,
-        kind,
-        force,
-        stiffness,
-        report,
-        dt_scale,
-    })
-}
-
-#[inline(always)]
-fn frame_run(
-    p: &lrb_params,
-    s0: &State,
-    call: FrameCall,
-    write_state: impl FnOnce([f64; LRB_STATE_LEN]),
-) -> Result<(), Error> {
-    let fr = &call.frame;
-    let (ul, u, w) = fr.trial_input(&call.ug);
-    let basic_kind = match call.kind {
-        TangentKind::Consistent => TangentKind::Consistent,
-        _ => TangentKind::None,
-    };
-    match integrate(&p.params, s0, &Input { u, w }, basic_kind) {
-        Ok(step) => {
-            let (f, ax) = (step.forces.shear, step.forces.axial);
-            let (fl, k) = match (&call.kind, step.tangent.as_ref()) {
-                (TangentKind::Consistent, Some(t)) => {
-                    let (fl, kl) = fr.local_response(&ul, f, ax, &t.k);
-                    (fl, Some(fr.global_stiffness(&kl)))
-                }
-                (TangentKind::Elastic, _) => (
-                    fr.local_force(&ul, f, ax),
-                    Some(fr.initial_stiffness(&p.params)),
-                ),
-                _ => (fr.local_force(&ul, f, ax), None),
-            };
-            write_state(step.state.to_flat());
-            call.force.write(vec6(&fr.global_force(&fl)));
-            if let (Some(out), Some(k)) = (call.stiffness, k) {
-                out.write(mat6(&k));
-            }
-            call.report.write(report_ok(&step.report, call.dt_scale));
-            Ok(())
-        }
-        Err(e) => {
-            call.report.write(report_err(&e, call.dt_scale));
-            Err(Error::step(&e))
-        }
-    }
+    let call = unsafe { call_args(&NODAL, displacement, dt, kind, force, stiffness, report) }?;
+    Ok((geo, call))
 }
 
 /// Two-node 2-D state determination (6 DOF, global coordinates): solves the trial
@@ -579,9 +549,8 @@ pub unsafe extern "C" fn lrb_integrate_2d(
         // SAFETY: caller contract of this function.
         let (s0, s1) = unsafe { state_pair(state0, state1, state_len) }?;
         // SAFETY: caller contract of this function.
-        let call = unsafe {
-            frame_args(
-                p,
+        let (geo, call) = unsafe {
+            nodal_args(
                 geometry,
                 displacement,
                 dt,
@@ -591,7 +560,8 @@ pub unsafe extern "C" fn lrb_integrate_2d(
                 report,
             )
         }?;
-        frame_run(p, &s0, call, |s| s1.write(s))
+        let kin = frame2d::kinematics(&p.params, &geo, "geometry")?;
+        run(p, &kin, &s0, call, s1)
     })
 }
 
@@ -616,14 +586,11 @@ pub unsafe extern "C" fn lrb_integrate_2d_in_place(
     guard("lrb_integrate_2d_in_place", || {
         // SAFETY: caller contract of this function.
         let p = unsafe { ptr::handle(params, "params") }?;
-        // SAFETY: caller contract of this function (read now, copied).
-        let s0 = unsafe { read_state(state, state_len, "state") }?;
-        // SAFETY: caller contract of this function (written at the end).
-        let out = unsafe { Out::<[f64; LRB_STATE_LEN]>::array(state, state_len, "state") }?;
         // SAFETY: caller contract of this function.
-        let call = unsafe {
-            frame_args(
-                p,
+        let (s0, out) = unsafe { state_in_place(state, state_len) }?;
+        // SAFETY: caller contract of this function.
+        let (geo, call) = unsafe {
+            nodal_args(
                 geometry,
                 displacement,
                 dt,
@@ -633,7 +600,8 @@ pub unsafe extern "C" fn lrb_integrate_2d_in_place(
                 report,
             )
         }?;
-        frame_run(p, &s0, call, |s| out.write(s))
+        let kin = frame2d::kinematics(&p.params, &geo, "geometry")?;
+        run(p, &kin, &s0, call, out)
     })
 }
 
@@ -654,9 +622,124 @@ pub unsafe extern "C" fn lrb_initial_tangent_2d(
         // SAFETY: caller contract of this function.
         let geo = unsafe { ptr::read(geometry, "geometry") }?;
         // SAFETY: caller contract of this function.
-        let out = unsafe { Out::<[f64; 36]>::fixed(stiffness, "stiffness") }?;
-        let fr = Frame2d::new(&p.params, &geo, "geometry")?;
-        out.write(mat6(&fr.initial_stiffness(&p.params)));
-        Ok(())
+        let out =
+            unsafe { OutSlice::new(stiffness, frame2d::LRB_FRAME2D_TANGENT_LEN, "stiffness") }?;
+        let kin = frame2d::kinematics(&p.params, &geo, "geometry")?;
+        initial(p, &kin, out)
+    })
+}
+
+/// Two-node 3-D state determination (12 DOF, global coordinates): solves the trial nodal
+/// displacements `displacement[12]` = `(ux, uy, uz, rx, ry, rz)` of node I then node J
+/// (mm, rad) of the element described by `geometry` from the committed 3-D bearing
+/// record `state0` (`state_len` = `LRB_STATE3D_LEN`), and writes the trial record to
+/// `state1`, the global resisting force `force[12]` (kN, kN mm) and, unless the kind is
+/// NONE, the global stiffness `stiffness[144]`, 12x12 column-major:
+/// `stiffness[i + 12*j] = d force_i / d displacement_j`. `LRB_TANGENT_ELASTIC` gives the
+/// initial stiffness (virgin bearing, zero displacement). `dt`, the report, the
+/// overlap rule, the thread safety and the errors are those of `lrb_integrate_2d`.
+///
+/// # Safety
+/// `params` a live handle; `geometry` readable; `state0` readable and `state1` writable
+/// for `state_len` doubles; `displacement` readable for 12 doubles; `force` writable for
+/// 12; `stiffness` writable for 144 (may be NULL when the kind is NONE); `report`
+/// readable and writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_integrate_3d(
+    params: *const lrb_params,
+    geometry: *const lrb_geometry3d,
+    state0: *const f64,
+    state1: *mut f64,
+    state_len: usize,
+    displacement: *const f64,
+    dt: f64,
+    tangent_kind: lrb_tangent_kind,
+    force: *mut f64,
+    stiffness: *mut f64,
+    report: *mut lrb_step_report,
+) -> lrb_status {
+    guard("lrb_integrate_3d", || {
+        // SAFETY: caller contract of this function.
+        let p = unsafe { ptr::handle(params, "params") }?;
+        // SAFETY: caller contract of this function.
+        let (s0, s1) = unsafe { state_pair(state0, state1, state_len) }?;
+        // SAFETY: caller contract of this function.
+        let (geo, call) = unsafe {
+            nodal_args(
+                geometry,
+                displacement,
+                dt,
+                tangent_kind,
+                force,
+                stiffness,
+                report,
+            )
+        }?;
+        let kin = frame3d::kinematics(&p.params, &geo, "geometry")?;
+        run(p, &kin, &s0, call, s1)
+    })
+}
+
+/// `lrb_integrate_3d` with a single state array (committed on entry, trial on success,
+/// unchanged on failure).
+///
+/// # Safety
+/// As `lrb_integrate_3d`, with `state` readable and writable for `state_len` doubles.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_integrate_3d_in_place(
+    params: *const lrb_params,
+    geometry: *const lrb_geometry3d,
+    state: *mut f64,
+    state_len: usize,
+    displacement: *const f64,
+    dt: f64,
+    tangent_kind: lrb_tangent_kind,
+    force: *mut f64,
+    stiffness: *mut f64,
+    report: *mut lrb_step_report,
+) -> lrb_status {
+    guard("lrb_integrate_3d_in_place", || {
+        // SAFETY: caller contract of this function.
+        let p = unsafe { ptr::handle(params, "params") }?;
+        // SAFETY: caller contract of this function.
+        let (s0, out) = unsafe { state_in_place(state, state_len) }?;
+        // SAFETY: caller contract of this function.
+        let (geo, call) = unsafe {
+            nodal_args(
+                geometry,
+                displacement,
+                dt,
+                tangent_kind,
+                force,
+                stiffness,
+                report,
+            )
+        }?;
+        let kin = frame3d::kinematics(&p.params, &geo, "geometry")?;
+        run(p, &kin, &s0, call, out)
+    })
+}
+
+/// The initial (elastic) global stiffness `stiffness[144]` of a two-node 3-D element
+/// (virgin bearing, zero displacements), column-major.
+///
+/// # Safety
+/// `params` a live handle; `geometry` readable; `stiffness` writable for 144 doubles.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_initial_tangent_3d(
+    params: *const lrb_params,
+    geometry: *const lrb_geometry3d,
+    stiffness: *mut f64,
+) -> lrb_status {
+    guard("lrb_initial_tangent_3d", || {
+        // SAFETY: caller contract of this function.
+        let p = unsafe { ptr::handle(params, "params") }?;
+        // SAFETY: caller contract of this function.
+        let geo = unsafe { ptr::read(geometry, "geometry") }?;
+        // SAFETY: caller contract of this function.
+        let out =
+            unsafe { OutSlice::new(stiffness, frame3d::LRB_FRAME3D_TANGENT_LEN, "stiffness") }?;
+        let kin = frame3d::kinematics(&p.params, &geo, "geometry")?;
+        initial(p, &kin, out)
     })
 }

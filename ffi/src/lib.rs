@@ -5,9 +5,10 @@
 //! (pinned, `ffi/cbindgen.toml`) and committed; `tests/header.rs` fails when it drifts.
 //!
 //! Two layers, as MGIS does it:
-//! * a **stateless kernel** ([`lrb_integrate`], [`lrb_integrate_2d`] and their
-//!   `_in_place` variants) over host-owned flat state records, with state layout
-//!   introspection ([`lrb_state_len`], [`lrb_state_variable`], [`lrb_state_offset`]);
+//! * a **stateless kernel** ([`lrb_integrate`], [`lrb_integrate_2d`],
+//!   [`lrb_integrate_3d`] and their `_in_place` variants) over host-owned flat state
+//!   records, with state layout introspection for both records ([`lrb_state_len`],
+//!   [`lrb_state_variable`], [`lrb_state_offset`] and their `lrb_state3d_*` twins);
 //! * a **handle API** (`lrb_element_*`), OpenSees style, for hosts that let the element
 //!   keep its state: set-trial / commit / revert, sticky status, restart, responses;
 //!   basic level, two-node 2-D (6 DOF) and two-node 3-D (12 DOF).
@@ -43,8 +44,12 @@ mod ptr;
 use std::ffi::{CStr, c_char};
 
 pub use element::*;
-pub use frame2d::lrb_geometry2d;
-pub use frame3d::{LRB_FRAME3D_DOF, LRB_FRAME3D_TANGENT_LEN, LRB_STATE3D_LEN, lrb_geometry3d};
+pub use frame2d::{
+    LRB_ELEMENT2D_STATE_LEN, LRB_FRAME2D_DOF, LRB_FRAME2D_TANGENT_LEN, lrb_geometry2d,
+};
+pub use frame3d::{
+    LRB_ELEMENT3D_STATE_LEN, LRB_FRAME3D_DOF, LRB_FRAME3D_TANGENT_LEN, lrb_geometry3d,
+};
 pub use kernel::*;
 pub use layout::*;
 pub use params::*;
@@ -149,6 +154,10 @@ mod tests {
     fn step_error_codes_agree_with_the_core_classification() {
         use lead_rubber::StepError;
         for e in [
+            StepError::LeadCoreNoConvergence {
+                iterations: 3,
+                residual: 1.0,
+            },
             StepError::NonFinite {
                 field: "u",
                 value: f64::NAN,

@@ -42,13 +42,6 @@ impl<T> Out<T> {
         // constructor's contract). A raw write: no reference to host memory is made.
         unsafe { self.ptr.write(v) }
     }
-
-    /// Address range `[start, end)` of the output.
-    #[inline(always)]
-    pub fn range(&self) -> (usize, usize) {
-        let start = self.ptr as usize;
-        (start, start + std::mem::size_of::<T>())
-    }
 }
 
 impl<const N: usize> Out<[f64; N]> {
@@ -67,16 +60,90 @@ impl<const N: usize> Out<[f64; N]> {
         // SAFETY: `len == N`, so `p` is valid for one `[f64; N]` (caller contract).
         unsafe { Out::new(p.cast::<[f64; N]>(), arg) }
     }
+}
 
-    /// An output array of `N` doubles at a pointer whose length is fixed by the API.
+/// A validated output buffer of a length fixed at run time (non-NULL, aligned), written
+/// once at the end of a successful call.
+pub(crate) struct OutSlice {
+    ptr: *mut f64,
+    len: usize,
+}
+
+impl OutSlice {
+    /// Validates an output buffer of `len` doubles.
     ///
     /// # Safety
-    /// If `p` is not NULL it must be valid for writing `N` doubles.
+    /// If `p` is not NULL it must be valid for writing `len` doubles until this value is
+    /// dropped or written.
     #[inline(always)]
-    pub unsafe fn fixed(p: *mut f64, arg: &str) -> Result<Self, Error> {
-        // SAFETY: forwarded contract.
-        unsafe { Out::new(p.cast::<[f64; N]>(), arg) }
+    pub unsafe fn new(p: *mut f64, len: usize, arg: &str) -> Result<Self, Error> {
+        if p.is_null() {
+            return Err(Error::null(arg));
+        }
+        if !p.is_aligned() {
+            return Err(Error::invalid(arg, "is not suitably aligned"));
+        }
+        Ok(OutSlice { ptr: p, len })
     }
+
+    /// Writes `values`, which must have the length given at construction.
+    #[inline(always)]
+    pub fn write(self, values: &[f64]) {
+        let n = values.len().min(self.len);
+        // SAFETY: non-NULL and aligned (checked in `new`), valid for `len >= n` writes
+        // (the constructor's contract); `values` is Rust memory, so no overlap.
+        unsafe { std::ptr::copy_nonoverlapping(values.as_ptr(), self.ptr, n) }
+    }
+
+    /// Address range `[start, end)` of the buffer.
+    #[inline(always)]
+    pub fn range(&self) -> (usize, usize) {
+        f64_range(self.ptr, self.len)
+    }
+}
+
+/// Copies `n` doubles out of host memory into `out`.
+///
+/// # Safety
+/// If `p` is not NULL it must be valid for reading `out.len()` doubles.
+#[inline(always)]
+pub(crate) unsafe fn read_into(p: *const f64, out: &mut [f64], arg: &str) -> Result<(), Error> {
+    if p.is_null() {
+        return Err(Error::null(arg));
+    }
+    if !p.is_aligned() {
+        return Err(Error::invalid(arg, "is not suitably aligned"));
+    }
+    // SAFETY: non-NULL, aligned, valid for `out.len()` reads (caller contract); `out` is
+    // Rust memory, so the ranges do not overlap.
+    unsafe { std::ptr::copy_nonoverlapping(p, out.as_mut_ptr(), out.len()) };
+    Ok(())
+}
+
+/// Runs `f` on the `len` doubles at `p`, borrowed for the duration of `f` only.
+///
+/// # Safety
+/// If `p` is not NULL it must be valid for reading `len` doubles, not written during the
+/// call.
+pub(crate) unsafe fn with_slice<R>(
+    p: *const f64,
+    len: usize,
+    arg: &str,
+    f: impl FnOnce(&[f64]) -> R,
+) -> Result<R, Error> {
+    if p.is_null() {
+        return Err(Error::null(arg));
+    }
+    if !p.is_aligned() {
+        return Err(Error::invalid(arg, "is not suitably aligned"));
+    }
+    if len > isize::MAX as usize / 8 {
+        return Err(Error::length(arg, len, isize::MAX as usize / 8));
+    }
+    // SAFETY: non-NULL, aligned, `len` readable doubles (caller contract) within
+    // `isize::MAX` bytes; the borrow ends with `f`, and nothing writes the buffer meanwhile.
+    let v = unsafe { std::slice::from_raw_parts(p, len) };
+    Ok(f(v))
 }
 
 /// Writes the first `n` of `values` to a host buffer of `len >= n` doubles.
@@ -143,19 +210,6 @@ pub(crate) unsafe fn read_array<const N: usize>(
         return Err(Error::length(arg, len, N));
     }
     // SAFETY: `len == N`, so `p` is valid for one `[f64; N]` (caller contract).
-    unsafe { read(p.cast::<[f64; N]>(), arg) }
-}
-
-/// Copies `N` doubles at a pointer whose length is fixed by the API.
-///
-/// # Safety
-/// If `p` is not NULL it must be valid for reading `N` doubles.
-#[inline(always)]
-pub(crate) unsafe fn read_fixed<const N: usize>(
-    p: *const f64,
-    arg: &str,
-) -> Result<[f64; N], Error> {
-    // SAFETY: forwarded contract.
     unsafe { read(p.cast::<[f64; N]>(), arg) }
 }
 

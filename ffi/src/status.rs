@@ -206,7 +206,7 @@ impl Error {
         let code = match e {
             ParamError::Parse { .. } => LRB_ERR_PARSE,
             ParamError::Invalid(_) => LRB_ERR_INVALID_PARAMS,
-            ParamError::UnknownPreset(_) => LRB_ERR_UNKNOWN_NAME,
+            ParamError::UnknownPreset { .. } => LRB_ERR_UNKNOWN_NAME,
         };
         Error::new(code, e.to_string())
     }
@@ -216,7 +216,9 @@ impl Error {
 pub(crate) fn step_code(e: &StepError) -> lrb_status {
     match e {
         StepError::NonFinite { .. } | StepError::NonFiniteState { .. } => LRB_ERR_NON_FINITE,
-        StepError::NoConvergence { .. } => LRB_ERR_NO_CONVERGENCE,
+        StepError::NoConvergence { .. } | StepError::LeadCoreNoConvergence { .. } => {
+            LRB_ERR_NO_CONVERGENCE
+        }
         StepError::TensionCapacity { .. } => LRB_ERR_TENSION_CAPACITY,
         StepError::InvalidState(_) => LRB_ERR_INVALID_STATE,
     }
@@ -285,19 +287,40 @@ pub(crate) fn guard_value<T>(func: &'static str, default: T, body: impl FnOnce()
     }
 }
 
-/// An element-configuration error of the core as a status, the field prefixed by the C
+/// An element error of the core as a status; configuration fields are prefixed by the C
 /// argument's name (e.g. `geometry.shear_distance`).
-pub(crate) fn element_error(arg: &str, e: lead_rubber::ElementError) -> Error {
+pub(crate) fn element_error(arg: &str, e: &lead_rubber::ElementError) -> Error {
     use lead_rubber::ElementError;
     match e {
         ElementError::NonFinite { field, value } => {
-            Error::non_finite(&format!("{arg}.{field}"), value)
+            Error::non_finite(&format!("{arg}.{field}"), *value)
         }
         ElementError::Config {
             field,
             value,
             limit,
         } => Error::invalid(&format!("{arg}.{field}"), format!("= {value} {limit}")),
-        ElementError::Step(s) => Error::step(&s),
+        ElementError::Step(s) => Error::step(s),
+        ElementError::Length {
+            field,
+            len,
+            expected,
+            kind,
+        } => Error::new(
+            LRB_ERR_BAD_LENGTH,
+            format!("argument `{field}` has length {len}, a {kind} element needs {expected}"),
+        ),
+        ElementError::TrialFailed(_) => Error::new(LRB_ERR_TRIAL_FAILED, e.to_string()),
+        ElementError::Record(_) => {
+            Error::new(LRB_ERR_INVALID_STATE, format!("argument `{arg}`: {e}"))
+        }
+        ElementError::ResponseUnavailable { .. } => {
+            Error::new(LRB_ERR_INVALID_ARGUMENT, format!("argument `id`: {e}"))
+        }
     }
+}
+
+/// The status code of an element error (the sticky status of a handle).
+pub(crate) fn element_code(e: &lead_rubber::ElementError) -> lrb_status {
+    element_error("", e).code
 }

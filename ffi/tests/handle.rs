@@ -56,9 +56,9 @@ fn history(i: usize) -> [f64; 6] {
     [0.0, 0.0, 0.0, 60.0 * t.sin(), -0.9, 1e-4 * t.cos()]
 }
 
-fn committed(e: &El) -> [f64; LRB_STATE_LEN] {
-    let mut s = [0.0; LRB_STATE_LEN];
-    // SAFETY: live element; LRB_STATE_LEN doubles.
+fn committed(e: &El) -> [f64; LRB_ELEMENT2D_STATE_LEN] {
+    let mut s = [0.0; LRB_ELEMENT2D_STATE_LEN];
+    // SAFETY: live element; LRB_ELEMENT2D_STATE_LEN doubles.
     assert_eq!(
         unsafe { lrb_element_committed_state(e.0, s.as_mut_ptr(), s.len()) },
         LRB_OK
@@ -76,7 +76,7 @@ fn two_d_restart_continues_bit_for_bit() {
         step(&a, &history(i));
     }
     let s = committed(&a);
-    // SAFETY: live element; LRB_STATE_LEN doubles.
+    // SAFETY: live element; LRB_ELEMENT2D_STATE_LEN doubles.
     assert_eq!(
         unsafe { lrb_element_set_committed_state(b.0, s.as_ptr(), s.len()) },
         LRB_OK

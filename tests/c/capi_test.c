@@ -124,6 +124,21 @@ int ctest_version(char *buf, size_t len) {
     }
     expect(&l, lrb_state_variable(LRB_STATE_LEN, &name, &unit, &descr, &offset),
            LRB_ERR_INVALID_ARGUMENT, "index", "state variable index out of range");
+    check(&l, lrb_state3d_len() == LRB_STATE3D_LEN, "lrb_state3d_len() == LRB_STATE3D_LEN");
+    for (i = 0; i < LRB_STATE3D_LEN; i++) {
+        size_t found = 999;
+        int ok = lrb_state3d_variable(i, &name, &unit, &descr, &offset) == LRB_OK &&
+                 offset == i && strlen(name) > 0 && strlen(unit) > 0 &&
+                 lrb_state3d_offset(name, &found) == LRB_OK && found == i;
+        check(&l, ok, "3-D state variable: name, unit, offset and lookup agree");
+    }
+    check(&l, lrb_state3d_offset("z_y", &offset) == LRB_OK && offset == 13 &&
+                  lrb_state3d_offset("P", &offset) == LRB_OK && offset == 10,
+          "3-D state offsets of z_y (13) and P (10)");
+    expect(&l, lrb_state3d_variable(LRB_STATE3D_LEN, &name, &unit, &descr, &offset),
+           LRB_ERR_INVALID_ARGUMENT, "index", "3-D state variable index out of range");
+    expect(&l, lrb_state3d_offset("theta", &offset), LRB_ERR_UNKNOWN_NAME, "theta",
+           "the 2-D tilt is not a 3-D state variable");
     expect(&l, lrb_state_offset("nope", &offset), LRB_ERR_UNKNOWN_NAME, "nope",
            "unknown state variable");
     check(&l, strcmp(lrb_status_name(LRB_ERR_NO_CONVERGENCE), "LRB_ERR_NO_CONVERGENCE") == 0,
@@ -247,7 +262,8 @@ int ctest_2d_handle(double height, const double *ug, size_t n, double *force, do
             (rc = lrb_element_resisting_force(e, force + 6 * i, 6)) != LRB_OK ||
             (rc = lrb_element_tangent(e, stiffness + 36 * i, 36)) != LRB_OK ||
             (rc = lrb_element_commit(e)) != LRB_OK ||
-            (rc = lrb_element_committed_state(e, state + LEN * i, LEN)) != LRB_OK) {
+            (rc = lrb_element_committed_state(e, state + LRB_ELEMENT2D_STATE_LEN * i,
+                                              LRB_ELEMENT2D_STATE_LEN)) != LRB_OK) {
             break;
         }
     }
@@ -290,6 +306,7 @@ int ctest_2d_kernel(double height, const double *ug, size_t n, int in_place, dou
 /* ------------------------------------------------------------------ 3-D -- */
 
 #define LEN3 LRB_STATE3D_LEN
+#define EL3 LRB_ELEMENT3D_STATE_LEN
 #define DOF3 LRB_FRAME3D_DOF
 #define TAN3 LRB_FRAME3D_TANGENT_LEN
 
@@ -324,7 +341,8 @@ static lrb_status new_3d(double height, lrb_element **e) {
 }
 
 /* The 3-D protocol through the handle API: per step the global force (12), the global
-   stiffness (144, column-major) and the committed state (LRB_STATE3D_LEN). */
+   stiffness (144, column-major) and the committed record (LRB_ELEMENT3D_STATE_LEN: the
+   bearing record, then the nodal displacements). */
 int ctest_3d_handle(double height, const double *ug, size_t n, double *force, double *stiffness,
                     double *state) {
     lrb_element *e = NULL;
@@ -334,7 +352,7 @@ int ctest_3d_handle(double height, const double *ug, size_t n, double *force, do
         return rc;
     }
     if (lrb_element_input_len(e) != DOF3 || lrb_element_force_len(e) != DOF3 ||
-        lrb_element_state_len(e) != LEN3) {
+        lrb_element_state_len(e) != EL3) {
         lrb_element_free(e);
         return -2;
     }
@@ -357,7 +375,7 @@ int ctest_3d_handle(double height, const double *ug, size_t n, double *force, do
             (rc = lrb_element_resisting_force(e, force + DOF3 * i, DOF3)) != LRB_OK ||
             (rc = lrb_element_tangent(e, stiffness + TAN3 * i, TAN3)) != LRB_OK ||
             (rc = lrb_element_commit(e)) != LRB_OK ||
-            (rc = lrb_element_committed_state(e, state + LEN3 * i, LEN3)) != LRB_OK ||
+            (rc = lrb_element_committed_state(e, state + EL3 * i, EL3)) != LRB_OK ||
             (rc = lrb_element_status(e)) != LRB_OK) {
             break;
         }
@@ -370,11 +388,47 @@ int ctest_3d_handle(double height, const double *ug, size_t n, double *force, do
     return rc;
 }
 
+/* The 3-D protocol through the stateless kernel (lrb_integrate_3d, or its in-place
+   variant): per step the global force (12), the global stiffness (144) and the bearing
+   record (LRB_STATE3D_LEN). */
+int ctest_3d_kernel(double height, const double *ug, size_t n, int in_place, double *force,
+                    double *stiffness, double *state) {
+    lrb_params *p = thesis();
+    lrb_geometry3d g = vertical3d(height);
+    double s0[LEN3], s1[LEN3];
+    lrb_status rc;
+    size_t i;
+    if (p == NULL) {
+        return -1;
+    }
+    rc = lrb_state3d_init(p, s0, LEN3);
+    for (i = 0; rc == LRB_OK && i < n; i++) {
+        lrb_step_report rep;
+        rep.dt_scale = 2.0;
+        if (in_place) {
+            rc = lrb_integrate_3d_in_place(p, &g, s0, LEN3, ug + DOF3 * i, 0.01,
+                                           LRB_TANGENT_CONSISTENT, force + DOF3 * i,
+                                           stiffness + TAN3 * i, &rep);
+        } else {
+            rc = lrb_integrate_3d(p, &g, s0, s1, LEN3, ug + DOF3 * i, 0.01,
+                                  LRB_TANGENT_CONSISTENT, force + DOF3 * i, stiffness + TAN3 * i,
+                                  &rep);
+            memcpy(s0, s1, sizeof s0);
+        }
+        if (rc == LRB_OK && rep.dt_scale > 2.0) {
+            rc = -3; /* dt_scale may only be lowered */
+        }
+        memcpy(state + LEN3 * i, s0, sizeof s0);
+    }
+    lrb_params_free(p);
+    return rc;
+}
+
 /* Restart of a 3-D element: export the committed state at `split`, import it into a
    fresh element, continue both; count the differences (forces, stiffness, states). */
 int ctest_3d_restart(double height, const double *ug, size_t n, size_t split) {
     lrb_element *a = NULL, *b = NULL;
-    double s[LEN3], sa[LEN3], sb[LEN3], fa[DOF3], fb[DOF3];
+    double s[EL3], sa[EL3], sb[EL3], fa[DOF3], fb[DOF3];
     static double ka[TAN3], kb[TAN3];
     int bad = 0;
     size_t i;
@@ -383,9 +437,9 @@ int ctest_3d_restart(double height, const double *ug, size_t n, size_t split) {
     }
     for (i = 0; i < n; i++) {
         if (i == split) {
-            if (lrb_element_committed_state(a, s, LEN3) != LRB_OK ||
-                lrb_element_set_committed_state(b, s, LEN3) != LRB_OK ||
-                lrb_element_committed_state(b, sb, LEN3) != LRB_OK || !same(s, sb, LEN3)) {
+            if (lrb_element_committed_state(a, s, EL3) != LRB_OK ||
+                lrb_element_set_committed_state(b, s, EL3) != LRB_OK ||
+                lrb_element_committed_state(b, sb, EL3) != LRB_OK || !same(s, sb, EL3)) {
                 bad += 100;
             }
         }
@@ -406,9 +460,9 @@ int ctest_3d_restart(double height, const double *ug, size_t n, size_t split) {
         lrb_element_resisting_force(b, fb, DOF3);
         lrb_element_tangent(a, ka, TAN3);
         lrb_element_tangent(b, kb, TAN3);
-        lrb_element_committed_state(a, sa, LEN3);
-        lrb_element_committed_state(b, sb, LEN3);
-        bad += !same(fa, fb, DOF3) + !same(ka, kb, TAN3) + !same(sa, sb, LEN3);
+        lrb_element_committed_state(a, sa, EL3);
+        lrb_element_committed_state(b, sb, EL3);
+        bad += !same(fa, fb, DOF3) + !same(ka, kb, TAN3) + !same(sa, sb, EL3);
     }
     lrb_element_free(a);
     lrb_element_free(b);
@@ -465,7 +519,7 @@ int ctest_3d_bad_inputs(char *buf, size_t len) {
     lrb_params *p = thesis();
     lrb_element *e = NULL, *e2 = NULL;
     lrb_geometry3d g = vertical3d(117.0);
-    double ug[DOF3], f[DOF3], s_before[LEN3], s_after[LEN3], s[LEN3 + 1], nan, inf;
+    double ug[DOF3], f[DOF3], s_before[EL3], s_after[EL3], s[EL3 + 1], nan, inf;
     static double k[TAN3], k_before[TAN3], f_before[DOF3];
     lrb_step_report rep;
     lrb_status rc;
@@ -526,7 +580,7 @@ int ctest_3d_bad_inputs(char *buf, size_t len) {
            "3-D set_trial negative dt");
     expect(&l, lrb_element_set_trial(e, ug, DOF3, 0.0, NULL), LRB_OK, NULL, "3-D set_trial");
     expect(&l, lrb_element_commit(e), LRB_OK, NULL, "3-D commit");
-    lrb_element_committed_state(e, s_before, LEN3);
+    lrb_element_committed_state(e, s_before, EL3);
     lrb_element_resisting_force(e, f_before, DOF3);
     lrb_element_tangent(e, k_before, TAN3);
 
@@ -539,10 +593,10 @@ int ctest_3d_bad_inputs(char *buf, size_t len) {
     check(&l, lrb_element_status(e) == rc, "3-D sticky status holds the failure");
     expect(&l, lrb_element_commit(e), LRB_ERR_TRIAL_FAILED, "set_trial failed",
            "3-D commit refused after a failed trial");
-    lrb_element_committed_state(e, s_after, LEN3);
+    lrb_element_committed_state(e, s_after, EL3);
     lrb_element_resisting_force(e, f, DOF3);
     lrb_element_tangent(e, k, TAN3);
-    check(&l, same(s_before, s_after, LEN3) && same(f, f_before, DOF3) && same(k, k_before, TAN3),
+    check(&l, same(s_before, s_after, EL3) && same(f, f_before, DOF3) && same(k, k_before, TAN3),
           "3-D: committed state, force and tangent unchanged by the failed trial");
     expect(&l, lrb_element_revert_to_last_commit(e), LRB_OK, NULL, "3-D revert");
     check(&l, lrb_element_status(e) == LRB_OK, "3-D revert clears the sticky status");
@@ -554,28 +608,28 @@ int ctest_3d_bad_inputs(char *buf, size_t len) {
            "3-D tangent with 36");
     expect(&l, lrb_element_initial_tangent(e, k, 143), LRB_ERR_BAD_LENGTH, "needs 144",
            "3-D initial tangent with 143");
-    expect(&l, lrb_element_committed_state(e, s, LRB_STATE_LEN), LRB_ERR_BAD_LENGTH, "needs 51",
+    expect(&l, lrb_element_committed_state(e, s, LRB_STATE_LEN), LRB_ERR_BAD_LENGTH, "needs 63",
            "3-D committed state with the 2-D length");
-    expect(&l, lrb_element_committed_state(e, NULL, LEN3), LRB_ERR_NULL_ARGUMENT, "`state`",
+    expect(&l, lrb_element_committed_state(e, NULL, EL3), LRB_ERR_NULL_ARGUMENT, "`state`",
            "3-D committed state NULL");
 
     /* Import. */
     memcpy(s, s_before, sizeof s_before);
     expect(&l, lrb_element_set_committed_state(e, s, LRB_STATE_LEN), LRB_ERR_BAD_LENGTH,
-           "needs 51", "3-D import with the 2-D length");
+           "needs 63", "3-D import with the 2-D length");
     s[13] = nan;
-    expect(&l, lrb_element_set_committed_state(e, s, LEN3), LRB_ERR_NON_FINITE, "state[13] (z_y)",
+    expect(&l, lrb_element_set_committed_state(e, s, EL3), LRB_ERR_NON_FINITE, "state[13] (z_y)",
            "3-D import NaN z_y");
     s[13] = s_before[13];
     s[7] = 1.0;
     s[8] = 1.3; /* |phi| = 1.64 > pi/2 */
-    expect(&l, lrb_element_set_committed_state(e, s, LEN3), LRB_ERR_INVALID_STATE, "phi",
+    expect(&l, lrb_element_set_committed_state(e, s, EL3), LRB_ERR_INVALID_STATE, "phi",
            "3-D import tilt out of range");
-    lrb_element_committed_state(e, s_after, LEN3);
-    check(&l, same(s_before, s_after, LEN3), "3-D element unchanged by the rejected imports");
-    expect(&l, lrb_element_set_committed_state(e, s_before, LEN3), LRB_OK, NULL, "3-D import");
-    lrb_element_committed_state(e, s_after, LEN3);
-    check(&l, same(s_before, s_after, LEN3), "3-D import round-trips the record bit for bit");
+    lrb_element_committed_state(e, s_after, EL3);
+    check(&l, same(s_before, s_after, EL3), "3-D element unchanged by the rejected imports");
+    expect(&l, lrb_element_set_committed_state(e, s_before, EL3), LRB_OK, NULL, "3-D import");
+    lrb_element_committed_state(e, s_after, EL3);
+    check(&l, same(s_before, s_after, EL3), "3-D import round-trips the record bit for bit");
 
     /* Responses. */
     expect(&l, lrb_element_response(e, lrb_response_id("z"), f, 1, &written), LRB_ERR_BAD_LENGTH,
@@ -592,10 +646,10 @@ int ctest_3d_bad_inputs(char *buf, size_t len) {
     expect(&l, lrb_element_set_trial(e, ug, DOF3, 0.0, NULL), LRB_ERR_POISONED, "poisoned",
            "3-D set_trial on a poisoned element");
     expect(&l, lrb_element_revert_to_start(e), LRB_OK, NULL, "3-D revert to start clears it");
-    lrb_element_committed_state(e, s_after, LEN3);
+    lrb_element_committed_state(e, s_after, EL3);
     expect(&l, lrb_element_new_3d(p, &g, &e2), LRB_OK, NULL, "3-D second element");
-    lrb_element_committed_state(e2, s, LEN3);
-    check(&l, same(s, s_after, LEN3), "3-D revert to start gives the virgin record");
+    lrb_element_committed_state(e2, s, EL3);
+    check(&l, same(s, s_after, EL3), "3-D revert to start gives the virgin record");
     lrb_element_free(e2);
     lrb_element_free(e);
     lrb_params_free(p);

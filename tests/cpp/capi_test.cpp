@@ -107,6 +107,33 @@ extern "C" int cpptest_handle(const double *u, const double *w, std::size_t n, d
     }
 }
 
+// The 3-D kernel with std::vector buffers (a vertical bearing along global Z of height
+// `height`): the host owns the 51-value bearing record.
+extern "C" int cpptest_kernel_3d(double height, const double *ug, std::size_t n, double *force) {
+    lrb_params *raw = nullptr;
+    if (lrb_params_preset("thesis-lrb", &raw) != LRB_OK) {
+        return -1;
+    }
+    std::unique_ptr<lrb_params, void (*)(lrb_params *)> p(raw, lrb_params_free);
+    lrb_geometry3d g{};
+    g.node_j[2] = height;
+    g.shear_distance = 0.5;
+    g.rotational_stiffness = -1.0;
+    g.torsional_stiffness = -1.0;
+    std::vector<double> s0(lrb_state3d_len()), s1(lrb_state3d_len());
+    std::vector<double> k(LRB_FRAME3D_TANGENT_LEN);
+    lrb_status rc = lrb_state3d_init(p.get(), s0.data(), s0.size());
+    for (std::size_t i = 0; rc == LRB_OK && i < n; ++i) {
+        lrb_step_report rep{};
+        rep.dt_scale = 1.0;
+        rc = lrb_integrate_3d(p.get(), &g, s0.data(), s1.data(), s0.size(),
+                              ug + LRB_FRAME3D_DOF * i, 0.0, LRB_TANGENT_CONSISTENT,
+                              force + LRB_FRAME3D_DOF * i, k.data(), &rep);
+        s0.swap(s1);
+    }
+    return rc;
+}
+
 extern "C" int cpptest_threads(const double *u, const double *w, std::size_t n,
                                const double *ref_state, int threads) {
     Params p;

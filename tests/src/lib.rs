@@ -21,17 +21,23 @@ use std::sync::Arc;
 
 use lead_rubber::drivers::{AxialControl, cyclic_path, trial_at_axial_load};
 use lead_rubber::{
-    BearingParams, Element2d, Element2dConfig, Element3d, Element3dConfig, LeadRubberElement,
-    State, State3d,
+    BasicElement2d, BearingElement, BearingParams, Element2d, Element2dConfig, Element3d,
+    Element3dConfig, Input2d, State2d, State3d,
 };
 // Link the ffi rlib: the C objects' `lrb_*` references resolve against it.
 pub use lrb;
 
-/// Flat state length.
-pub const LEN: usize = State::LEN;
+/// Flat 2-D state length (kernel record).
+pub const LEN: usize = State2d::LEN;
 
-/// Flat 3-D state length.
+/// Flat 3-D state length (kernel record).
 pub const LEN3: usize = State3d::LEN;
+
+/// Record length of a 2-D handle (bearing record, then the 6 nodal displacements).
+pub const ELEMENT_LEN: usize = LEN + 6;
+
+/// Record length of a 3-D handle (bearing record, then the 12 nodal displacements).
+pub const ELEMENT_LEN3: usize = LEN3 + 12;
 
 /// Length of the C side's message buffer.
 pub const LOG_LEN: usize = 16384;
@@ -94,6 +100,18 @@ unsafe extern "C" {
         stiffness: *mut f64,
         state: *mut f64,
     ) -> i32;
+    /// 3-D protocol through the stateless kernel (C); `in_place` selects
+    /// `lrb_integrate_3d_in_place`: per step `force[12]`, `stiffness[144]`, the bearing
+    /// record `state[51]`. Returns 0 or the failing status.
+    pub fn ctest_3d_kernel(
+        height: f64,
+        ug: *const f64,
+        n: usize,
+        in_place: i32,
+        force: *mut f64,
+        stiffness: *mut f64,
+        state: *mut f64,
+    ) -> i32;
     /// 3-D restart at step `split`; returns the number of mismatches (C).
     pub fn ctest_3d_restart(height: f64, ug: *const f64, n: usize, split: usize) -> i32;
     /// Named responses of a 3-D element after one committed trial (C): values written
@@ -133,6 +151,9 @@ unsafe extern "C" {
         ref_state: *const f64,
         threads: i32,
     ) -> i32;
+    /// C++17: the 3-D protocol through `lrb_integrate_3d` with `std::vector` buffers;
+    /// writes the global forces (12 per step). Returns 0 or the failing status.
+    pub fn cpptest_kernel_3d(height: f64, ug: *const f64, n: usize, force: *mut f64) -> i32;
     /// C++17: the basic protocol through RAII wrappers of the handle API; writes forces.
     pub fn cpptest_handle(u: *const f64, w: *const f64, n: usize, force: *mut f64) -> i32;
     /// C++17: error handling through exceptions built on the status codes; returns the
@@ -148,9 +169,9 @@ pub fn thesis_lrb() -> Arc<BearingParams> {
 /// The vertical shortening that gives `P = 178 kN` at `u = 0` (thesis cyclic run 1),
 /// found by the core's axial-load driver.
 pub fn w_for_178kn(params: &Arc<BearingParams>) -> f64 {
-    let mut el = LeadRubberElement::new(params.clone());
+    let mut el = BasicElement2d::new(params.clone()).expect("element");
     trial_at_axial_load(&mut el, 0.0, 178.0, &AxialControl::default()).expect("P = 178 kN");
-    el.trial().state.w
+    el.trial().state.w()
 }
 
 /// The thesis cyclic protocol with the vertical shortening prescribed: `w` fixed at the
@@ -177,9 +198,9 @@ pub struct BasicReference {
     pub past_critical: Vec<bool>,
 }
 
-/// Runs the protocol through the Rust `LeadRubberElement` (set trial, commit).
+/// Runs the protocol through the Rust `BasicElement2d` (set trial, commit).
 pub fn reference_basic(params: &Arc<BearingParams>, u: &[f64], w: &[f64]) -> BasicReference {
-    let mut el = LeadRubberElement::new(params.clone());
+    let mut el = BasicElement2d::new(params.clone()).expect("element");
     let mut r = BasicReference {
         force: Vec::new(),
         tangent: Vec::new(),
@@ -187,8 +208,10 @@ pub fn reference_basic(params: &Arc<BearingParams>, u: &[f64], w: &[f64]) -> Bas
         past_critical: Vec::new(),
     };
     for (&u, &w) in u.iter().zip(w) {
-        let step = *el.set_trial(u, w).expect("reference trial");
-        el.commit();
+        let step = *el
+            .set_trial_basic(&Input2d { u, w })
+            .expect("reference trial");
+        el.commit().expect("commit");
         let t = step.tangent.expect("consistent tangent");
         r.force
             .extend([step.forces.shear, step.forces.axial, step.forces.moment]);
@@ -219,9 +242,42 @@ pub fn protocol_2d(u: &[f64], w: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// Per-step results of the core `Element2d`: global force (6), global stiffness (36,
-/// column-major), committed state.
-pub fn reference_2d(params: &Arc<BearingParams>, ug: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+/// Per-step results of a two-node element: global force, global stiffness
+/// (column-major), committed bearing record (the kernel's) and committed element record
+/// (the handle's: the bearing record, then the nodal displacements).
+pub struct NodalReference {
+    /// Global forces, `ndof` per step.
+    pub force: Vec<f64>,
+    /// Global stiffness, `ndof²` per step.
+    pub stiffness: Vec<f64>,
+    /// Committed bearing records.
+    pub state: Vec<f64>,
+    /// Committed element records.
+    pub record: Vec<f64>,
+}
+
+fn run_nodal(el: &mut dyn BearingElement, ug: &[f64]) -> NodalReference {
+    let n = el.input_len();
+    let mut r = NodalReference {
+        force: Vec::new(),
+        stiffness: Vec::new(),
+        state: Vec::new(),
+        record: Vec::new(),
+    };
+    for d in ug.chunks_exact(n) {
+        el.set_trial(d).expect("reference trial");
+        el.commit().expect("commit");
+        r.force.extend_from_slice(el.resisting_force());
+        r.stiffness.extend_from_slice(el.tangent());
+        let record = el.committed_record();
+        r.state.extend_from_slice(&record[..record.len() - n]);
+        r.record.extend(record);
+    }
+    r
+}
+
+/// Per-step results of the core `Element2d` (vertical, height `H`).
+pub fn reference_2d(params: &Arc<BearingParams>, ug: &[f64]) -> NodalReference {
     let h = params.derived().height;
     let mut el = Element2d::new(
         params.clone(),
@@ -230,16 +286,7 @@ pub fn reference_2d(params: &Arc<BearingParams>, ug: &[f64]) -> (Vec<f64>, Vec<f
         Element2dConfig::default(),
     )
     .expect("element");
-    let (mut f, mut k, mut s) = (Vec::new(), Vec::new(), Vec::new());
-    for d in ug.chunks_exact(6) {
-        el.set_trial_displacements(d.try_into().unwrap())
-            .expect("reference 2-D trial");
-        el.commit();
-        f.extend(el.resisting_force().iter());
-        k.extend(el.tangent().as_slice());
-        s.extend(el.committed_state().to_flat());
-    }
-    (f, k, s)
+    run_nodal(&mut el, ug)
 }
 
 /// A bidirectional 3-D protocol for a vertical bearing along global Z (node I at the
@@ -276,9 +323,8 @@ pub fn protocol_3d(w: f64, amplitude: f64, steps: usize) -> Vec<f64> {
 }
 
 /// Per-step results of the core `Element3d` (vertical, height `H`, default
-/// configuration): global force (12), global stiffness (144, column-major), committed
-/// state (51).
-pub fn reference_3d(params: &Arc<BearingParams>, ug: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+/// configuration).
+pub fn reference_3d(params: &Arc<BearingParams>, ug: &[f64]) -> NodalReference {
     let h = params.derived().height;
     let mut el = Element3d::new(
         params.clone(),
@@ -287,16 +333,7 @@ pub fn reference_3d(params: &Arc<BearingParams>, ug: &[f64]) -> (Vec<f64>, Vec<f
         Element3dConfig::default(),
     )
     .expect("element");
-    let (mut f, mut k, mut s) = (Vec::new(), Vec::new(), Vec::new());
-    for d in ug.chunks_exact(12) {
-        el.set_trial_displacements(d.try_into().unwrap())
-            .expect("reference 3-D trial");
-        el.commit();
-        f.extend(el.resisting_force().iter());
-        k.extend(el.tangent().as_slice());
-        s.extend(el.committed_state().to_flat());
-    }
-    (f, k, s)
+    run_nodal(&mut el, ug)
 }
 
 /// Asserts bit-for-bit equality of two arrays, naming the first difference.

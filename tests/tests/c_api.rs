@@ -2,6 +2,7 @@
 
 use std::ffi::{CString, c_char};
 
+use lead_rubber::{BearingElement, Response};
 use lead_rubber_ffi_tests::*;
 
 fn run_logged(f: unsafe extern "C" fn(*mut c_char, usize) -> i32) -> (i32, String) {
@@ -73,10 +74,16 @@ fn two_d_protocol_handle_and_kernel_match_rust_bit_for_bit() {
     let (u, w) = thesis_protocol(&params);
     let ug = protocol_2d(&u, &w);
     let n = u.len();
-    let (rf, rk, rs) = reference_2d(&params, &ug);
+    let r = reference_2d(&params, &ug);
     let h = params.derived().height;
     for mode in ["handle", "kernel", "kernel in place"] {
-        let (mut f, mut k, mut s) = (vec![0.0; 6 * n], vec![0.0; 36 * n], vec![0.0; LEN * n]);
+        // The handle exports its own record (bearing record and nodal displacements),
+        // the kernel the bearing record.
+        let (len, rs) = match mode {
+            "handle" => (ELEMENT_LEN, &r.record),
+            _ => (LEN, &r.state),
+        };
+        let (mut f, mut k, mut s) = (vec![0.0; 6 * n], vec![0.0; 36 * n], vec![0.0; len * n]);
         // SAFETY: the buffers have the sizes the C functions document.
         let rc = unsafe {
             match mode {
@@ -100,9 +107,9 @@ fn two_d_protocol_handle_and_kernel_match_rust_bit_for_bit() {
             }
         };
         assert_eq!(rc, 0, "{mode}: C returned {rc}");
-        assert_bits_eq(&format!("2-D {mode}: global forces"), &f, &rf);
-        assert_bits_eq(&format!("2-D {mode}: global stiffness"), &k, &rk);
-        assert_bits_eq(&format!("2-D {mode}: committed states"), &s, &rs);
+        assert_bits_eq(&format!("2-D {mode}: global forces"), &f, &r.force);
+        assert_bits_eq(&format!("2-D {mode}: global stiffness"), &k, &r.stiffness);
+        assert_bits_eq(&format!("2-D {mode}: committed states"), &s, rs);
     }
 }
 
@@ -187,16 +194,21 @@ fn kernel_from_several_threads_on_disjoint_buffers() {
 
 /// The bidirectional 3-D protocol (figure-of-eight orbit to ±150 mm at the 178 kN
 /// shortening, end rotations, torsion; discarded trials reverted in between) through the
-/// C handle API is the core `Element3d` bit for bit: forces, 12x12 stiffness, states.
+/// C handle API and through the stateless C kernel (both variants) is the core
+/// `Element3d` bit for bit: forces, 12x12 stiffness, records.
 #[test]
-fn three_d_protocol_through_the_handle_matches_rust_bit_for_bit() {
+fn three_d_protocol_through_the_handle_and_the_kernel_matches_rust_bit_for_bit() {
     let params = thesis_lrb();
     let w = w_for_178kn(&params);
     let ug = protocol_3d(w, 150.0, 600);
     let n = ug.len() / 12;
-    let (rf, rk, rs) = reference_3d(&params, &ug);
+    let r = reference_3d(&params, &ug);
     let h = params.derived().height;
-    let (mut f, mut k, mut s) = (vec![0.0; 12 * n], vec![0.0; 144 * n], vec![0.0; LEN3 * n]);
+    let (mut f, mut k, mut s) = (
+        vec![0.0; 12 * n],
+        vec![0.0; 144 * n],
+        vec![0.0; ELEMENT_LEN3 * n],
+    );
     // SAFETY: the buffers have the sizes the C function documents.
     let rc = unsafe {
         ctest_3d_handle(
@@ -209,9 +221,30 @@ fn three_d_protocol_through_the_handle_matches_rust_bit_for_bit() {
         )
     };
     assert_eq!(rc, 0, "C returned {rc}");
-    assert_bits_eq("3-D handle: global forces", &f, &rf);
-    assert_bits_eq("3-D handle: global stiffness", &k, &rk);
-    assert_bits_eq("3-D handle: committed states", &s, &rs);
+    assert_bits_eq("3-D handle: global forces", &f, &r.force);
+    assert_bits_eq("3-D handle: global stiffness", &k, &r.stiffness);
+    assert_bits_eq("3-D handle: committed states", &s, &r.record);
+    // The stateless 3-D kernel gives the same forces and stiffness, and the bearing part
+    // of the handle's records.
+    for in_place in [0, 1] {
+        let (mut f, mut k, mut s) = (vec![0.0; 12 * n], vec![0.0; 144 * n], vec![0.0; LEN3 * n]);
+        // SAFETY: the buffers have the sizes the C function documents.
+        let rc = unsafe {
+            ctest_3d_kernel(
+                h,
+                ug.as_ptr(),
+                n,
+                in_place,
+                f.as_mut_ptr(),
+                k.as_mut_ptr(),
+                s.as_mut_ptr(),
+            )
+        };
+        assert_eq!(rc, 0, "3-D kernel (in place: {in_place}): C returned {rc}");
+        assert_bits_eq("3-D kernel: global forces", &f, &r.force);
+        assert_bits_eq("3-D kernel: global stiffness", &k, &r.stiffness);
+        assert_bits_eq("3-D kernel: bearing records", &s, &r.state);
+    }
     // The orbit is bidirectional and reaches the thesis amplitude.
     let max = |i: usize| (0..n).map(|j| ug[12 * j + i].abs()).fold(0.0, f64::max);
     assert!(max(6) > 149.0 && max(7) > 89.0, "{} {}", max(6), max(7));
@@ -278,29 +311,24 @@ fn three_d_responses_match_the_rust_api() {
         lead_rubber::Element3dConfig::default(),
     )
     .unwrap();
-    el.set_trial_displacements(&ug).unwrap();
-    el.commit();
-    let st = el.committed_state();
-    let t = el.trial().tangent.unwrap();
-    let lateral = t.lateral_stiffness_at_constant_axial_load();
-    let r = el.trial().report;
-    let want: Vec<Vec<f64>> = vec![
-        el.resisting_force().iter().copied().collect(),
-        el.basic_forces().to_vec(),
-        el.basic_deformations().to_vec(),
-        el.local_force().iter().copied().collect(),
-        el.tangent().as_slice().to_vec(),
-        st.to_flat().to_vec(),
-        st.z().to_vec(),
-        st.unknowns[4..6].to_vec(),
-        vec![st.axial_force()],
-        st.shear_force().to_vec(),
-        st.unknowns[8..10].to_vec(),
-        st.unknowns[2..4].to_vec(),
-        vec![st.unknowns[6]],
-        lateral.as_slice().to_vec(),
-        vec![f64::from(r.iterations), f64::from(r.substeps), r.residual],
-    ];
+    let el: &mut dyn BearingElement = &mut el;
+    el.set_trial(&ug).unwrap();
+    el.commit().unwrap();
+    let want: Vec<Vec<f64>> = names
+        .iter()
+        .map(|n| {
+            let mut v = Vec::new();
+            el.response(Response::from_name(n).unwrap(), &mut v)
+                .unwrap();
+            v
+        })
+        .collect();
+    // Spot checks that the core responses are what their names say.
+    assert_eq!(want[0], el.resisting_force());
+    assert_eq!(want[4], el.tangent());
+    assert_eq!(want[5], el.committed_record());
+    assert_eq!(want[5].len(), ELEMENT_LEN3);
+    assert_eq!(want[8], vec![el.axial_force()]);
     let mut at = 0;
     for ((name, want), &len) in names.iter().zip(&want).zip(&lens) {
         assert_eq!(len, want.len(), "{name}: length");

@@ -35,3 +35,18 @@ fn exceptions_built_on_status_codes() {
     println!("{log}");
     assert_eq!(failures, 0, "{log}");
 }
+
+/// The 3-D kernel from C++ (std::vector state buffers) gives the core `Element3d`'s
+/// forces bit for bit.
+#[test]
+fn cpp_3d_kernel_matches_rust_bit_for_bit() {
+    let params = thesis_lrb();
+    let ug = protocol_3d(w_for_178kn(&params), 150.0, 300);
+    let n = ug.len() / 12;
+    let r = reference_3d(&params, &ug);
+    let mut f = vec![0.0; 12 * n];
+    // SAFETY: `ug` has 12 values per step, `f` 12 per step.
+    let rc = unsafe { cpptest_kernel_3d(params.derived().height, ug.as_ptr(), n, f.as_mut_ptr()) };
+    assert_eq!(rc, 0, "C++ returned {rc}");
+    assert_bits_eq("C++ 3-D kernel: global forces", &f, &r.force);
+}

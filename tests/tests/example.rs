@@ -7,7 +7,9 @@
 use std::process::Command;
 use std::sync::Arc;
 
-use lead_rubber::{BearingParams, Input, State, TangentKind, integrate};
+use lead_rubber::{
+    Bearing2d, BearingParams, Input2d, State2d, TangentKind, initial_step, integrate,
+};
 use lead_rubber_ffi_tests::*;
 
 const RECORD: &str = "ffi/examples/data/FF02a_NORTHR_LOS000.csv";
@@ -84,13 +86,13 @@ fn rust_analysis(params: &Arc<BearingParams>, weight: f64) -> (Vec<(f64, u32)>, 
     let omega = (params.derived().shear_stiffness / m).sqrt();
     let c = 2.0 * 0.02 * m * omega;
     let tol = 1e-8 * weight;
-    let step = |s0: &State, u: f64, w: f64| {
-        let st = integrate(params, s0, &Input { u, w }, TangentKind::Consistent).unwrap();
+    let step = |s0: &State2d, u: f64, w: f64| {
+        let st = integrate(params, s0, &Input2d { u, w }, TangentKind::Consistent).unwrap();
         let k = st.tangent.unwrap().k;
         (st, [k[(0, 0)], k[(1, 0)], k[(0, 1)], k[(1, 1)]])
     };
     // Preload.
-    let mut s = State::virgin(params);
+    let mut s = initial_step::<Bearing2d>(params).unwrap().state;
     let mut w = 0.0;
     loop {
         let (st, k) = step(&s, 0.0, w);

@@ -3,7 +3,7 @@
 //! Workload: the cyclic protocol of `lrb bench` — constant P = 178 kN held by the outer
 //! Newton on `w` (drivers::trial_at_axial_load), amplitudes 25/50/100/150 mm, two cycles
 //! each, 1 mm steps, committing after every point. Every outer iteration is one
-//! `LeadRubberElement::set_trial`, i.e. one converged state determination; the
+//! `BasicElement2d::set_trial_basic`, i.e. one converged state determination; the
 //! throughput is reported per state determination (the driver adds a few flops per
 //! call). A second group times the stateless kernel alone on the recorded
 //! `(state0, input)` pairs of the same protocol.
@@ -15,7 +15,7 @@ use std::sync::Arc;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use lead_rubber::drivers::{AxialControl, cyclic_path, trial_at_axial_load};
-use lead_rubber::{BearingParams, Input, LeadRubberElement, State, TangentKind, integrate};
+use lead_rubber::{BasicElement2d, BearingParams, Input2d, State2d, TangentKind, integrate};
 
 const LOAD: f64 = 178.0;
 
@@ -24,12 +24,12 @@ const LOAD: f64 = 178.0;
 fn protocol(
     params: &Arc<BearingParams>,
     path: &[f64],
-    mut record: Option<&mut Vec<(State, Input)>>,
+    mut record: Option<&mut Vec<(State2d, Input2d)>>,
 ) -> u64 {
     let ctl = AxialControl::default();
-    let mut el = LeadRubberElement::new(params.clone());
+    let mut el = BasicElement2d::new(params.clone()).unwrap();
     trial_at_axial_load(&mut el, 0.0, LOAD, &ctl).unwrap();
-    el.commit();
+    el.commit().unwrap();
     let mut calls = 0u64;
     for &u in path {
         let (outer, _) = trial_at_axial_load(&mut el, u, LOAD, &ctl).unwrap();
@@ -37,9 +37,9 @@ fn protocol(
         if let Some(rec) = record.as_deref_mut() {
             // The converged trial's input is the last one the driver solved.
             let s = el.trial().state;
-            rec.push((*el.committed(), Input { u: s.u, w: s.w }));
+            rec.push((*el.committed(), Input2d { u: s.u(), w: s.w() }));
         }
-        el.commit();
+        el.commit().unwrap();
     }
     calls
 }

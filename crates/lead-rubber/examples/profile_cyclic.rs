@@ -6,7 +6,7 @@
 use std::sync::Arc;
 
 use lead_rubber::drivers::{AxialControl, cyclic_path, trial_at_axial_load};
-use lead_rubber::{BearingParams, LeadRubberElement};
+use lead_rubber::{BasicElement2d, BearingParams};
 
 fn main() {
     let p = Arc::new(BearingParams::preset("thesis-lrb").expect("preset"));
@@ -15,13 +15,13 @@ fn main() {
     let t = std::time::Instant::now();
     let mut calls = 0;
     for _ in 0..20 {
-        let mut el = LeadRubberElement::new(p.clone());
+        let mut el = BasicElement2d::new(p.clone()).expect("virgin element");
         trial_at_axial_load(&mut el, 0.0, 178.0, &ctl).expect("gravity");
-        el.commit();
+        el.commit().expect("commit");
         for &u in &path {
             let (outer, _) = trial_at_axial_load(&mut el, u, 178.0, &ctl).expect("step");
             calls += outer;
-            el.commit();
+            el.commit().expect("commit");
         }
     }
     println!(

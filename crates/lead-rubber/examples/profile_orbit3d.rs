@@ -1,21 +1,21 @@
-//! Profiling driver for the spatial bearing (not a benchmark): a growing figure-of-eight
+//! Profiling driver for the 3-D bearing (not a benchmark): a growing figure-of-eight
 //! orbit at fixed shortening, repeated; for `perf record` or `valgrind --tool=callgrind`.
 
-use lead_rubber::{BearingParams, Input3d, State3d, TangentKind, integrate3d};
+use lead_rubber::{Bearing3d, BearingParams, Input3d, TangentKind, initial_step, integrate};
 
 fn main() {
     let p = BearingParams::preset("thesis-lrb").expect("preset");
     let t0 = std::time::Instant::now();
     let mut calls = 0u32;
     for _ in 0..20 {
-        let mut s = State3d::virgin(&p);
+        let mut s = initial_step::<Bearing3d>(&p).expect("virgin").state;
         for i in 1..=2000 {
             let t = f64::from(i) / 2000.0;
             let r = 120.0 * t;
             let tau = std::f64::consts::TAU;
             let u = [r * (4.0 * tau * t).sin(), 0.6 * r * (8.0 * tau * t).sin()];
             let step =
-                integrate3d(&p, &s, &Input3d { u, w: 1.0 }, TangentKind::Consistent).expect("step");
+                integrate(&p, &s, &Input3d { u, w: 1.0 }, TangentKind::Consistent).expect("step");
             s = step.state;
             calls += 1;
         }

@@ -39,8 +39,13 @@ pub enum ParamError {
     #[error("invalid parameters: {}", join(.0))]
     Invalid(Vec<ParamViolation>),
     /// No built-in preset of that name.
-    #[error("unknown preset `{0}` (known: {known})", known = crate::params::PRESETS.join(", "))]
-    UnknownPreset(String),
+    #[error("unknown preset `{name}` (known: {})", .known.join(", "))]
+    UnknownPreset {
+        /// The name asked for.
+        name: String,
+        /// The presets there are.
+        known: &'static [&'static str],
+    },
 }
 
 fn join(v: &[ParamViolation]) -> String {
@@ -88,8 +93,19 @@ pub enum StepError {
         /// Trial vertical shortening.
         w: f64,
     },
+    /// The biaxial Bouc–Wen step of the lead core (3-D bearing) did not converge.
+    #[error(
+        "the biaxial lead-core step did not converge after {iterations} iterations \
+         (residual {residual:.3e} mm)"
+    )]
+    LeadCoreNoConvergence {
+        /// Newton iterations of the lead-core step.
+        iterations: u32,
+        /// Norm of the lead-core residual reached (length units).
+        residual: f64,
+    },
     /// The axial tension asked of the vertical springs exceeds what they can carry
-    /// (`a_t = 0` and `P < -Ab·σy`, MODEL.md §2): the section has no equilibrium.
+    /// (`a_t = 0` and `P < -Ab·σy`, `docs/theory.md` §2): the section has no equilibrium.
     #[error(
         "axial tension {tension} kN exceeds the cavitation capacity Ab*sigma_y = {capacity} kN of the vertical springs"
     )]
@@ -110,7 +126,9 @@ impl StepError {
     pub fn is_recoverable(&self) -> bool {
         matches!(
             self,
-            StepError::NoConvergence { .. } | StepError::TensionCapacity { .. }
+            StepError::NoConvergence { .. }
+                | StepError::LeadCoreNoConvergence { .. }
+                | StepError::TensionCapacity { .. }
         )
     }
 }
@@ -160,7 +178,15 @@ pub(crate) fn check_shear_distance_and_spring(
     Ok(k)
 }
 
-/// Errors of the two-node element layer (geometry and configuration).
+impl ElementError {
+    /// True when a smaller load or time step may succeed: a recoverable failure of the
+    /// state determination ([`StepError::is_recoverable`]).
+    pub fn is_recoverable(&self) -> bool {
+        matches!(self, ElementError::Step(e) if e.is_recoverable())
+    }
+}
+
+/// Errors of the element layer (geometry, configuration, lengths, state machine).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ElementError {
     /// The element configuration is invalid (names the field and the limit).
@@ -181,6 +207,34 @@ pub enum ElementError {
         /// Value given.
         value: f64,
     },
+    /// A flat input (nodal displacements, a state record) has the wrong length.
+    #[error("{field} has length {len}, a {kind} element needs {expected}")]
+    Length {
+        /// What was passed, e.g. `input`, `record`.
+        field: &'static str,
+        /// Its length.
+        len: usize,
+        /// The length the element needs.
+        expected: usize,
+        /// The element kind, e.g. `2-D`.
+        kind: &'static str,
+    },
+    /// `commit` after a failed trial: the host must revert or set a successful trial
+    /// first (the error of that trial is kept).
+    #[error("the last set_trial failed ({0}); revert or set a successful trial before committing")]
+    TrialFailed(Box<ElementError>),
+    /// A response that this element kind does not have.
+    #[error("response `{response}` is not available for a {kind} element")]
+    ResponseUnavailable {
+        /// The response asked for.
+        response: &'static str,
+        /// The element kind.
+        kind: &'static str,
+    },
+    /// A committed record read back for a restart does not belong to this element (its
+    /// deformation is not that of its nodal displacements).
+    #[error("invalid committed record: {0}")]
+    Record(String),
     /// A state determination failed.
     #[error(transparent)]
     Step(#[from] StepError),

@@ -4,26 +4,45 @@
 use std::sync::Arc;
 
 use lead_rubber::drivers::{AxialControl, cyclic_path, run_displacements, trial_at_axial_load};
-use lead_rubber::element2d::Vector6;
+use lead_rubber::element::Vector6;
 use lead_rubber::{
-    BearingParams, Element2d, Element2dConfig, Input, LeadRubberElement, ParamError, State,
-    StepError, TangentKind, integrate,
+    BasicElement2d, Bearing2d, BearingElement, BearingParams, Element2d, Element2dConfig,
+    ElementError, Input2d, ParamError, Response, State2d, StepError, TangentKind, initial_step,
+    integrate,
 };
+
+fn virgin(p: &BearingParams) -> State2d {
+    initial_step::<Bearing2d>(p).unwrap().state
+}
+
+fn uw(u: f64, w: f64) -> Input2d {
+    Input2d { u, w }
+}
+
+fn nodal<T: Into<Vector6>>(ug: T) -> Vector6 {
+    ug.into()
+}
+
+fn response(el: &dyn BearingElement, r: Response) -> Vec<f64> {
+    let mut out = Vec::new();
+    el.response(r, &mut out).unwrap();
+    out
+}
 
 fn preset(name: &str) -> Arc<BearingParams> {
     Arc::new(BearingParams::preset(name).unwrap())
 }
 
 /// An element at axial load `p` pushed to `u` in 1 mm steps, committed.
-fn loaded(params: &Arc<BearingParams>, p: f64, u: f64) -> LeadRubberElement {
+fn loaded(params: &Arc<BearingParams>, p: f64, u: f64) -> BasicElement2d {
     let ctl = AxialControl::default();
-    let mut el = LeadRubberElement::new(params.clone());
+    let mut el = BasicElement2d::new(params.clone()).unwrap();
     trial_at_axial_load(&mut el, 0.0, p, &ctl).unwrap();
-    el.commit();
+    el.commit().unwrap();
     let n = u.abs().ceil() as usize;
     for i in 1..=n {
         trial_at_axial_load(&mut el, u * i as f64 / n as f64, p, &ctl).unwrap();
-        el.commit();
+        el.commit().unwrap();
     }
     el
 }
@@ -33,20 +52,8 @@ fn elastomeric_response_is_odd_in_u() {
     let p = preset("thesis-elastomeric");
     for &w in &[0.0, 5.0, 20.0, 40.0] {
         for &u in &[0.5, 10.0, 60.0, 120.0, 150.0] {
-            let a = integrate(
-                &p,
-                &State::virgin(&p),
-                &Input { u, w },
-                TangentKind::Consistent,
-            )
-            .unwrap();
-            let b = integrate(
-                &p,
-                &State::virgin(&p),
-                &Input { u: -u, w },
-                TangentKind::Consistent,
-            )
-            .unwrap();
+            let a = integrate(&p, &virgin(&p), &uw(u, w), TangentKind::Consistent).unwrap();
+            let b = integrate(&p, &virgin(&p), &uw(-u, w), TangentKind::Consistent).unwrap();
             let scale = a.forces.shear.abs() + 1e-9 * p.force_scale();
             assert!((a.forces.shear + b.forces.shear).abs() <= 1e-12 * scale.max(1.0));
             assert!(
@@ -69,14 +76,14 @@ fn elastomeric_response_is_odd_in_u() {
 fn revert_then_same_trial_is_bit_identical() {
     let p = preset("thesis-lrb");
     let mut el = loaded(&p, 178.0, 40.0);
-    let (u, w) = (el.committed().u + 1.3, el.committed().w + 0.01);
-    let first = *el.set_trial(u, w).unwrap();
+    let (u, w) = (el.committed().u() + 1.3, el.committed().w() + 0.01);
+    let first = *el.set_trial_basic(&uw(u, w)).unwrap();
     // Some unrelated trials, then revert, then the same trial again.
-    el.set_trial(u + 20.0, w - 0.5).unwrap();
-    el.set_trial(u - 3.0, w).unwrap();
+    el.set_trial_basic(&uw(u + 20.0, w - 0.5)).unwrap();
+    el.set_trial_basic(&uw(u - 3.0, w)).unwrap();
     el.revert_to_last_commit();
     let committed_forces = *el.forces();
-    let again = *el.set_trial(u, w).unwrap();
+    let again = *el.set_trial_basic(&uw(u, w)).unwrap();
     assert_eq!(first, again);
     assert_eq!(
         first.state.to_flat().map(f64::to_bits),
@@ -87,12 +94,13 @@ fn revert_then_same_trial_is_bit_identical() {
     assert_eq!(*el.forces(), committed_forces);
     // Revert to start: virgin again, and the same first step gives the same result.
     el.revert_to_start();
-    assert_eq!(*el.committed(), State::virgin(&p));
-    let fresh = LeadRubberElement::new(p.clone())
-        .set_trial(3.0, 1.0)
+    assert_eq!(*el.committed(), virgin(&p));
+    let fresh = BasicElement2d::new(p.clone())
+        .unwrap()
+        .set_trial_basic(&uw(3.0, 1.0))
         .unwrap()
         .state;
-    assert_eq!(el.set_trial(3.0, 1.0).unwrap().state, fresh);
+    assert_eq!(el.set_trial_basic(&uw(3.0, 1.0)).unwrap().state, fresh);
 }
 
 #[test]
@@ -104,24 +112,24 @@ fn checkpoint_restore_continues_bit_identically() {
         .collect();
     let full = run_displacements(&p, &path).unwrap();
     let cut = path.len() / 2;
-    let mut el = LeadRubberElement::new(p.clone());
+    let mut el = BasicElement2d::new(p.clone()).unwrap();
     for &(u, w) in &path[..cut] {
-        el.set_trial(u, w).unwrap();
-        el.commit();
+        el.set_trial_basic(&uw(u, w)).unwrap();
+        el.commit().unwrap();
     }
     // JSON checkpoint (serde_json with float_roundtrip) and the flat host record.
     let json = serde_json::to_string(el.committed()).unwrap();
-    let from_json: State = serde_json::from_str(&json).unwrap();
-    let from_flat = State::from_flat(&el.committed().to_flat()).unwrap();
+    let from_json: State2d = serde_json::from_str(&json).unwrap();
+    let from_flat = State2d::from_flat(&el.committed().to_flat()).unwrap();
     for restored in [from_json, from_flat] {
         assert_eq!(
             restored.to_flat().map(f64::to_bits),
             el.committed().to_flat().map(f64::to_bits)
         );
-        let mut again = LeadRubberElement::from_committed(p.clone(), restored).unwrap();
+        let mut again = BasicElement2d::from_committed(p.clone(), restored).unwrap();
         for (k, &(u, w)) in path[cut..].iter().enumerate() {
-            let step = *again.set_trial(u, w).unwrap();
-            again.commit();
+            let step = *again.set_trial_basic(&uw(u, w)).unwrap();
+            again.commit().unwrap();
             assert_eq!(step.state, full[cut + k].step.state, "row {}", cut + k);
             assert_eq!(step.forces, full[cut + k].step.forces);
             assert_eq!(step.tangent, full[cut + k].step.tangent);
@@ -139,7 +147,7 @@ fn non_finite_inputs_and_states_are_typed_errors_and_leave_the_commit() {
         (1.0, f64::INFINITY, "w"),
         (f64::NEG_INFINITY, 0.0, "u"),
     ] {
-        match el.set_trial(u, w) {
+        match el.set_trial_basic(&uw(u, w)) {
             Err(StepError::NonFinite { field: f, .. }) => assert_eq!(f, field),
             other => panic!("expected NonFinite for {field}, got {other:?}"),
         }
@@ -149,17 +157,17 @@ fn non_finite_inputs_and_states_are_typed_errors_and_leave_the_commit() {
     let mut flat = before.to_flat();
     flat[8] = f64::NAN;
     assert!(matches!(
-        State::from_flat(&flat),
+        State2d::from_flat(&flat),
         Err(StepError::NonFiniteState { field: "z", .. })
     ));
     assert!(matches!(
-        State::from_flat(&flat[..5]),
+        State2d::from_flat(&flat[..5]),
         Err(StepError::InvalidState(_))
     ));
     flat[8] = 0.0;
     flat[4] = 2.0; // tilt beyond π/2
     assert!(matches!(
-        State::from_flat(&flat),
+        State2d::from_flat(&flat),
         Err(StepError::InvalidState(_))
     ));
 }
@@ -167,13 +175,13 @@ fn non_finite_inputs_and_states_are_typed_errors_and_leave_the_commit() {
 #[test]
 fn excessive_tension_is_a_recoverable_typed_error() {
     let p = preset("thesis-elastomeric");
-    let mut el = LeadRubberElement::new(p.clone());
-    el.set_trial(5.0, 2.0).unwrap();
-    el.commit();
+    let mut el = BasicElement2d::new(p.clone()).unwrap();
+    el.set_trial_basic(&uw(5.0, 2.0)).unwrap();
+    el.commit().unwrap();
     let before = *el.committed();
     // Pulling the plates 3 mm apart asks ~400 kN of tension; the springs cavitate at
     // Ab·σy ≈ 56.5 kN and a_t = 0 gives no tension stiffness beyond.
-    let err = el.set_trial(5.0, -3.0).unwrap_err();
+    let err = el.set_trial_basic(&uw(5.0, -3.0)).unwrap_err();
     assert!(
         matches!(
             err,
@@ -188,8 +196,8 @@ fn excessive_tension_is_a_recoverable_typed_error() {
         p.with_spec(|s| s.rubber.tension_post_yield_ratio = 0.05)
             .unwrap(),
     );
-    let mut el = LeadRubberElement::new(soft);
-    let step = el.set_trial(5.0, -3.0).unwrap();
+    let mut el = BasicElement2d::new(soft).unwrap();
+    let step = el.set_trial_basic(&uw(5.0, -3.0)).unwrap();
     assert!(step.forces.axial < -56.0, "{:?}", step.forces);
 }
 
@@ -199,13 +207,7 @@ fn large_increments_are_sub_stepped_and_path_independent_without_lead() {
     // One jump vs. 1 mm steps to the same (u, w): the rubber has no memory, so the
     // answers agree to the solver tolerance.
     let (u, w) = (130.0, 40.0);
-    let jump = integrate(
-        &p,
-        &State::virgin(&p),
-        &Input { u, w },
-        TangentKind::Consistent,
-    )
-    .unwrap();
+    let jump = integrate(&p, &virgin(&p), &uw(u, w), TangentKind::Consistent).unwrap();
     let path: Vec<(f64, f64)> = (1..=130)
         .map(|i| (i as f64, w * i as f64 / 130.0))
         .collect();
@@ -370,8 +372,8 @@ fn two_node_forces_are_self_equilibrated_in_the_deformed_configuration() {
             let mut el = element(&p, length, angle, sd);
             // Compression 20 mm, lateral 60 mm, small end rotations.
             let ug = global(angle, [0.5, -1.0, 0.002], [0.5 - 20.0, 59.0, -0.001]);
-            el.set_trial_displacements(&ug).unwrap();
-            let f = el.resisting_force();
+            el.set_trial_input(&nodal(ug)).unwrap();
+            let f = *el.force();
             assert!((f[0] + f[3]).abs() < 1e-9 && (f[1] + f[4]).abs() < 1e-9);
             // Moment about node I in the deformed configuration (global axes).
             let (c, s) = (angle.cos(), angle.sin());
@@ -385,9 +387,9 @@ fn two_node_forces_are_self_equilibrated_in_the_deformed_configuration() {
             if length == h && sd == 0.5 {
                 // No nodal rotation: each end carries M2/2 of the model itself.
                 let ug0 = global(angle, [0.0; 3], [-20.0, 60.0, 0.0]);
-                el.set_trial_displacements(&ug0).unwrap();
-                let fm = el.basic().forces().moment;
-                let f0 = el.local_force();
+                el.set_trial_input(&nodal(ug0)).unwrap();
+                let fm = el.trial().forces.moment;
+                let f0 = response(&el, Response::LocalForce);
                 assert!(
                     (f0[2] + fm).abs() < 1e-9 * fm.abs() && (f0[5] + fm).abs() < 1e-9 * fm.abs()
                 );
@@ -408,12 +410,12 @@ fn two_node_stiffness_matches_finite_differences() {
         ] {
             let mut el = element(&p, length, angle, sd);
             // Commit a loaded state, then check a trial from it.
-            el.set_trial_displacements(&global(angle, [0.0; 3], [-15.0, 30.0, 0.0]))
+            el.set_trial_input(&nodal(global(angle, [0.0; 3], [-15.0, 30.0, 0.0])))
                 .unwrap();
-            el.commit();
+            el.commit().unwrap();
             let ug = global(angle, [0.2, 0.1, 0.003], [-15.5, 34.0, -0.002]);
-            el.set_trial_displacements(&ug).unwrap();
-            let k = el.tangent();
+            el.set_trial_input(&nodal(ug)).unwrap();
+            let k = *el.stiffness();
             let scale = k.abs().max();
             for j in 0..6 {
                 let step = if j % 3 == 2 { 1e-6 } else { 1e-4 };
@@ -423,10 +425,10 @@ fn two_node_stiffness_matches_finite_differences() {
                 dn[j] -= step;
                 let mut probe = el.clone();
                 probe.revert_to_last_commit();
-                probe.set_trial_displacements(&up).unwrap();
-                let fp: Vector6 = probe.resisting_force();
-                probe.set_trial_displacements(&dn).unwrap();
-                let fm: Vector6 = probe.resisting_force();
+                probe.set_trial_input(&nodal(up)).unwrap();
+                let fp: Vector6 = *probe.force();
+                probe.set_trial_input(&nodal(dn)).unwrap();
+                let fm: Vector6 = *probe.force();
                 let col = (fp - fm) / (2.0 * step);
                 for i in 0..6 {
                     let err = (col[i] - k[(i, j)]).abs();
@@ -449,13 +451,23 @@ fn two_node_element_is_invariant_under_rotation_of_the_model() {
     let mut a = element(&p, h, std::f64::consts::FRAC_PI_2, 0.5);
     let mut b = element(&p, h, 0.7, 0.5);
     let local = ([0.1, -0.3, 0.001], [-12.0, 45.0, 0.0005]);
-    a.set_trial_displacements(&global(std::f64::consts::FRAC_PI_2, local.0, local.1))
+    a.set_trial_input(&nodal(global(
+        std::f64::consts::FRAC_PI_2,
+        local.0,
+        local.1,
+    )))
+    .unwrap();
+    b.set_trial_input(&nodal(global(0.7, local.0, local.1)))
         .unwrap();
-    b.set_trial_displacements(&global(0.7, local.0, local.1))
-        .unwrap();
-    let (fa, fb) = (a.local_force(), b.local_force());
+    let (fa, fb) = (
+        Vector6::from_column_slice(&response(&a, Response::LocalForce)),
+        Vector6::from_column_slice(&response(&b, Response::LocalForce)),
+    );
     assert!((fa - fb).abs().max() < 1e-9 * fa.abs().max());
-    let (qa, qb) = (a.basic_forces(), b.basic_forces());
+    let (qa, qb) = (
+        response(&a, Response::BasicForce),
+        response(&b, Response::BasicForce),
+    );
     for i in 0..3 {
         assert!(
             (qa[i] - qb[i]).abs() <= 1e-12 * qa[i].abs().max(1.0),
@@ -484,7 +496,7 @@ fn two_node_configuration_errors_name_the_field() {
     assert!(e.to_string().contains("orientation"), "{e}");
     let mut el = Element2d::new(p, [0.0, 0.0], [0.0, 117.0], cfg).unwrap();
     assert!(matches!(
-        el.set_trial_displacements(&[0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0]),
+        el.set_trial_input(&nodal([0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0])),
         Err(StepError::NonFinite { .. })
     ));
 }
@@ -508,21 +520,22 @@ fn two_node_element_restarts_from_a_checkpoint() {
         ]
     };
     for k in 0..25 {
-        a.set_trial_displacements(&ug(k)).unwrap();
-        a.commit();
+        a.set_trial_input(&nodal(ug(k))).unwrap();
+        a.commit().unwrap();
     }
     let mut b =
-        Element2d::from_committed(p.clone(), xi, xj, cfg, *a.committed_state(), &ug(24)).unwrap();
-    assert_eq!(a.resisting_force(), b.resisting_force());
+        Element2d::from_committed(p.clone(), xi, xj, cfg, *a.committed(), &nodal(ug(24))).unwrap();
+    assert_eq!(*a.force(), *b.force());
     for k in 25..40 {
-        a.set_trial_displacements(&ug(k)).unwrap();
-        b.set_trial_displacements(&ug(k)).unwrap();
-        assert_eq!(a.resisting_force(), b.resisting_force());
-        assert_eq!(a.tangent(), b.tangent());
-        a.commit();
-        b.commit();
+        a.set_trial_input(&nodal(ug(k))).unwrap();
+        b.set_trial_input(&nodal(ug(k))).unwrap();
+        assert_eq!(*a.force(), *b.force());
+        assert_eq!(a.stiffness(), b.stiffness());
+        a.commit().unwrap();
+        b.commit().unwrap();
     }
     // Displacements that do not match the record are refused, naming the argument.
-    let e = Element2d::from_committed(p, xi, xj, cfg, *a.committed_state(), &ug(3)).unwrap_err();
-    assert!(e.to_string().contains("ug"), "{e}");
+    let e = Element2d::from_committed(p, xi, xj, cfg, *a.committed(), &nodal(ug(3))).unwrap_err();
+    assert!(matches!(e, ElementError::Record(_)), "{e}");
+    assert!(e.to_string().contains("input"), "{e}");
 }

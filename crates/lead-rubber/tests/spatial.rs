@@ -5,12 +5,27 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use lead_rubber::element3d::Vector12;
+use lead_rubber::element::{Vector6, Vector12};
 use lead_rubber::tangent_check::check_random_states_3d;
 use lead_rubber::{
-    BearingParams, Element2d, Element2dConfig, Element3d, Element3dConfig, Input, Input3d, State,
-    State3d, TangentKind, integrate, integrate3d,
+    Bearing2d, Bearing3d, BearingElement, BearingParams, Element2d, Element2dConfig, Element3d,
+    Element3dConfig, Input2d, Input3d, Response, State2d, State3d, TangentKind, initial_step,
+    integrate,
 };
+
+fn virgin2(p: &BearingParams) -> State2d {
+    initial_step::<Bearing2d>(p).unwrap().state
+}
+
+fn virgin3(p: &BearingParams) -> State3d {
+    initial_step::<Bearing3d>(p).unwrap().state
+}
+
+fn response(el: &dyn BearingElement, r: Response) -> Vec<f64> {
+    let mut out = Vec::new();
+    el.response(r, &mut out).unwrap();
+    out
+}
 use nalgebra::{Matrix2, Vector2};
 
 fn preset(name: &str) -> Arc<BearingParams> {
@@ -36,11 +51,11 @@ fn spatial_bearing_reduces_to_planar_along_any_azimuth() {
         for &psi in &[0.0, 0.4, PI / 4.0, 2.0, PI, -2.6] {
             let e = Vector2::new(f64::cos(psi), f64::sin(psi));
             let t = Vector2::new(-e[1], e[0]);
-            let (mut s2, mut s3) = (State::virgin(&p), State3d::virgin(&p));
+            let (mut s2, mut s3) = (virgin2(&p), virgin3(&p));
             let mut worst = 0.0f64;
             for &(u, w) in &history() {
-                let a = integrate(&p, &s2, &Input { u, w }, TangentKind::Consistent).unwrap();
-                let b = integrate3d(
+                let a = integrate(&p, &s2, &Input2d { u, w }, TangentKind::Consistent).unwrap();
+                let b = integrate(
                     &p,
                     &s3,
                     &Input3d {
@@ -55,7 +70,7 @@ fn spatial_bearing_reduces_to_planar_along_any_azimuth() {
                 worst = worst.max((f3 - e * a.forces.shear).norm() / fs);
                 worst = worst.max((b.forces.axial - a.forces.axial).abs() / fs);
                 let z3 = Vector2::from(b.state.z());
-                worst = worst.max((z3 - e * a.state.z).norm() / p.length_scale());
+                worst = worst.max((z3 - e * a.state.z()).norm() / p.length_scale());
                 // Tangent: the radial block is the planar tangent, the cross terms vanish.
                 let (k2, k3) = (a.tangent.unwrap().k, b.tangent.unwrap().k);
                 let ks = Matrix2::new(k3[(0, 0)], k3[(0, 1)], k3[(1, 0)], k3[(1, 1)]);
@@ -77,7 +92,7 @@ fn spatial_bearing_reduces_to_planar_along_any_azimuth() {
                 }
                 assert_eq!(
                     a.report.past_critical,
-                    b.report.past_critical || a.state.u == 0.0
+                    b.report.past_critical || a.state.u() == 0.0
                 );
                 (s2, s3) = (a.state, b.state);
             }
@@ -99,10 +114,10 @@ fn orbit() -> Vec<[f64; 2]> {
 }
 
 fn run(p: &BearingParams, path: &[[f64; 2]], w: f64) -> Vec<lead_rubber::Step3d> {
-    let mut s = State3d::virgin(p);
+    let mut s = virgin3(p);
     path.iter()
         .map(|u| {
-            let step = integrate3d(p, &s, &Input3d { u: *u, w }, TangentKind::Consistent).unwrap();
+            let step = integrate(p, &s, &Input3d { u: *u, w }, TangentKind::Consistent).unwrap();
             s = step.state;
             step
         })
@@ -208,7 +223,7 @@ fn spatial_tangent_matches_finite_differences_on_random_bidirectional_states() {
             r.checked, r.skipped_near_kink, r.worst, r.coverage
         );
         if let Some((s, i, c)) = &r.worst_case {
-            println!("  worst at u {:?} w {} -> {i:?}\n  {c:?}", s.u, s.w);
+            println!("  worst at u {:?} w {} -> {i:?}\n  {c:?}", s.u(), s.w());
         }
         assert!(r.checked >= samples * 9 / 10);
         assert!(r.worst < 1e-6, "{name}: worst relative error {}", r.worst);
@@ -240,15 +255,15 @@ fn spatial_checkpoint_round_trips_bit_exactly() {
             w: 25.0,
         };
         assert_eq!(
-            integrate3d(&p, &r, &next, TangentKind::Consistent).unwrap(),
-            integrate3d(&p, &s, &next, TangentKind::Consistent).unwrap()
+            integrate(&p, &r, &next, TangentKind::Consistent).unwrap(),
+            integrate(&p, &s, &next, TangentKind::Consistent).unwrap()
         );
     }
     let mut bad = s.to_flat();
     bad[20] = f64::NAN;
     assert!(State3d::from_flat(&bad).is_err());
     assert!(
-        integrate3d(
+        integrate(
             &p,
             &s,
             &Input3d {
@@ -284,13 +299,13 @@ fn element3d_forces_are_self_equilibrated_and_stiffness_matches_fd() {
         ug[8] = -18.0;
         ug[6] = 30.0;
         ug[7] = -20.0;
-        el.set_trial_displacements(&ug).unwrap();
-        el.commit();
+        el.set_trial_input(&Vector12::from(ug)).unwrap();
+        el.commit().unwrap();
         let ug = [
             0.2, -0.1, 0.3, 0.001, -0.002, 0.0015, 34.0, -16.0, -18.5, -0.001, 0.002, 0.003,
         ];
-        el.set_trial_displacements(&ug).unwrap();
-        let f = el.resisting_force();
+        el.set_trial_input(&Vector12::from(ug)).unwrap();
+        let f = *el.force();
         // Equilibrium in the deformed configuration (global axes; node I at origin).
         let dxj = nalgebra::Vector3::new(ug[6] - ug[0], ug[7] - ug[1], length + ug[8] - ug[2]);
         let fi = nalgebra::Vector3::new(f[0], f[1], f[2]);
@@ -304,7 +319,7 @@ fn element3d_forces_are_self_equilibrated_and_stiffness_matches_fd() {
             "L={length}: moment residual {m:?}"
         );
         // Stiffness by central differences from the same committed state.
-        let k = el.tangent();
+        let k = *el.stiffness();
         let scale = k.abs().max();
         for j in 0..12 {
             let step = if matches!(j % 6, 3..=5) { 1e-6 } else { 1e-4 };
@@ -312,10 +327,10 @@ fn element3d_forces_are_self_equilibrated_and_stiffness_matches_fd() {
             up[j] += step;
             dn[j] -= step;
             let mut probe = el.clone();
-            probe.set_trial_displacements(&up).unwrap();
-            let fp: Vector12 = probe.resisting_force();
-            probe.set_trial_displacements(&dn).unwrap();
-            let fm: Vector12 = probe.resisting_force();
+            probe.set_trial_input(&Vector12::from(up)).unwrap();
+            let fp: Vector12 = *probe.force();
+            probe.set_trial_input(&Vector12::from(dn)).unwrap();
+            let fm: Vector12 = *probe.force();
             let col = (fp - fm) / (2.0 * step);
             for i in 0..12 {
                 let err = (col[i] - k[(i, j)]).abs();
@@ -349,13 +364,19 @@ fn element3d_in_a_vertical_plane_is_the_2d_element() {
         ug3[6] = u;
         ug3[8] = -w;
         ug3[10] = rot;
-        e2.set_trial_displacements(&ug2).unwrap();
-        e3.set_trial_displacements(&ug3).unwrap();
-        let (q2, q3) = (e2.basic_forces(), e3.basic_forces());
+        e2.set_trial_input(&Vector6::from(ug2)).unwrap();
+        e3.set_trial_input(&Vector12::from(ug3)).unwrap();
+        let (q2, q3) = (
+            response(&e2, Response::BasicForce),
+            response(&e3, Response::BasicForce),
+        );
         let fs = p.force_scale();
         assert!((q2[0] - q3[0]).abs() < 1e-9 * fs && (q2[1] - q3[1]).abs() < 1e-9 * fs);
         assert!(q3[2].abs() < 1e-9 * fs);
-        let (l2, l3) = (e2.local_force(), e3.local_force());
+        let (l2, l3) = (
+            response(&e2, Response::LocalForce),
+            response(&e3, Response::LocalForce),
+        );
         // Local moments about local z (2-D) and local z (3-D).
         assert!(
             (l2[2] - l3[5]).abs() < 1e-8 * l2[2].abs().max(1.0),
@@ -364,8 +385,8 @@ fn element3d_in_a_vertical_plane_is_the_2d_element() {
             l3[5]
         );
         assert!((l2[5] - l3[11]).abs() < 1e-8 * l2[5].abs().max(1.0));
-        e2.commit();
-        e3.commit();
+        e2.commit().unwrap();
+        e3.commit().unwrap();
     }
 }
 
@@ -404,18 +425,19 @@ fn element3d_restarts_from_a_checkpoint() {
         g
     };
     for k in 0..30 {
-        a.set_trial_displacements(&ug(k)).unwrap();
-        a.commit();
+        a.set_trial_input(&Vector12::from(ug(k))).unwrap();
+        a.commit().unwrap();
     }
-    let s = *a.committed_state();
-    let mut b = Element3d::from_committed(p.clone(), xi, xj, cfg, s, &ug(29)).unwrap();
+    let s = *a.committed();
+    let mut b =
+        Element3d::from_committed(p.clone(), xi, xj, cfg, s, &Vector12::from(ug(29))).unwrap();
     for k in 30..45 {
-        a.set_trial_displacements(&ug(k)).unwrap();
-        b.set_trial_displacements(&ug(k)).unwrap();
-        assert_eq!(a.resisting_force(), b.resisting_force());
-        assert_eq!(a.tangent(), b.tangent());
-        a.commit();
-        b.commit();
+        a.set_trial_input(&Vector12::from(ug(k))).unwrap();
+        b.set_trial_input(&Vector12::from(ug(k))).unwrap();
+        assert_eq!(*a.force(), *b.force());
+        assert_eq!(a.stiffness(), b.stiffness());
+        a.commit().unwrap();
+        b.commit().unwrap();
     }
-    assert!(Element3d::from_committed(p, xi, xj, cfg, s, &ug(5)).is_err());
+    assert!(Element3d::from_committed(p, xi, xj, cfg, s, &Vector12::from(ug(5))).is_err());
 }

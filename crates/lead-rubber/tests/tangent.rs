@@ -1,14 +1,14 @@
 //! The consistent tangent against finite differences from fixed committed states, on a
-//! thousand seeded random states per specimen (docs/theory.md §6).
+//! thousand seeded random states per specimen (`docs/theory.md` §6).
 
 use std::sync::Arc;
 
 use lead_rubber::BearingParams;
-use lead_rubber::tangent_check::check_random_states;
+use lead_rubber::tangent_check::check_random_states_2d;
 
 fn run(preset: &str, lead: bool) {
     let p = Arc::new(BearingParams::preset(preset).unwrap());
-    let r = check_random_states(&p, 1000, 20261212).unwrap();
+    let r = check_random_states_2d(&p, 1000, 20261212).unwrap();
     let c = r.coverage;
     println!(
         "{preset}: checked {}, skipped near a kink {}, worst relative error {:.3e}\n  coverage {c:?}",
@@ -60,7 +60,7 @@ fn full_scale_lrb_tangent_matches_finite_differences() {
         })
         .unwrap();
     let p = Arc::new(p);
-    let r = check_random_states(&p, 300, 7).unwrap();
+    let r = check_random_states_2d(&p, 300, 7).unwrap();
     println!(
         "full scale: checked {}, skipped {}, worst {:.3e}, {:?}",
         r.checked, r.skipped_near_kink, r.worst, r.coverage
@@ -88,7 +88,7 @@ fn other_bouc_wen_shapes_have_consistent_tangents() {
                 l.gamma = gamma;
             })
             .unwrap();
-        let r = check_random_states(&Arc::new(p), 200, 3).unwrap();
+        let r = check_random_states_2d(&Arc::new(p), 200, 3).unwrap();
         println!(
             "n = {n}, beta = {beta}, gamma = {gamma}: checked {}, skipped {}, worst {:.3e}",
             r.checked, r.skipped_near_kink, r.worst

@@ -7,7 +7,7 @@ use lead_rubber::BearingParams;
 use lead_rubber::drivers::{
     AxialControl, THESIS_AXIAL_LOADS, monotonic_sweep, trial_at_axial_load,
 };
-use lead_rubber::element::LeadRubberElement;
+use lead_rubber::element::BasicElement2d;
 
 /// The thesis's critical-point tables, the one copy in the repository.
 const THESIS_TABLE: &str = include_str!("../../../docs/data/thesis-critical-points.csv");
@@ -72,9 +72,9 @@ fn lrb_critical_points_match_table_5_2() {
 
 /// Lateral stiffness at constant axial load at `u = 0`, from the condensed tangent.
 fn small_u_stiffness(p: &Arc<BearingParams>, load: f64) -> (f64, f64) {
-    let mut el = LeadRubberElement::new(p.clone());
+    let mut el = BasicElement2d::new(p.clone()).unwrap();
     trial_at_axial_load(&mut el, 0.0, load, &AxialControl::default()).unwrap();
-    let t = el.tangent();
+    let t = el.basic_tangent();
     let vp = load * p.derived().axial_flexibility;
     (
         t.lateral_stiffness_at_constant_axial_load(),

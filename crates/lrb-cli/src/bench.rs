@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use clap::Args;
 use lead_rubber::drivers::{AxialControl, cyclic_path, trial_at_axial_load};
-use lead_rubber::{BearingParams, LeadRubberElement};
+use lead_rubber::{BasicElement2d, BearingParams};
 
 use crate::params_source::ParamsSource;
 use crate::{CliResult, Progress, print_stdout};
@@ -34,13 +34,13 @@ pub struct BenchArgs {
 /// One pass of the protocol on a fresh element: `(elapsed ns, converged set_trial calls)`.
 fn one_repeat(params: &Arc<BearingParams>, path: &[f64]) -> CliResult<(f64, u64)> {
     let ctl = AxialControl::default();
-    let mut el = LeadRubberElement::new(params.clone());
+    let mut el = BasicElement2d::new(params.clone()).map_err(|e| e.to_string())?;
     let mut calls = 0u64;
     let start = Instant::now();
     for &u in path {
         let (outer, _) = trial_at_axial_load(&mut el, u, BENCH_AXIAL_LOAD, &ctl)
             .map_err(|e| format!("protocol step at u = {u} mm failed: {e}"))?;
-        el.commit();
+        el.commit().map_err(|e| e.to_string())?;
         calls += u64::from(outer);
     }
     let ns = start.elapsed().as_nanos() as f64;

@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 
 use clap::Args;
-use lead_rubber::tangent_check::{Coverage, check_random_states, check_random_states_3d};
+use lead_rubber::tangent_check::{Coverage, check_random_states_2d, check_random_states_3d};
 
 use crate::params_source::ParamsSource;
 use crate::{CliResult, Progress, print_stdout};
@@ -82,8 +82,8 @@ pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
             let _ = writeln!(
                 out,
                 "worst case: committed u = {:?} mm, w = {:.6} mm, P = {:.6} kN, z = {:?} mm; trial u = {:?} mm, w = {:.6} mm",
-                s0.u,
-                s0.w,
+                s0.u(),
+                s0.w(),
                 s0.axial_force(),
                 s0.z(),
                 input.u,
@@ -98,7 +98,7 @@ pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
         }
         (r.worst, r.checked, r.skipped_near_kink)
     } else {
-        let r = check_random_states(&params, samples, args.seed).map_err(|e| e.to_string())?;
+        let r = check_random_states_2d(&params, samples, args.seed).map_err(|e| e.to_string())?;
         let _ = writeln!(
             out,
             "{label}: worst relative error {:.3e} (max allowed {:e}) over {} checked states, {} skipped near kinks (seed {})",
@@ -109,7 +109,12 @@ pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
             let _ = writeln!(
                 out,
                 "worst case: committed u = {:.6} mm, w = {:.6} mm, P = {:.6} kN, z = {:.6} mm; trial u = {:.6} mm, w = {:.6} mm",
-                s0.u, s0.w, s0.axial_force, s0.z, input.u, input.w
+                s0.u(),
+                s0.w(),
+                s0.axial_force(),
+                s0.z(),
+                input.u,
+                input.w
             );
             let _ = writeln!(out, "  K consistent  = {}", matrix(&check.analytic));
             let _ = writeln!(

@@ -2,7 +2,7 @@
 //! Numbers are written in their shortest round-trip form (lossless), switching to
 //! exponent notation for very small or very large magnitudes.
 
-use lead_rubber::Step;
+use lead_rubber::Step2d;
 use lead_rubber::drivers::Record;
 
 /// Columns every output row has, in order (the `lrb run` contract).
@@ -58,7 +58,7 @@ pub fn num(x: f64) -> String {
 
 /// One row (no newline) for a committed step: `iterations` local Newton iterations in
 /// total, `outer` axial-load iterations.
-pub fn row(step: &Step, iterations: u32, outer: u32) -> String {
+pub fn row(step: &Step2d, iterations: u32, outer: u32) -> String {
     let s = &step.state;
     let (k, kp) = match &step.tangent {
         Some(t) => (
@@ -68,15 +68,15 @@ pub fn row(step: &Step, iterations: u32, outer: u32) -> String {
         None => ([f64::NAN; 4], f64::NAN),
     };
     let values = [
-        s.u,
-        s.w,
+        s.u(),
+        s.w(),
         step.forces.shear,
         step.forces.axial,
-        s.rotation,
-        s.shear_deformation,
-        s.geometric_shortening,
-        s.lead_force,
-        s.z,
+        s.rotation(),
+        s.shear_deformation(),
+        s.geometric_shortening(),
+        s.lead_force(),
+        s.z(),
         k[0],
         k[1],
         k[2],

@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use clap::Args;
 use lead_rubber::drivers::{AxialControl as OuterControl, trial_at_axial_load};
-use lead_rubber::{BearingParams, LeadRubberElement};
+use lead_rubber::{BasicElement2d, BearingParams, Input2d};
 
 use crate::history::{self, AxialControl, History};
 use crate::params_source::ParamsSource;
@@ -59,7 +59,7 @@ fn drive(
     progress: Progress,
 ) -> Result<(), Stop> {
     writeln!(out, "{}", output::header())?;
-    let mut el = LeadRubberElement::new(params);
+    let mut el = BasicElement2d::new(params).map_err(|e| Stop::Step(0, e.to_string()))?;
     let ctl = OuterControl::default();
     let n = hist.rows.len();
     let long = n >= PROGRESS_ROWS;
@@ -69,13 +69,16 @@ fn drive(
     for (i, row) in hist.rows.iter().enumerate() {
         let solved = match hist.control {
             AxialControl::Shortening => el
-                .set_trial(row.u, row.axial)
+                .set_trial_basic(&Input2d {
+                    u: row.u,
+                    w: row.axial,
+                })
                 .map(|s| (s.report.iterations, 0)),
             AxialControl::Force => trial_at_axial_load(&mut el, row.u, row.axial, &ctl)
                 .map(|(outer, local)| (local, outer)),
         };
         let (local, outer) = solved.map_err(|e| Stop::Step(i, e.to_string()))?;
-        el.commit();
+        el.commit().map_err(|e| Stop::Step(i, e.to_string()))?;
         writeln!(out, "{}", output::row(el.trial(), local, outer))?;
         if long && (i + 1) % (n / 10).max(1) == 0 {
             progress.say(format!("run {label}: {}/{n} rows", i + 1));

@@ -255,7 +255,7 @@ pub fn comparison_table(sweeps: &[(Specimen, Vec<Sweep>)]) -> String {
 }
 
 fn curve(records: &[Record], y: impl Fn(&Record) -> f64) -> Vec<(f64, f64)> {
-    records.iter().map(|r| (r.step.state.u, y(r))).collect()
+    records.iter().map(|r| (r.step.state.u(), y(r))).collect()
 }
 
 /// Force–displacement figure of one specimen: every load level, our critical points
@@ -319,7 +319,7 @@ pub fn shortening_figure(specimen: Specimen, runs: &[Sweep]) -> CliResult<String
         .map(|(i, r)| Series {
             label: load_label(r.p),
             color: COLORS[i % COLORS.len()],
-            points: curve(&r.records, |x| x.step.state.w),
+            points: curve(&r.records, |x| x.step.state.w()),
         })
         .collect();
     let panel = Panel {

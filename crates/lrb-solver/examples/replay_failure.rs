@@ -6,7 +6,7 @@
 
 use std::sync::Arc;
 
-use lead_rubber::{BearingParams, LeadRubberElement, State};
+use lead_rubber::{BasicElement2d, BearingParams, Input2d, State2d};
 
 fn main() -> Result<(), String> {
     let path = std::env::args()
@@ -16,8 +16,17 @@ fn main() -> Result<(), String> {
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
     let params = BearingParams::from_toml_str(v["params_toml"].as_str().ok_or("no params")?)
         .map_err(|e| e.to_string())?;
-    let state: State = serde_json::from_value(v["committed_state"].clone())
-        .map_err(|e| format!("not a 2-D committed state: {e}"))?;
+    // The element record holds the bearing record (and the nodal displacements).
+    let record = &v["committed_state"];
+    let flat: Vec<f64> = State2d::names()
+        .iter()
+        .map(|n| {
+            record[*n]
+                .as_f64()
+                .ok_or(format!("no `{n}` in the 2-D committed state"))
+        })
+        .collect::<Result<_, _>>()?;
+    let state = State2d::from_flat(&flat).map_err(|e| e.to_string())?;
     let cause = v["cause"].as_str().ok_or("no cause")?;
     let after = |key: &str| -> Result<f64, String> {
         cause
@@ -29,16 +38,15 @@ fn main() -> Result<(), String> {
     };
     let (u, w) = (after("u = ")?, after("w = ")?);
     let mut el =
-        LeadRubberElement::from_committed(Arc::new(params), state).map_err(|e| e.to_string())?;
-    println!(
-        "committed u = {}, w = {}, P = {}",
-        state.u, state.w, state.axial_force
-    );
+        BasicElement2d::from_committed(Arc::new(params), state).map_err(|e| e.to_string())?;
+    let (u0, w0) = (state.u(), state.w());
+    println!("committed u = {u0}, w = {w0}, P = {}", state.axial_force());
     for f in [0.25, 0.5, 0.75, 1.0] {
-        let (uu, ww) = (state.u + f * (u - state.u), state.w + f * (w - state.w));
+        let (uu, ww) = (u0 + f * (u - u0), w0 + f * (w - w0));
         println!(
             "trial {f:.2} of the way, u = {uu}, w = {ww}: {:?}",
-            el.set_trial(uu, ww).map(|s| s.forces)
+            el.set_trial_basic(&Input2d { u: uu, w: ww })
+                .map(|s| s.forces)
         );
     }
     Ok(())

@@ -18,8 +18,9 @@
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
-use lead_rubber::StepError;
+use lead_rubber::ElementError;
 
+use crate::bearing::BearingExt;
 use crate::error::{BearingFailure, SolverError};
 use crate::ground_motion::GroundMotion;
 use crate::linalg::GlobalMatrix;
@@ -291,7 +292,7 @@ impl Results {
 enum Fail {
     Element {
         bearing: usize,
-        error: StepError,
+        error: ElementError,
         ue: Vec<f64>,
     },
     NoConvergence {
@@ -570,7 +571,7 @@ impl<'m> Solver<'m> {
             }
             if tangent {
                 ke.resize(nde * nde, 0.0);
-                b.element.tangent(&mut ke);
+                b.element.tangent_into(&mut ke);
                 // kb = mult · mapᵀ · ke · map over the non-zero entries of the map.
                 kb.clear();
                 kb.resize(nb * nb, 0.0);
@@ -658,17 +659,26 @@ impl<'m> Solver<'m> {
         }
     }
 
-    /// Accepts the trial: commits the bearings and the kinematics.
-    fn commit(&mut self, phase: Phase, dt: f64) {
+    /// Accepts the trial: commits the bearings and the kinematics. A bearing refuses the
+    /// commit only if its last trial failed, which a converged attempt excludes; the
+    /// refusal is reported all the same.
+    fn commit(&mut self, phase: Phase, dt: f64) -> Result<(), Fail> {
+        for (bi, b) in self.model.bearings.iter_mut().enumerate() {
+            if let Err(error) = b.element.commit() {
+                return Err(Fail::Element {
+                    bearing: bi,
+                    error,
+                    ue: self.ue[bi].clone(),
+                });
+            }
+        }
         if phase == Phase::Earthquake {
             let (acc, vel) = self.kinematics(dt);
             self.a = acc;
             self.v = vel;
         }
         self.q.clone_from(&self.qt);
-        for b in &mut self.model.bearings {
-            b.element.commit();
-        }
+        Ok(())
     }
 
     fn revert(&mut self) {
@@ -688,9 +698,11 @@ impl<'m> Solver<'m> {
         cuts: u32,
         on_step: &mut dyn FnMut(&mut Self, StepStats),
     ) -> Result<(), SolverError> {
-        match self.attempt(phase, t0 + dt, dt) {
+        let attempt = self
+            .attempt(phase, t0 + dt, dt)
+            .and_then(|stats| self.commit(phase, dt).map(|()| stats));
+        match attempt {
             Ok(mut stats) => {
-                self.commit(phase, dt);
                 stats.cuts = cuts;
                 on_step(self, stats);
                 Ok(())

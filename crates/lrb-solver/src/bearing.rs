@@ -1,45 +1,65 @@
-//! The bearings as the solver sees them: a two-node element in global coordinates
-//! (6 DOFs in 2-D, 12 in 3-D) with trial / commit / revert, a resisting force and a
-//! consistent tangent. Implemented for the core's [`Element2d`] and [`Element3d`]
-//! (through their Rust API, as a host FE code would use them) and for a linear elastic
-//! stand-in used to verify the time integration against closed-form results.
+//! The bearings as the solver sees them: the core's object-safe [`BearingElement`] (a
+//! two-node element in global coordinates, 6 DOFs in 2-D, 12 in 3-D, with trial /
+//! commit / revert, a resisting force and a consistent tangent), as a host FE code would
+//! use it: the core's [`Element2d`] and [`Element3d`], and a linear elastic stand-in used
+//! to verify the time integration against closed-form results.
 
 use std::sync::Arc;
 
 use lead_rubber::{
-    BearingParams, Element2d, Element2dConfig, Element3d, Element3dConfig, StepError,
+    BearingElement, BearingParams, Element2d, Element2dConfig, Element3d, Element3dConfig,
+    ElementError, Response, StepError, StepReport,
 };
 
-/// A two-node bearing element in global coordinates. Node I is the bottom plate
-/// (ground), node J the top plate (base slab); forces and tangents are column-major.
-pub trait Bearing: std::fmt::Debug + Send {
-    /// Nodal DOFs of the element: 6 (2-D: ux, uy, rz per node) or 12 (3-D).
+/// The solver's view of a bearing is the core's object-safe element (a two-node bearing
+/// in global coordinates: 6 DOFs in 2-D, 12 in 3-D; node I the bottom plate, node J the
+/// top plate; forces and tangents column-major), with the conveniences of [`BearingExt`].
+pub use lead_rubber::BearingElement as Bearing;
+
+/// What the solver reads of a bearing beyond the core trait.
+pub trait BearingExt {
+    /// Nodal DOFs of the element (6 or 12).
     fn ndof(&self) -> usize;
-    /// Solves the trial for global nodal displacements (`ndof` values, I then J). On
-    /// error the committed state and the previous trial are kept.
-    fn set_trial(&mut self, ug: &[f64]) -> Result<(), StepError>;
-    /// Resisting force of the trial (`ndof` values).
+    /// Resisting force of the trial into `out` (`ndof` values).
     fn force(&self, out: &mut [f64]);
-    /// Consistent tangent of the trial (`ndof²` values, column-major).
-    fn tangent(&self, out: &mut [f64]);
-    /// Accepts the trial.
-    fn commit(&mut self);
-    /// Back to the last commit.
-    fn revert_to_last_commit(&mut self);
-    /// Back to the virgin state.
-    fn revert_to_start(&mut self);
-    /// Axial force `P` of the trial (kN, compression positive; uplift is negative).
-    fn axial_force(&self) -> f64;
+    /// Consistent tangent of the trial into `out` (`ndof²` values, column-major).
+    fn tangent_into(&self, out: &mut [f64]);
     /// Whether the trial is past the critical point (negative lateral stiffness at
     /// constant axial load).
     fn past_critical(&self) -> bool;
-    /// The committed state record as JSON and the parameters as TOML, for reproducing
-    /// a failed state determination outside the solver (`None` for the stand-in).
+    /// The committed record as JSON (entry names to values) and the parameters as TOML,
+    /// for reproducing a failed state determination outside the solver (`None` for a
+    /// stand-in without parameters).
     fn checkpoint(&self) -> Option<(String, String)>;
 }
 
+impl<T: BearingElement + ?Sized> BearingExt for T {
+    fn ndof(&self) -> usize {
+        self.input_len()
+    }
+    fn force(&self, out: &mut [f64]) {
+        out.copy_from_slice(self.resisting_force());
+    }
+    fn tangent_into(&self, out: &mut [f64]) {
+        out.copy_from_slice(self.tangent());
+    }
+    fn past_critical(&self) -> bool {
+        self.report().past_critical
+    }
+    fn checkpoint(&self) -> Option<(String, String)> {
+        let record: serde_json::Map<String, serde_json::Value> = self
+            .record_names()
+            .iter()
+            .zip(self.committed_record())
+            .map(|(n, v)| (n.to_string(), serde_json::Value::from(v)))
+            .collect();
+        let params = self.params()?.to_toml_string();
+        Some((serde_json::to_string(&record).ok()?, params))
+    }
+}
+
 /// Height of the element between its nodes: the bearing's column height `H`, so that
-/// the model's own end moments equilibrate the element (MODEL.md §5).
+/// the model's own end moments equilibrate the element (`docs/theory.md` §8).
 pub fn bearing_height(params: &BearingParams) -> f64 {
     params.derived().height
 }
@@ -71,80 +91,6 @@ pub fn mechanistic_3d(
     )?))
 }
 
-impl Bearing for Element2d {
-    fn ndof(&self) -> usize {
-        6
-    }
-    fn set_trial(&mut self, ug: &[f64]) -> Result<(), StepError> {
-        let u: [f64; 6] = ug.try_into().expect("a 2-D bearing has 6 nodal DOFs");
-        self.set_trial_displacements(&u)
-    }
-    fn force(&self, out: &mut [f64]) {
-        out.copy_from_slice(self.resisting_force().as_slice());
-    }
-    fn tangent(&self, out: &mut [f64]) {
-        out.copy_from_slice(Element2d::tangent(self).as_slice());
-    }
-    fn commit(&mut self) {
-        Element2d::commit(self);
-    }
-    fn revert_to_last_commit(&mut self) {
-        Element2d::revert_to_last_commit(self);
-    }
-    fn revert_to_start(&mut self) {
-        Element2d::revert_to_start(self);
-    }
-    fn axial_force(&self) -> f64 {
-        self.basic().forces().axial
-    }
-    fn past_critical(&self) -> bool {
-        self.basic().trial().report.past_critical
-    }
-    fn checkpoint(&self) -> Option<(String, String)> {
-        Some((
-            serde_json::to_string(self.committed_state()).ok()?,
-            self.basic().params().to_toml_string(),
-        ))
-    }
-}
-
-impl Bearing for Element3d {
-    fn ndof(&self) -> usize {
-        12
-    }
-    fn set_trial(&mut self, ug: &[f64]) -> Result<(), StepError> {
-        let u: [f64; 12] = ug.try_into().expect("a 3-D bearing has 12 nodal DOFs");
-        self.set_trial_displacements(&u)
-    }
-    fn force(&self, out: &mut [f64]) {
-        out.copy_from_slice(self.resisting_force().as_slice());
-    }
-    fn tangent(&self, out: &mut [f64]) {
-        out.copy_from_slice(Element3d::tangent(self).as_slice());
-    }
-    fn commit(&mut self) {
-        Element3d::commit(self);
-    }
-    fn revert_to_last_commit(&mut self) {
-        Element3d::revert_to_last_commit(self);
-    }
-    fn revert_to_start(&mut self) {
-        Element3d::revert_to_start(self);
-    }
-    fn axial_force(&self) -> f64 {
-        Element3d::axial_force(self)
-    }
-    fn past_critical(&self) -> bool {
-        Element3d::past_critical(self)
-    }
-    fn checkpoint(&self) -> Option<(String, String)> {
-        Some((
-            serde_json::to_string(self.committed_state()).ok()?,
-            self.params().to_toml_string(),
-        ))
-    }
-}
-
 /// Linear elastic stand-in for a bearing (verification only): shear springs `kh` in both
 /// horizontal directions, axial `kv`, bending `kr` and torsion `kt`, in the same basic
 /// system as the mechanistic elements (shear distance ½, small displacements, no P-Δ).
@@ -159,6 +105,8 @@ pub struct LinearBearing {
     k: Vec<f64>,
     trial: Vec<f64>,
     committed: Vec<f64>,
+    force: Vec<f64>,
+    report: StepReport,
 }
 
 /// Stiffnesses of a [`LinearBearing`].
@@ -247,53 +195,128 @@ impl LinearBearing {
             k,
             trial: vec![0.0; ndof],
             committed: vec![0.0; ndof],
+            force: vec![0.0; ndof],
+            report: StepReport::default(),
+        }
+    }
+
+    /// Axial force `P` (compression positive) at displacements `u`.
+    fn axial(&self, u: &[f64]) -> f64 {
+        let axial: f64 = (0..self.ndof).map(|j| self.b[j * self.nb] * u[j]).sum();
+        -self.kb[0] * axial
+    }
+
+    /// `K·u`.
+    fn update_force(&mut self) {
+        let n = self.ndof;
+        for i in 0..n {
+            self.force[i] = (0..n).map(|j| self.k[i + j * n] * self.trial[j]).sum();
         }
     }
 }
 
-impl Bearing for LinearBearing {
-    fn ndof(&self) -> usize {
+const LINEAR_NAMES_2D: [&str; 6] = ["ux_I", "uy_I", "rz_I", "ux_J", "uy_J", "rz_J"];
+const LINEAR_NAMES_3D: [&str; 12] = [
+    "ux_I", "uy_I", "uz_I", "rx_I", "ry_I", "rz_I", "ux_J", "uy_J", "uz_J", "rx_J", "ry_J", "rz_J",
+];
+
+impl BearingElement for LinearBearing {
+    fn kind(&self) -> &'static str {
+        "linear stand-in"
+    }
+    fn input_len(&self) -> usize {
         self.ndof
     }
-    fn set_trial(&mut self, ug: &[f64]) -> Result<(), StepError> {
+    fn force_len(&self) -> usize {
+        self.ndof
+    }
+    fn input_names(&self) -> &'static [&'static str] {
+        if self.ndof == 6 {
+            &LINEAR_NAMES_2D
+        } else {
+            &LINEAR_NAMES_3D
+        }
+    }
+    fn set_trial(&mut self, ug: &[f64]) -> Result<&StepReport, ElementError> {
+        if ug.len() != self.ndof {
+            return Err(ElementError::Length {
+                field: "input",
+                len: ug.len(),
+                expected: self.ndof,
+                kind: "linear stand-in",
+            });
+        }
         if let Some(v) = ug.iter().find(|v| !v.is_finite()) {
             return Err(StepError::NonFinite {
                 field: "nodal displacement",
                 value: *v,
-            });
+            }
+            .into());
         }
         self.trial.copy_from_slice(ug);
-        Ok(())
+        self.update_force();
+        Ok(&self.report)
     }
-    fn force(&self, out: &mut [f64]) {
-        let n = self.ndof;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = (0..n).map(|j| self.k[i + j * n] * self.trial[j]).sum();
-        }
+    fn resisting_force(&self) -> &[f64] {
+        &self.force
     }
-    fn tangent(&self, out: &mut [f64]) {
-        out.copy_from_slice(&self.k);
+    fn tangent(&self) -> &[f64] {
+        &self.k
     }
-    fn commit(&mut self) {
+    fn initial_tangent(&self) -> &[f64] {
+        &self.k
+    }
+    fn commit(&mut self) -> Result<(), ElementError> {
         self.committed.clone_from(&self.trial);
+        Ok(())
     }
     fn revert_to_last_commit(&mut self) {
         self.trial.clone_from(&self.committed);
+        self.update_force();
     }
     fn revert_to_start(&mut self) {
         self.trial.fill(0.0);
         self.committed.fill(0.0);
+        self.update_force();
+    }
+    fn status(&self) -> Option<&ElementError> {
+        None
+    }
+    fn report(&self) -> &StepReport {
+        &self.report
     }
     fn axial_force(&self) -> f64 {
-        let axial: f64 = (0..self.ndof)
-            .map(|j| self.b[j * self.nb] * self.trial[j])
-            .sum();
-        -self.kb[0] * axial
+        self.axial(&self.trial)
     }
-    fn past_critical(&self) -> bool {
-        false
+    fn record_names(&self) -> &'static [&'static str] {
+        self.input_names()
     }
-    fn checkpoint(&self) -> Option<(String, String)> {
+    fn committed_record(&self) -> Vec<f64> {
+        self.committed.clone()
+    }
+    fn trial_record(&self) -> Vec<f64> {
+        self.trial.clone()
+    }
+    fn restart(&mut self, record: &[f64]) -> Result<(), ElementError> {
+        self.set_trial(record)?;
+        self.commit()
+    }
+    fn response(&self, r: Response, out: &mut Vec<f64>) -> Result<(), ElementError> {
+        out.clear();
+        match r {
+            Response::Force => out.extend_from_slice(&self.force),
+            Response::Tangent => out.extend_from_slice(&self.k),
+            Response::AxialForce => out.push(self.axial_force()),
+            _ => {
+                return Err(ElementError::ResponseUnavailable {
+                    response: r.name(),
+                    kind: "linear stand-in",
+                });
+            }
+        }
+        Ok(())
+    }
+    fn params(&self) -> Option<&Arc<BearingParams>> {
         None
     }
 }

@@ -21,7 +21,7 @@ use std::sync::Arc;
 use lead_rubber::{BearingParams, Element2dConfig};
 use serde::Deserialize;
 
-use crate::bearing::{self, Bearing, LinearBearing, LinearStiffness};
+use crate::bearing::{self, Bearing, BearingExt, LinearBearing, LinearStiffness};
 use crate::error::SolverError;
 use crate::ground_motion::G_MM_S2;
 

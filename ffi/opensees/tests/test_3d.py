@@ -63,7 +63,7 @@ def test_3d_element_along_an_azimuth_reproduces_the_2d_element(azimuth):
     assert worst < 1e-8
     assert ops.eleType(1) == "LeadRubberMechanistic3d"
     lengths = {"globalForce": 12, "basicForce": 6, "basicDeformation": 6, "localForce": 12,
-               "tangent": 144, "committedState": 51, "z": 2, "theta": 2, "P": 1, "F": 2,
+               "tangent": 144, "committedState": 63, "z": 2, "theta": 2, "P": 1, "F": 2,
                "lateralStiffness": 4}
     for name, n in lengths.items():
         assert len(ops.eleResponse(1, name)) == n, name

@@ -34,7 +34,7 @@ def test_element_is_a_first_class_opensees_element(tmp_path):
     assert recorded == pytest.approx(flat, rel=1e-5, abs=1e-9)  # the file has 6 digits
     # Every response name has the documented length; values are consistent.
     lengths = {"globalForce": 6, "force": 6, "basicForce": 3, "basicDeformation": 3,
-               "localForce": 6, "tangent": 36, "state": 23, "committedState": 23, "z": 1,
+               "localForce": 6, "tangent": 36, "state": 29, "committedState": 29, "z": 1,
                "theta": 1, "P": 1, "F": 1, "leadForce": 1, "shearDeformation": 1,
                "geometricShortening": 1, "lateralStiffness": 1, "localSolve": 3}
     for name in lro.RESPONSES:
@@ -232,7 +232,8 @@ class FlatValues:
 def run_cycle(preset: str, element=None) -> list[list[float]]:
     """The thesis test: P = 178 kN, then one cycle to +/-60 mm (100 % shear strain, past
     the lead's 12.5 mm yield) at 2 mm steps. Per step: the element's global force (6), its
-    tangent (36), its state record (23) and node 2's displacements (3)."""
+    tangent (36), its record (29: the 23-value bearing record, then the nodal
+    displacements) and node 2's displacements (3)."""
     bearing_2d(preset, 178.0, element=element)
     path = cyclic_path([60.0], 1, 2.0)
     rows = push(path, record=lambda: (ops.eleForce(1) + ops.eleResponse(1, "tangent")
@@ -258,14 +259,14 @@ def test_an_element_from_flat_values_is_bit_identical_to_its_preset_over_a_cycle
     """No conversion is involved: the Python floats reach lrb_params_from_values as the
     same doubles, which build the preset's parameter set. So forces, tangents, state
     records and the equilibrium displacements are equal to the bit at every step (120
-    steps x 68 numbers), and Print says the same."""
+    steps x 74 numbers), and Print says the same."""
     reference = run_cycle(preset)
     ref_print = element_block(print_text(), 1)
     flat = run_cycle(preset, element=FlatValues(FLAT[preset]))
     a, b = bits(reference), bits(flat)
     differing = sum(x != y for x, y in zip(a, b))
     print(f"{preset}: {len(a)} numbers compared, {differing} differ")
-    assert len(a) == len(b) == 120 * 68
+    assert len(a) == len(b) == 120 * 74
     assert a == b
     assert element_block(print_text(), 1) == ref_print
 

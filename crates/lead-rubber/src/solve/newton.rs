@@ -1,5 +1,5 @@
 //! Local Newton solve of the bearing equations and the consistent tangent by static
-//! condensation (MODEL.md §3), written once for the planar (7 unknowns) and the spatial
+//! condensation (`docs/theory.md` §5–6), written once for the planar (7 unknowns) and the spatial
 //! (12 unknowns) bearing through the [`LocalSystem`] trait.
 //!
 //! * The Bouc–Wen step depends only on the lateral deformation and `z`, so the lead block
@@ -24,7 +24,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::dense::Lu;
+use super::dense::Lu;
 use crate::error::StepError;
 
 /// Controls of the local solve. The defaults suit every bearing size because the
@@ -412,7 +412,7 @@ pub fn solve<
     })
 }
 
-/// Static condensation (MODEL.md §3): `dX/dd = −J⁻¹·∂R/∂d` at a converged point. `None`
+/// Static condensation (`docs/theory.md` §5–6): `dX/dd = −J⁻¹·∂R/∂d` at a converged point. `None`
 /// if `J` is singular.
 pub fn condense<
     S: LocalSystem<NX, NM, NL, ND>,

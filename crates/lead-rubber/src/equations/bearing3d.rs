@@ -1,4 +1,4 @@
-//! The spatial (bidirectional) bearing: the planar equations of MODEL.md §2 written for a
+//! The 3-D (bidirectional) bearing: the 2-D equations of `docs/theory.md` §4 written for a
 //! rigid column that leans along a **tilt vector** `φ = (φ_y, φ_z)` on an isotropic
 //! vertical-spring section, with a biaxial lead core. See `docs/theory.md` §"3-D".
 //!
@@ -25,18 +25,20 @@
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2, Vector3};
 
 use crate::error::StepError;
-use crate::local_newton::{Linearization as GenericLinearization, LocalSolution, LocalSystem};
 use crate::params::BearingParams;
-use crate::section::SectionResponse;
+use crate::physics::section::SectionResponse;
+use crate::solve::{Linearization as GenericLinearization, LocalSystem};
 
 /// Number of local unknowns.
 pub const NX: usize = 12;
 /// Local unknown vector.
 pub type Unknowns = SVector<f64, NX>;
-/// `∂R/∂d`, `d = (u_y, u_z, w)`.
+/// Deformations `d = (u_y, u_z, w)`.
+pub type Drive = Vector3<f64>;
+/// `∂R/∂d`.
 pub type DriveJacobian = SMatrix<f64, NX, 3>;
-/// Residual and Jacobians of the spatial bearing at one point.
-pub type Linearization = GenericLinearization<NX, 3, SpatialExtra>;
+/// Residual and Jacobians of the 3-D bearing at one point.
+pub type Linearization = GenericLinearization<NX, 3, Extra3d>;
 
 /// Positions of the unknowns (vectors take two consecutive slots, `y` then `z`).
 pub mod idx {
@@ -56,18 +58,18 @@ pub mod idx {
     pub const Z: usize = 10;
 }
 
-/// Committed history of the biaxial lead core.
+/// Committed history of the biaxial lead core: `u0`, `z0` at the last commit.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LeadHistory3 {
+pub struct LeadHistory {
     /// Committed lateral deformation.
     pub u0: Vector2<f64>,
     /// Committed Bouc–Wen vector.
     pub z0: Vector2<f64>,
 }
 
-/// Model data of a spatial linearization.
+/// Model data of a 3-D linearization.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SpatialExtra {
+pub struct Extra3d {
     /// Planar section response at `(|φ|, P)`.
     pub section: SectionResponse,
     /// Moment vector of both spring sets, `Mq·φ`.
@@ -153,8 +155,8 @@ fn put(j: &mut SMatrix<f64, NX, NX>, r: usize, c: usize, m: &Matrix2<f64>) {
 pub fn linearize_into(
     p: &BearingParams,
     x: &Unknowns,
-    d: &Vector3<f64>,
-    hist: &LeadHistory3,
+    d: &Drive,
+    hist: &LeadHistory,
     out: &mut Linearization,
 ) -> Result<(), StepError> {
     let eye = Matrix2::identity();
@@ -295,7 +297,7 @@ pub fn linearize_into(
             0
         }
     };
-    out.extra = SpatialExtra {
+    out.extra = Extra3d {
         section: sec,
         moment,
         dmoment_dphi,
@@ -305,13 +307,13 @@ pub fn linearize_into(
     Ok(())
 }
 
-/// The spatial bearing as a [`LocalSystem`].
+/// The 3-D bearing as a [`LocalSystem`].
 #[derive(Debug, Clone, Copy)]
-pub struct SpatialBearing<'a>(pub &'a BearingParams);
+pub struct Equations3d<'a>(pub &'a BearingParams);
 
-impl LocalSystem<NX, 8, 4, 3> for SpatialBearing<'_> {
-    type Extra = SpatialExtra;
-    type History = LeadHistory3;
+impl LocalSystem<NX, 8, 4, 3> for Equations3d<'_> {
+    type Extra = Extra3d;
+    type History = LeadHistory;
 
     fn row_scales(&self) -> Unknowns {
         row_scales(self.0)
@@ -320,31 +322,23 @@ impl LocalSystem<NX, 8, 4, 3> for SpatialBearing<'_> {
     fn linearize_into(
         &self,
         x: &Unknowns,
-        d: &Vector3<f64>,
-        hist: &LeadHistory3,
+        d: &Drive,
+        hist: &LeadHistory,
         out: &mut Linearization,
     ) -> Result<(), StepError> {
         linearize_into(self.0, x, d, hist, out)
     }
 
-    fn solve_lead(
-        &self,
-        x: &mut Unknowns,
-        d: &Vector3<f64>,
-        hist: &LeadHistory3,
-    ) -> Result<(), StepError> {
+    fn solve_lead(&self, x: &mut Unknowns, d: &Drive, hist: &LeadHistory) -> Result<(), StepError> {
         let u = Vector2::new(d[0], d[1]);
         let (z, fl) = match self.0.lead() {
             Some(lead) => {
-                let z = lead.solve_biaxial(&hist.z0, &(u - hist.u0)).ok_or(
-                    StepError::NoConvergence {
-                        iterations: 100,
-                        substeps: 1,
-                        residual: f64::INFINITY,
-                        u: d[0],
-                        w: d[2],
-                    },
-                )?;
+                let z = lead.solve_biaxial(&hist.z0, &(u - hist.u0)).map_err(|f| {
+                    StepError::LeadCoreNoConvergence {
+                        iterations: f.iterations,
+                        residual: f.residual,
+                    }
+                })?;
                 (z, lead.force_biaxial(&u, &z))
             }
             None => (Vector2::zeros(), Vector2::zeros()),
@@ -360,23 +354,10 @@ impl LocalSystem<NX, 8, 4, 3> for SpatialBearing<'_> {
         v2(x, idx::PHI).norm() < 0.49 * std::f64::consts::PI && x.iter().all(|v| v.is_finite())
     }
 
-    fn correct_extra(&self, extra: &mut SpatialExtra, dx: &Unknowns) {
+    fn correct_extra(&self, extra: &mut Extra3d, dx: &Unknowns) {
         let dphi = v2(dx, idx::PHI);
         extra.moment += extra.dmoment_dphi * dphi + extra.dmoment_dp * dx[idx::P];
     }
-}
-
-/// Solves the spatial bearing for `d` from the committed `(x0, d0)`.
-pub fn solve(
-    p: &BearingParams,
-    start: &Unknowns,
-    x0: &Unknowns,
-    d0: &Vector3<f64>,
-    d: &Vector3<f64>,
-    hist: &LeadHistory3,
-    opts: &crate::local_newton::NewtonOptions,
-) -> Result<LocalSolution<NX, 3, SpatialExtra>, StepError> {
-    crate::local_newton::solve(&SpatialBearing(p), start, x0, d0, d, hist, opts)
 }
 
 #[cfg(test)]
@@ -440,55 +421,26 @@ mod tests {
                 ),
             ];
             for (xv, dv, hv) in points {
-                let x = Unknowns::from(xv);
-                let d = Vector3::from(dv);
-                let h = LeadHistory3 {
+                let hist = LeadHistory {
                     u0: Vector2::new(hv[0], hv[1]),
                     z0: Vector2::new(hv[2], hv[3]),
                 };
-                let mut lin = Linearization::default();
-                linearize_into(&p, &x, &d, &h, &mut lin).unwrap();
-                let mut lp = Linearization::default();
-                let mut lm = Linearization::default();
-                for c in 0..NX {
-                    let step = 1e-6 * x[c].abs().max(col[c]);
-                    let (mut xp, mut xm) = (x, x);
-                    xp[c] += step;
-                    xm[c] -= step;
-                    linearize_into(&p, &xp, &d, &h, &mut lp).unwrap();
-                    linearize_into(&p, &xm, &d, &h, &mut lm).unwrap();
-                    if lp.extra.section.yielded != lin.extra.section.yielded
-                        || lm.extra.section.yielded != lin.extra.section.yielded
-                    {
-                        continue;
-                    }
-                    for row in 0..NX {
-                        let fd = (lp.residual[row] - lm.residual[row]) / (2.0 * step);
-                        let an = lin.jacobian[(row, c)];
-                        let tol = 1e-6 * an.abs().max(1e-3 * scales[row] / col[c]);
-                        assert!(
-                            (fd - an).abs() < tol,
-                            "{preset}: dR[{row}]/dX[{c}]: fd {fd} vs {an}"
-                        );
-                    }
-                }
-                for c in 0..3 {
-                    let step = 1e-6 * ls;
-                    let (mut dp, mut dm) = (d, d);
-                    dp[c] += step;
-                    dm[c] -= step;
-                    linearize_into(&p, &x, &dp, &h, &mut lp).unwrap();
-                    linearize_into(&p, &x, &dm, &h, &mut lm).unwrap();
-                    for row in 0..NX {
-                        let fd = (lp.residual[row] - lm.residual[row]) / (2.0 * step);
-                        let an = lin.drive_jacobian[(row, c)];
-                        let tol = 1e-6 * an.abs().max(1e-3 * scales[row] / ls);
-                        assert!(
-                            (fd - an).abs() < tol,
-                            "{preset}: dR[{row}]/dd[{c}]: fd {fd} vs {an}"
-                        );
-                    }
-                }
+                super::super::assert_jacobians_match_fd(
+                    preset,
+                    &Unknowns::from(xv),
+                    &Drive::from(dv),
+                    &super::super::FdScales {
+                        rows: &scales,
+                        cols: &col,
+                        length: ls,
+                    },
+                    |x, d| {
+                        let mut out = Linearization::default();
+                        linearize_into(&p, x, d, &hist, &mut out).unwrap();
+                        out
+                    },
+                    |e| e.section.yielded,
+                );
             }
         }
     }

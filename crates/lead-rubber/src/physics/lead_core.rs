@@ -1,4 +1,4 @@
-//! Bouc–Wen lead core (thesis §4.2, MODEL.md §1–2), integrated by backward Euler.
+//! Bouc–Wen lead core (thesis §4.2, `docs/theory.md` §3), integrated by backward Euler.
 //!
 //! Convention (Nagarajaiah / 3D-BASIS, as in the thesis):
 //! `ż = u̇·[1 − |z/uy|^n·(β + γ·sgn(u̇·z))]`, i.e.
@@ -15,6 +15,8 @@
 //! safeguarded Newton.
 
 use nalgebra::{Matrix2, Vector2};
+
+use super::sgn;
 
 /// Bouc–Wen lead core constants.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,17 +47,6 @@ pub struct LeadResidual {
     pub dr_du: f64,
     /// `sgn(z·Δu)`: +1 loading, −1 unloading, 0 at `z = 0` or `Δu = 0`.
     pub branch: i8,
-}
-
-#[inline]
-fn sgn(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
 }
 
 impl LeadCore {
@@ -162,6 +153,19 @@ pub struct BiaxialResidual {
     pub branch: i8,
 }
 
+/// Newton iterations allowed for the biaxial lead-core step.
+const BIAXIAL_ITERATIONS: u32 = 100;
+
+/// A biaxial lead-core step that did not converge: iterations spent and the residual
+/// norm reached (length units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BiaxialFailure {
+    /// Newton iterations spent.
+    pub iterations: u32,
+    /// `|G|` at the last iterate.
+    pub residual: f64,
+}
+
 /// Biaxial lead core: the Park, Wen & Ang (1986) coupling written invariantly,
 /// `ż = u̇ − |z|^(n−2)·z·[β·(z·u̇) + γ·|z·u̇|]/uy^n`, which is the uniaxial law of the
 /// module docs along any fixed direction, depends on the motion only through `z·u̇` and
@@ -210,24 +214,36 @@ impl LeadCore {
     }
 
     /// Solves the biaxial backward-Euler step: Newton with backtracking on `|G|` from the
-    /// explicit Euler predictor; `None` if it fails (not seen for bounded parameters).
-    pub fn solve_biaxial(&self, z0: &Vector2<f64>, du: &Vector2<f64>) -> Option<Vector2<f64>> {
+    /// explicit Euler predictor. Fails (not seen for bounded parameters) with what
+    /// happened: the iterations spent and the residual norm reached.
+    pub fn solve_biaxial(
+        &self,
+        z0: &Vector2<f64>,
+        du: &Vector2<f64>,
+    ) -> Result<Vector2<f64>, BiaxialFailure> {
         if du[0] == 0.0 && du[1] == 0.0 {
-            return Some(*z0);
+            return Ok(*z0);
         }
         let scale = self.yield_displacement.max(z0.norm());
         let tol = 8.0 * f64::EPSILON * scale;
         // Explicit Euler predictor: z0 − G(z0) evaluated with the step from z0.
         let mut z = z0 - self.residual_biaxial(z0, z0, du).r;
         let mut g = self.residual_biaxial(&z, z0, du);
-        for _ in 0..100 {
+        let fail = |iterations, residual: f64| BiaxialFailure {
+            iterations,
+            residual,
+        };
+        for it in 0..BIAXIAL_ITERATIONS {
             let norm = g.r.norm();
             if norm <= tol {
-                return Some(z);
+                return Ok(z);
             }
-            let step = g.dr_dz.try_inverse()? * g.r;
-            let mut lambda = 1.0;
+            let Some(inv) = g.dr_dz.try_inverse() else {
+                return Err(fail(it, norm));
+            };
+            let step = inv * g.r;
             let mut accepted = false;
+            let mut lambda = 1.0;
             for _ in 0..40 {
                 let zt = z - step * lambda;
                 let gt = self.residual_biaxial(&zt, z0, du);
@@ -240,10 +256,14 @@ impl LeadCore {
                 lambda *= 0.5;
             }
             if !accepted {
-                return (norm <= 1e3 * tol).then_some(z);
+                return if norm <= 1e3 * tol {
+                    Ok(z)
+                } else {
+                    Err(fail(it + 1, norm))
+                };
             }
         }
-        None
+        Err(fail(BIAXIAL_ITERATIONS, g.r.norm()))
     }
 
     /// Lead force vector `F_L = α·k·u + (1−α)·k·z`.
@@ -385,6 +405,19 @@ mod tests {
             hi <= l.z_max() * (1.0 + 1e-9) && lo > 0.99 * l.z_max(),
             "{lo} {hi}"
         );
+    }
+
+    /// A failed biaxial step reports what happened (iterations actually spent, the
+    /// residual reached), not a made-up count: an increment of 1e200 mm overflows the
+    /// residual at once.
+    #[test]
+    fn a_failed_biaxial_step_reports_its_own_iterations_and_residual() {
+        let l = thesis();
+        let f = l
+            .solve_biaxial(&Vector2::zeros(), &Vector2::new(1e200, 0.0))
+            .unwrap_err();
+        assert!(f.iterations < BIAXIAL_ITERATIONS, "{f:?}");
+        assert!(!f.residual.is_finite() || f.residual > 1e100, "{f:?}");
     }
 
     #[test]

@@ -1,4 +1,4 @@
-//! Two-node 2-D bearing element (MODEL.md §5): 6 nodal DOFs `(ux, uy, rz)` per node in
+//! Two-node 2-D bearing element (`docs/theory.md` §8): 6 nodal DOFs `(ux, uy, rz)` per node in
 //! global coordinates, OpenSees bearing conventions.
 //!
 //! * Local x (axial) from node I (bottom plate) to node J (top plate), or along the
@@ -23,11 +23,9 @@ use std::sync::Arc;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
-use crate::element::LeadRubberElement;
-use crate::error::{
-    ElementError, StepError, check_finite, check_shear_distance_and_spring, config_error,
-};
-use crate::kernel::State;
+use super::{Element, Kinematics, concat};
+use crate::error::{ElementError, check_finite, check_shear_distance_and_spring, config_error};
+use crate::kernel::{Bearing2d, Geometry, Input2d, State, Step, Tangent2d};
 use crate::params::BearingParams;
 
 /// 6-vector of nodal quantities `(ux_I, uy_I, rz_I, ux_J, uy_J, rz_J)`.
@@ -40,7 +38,7 @@ pub type Matrix6 = SMatrix<f64, 6, 6>;
 #[serde(deny_unknown_fields)]
 pub struct Element2dConfig {
     /// Shear distance ratio `sD` from node I, in `[0, 1]` (OpenSees `-shearDist`, 0.5).
-    #[serde(default = "half")]
+    #[serde(default = "super::frame3d::half")]
     pub shear_distance: f64,
     /// Stiffness of the elastic rotational spring (kN·mm/rad); `None` = `kθ`.
     #[serde(default)]
@@ -48,10 +46,6 @@ pub struct Element2dConfig {
     /// Local x axis in global coordinates; `None` = from node I to node J.
     #[serde(default)]
     pub orientation: Option<[f64; 2]>,
-}
-
-fn half() -> f64 {
-    0.5
 }
 
 impl Default for Element2dConfig {
@@ -66,9 +60,9 @@ impl Default for Element2dConfig {
 
 /// The stateless kinematics of the two-node element (module docs): validated geometry,
 /// the map from nodal displacements to the basic deformations, and the nodal force
-/// vector with its exact derivative given a solved basic step. [`Element2d`] is this plus
-/// a [`LeadRubberElement`]; hosts that keep the bearing state themselves (the C kernel)
-/// use it directly.
+/// vector with its exact derivative given a solved basic step. [`Element2d`] is this over
+/// the kernel; hosts that keep the bearing state themselves (the C kernel) run it with
+/// [`super::integrate_element`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Kinematics2d {
     shear_distance: f64,
@@ -213,13 +207,6 @@ impl Kinematics2d {
         ]
     }
 
-    /// The basic trial input `(u, w)` of global displacements, with the local ones.
-    pub fn trial_input(&self, ug: &[f64; 6]) -> (Vector6, f64, f64) {
-        let ul = self.local_of(&Vector6::from(*ug));
-        let b = self.basic_of(&ul);
-        (ul, b[1], -b[0])
-    }
-
     /// Local force vector for local displacements `ul` and basic forces `(F, P)`.
     pub fn local_force(&self, ul: &Vector6, f: f64, p: f64) -> Vector6 {
         let (l, sd, kr) = (self.length, self.shear_distance, self.rotational_stiffness);
@@ -262,27 +249,66 @@ impl Kinematics2d {
         km.set_row(5, &(-dm * (1.0 - sd) + drot * kr).transpose());
         (force, km)
     }
+}
 
-    /// The initial (elastic) global stiffness: virgin state, zero displacements.
-    pub fn initial_stiffness(&self, p: &BearingParams) -> Matrix6 {
-        let (_, k) = self.local_response(&Vector6::zeros(), 0.0, 0.0, &p.initial_tangent().k);
-        self.global_stiffness(&k)
+/// Names of the nodal displacements, node I then node J (mm, rad).
+const NODAL_NAMES: [&str; 6] = ["ux_I", "uy_I", "rz_I", "ux_J", "uy_J", "rz_J"];
+/// The element record: the bearing record, then the committed nodal displacements.
+const RECORD_NAMES: [&str; 29] = concat(Bearing2d::STATE_NAMES, &NODAL_NAMES);
+
+impl Kinematics for Kinematics2d {
+    type Geometry = Bearing2d;
+    type Input = Vector6;
+    type Local = Vector6;
+    type Force = Vector6;
+    type Stiffness = Matrix6;
+    const KIND: &'static str = "2-D";
+    const INPUT_NAMES: &'static [&'static str] = &NODAL_NAMES;
+    const RECORD_HAS_INPUT: bool = true;
+    const RECORD_NAMES: &'static [&'static str] = &RECORD_NAMES;
+
+    fn basic_input(&self, ug: &Vector6) -> (Vector6, Input2d) {
+        let ul = self.local_of(ug);
+        let b = self.basic_of(&ul);
+        (ul, Input2d { u: b[1], w: -b[0] })
+    }
+    fn input_of_state(_: &State<Bearing2d>) -> Option<Vector6> {
+        None
+    }
+    fn force(&self, ul: &Vector6, step: &Step<Bearing2d>) -> Vector6 {
+        self.global_force(&self.local_force(ul, step.forces.shear, step.forces.axial))
+    }
+    fn force_and_stiffness(
+        &self,
+        ul: &Vector6,
+        step: &Step<Bearing2d>,
+        t: &Tangent2d,
+    ) -> (Vector6, Matrix6) {
+        let (fl, kl) = self.local_response(ul, step.forces.shear, step.forces.axial, &t.k);
+        (self.global_force(&fl), self.global_stiffness(&kl))
+    }
+    fn write_basic_forces(&self, ul: &Vector6, step: &Step<Bearing2d>, out: &mut Vec<f64>) {
+        let f = &step.forces;
+        out.extend([
+            -f.axial,
+            f.shear,
+            self.rotational_stiffness * self.basic_of(ul)[2],
+        ]);
+    }
+    fn write_basic_deformations(&self, _: &Vector6, ul: &Vector6, out: &mut Vec<f64>) {
+        out.extend(self.basic_of(ul));
+    }
+    fn write_local_force(&self, ul: &Vector6, step: &Step<Bearing2d>, out: &mut Vec<f64>) -> bool {
+        let f = &step.forces;
+        out.extend_from_slice(self.local_force(ul, f.shear, f.axial).as_slice());
+        true
     }
 }
 
-/// The two-node element: [`Kinematics2d`] over a basic-level [`LeadRubberElement`].
-#[derive(Debug, Clone)]
-pub struct Element2d {
-    basic: LeadRubberElement,
-    kin: Kinematics2d,
-    trial_local: Vector6,
-    trial_force: Vector6,
-    trial_stiffness: Matrix6,
-    committed: (Vector6, Vector6, Matrix6),
-    start: (Vector6, Vector6, Matrix6),
-}
+/// The two-node 2-D element: [`Kinematics2d`] over the 2-D bearing.
+pub type Element2d = Element<Kinematics2d>;
 
-impl Element2d {
+impl Element<Kinematics2d> {
     /// An element between nodes at `xi` and `xj` (global coordinates, mm).
     pub fn new(
         params: Arc<BearingParams>,
@@ -291,155 +317,20 @@ impl Element2d {
         cfg: Element2dConfig,
     ) -> Result<Self, ElementError> {
         let kin = Kinematics2d::new(&params, xi, xj, &cfg)?;
-        let basic = LeadRubberElement::new(params);
-        let t = *basic.tangent();
-        let (f, k) = kin.local_response(&Vector6::zeros(), 0.0, 0.0, &t.k);
-        let start = (Vector6::zeros(), f, k);
-        Ok(Element2d {
-            basic,
-            kin,
-            trial_local: Vector6::zeros(),
-            trial_force: f,
-            trial_stiffness: k,
-            committed: start,
-            start,
-        })
+        Self::with_kinematics(params, kin)
     }
 
-    /// Restarts from a committed bearing record (checkpoint) and the committed global
-    /// nodal displacements `ug` (which fix the end rotations and the chord of the force
-    /// vector). The bearing record must be the one solved at the basic deformation of
-    /// `ug`.
+    /// Restarts from a committed bearing record and the committed global nodal
+    /// displacements `ug` it was solved for (see [`Element::restarted`]).
     pub fn from_committed(
         params: Arc<BearingParams>,
         xi: [f64; 2],
         xj: [f64; 2],
         cfg: Element2dConfig,
-        state: State,
-        ug: &[f64; 6],
+        state: State<Bearing2d>,
+        ug: &Vector6,
     ) -> Result<Self, ElementError> {
-        let mut el = Self::new(params.clone(), xi, xj, cfg)?;
-        el.basic = LeadRubberElement::from_committed(params, state)?;
-        let (ul, u, w) = el.kin.trial_input(ug);
-        let scale = 1e-9 * (1.0 + u.abs() + w.abs());
-        if (u - state.u).abs() > scale || (w - state.w).abs() > scale {
-            return config_error(
-                "ug",
-                format!("{ug:?}"),
-                "must have the basic deformation of the committed bearing state",
-            );
-        }
-        let step = el.basic.trial();
-        let t = step
-            .tangent
-            .expect("basic steps carry a consistent tangent");
-        let (f, k) = el
-            .kin
-            .local_response(&ul, step.forces.shear, step.forces.axial, &t.k);
-        el.committed = (ul, f, k);
-        (el.trial_local, el.trial_force, el.trial_stiffness) = el.committed;
-        Ok(el)
-    }
-
-    /// The kinematics.
-    pub fn kinematics(&self) -> &Kinematics2d {
-        &self.kin
-    }
-
-    /// Element length `L` between the nodes along local x (0 for a zero-length element).
-    pub fn length(&self) -> f64 {
-        self.kin.length
-    }
-
-    /// The basic-level element.
-    pub fn basic(&self) -> &LeadRubberElement {
-        &self.basic
-    }
-
-    /// Solves the trial for global nodal displacements `ug`. On error the committed
-    /// state and the previous trial are kept.
-    pub fn set_trial_displacements(&mut self, ug: &[f64; 6]) -> Result<(), StepError> {
-        if let Some(v) = ug.iter().find(|v| !v.is_finite()) {
-            return Err(StepError::NonFinite {
-                field: "nodal displacement",
-                value: *v,
-            });
-        }
-        let (ul, u, w) = self.kin.trial_input(ug);
-        let step = *self.basic.set_trial(u, w)?;
-        let t = step
-            .tangent
-            .expect("basic trials carry a consistent tangent");
-        let (fl, kl) = self
-            .kin
-            .local_response(&ul, step.forces.shear, step.forces.axial, &t.k);
-        self.trial_local = ul;
-        self.trial_force = fl;
-        self.trial_stiffness = kl;
-        Ok(())
-    }
-
-    /// Resisting force in global coordinates.
-    pub fn resisting_force(&self) -> Vector6 {
-        self.kin.global_force(&self.trial_force)
-    }
-
-    /// Consistent tangent stiffness in global coordinates.
-    pub fn tangent(&self) -> Matrix6 {
-        self.kin.global_stiffness(&self.trial_stiffness)
-    }
-
-    /// Initial (elastic) stiffness in global coordinates.
-    pub fn initial_tangent(&self) -> Matrix6 {
-        self.kin.global_stiffness(&self.start.2)
-    }
-
-    /// Basic deformations `(axial, shear, rotation)` of the trial.
-    pub fn basic_deformations(&self) -> [f64; 3] {
-        self.kin.basic_of(&self.trial_local)
-    }
-
-    /// Basic forces `(N = −P, F, M_rot)` of the trial.
-    pub fn basic_forces(&self) -> [f64; 3] {
-        let f = self.basic.forces();
-        [
-            -f.axial,
-            f.shear,
-            self.kin.rotational_stiffness * self.basic_deformations()[2],
-        ]
-    }
-
-    /// Local force vector of the trial.
-    pub fn local_force(&self) -> Vector6 {
-        self.trial_force
-    }
-
-    /// Commits the trial.
-    pub fn commit(&mut self) {
-        self.basic.commit();
-        self.committed = (self.trial_local, self.trial_force, self.trial_stiffness);
-    }
-
-    /// Back to the last commit.
-    pub fn revert_to_last_commit(&mut self) {
-        self.basic.revert_to_last_commit();
-        (self.trial_local, self.trial_force, self.trial_stiffness) = self.committed;
-    }
-
-    /// Back to the virgin state.
-    pub fn revert_to_start(&mut self) {
-        self.basic.revert_to_start();
-        self.committed = self.start;
-        (self.trial_local, self.trial_force, self.trial_stiffness) = self.start;
-    }
-
-    /// Committed state of the bearing (checkpoint record).
-    pub fn committed_state(&self) -> &State {
-        self.basic.committed()
-    }
-
-    /// Committed local nodal displacements.
-    pub fn committed_local_displacements(&self) -> &Vector6 {
-        &self.committed.0
+        let kin = Kinematics2d::new(&params, xi, xj, &cfg)?;
+        Self::restarted(params, kin, state, ug)
     }
 }

@@ -1,6 +1,6 @@
 //! Two-node 3-D bearing element: 12 nodal DOFs `(ux, uy, uz, rx, ry, rz)` per node in
-//! global coordinates, OpenSees bearing conventions, with the spatial mechanistic bearing
-//! of [`crate::bearing_equations_3d`] in both shear directions.
+//! global coordinates, OpenSees bearing conventions, with the 3-D mechanistic bearing
+//! of [`crate::equations::bearing3d`] in both shear directions (`docs/theory.md` §9).
 //!
 //! * Local x (axial) from node I (bottom plate) to node J (top plate), or `orientation`
 //!   (required for coincident nodes); local y from `local_y` projected normal to x
@@ -21,12 +21,9 @@ use std::sync::Arc;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{
-    ElementError, StepError, check_finite, check_shear_distance_and_spring, config_error,
-};
-use crate::kernel::TangentKind;
-use crate::kernel3d::{Input3d, State3d, Step3d, Tangent3d, integrate3d_with, tangent_of};
-use crate::local_newton::NewtonOptions;
+use super::{Element, Kinematics, concat};
+use crate::error::{ElementError, check_finite, check_shear_distance_and_spring, config_error};
+use crate::kernel::{Bearing3d, Geometry, Input3d, State, Step, Tangent3d};
 use crate::params::BearingParams;
 
 /// 12-vector of nodal quantities.
@@ -55,7 +52,8 @@ pub struct Element3dConfig {
     pub torsional_stiffness: Option<f64>,
 }
 
-fn half() -> f64 {
+/// Default shear distance ratio `sD` (OpenSees `-shearDist`).
+pub(super) fn half() -> f64 {
     0.5
 }
 
@@ -238,39 +236,10 @@ impl Kinematics3d {
         ]
     }
 
-    /// The basic trial input of global displacements, with the local ones.
-    pub fn trial_input(&self, ug: &[f64; 12]) -> (Vector12, Input3d) {
-        let ul = self.local_of(&Vector12::from(*ug));
-        let b = self.basic_of(&ul);
-        (
-            ul,
-            Input3d {
-                u: [b[1], b[2]],
-                w: -b[0],
-            },
-        )
-    }
-
-    /// Basic forces `(N = −P, F_y, F_z, T, M_y, M_z)` for local displacements `ul`.
-    pub fn basic_forces(&self, ul: &Vector12, step: &Step3d) -> [f64; 6] {
-        let b = self.basic_of(ul);
-        let f = &step.forces;
-        [
-            -f.axial,
-            f.shear[0],
-            f.shear[1],
-            self.k_tor * b[3],
-            self.k_rot * b[4],
-            self.k_rot * b[5],
-        ]
-    }
-
-    /// Local force vector and its exact derivative (module docs) for local displacements
-    /// `ul` and the solved basic step (which must carry a tangent).
-    pub fn local_response(&self, ul: &Vector12, step: &Step3d) -> (Vector12, Matrix12) {
+    /// Local force vector (module docs) for local displacements `ul` and a solved basic
+    /// step.
+    pub fn local_force(&self, ul: &Vector12, step: &Step<Bearing3d>) -> Vector12 {
         let (l, sd) = (self.length, self.shear_distance);
-        let t: &Tangent3d = step.tangent.as_ref().expect("trials carry a tangent");
-        let k = &t.k;
         let [fy, fz] = step.forces.shear;
         let p = step.forces.axial;
         let b = self.basic_of(ul);
@@ -293,6 +262,24 @@ impl Kinematics3d {
             f[3 + a] = -sd * m[a] - q[a];
             f[9 + a] = -(1.0 - sd) * m[a] + q[a];
         }
+        f
+    }
+
+    /// Local force vector and its exact derivative (module docs) for local displacements
+    /// `ul`, a solved basic step and its tangent.
+    pub fn local_response(
+        &self,
+        ul: &Vector12,
+        step: &Step<Bearing3d>,
+        t: &Tangent3d,
+    ) -> (Vector12, Matrix12) {
+        let (l, sd) = (self.length, self.shear_distance);
+        let k = &t.k;
+        let [fy, fz] = step.forces.shear;
+        let p = step.forces.axial;
+        let w = -self.basic_of(ul)[0];
+        let (dy, dz) = (ul[7] - ul[1], ul[8] - ul[2]);
+        let f = self.local_force(ul, step);
         // Gradients with respect to the 12 local displacements.
         let e = |i: usize| {
             let mut v = Vector12::zeros();
@@ -329,27 +316,75 @@ impl Kinematics3d {
     }
 }
 
-#[derive(Debug, Clone, Copy)]
-struct Snapshot {
-    step: Step3d,
-    local: Vector12,
-    force: Vector12,
-    stiffness: Matrix12,
+/// Names of the nodal displacements, node I then node J (mm, rad).
+const NODAL_NAMES: [&str; 12] = [
+    "ux_I", "uy_I", "uz_I", "rx_I", "ry_I", "rz_I", "ux_J", "uy_J", "uz_J", "rx_J", "ry_J", "rz_J",
+];
+/// The element record: the bearing record, then the committed nodal displacements.
+const RECORD_NAMES: [&str; 63] = concat(Bearing3d::STATE_NAMES, &NODAL_NAMES);
+
+impl Kinematics for Kinematics3d {
+    type Geometry = Bearing3d;
+    type Input = Vector12;
+    type Local = Vector12;
+    type Force = Vector12;
+    type Stiffness = Matrix12;
+    const KIND: &'static str = "3-D";
+    const INPUT_NAMES: &'static [&'static str] = &NODAL_NAMES;
+    const RECORD_HAS_INPUT: bool = true;
+    const RECORD_NAMES: &'static [&'static str] = &RECORD_NAMES;
+
+    fn basic_input(&self, ug: &Vector12) -> (Vector12, Input3d) {
+        let ul = self.local_of(ug);
+        let b = self.basic_of(&ul);
+        (
+            ul,
+            Input3d {
+                u: [b[1], b[2]],
+                w: -b[0],
+            },
+        )
+    }
+    fn input_of_state(_: &State<Bearing3d>) -> Option<Vector12> {
+        None
+    }
+    fn force(&self, ul: &Vector12, step: &Step<Bearing3d>) -> Vector12 {
+        self.global_force(&self.local_force(ul, step))
+    }
+    fn force_and_stiffness(
+        &self,
+        ul: &Vector12,
+        step: &Step<Bearing3d>,
+        t: &Tangent3d,
+    ) -> (Vector12, Matrix12) {
+        let (fl, kl) = self.local_response(ul, step, t);
+        (self.global_force(&fl), self.global_stiffness(&kl))
+    }
+    fn write_basic_forces(&self, ul: &Vector12, step: &Step<Bearing3d>, out: &mut Vec<f64>) {
+        let b = self.basic_of(ul);
+        let f = &step.forces;
+        out.extend([
+            -f.axial,
+            f.shear[0],
+            f.shear[1],
+            self.k_tor * b[3],
+            self.k_rot * b[4],
+            self.k_rot * b[5],
+        ]);
+    }
+    fn write_basic_deformations(&self, _: &Vector12, ul: &Vector12, out: &mut Vec<f64>) {
+        out.extend(self.basic_of(ul));
+    }
+    fn write_local_force(&self, ul: &Vector12, step: &Step<Bearing3d>, out: &mut Vec<f64>) -> bool {
+        out.extend_from_slice(self.local_force(ul, step).as_slice());
+        true
+    }
 }
 
-/// The 3-D two-node bearing element: [`Kinematics3d`] over the spatial kernel, with a
-/// committed and a trial snapshot.
-#[derive(Debug, Clone)]
-pub struct Element3d {
-    params: Arc<BearingParams>,
-    options: NewtonOptions,
-    kin: Kinematics3d,
-    trial: Snapshot,
-    committed: Snapshot,
-    start: Snapshot,
-}
+/// The two-node 3-D element: [`Kinematics3d`] over the 3-D bearing.
+pub type Element3d = Element<Kinematics3d>;
 
-impl Element3d {
+impl Element<Kinematics3d> {
     /// An element between nodes at `xi` and `xj` (global coordinates, mm).
     pub fn new(
         params: Arc<BearingParams>,
@@ -358,207 +393,20 @@ impl Element3d {
         cfg: Element3dConfig,
     ) -> Result<Self, ElementError> {
         let kin = Kinematics3d::new(&params, xi, xj, &cfg)?;
-        let step = Step3d {
-            state: State3d::virgin(&params),
-            forces: crate::kernel3d::Forces3d {
-                shear: [0.0; 2],
-                axial: 0.0,
-                moment: [0.0; 2],
-            },
-            tangent: Some(tangent_of(
-                params.initial_tangent_3d(),
-                &crate::bearing_equations_3d::SpatialExtra::default(),
-            )),
-            report: crate::kernel::StepReport {
-                iterations: 0,
-                substeps: 1,
-                residual: 0.0,
-                regime: crate::kernel::Regime {
-                    yielded_springs: 0,
-                    lead_branch: 0,
-                    u_sign: 0,
-                    increment_sign: 0,
-                },
-                past_critical: false,
-            },
-        };
-        let (force, stiffness) = kin.local_response(&Vector12::zeros(), &step);
-        let start = Snapshot {
-            step,
-            local: Vector12::zeros(),
-            force,
-            stiffness,
-        };
-        Ok(Element3d {
-            params,
-            options: NewtonOptions::default(),
-            kin,
-            trial: start,
-            committed: start,
-            start,
-        })
+        Self::with_kinematics(params, kin)
     }
 
-    /// Restarts from a committed bearing record (checkpoint) and the committed global
-    /// nodal displacements `ug`, whose basic deformation must be the record's.
+    /// Restarts from a committed bearing record and the committed global nodal
+    /// displacements `ug` it was solved for (see [`Element::restarted`]).
     pub fn from_committed(
         params: Arc<BearingParams>,
         xi: [f64; 3],
         xj: [f64; 3],
         cfg: Element3dConfig,
-        state: State3d,
-        ug: &[f64; 12],
+        state: State<Bearing3d>,
+        ug: &Vector12,
     ) -> Result<Self, ElementError> {
-        state.check()?;
-        let mut el = Self::new(params, xi, xj, cfg)?;
-        let (ul, input) = el.kin.trial_input(ug);
-        let scale = 1e-9 * (1.0 + input.u[0].abs() + input.u[1].abs() + input.w.abs());
-        if (input.u[0] - state.u[0]).abs() > scale
-            || (input.u[1] - state.u[1]).abs() > scale
-            || (input.w - state.w).abs() > scale
-        {
-            return config_error(
-                "ug",
-                format!("{ug:?}"),
-                "must have the basic deformation of the committed bearing state",
-            );
-        }
-        let input = Input3d {
-            u: state.u,
-            w: state.w,
-        };
-        let step = integrate3d_with(
-            &el.params,
-            &state,
-            &input,
-            TangentKind::Consistent,
-            &el.options,
-        )?;
-        // Keep the record exactly as given (the zero-increment re-solve may polish it).
-        let step = Step3d { state, ..step };
-        let (force, stiffness) = el.kin.local_response(&ul, &step);
-        el.committed = Snapshot {
-            step,
-            local: ul,
-            force,
-            stiffness,
-        };
-        el.trial = el.committed;
-        Ok(el)
-    }
-
-    /// The kinematics.
-    pub fn kinematics(&self) -> &Kinematics3d {
-        &self.kin
-    }
-
-    /// Element length along local x (0 for a zero-length element).
-    pub fn length(&self) -> f64 {
-        self.kin.length
-    }
-
-    /// Local axes (rows x, y, z in global coordinates).
-    pub fn axes(&self) -> &Matrix3<f64> {
-        &self.kin.axes
-    }
-
-    /// The parameters.
-    pub fn params(&self) -> &Arc<BearingParams> {
-        &self.params
-    }
-
-    /// Solves the trial for global nodal displacements `ug`; on error the committed state
-    /// and the previous trial are kept.
-    pub fn set_trial_displacements(&mut self, ug: &[f64; 12]) -> Result<(), StepError> {
-        if let Some(v) = ug.iter().find(|v| !v.is_finite()) {
-            return Err(StepError::NonFinite {
-                field: "nodal displacement",
-                value: *v,
-            });
-        }
-        let (ul, input) = self.kin.trial_input(ug);
-        let step = integrate3d_with(
-            &self.params,
-            &self.committed.step.state,
-            &input,
-            TangentKind::Consistent,
-            &self.options,
-        )?;
-        let (force, stiffness) = self.kin.local_response(&ul, &step);
-        self.trial = Snapshot {
-            step,
-            local: ul,
-            force,
-            stiffness,
-        };
-        Ok(())
-    }
-
-    /// Resisting force in global coordinates.
-    pub fn resisting_force(&self) -> Vector12 {
-        self.kin.global_force(&self.trial.force)
-    }
-
-    /// Consistent tangent stiffness in global coordinates.
-    pub fn tangent(&self) -> Matrix12 {
-        self.kin.global_stiffness(&self.trial.stiffness)
-    }
-
-    /// Initial (elastic) stiffness in global coordinates.
-    pub fn initial_tangent(&self) -> Matrix12 {
-        self.kin.global_stiffness(&self.start.stiffness)
-    }
-
-    /// Local force vector of the trial.
-    pub fn local_force(&self) -> Vector12 {
-        self.trial.force
-    }
-
-    /// Basic deformations `(axial, u_y, u_z, torsion, rot_y, rot_z)` of the trial.
-    pub fn basic_deformations(&self) -> [f64; 6] {
-        self.kin.basic_of(&self.trial.local)
-    }
-
-    /// Basic forces `(N = −P, F_y, F_z, T, M_y, M_z)` of the trial (the last three are the
-    /// elastic springs' moments).
-    pub fn basic_forces(&self) -> [f64; 6] {
-        self.kin.basic_forces(&self.trial.local, &self.trial.step)
-    }
-
-    /// Axial force `P` (compression positive).
-    pub fn axial_force(&self) -> f64 {
-        self.trial.step.forces.axial
-    }
-
-    /// The lateral stiffness at constant axial load along the current displacement is
-    /// negative.
-    pub fn past_critical(&self) -> bool {
-        self.trial.step.report.past_critical
-    }
-
-    /// The basic-level trial step (state, forces, tangent, report).
-    pub fn trial(&self) -> &Step3d {
-        &self.trial.step
-    }
-
-    /// Committed state record of the bearing (checkpoint).
-    pub fn committed_state(&self) -> &State3d {
-        &self.committed.step.state
-    }
-
-    /// Commits the trial.
-    pub fn commit(&mut self) {
-        self.committed = self.trial;
-    }
-
-    /// Back to the last commit.
-    pub fn revert_to_last_commit(&mut self) {
-        self.trial = self.committed;
-    }
-
-    /// Back to the virgin state.
-    pub fn revert_to_start(&mut self) {
-        self.trial = self.start;
-        self.committed = self.start;
+        let kin = Kinematics3d::new(&params, xi, xj, &cfg)?;
+        Self::restarted(params, kin, state, ug)
     }
 }

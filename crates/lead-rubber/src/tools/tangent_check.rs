@@ -13,13 +13,14 @@ use std::sync::Arc;
 
 use nalgebra::{SMatrix, SVector, Vector2, Vector3};
 
-use crate::drivers::{AxialControl, trial_at_axial_load};
-use crate::element::LeadRubberElement;
-use crate::error::StepError;
-use crate::kernel::{Input, Regime, State, TangentKind, integrate};
-use crate::kernel3d::{Input3d, State3d, integrate3d};
+use super::drivers::{AxialControl, trial_at_axial_load};
+use super::rng::SplitMix64;
+use crate::element::BasicElement2d;
+use crate::error::{ElementError, StepError};
+use crate::kernel::{
+    Bearing3d, Input2d, Input3d, Regime, State2d, State3d, TangentKind, initial_step, integrate,
+};
 use crate::params::BearingParams;
-use crate::rng::SplitMix64;
 
 /// Result of one tangent check: `NF` forces against `ND` deformations.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,9 +42,9 @@ pub struct Check<const NF: usize, const ND: usize> {
     pub regime: Regime,
 }
 
-/// Check of the planar tangent `[[∂F/∂u, ∂F/∂w], [∂P/∂u, ∂P/∂w]]`.
-pub type TangentCheck = Check<2, 2>;
-/// Check of the spatial tangent, rows `(F_y, F_z, P)`, columns `(u_y, u_z, w)`.
+/// Check of the 2-D tangent `[[∂F/∂u, ∂F/∂w], [∂P/∂u, ∂P/∂w]]`.
+pub type TangentCheck2d = Check<2, 2>;
+/// Check of the 3-D tangent, rows `(F_y, F_z, P)`, columns `(u_y, u_z, w)`.
 pub type TangentCheck3d = Check<3, 3>;
 
 /// Default relative finite-difference step: `h = 1e-4·Tr` for every deformation (with
@@ -51,7 +52,7 @@ pub type TangentCheck3d = Check<3, 3>;
 /// round-off small is the better choice).
 pub const DEFAULT_RELATIVE_STEP: f64 = 1e-4;
 
-/// The finite-difference core shared by the planar and spatial checks: `eval` solves the
+/// The finite-difference core shared by the 2-D and 3-D checks: `eval` solves the
 /// trial at a deformation (always from the same committed state) and returns the forces
 /// and the regime.
 fn compare<const NF: usize, const ND: usize>(
@@ -105,16 +106,19 @@ fn compare<const NF: usize, const ND: usize>(
     })
 }
 
-/// Checks the planar tangent at trial `input` from committed `state0`, with step
+/// The consistent tangent was asked for; a step without one is an internal error.
+const NO_TANGENT: StepError = StepError::InvalidState("internal: no consistent tangent");
+
+/// Checks the 2-D tangent at trial `input` from committed `state0`, with step
 /// `h = rel_step·Tr`.
-pub fn check_tangent(
+pub fn check_tangent_2d(
     p: &BearingParams,
-    state0: &State,
-    input: &Input,
+    state0: &State2d,
+    input: &Input2d,
     rel_step: f64,
-) -> Result<TangentCheck, StepError> {
+) -> Result<TangentCheck2d, StepError> {
     let centre = integrate(p, state0, input, TangentKind::Consistent)?;
-    let k = centre.tangent.expect("consistent tangent requested").k;
+    let k = centre.tangent.ok_or(NO_TANGENT)?.k;
     compare(
         p,
         k,
@@ -122,7 +126,7 @@ pub fn check_tangent(
         Vector2::new(input.u, input.w),
         rel_step,
         |d| {
-            let s = integrate(p, state0, &Input { u: d[0], w: d[1] }, TangentKind::None)?;
+            let s = integrate(p, state0, &Input2d { u: d[0], w: d[1] }, TangentKind::None)?;
             Ok((
                 Vector2::new(s.forces.shear, s.forces.axial),
                 s.report.regime,
@@ -131,15 +135,15 @@ pub fn check_tangent(
     )
 }
 
-/// Checks the spatial tangent at trial `input` from committed `state0`.
+/// Checks the 3-D tangent at trial `input` from committed `state0`.
 pub fn check_tangent_3d(
     p: &BearingParams,
     state0: &State3d,
     input: &Input3d,
     rel_step: f64,
 ) -> Result<TangentCheck3d, StepError> {
-    let centre = integrate3d(p, state0, input, TangentKind::Consistent)?;
-    let k = centre.tangent.expect("consistent tangent requested").k;
+    let centre = integrate(p, state0, input, TangentKind::Consistent)?;
+    let k = centre.tangent.ok_or(NO_TANGENT)?.k;
     compare(
         p,
         k,
@@ -151,7 +155,7 @@ pub fn check_tangent_3d(
                 u: [d[0], d[1]],
                 w: d[2],
             };
-            let s = integrate3d(p, state0, &trial, TangentKind::None)?;
+            let s = integrate(p, state0, &trial, TangentKind::None)?;
             let f = s.forces;
             Ok((
                 Vector3::new(f.shear[0], f.shear[1], f.axial),
@@ -182,9 +186,9 @@ pub struct Coverage {
     pub past_critical: usize,
 }
 
-/// Summary of [`check_random_states`] (planar) and [`check_random_states_3d`].
+/// Summary of [`check_random_states_2d`] and [`check_random_states_3d`].
 #[derive(Debug, Clone, PartialEq)]
-pub struct RandomCheck<S = State, I = Input, C = TangentCheck> {
+pub struct RandomCheck<S, I, C> {
     /// States whose stencil was smooth and that were compared.
     pub checked: usize,
     /// States skipped because the stencil crossed a kink.
@@ -197,6 +201,8 @@ pub struct RandomCheck<S = State, I = Input, C = TangentCheck> {
     pub coverage: Coverage,
 }
 
+/// Summary of [`check_random_states_2d`].
+pub type RandomCheck2d = RandomCheck<State2d, Input2d, TangentCheck2d>;
 /// Summary of [`check_random_states_3d`].
 pub type RandomCheck3d = RandomCheck<State3d, Input3d, TangentCheck3d>;
 
@@ -270,11 +276,11 @@ fn random_load(p: &BearingParams, rng: &mut SplitMix64) -> f64 {
 /// element at a random axial load (tension to 80 % of the two-spring critical load)
 /// through one or two random lateral excursions (so the lead has a loading history, often
 /// with a reversal), commits, then checks a random trial increment `(Δu, Δw)` from there.
-pub fn check_random_states(
+pub fn check_random_states_2d(
     params: &Arc<BearingParams>,
     samples: usize,
     seed: u64,
-) -> Result<RandomCheck, StepError> {
+) -> Result<RandomCheck2d, ElementError> {
     let p = params.as_ref();
     let mut rng = SplitMix64::new(seed);
     let d = p.derived();
@@ -288,26 +294,24 @@ pub fn check_random_states(
             break;
         }
         let load = random_load(p, &mut rng);
-        let mut el = LeadRubberElement::new(params.clone());
-        if trial_at_axial_load(&mut el, 0.0, load, &ctl).is_err() {
+        let mut el = BasicElement2d::new(params.clone())?;
+        if trial_at_axial_load(&mut el, 0.0, load, &ctl).is_err() || el.commit().is_err() {
             continue;
         }
-        el.commit();
         let legs = 1 + rng.below(2) as usize;
         let mut reversed = false;
         let mut last_dir = 0.0f64;
         let mut ok = true;
         for _ in 0..legs {
             let target = rng.uniform(-u_range, u_range) * rng.unit().sqrt();
-            let from = el.committed().u;
+            let from = el.committed().u();
             let n = ((target - from).abs() / 2.0).ceil().max(1.0) as usize;
             for i in 1..=n {
                 let u = from + (target - from) * i as f64 / n as f64;
-                if trial_at_axial_load(&mut el, u, load, &ctl).is_err() {
+                if trial_at_axial_load(&mut el, u, load, &ctl).is_err() || el.commit().is_err() {
                     ok = false;
                     break;
                 }
-                el.commit();
             }
             let dir = (target - from).signum();
             if last_dir != 0.0 && dir != last_dir {
@@ -322,16 +326,16 @@ pub fn check_random_states(
             continue;
         }
         let s0 = *el.committed();
-        if s0.rotation.abs() > MAX_TILT {
+        if s0.rotation().abs() > MAX_TILT {
             continue;
         }
         let du = rng.uniform(-1.0, 1.0) * 0.1 * d.rubber_thickness;
         let dw = rng.uniform(-1.0, 1.0) * 1e-3 * d.rubber_thickness;
-        let input = Input {
-            u: s0.u + du,
-            w: s0.w + dw,
+        let input = Input2d {
+            u: s0.u() + du,
+            w: s0.w() + dw,
         };
-        let Ok(check) = check_tangent(p, &s0, &input, DEFAULT_RELATIVE_STEP) else {
+        let Ok(check) = check_tangent_2d(p, &s0, &input, DEFAULT_RELATIVE_STEP) else {
             continue;
         };
         if !check.smooth {
@@ -342,7 +346,7 @@ pub fn check_random_states(
         out.record(
             check.worst,
             check.regime,
-            reversed || s0.z * du < 0.0,
+            reversed || s0.z() * du < 0.0,
             input.u,
             step.forces.axial,
             step.report.past_critical,
@@ -352,7 +356,7 @@ pub fn check_random_states(
     Ok(out)
 }
 
-/// Random bidirectional states for the spatial tangent (seeded): a fresh bearing at a
+/// Random bidirectional states for the 3-D tangent (seeded): a fresh bearing at a
 /// random axial load (held approximately by setting `w = c_p·P + v` from the last step)
 /// is driven through one to three legs — straight to a random point of the plane or along
 /// an arc about the origin, so the lead's `z` is not parallel to the motion — committed,
@@ -361,7 +365,7 @@ pub fn check_random_states_3d(
     params: &Arc<BearingParams>,
     samples: usize,
     seed: u64,
-) -> Result<RandomCheck3d, StepError> {
+) -> Result<RandomCheck3d, ElementError> {
     let p = params.as_ref();
     let mut rng = SplitMix64::new(seed);
     let d = p.derived();
@@ -375,12 +379,12 @@ pub fn check_random_states_3d(
             break;
         }
         let load = random_load(p, &mut rng);
-        let mut s = State3d::virgin(p);
+        let mut s = initial_step::<Bearing3d>(p)?.state;
         let mut ok = true;
         let mut reversed = false;
         let step_to = |s: &mut State3d, u: [f64; 2]| -> bool {
-            let w = cp * load + s.unknowns[crate::bearing_equations_3d::idx::V];
-            match integrate3d(p, s, &Input3d { u, w }, TangentKind::Consistent) {
+            let w = cp * load + s.geometric_shortening();
+            match integrate(p, s, &Input3d { u, w }, TangentKind::Consistent) {
                 Ok(step) => {
                     *s = step.state;
                     true
@@ -394,7 +398,7 @@ pub fn check_random_states_3d(
             if !ok {
                 break;
             }
-            let from = s.u;
+            let from = s.u();
             if rng.unit() < 0.5 {
                 let r = u_range * rng.unit().sqrt();
                 let a = rng.uniform(-std::f64::consts::PI, std::f64::consts::PI);
@@ -428,8 +432,8 @@ pub fn check_random_states_3d(
                 }
             }
         }
-        let phi = s.unknowns[crate::bearing_equations_3d::idx::PHI]
-            .hypot(s.unknowns[crate::bearing_equations_3d::idx::PHI + 1]);
+        let [py, pz] = s.rotation();
+        let phi = py.hypot(pz);
         if !ok || phi > MAX_TILT {
             continue;
         }
@@ -440,8 +444,8 @@ pub fn check_random_states_3d(
         ];
         let dw = rng.uniform(-1.0, 1.0) * 1e-3 * d.rubber_thickness;
         let input = Input3d {
-            u: [s.u[0] + du[0], s.u[1] + du[1]],
-            w: s.w + dw,
+            u: [s.u()[0] + du[0], s.u()[1] + du[1]],
+            w: s.w() + dw,
         };
         let Ok(check) = check_tangent_3d(p, &s, &input, DEFAULT_RELATIVE_STEP) else {
             continue;
@@ -450,7 +454,7 @@ pub fn check_random_states_3d(
             out.skipped_near_kink += 1;
             continue;
         }
-        let step = integrate3d(p, &s, &input, TangentKind::Consistent)?;
+        let step = integrate(p, &s, &input, TangentKind::Consistent)?;
         let z = s.z();
         out.record(
             check.worst,

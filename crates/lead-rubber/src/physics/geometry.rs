@@ -1,4 +1,4 @@
-//! Bearing geometry (MODEL.md §1): heights, bonded area, second moment of area, shape
+//! Bearing geometry (`docs/theory.md` §1): heights, bonded area, second moment of area, shape
 //! factor rules, the annular geometry coefficient and the exact strip areas of the
 //! vertical springs.
 
@@ -65,7 +65,7 @@ impl Geometry {
         (r * r + 1.0) / (r - 1.0).powi(2) + (1.0 + r) / ((1.0 - r) * r.ln())
     }
 
-    /// The `n` vertical springs of one set (MODEL.md §1): spring `j` (0-based) stands for
+    /// The `n` vertical springs of one set (`docs/theory.md` §1): spring `j` (0-based) stands for
     /// the strip of the annulus between the chords at `y = −Do/2 + j·Do/n` and
     /// `−Do/2 + (j+1)·Do/n`, sits at the strip's mid-line `y_j`, and carries the strip's
     /// **exact** area (outer disc strip minus hole strip). Returns `(areas, positions)`,
@@ -119,7 +119,7 @@ mod tests {
     }
 
     #[test]
-    fn specimen_quantities_match_model_md() {
+    fn specimen_quantities_match_the_thesis_values() {
         let g = specimen();
         assert_eq!(g.rubber_thickness(), 60.0);
         assert_eq!(g.height(), 117.0);

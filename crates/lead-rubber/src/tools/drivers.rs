@@ -1,14 +1,14 @@
 //! Drivers that reproduce the thesis's experiments the way an FE code would run them:
 //! the element is displacement-driven, and a prescribed axial load is held by an outer
 //! Newton iteration on the vertical shortening `w` using the element's own `K_ww`
-//! ("thesis mode", MODEL.md §3). Monotonic sweeps locate the critical point from the
+//! ("thesis mode", `docs/theory.md` §6). Monotonic sweeps locate the critical point from the
 //! sign change of `dF/du|_P`; cyclic protocols give the hysteresis loops.
 
 use std::sync::Arc;
 
-use crate::element::LeadRubberElement;
-use crate::error::StepError;
-use crate::kernel::Step;
+use crate::element::BasicElement2d;
+use crate::error::{ElementError, StepError};
+use crate::kernel::{Input2d, Step2d};
 use crate::params::BearingParams;
 
 /// Axial load levels of the thesis's monotonic tests (kN).
@@ -21,7 +21,7 @@ pub const THESIS_CYCLIC_RUNS: [(f64, f64); 3] = [(178.0, 150.0), (268.0, 125.0),
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Record {
     /// The committed step (state, forces, tangent, report).
-    pub step: Step,
+    pub step: Step2d,
     /// Outer (axial-load) iterations for this point; 0 when `w` was prescribed.
     pub axial_iterations: u32,
     /// Local Newton iterations spent on this point, over all outer iterations.
@@ -59,7 +59,7 @@ impl Default for AxialControl {
 /// (Newton on `w` with the element's `K_ww`); leaves the converged trial in `el`
 /// (uncommitted). Returns the outer and total local iteration counts.
 pub fn trial_at_axial_load(
-    el: &mut LeadRubberElement,
+    el: &mut BasicElement2d,
     u: f64,
     p_target: f64,
     ctl: &AxialControl,
@@ -67,20 +67,20 @@ pub fn trial_at_axial_load(
     let scale = p_target.abs() + el.params().force_scale();
     // Predictor from the current trial's tangent.
     let t0 = *el.trial();
-    let k = t0.tangent.map_or(el.initial_tangent().k, |t| t.k);
+    let k = el.basic_tangent().k;
     let mut w =
-        t0.state.w + (p_target - t0.forces.axial - k[(1, 0)] * (u - t0.state.u)) / k[(1, 1)];
+        t0.state.w() + (p_target - t0.forces.axial - k[(1, 0)] * (u - t0.state.u())) / k[(1, 1)];
     let mut local = 0;
     let mut best = f64::INFINITY;
     for it in 1..=ctl.max_iterations {
-        let step = *el.set_trial(u, w)?;
+        let step = *el.set_trial_basic(&Input2d { u, w })?;
         local += step.report.iterations;
         let r = step.forces.axial - p_target;
         best = best.min(r.abs() / scale);
         if r.abs() <= ctl.tolerance * scale {
             return Ok((it, local));
         }
-        let kww = step.tangent.map_or(k[(1, 1)], |t| t.k[(1, 1)]);
+        let kww = el.basic_tangent().k[(1, 1)];
         w -= r / kww;
     }
     Err(StepError::NoConvergence {
@@ -99,14 +99,14 @@ pub fn run_at_axial_load(
     p: f64,
     us: &[f64],
     ctl: &AxialControl,
-) -> Result<Vec<Record>, StepError> {
-    let mut el = LeadRubberElement::new(params.clone());
+) -> Result<Vec<Record>, ElementError> {
+    let mut el = BasicElement2d::new(params.clone())?;
     trial_at_axial_load(&mut el, 0.0, p, ctl)?;
-    el.commit();
+    el.commit()?;
     let mut out = Vec::with_capacity(us.len());
     for &u in us {
         let (outer, local) = trial_at_axial_load(&mut el, u, p, ctl)?;
-        el.commit();
+        el.commit()?;
         out.push(Record {
             step: *el.trial(),
             axial_iterations: outer,
@@ -120,12 +120,12 @@ pub fn run_at_axial_load(
 pub fn run_displacements(
     params: &Arc<BearingParams>,
     path: &[(f64, f64)],
-) -> Result<Vec<Record>, StepError> {
-    let mut el = LeadRubberElement::new(params.clone());
+) -> Result<Vec<Record>, ElementError> {
+    let mut el = BasicElement2d::new(params.clone())?;
     let mut out = Vec::with_capacity(path.len());
     for &(u, w) in path {
-        let step = *el.set_trial(u, w)?;
-        el.commit();
+        let step = *el.set_trial_basic(&Input2d { u, w })?;
+        el.commit()?;
         out.push(Record {
             step,
             axial_iterations: 0,
@@ -178,7 +178,7 @@ pub fn critical_point(records: &[Record]) -> Option<CriticalPoint> {
         let (a, b) = (&w[0], &w[1]);
         let (ka, kb) = (a.lateral_stiffness(), b.lateral_stiffness());
         if ka > 0.0 && kb <= 0.0 {
-            let (ua, ub) = (a.step.state.u, b.step.state.u);
+            let (ua, ub) = (a.step.state.u(), b.step.state.u());
             let xi = (ub - ua) * ka / (ka - kb);
             Some(CriticalPoint {
                 u: ua + xi,
@@ -196,7 +196,7 @@ pub fn monotonic_sweep(
     p: f64,
     u_max: f64,
     du: f64,
-) -> Result<(Vec<Record>, Option<CriticalPoint>), StepError> {
+) -> Result<(Vec<Record>, Option<CriticalPoint>), ElementError> {
     let recs = run_at_axial_load(
         params,
         p,

@@ -1,4 +1,4 @@
-//! The bearing equations `R(X; u, w) = 0` of MODEL.md §2 and their analytic Jacobians
+//! The 2-D bearing equations `R(X; u, w) = 0` (`docs/theory.md` §4) and their analytic Jacobians
 //! `∂R/∂X` (7×7) and `∂R/∂d` (7×2, `d = (u, w)`), written once and used by both the local
 //! Newton solve and the static condensation of the tangent.
 //!
@@ -21,9 +21,9 @@ use std::cell::Cell;
 use nalgebra::{SMatrix, SVector, Vector2};
 
 use crate::error::StepError;
-use crate::local_newton::{Linearization as GenericLinearization, LocalSystem};
 use crate::params::BearingParams;
-use crate::section::SectionResponse;
+use crate::physics::section::SectionResponse;
+use crate::solve::{Linearization as GenericLinearization, LocalSystem};
 
 /// Number of local unknowns.
 pub const NX: usize = 7;
@@ -33,8 +33,10 @@ pub type Unknowns = SVector<f64, NX>;
 pub type Jacobian = SMatrix<f64, NX, NX>;
 /// `∂R/∂d` with `d = (u, w)`.
 pub type DriveJacobian = SMatrix<f64, NX, 2>;
-/// Residual and Jacobians of the planar bearing at one point.
-pub type Linearization = GenericLinearization<NX, 2, PlanarExtra>;
+/// Deformations `d = (u, w)`: lateral, and vertical shortening (compression positive).
+pub type Drive = Vector2<f64>;
+/// Residual and Jacobians of the 2-D bearing at one point.
+pub type Linearization = GenericLinearization<NX, 2, Extra2d>;
 
 /// Positions of the unknowns in [`Unknowns`].
 pub mod idx {
@@ -54,22 +56,6 @@ pub mod idx {
     pub const Z: usize = 6;
 }
 
-/// Deformations imposed by the host: lateral `u` and vertical shortening `w`
-/// (compression positive) of the top plate relative to the bottom.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Drive {
-    /// Lateral deformation `u`.
-    pub u: f64,
-    /// Vertical shortening `w`.
-    pub w: f64,
-}
-
-impl Drive {
-    fn vector(self) -> Vector2<f64> {
-        Vector2::new(self.u, self.w)
-    }
-}
-
 /// Committed history of the lead core: `u0`, `z0` at the last commit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LeadHistory {
@@ -79,35 +65,36 @@ pub struct LeadHistory {
     pub z0: f64,
 }
 
-/// Model data of a planar linearization: the section response and the Bouc–Wen branch
+/// Model data of a 2-D linearization: the section response and the Bouc–Wen branch
 /// (used by the outputs and to recognise kinks).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct PlanarExtra {
+pub struct Extra2d {
     /// `M2` and its partials at `(θ, P)`.
     pub section: SectionResponse,
     /// Bouc–Wen branch `sgn(z·Δu)` (0 without lead).
     pub lead_branch: i8,
 }
 
-/// The planar bearing of MODEL.md §2 as a [`LocalSystem`], with the cache of one solve.
+/// The 2-D bearing of `docs/theory.md` §4 as a [`LocalSystem`], with the cache of one
+/// solve.
 #[derive(Debug)]
-pub struct PlanarBearing<'a> {
+pub struct Equations2d<'a> {
     params: &'a BearingParams,
     cache: SolveCache,
 }
 
-impl<'a> PlanarBearing<'a> {
+impl<'a> Equations2d<'a> {
     /// The system of `params`, with an empty cache.
     pub fn new(params: &'a BearingParams) -> Self {
-        PlanarBearing {
+        Equations2d {
             params,
             cache: SolveCache::default(),
         }
     }
 }
 
-impl LocalSystem<NX, 5, 2, 2> for PlanarBearing<'_> {
-    type Extra = PlanarExtra;
+impl LocalSystem<NX, 5, 2, 2> for Equations2d<'_> {
+    type Extra = Extra2d;
     type History = LeadHistory;
 
     fn row_scales(&self) -> Unknowns {
@@ -117,21 +104,15 @@ impl LocalSystem<NX, 5, 2, 2> for PlanarBearing<'_> {
     fn linearize_into(
         &self,
         x: &Unknowns,
-        d: &Vector2<f64>,
+        d: &Drive,
         hist: &LeadHistory,
         out: &mut Linearization,
     ) -> Result<(), StepError> {
-        let drive = Drive { u: d[0], w: d[1] };
-        linearize_with(self.params, x, drive, *hist, out, &self.cache)
+        linearize_with(self.params, x, d, hist, out, &self.cache)
     }
 
     /// Sets `z` and `F_L` to the exact backward-Euler lead step for `u`.
-    fn solve_lead(
-        &self,
-        x: &mut Unknowns,
-        d: &Vector2<f64>,
-        hist: &LeadHistory,
-    ) -> Result<(), StepError> {
+    fn solve_lead(&self, x: &mut Unknowns, d: &Drive, hist: &LeadHistory) -> Result<(), StepError> {
         let u = d[0];
         if let Some(lead) = self.params.lead() {
             let z = lead.solve(hist.z0, u - hist.u0);
@@ -148,37 +129,10 @@ impl LocalSystem<NX, 5, 2, 2> for PlanarBearing<'_> {
         x[idx::THETA].abs() < 0.49 * std::f64::consts::PI && x.iter().all(|v| v.is_finite())
     }
 
-    fn correct_extra(&self, extra: &mut PlanarExtra, dx: &Unknowns) {
+    fn correct_extra(&self, extra: &mut Extra2d, dx: &Unknowns) {
         let s = &mut extra.section;
         s.m2 += s.dm2_dtheta * dx[idx::THETA] + s.dm2_dp * dx[idx::P];
     }
-}
-
-/// Solves the planar bearing for `d` from the committed `(x0, d0)` (see
-/// [`crate::local_newton::solve`]).
-pub fn solve(
-    p: &BearingParams,
-    start: &Unknowns,
-    x0: &Unknowns,
-    d0: Drive,
-    d: Drive,
-    hist: LeadHistory,
-    opts: &crate::local_newton::NewtonOptions,
-) -> Result<crate::local_newton::LocalSolution<NX, 2, PlanarExtra>, StepError> {
-    crate::local_newton::solve(
-        &PlanarBearing::new(p),
-        start,
-        x0,
-        &d0.vector(),
-        &d.vector(),
-        &hist,
-        opts,
-    )
-}
-
-/// Static condensation of a planar linearization, `dX/dd = −J⁻¹·∂R/∂d`.
-pub fn condense(p: &BearingParams, lin: &Linearization) -> Option<DriveJacobian> {
-    crate::local_newton::condense(&PlanarBearing::new(p), lin)
 }
 
 /// Nominal magnitudes of the residual rows (force, moment, lengths), used to scale the
@@ -191,27 +145,16 @@ pub fn row_scales(p: &BearingParams) -> Unknowns {
     Unknowns::from([f, f * h, l, l, l, f, lz])
 }
 
-/// Evaluates `R`, `∂R/∂X` and `∂R/∂d` at `x` (MODEL.md §2–3). Fails only when the section
-/// has no axial equilibrium at this `(θ, P)` ([`StepError::TensionCapacity`]).
-pub fn linearize(
-    p: &BearingParams,
-    x: &Unknowns,
-    d: Drive,
-    hist: LeadHistory,
-) -> Result<Linearization, StepError> {
-    let mut out = Linearization::default();
-    linearize_into(p, x, d, hist, &mut out)?;
-    Ok(out)
-}
-
-/// [`linearize`] into a caller-owned buffer (the hot path: no copies). `out` must be a
-/// buffer from `Linearization::default()` or an earlier call (structural zeros are not
-/// rewritten). On error `out` is left unspecified.
+/// Evaluates `R`, `∂R/∂X` and `∂R/∂d` at `x` (`docs/theory.md` §4) into a caller-owned
+/// buffer (the hot path: no copies). `out` must be a buffer from
+/// `Linearization::default()` or an earlier call (structural zeros are not rewritten).
+/// Fails only when the section has no axial equilibrium at this `(θ, P)`
+/// ([`StepError::TensionCapacity`]); on error `out` is left unspecified.
 pub fn linearize_into(
     p: &BearingParams,
     x: &Unknowns,
-    d: Drive,
-    hist: LeadHistory,
+    d: &Drive,
+    hist: &LeadHistory,
     out: &mut Linearization,
 ) -> Result<(), StepError> {
     linearize_with(p, x, d, hist, out, &SolveCache::default())
@@ -228,11 +171,12 @@ pub struct SolveCache {
 fn linearize_with(
     p: &BearingParams,
     x: &Unknowns,
-    d: Drive,
-    hist: LeadHistory,
+    d: &Drive,
+    hist: &LeadHistory,
     out: &mut Linearization,
     cache: &SolveCache,
 ) -> Result<(), StepError> {
+    let (u, w) = (d[0], d[1]);
     let (f, s, th, v, pp, fl, z) = (
         x[idx::F],
         x[idx::S],
@@ -247,15 +191,14 @@ fn linearize_with(
     let (sn, cs) = th.sin_cos();
     let hp = der.height - cp * pp; // h' = H − v_p(P)
     let (ks, dks) = match cache.shear.get() {
-        Some((u, ks, dks)) if u == d.u => (ks, dks),
+        Some((uc, ks, dks)) if uc == u => (ks, dks),
         _ => {
-            let (ks, dks) = p.shear_spring().stiffness(d.u);
-            cache.shear.set(Some((d.u, ks, dks)));
+            let (ks, dks) = p.shear_spring().stiffness(u);
+            cache.shear.set(Some((u, ks, dks)));
             (ks, dks)
         }
     };
     let sec = p.section().respond(th, pp)?;
-    let u = d.u;
 
     // Every structurally non-zero entry is written below (the same set with and without a
     // lead core); the structural zeros are never touched, so `out` must come from
@@ -296,7 +239,7 @@ fn linearize_with(
     j[(3, idx::P)] = -cp * (cs - 1.0);
 
     // R5: v_p(P) + v − w
-    r[4] = cp * pp + v - d.w;
+    r[4] = cp * pp + v - w;
     j[(4, idx::V)] = 1.0;
     j[(4, idx::P)] = cp;
     rd[(4, 1)] = -1.0;
@@ -327,7 +270,7 @@ fn linearize_with(
         }
     };
 
-    out.extra = PlanarExtra {
+    out.extra = Extra2d {
         section: sec,
         lead_branch,
     };
@@ -366,60 +309,26 @@ mod tests {
                     (141.0, 12.3),
                 ),
             ];
+            let (fs, ls) = (p.force_scale(), p.length_scale());
+            let lz = p.lead().map_or(ls, |c| c.yield_displacement);
             for (xv, (u, w), (u0, z0)) in points {
-                let x = Unknowns::from(xv);
-                let d = Drive { u, w };
-                let h = LeadHistory { u0, z0 };
-                let lin = linearize(&p, &x, d, h).unwrap();
-                let scales = row_scales(&p);
-                let (fs, ls) = (p.force_scale(), p.length_scale());
-                let lz = p.lead().map_or(ls, |c| c.yield_displacement);
-                let col_scales = [fs, ls, 1.0, ls, fs, fs, lz];
-                for c in 0..NX {
-                    let step = 1e-6 * x[c].abs().max(col_scales[c]);
-                    let mut xp = x;
-                    xp[c] += step;
-                    let mut xm = x;
-                    xm[c] -= step;
-                    let rp = linearize(&p, &xp, d, h).unwrap();
-                    let rm = linearize(&p, &xm, d, h).unwrap();
-                    if rp.extra.section.yielded != lin.extra.section.yielded
-                        || rm.extra.section.yielded != lin.extra.section.yielded
-                    {
-                        continue;
-                    }
-                    for row in 0..NX {
-                        let fd = (rp.residual[row] - rm.residual[row]) / (2.0 * step);
-                        let an = lin.jacobian[(row, c)];
-                        // Relative 1e-6, with a floor at 1e-3 of the entry's natural size.
-                        let tol = 1e-6 * an.abs().max(1e-3 * scales[row] / col_scales[c]);
-                        assert!(
-                            (fd - an).abs() < tol,
-                            "{preset}: dR{}/dX{c}: fd {fd} vs {an}",
-                            row + 1
-                        );
-                    }
-                }
-                for c in 0..2 {
-                    let step = 1e-6;
-                    let (dp, dm) = if c == 0 {
-                        (Drive { u: u + step, w }, Drive { u: u - step, w })
-                    } else {
-                        (Drive { u, w: w + step }, Drive { u, w: w - step })
-                    };
-                    let rp = linearize(&p, &x, dp, h).unwrap();
-                    let rm = linearize(&p, &x, dm, h).unwrap();
-                    for row in 0..NX {
-                        let fd = (rp.residual[row] - rm.residual[row]) / (2.0 * step);
-                        let an = lin.drive_jacobian[(row, c)];
-                        let tol = 1e-6 * an.abs().max(1e-3 * scales[row] / ls);
-                        assert!(
-                            (fd - an).abs() < tol,
-                            "{preset}: dR{}/dd{c}: fd {fd} vs {an}",
-                            row + 1
-                        );
-                    }
-                }
+                let hist = LeadHistory { u0, z0 };
+                super::super::assert_jacobians_match_fd(
+                    preset,
+                    &Unknowns::from(xv),
+                    &Drive::new(u, w),
+                    &super::super::FdScales {
+                        rows: &row_scales(&p),
+                        cols: &[fs, ls, 1.0, ls, fs, fs, lz],
+                        length: ls,
+                    },
+                    |x, d| {
+                        let mut out = Linearization::default();
+                        linearize_into(&p, x, d, &hist, &mut out).unwrap();
+                        out
+                    },
+                    |e| e.section.yielded,
+                );
             }
         }
     }

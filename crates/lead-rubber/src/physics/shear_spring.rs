@@ -1,4 +1,4 @@
-//! Nonlinear shear spring of the rubber (MODEL.md §1): `Fs = k_s(u)·s` with
+//! Nonlinear shear spring of the rubber (`docs/theory.md` §3): `Fs = k_s(u)·s` with
 //! `k_s(u) = G(u)·Ab/Tr` and `G(u) = G0·[1 − c·tanh(|u|/Tr)]` (thesis Eq. 5.1, `c = 0.25`;
 //! Nagarajaiah & Ferrell's original 0.325 is Eq. 3.17; `c = 0` is the linear spring of
 //! Fig. 5-2). `G` depends on the *total* lateral displacement `u`, so `∂Fs/∂u = s·dk_s/du`
@@ -23,14 +23,8 @@ impl ShearSpring {
         let x = u.abs() / self.rubber_thickness;
         let th = x.tanh();
         let ks = self.k0 * (1.0 - self.softening * th);
-        let sign = if u > 0.0 {
-            1.0
-        } else if u < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let dks = -self.k0 * self.softening * (1.0 - th * th) * sign / self.rubber_thickness;
+        let dks =
+            -self.k0 * self.softening * (1.0 - th * th) * super::sgn(u) / self.rubber_thickness;
         (ks, dks)
     }
 }

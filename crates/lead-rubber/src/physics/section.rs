@@ -1,5 +1,5 @@
 //! Vertical-spring section: the moment `M2(θ, P)` of the two spring sets and its
-//! consistent partials (MODEL.md §1 and §2, "Moment of the spring sets").
+//! consistent partials (`docs/theory.md` §2).
 //!
 //! Each set has `n` springs of area `A_j` at `y_j`, strain `ε_j = ε0 − θ·y_j/l_s`
 //! (tension positive), stress linear `σ = Ec·ε` up to the cavitation stress `σy` in
@@ -30,7 +30,7 @@ pub struct Section {
 /// Response of the two spring sets at `(θ, P)`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SectionResponse {
-    /// Moment of both sets `M2 = −2·Σ A_j σ_j y_j` (MODEL.md §2).
+    /// Moment of both sets `M2 = −2·Σ A_j σ_j y_j` (`docs/theory.md` §2).
     pub m2: f64,
     /// `∂M2/∂θ` at constant `P` (the consistent rotational stiffness).
     pub dm2_dtheta: f64,
@@ -209,7 +209,7 @@ impl Section {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Geometry;
+    use crate::physics::geometry::Geometry;
 
     fn section(a_t: f64) -> (Section, Vec<f64>) {
         let g = Geometry {

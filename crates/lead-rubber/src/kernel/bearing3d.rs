@@ -1,0 +1,297 @@
+//! The 3-D (bidirectional) bearing in the kernel (`docs/theory.md` §9), with the same
+//! semantics as the 2-D one: inputs `(u_y, u_z, w)`, forces `(F_y, F_z, P, M_y, M_z)`,
+//! the tangent, and the 51-value record: the deformation, the 12 unknowns
+//! `(F, s, φ, v, P, F_L, z)` (vectors as `y, z` pairs) and their sensitivities (12×3, row
+//! by row).
+
+use nalgebra::{Matrix2, Matrix3, SMatrix, SVector, Vector2};
+use serde::{Deserialize, Serialize};
+
+use super::{
+    Geometry, Quantity, Regime, State, Step, StepReport, TangentKind, check_finite_input,
+    check_finite_tangent, report_of, sign, solve_trial, virgin_linearization,
+};
+use crate::equations::bearing3d::{
+    Drive, DriveJacobian, Equations3d, Extra3d, LeadHistory, NX, idx,
+};
+use crate::error::StepError;
+use crate::params::BearingParams;
+use crate::solve::NewtonOptions;
+
+/// The 3-D bearing (marker type of [`Geometry`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Bearing3d;
+
+const NAMES: [&str; 51] = [
+    "u_y",
+    "u_z",
+    "w",
+    "F_y",
+    "F_z",
+    "s_y",
+    "s_z",
+    "phi_y",
+    "phi_z",
+    "v",
+    "P",
+    "F_L_y",
+    "F_L_z",
+    "z_y",
+    "z_z",
+    "dF_y/du_y",
+    "dF_y/du_z",
+    "dF_y/dw",
+    "dF_z/du_y",
+    "dF_z/du_z",
+    "dF_z/dw",
+    "ds_y/du_y",
+    "ds_y/du_z",
+    "ds_y/dw",
+    "ds_z/du_y",
+    "ds_z/du_z",
+    "ds_z/dw",
+    "dphi_y/du_y",
+    "dphi_y/du_z",
+    "dphi_y/dw",
+    "dphi_z/du_y",
+    "dphi_z/du_z",
+    "dphi_z/dw",
+    "dv/du_y",
+    "dv/du_z",
+    "dv/dw",
+    "dP/du_y",
+    "dP/du_z",
+    "dP/dw",
+    "dF_L_y/du_y",
+    "dF_L_y/du_z",
+    "dF_L_y/dw",
+    "dF_L_z/du_y",
+    "dF_L_z/du_z",
+    "dF_L_z/dw",
+    "dz_y/du_y",
+    "dz_y/du_z",
+    "dz_y/dw",
+    "dz_z/du_y",
+    "dz_z/du_z",
+    "dz_z/dw",
+];
+
+/// Trial deformations of the 3-D bearing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Input3d {
+    /// Lateral deformation `(u_y, u_z)` (mm).
+    pub u: [f64; 2],
+    /// Vertical shortening `w` (mm, compression positive).
+    pub w: f64,
+}
+
+/// Forces of the 3-D basic system.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Forces3d {
+    /// Shear force `(F_y, F_z)` (kN).
+    pub shear: [f64; 2],
+    /// Axial force `P` (kN, compression positive).
+    pub axial: f64,
+    /// End moment vector of the spring sets at each plate, `M2(|φ|,P)·φ̂/2` (kN·mm), in
+    /// the lean convention (parallel to the tilt).
+    pub moment: [f64; 2],
+}
+
+/// Tangent of the 3-D basic forces with respect to `d = (u_y, u_z, w)`. The
+/// sensitivities of every unknown are in the trial record ([`State::sensitivities`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tangent3d {
+    /// Rows `(F_y, F_z, P)`, columns `(u_y, u_z, w)` (kN/mm).
+    pub k: Matrix3<f64>,
+    /// Rows of the end moment vector (kN).
+    pub moment: SMatrix<f64, 2, 3>,
+}
+
+impl Tangent3d {
+    /// Lateral stiffness at constant axial force, `K_ss − K_sw·K_ws/K_ww` (2×2).
+    pub fn lateral_stiffness_at_constant_axial_load(&self) -> Matrix2<f64> {
+        let k = &self.k;
+        Matrix2::from_fn(|i, j| k[(i, j)] - k[(i, 2)] * k[(2, j)] / k[(2, 2)])
+    }
+
+    /// The element tangent from the sensitivities `dX/dd`: rows `F` and `P`, and the end
+    /// moment's rows by the chain rule through `Mq(|φ|, P)·φ`.
+    fn of(dx: &DriveJacobian, e: &Extra3d) -> Tangent3d {
+        let k = Matrix3::from_fn(|i, j| {
+            let row = if i < 2 { idx::F + i } else { idx::P };
+            dx[(row, j)]
+        });
+        let moment = SMatrix::<f64, 2, 3>::from_fn(|i, j| {
+            0.5 * ((0..2)
+                .map(|c| e.dmoment_dphi[(i, c)] * dx[(idx::PHI + c, j)])
+                .sum::<f64>()
+                + e.dmoment_dp[i] * dx[(idx::P, j)])
+        });
+        Tangent3d { k, moment }
+    }
+}
+
+impl State<Bearing3d> {
+    fn pair(&self, i: usize) -> [f64; 2] {
+        [self.unknowns()[i], self.unknowns()[i + 1]]
+    }
+
+    /// Lateral deformation `(u_y, u_z)` (mm).
+    pub fn u(&self) -> [f64; 2] {
+        [self.deformation()[0], self.deformation()[1]]
+    }
+
+    /// Shear force `(F_y, F_z)` (kN).
+    pub fn shear_force(&self) -> [f64; 2] {
+        self.pair(idx::F)
+    }
+
+    /// Shear-spring deformation `(s_y, s_z)` (mm).
+    pub fn shear_deformation(&self) -> [f64; 2] {
+        self.pair(idx::S)
+    }
+
+    /// Tilt vector `(φ_y, φ_z)` (rad).
+    pub fn rotation(&self) -> [f64; 2] {
+        self.pair(idx::PHI)
+    }
+
+    /// Lead-core force `(F_L_y, F_L_z)` (kN).
+    pub fn lead_force(&self) -> [f64; 2] {
+        self.pair(idx::FL)
+    }
+
+    /// Bouc–Wen vector `(z_y, z_z)` (mm).
+    pub fn z(&self) -> [f64; 2] {
+        self.pair(idx::Z)
+    }
+}
+
+impl Geometry for Bearing3d {
+    const NAME: &'static str = "3-D";
+    const ND: usize = 3;
+    const NX: usize = NX;
+    const STATE_LEN: usize = 51;
+    const STATE_NAMES: &'static [&'static str] = &NAMES;
+    const STATE_LENGTH_MESSAGE: &'static str = "a 3-D state record must have 51 values";
+    type Flat = [f64; 51];
+    type Input = Input3d;
+    type Deformation = [f64; 3];
+    type Forces = Forces3d;
+    type Tangent = Tangent3d;
+    type Lateral = [f64; 4];
+
+    fn zero_flat() -> [f64; 51] {
+        [0.0; 51]
+    }
+
+    fn quantity(q: Quantity) -> (usize, usize) {
+        match q {
+            Quantity::ShearForce => (idx::F, 2),
+            Quantity::ShearDeformation => (idx::S, 2),
+            Quantity::Tilt => (idx::PHI, 2),
+            Quantity::GeometricShortening => (idx::V, 1),
+            Quantity::AxialForce => (idx::P, 1),
+            Quantity::LeadForce => (idx::FL, 2),
+            Quantity::Z => (idx::Z, 2),
+        }
+    }
+
+    fn admissible(state: &State<Self>) -> Result<(), StepError> {
+        let [py, pz] = state.rotation();
+        if py.hypot(pz) >= std::f64::consts::FRAC_PI_2 {
+            return Err(StepError::InvalidState("state |phi| outside [0, pi/2)"));
+        }
+        Ok(())
+    }
+
+    fn input_of(state: &State<Self>) -> Input3d {
+        Input3d {
+            u: state.u(),
+            w: state.w(),
+        }
+    }
+
+    fn deformation_of(input: &Input3d) -> [f64; 3] {
+        [input.u[0], input.u[1], input.w]
+    }
+
+    fn input_from(d: &[f64]) -> Input3d {
+        Input3d {
+            u: [d[0], d[1]],
+            w: d[2],
+        }
+    }
+
+    fn integrate_with(
+        p: &BearingParams,
+        state0: &State<Self>,
+        input: &Input3d,
+        kind: TangentKind,
+        opts: &NewtonOptions,
+    ) -> Result<Step<Self>, StepError> {
+        check_finite_input(&[("u_y", input.u[0]), ("u_z", input.u[1]), ("w", input.w)])?;
+        let d = Drive::new(input.u[0], input.u[1], input.w);
+        let hist = LeadHistory {
+            u0: Vector2::from(state0.u()),
+            z0: Vector2::from(state0.z()),
+        };
+        let (state, sol) = solve_trial(&Equations3d(p), state0, &d, &hist, opts)?;
+        let full = Tangent3d::of(&sol.sensitivities, &sol.extra);
+        let tangent = match kind {
+            TangentKind::None => None,
+            TangentKind::Elastic => Self::initial_step(p)?.tangent,
+            TangentKind::Consistent => Some(full),
+        };
+        check_finite_tangent(full.k.as_slice())?;
+        if let Some(t) = &tangent {
+            check_finite_tangent(t.k.as_slice())?;
+            check_finite_tangent(t.moment.as_slice())?;
+        }
+        let u = Vector2::from(input.u);
+        let du = u - hist.u0;
+        let past_critical = matches!(kind, TangentKind::Consistent) && u.norm() > 0.0 && {
+            let e = u / u.norm();
+            e.dot(&(full.lateral_stiffness_at_constant_axial_load() * e)) < 0.0
+        };
+        let regime = Regime {
+            yielded_springs: sol.extra.section.yielded,
+            lead_branch: sol.extra.lead_branch,
+            u_sign: sign(u.norm()),
+            increment_sign: sign(du.dot(&u)),
+        };
+        let m = sol.extra.moment;
+        Ok(Step {
+            forces: Forces3d {
+                shear: state.shear_force(),
+                axial: state.axial_force(),
+                moment: [0.5 * m[0], 0.5 * m[1]],
+            },
+            state,
+            tangent,
+            report: report_of(&sol, regime, past_critical),
+        })
+    }
+
+    fn initial_step(p: &BearingParams) -> Result<Step<Self>, StepError> {
+        let hist = LeadHistory {
+            u0: Vector2::zeros(),
+            z0: Vector2::zeros(),
+        };
+        let (lin, dx) = virgin_linearization(&Equations3d(p), &hist)?;
+        Ok(Step {
+            state: State::from_parts(&Drive::zeros(), &SVector::<f64, NX>::zeros(), &dx),
+            forces: Forces3d::default(),
+            tangent: Some(Tangent3d::of(&dx, &lin.extra)),
+            report: StepReport {
+                substeps: 1,
+                ..StepReport::default()
+            },
+        })
+    }
+
+    fn lateral_stiffness(t: &Tangent3d) -> [f64; 4] {
+        let m = t.lateral_stiffness_at_constant_axial_load();
+        [m[(0, 0)], m[(1, 0)], m[(0, 1)], m[(1, 1)]]
+    }
+}

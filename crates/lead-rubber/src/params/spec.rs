@@ -1,0 +1,220 @@
+//! The parameter file as written (serde wire format, TOML for people, JSON for tools):
+//! every field by name, unknown fields rejected, defaults filled in, nothing validated.
+//! [`super::BearingParams`] is the validated form.
+
+use serde::{Deserialize, Serialize};
+
+/// Geometry as written in a parameter file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeometrySpec {
+    /// Outer diameter `Do` (mm).
+    pub outer_diameter: f64,
+    /// Inner diameter `Di` (mm): mandrel hole or lead core, 0 for a solid bearing.
+    pub inner_diameter: f64,
+    /// Single rubber layer thickness `tr` (mm).
+    pub rubber_layer_thickness: f64,
+    /// Number of rubber layers `N`.
+    pub rubber_layers: i64,
+    /// Steel shim thickness `ts` (mm).
+    pub shim_thickness: f64,
+}
+
+/// How the shape factor is obtained.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ShapeFactor {
+    /// `S = (Do−Di)/(4 tr)`: hole free to bulge (elastomeric bearing, Eq. 10.17 value).
+    HoleFree,
+    /// `S = (Do²−Di²)/(4 Do tr)`: lead-filled hole (LRB, 12.17).
+    LeadFilled,
+    /// Given directly.
+    Value(f64),
+}
+
+impl Serialize for ShapeFactor {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            ShapeFactor::HoleFree => s.serialize_str("hole-free"),
+            ShapeFactor::LeadFilled => s.serialize_str("lead-filled"),
+            ShapeFactor::Value(v) => s.serialize_f64(*v),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for ShapeFactor {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = ShapeFactor;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("\"hole-free\", \"lead-filled\" or a positive number")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<ShapeFactor, E> {
+                Ok(ShapeFactor::Value(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<ShapeFactor, E> {
+                Ok(ShapeFactor::Value(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<ShapeFactor, E> {
+                Ok(ShapeFactor::Value(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<ShapeFactor, E> {
+                match v {
+                    "hole-free" => Ok(ShapeFactor::HoleFree),
+                    "lead-filled" => Ok(ShapeFactor::LeadFilled),
+                    other => Err(E::invalid_value(serde::de::Unexpected::Str(other), &self)),
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// Rubber as written in a parameter file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RubberSpec {
+    /// Initial shear modulus `G0` (kN/mm²; 1.08 MPa = 1.08e-3).
+    pub shear_modulus: f64,
+    /// Shape factor rule or value.
+    pub shape_factor: ShapeFactor,
+    /// Bulk modulus `K` (kN/mm²); absent = incompressible rubber.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bulk_modulus: Option<f64>,
+    /// Softening coefficient `c` of `G(u) = G0·[1 − c·tanh(|u|/Tr)]` (thesis: 0.25).
+    #[serde(default = "default_softening")]
+    pub shear_softening: f64,
+    /// Cavitation stress `σy` of the vertical springs (kN/mm²); absent = `3·G0` (Gent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cavitation_stress: Option<f64>,
+    /// Post-cavitation stiffness ratio `a_t ≥ 0` (thesis: 0).
+    #[serde(default)]
+    pub tension_post_yield_ratio: f64,
+}
+
+fn default_softening() -> f64 {
+    0.25
+}
+
+/// Vertical-spring discretisation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectionSpec {
+    /// Springs per set `n` (even, ≥ 4; thesis: 20).
+    #[serde(default = "default_springs")]
+    pub springs: i64,
+}
+
+fn default_springs() -> i64 {
+    20
+}
+
+impl Default for SectionSpec {
+    fn default() -> Self {
+        SectionSpec { springs: 20 }
+    }
+}
+
+/// Bouc–Wen lead core as written in a parameter file (Nagarajaiah convention; see
+/// [`crate::physics::lead_core`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LeadSpec {
+    /// Elastic stiffness `k` (kN/mm).
+    pub stiffness: f64,
+    /// Post/pre-yield stiffness ratio `α`, `0 ≤ α < 1`.
+    pub alpha: f64,
+    /// Yield displacement `uy` (mm), > 0.
+    pub yield_displacement: f64,
+    /// Exponent `n_bw` > 0.
+    #[serde(default = "default_exponent")]
+    pub exponent: f64,
+    /// `β` (multiplies `u̇·|z|^n`).
+    #[serde(default = "default_beta")]
+    pub beta: f64,
+    /// `γ` (multiplies `|u̇|·z·|z|^(n−1)`).
+    #[serde(default = "default_gamma")]
+    pub gamma: f64,
+}
+
+fn default_exponent() -> f64 {
+    2.0
+}
+fn default_beta() -> f64 {
+    0.1
+}
+fn default_gamma() -> f64 {
+    0.9
+}
+
+/// A parameter file as written: every field by name, unknown fields rejected, nothing
+/// validated yet. [`super::BearingParams`] is the validated form.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BearingSpec {
+    /// Free-form name (shown in outputs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Unit system label; the model is unit-consistent, this is recorded, not converted.
+    #[serde(default = "default_units")]
+    pub units: String,
+    /// Geometry.
+    pub geometry: GeometrySpec,
+    /// Rubber.
+    pub rubber: RubberSpec,
+    /// Vertical-spring discretisation.
+    #[serde(default)]
+    pub section: SectionSpec,
+    /// Lead core; absent for an elastomeric bearing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lead: Option<LeadSpec>,
+}
+
+pub(crate) fn default_units() -> String {
+    "kN-mm-s".to_string()
+}
+
+/// Thesis Table 3-1 elastomeric specimen (Sanchez et al. type 1): `G0 = 1.08 MPa`,
+/// `Do = 152`, `Di = 30`, `tr = ts = 3`, `N = 20`, hole-free `S = 10.17`, `c = 0.25`,
+/// 20 springs per set, no tension stiffness after cavitation.
+pub fn thesis_elastomeric_spec() -> BearingSpec {
+    BearingSpec {
+        name: Some("thesis-elastomeric".into()),
+        units: default_units(),
+        geometry: GeometrySpec {
+            outer_diameter: 152.0,
+            inner_diameter: 30.0,
+            rubber_layer_thickness: 3.0,
+            rubber_layers: 20,
+            shim_thickness: 3.0,
+        },
+        rubber: RubberSpec {
+            shear_modulus: 1.08e-3,
+            shape_factor: ShapeFactor::HoleFree,
+            bulk_modulus: None,
+            shear_softening: 0.25,
+            cavitation_stress: None,
+            tension_post_yield_ratio: 0.0,
+        },
+        section: SectionSpec { springs: 20 },
+        lead: None,
+    }
+}
+
+/// Thesis Table 4-1 LRB as the thesis ran it (code A.2): the same rubber with
+/// `G0 = 1.08 MPa` (Table 4-1 prints 1.11, MODEL.md §1), lead-filled `S = 12.17`, and the
+/// lead core `k = 0.4 kN/mm`, `α = 0.01`, `uy = 12.5 mm`, `n = 2`, `β = 0.1`, `γ = 0.9`.
+pub fn thesis_lrb_spec() -> BearingSpec {
+    let mut s = thesis_elastomeric_spec();
+    s.name = Some("thesis-lrb".into());
+    s.rubber.shape_factor = ShapeFactor::LeadFilled;
+    s.lead = Some(LeadSpec {
+        stiffness: 0.4,
+        alpha: 0.01,
+        yield_displacement: 12.5,
+        exponent: 2.0,
+        beta: 0.1,
+        gamma: 0.9,
+    });
+    s
+}
