@@ -530,8 +530,8 @@ pub unsafe extern "C" fn lrb_element_set_committed_state(
 /// one.
 #[cold]
 fn restart_error(e: &ElementError, record: &[f64], names: &[&str]) -> Error {
-    if let Some(i) = record.iter().position(|v| !v.is_finite()) {
-        return Error::non_finite(&format!("state[{i}] ({})", names[i]), record[i]);
+    if let Some((i, value)) = lead_rubber::error::first_non_finite(record) {
+        return Error::non_finite(&format!("state[{i}] ({})", names[i]), value);
     }
     match e {
         ElementError::Step(s) => {

@@ -183,10 +183,10 @@ pub(crate) fn report_err(e: &StepError, dt_in: f64) -> lrb_step_report {
 
 /// The input entries, checked finite (naming the first that is not by index and name).
 fn check_finite(v: &[f64], arg: &str, names: &[&str]) -> Result<(), Error> {
-    match v.iter().position(|x| !x.is_finite()) {
-        Some(i) => Err(Error::non_finite(
+    match lead_rubber::error::first_non_finite(v) {
+        Some((i, value)) => Err(Error::non_finite(
             &format!("{arg}[{i}] ({})", names[i]),
-            v[i],
+            value,
         )),
         None => Ok(()),
     }

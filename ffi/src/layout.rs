@@ -389,8 +389,8 @@ pub(crate) unsafe fn read_state<G: Geometry>(
 #[cold]
 #[inline(never)]
 fn state_error<G: Geometry>(v: &[f64], arg: &str, e: &lead_rubber::StepError) -> Error {
-    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-        return Error::non_finite(&format!("{arg}[{i}] ({})", G::STATE_NAMES[i]), v[i]);
+    if let Some((i, value)) = lead_rubber::error::first_non_finite(v) {
+        return Error::non_finite(&format!("{arg}[{i}] ({})", G::STATE_NAMES[i]), value);
     }
     let mut err = Error::step(e);
     err.msg = format!("argument `{arg}`: {e}");

@@ -146,10 +146,19 @@ pub(crate) fn config_error<T>(
     })
 }
 
+/// The index and value of the first NaN or infinite entry of `values`, if any: every
+/// finiteness check of inputs, records and outputs goes through it.
+pub fn first_non_finite(values: &[f64]) -> Option<(usize, f64)> {
+    values
+        .iter()
+        .position(|v| !v.is_finite())
+        .map(|i| (i, values[i]))
+}
+
 /// `Err(ElementError::NonFinite)` for the first NaN or infinite entry of `values`.
 pub(crate) fn check_finite(field: &'static str, values: &[f64]) -> Result<(), ElementError> {
-    match values.iter().find(|v| !v.is_finite()) {
-        Some(&value) => Err(ElementError::NonFinite { field, value }),
+    match first_non_finite(values) {
+        Some((_, value)) => Err(ElementError::NonFinite { field, value }),
         None => Ok(()),
     }
 }

@@ -7,8 +7,8 @@ use lead_rubber::drivers::{AxialControl, cyclic_path, run_displacements, trial_a
 use lead_rubber::element::Vector6;
 use lead_rubber::{
     BasicElement2d, Bearing2d, BearingElement, BearingParams, Element2d, Element2dConfig,
-    ElementError, Input2d, ParamError, Response, State2d, StepError, TangentKind, initial_step,
-    integrate,
+    ElementError, Input2d, NewtonOptions, ParamError, Response, State2d, StepError, TangentKind,
+    initial_step, integrate, integrate_with,
 };
 
 fn virgin(p: &BearingParams) -> State2d {
@@ -205,19 +205,30 @@ fn excessive_tension_is_a_recoverable_typed_error() {
 fn large_increments_are_sub_stepped_and_path_independent_without_lead() {
     let p = preset("thesis-elastomeric");
     // One jump vs. 1 mm steps to the same (u, w): the rubber has no memory, so the
-    // answers agree to the solver tolerance.
+    // answers agree to the solver tolerance. With the default options the jump converges
+    // directly; with a budget of 4 Newton iterations per attempt it has to be cut into
+    // sub-steps, and the answer is the same.
     let (u, w) = (130.0, 40.0);
     let jump = integrate(&p, &virgin(&p), &uw(u, w), TangentKind::Consistent).unwrap();
+    let tight = NewtonOptions {
+        max_iterations: 4,
+        ..NewtonOptions::default()
+    };
+    let cut = integrate_with(&p, &virgin(&p), &uw(u, w), TangentKind::Consistent, &tight).unwrap();
+    assert!(jump.report.substeps == 1, "{:?}", jump.report);
+    assert!(cut.report.substeps > 1, "{:?}", cut.report);
     let path: Vec<(f64, f64)> = (1..=130)
         .map(|i| (i as f64, w * i as f64 / 130.0))
         .collect();
     let steps = run_displacements(&p, &path).unwrap();
     let last = steps.last().unwrap().step;
-    assert!((jump.forces.shear - last.forces.shear).abs() < 1e-9 * p.force_scale());
-    assert!((jump.forces.axial - last.forces.axial).abs() < 1e-9 * p.force_scale());
+    for s in [&jump, &cut] {
+        assert!((s.forces.shear - last.forces.shear).abs() < 1e-9 * p.force_scale());
+        assert!((s.forces.axial - last.forces.axial).abs() < 1e-9 * p.force_scale());
+    }
     println!(
-        "jump: {} iterations, {} sub-steps",
-        jump.report.iterations, jump.report.substeps
+        "jump: {} iterations; with 4 per attempt: {} iterations, {} sub-steps",
+        jump.report.iterations, cut.report.iterations, cut.report.substeps
     );
 }
 

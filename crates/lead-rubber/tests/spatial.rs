@@ -441,3 +441,85 @@ fn element3d_restarts_from_a_checkpoint() {
     }
     assert!(Element3d::from_committed(p, xi, xj, cfg, s, &Vector12::from(ug(5))).is_err());
 }
+
+/// `TangentKind::Elastic` is the initial tangent of the virgin bearing, end-moment rows
+/// included, in both geometries: every entry against central differences of the
+/// converged forces at the virgin state (before the kernel computed the 3-D elastic
+/// tangent from the virgin linearization, its moment rows were zero).
+#[test]
+fn elastic_tangent_has_the_virgin_bearings_end_moment_rows_in_2d_and_3d() {
+    for name in ["thesis-lrb", "thesis-elastomeric"] {
+        let p = preset(name);
+        // The shear spring's G(|u|) has a kink at u = 0, so central differences converge
+        // at O(h) there (relative c·h/Tr): a small step keeps that below 1e-6.
+        let h = 1e-6 * p.length_scale();
+        let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-6 * a.abs().max(scale);
+        // 2-D: rows (F, P, M), columns (u, w).
+        let s2 = virgin2(&p);
+        let t2 = integrate(&p, &s2, &Input2d { u: 0.0, w: 0.0 }, TangentKind::Elastic)
+            .unwrap()
+            .tangent
+            .unwrap();
+        let m2 = |u: f64, w: f64| {
+            integrate(&p, &s2, &Input2d { u, w }, TangentKind::None)
+                .unwrap()
+                .forces
+                .moment
+        };
+        let fd2 = [
+            (m2(h, 0.0) - m2(-h, 0.0)) / (2.0 * h),
+            (m2(0.0, h) - m2(0.0, -h)) / (2.0 * h),
+        ];
+        let scale2 = t2.moment[0].abs();
+        assert!(scale2 > 0.0, "{name}: 2-D elastic moment row is zero");
+        for (j, fd) in fd2.iter().enumerate() {
+            assert!(
+                close(t2.moment[j], *fd, 1e-3 * scale2),
+                "{name} 2-D dM/dd{j}: {} vs {fd}",
+                t2.moment[j]
+            );
+        }
+        // 3-D: rows (M_y, M_z), columns (u_y, u_z, w).
+        let s3 = virgin3(&p);
+        let zero = Input3d {
+            u: [0.0; 2],
+            w: 0.0,
+        };
+        let t3 = integrate(&p, &s3, &zero, TangentKind::Elastic)
+            .unwrap()
+            .tangent
+            .unwrap();
+        let m3 = |d: [f64; 3]| {
+            integrate(
+                &p,
+                &s3,
+                &Input3d {
+                    u: [d[0], d[1]],
+                    w: d[2],
+                },
+                TangentKind::None,
+            )
+            .unwrap()
+            .forces
+            .moment
+        };
+        let scale3 = t3.moment.abs().max();
+        assert!(scale3 > 0.0, "{name}: 3-D elastic moment rows are zero");
+        for j in 0..3 {
+            let (mut dp, mut dm) = ([0.0; 3], [0.0; 3]);
+            dp[j] = h;
+            dm[j] = -h;
+            let (a, b) = (m3(dp), m3(dm));
+            for i in 0..2 {
+                let fd = (a[i] - b[i]) / (2.0 * h);
+                assert!(
+                    close(t3.moment[(i, j)], fd, 1e-3 * scale3),
+                    "{name} 3-D dM{i}/dd{j}: {} vs {fd}",
+                    t3.moment[(i, j)]
+                );
+            }
+        }
+        // Along y the 3-D rows are the 2-D ones (rotational invariance at the virgin state).
+        assert!(close(t3.moment[(0, 0)], t2.moment[0], 1e-12 * scale2));
+    }
+}

@@ -91,6 +91,7 @@ fn two_spring(ks: f64, kt: f64, h: f64, load: f64, k_lead: f64) -> f64 {
 
 #[test]
 fn small_displacement_stiffness_matches_two_spring_model() {
+    let mut worst = 0.0f64;
     for preset in ["thesis-elastomeric", "thesis-lrb"] {
         let base = BearingParams::preset(preset).unwrap();
         // Linear shear spring (c = 0); with and without the lead core.
@@ -111,11 +112,15 @@ fn small_displacement_stiffness_matches_two_spring_model() {
                     two_spring(d.shear_stiffness, d.rotational_stiffness, h, load, k_lead);
                 let rel = (k - expected).abs() / expected.abs();
                 println!(
-                    "{preset} lead={} P={load}: K {k:.6} two-spring {expected:.6}",
+                    "{preset} lead={} P={load}: K {k:.6} two-spring {expected:.6} ({rel:.1e})",
                     k_lead > 0.0
                 );
+                // Measured agreement: 3.5e-16 at worst (round-off: at u = 0 the local
+                // equations are linear in the lateral perturbation); 1e-13 leaves a
+                // margin of about 300 for other platforms' round-off.
+                worst = worst.max(rel);
                 assert!(
-                    rel < 5e-3,
+                    rel < 1e-13,
                     "{preset} P = {load}: {k} vs {expected} ({rel:.2e})"
                 );
             }
@@ -142,4 +147,5 @@ fn small_displacement_stiffness_matches_two_spring_model() {
             }
         }
     }
+    println!("worst relative difference from the two-spring formula: {worst:.1e}");
 }

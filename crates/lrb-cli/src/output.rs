@@ -45,16 +45,9 @@ pub fn header() -> String {
         .join(",")
 }
 
-/// Formats a number losslessly and readably; non-finite values become empty cells.
-pub fn num(x: f64) -> String {
-    if !x.is_finite() {
-        String::new()
-    } else if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
-}
+/// Formats a number losslessly and readably; non-finite values become empty cells (the
+/// solver's CSV format, shared).
+pub use lrb_solver::output::num;
 
 /// One row (no newline) for a committed step: `iterations` local Newton iterations in
 /// total, `outer` axial-load iterations.

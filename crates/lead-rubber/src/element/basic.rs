@@ -38,7 +38,7 @@ impl Kinematics for Basic<Bearing2d> {
     type Force = SVector<f64, 3>;
     type Stiffness = SMatrix<f64, 3, 2>;
     const KIND: &'static str = "basic 2-D";
-    const INPUT_NAMES: &'static [&'static str] = &["u", "w"];
+    const INPUT_NAMES: &'static [&'static str] = Bearing2d::INPUT_NAMES;
     const RECORD_HAS_INPUT: bool = false;
     const RECORD_NAMES: &'static [&'static str] = Bearing2d::STATE_NAMES;
 
@@ -58,7 +58,13 @@ impl Kinematics for Basic<Bearing2d> {
         step: &Step<Bearing2d>,
         t: &Tangent2d,
     ) -> (Self::Force, Self::Stiffness) {
-        let k = SMatrix::<f64, 3, 2>::from_fn(|i, j| if i < 2 { t.k[(i, j)] } else { t.moment[j] });
+        let (k, m) = (&t.k, &t.moment);
+        #[rustfmt::skip]
+        let k = SMatrix::<f64, 3, 2>::new(
+            k[(0, 0)], k[(0, 1)],
+            k[(1, 0)], k[(1, 1)],
+            m[0], m[1],
+        );
         (self.force(local, step), k)
     }
     fn write_basic_forces(&self, local: &(), step: &Step<Bearing2d>, out: &mut Vec<f64>) {
@@ -79,7 +85,7 @@ impl Kinematics for Basic<Bearing3d> {
     type Force = SVector<f64, 5>;
     type Stiffness = SMatrix<f64, 5, 3>;
     const KIND: &'static str = "basic 3-D";
-    const INPUT_NAMES: &'static [&'static str] = &["u_y", "u_z", "w"];
+    const INPUT_NAMES: &'static [&'static str] = Bearing3d::INPUT_NAMES;
     const RECORD_HAS_INPUT: bool = false;
     const RECORD_NAMES: &'static [&'static str] = Bearing3d::STATE_NAMES;
 

@@ -24,7 +24,7 @@ use std::sync::Arc;
 
 use nalgebra::SMatrix;
 
-use crate::error::{ElementError, StepError};
+use crate::error::{ElementError, StepError, first_non_finite};
 use crate::kernel::{self, Geometry, State, Step, StepReport, TangentKind};
 use crate::params::BearingParams;
 use crate::solve::NewtonOptions;
@@ -156,27 +156,43 @@ pub fn integrate_element<K: Kinematics>(
     kind: TangentKind,
     opts: &NewtonOptions,
 ) -> Result<ElementStep<K>, StepError> {
+    if kind == TangentKind::Consistent {
+        let s = solve_consistent(kin, p, state0, input, opts)?;
+        return Ok(ElementStep {
+            step: s.step,
+            input: s.input,
+            local: s.local,
+            force: s.force,
+            stiffness: Some(s.stiffness),
+        });
+    }
     let (local, basic) = kin.basic_input(input);
-    let basic_kind = match kind {
-        TangentKind::Consistent => TangentKind::Consistent,
-        _ => TangentKind::None,
-    };
-    let step = kernel::integrate_with(p, state0, &basic, basic_kind, opts)?;
-    let (force, stiffness) = match (kind, &step.tangent) {
-        (TangentKind::Consistent, Some(t)) => {
-            let (f, k) = kin.force_and_stiffness(&local, &step, t);
-            (f, Some(k))
-        }
-        (TangentKind::Elastic, _) => (kin.force(&local, &step), Some(initial_stiffness(kin, p)?)),
-        _ => (kin.force(&local, &step), None),
+    let step = kernel::integrate_with(p, state0, &basic, TangentKind::None, opts)?;
+    let stiffness = match kind {
+        TangentKind::Elastic => Some(initial_stiffness(kin, p)?),
+        _ => None,
     };
     Ok(ElementStep {
+        force: kin.force(&local, &step),
         step,
         input: *input,
         local,
-        force,
         stiffness,
     })
+}
+
+/// The state determination of every element trial: host input, kernel with the
+/// consistent tangent, host force and stiffness.
+fn solve_consistent<K: Kinematics>(
+    kin: &K,
+    p: &BearingParams,
+    state0: &State<K::Geometry>,
+    input: &K::Input,
+    opts: &NewtonOptions,
+) -> Result<Snapshot<K>, StepError> {
+    let (local, basic) = kin.basic_input(input);
+    let step = kernel::integrate_with(p, state0, &basic, TangentKind::Consistent, opts)?;
+    Snapshot::of(kin, step, *input, local)
 }
 
 /// The virgin element: the kernel's virgin step at zero input.
@@ -225,23 +241,6 @@ impl<K: Kinematics> Snapshot<K> {
             force,
             stiffness,
         })
-    }
-}
-
-impl<K: Kinematics> Snapshot<K> {
-    /// The snapshot of an element step solved with the consistent tangent.
-    fn solved(s: ElementStep<K>) -> Result<Self, StepError> {
-        match (s.step.tangent, s.stiffness) {
-            (Some(tangent), Some(stiffness)) => Ok(Snapshot {
-                step: s.step,
-                tangent,
-                input: s.input,
-                local: s.local,
-                force: s.force,
-                stiffness,
-            }),
-            _ => Err(NO_TANGENT),
-        }
     }
 }
 
@@ -363,15 +362,13 @@ impl<K: Kinematics> Element<K> {
     /// previous trial and the committed state are kept, and the error becomes the sticky
     /// [`Element::status`].
     pub fn set_trial_input(&mut self, input: &K::Input) -> Result<&Step<K::Geometry>, StepError> {
-        let solved = integrate_element(
+        let solved = solve_consistent(
             &self.kin,
             &self.params,
             &self.committed.step.state,
             input,
-            TangentKind::Consistent,
             &self.options,
-        )
-        .and_then(Snapshot::solved);
+        );
         match solved {
             Ok(s) => {
                 self.trial = s;
@@ -572,10 +569,10 @@ impl<K: Kinematics> BearingElement for Element<K> {
             self.status = Some(e.clone());
             return Err(e);
         }
-        if let Some(i) = input.iter().position(|v| !v.is_finite()) {
+        if let Some((i, value)) = first_non_finite(input) {
             let e = ElementError::Step(StepError::NonFinite {
                 field: K::INPUT_NAMES[i],
-                value: input[i],
+                value,
             });
             self.status = Some(e.clone());
             return Err(e);
@@ -626,10 +623,10 @@ impl<K: Kinematics> BearingElement for Element<K> {
         check_len("record", record.len(), K::RECORD_NAMES.len(), K::KIND)?;
         let state = State::from_flat(&record[..n])?;
         let input = if K::RECORD_HAS_INPUT {
-            if let Some(i) = record[n..].iter().position(|v| !v.is_finite()) {
+            if let Some((i, value)) = first_non_finite(&record[n..]) {
                 return Err(StepError::NonFiniteState {
                     field: K::RECORD_NAMES[n + i],
-                    value: record[n + i],
+                    value,
                 }
                 .into());
             }

@@ -6,8 +6,8 @@ use nalgebra::{Matrix2, RowVector2};
 use serde::{Deserialize, Serialize};
 
 use super::{
-    Geometry, Quantity, Regime, State, Step, StepReport, TangentKind, check_finite_input,
-    check_finite_tangent, report_of, sign, solve_trial, virgin_linearization,
+    Geometry, Quantity, Regime, State, Step, StepReport, TangentKind, check_finite_tangent,
+    report_of, sign, solve_trial, virgin_linearization,
 };
 use crate::equations::bearing2d::{
     Drive, DriveJacobian, Equations2d, Extra2d, LeadHistory, NX, idx,
@@ -140,6 +140,7 @@ impl Geometry for Bearing2d {
     const NX: usize = NX;
     const STATE_LEN: usize = 23;
     const STATE_NAMES: &'static [&'static str] = &NAMES;
+    const INPUT_NAMES: &'static [&'static str] = &["u", "w"];
     const STATE_LENGTH_MESSAGE: &'static str = "a 2-D state record must have 23 values";
     type Flat = [f64; 23];
     type Input = Input2d;
@@ -194,7 +195,6 @@ impl Geometry for Bearing2d {
         kind: TangentKind,
         opts: &NewtonOptions,
     ) -> Result<Step<Self>, StepError> {
-        check_finite_input(&[("u", input.u), ("w", input.w)])?;
         let d = Drive::new(input.u, input.w);
         let hist = LeadHistory {
             u0: state0.u(),

@@ -8,8 +8,8 @@ use nalgebra::{Matrix2, Matrix3, SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
 use super::{
-    Geometry, Quantity, Regime, State, Step, StepReport, TangentKind, check_finite_input,
-    check_finite_tangent, report_of, sign, solve_trial, virgin_linearization,
+    Geometry, Quantity, Regime, State, Step, StepReport, TangentKind, check_finite_tangent,
+    report_of, sign, solve_trial, virgin_linearization,
 };
 use crate::equations::bearing3d::{
     Drive, DriveJacobian, Equations3d, Extra3d, LeadHistory, NX, idx,
@@ -173,6 +173,7 @@ impl Geometry for Bearing3d {
     const NX: usize = NX;
     const STATE_LEN: usize = 51;
     const STATE_NAMES: &'static [&'static str] = &NAMES;
+    const INPUT_NAMES: &'static [&'static str] = &["u_y", "u_z", "w"];
     const STATE_LENGTH_MESSAGE: &'static str = "a 3-D state record must have 51 values";
     type Flat = [f64; 51];
     type Input = Input3d;
@@ -230,7 +231,6 @@ impl Geometry for Bearing3d {
         kind: TangentKind,
         opts: &NewtonOptions,
     ) -> Result<Step<Self>, StepError> {
-        check_finite_input(&[("u_y", input.u[0]), ("u_z", input.u[1]), ("w", input.w)])?;
         let d = Drive::new(input.u[0], input.u[1], input.w);
         let hist = LeadHistory {
             u0: Vector2::from(state0.u()),

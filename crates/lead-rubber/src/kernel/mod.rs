@@ -23,7 +23,7 @@ use std::fmt::Debug;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
-use crate::error::StepError;
+use crate::error::{StepError, first_non_finite};
 use crate::params::BearingParams;
 use crate::solve::{Linearization, LocalSolution, LocalSystem, NewtonOptions};
 
@@ -55,6 +55,8 @@ pub trait Geometry: Copy + Debug + PartialEq + Send + Sync + 'static {
     const STATE_NAMES: &'static [&'static str];
     /// Message of a record of the wrong length.
     const STATE_LENGTH_MESSAGE: &'static str;
+    /// Names of the deformations (`u, w` or `u_y, u_z, w`).
+    const INPUT_NAMES: &'static [&'static str];
     /// Storage of the flat record (`[f64; STATE_LEN]`).
     type Flat: Copy + Debug + PartialEq + Send + Sync + AsRef<[f64]> + AsMut<[f64]>;
     /// Trial deformations.
@@ -78,7 +80,7 @@ pub trait Geometry: Copy + Debug + PartialEq + Send + Sync + 'static {
     fn deformation_of(input: &Self::Input) -> Self::Deformation;
     /// The input of deformation values (`ND` of them).
     fn input_from(d: &[f64]) -> Self::Input;
-    /// Solves the trial `input` from the committed `state0` (see [`integrate`]).
+    /// Solves the trial `input` (finite) from the committed `state0` (see [`integrate`]).
     fn integrate_with(
         p: &BearingParams,
         state0: &State<Self>,
@@ -179,7 +181,7 @@ pub fn integrate<G: Geometry>(
     input: &G::Input,
     kind: TangentKind,
 ) -> Result<Step<G>, StepError> {
-    G::integrate_with(p, state0, input, kind, &NewtonOptions::default())
+    integrate_with(p, state0, input, kind, &NewtonOptions::default())
 }
 
 /// [`integrate`] with explicit solver options.
@@ -190,6 +192,12 @@ pub fn integrate_with<G: Geometry>(
     kind: TangentKind,
     opts: &NewtonOptions,
 ) -> Result<Step<G>, StepError> {
+    if let Some((i, value)) = first_non_finite(G::deformation_of(input).as_ref()) {
+        return Err(StepError::NonFinite {
+            field: G::INPUT_NAMES[i],
+            value,
+        });
+    }
     G::integrate_with(p, state0, input, kind, opts)
 }
 
@@ -199,14 +207,6 @@ pub fn integrate_with<G: Geometry>(
 /// is singular.
 pub fn initial_step<G: Geometry>(p: &BearingParams) -> Result<Step<G>, StepError> {
     G::initial_step(p)
-}
-
-/// The deformation entries of an input, checked finite (naming the first that is not).
-pub(crate) fn check_finite_input(values: &[(&'static str, f64)]) -> Result<(), StepError> {
-    match values.iter().find(|(_, v)| !v.is_finite()) {
-        Some(&(field, value)) => Err(StepError::NonFinite { field, value }),
-        None => Ok(()),
-    }
 }
 
 /// The part of a state determination that is the same for every geometry: the
@@ -291,8 +291,8 @@ pub(crate) fn sign(x: f64) -> i8 {
 
 /// `Err(NonFinite)` if any entry of a tangent is not finite.
 pub(crate) fn check_finite_tangent(values: &[f64]) -> Result<(), StepError> {
-    match values.iter().find(|v| !v.is_finite()) {
-        Some(&value) => Err(StepError::NonFinite {
+    match first_non_finite(values) {
+        Some((_, value)) => Err(StepError::NonFinite {
             field: "tangent",
             value,
         }),

@@ -20,7 +20,7 @@ use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::{Geometry, Quantity};
-use crate::error::StepError;
+use crate::error::{StepError, first_non_finite};
 
 /// Committed (or trial) state of one bearing of geometry `G` ([`super::State2d`],
 /// [`super::State3d`]). Made by the kernel, by [`State::zeroed`], or read back with
@@ -82,10 +82,10 @@ impl<G: Geometry> State<G> {
 
     /// Every entry finite, and the geometry's range checks (tilt below π/2).
     pub fn check(&self) -> Result<(), StepError> {
-        if let Some(i) = self.as_flat().iter().position(|x| !x.is_finite()) {
+        if let Some((i, value)) = first_non_finite(self.as_flat()) {
             return Err(StepError::NonFiniteState {
                 field: G::STATE_NAMES[i],
-                value: self.as_flat()[i],
+                value,
             });
         }
         G::admissible(self)
@@ -154,12 +154,11 @@ impl<G: Geometry> State<G> {
         d: &SVector<f64, ND>,
     ) -> SVector<f64, NX> {
         let dd = d - self.drive::<ND>();
-        let sens = self.sensitivities();
         let mut x = self.x::<NX>();
-        for (i, xi) in x.iter_mut().enumerate() {
+        for (xi, row) in x.iter_mut().zip(self.sensitivities().chunks_exact(ND)) {
             let mut s = 0.0;
-            for (j, ddj) in dd.iter().enumerate() {
-                s += sens[i * ND + j] * ddj;
+            for (sij, ddj) in row.iter().zip(dd.iter()) {
+                s += sij * ddj;
             }
             *xi += s;
         }
@@ -175,12 +174,12 @@ impl<G: Geometry> State<G> {
     ) -> Self {
         const { assert!(G::ND == ND && G::NX == NX && G::STATE_LEN == ND + NX * (1 + ND)) };
         let mut s = Self::zeroed();
-        let v = s.flat.as_mut();
-        v[..ND].copy_from_slice(d.as_slice());
-        v[ND..ND + NX].copy_from_slice(x.as_slice());
-        for i in 0..NX {
-            for j in 0..ND {
-                v[ND + NX + i * ND + j] = dx_dd[(i, j)];
+        let (head, sens) = s.flat.as_mut().split_at_mut(ND + NX);
+        head[..ND].copy_from_slice(d.as_slice());
+        head[ND..].copy_from_slice(x.as_slice());
+        for (i, row) in sens.chunks_exact_mut(ND).enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
+                *v = dx_dd[(i, j)];
             }
         }
         s

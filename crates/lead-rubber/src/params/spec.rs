@@ -202,7 +202,7 @@ pub fn thesis_elastomeric_spec() -> BearingSpec {
 }
 
 /// Thesis Table 4-1 LRB as the thesis ran it (code A.2): the same rubber with
-/// `G0 = 1.08 MPa` (Table 4-1 prints 1.11, MODEL.md §1), lead-filled `S = 12.17`, and the
+/// `G0 = 1.08 MPa` (Table 4-1 prints 1.11; `docs/theory.md` §1 "The thesis specimens"), lead-filled `S = 12.17`, and the
 /// lead core `k = 0.4 kN/mm`, `α = 0.01`, `uy = 12.5 mm`, `n = 2`, `β = 0.1`, `γ = 0.9`.
 pub fn thesis_lrb_spec() -> BearingSpec {
     let mut s = thesis_elastomeric_spec();
