@@ -104,16 +104,16 @@ pub enum StepError {
         /// Norm of the lead-core residual reached (length units).
         residual: f64,
     },
-    /// The axial tension asked of the vertical springs exceeds what they can carry
-    /// (`a_t = 0` and `P < -Ab·σy`, `docs/theory.md` §2): the section has no equilibrium.
-    #[error(
-        "axial tension {tension} kN exceeds the cavitation capacity Ab*sigma_y = {capacity} kN of the vertical springs"
-    )]
-    TensionCapacity {
-        /// Tension demanded (positive).
-        tension: f64,
-        /// `Ab·σy`.
-        capacity: f64,
+    /// A state record (host buffer, checkpoint) does not have the length of the
+    /// parameter set's records ([`crate::Geometry::state_len`]).
+    #[error("a {geometry} state record of this parameter set has {expected} values, not {len}")]
+    RecordLength {
+        /// `2-D` or `3-D`.
+        geometry: &'static str,
+        /// The length given.
+        len: usize,
+        /// The length needed.
+        expected: usize,
     },
     /// A state record read from outside (checkpoint, host buffer) is inconsistent.
     #[error("invalid state record: {0}")]
@@ -126,9 +126,7 @@ impl StepError {
     pub fn is_recoverable(&self) -> bool {
         matches!(
             self,
-            StepError::NoConvergence { .. }
-                | StepError::LeadCoreNoConvergence { .. }
-                | StepError::TensionCapacity { .. }
+            StepError::NoConvergence { .. } | StepError::LeadCoreNoConvergence { .. }
         )
     }
 }

@@ -52,14 +52,15 @@ pub mod tools;
 
 pub use element::{
     BasicElement2d, BasicElement3d, BearingElement, Element, Element2d, Element2dConfig, Element3d,
-    Element3dConfig, ElementStep, Kinematics, Kinematics2d, Kinematics3d, Response,
-    integrate_element,
+    Element3dConfig, ElementOutcome, ElementStep, Kinematics, Kinematics2d, Kinematics3d, Response,
+    integrate_element, integrate_element_in_place, integrate_element_into,
 };
 pub use error::{ElementError, ParamError, StepError};
 pub use kernel::{
-    Bearing2d, Bearing3d, Forces2d, Forces3d, Geometry, Input2d, Input3d, Quantity, Regime, State,
-    State2d, State3d, Step, Step2d, Step3d, StepReport, Tangent2d, Tangent3d, TangentKind,
-    initial_step, integrate, integrate_with,
+    Bearing2d, Bearing3d, Forces2d, Forces3d, Geometry, Input2d, Input3d, LimitState, Limits,
+    Outcome, Quantity, Regime, State, State2d, State3d, Step, Step2d, Step3d, StepReport,
+    Tangent2d, Tangent3d, TangentKind, initial_step, integrate, integrate_in_place, integrate_into,
+    integrate_reusing, integrate_with,
 };
 pub use params::BearingParams;
 pub use solve::NewtonOptions;

@@ -7,8 +7,8 @@ use lead_rubber::drivers::{AxialControl, cyclic_path, run_displacements, trial_a
 use lead_rubber::element::Vector6;
 use lead_rubber::{
     BasicElement2d, Bearing2d, BearingElement, BearingParams, Element2d, Element2dConfig,
-    ElementError, Input2d, NewtonOptions, ParamError, Response, State2d, StepError, TangentKind,
-    initial_step, integrate, integrate_with,
+    ElementError, Input2d, LimitState, NewtonOptions, ParamError, Response, State2d, StepError,
+    TangentKind, initial_step, integrate, integrate_with,
 };
 
 fn virgin(p: &BearingParams) -> State2d {
@@ -77,18 +77,15 @@ fn revert_then_same_trial_is_bit_identical() {
     let p = preset("thesis-lrb");
     let mut el = loaded(&p, 178.0, 40.0);
     let (u, w) = (el.committed().u() + 1.3, el.committed().w() + 0.01);
-    let first = *el.set_trial_basic(&uw(u, w)).unwrap();
+    let first = el.set_trial_basic(&uw(u, w)).unwrap().clone();
     // Some unrelated trials, then revert, then the same trial again.
     el.set_trial_basic(&uw(u + 20.0, w - 0.5)).unwrap();
     el.set_trial_basic(&uw(u - 3.0, w)).unwrap();
     el.revert_to_last_commit();
     let committed_forces = *el.forces();
-    let again = *el.set_trial_basic(&uw(u, w)).unwrap();
+    let again = el.set_trial_basic(&uw(u, w)).unwrap().clone();
     assert_eq!(first, again);
-    assert_eq!(
-        first.state.to_flat().map(f64::to_bits),
-        again.state.to_flat().map(f64::to_bits)
-    );
+    assert_eq!(bits(first.state.as_flat()), bits(again.state.as_flat()));
     // A revert restores the committed forces exactly.
     el.revert_to_last_commit();
     assert_eq!(*el.forces(), committed_forces);
@@ -99,7 +96,8 @@ fn revert_then_same_trial_is_bit_identical() {
         .unwrap()
         .set_trial_basic(&uw(3.0, 1.0))
         .unwrap()
-        .state;
+        .state
+        .clone();
     assert_eq!(el.set_trial_basic(&uw(3.0, 1.0)).unwrap().state, fresh);
 }
 
@@ -120,15 +118,12 @@ fn checkpoint_restore_continues_bit_identically() {
     // JSON checkpoint (serde_json with float_roundtrip) and the flat host record.
     let json = serde_json::to_string(el.committed()).unwrap();
     let from_json: State2d = serde_json::from_str(&json).unwrap();
-    let from_flat = State2d::from_flat(&el.committed().to_flat()).unwrap();
+    let from_flat = State2d::from_flat(el.committed().as_flat()).unwrap();
     for restored in [from_json, from_flat] {
-        assert_eq!(
-            restored.to_flat().map(f64::to_bits),
-            el.committed().to_flat().map(f64::to_bits)
-        );
+        assert_eq!(bits(restored.as_flat()), bits(el.committed().as_flat()));
         let mut again = BasicElement2d::from_committed(p.clone(), restored).unwrap();
         for (k, &(u, w)) in path[cut..].iter().enumerate() {
-            let step = *again.set_trial_basic(&uw(u, w)).unwrap();
+            let step = again.set_trial_basic(&uw(u, w)).unwrap().clone();
             again.commit().unwrap();
             assert_eq!(step.state, full[cut + k].step.state, "row {}", cut + k);
             assert_eq!(step.forces, full[cut + k].step.forces);
@@ -141,7 +136,7 @@ fn checkpoint_restore_continues_bit_identically() {
 fn non_finite_inputs_and_states_are_typed_errors_and_leave_the_commit() {
     let p = preset("thesis-lrb");
     let mut el = loaded(&p, 178.0, 10.0);
-    let before = *el.committed();
+    let before = el.committed().clone();
     for (u, w, field) in [
         (f64::NAN, 1.0, "u"),
         (1.0, f64::INFINITY, "w"),
@@ -154,7 +149,7 @@ fn non_finite_inputs_and_states_are_typed_errors_and_leave_the_commit() {
         assert!(el.status().is_some());
         assert_eq!(*el.committed(), before);
     }
-    let mut flat = before.to_flat();
+    let mut flat = before.as_flat().to_vec();
     flat[8] = f64::NAN;
     assert!(matches!(
         State2d::from_flat(&flat),
@@ -162,7 +157,7 @@ fn non_finite_inputs_and_states_are_typed_errors_and_leave_the_commit() {
     ));
     assert!(matches!(
         State2d::from_flat(&flat[..5]),
-        Err(StepError::InvalidState(_))
+        Err(StepError::RecordLength { len: 5, .. })
     ));
     flat[8] = 0.0;
     flat[4] = 2.0; // tilt beyond π/2
@@ -173,32 +168,45 @@ fn non_finite_inputs_and_states_are_typed_errors_and_leave_the_commit() {
 }
 
 #[test]
-fn excessive_tension_is_a_recoverable_typed_error() {
+fn tension_beyond_cavitation_is_solved_and_flagged() {
     let p = preset("thesis-elastomeric");
     let mut el = BasicElement2d::new(p.clone()).unwrap();
     el.set_trial_basic(&uw(5.0, 2.0)).unwrap();
     el.commit().unwrap();
-    let before = *el.committed();
-    // Pulling the plates 3 mm apart asks ~400 kN of tension; the springs cavitate at
-    // Ab·σy ≈ 56.5 kN and a_t = 0 gives no tension stiffness beyond.
-    let err = el.set_trial_basic(&uw(5.0, -3.0)).unwrap_err();
+    // Pulling the plates 3 mm apart without tilt: every spring is far past cavitation
+    // (ε0 = 3/60 ≫ εc), so on the thesis's flat plateau the bearing carries exactly
+    // −Ab·σc; tilted (u = 5 mm) the springs on one side are less stretched and it
+    // carries less.
+    let capacity = p.section().cavitation_capacity();
+    let straight = el.set_trial_basic(&uw(0.0, -3.0)).unwrap().forces;
     assert!(
-        matches!(
-            err,
-            StepError::TensionCapacity { .. } | StepError::NoConvergence { .. }
-        ),
-        "{err:?}"
+        (straight.axial + capacity).abs() < 1e-9 * capacity,
+        "{straight:?} vs {capacity}"
     );
-    assert!(err.is_recoverable());
-    assert_eq!(*el.committed(), before);
-    // With post-cavitation stiffness the same trial has a solution.
-    let soft = Arc::new(
+    let step = el.set_trial_basic(&uw(5.0, -3.0)).unwrap().clone();
+    assert!(
+        step.forces.axial >= -capacity && step.forces.axial < -0.9 * capacity,
+        "{:?}",
+        step.forces
+    );
+    for l in [LimitState::Tension, LimitState::Cavitation] {
+        assert!(step.report.limits.contains(l), "{:?}", step.report.limits);
+    }
+    assert!(step.state.peak() > 0.04, "{}", step.state.peak());
+    // A post-cavitation tail carries more, and Kumar's hardening envelope more still.
+    let tail = Arc::new(
         p.with_spec(|s| s.rubber.tension_post_yield_ratio = 0.05)
             .unwrap(),
     );
-    let mut el = BasicElement2d::new(soft).unwrap();
-    let step = el.set_trial_basic(&uw(5.0, -3.0)).unwrap();
-    assert!(step.forces.axial < -56.0, "{:?}", step.forces);
+    let kumar = Arc::new(
+        p.with_spec(|s| s.rubber.tension_envelope = lead_rubber::params::TensionEnvelope::Kumar)
+            .unwrap(),
+    );
+    for q in [tail, kumar] {
+        let mut el = BasicElement2d::new(q).unwrap();
+        let step = el.set_trial_basic(&uw(5.0, -3.0)).unwrap();
+        assert!(step.forces.axial < -1.01 * capacity, "{:?}", step.forces);
+    }
 }
 
 #[test]
@@ -221,7 +229,7 @@ fn large_increments_are_sub_stepped_and_path_independent_without_lead() {
         .map(|i| (i as f64, w * i as f64 / 130.0))
         .collect();
     let steps = run_displacements(&p, &path).unwrap();
-    let last = steps.last().unwrap().step;
+    let last = &steps.last().unwrap().step;
     for s in [&jump, &cut] {
         assert!((s.forces.shear - last.forces.shear).abs() < 1e-9 * p.force_scale());
         assert!((s.forces.axial - last.forces.axial).abs() < 1e-9 * p.force_scale());
@@ -534,8 +542,15 @@ fn two_node_element_restarts_from_a_checkpoint() {
         a.set_trial_input(&nodal(ug(k))).unwrap();
         a.commit().unwrap();
     }
-    let mut b =
-        Element2d::from_committed(p.clone(), xi, xj, cfg, *a.committed(), &nodal(ug(24))).unwrap();
+    let mut b = Element2d::from_committed(
+        p.clone(),
+        xi,
+        xj,
+        cfg,
+        a.committed().clone(),
+        &nodal(ug(24)),
+    )
+    .unwrap();
     assert_eq!(*a.force(), *b.force());
     for k in 25..40 {
         a.set_trial_input(&nodal(ug(k))).unwrap();
@@ -546,7 +561,13 @@ fn two_node_element_restarts_from_a_checkpoint() {
         b.commit().unwrap();
     }
     // Displacements that do not match the record are refused, naming the argument.
-    let e = Element2d::from_committed(p, xi, xj, cfg, *a.committed(), &nodal(ug(3))).unwrap_err();
+    let e = Element2d::from_committed(p, xi, xj, cfg, a.committed().clone(), &nodal(ug(3)))
+        .unwrap_err();
     assert!(matches!(e, ElementError::Record(_)), "{e}");
     assert!(e.to_string().contains("input"), "{e}");
+}
+
+/// The bit patterns of a record, for exact comparisons.
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
 }

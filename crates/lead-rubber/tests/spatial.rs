@@ -118,7 +118,7 @@ fn run(p: &BearingParams, path: &[[f64; 2]], w: f64) -> Vec<lead_rubber::Step3d>
     path.iter()
         .map(|u| {
             let step = integrate(p, &s, &Input3d { u: *u, w }, TangentKind::Consistent).unwrap();
-            s = step.state;
+            s = step.state.clone();
             step
         })
         .collect()
@@ -245,11 +245,11 @@ fn spatial_tangent_matches_finite_differences_on_random_bidirectional_states() {
 fn spatial_checkpoint_round_trips_bit_exactly() {
     let p = preset("thesis-lrb");
     let steps = run(&p, &orbit()[..150], 25.0);
-    let s = steps.last().unwrap().state;
-    let flat = State3d::from_flat(&s.to_flat()).unwrap();
+    let s = steps.last().unwrap().state.clone();
+    let flat = State3d::from_flat(s.as_flat()).unwrap();
     let json: State3d = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
     for r in [flat, json] {
-        assert_eq!(r.to_flat().map(f64::to_bits), s.to_flat().map(f64::to_bits));
+        assert_eq!(r.as_flat(), s.as_flat());
         let next = Input3d {
             u: [10.0, -40.0],
             w: 25.0,
@@ -259,7 +259,7 @@ fn spatial_checkpoint_round_trips_bit_exactly() {
             integrate(&p, &s, &next, TangentKind::Consistent).unwrap()
         );
     }
-    let mut bad = s.to_flat();
+    let mut bad = s.as_flat().to_vec();
     bad[20] = f64::NAN;
     assert!(State3d::from_flat(&bad).is_err());
     assert!(
@@ -428,9 +428,10 @@ fn element3d_restarts_from_a_checkpoint() {
         a.set_trial_input(&Vector12::from(ug(k))).unwrap();
         a.commit().unwrap();
     }
-    let s = *a.committed();
+    let s = a.committed().clone();
     let mut b =
-        Element3d::from_committed(p.clone(), xi, xj, cfg, s, &Vector12::from(ug(29))).unwrap();
+        Element3d::from_committed(p.clone(), xi, xj, cfg, s.clone(), &Vector12::from(ug(29)))
+            .unwrap();
     for k in 30..45 {
         a.set_trial_input(&Vector12::from(ug(k))).unwrap();
         b.set_trial_input(&Vector12::from(ug(k))).unwrap();

@@ -9,7 +9,9 @@ use nalgebra::{SMatrix, SVector};
 
 use super::{Element, Kinematics, Values};
 use crate::error::{ElementError, StepError};
-use crate::kernel::{Bearing2d, Bearing3d, Geometry, State, Step, Tangent2d, Tangent3d};
+use crate::kernel::{
+    Bearing2d, Bearing3d, Forces2d, Forces3d, Geometry, State, Step, Tangent2d, Tangent3d,
+};
 use crate::params::BearingParams;
 
 /// The identity kinematics of a bearing of geometry `G`: the host drives the basic
@@ -39,23 +41,21 @@ impl Kinematics for Basic<Bearing2d> {
     type Stiffness = SMatrix<f64, 3, 2>;
     const KIND: &'static str = "basic 2-D";
     const INPUT_NAMES: &'static [&'static str] = Bearing2d::INPUT_NAMES;
-    const RECORD_HAS_INPUT: bool = false;
-    const RECORD_NAMES: &'static [&'static str] = Bearing2d::STATE_NAMES;
+    const STORED_INPUT_NAMES: &'static [&'static str] = &[];
 
     fn basic_input(&self, d: &Self::Input) -> ((), <Bearing2d as Geometry>::Input) {
         ((), Bearing2d::input_from(d.as_slice()))
     }
-    fn input_of_state(state: &State<Bearing2d>) -> Option<Self::Input> {
+    fn input_of_state<S: AsRef<[f64]>>(state: &State<Bearing2d, S>) -> Option<Self::Input> {
         Some(SVector::from_column_slice(state.deformation()))
     }
-    fn force(&self, _: &(), step: &Step<Bearing2d>) -> Self::Force {
-        let f = &step.forces;
+    fn force(&self, _: &(), f: &Forces2d) -> Self::Force {
         SVector::from([f.shear, f.axial, f.moment])
     }
     fn force_and_stiffness(
         &self,
         local: &(),
-        step: &Step<Bearing2d>,
+        forces: &Forces2d,
         t: &Tangent2d,
     ) -> (Self::Force, Self::Stiffness) {
         let (k, m) = (&t.k, &t.moment);
@@ -65,15 +65,15 @@ impl Kinematics for Basic<Bearing2d> {
             k[(1, 0)], k[(1, 1)],
             m[0], m[1],
         );
-        (self.force(local, step), k)
+        (self.force(local, forces), k)
     }
-    fn write_basic_forces(&self, local: &(), step: &Step<Bearing2d>, out: &mut Vec<f64>) {
-        out.extend_from_slice(self.force(local, step).values());
+    fn write_basic_forces(&self, local: &(), forces: &Forces2d, out: &mut Vec<f64>) {
+        out.extend_from_slice(self.force(local, forces).values());
     }
     fn write_basic_deformations(&self, input: &Self::Input, _: &(), out: &mut Vec<f64>) {
         out.extend_from_slice(input.values());
     }
-    fn write_local_force(&self, _: &(), _: &Step<Bearing2d>, _: &mut Vec<f64>) -> bool {
+    fn write_local_force(&self, _: &(), _: &Forces2d, _: &mut Vec<f64>) -> bool {
         false
     }
 }
@@ -86,23 +86,21 @@ impl Kinematics for Basic<Bearing3d> {
     type Stiffness = SMatrix<f64, 5, 3>;
     const KIND: &'static str = "basic 3-D";
     const INPUT_NAMES: &'static [&'static str] = Bearing3d::INPUT_NAMES;
-    const RECORD_HAS_INPUT: bool = false;
-    const RECORD_NAMES: &'static [&'static str] = Bearing3d::STATE_NAMES;
+    const STORED_INPUT_NAMES: &'static [&'static str] = &[];
 
     fn basic_input(&self, d: &Self::Input) -> ((), <Bearing3d as Geometry>::Input) {
         ((), Bearing3d::input_from(d.as_slice()))
     }
-    fn input_of_state(state: &State<Bearing3d>) -> Option<Self::Input> {
+    fn input_of_state<S: AsRef<[f64]>>(state: &State<Bearing3d, S>) -> Option<Self::Input> {
         Some(SVector::from_column_slice(state.deformation()))
     }
-    fn force(&self, _: &(), step: &Step<Bearing3d>) -> Self::Force {
-        let f = &step.forces;
+    fn force(&self, _: &(), f: &Forces3d) -> Self::Force {
         SVector::from([f.shear[0], f.shear[1], f.axial, f.moment[0], f.moment[1]])
     }
     fn force_and_stiffness(
         &self,
         local: &(),
-        step: &Step<Bearing3d>,
+        forces: &Forces3d,
         t: &Tangent3d,
     ) -> (Self::Force, Self::Stiffness) {
         let k = SMatrix::<f64, 5, 3>::from_fn(|i, j| {
@@ -112,15 +110,15 @@ impl Kinematics for Basic<Bearing3d> {
                 t.moment[(i - 3, j)]
             }
         });
-        (self.force(local, step), k)
+        (self.force(local, forces), k)
     }
-    fn write_basic_forces(&self, local: &(), step: &Step<Bearing3d>, out: &mut Vec<f64>) {
-        out.extend_from_slice(self.force(local, step).values());
+    fn write_basic_forces(&self, local: &(), forces: &Forces3d, out: &mut Vec<f64>) {
+        out.extend_from_slice(self.force(local, forces).values());
     }
     fn write_basic_deformations(&self, input: &Self::Input, _: &(), out: &mut Vec<f64>) {
         out.extend_from_slice(input.values());
     }
-    fn write_local_force(&self, _: &(), _: &Step<Bearing3d>, _: &mut Vec<f64>) -> bool {
+    fn write_local_force(&self, _: &(), _: &Forces3d, _: &mut Vec<f64>) -> bool {
         false
     }
 }

@@ -23,9 +23,9 @@ use std::sync::Arc;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
-use super::{Element, Kinematics, concat};
+use super::{Element, Kinematics};
 use crate::error::{ElementError, check_finite, check_shear_distance_and_spring, config_error};
-use crate::kernel::{Bearing2d, Geometry, Input2d, State, Step, Tangent2d};
+use crate::kernel::{Bearing2d, Forces2d, Input2d, State, Tangent2d};
 use crate::params::BearingParams;
 
 /// 6-vector of nodal quantities `(ux_I, uy_I, rz_I, ux_J, uy_J, rz_J)`.
@@ -253,8 +253,6 @@ impl Kinematics2d {
 
 /// Names of the nodal displacements, node I then node J (mm, rad).
 const NODAL_NAMES: [&str; 6] = ["ux_I", "uy_I", "rz_I", "ux_J", "uy_J", "rz_J"];
-/// The element record: the bearing record, then the committed nodal displacements.
-const RECORD_NAMES: [&str; 29] = concat(Bearing2d::STATE_NAMES, &NODAL_NAMES);
 
 impl Kinematics for Kinematics2d {
     type Geometry = Bearing2d;
@@ -264,31 +262,24 @@ impl Kinematics for Kinematics2d {
     type Stiffness = Matrix6;
     const KIND: &'static str = "2-D";
     const INPUT_NAMES: &'static [&'static str] = &NODAL_NAMES;
-    const RECORD_HAS_INPUT: bool = true;
-    const RECORD_NAMES: &'static [&'static str] = &RECORD_NAMES;
+    const STORED_INPUT_NAMES: &'static [&'static str] = &NODAL_NAMES;
 
     fn basic_input(&self, ug: &Vector6) -> (Vector6, Input2d) {
         let ul = self.local_of(ug);
         let b = self.basic_of(&ul);
         (ul, Input2d { u: b[1], w: -b[0] })
     }
-    fn input_of_state(_: &State<Bearing2d>) -> Option<Vector6> {
+    fn input_of_state<S: AsRef<[f64]>>(_: &State<Bearing2d, S>) -> Option<Vector6> {
         None
     }
-    fn force(&self, ul: &Vector6, step: &Step<Bearing2d>) -> Vector6 {
-        self.global_force(&self.local_force(ul, step.forces.shear, step.forces.axial))
+    fn force(&self, ul: &Vector6, f: &Forces2d) -> Vector6 {
+        self.global_force(&self.local_force(ul, f.shear, f.axial))
     }
-    fn force_and_stiffness(
-        &self,
-        ul: &Vector6,
-        step: &Step<Bearing2d>,
-        t: &Tangent2d,
-    ) -> (Vector6, Matrix6) {
-        let (fl, kl) = self.local_response(ul, step.forces.shear, step.forces.axial, &t.k);
+    fn force_and_stiffness(&self, ul: &Vector6, f: &Forces2d, t: &Tangent2d) -> (Vector6, Matrix6) {
+        let (fl, kl) = self.local_response(ul, f.shear, f.axial, &t.k);
         (self.global_force(&fl), self.global_stiffness(&kl))
     }
-    fn write_basic_forces(&self, ul: &Vector6, step: &Step<Bearing2d>, out: &mut Vec<f64>) {
-        let f = &step.forces;
+    fn write_basic_forces(&self, ul: &Vector6, f: &Forces2d, out: &mut Vec<f64>) {
         out.extend([
             -f.axial,
             f.shear,
@@ -298,8 +289,7 @@ impl Kinematics for Kinematics2d {
     fn write_basic_deformations(&self, _: &Vector6, ul: &Vector6, out: &mut Vec<f64>) {
         out.extend(self.basic_of(ul));
     }
-    fn write_local_force(&self, ul: &Vector6, step: &Step<Bearing2d>, out: &mut Vec<f64>) -> bool {
-        let f = &step.forces;
+    fn write_local_force(&self, ul: &Vector6, f: &Forces2d, out: &mut Vec<f64>) -> bool {
         out.extend_from_slice(self.local_force(ul, f.shear, f.axial).as_slice());
         true
     }

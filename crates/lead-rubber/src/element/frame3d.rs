@@ -21,9 +21,9 @@ use std::sync::Arc;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::{Element, Kinematics, concat};
+use super::{Element, Kinematics};
 use crate::error::{ElementError, check_finite, check_shear_distance_and_spring, config_error};
-use crate::kernel::{Bearing3d, Geometry, Input3d, State, Step, Tangent3d};
+use crate::kernel::{Bearing3d, Forces3d, Input3d, State, Tangent3d};
 use crate::params::BearingParams;
 
 /// 12-vector of nodal quantities.
@@ -236,12 +236,12 @@ impl Kinematics3d {
         ]
     }
 
-    /// Local force vector (module docs) for local displacements `ul` and a solved basic
-    /// step.
-    pub fn local_force(&self, ul: &Vector12, step: &Step<Bearing3d>) -> Vector12 {
+    /// Local force vector (module docs) for local displacements `ul` and the basic
+    /// forces of a solved step.
+    pub fn local_force(&self, ul: &Vector12, forces: &Forces3d) -> Vector12 {
         let (l, sd) = (self.length, self.shear_distance);
-        let [fy, fz] = step.forces.shear;
-        let p = step.forces.axial;
+        let [fy, fz] = forces.shear;
+        let p = forces.axial;
         let b = self.basic_of(ul);
         let w = -b[0];
         let (dy, dz) = (ul[7] - ul[1], ul[8] - ul[2]);
@@ -266,20 +266,20 @@ impl Kinematics3d {
     }
 
     /// Local force vector and its exact derivative (module docs) for local displacements
-    /// `ul`, a solved basic step and its tangent.
+    /// `ul`, the basic forces of a solved step and its tangent.
     pub fn local_response(
         &self,
         ul: &Vector12,
-        step: &Step<Bearing3d>,
+        forces: &Forces3d,
         t: &Tangent3d,
     ) -> (Vector12, Matrix12) {
         let (l, sd) = (self.length, self.shear_distance);
         let k = &t.k;
-        let [fy, fz] = step.forces.shear;
-        let p = step.forces.axial;
+        let [fy, fz] = forces.shear;
+        let p = forces.axial;
         let w = -self.basic_of(ul)[0];
         let (dy, dz) = (ul[7] - ul[1], ul[8] - ul[2]);
-        let f = self.local_force(ul, step);
+        let f = self.local_force(ul, forces);
         // Gradients with respect to the 12 local displacements.
         let e = |i: usize| {
             let mut v = Vector12::zeros();
@@ -320,8 +320,6 @@ impl Kinematics3d {
 const NODAL_NAMES: [&str; 12] = [
     "ux_I", "uy_I", "uz_I", "rx_I", "ry_I", "rz_I", "ux_J", "uy_J", "uz_J", "rx_J", "ry_J", "rz_J",
 ];
-/// The element record: the bearing record, then the committed nodal displacements.
-const RECORD_NAMES: [&str; 63] = concat(Bearing3d::STATE_NAMES, &NODAL_NAMES);
 
 impl Kinematics for Kinematics3d {
     type Geometry = Bearing3d;
@@ -331,8 +329,7 @@ impl Kinematics for Kinematics3d {
     type Stiffness = Matrix12;
     const KIND: &'static str = "3-D";
     const INPUT_NAMES: &'static [&'static str] = &NODAL_NAMES;
-    const RECORD_HAS_INPUT: bool = true;
-    const RECORD_NAMES: &'static [&'static str] = &RECORD_NAMES;
+    const STORED_INPUT_NAMES: &'static [&'static str] = &NODAL_NAMES;
 
     fn basic_input(&self, ug: &Vector12) -> (Vector12, Input3d) {
         let ul = self.local_of(ug);
@@ -345,24 +342,23 @@ impl Kinematics for Kinematics3d {
             },
         )
     }
-    fn input_of_state(_: &State<Bearing3d>) -> Option<Vector12> {
+    fn input_of_state<S: AsRef<[f64]>>(_: &State<Bearing3d, S>) -> Option<Vector12> {
         None
     }
-    fn force(&self, ul: &Vector12, step: &Step<Bearing3d>) -> Vector12 {
-        self.global_force(&self.local_force(ul, step))
+    fn force(&self, ul: &Vector12, forces: &Forces3d) -> Vector12 {
+        self.global_force(&self.local_force(ul, forces))
     }
     fn force_and_stiffness(
         &self,
         ul: &Vector12,
-        step: &Step<Bearing3d>,
+        forces: &Forces3d,
         t: &Tangent3d,
     ) -> (Vector12, Matrix12) {
-        let (fl, kl) = self.local_response(ul, step, t);
+        let (fl, kl) = self.local_response(ul, forces, t);
         (self.global_force(&fl), self.global_stiffness(&kl))
     }
-    fn write_basic_forces(&self, ul: &Vector12, step: &Step<Bearing3d>, out: &mut Vec<f64>) {
+    fn write_basic_forces(&self, ul: &Vector12, f: &Forces3d, out: &mut Vec<f64>) {
         let b = self.basic_of(ul);
-        let f = &step.forces;
         out.extend([
             -f.axial,
             f.shear[0],
@@ -375,8 +371,8 @@ impl Kinematics for Kinematics3d {
     fn write_basic_deformations(&self, _: &Vector12, ul: &Vector12, out: &mut Vec<f64>) {
         out.extend(self.basic_of(ul));
     }
-    fn write_local_force(&self, ul: &Vector12, step: &Step<Bearing3d>, out: &mut Vec<f64>) -> bool {
-        out.extend_from_slice(self.local_force(ul, step).as_slice());
+    fn write_local_force(&self, ul: &Vector12, forces: &Forces3d, out: &mut Vec<f64>) -> bool {
+        out.extend_from_slice(self.local_force(ul, forces).as_slice());
         true
     }
 }

@@ -25,7 +25,7 @@ use std::sync::Arc;
 use nalgebra::SMatrix;
 
 use crate::error::{ElementError, StepError, first_non_finite};
-use crate::kernel::{self, Geometry, State, Step, StepReport, TangentKind};
+use crate::kernel::{self, Geometry, Outcome, State, Step, StepReport, TangentKind};
 use crate::params::BearingParams;
 use crate::solve::NewtonOptions;
 
@@ -82,12 +82,10 @@ pub trait Kinematics: Copy + Debug + PartialEq + Send + Sync + 'static {
     const KIND: &'static str;
     /// Names of the input entries.
     const INPUT_NAMES: &'static [&'static str];
-    /// Whether the element's committed record carries the input after the bearing
-    /// record (two-node elements: the nodal displacements are not bearing history but
-    /// fix the end rotations and the chord of the force vector).
-    const RECORD_HAS_INPUT: bool;
-    /// Names of the element's record (the bearing record, then the input if stored).
-    const RECORD_NAMES: &'static [&'static str];
+    /// Names of the input entries the element's record stores after the bearing record
+    /// (two-node elements: the nodal displacements are not bearing history but fix the
+    /// end rotations and the chord of the force vector; none for basic elements).
+    const STORED_INPUT_NAMES: &'static [&'static str];
 
     /// The basic input of a host input, with what the force needs of it.
     fn basic_input(
@@ -96,23 +94,18 @@ pub trait Kinematics: Copy + Debug + PartialEq + Send + Sync + 'static {
     ) -> (Self::Local, <Self::Geometry as Geometry>::Input);
     /// The host input that reproduces a bearing record, where the record determines it
     /// (basic elements); `None` for two-node elements, whose records store it.
-    fn input_of_state(state: &State<Self::Geometry>) -> Option<Self::Input>;
-    /// The force vector of a solved step.
-    fn force(&self, local: &Self::Local, step: &Step<Self::Geometry>) -> Self::Force;
+    fn input_of_state<S: AsRef<[f64]>>(state: &State<Self::Geometry, S>) -> Option<Self::Input>;
+    /// The force vector of a solved step's basic forces.
+    fn force(&self, local: &Self::Local, forces: &Forces<Self>) -> Self::Force;
     /// The force vector and its exact derivative, given the basic tangent.
     fn force_and_stiffness(
         &self,
         local: &Self::Local,
-        step: &Step<Self::Geometry>,
+        forces: &Forces<Self>,
         tangent: &<Self::Geometry as Geometry>::Tangent,
     ) -> (Self::Force, Self::Stiffness);
     /// Basic forces of the element (OpenSees `basicForce`).
-    fn write_basic_forces(
-        &self,
-        local: &Self::Local,
-        step: &Step<Self::Geometry>,
-        out: &mut Vec<f64>,
-    );
+    fn write_basic_forces(&self, local: &Self::Local, forces: &Forces<Self>, out: &mut Vec<f64>);
     /// Basic deformations of the element (OpenSees `basicDeformation`).
     fn write_basic_deformations(
         &self,
@@ -124,14 +117,47 @@ pub trait Kinematics: Copy + Debug + PartialEq + Send + Sync + 'static {
     fn write_local_force(
         &self,
         local: &Self::Local,
-        step: &Step<Self::Geometry>,
+        forces: &Forces<Self>,
         out: &mut Vec<f64>,
     ) -> bool;
 }
 
+/// The basic forces of a kinematics' bearing.
+pub type Forces<K> = <<K as Kinematics>::Geometry as Geometry>::Forces;
+
+/// Length of the element record of kinematics `K` for parameter set `p`: the bearing
+/// record, then the stored input.
+pub fn record_len<K: Kinematics>(p: &BearingParams) -> usize {
+    K::Geometry::state_len(p) + K::STORED_INPUT_NAMES.len()
+}
+
+/// Name of entry `i` of the element record of `K` whose bearing record has
+/// `state_len` values (`None` past the end).
+pub fn record_name<K: Kinematics>(state_len: usize, i: usize) -> Option<String> {
+    if i < state_len {
+        Some(State::<K::Geometry>::name(i))
+    } else {
+        K::STORED_INPUT_NAMES
+            .get(i - state_len)
+            .map(|n| n.to_string())
+    }
+}
+
+/// Index of the entry called `name` in the element record of `K` (see
+/// [`record_name`]).
+pub fn record_index<K: Kinematics>(state_len: usize, name: &str) -> Option<usize> {
+    if let Some(i) = State::<K::Geometry>::index(name).filter(|&i| i < state_len) {
+        return Some(i);
+    }
+    K::STORED_INPUT_NAMES
+        .iter()
+        .position(|n| *n == name)
+        .map(|k| state_len + k)
+}
+
 /// One state determination at element level: the basic step, the host input it was
 /// solved for, and the host force vector with (if requested) its derivative.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ElementStep<K: Kinematics> {
     /// The basic step (bearing record, basic forces, basic tangent, report).
     pub step: Step<K::Geometry>,
@@ -145,9 +171,44 @@ pub struct ElementStep<K: Kinematics> {
     pub stiffness: Option<K::Stiffness>,
 }
 
+/// An element-level state determination without its record: the basic outcome and the
+/// host force vector with (if requested) its derivative.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElementOutcome<K: Kinematics> {
+    /// Basic forces, tangent and report.
+    pub basic: Outcome<K::Geometry>,
+    /// The host force vector.
+    pub force: K::Force,
+    /// Its derivative, unless `TangentKind::None` was asked for.
+    pub stiffness: Option<K::Stiffness>,
+}
+
+/// The host force and stiffness of a solved basic outcome (`Elastic`: the initial
+/// stiffness of the virgin bearing).
+fn host_response<K: Kinematics>(
+    kin: &K,
+    p: &BearingParams,
+    local: &K::Local,
+    out: &Outcome<K::Geometry>,
+    kind: TangentKind,
+) -> Result<(K::Force, Option<K::Stiffness>), StepError> {
+    match (kind, &out.tangent) {
+        (TangentKind::Consistent, Some(t)) => {
+            let (f, k) = kin.force_and_stiffness(local, &out.forces, t);
+            Ok((f, Some(k)))
+        }
+        (TangentKind::Consistent, None) => Err(NO_TANGENT),
+        (TangentKind::Elastic, _) => Ok((
+            kin.force(local, &out.forces),
+            Some(initial_stiffness(kin, p)?),
+        )),
+        (TangentKind::None, _) => Ok((kin.force(local, &out.forces), None)),
+    }
+}
+
 /// The stateless element pipeline: host input → basic input → kernel from `state0` →
 /// host force and tangent. `TangentKind::Elastic` gives the initial stiffness (virgin
-/// bearing, zero input). Used by [`Element`] and by the C kernel.
+/// bearing, zero input).
 pub fn integrate_element<K: Kinematics>(
     kin: &K,
     p: &BearingParams,
@@ -156,43 +217,107 @@ pub fn integrate_element<K: Kinematics>(
     kind: TangentKind,
     opts: &NewtonOptions,
 ) -> Result<ElementStep<K>, StepError> {
-    if kind == TangentKind::Consistent {
-        let s = solve_consistent(kin, p, state0, input, opts)?;
-        return Ok(ElementStep {
-            step: s.step,
-            input: s.input,
-            local: s.local,
-            force: s.force,
-            stiffness: Some(s.stiffness),
-        });
-    }
     let (local, basic) = kin.basic_input(input);
-    let step = kernel::integrate_with(p, state0, &basic, TangentKind::None, opts)?;
-    let stiffness = match kind {
-        TangentKind::Elastic => Some(initial_stiffness(kin, p)?),
-        _ => None,
-    };
+    let step = kernel::integrate_with(p, state0, &basic, basic_kind(kind), opts)?;
+    let (force, stiffness) = host_response(kin, p, &local, &step.outcome(), kind)?;
     Ok(ElementStep {
-        force: kin.force(&local, &step),
         step,
         input: *input,
         local,
+        force,
         stiffness,
     })
 }
 
-/// The state determination of every element trial: host input, kernel with the
-/// consistent tangent, host force and stiffness.
-fn solve_consistent<K: Kinematics>(
+/// The kernel's tangent kind for an element-level kind (the element's elastic
+/// stiffness is its own initial one, so the kernel need not compute it).
+fn basic_kind(kind: TangentKind) -> TangentKind {
+    match kind {
+        TangentKind::Consistent => TangentKind::Consistent,
+        _ => TangentKind::None,
+    }
+}
+
+/// The element pipeline on host buffers of element records ([`record_len`]), without
+/// allocating: reads `state0` (checked), and on success only writes the trial record
+/// into `state1` (the bearing record, then the input if the kinematics stores it).
+pub fn integrate_element_into<K: Kinematics>(
     kin: &K,
     p: &BearingParams,
-    state0: &State<K::Geometry>,
+    state0: &[f64],
     input: &K::Input,
+    kind: TangentKind,
     opts: &NewtonOptions,
-) -> Result<Snapshot<K>, StepError> {
+    state1: &mut [f64],
+) -> Result<ElementOutcome<K>, StepError> {
+    let n = element_record_split::<K>(p, state0.len())?;
+    element_record_split::<K>(p, state1.len())?;
     let (local, basic) = kin.basic_input(input);
-    let step = kernel::integrate_with(p, state0, &basic, TangentKind::Consistent, opts)?;
-    Snapshot::of(kin, step, *input, local)
+    let out = kernel::integrate_into(
+        p,
+        &state0[..n],
+        &basic,
+        basic_kind(kind),
+        opts,
+        &mut state1[..n],
+    )?;
+    finish_element(kin, p, &local, out, input, kind, &mut state1[n..])
+}
+
+/// [`integrate_element_into`] on one buffer: committed on entry, the trial on success,
+/// untouched on failure.
+pub fn integrate_element_in_place<K: Kinematics>(
+    kin: &K,
+    p: &BearingParams,
+    state: &mut [f64],
+    input: &K::Input,
+    kind: TangentKind,
+    opts: &NewtonOptions,
+) -> Result<ElementOutcome<K>, StepError> {
+    let n = element_record_split::<K>(p, state.len())?;
+    let (local, basic) = kin.basic_input(input);
+    // The host response is computed before the record is written, so a failure leaves
+    // the buffer as it was.
+    let (head, stored) = state.split_at_mut(n);
+    let out = kernel::integrate_in_place(p, head, &basic, basic_kind(kind), opts)?;
+    finish_element(kin, p, &local, out, input, kind, stored)
+}
+
+/// The host response of a solved trial, and the stored input written after the bearing
+/// record.
+fn finish_element<K: Kinematics>(
+    kin: &K,
+    p: &BearingParams,
+    local: &K::Local,
+    out: Outcome<K::Geometry>,
+    input: &K::Input,
+    kind: TangentKind,
+    stored: &mut [f64],
+) -> Result<ElementOutcome<K>, StepError> {
+    let (force, stiffness) = host_response(kin, p, local, &out, kind)?;
+    if !stored.is_empty() {
+        stored.copy_from_slice(input.values());
+    }
+    Ok(ElementOutcome {
+        basic: out,
+        force,
+        stiffness,
+    })
+}
+
+/// The length of the bearing record inside an element record of length `len`, or the
+/// error naming the length needed.
+fn element_record_split<K: Kinematics>(p: &BearingParams, len: usize) -> Result<usize, StepError> {
+    let n = K::Geometry::state_len(p);
+    if len == n + K::STORED_INPUT_NAMES.len() {
+        Ok(n)
+    } else {
+        Err(StepError::RecordLength {
+            geometry: K::KIND,
+            len,
+            expected: n + K::STORED_INPUT_NAMES.len(),
+        })
+    }
 }
 
 /// The virgin element: the kernel's virgin step at zero input.
@@ -212,7 +337,7 @@ pub fn initial_stiffness<K: Kinematics>(
 }
 
 /// A solved trial as an element keeps it: always with its consistent stiffness.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, PartialEq)]
 struct Snapshot<K: Kinematics> {
     step: Step<K::Geometry>,
     tangent: <K::Geometry as Geometry>::Tangent,
@@ -220,6 +345,25 @@ struct Snapshot<K: Kinematics> {
     local: K::Local,
     force: K::Force,
     stiffness: K::Stiffness,
+}
+
+impl<K: Kinematics> Clone for Snapshot<K> {
+    fn clone(&self) -> Self {
+        Snapshot {
+            step: self.step.clone(),
+            ..*self
+        }
+    }
+
+    /// Reuses the record's allocation (commit and revert copy snapshots).
+    fn clone_from(&mut self, source: &Self) {
+        self.step.clone_from(&source.step);
+        self.tangent = source.tangent;
+        self.input = source.input;
+        self.local = source.local;
+        self.force = source.force;
+        self.stiffness = source.stiffness;
+    }
 }
 
 impl<K: Kinematics> Snapshot<K> {
@@ -232,7 +376,7 @@ impl<K: Kinematics> Snapshot<K> {
         local: K::Local,
     ) -> Result<Self, StepError> {
         let tangent = step.tangent.ok_or(NO_TANGENT)?;
-        let (force, stiffness) = kin.force_and_stiffness(&local, &step, &tangent);
+        let (force, stiffness) = kin.force_and_stiffness(&local, &step.forces, &tangent);
         Ok(Snapshot {
             step,
             tangent,
@@ -242,34 +386,48 @@ impl<K: Kinematics> Snapshot<K> {
             stiffness,
         })
     }
+
+    /// Solves the trial `input` from `state0` into this snapshot, reusing its record's
+    /// allocation. On error the snapshot's record may hold anything: it is scratch.
+    fn solve(
+        &mut self,
+        kin: &K,
+        p: &BearingParams,
+        state0: &State<K::Geometry>,
+        input: &K::Input,
+        opts: &NewtonOptions,
+    ) -> Result<(), StepError> {
+        let (local, basic) = kin.basic_input(input);
+        let out = kernel::integrate_reusing(
+            p,
+            state0,
+            &basic,
+            TangentKind::Consistent,
+            opts,
+            &mut self.step.state,
+        )?;
+        let tangent = out.tangent.ok_or(NO_TANGENT)?;
+        let (force, stiffness) = kin.force_and_stiffness(&local, &out.forces, &tangent);
+        self.step.forces = out.forces;
+        self.step.tangent = out.tangent;
+        self.step.report = out.report;
+        self.tangent = tangent;
+        self.input = *input;
+        self.local = local;
+        self.force = force;
+        self.stiffness = stiffness;
+        Ok(())
+    }
 }
 
 const NO_INPUT: StepError = StepError::InvalidState("internal: a record without its input");
 
-/// `a` then `b` as one array of names (for the element records' name tables).
-pub(crate) const fn concat<const N: usize>(
-    a: &[&'static str],
-    b: &[&'static str],
-) -> [&'static str; N] {
-    assert!(a.len() + b.len() == N, "concat: wrong length");
-    let mut out = [""; N];
-    let mut i = 0;
-    while i < a.len() {
-        out[i] = a[i];
-        i += 1;
-    }
-    let mut j = 0;
-    while j < b.len() {
-        out[i + j] = b[j];
-        j += 1;
-    }
-    out
-}
-
 const NO_TANGENT: StepError = StepError::InvalidState("internal: an element step without tangent");
 
 /// The stateful element over kinematics `K`: the committed and the trial snapshot, the
-/// virgin one for `revert_to_start`, and the sticky status of the last trial.
+/// virgin one for `revert_to_start`, a scratch snapshot that a trial is solved into
+/// (swapped with the trial on success, so a failed trial leaves the last one intact and
+/// nothing is allocated per trial), and the sticky status of the last trial.
 #[derive(Debug, Clone)]
 pub struct Element<K: Kinematics> {
     params: Arc<BearingParams>,
@@ -278,6 +436,7 @@ pub struct Element<K: Kinematics> {
     start: Snapshot<K>,
     committed: Snapshot<K>,
     trial: Snapshot<K>,
+    scratch: Snapshot<K>,
     status: Option<ElementError>,
 }
 
@@ -290,9 +449,10 @@ impl<K: Kinematics> Element<K> {
             params,
             options: NewtonOptions::default(),
             kin,
+            committed: start.clone(),
+            trial: start.clone(),
+            scratch: start.clone(),
             start,
-            committed: start,
-            trial: start,
             status: None,
         })
     }
@@ -327,7 +487,7 @@ impl<K: Kinematics> Element<K> {
                 input.values()
             )));
         }
-        let basic = <K::Geometry as Geometry>::input_of(&state);
+        let basic = <K::Geometry as Geometry>::input_from(state.deformation());
         let step = kernel::integrate_with(
             &self.params,
             &state,
@@ -338,7 +498,7 @@ impl<K: Kinematics> Element<K> {
         // Keep the record exactly as given (the zero-increment re-solve may polish it).
         let step = Step { state, ..step };
         self.committed = Snapshot::of(&self.kin, step, *input, local)?;
-        self.trial = self.committed;
+        self.trial.clone_from(&self.committed);
         self.status = None;
         Ok(())
     }
@@ -362,7 +522,7 @@ impl<K: Kinematics> Element<K> {
     /// previous trial and the committed state are kept, and the error becomes the sticky
     /// [`Element::status`].
     pub fn set_trial_input(&mut self, input: &K::Input) -> Result<&Step<K::Geometry>, StepError> {
-        let solved = solve_consistent(
+        let solved = self.scratch.solve(
             &self.kin,
             &self.params,
             &self.committed.step.state,
@@ -370,8 +530,8 @@ impl<K: Kinematics> Element<K> {
             &self.options,
         );
         match solved {
-            Ok(s) => {
-                self.trial = s;
+            Ok(()) => {
+                std::mem::swap(&mut self.trial, &mut self.scratch);
                 self.status = None;
                 Ok(&self.trial.step)
             }
@@ -439,21 +599,21 @@ impl<K: Kinematics> Element<K> {
         if let Some(e) = &self.status {
             return Err(ElementError::TrialFailed(Box::new(e.clone())));
         }
-        self.committed = self.trial;
+        self.committed.clone_from(&self.trial);
         Ok(())
     }
 
     /// Discards the trial: forces, tangent and state are again exactly those of the last
     /// commit.
     pub fn revert_to_last_commit(&mut self) {
-        self.trial = self.committed;
+        self.trial.clone_from(&self.committed);
         self.status = None;
     }
 
     /// Back to the virgin state.
     pub fn revert_to_start(&mut self) {
-        self.committed = self.start;
-        self.trial = self.start;
+        self.committed.clone_from(&self.start);
+        self.trial.clone_from(&self.start);
         self.status = None;
     }
 
@@ -461,10 +621,15 @@ impl<K: Kinematics> Element<K> {
     /// kinematics stores it.
     fn record_of(s: &Snapshot<K>) -> Vec<f64> {
         let mut v = s.step.state.as_flat().to_vec();
-        if K::RECORD_HAS_INPUT {
+        if !K::STORED_INPUT_NAMES.is_empty() {
             v.extend_from_slice(s.input.values());
         }
         v
+    }
+
+    /// Length of the bearing record (parameter-dependent: the springs' memory).
+    fn state_len(&self) -> usize {
+        K::Geometry::state_len(&self.params)
     }
 }
 
@@ -516,8 +681,13 @@ pub trait BearingElement: Debug + Send {
     fn report(&self) -> &StepReport;
     /// Axial force `P` of the current trial (compression positive).
     fn axial_force(&self) -> f64;
-    /// Names of the element's record (checkpoint).
-    fn record_names(&self) -> &'static [&'static str];
+    /// Length of the element's record (checkpoint): the bearing record, whose length
+    /// depends on the parameters (the springs' memory), then the stored input.
+    fn record_len(&self) -> usize;
+    /// Name of entry `i` of the element's record (`None` past its end).
+    fn record_name(&self, i: usize) -> Option<String>;
+    /// Index of the record entry called `name`.
+    fn record_index(&self, name: &str) -> Option<usize>;
     /// The committed record (checkpoint, parallel transfer).
     fn committed_record(&self) -> Vec<f64>;
     /// The trial record.
@@ -607,10 +777,16 @@ impl<K: Kinematics> BearingElement for Element<K> {
         &self.trial.step.report
     }
     fn axial_force(&self) -> f64 {
-        self.trial.step.state.axial_force()
+        K::Geometry::axial_force(&self.trial.step.forces)
     }
-    fn record_names(&self) -> &'static [&'static str] {
-        K::RECORD_NAMES
+    fn record_len(&self) -> usize {
+        self.state_len() + K::STORED_INPUT_NAMES.len()
+    }
+    fn record_name(&self, i: usize) -> Option<String> {
+        record_name::<K>(self.state_len(), i)
+    }
+    fn record_index(&self, name: &str) -> Option<usize> {
+        record_index::<K>(self.state_len(), name)
     }
     fn committed_record(&self) -> Vec<f64> {
         Self::record_of(&self.committed)
@@ -619,13 +795,13 @@ impl<K: Kinematics> BearingElement for Element<K> {
         Self::record_of(&self.trial)
     }
     fn restart(&mut self, record: &[f64]) -> Result<(), ElementError> {
-        let n = <K::Geometry as Geometry>::STATE_LEN;
-        check_len("record", record.len(), K::RECORD_NAMES.len(), K::KIND)?;
+        let n = self.state_len();
+        check_len("record", record.len(), self.record_len(), K::KIND)?;
         let state = State::from_flat(&record[..n])?;
-        let input = if K::RECORD_HAS_INPUT {
+        let input = if !K::STORED_INPUT_NAMES.is_empty() {
             if let Some((i, value)) = first_non_finite(&record[n..]) {
                 return Err(StepError::NonFiniteState {
-                    field: K::RECORD_NAMES[n + i],
+                    field: K::STORED_INPUT_NAMES[i],
                     value,
                 }
                 .into());

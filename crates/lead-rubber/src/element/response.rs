@@ -29,6 +29,15 @@ pub enum Response {
     Theta,
     /// Axial force `P`, compression positive (kN).
     AxialForce,
+    /// Centroidal strain `ε0` of the vertical springs, tension positive.
+    CentroidalStrain,
+    /// The largest tensile strain any spring has reached (0 until one cavitates).
+    PeakTensileStrain,
+    /// The springs' memory: the largest tensile strain of every material fibre.
+    SpringMemory,
+    /// The limit states of the trial as one value, the sum of their bits
+    /// ([`crate::kernel::LimitState`]).
+    LimitStates,
     /// Shear force `F` (kN).
     ShearForce,
     /// Lead-core force `F_L` (kN).
@@ -66,6 +75,14 @@ impl Response {
         ("theta", Response::Theta),
         ("P", Response::AxialForce),
         ("axialForce", Response::AxialForce),
+        ("eps0", Response::CentroidalStrain),
+        ("centroidalStrain", Response::CentroidalStrain),
+        ("eps_max_peak", Response::PeakTensileStrain),
+        ("peakTensileStrain", Response::PeakTensileStrain),
+        ("eps_max", Response::SpringMemory),
+        ("springMemory", Response::SpringMemory),
+        ("limitStates", Response::LimitStates),
+        ("limits", Response::LimitStates),
         ("F", Response::ShearForce),
         ("shearForce", Response::ShearForce),
         ("F_L", Response::LeadForce),
@@ -107,17 +124,21 @@ pub(super) fn write<K: Kinematics>(
     match r {
         Response::Z => quantity(Quantity::Z),
         Response::Theta => quantity(Quantity::Tilt),
-        Response::AxialForce => quantity(Quantity::AxialForce),
+        Response::CentroidalStrain => quantity(Quantity::CentroidalStrain),
+        Response::AxialForce => out.push(K::Geometry::axial_force(&t.step.forces)),
+        Response::PeakTensileStrain => out.push(t.step.state.peak()),
+        Response::SpringMemory => out.extend_from_slice(t.step.state.history()),
+        Response::LimitStates => out.push(f64::from(t.step.report.limits.0)),
         Response::ShearForce => quantity(Quantity::ShearForce),
         Response::LeadForce => quantity(Quantity::LeadForce),
         Response::ShearDeformation => quantity(Quantity::ShearDeformation),
         Response::GeometricShortening => quantity(Quantity::GeometricShortening),
         Response::Force => out.extend_from_slice(t.force.values()),
         Response::Tangent => out.extend_from_slice(t.stiffness.values()),
-        Response::BasicForce => el.kin.write_basic_forces(&t.local, &t.step, out),
+        Response::BasicForce => el.kin.write_basic_forces(&t.local, &t.step.forces, out),
         Response::BasicDeformation => el.kin.write_basic_deformations(&t.input, &t.local, out),
         Response::LocalForce => {
-            if !el.kin.write_local_force(&t.local, &t.step, out) {
+            if !el.kin.write_local_force(&t.local, &t.step.forces, out) {
                 return Err(unavailable::<K>(r));
             }
         }

@@ -1,25 +1,31 @@
-//! The 2-D bearing equations `R(X; u, w) = 0` (`docs/theory.md` §4) and their analytic Jacobians
-//! `∂R/∂X` (7×7) and `∂R/∂d` (7×2, `d = (u, w)`), written once and used by both the local
-//! Newton solve and the static condensation of the tangent.
+//! The 2-D bearing equations `R(X; u, w) = 0` (`docs/theory.md` §4) and their analytic
+//! Jacobians `∂R/∂X` (7×7) and `∂R/∂d` (7×2, `d = (u, w)`), written once and used by both
+//! the local Newton solve and the static condensation of the tangent.
 //!
-//! Unknowns `X = (F, s, θ, v, P, F_L, z)`: shear force, shear-spring deformation, column
-//! tilt, geometric shortening, axial force (compression positive), lead force, Bouc–Wen
-//! variable. Rows:
+//! Unknowns `X = (F, s, θ, v, ε0, F_L, z)`: shear force, shear-spring deformation, column
+//! tilt, geometric shortening, centroidal strain of the vertical springs (tension
+//! positive), lead force, Bouc–Wen variable. The axial force is explicit,
+//! `P = −N(ε0, θ)` (compression positive), and the rubber's axial shortening is
+//! `v_p = −Tr·ε0` — `c_p·P` while no spring has cavitated, plus the opening of the
+//! cavitated springs (`docs/theory.md` §4) — so `h' = H + Tr·ε0`. Rows:
 //! ```text
-//! R1 = F cosθ + P sinθ − k_s(u)·s − F_L cosθ          (4.3) shear equilibrium along the column
-//! R2 = F (h' − v) + P u − M2(θ, P)                    (4.4) moment equilibrium
+//! R1 = F cosθ + P⁺ sinθ − k_s(u)·s − F_L cosθ         (4.3) shear equilibrium along the column
+//! R2 = F (h' − v) + P u − M2(ε0, θ)                   (4.4) moment equilibrium
 //! R3 = s cosθ + h' sinθ − u                           (4.5) horizontal compatibility
 //! R4 = h' (cosθ − 1) − s sinθ + v                     (4.6) vertical compatibility (tilt)
-//! R5 = v_p(P) + v − w                                 axial compatibility (P is an unknown)
+//! R5 = −Tr·ε0 + v − w                                 axial compatibility
 //! R6 = F_L − α k u − (1−α) k z                        (4.6b) lead force
 //! R7 = z − z0 − Δu·[1 − |z/uy|^n (β + γ sgn(zΔu))]    (4.7) backward Euler
 //! ```
-//! with `v_p = P·Tr/(Ab·Ec)` and `h' = H − v_p`. Without a lead core R6 = F_L and R7 = z.
+//! with `P⁺ = max(P, 0)` (§4: tension does not load the shear spring through the tilt).
+//! Without a lead core R6 = F_L and R7 = z. The section `N`, `M2` carries the springs'
+//! committed memory ([`SpringHistory`]).
 
 use std::cell::Cell;
 
 use nalgebra::{SMatrix, SVector, Vector2};
 
+use super::{SpringHistory, compressive_part};
 use crate::error::StepError;
 use crate::params::BearingParams;
 use crate::physics::section::SectionResponse;
@@ -48,31 +54,47 @@ pub mod idx {
     pub const THETA: usize = 2;
     /// Geometric shortening `v`.
     pub const V: usize = 3;
-    /// Axial force `P` (compression positive).
-    pub const P: usize = 4;
+    /// Centroidal strain `ε0` of the vertical springs (tension positive).
+    pub const E0: usize = 4;
     /// Lead force `F_L`.
     pub const FL: usize = 5;
     /// Bouc–Wen variable `z`.
     pub const Z: usize = 6;
 }
 
-/// Committed history of the lead core: `u0`, `z0` at the last commit.
+/// Committed history of the 2-D bearing: the lead core's `u0`, `z0` and the springs'
+/// memory.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LeadHistory {
+pub struct History<'h> {
     /// Committed lateral deformation.
     pub u0: f64,
     /// Committed Bouc–Wen variable.
     pub z0: f64,
+    /// The springs' largest tensile strains.
+    pub springs: SpringHistory<'h>,
 }
 
 /// Model data of a 2-D linearization: the section response and the Bouc–Wen branch
 /// (used by the outputs and to recognise kinks).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Extra2d {
-    /// `M2` and its partials at `(θ, P)`.
+    /// `N`, `M2` and their partials at `(ε0, θ)`.
     pub section: SectionResponse,
     /// Bouc–Wen branch `sgn(z·Δu)` (0 without lead).
     pub lead_branch: i8,
+}
+
+impl Extra2d {
+    /// The axial force `P = −N` (compression positive).
+    pub fn axial_force(&self) -> f64 {
+        -self.section.n
+    }
+
+    /// The smooth piece of the equations this point is on: the section's regime and the
+    /// sign of `P` (the `P⁺` of R1).
+    pub fn kink(&self) -> ((i32, i32), bool) {
+        (self.section.regime, self.section.n < 0.0)
+    }
 }
 
 /// The 2-D bearing of `docs/theory.md` §4 as a [`LocalSystem`], with the cache of one
@@ -93,9 +115,9 @@ impl<'a> Equations2d<'a> {
     }
 }
 
-impl LocalSystem<NX, 5, 2, 2> for Equations2d<'_> {
+impl<'h> LocalSystem<NX, 5, 2, 2> for Equations2d<'h> {
     type Extra = Extra2d;
-    type History = LeadHistory;
+    type History = History<'h>;
 
     fn row_scales(&self) -> Unknowns {
         row_scales(self.params)
@@ -105,14 +127,14 @@ impl LocalSystem<NX, 5, 2, 2> for Equations2d<'_> {
         &self,
         x: &Unknowns,
         d: &Drive,
-        hist: &LeadHistory,
+        hist: &History<'_>,
         out: &mut Linearization,
     ) -> Result<(), StepError> {
         linearize_with(self.params, x, d, hist, out, &self.cache)
     }
 
     /// Sets `z` and `F_L` to the exact backward-Euler lead step for `u`.
-    fn solve_lead(&self, x: &mut Unknowns, d: &Drive, hist: &LeadHistory) -> Result<(), StepError> {
+    fn solve_lead(&self, x: &mut Unknowns, d: &Drive, hist: &History<'_>) -> Result<(), StepError> {
         let u = d[0];
         if let Some(lead) = self.params.lead() {
             let z = lead.solve(hist.z0, u - hist.u0);
@@ -131,7 +153,9 @@ impl LocalSystem<NX, 5, 2, 2> for Equations2d<'_> {
 
     fn correct_extra(&self, extra: &mut Extra2d, dx: &Unknowns) {
         let s = &mut extra.section;
-        s.m2 += s.dm2_dtheta * dx[idx::THETA] + s.dm2_dp * dx[idx::P];
+        let (de, dth) = (dx[idx::E0], dx[idx::THETA]);
+        s.n += s.dn_de * de + s.dn_dphi.x * dth;
+        s.m.x += s.dm_de.x * de + s.dm_dphi[(0, 0)] * dth;
     }
 }
 
@@ -148,13 +172,11 @@ pub fn row_scales(p: &BearingParams) -> Unknowns {
 /// Evaluates `R`, `∂R/∂X` and `∂R/∂d` at `x` (`docs/theory.md` §4) into a caller-owned
 /// buffer (the hot path: no copies). `out` must be a buffer from
 /// `Linearization::default()` or an earlier call (structural zeros are not rewritten).
-/// Fails only when the section has no axial equilibrium at this `(θ, P)`
-/// ([`StepError::TensionCapacity`]); on error `out` is left unspecified.
 pub fn linearize_into(
     p: &BearingParams,
     x: &Unknowns,
     d: &Drive,
-    hist: &LeadHistory,
+    hist: &History<'_>,
     out: &mut Linearization,
 ) -> Result<(), StepError> {
     linearize_with(p, x, d, hist, out, &SolveCache::default())
@@ -172,24 +194,15 @@ fn linearize_with(
     p: &BearingParams,
     x: &Unknowns,
     d: &Drive,
-    hist: &LeadHistory,
+    hist: &History<'_>,
     out: &mut Linearization,
     cache: &SolveCache,
 ) -> Result<(), StepError> {
     let (u, w) = (d[0], d[1]);
-    let (f, s, th, v, pp, fl, z) = (
-        x[idx::F],
-        x[idx::S],
-        x[idx::THETA],
-        x[idx::V],
-        x[idx::P],
-        x[idx::FL],
-        x[idx::Z],
-    );
+    let (f, s, th, v, e0) = (x[idx::F], x[idx::S], x[idx::THETA], x[idx::V], x[idx::E0]);
     let der = p.derived();
-    let cp = der.axial_flexibility;
+    let tr = der.rubber_thickness;
     let (sn, cs) = th.sin_cos();
-    let hp = der.height - cp * pp; // h' = H − v_p(P)
     let (ks, dks) = match cache.shear.get() {
         Some((uc, ks, dks)) if uc == u => (ks, dks),
         _ => {
@@ -198,7 +211,13 @@ fn linearize_with(
             (ks, dks)
         }
     };
-    let sec = p.section().respond(th, pp)?;
+    let sec = p
+        .section()
+        .respond_2d(e0, th, hist.springs.eps_max, hist.springs.peak);
+    // P = −N and its partials; P⁺ for R1; h' = H − v_p = H + Tr·ε0.
+    let (pp, pp_e, pp_th) = (-sec.n, -sec.dn_de, -sec.dn_dphi.x);
+    let (pc, dpc) = compressive_part(pp);
+    let hp = der.height + tr * e0;
 
     // Every structurally non-zero entry is written below (the same set with and without a
     // lead core); the structural zeros are never touched, so `out` must come from
@@ -208,27 +227,28 @@ fn linearize_with(
     let rd = &mut out.drive_jacobian;
 
     // R1 (4.3)
-    r[0] = f * cs + pp * sn - ks * s - fl * cs;
+    let fl = x[idx::FL];
+    r[0] = f * cs + pc * sn - ks * s - fl * cs;
     j[(0, idx::F)] = cs;
     j[(0, idx::S)] = -ks;
-    j[(0, idx::THETA)] = -f * sn + pp * cs + fl * sn;
-    j[(0, idx::P)] = sn;
+    j[(0, idx::THETA)] = -f * sn + pc * cs + dpc * pp_th * sn + fl * sn;
+    j[(0, idx::E0)] = dpc * pp_e * sn;
     j[(0, idx::FL)] = -cs;
     rd[(0, 0)] = -s * dks;
 
-    // R2 (4.4); ∂h'/∂P = −c_p.
-    r[1] = f * (hp - v) + pp * u - sec.m2;
+    // R2 (4.4)
+    r[1] = f * (hp - v) + pp * u - sec.m.x;
     j[(1, idx::F)] = hp - v;
-    j[(1, idx::THETA)] = -sec.dm2_dtheta;
+    j[(1, idx::THETA)] = pp_th * u - sec.dm_dphi[(0, 0)];
     j[(1, idx::V)] = -f;
-    j[(1, idx::P)] = -f * cp + u - sec.dm2_dp;
+    j[(1, idx::E0)] = f * tr + pp_e * u - sec.dm_de.x;
     rd[(1, 0)] = pp;
 
     // R3 (4.5)
     r[2] = s * cs + hp * sn - u;
     j[(2, idx::S)] = cs;
     j[(2, idx::THETA)] = -s * sn + hp * cs;
-    j[(2, idx::P)] = -cp * sn;
+    j[(2, idx::E0)] = tr * sn;
     rd[(2, 0)] = -1.0;
 
     // R4 (4.6)
@@ -236,22 +256,42 @@ fn linearize_with(
     j[(3, idx::S)] = -sn;
     j[(3, idx::THETA)] = -hp * sn - s * cs;
     j[(3, idx::V)] = 1.0;
-    j[(3, idx::P)] = -cp * (cs - 1.0);
+    j[(3, idx::E0)] = tr * (cs - 1.0);
 
-    // R5: v_p(P) + v − w
-    r[4] = cp * pp + v - w;
+    // R5: v_p + v − w with v_p = −Tr·ε0.
+    r[4] = -tr * e0 + v - w;
     j[(4, idx::V)] = 1.0;
-    j[(4, idx::P)] = cp;
+    j[(4, idx::E0)] = -tr;
     rd[(4, 1)] = -1.0;
 
-    let lead_branch = match p.lead() {
+    let lead_branch = lead_rows(p, x, u, hist, out);
+    out.extra = Extra2d {
+        section: sec,
+        lead_branch,
+    };
+    Ok(())
+}
+
+/// R6–R7 (4.6b, 4.7), or the identity rows `F_L = 0`, `z = 0` without a lead core.
+/// Returns the Bouc–Wen branch.
+#[inline]
+fn lead_rows(
+    p: &BearingParams,
+    x: &Unknowns,
+    u: f64,
+    hist: &History<'_>,
+    out: &mut Linearization,
+) -> i8 {
+    let (fl, z) = (x[idx::FL], x[idx::Z]);
+    let r = &mut out.residual;
+    let j = &mut out.jacobian;
+    let rd = &mut out.drive_jacobian;
+    match p.lead() {
         Some(lead) => {
-            // R6 (4.6b)
             r[5] = fl - lead.force(u, z);
             j[(5, idx::FL)] = 1.0;
             j[(5, idx::Z)] = -(1.0 - lead.alpha) * lead.stiffness;
             rd[(5, 0)] = -lead.alpha * lead.stiffness;
-            // R7 (4.7)
             let g = lead.residual(z, hist.z0, u - hist.u0);
             r[6] = g.r;
             j[(6, idx::Z)] = g.dr_dz;
@@ -268,68 +308,82 @@ fn linearize_with(
             rd[(6, 0)] = 0.0;
             0
         }
-    };
-
-    out.extra = Extra2d {
-        section: sec,
-        lead_branch,
-    };
-    Ok(())
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::equations::test_support::{parameter_sets, spring_histories};
 
     /// Every entry of `∂R/∂X` and `∂R/∂d` against central differences of `R`, at points
-    /// that are not solutions (the Jacobian must be right everywhere, not only at R = 0).
+    /// that are not solutions (the Jacobian must be right everywhere, not only at R = 0):
+    /// compression, partial cavitation, full tension, with virgin and damaged springs.
     #[test]
     fn jacobians_match_central_differences() {
-        for preset in crate::params::PRESETS {
-            let p = BearingParams::preset(preset).unwrap();
+        let mut checked = 0;
+        for (label, p) in parameter_sets() {
+            let n = p.section().fibres(false).len();
             let points = [
                 (
-                    [3.0, 40.0, 0.2, 2.5, 150.0, 4.0, 9.0],
+                    [3.0, 40.0, 0.2, 2.5, -0.02, 4.0, 9.0],
                     (45.0, 5.0),
                     (40.0, 8.0),
                 ),
                 (
-                    [-5.0, -70.0, -0.35, 6.0, 300.0, -4.5, -11.0],
+                    [-5.0, -70.0, -0.35, 6.0, -0.04, -4.5, -11.0],
                     (-90.0, 9.0),
                     (-85.0, -10.0),
                 ),
                 (
-                    [1.0, 10.0, 0.05, 0.1, -20.0, 1.0, 2.0],
+                    [1.0, 10.0, 0.05, 0.1, 0.003, 1.0, 2.0],
                     (12.0, -0.2),
                     (20.0, 6.0),
                 ),
                 (
-                    [8.0, 100.0, 0.6, 15.0, 356.0, 5.0, 12.4],
+                    [8.0, 100.0, 0.6, 15.0, -0.001, 5.0, 12.4],
                     (140.0, 20.0),
                     (141.0, 12.3),
+                ),
+                (
+                    [0.5, 5.0, 0.02, 0.3, 0.08, 0.2, 1.0],
+                    (6.0, -5.0),
+                    (5.0, 0.5),
                 ),
             ];
             let (fs, ls) = (p.force_scale(), p.length_scale());
             let lz = p.lead().map_or(ls, |c| c.yield_displacement);
-            for (xv, (u, w), (u0, z0)) in points {
-                let hist = LeadHistory { u0, z0 };
-                super::super::assert_jacobians_match_fd(
-                    preset,
-                    &Unknowns::from(xv),
-                    &Drive::new(u, w),
-                    &super::super::FdScales {
-                        rows: &row_scales(&p),
-                        cols: &[fs, ls, 1.0, ls, fs, fs, lz],
-                        length: ls,
-                    },
-                    |x, d| {
-                        let mut out = Linearization::default();
-                        linearize_into(&p, x, d, &hist, &mut out).unwrap();
-                        out
-                    },
-                    |e| e.section.yielded,
-                );
+            for (eps_max, peak) in spring_histories(&p, n) {
+                for (xv, (u, w), (u0, z0)) in points {
+                    let hist = History {
+                        u0,
+                        z0,
+                        springs: SpringHistory {
+                            eps_max: &eps_max,
+                            peak,
+                        },
+                    };
+                    let skipped = super::super::assert_jacobians_match_fd(
+                        &label,
+                        &Unknowns::from(xv),
+                        &Drive::new(u, w),
+                        &super::super::FdScales {
+                            rows: &row_scales(&p),
+                            cols: &[fs, ls, 1.0, ls, 0.01, fs, lz],
+                            length: ls,
+                        },
+                        |x, d| {
+                            let mut out = Linearization::default();
+                            linearize_into(&p, x, d, &hist, &mut out).unwrap();
+                            out
+                        },
+                        Extra2d::kink,
+                    );
+                    checked += NX + 2 - skipped;
+                }
             }
         }
+        // 4 parameter sets × 3 histories × 5 points × 9 columns; kinks skip a few.
+        assert!(checked > 480, "only {checked} columns checked");
     }
 }

@@ -1,29 +1,29 @@
 //! The 3-D (bidirectional) bearing: the 2-D equations of `docs/theory.md` §4 written for a
 //! rigid column that leans along a **tilt vector** `φ = (φ_y, φ_z)` on an isotropic
-//! vertical-spring section, with a biaxial lead core. See `docs/theory.md` §"3-D".
+//! vertical-spring section, with a biaxial lead core (`docs/theory.md` §9).
 //!
 //! The column axis is `a = (cos|φ|, sin|φ|·φ̂)` (x vertical); the shear spring deforms
 //! perpendicular to it, `R(φ)·(0, s)`, with `R(φ)` the rotation by `|φ|` about `e_x × φ̂`.
-//! The section of a circular bearing is axisymmetric, so its moment is parallel to the
-//! tilt and set by the planar strip section oriented across the tilt direction:
-//! `M = M2(|φ|, P)·φ̂` — exactly what a fibre section over the annulus gives in the
-//! continuum limit, and exactly rotation-invariant (a fibre grid would not be). Written
-//! with the smooth functions `S1 = sin ρ/ρ`, `C2 = (1−cos ρ)/ρ²`, `Mq = M2(ρ, P)/ρ`
-//! (`ρ = |φ|`), the equations have no singularity at `φ = 0`:
+//! The section gives `N(ε0, φ)` and the moment vector `M(ε0, φ)` of both sets; while no
+//! spring carries damage memory `M = M2(ε0, |φ|)·φ̂`, exactly rotation-invariant
+//! ([`crate::physics::section`]). Written with the smooth functions `S1 = sin ρ/ρ`,
+//! `C2 = (1−cos ρ)/ρ²` (`ρ = |φ|`), the equations have no singularity at `φ = 0`:
 //! ```text
-//! R1 = P·S1·φ + G − C2·(φ·G)·φ − k_s(|u|)·s,   G = F − F_L      shear equilibrium ⟂ column
-//! R2 = (h' − v)·F + P·u − Mq·φ                                  moment equilibrium
+//! R1 = P⁺·S1·φ + G − C2·(φ·G)·φ − k_s(|u|)·s,   G = F − F_L      shear equilibrium ⟂ column
+//! R2 = (h' − v)·F + P·u − M(ε0, φ)                              moment equilibrium
 //! R3 = s − C2·(φ·s)·φ + h'·S1·φ − u                             horizontal compatibility
 //! R4 = −h'·C2·ρ² − S1·(φ·s) + v                                 vertical compatibility
-//! R5 = c_p·P + v − w                                            axial compatibility
+//! R5 = −Tr·ε0 + v − w                                           axial compatibility
 //! R6 = F_L − α·k·u − (1−α)·k·z                                  lead force
 //! R7 = z − z0 − Δu + |z|^(n−2)·z·(z·Δu)·ψ/uy^n                  biaxial Bouc–Wen (BE)
 //! ```
-//! Along a fixed azimuth (`φ`, `s`, `F`, `z` all parallel to `u`) these are the planar rows
-//! rotated, so the spatial bearing reduces to the planar one.
+//! with `P = −N`, `P⁺ = max(P, 0)` and `h' = H + Tr·ε0` (`docs/theory.md` §4). Along a fixed azimuth (`φ`, `s`,
+//! `F`, `z` all parallel to `u`) these are the planar rows rotated, so the spatial bearing
+//! reduces to the planar one.
 
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2, Vector3};
 
+use super::{SpringHistory, compressive_part};
 use crate::error::StepError;
 use crate::params::BearingParams;
 use crate::physics::section::SectionResponse;
@@ -50,36 +50,46 @@ pub mod idx {
     pub const PHI: usize = 4;
     /// Geometric shortening `v`.
     pub const V: usize = 6;
-    /// Axial force `P`.
-    pub const P: usize = 7;
+    /// Centroidal strain `ε0` of the vertical springs (tension positive).
+    pub const E0: usize = 7;
     /// Lead force `F_L`.
     pub const FL: usize = 8;
     /// Bouc–Wen vector `z`.
     pub const Z: usize = 10;
 }
 
-/// Committed history of the biaxial lead core: `u0`, `z0` at the last commit.
+/// Committed history of the 3-D bearing: the biaxial lead core's `u0`, `z0` and the
+/// springs' memory (one entry per grid fibre).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LeadHistory {
+pub struct History<'h> {
     /// Committed lateral deformation.
     pub u0: Vector2<f64>,
     /// Committed Bouc–Wen vector.
     pub z0: Vector2<f64>,
+    /// The fibres' largest tensile strains.
+    pub springs: SpringHistory<'h>,
 }
 
 /// Model data of a 3-D linearization.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Extra3d {
-    /// Planar section response at `(|φ|, P)`.
+    /// `N`, the moment vector `M` of both spring sets and their partials at `(ε0, φ)`.
     pub section: SectionResponse,
-    /// Moment vector of both spring sets, `Mq·φ`.
-    pub moment: Vector2<f64>,
-    /// `∂(Mq·φ)/∂φ`.
-    pub dmoment_dphi: Matrix2<f64>,
-    /// `∂(Mq·φ)/∂P`.
-    pub dmoment_dp: Vector2<f64>,
     /// Bouc–Wen branch `sgn(z·Δu)`.
     pub lead_branch: i8,
+}
+
+impl Extra3d {
+    /// The axial force `P = −N` (compression positive).
+    pub fn axial_force(&self) -> f64 {
+        -self.section.n
+    }
+
+    /// The smooth piece of the equations this point is on (the section's regime, the
+    /// sign of `P`).
+    pub fn kink(&self) -> ((i32, i32), bool) {
+        (self.section.regime, self.section.n < 0.0)
+    }
 }
 
 /// `(S1, S3, C2, C4)`: `sin ρ/ρ`, `S1'/ρ`, `(1−cos ρ)/ρ²`, `C2'/ρ`. Below `ρ = 0.2` by
@@ -150,119 +160,190 @@ fn put(j: &mut SMatrix<f64, NX, NX>, r: usize, c: usize, m: &Matrix2<f64>) {
     }
 }
 
+/// What the rows share at one point: the tilt functions, the shear spring, the section
+/// and the axial force.
+struct Point {
+    phi: Vector2<f64>,
+    rho2: f64,
+    ppt: Matrix2<f64>,
+    tilt: (f64, f64, f64, f64),
+    /// `h' = H + Tr·ε0`.
+    hp: f64,
+    tr: f64,
+    sec: SectionResponse,
+    /// `P`, `∂P/∂ε0`, `∂P/∂φ`.
+    axial: (f64, f64, Vector2<f64>),
+    /// `P⁺` and `dP⁺/dP`.
+    compressive: (f64, f64),
+}
+
+impl Point {
+    fn new(p: &BearingParams, x: &Unknowns, hist: &History<'_>) -> Point {
+        let der = p.derived();
+        let phi = v2(x, idx::PHI);
+        let e0 = x[idx::E0];
+        let rho = phi.norm();
+        let sec = p
+            .section()
+            .respond_3d(e0, &phi, hist.springs.eps_max, hist.springs.peak);
+        let pp = -sec.n;
+        Point {
+            phi,
+            rho2: rho * rho,
+            ppt: phi * phi.transpose(),
+            tilt: tilt_functions(rho),
+            hp: der.height + der.rubber_thickness * e0,
+            tr: der.rubber_thickness,
+            axial: (pp, -sec.dn_de, -sec.dn_dphi),
+            compressive: compressive_part(pp),
+            sec,
+        }
+    }
+}
+
 /// Evaluates `R`, `∂R/∂X` and `∂R/∂d` (module docs) at `x` into `out`, a buffer from
-/// `Linearization::default()` or an earlier call (structural zeros are not rewritten).
+/// `Linearization::default()` or an earlier call (structural zeros are not rewritten:
+/// every structurally non-zero entry is written, the same set with and without a lead
+/// core).
 pub fn linearize_into(
     p: &BearingParams,
     x: &Unknowns,
     d: &Drive,
-    hist: &LeadHistory,
+    hist: &History<'_>,
     out: &mut Linearization,
 ) -> Result<(), StepError> {
-    let eye = Matrix2::identity();
-    let der = p.derived();
-    let cp = der.axial_flexibility;
-    let (f, s, phi) = (v2(x, idx::F), v2(x, idx::S), v2(x, idx::PHI));
-    let (v, pp) = (x[idx::V], x[idx::P]);
-    let (fl, z) = (v2(x, idx::FL), v2(x, idx::Z));
+    let at = Point::new(p, x, hist);
     let u = Vector2::new(d[0], d[1]);
-    let w = d[2];
+    shear_rows(p, x, &u, &at, out);
+    moment_rows(x, &u, &at, out);
+    compatibility_rows(x, d, &u, &at, out);
+    let lead_branch = lead_rows(p, x, &u, hist, out);
+    out.extra = Extra3d {
+        section: at.sec,
+        lead_branch,
+    };
+    Ok(())
+}
 
-    let rho = phi.norm();
-    let (s1, s3, c2, c4) = tilt_functions(rho);
-    let hp = der.height - cp * pp;
+/// R1: shear equilibrium perpendicular to the column.
+fn shear_rows(
+    p: &BearingParams,
+    x: &Unknowns,
+    u: &Vector2<f64>,
+    at: &Point,
+    out: &mut Linearization,
+) {
+    let eye = Matrix2::identity();
+    let (f, s, fl) = (v2(x, idx::F), v2(x, idx::S), v2(x, idx::FL));
+    let (phi, ppt) = (&at.phi, &at.ppt);
+    let (s1, s3, c2, c4) = at.tilt;
+    let (_, pp_e, pp_phi) = at.axial;
+    let (pc, dpc) = at.compressive;
     let ur = u.norm();
     let (ks, dks) = p.shear_spring().stiffness(ur);
     let uhat = if ur > 0.0 { u / ur } else { Vector2::zeros() };
-    let sec = p.section().respond(rho, pp)?;
-    // Mq = M2/ρ = m0/ρ + M2'; its derivative Mq'/ρ = −m0/ρ³; ∂Mq/∂P = (∂M2/∂P)/ρ. All
-    // three are exact within the section's current linear piece, and m0 = ∂M2/∂P = 0
-    // while no spring has cavitated (the only piece that reaches ρ = 0).
-    let (mq, mqr, mqp) = if rho > 0.0 {
-        (
-            sec.m0 / rho + sec.dm2_dtheta,
-            -sec.m0 / (rho * rho * rho),
-            sec.dm2_dp / rho,
-        )
-    } else {
-        (sec.dm2_dtheta, 0.0, 0.0)
-    };
-    let ppt = phi * phi.transpose();
     let g = f - fl;
     let pg = phi.dot(&g);
-    let ps = phi.dot(&s);
-
-    // Every structurally non-zero entry is written below (the same set with and without a
-    // lead core); structural zeros are never touched, so `out` must come from
-    // `Linearization::default()` or an earlier call.
-    let r = &mut out.residual;
-    let j = &mut out.jacobian;
-    let rd = &mut out.drive_jacobian;
-
-    // R1: shear equilibrium perpendicular to the column.
-    let r1 = phi * (pp * s1) + g - phi * (c2 * pg) - s * ks;
+    let r1 = phi * (pc * s1) + g - phi * (c2 * pg) - s * ks;
     let proj = eye - ppt * c2;
+    let j = &mut out.jacobian;
     put(j, 0, idx::F, &proj);
     put(j, 0, idx::FL, &(-proj));
     put(j, 0, idx::S, &(-eye * ks));
-    let d1 = (eye * s1 + ppt * s3) * pp - ((eye * pg + phi * g.transpose()) * c2 + ppt * (c4 * pg));
+    let d1 = (eye * s1 + ppt * s3) * pc + phi * pp_phi.transpose() * (dpc * s1)
+        - ((eye * pg + phi * g.transpose()) * c2 + ppt * (c4 * pg));
     put(j, 0, idx::PHI, &d1);
-    let r1p = phi * s1;
+    let r1e = phi * (dpc * pp_e * s1);
     let r1u = -(s * uhat.transpose()) * dks;
+    for a in 0..2 {
+        out.residual[a] = r1[a];
+        j[(a, idx::E0)] = r1e[a];
+        for b in 0..2 {
+            out.drive_jacobian[(a, b)] = r1u[(a, b)];
+        }
+    }
+}
 
-    // R2: moment equilibrium.
-    let moment = phi * mq;
-    let dmoment_dphi = eye * mq + ppt * mqr;
-    let dmoment_dp = phi * mqp;
-    let r2 = f * (hp - v) + u * pp - moment;
-    put(j, 2, idx::F, &(eye * (hp - v)));
-    put(j, 2, idx::PHI, &(-dmoment_dphi));
-    let r2v = -f;
-    let r2p = -f * cp + u - dmoment_dp;
+/// R2: moment equilibrium.
+fn moment_rows(x: &Unknowns, u: &Vector2<f64>, at: &Point, out: &mut Linearization) {
+    let eye = Matrix2::identity();
+    let f = v2(x, idx::F);
+    let v = x[idx::V];
+    let (pp, pp_e, pp_phi) = at.axial;
+    let sec = &at.sec;
+    let r2 = f * (at.hp - v) + u * pp - sec.m;
+    let j = &mut out.jacobian;
+    put(j, 2, idx::F, &(eye * (at.hp - v)));
+    put(j, 2, idx::PHI, &(u * pp_phi.transpose() - sec.dm_dphi));
+    let r2e = f * at.tr + u * pp_e - sec.dm_de;
+    for a in 0..2 {
+        out.residual[2 + a] = r2[a];
+        j[(2 + a, idx::V)] = -f[a];
+        j[(2 + a, idx::E0)] = r2e[a];
+        out.drive_jacobian[(2 + a, a)] = pp;
+    }
+}
 
-    // R3: horizontal compatibility.
+/// R3–R5: horizontal, vertical and axial compatibility.
+fn compatibility_rows(
+    x: &Unknowns,
+    d: &Drive,
+    u: &Vector2<f64>,
+    at: &Point,
+    out: &mut Linearization,
+) {
+    let eye = Matrix2::identity();
+    let s = v2(x, idx::S);
+    let (v, e0) = (x[idx::V], x[idx::E0]);
+    let (phi, ppt, hp, tr) = (&at.phi, &at.ppt, at.hp, at.tr);
+    let (s1, s3, c2, c4) = at.tilt;
+    let ps = phi.dot(&s);
+    let r = &mut out.residual;
+    let j = &mut out.jacobian;
+    // R3
     let r3 = s - phi * (c2 * ps) + phi * (hp * s1) - u;
-    put(j, 4, idx::S, &proj);
+    put(j, 4, idx::S, &(eye - ppt * c2));
     let d3 =
         -((eye * ps + phi * s.transpose()) * c2 + ppt * (c4 * ps)) + (eye * s1 + ppt * s3) * hp;
     put(j, 4, idx::PHI, &d3);
-    let r3p = -phi * (cp * s1);
-
     for a in 0..2 {
-        r[a] = r1[a];
-        r[2 + a] = r2[a];
         r[4 + a] = r3[a];
-        j[(a, idx::P)] = r1p[a];
-        j[(2 + a, idx::V)] = r2v[a];
-        j[(2 + a, idx::P)] = r2p[a];
-        j[(4 + a, idx::P)] = r3p[a];
-        for b in 0..2 {
-            rd[(a, b)] = r1u[(a, b)];
-        }
-        rd[(2 + a, a)] = pp;
-        rd[(4 + a, a)] = -1.0;
+        j[(4 + a, idx::E0)] = tr * s1 * phi[a];
+        out.drive_jacobian[(4 + a, a)] = -1.0;
     }
-
-    // R4: vertical compatibility.
-    r[6] = -hp * c2 * rho * rho - s1 * ps + v;
-    let d4 = -phi * (hp * (2.0 * c2 + rho * rho * c4)) - s * s1 - phi * (ps * s3);
+    // R4
+    r[6] = -hp * c2 * at.rho2 - s1 * ps + v;
+    let d4 = -phi * (hp * (2.0 * c2 + at.rho2 * c4)) - s * s1 - phi * (ps * s3);
     for a in 0..2 {
         j[(6, idx::S + a)] = -s1 * phi[a];
         j[(6, idx::PHI + a)] = d4[a];
     }
     j[(6, idx::V)] = 1.0;
-    j[(6, idx::P)] = cp * c2 * rho * rho;
-
-    // R5: axial compatibility.
-    r[7] = cp * pp + v - w;
+    j[(6, idx::E0)] = -tr * c2 * at.rho2;
+    // R5: v_p + v − w with v_p = −Tr·ε0.
+    r[7] = -tr * e0 + v - d[2];
     j[(7, idx::V)] = 1.0;
-    j[(7, idx::P)] = cp;
-    rd[(7, 2)] = -1.0;
+    j[(7, idx::E0)] = -tr;
+    out.drive_jacobian[(7, 2)] = -1.0;
+}
 
-    // R6–R7: lead core (or identity rows without one).
-    let lead_branch = match p.lead() {
+/// R6–R7: the biaxial lead core, or the identity rows without one. Returns the Bouc–Wen
+/// branch.
+fn lead_rows(
+    p: &BearingParams,
+    x: &Unknowns,
+    u: &Vector2<f64>,
+    hist: &History<'_>,
+    out: &mut Linearization,
+) -> i8 {
+    let eye = Matrix2::identity();
+    let (fl, z) = (v2(x, idx::FL), v2(x, idx::Z));
+    let r = &mut out.residual;
+    let j = &mut out.jacobian;
+    let rd = &mut out.drive_jacobian;
+    match p.lead() {
         Some(lead) => {
-            let r6 = fl - lead.force_biaxial(&u, &z);
+            let r6 = fl - lead.force_biaxial(u, &z);
             let g7 = lead.residual_biaxial(&z, &hist.z0, &(u - hist.u0));
             put(j, 8, idx::FL, &eye);
             put(
@@ -296,24 +377,16 @@ pub fn linearize_into(
             put(j, 10, idx::Z, &eye);
             0
         }
-    };
-    out.extra = Extra3d {
-        section: sec,
-        moment,
-        dmoment_dphi,
-        dmoment_dp,
-        lead_branch,
-    };
-    Ok(())
+    }
 }
 
 /// The 3-D bearing as a [`LocalSystem`].
 #[derive(Debug, Clone, Copy)]
 pub struct Equations3d<'a>(pub &'a BearingParams);
 
-impl LocalSystem<NX, 8, 4, 3> for Equations3d<'_> {
+impl<'h> LocalSystem<NX, 8, 4, 3> for Equations3d<'h> {
     type Extra = Extra3d;
-    type History = LeadHistory;
+    type History = History<'h>;
 
     fn row_scales(&self) -> Unknowns {
         row_scales(self.0)
@@ -323,13 +396,13 @@ impl LocalSystem<NX, 8, 4, 3> for Equations3d<'_> {
         &self,
         x: &Unknowns,
         d: &Drive,
-        hist: &LeadHistory,
+        hist: &History<'_>,
         out: &mut Linearization,
     ) -> Result<(), StepError> {
         linearize_into(self.0, x, d, hist, out)
     }
 
-    fn solve_lead(&self, x: &mut Unknowns, d: &Drive, hist: &LeadHistory) -> Result<(), StepError> {
+    fn solve_lead(&self, x: &mut Unknowns, d: &Drive, hist: &History<'_>) -> Result<(), StepError> {
         let u = Vector2::new(d[0], d[1]);
         let (z, fl) = match self.0.lead() {
             Some(lead) => {
@@ -355,14 +428,17 @@ impl LocalSystem<NX, 8, 4, 3> for Equations3d<'_> {
     }
 
     fn correct_extra(&self, extra: &mut Extra3d, dx: &Unknowns) {
-        let dphi = v2(dx, idx::PHI);
-        extra.moment += extra.dmoment_dphi * dphi + extra.dmoment_dp * dx[idx::P];
+        let (dphi, de) = (v2(dx, idx::PHI), dx[idx::E0]);
+        let s = &mut extra.section;
+        s.n += s.dn_de * de + s.dn_dphi.dot(&dphi);
+        s.m += s.dm_de * de + s.dm_dphi * dphi;
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::equations::test_support::{parameter_sets, spring_histories};
 
     #[test]
     fn tilt_functions_are_continuous_at_the_series_switch() {
@@ -381,67 +457,85 @@ mod tests {
     }
 
     /// Every entry of `∂R/∂X` and `∂R/∂d` against central differences, at generic
-    /// bidirectional points (not solutions), including a tiny tilt.
+    /// bidirectional points (not solutions), including a tiny tilt, in compression,
+    /// partial cavitation and tension, with virgin and damaged fibres.
     #[test]
     fn jacobians_match_central_differences() {
-        for preset in crate::params::PRESETS {
-            let p = BearingParams::preset(preset).unwrap();
+        let mut checked = 0;
+        for (label, p) in parameter_sets() {
             let scales = row_scales(&p);
             let (fs, ls) = (p.force_scale(), p.length_scale());
             let lz = p.lead().map_or(ls, |c| c.yield_displacement);
-            let col = [fs, fs, ls, ls, 1.0, 1.0, ls, fs, fs, fs, lz, lz];
-            let points: [([f64; 12], [f64; 3], [f64; 4]); 4] = [
+            let col = [fs, fs, ls, ls, 1.0, 1.0, ls, 0.01, fs, fs, lz, lz];
+            let points: [([f64; 12], [f64; 3], [f64; 4]); 5] = [
                 (
                     [
-                        3.0, -1.0, 40.0, 10.0, 0.2, -0.05, 2.5, 150.0, 4.0, -1.0, 9.0, -3.0,
+                        3.0, -1.0, 40.0, 10.0, 0.2, -0.05, 2.5, -0.02, 4.0, -1.0, 9.0, -3.0,
                     ],
                     [45.0, -12.0, 5.0],
                     [40.0, -10.0, 8.0, -2.0],
                 ),
                 (
                     [
-                        -5.0, 2.0, -70.0, 30.0, -0.3, 0.15, 6.0, 300.0, -4.5, 2.0, -11.0, 4.0,
+                        -5.0, 2.0, -70.0, 30.0, -0.3, 0.15, 6.0, -0.04, -4.5, 2.0, -11.0, 4.0,
                     ],
                     [-90.0, 40.0, 9.0],
                     [-85.0, 35.0, -10.0, 5.0],
                 ),
                 (
                     [
-                        1.0, 0.5, 10.0, 2.0, 1e-4, 3e-5, 0.1, -20.0, 1.0, 0.5, 2.0, 1.0,
+                        1.0, 0.5, 10.0, 2.0, 1e-4, 3e-5, 0.1, 0.003, 1.0, 0.5, 2.0, 1.0,
                     ],
                     [12.0, 3.0, -0.2],
                     [20.0, 5.0, 6.0, 2.0],
                 ),
                 (
                     [
-                        8.0, 3.0, 100.0, -20.0, 0.5, 0.25, 15.0, 356.0, 5.0, 1.0, 11.0, 4.0,
+                        8.0, 3.0, 100.0, -20.0, 0.5, 0.25, 15.0, -0.001, 5.0, 1.0, 11.0, 4.0,
                     ],
                     [140.0, 60.0, 20.0],
                     [141.0, 59.0, 11.5, 4.0],
                 ),
+                (
+                    [
+                        0.5, -0.2, 5.0, -2.0, 0.02, -0.01, 0.3, 0.08, 0.2, 0.1, 1.0, -0.5,
+                    ],
+                    [6.0, -2.0, -5.0],
+                    [5.0, -1.5, 0.5, -0.2],
+                ),
             ];
-            for (xv, dv, hv) in points {
-                let hist = LeadHistory {
-                    u0: Vector2::new(hv[0], hv[1]),
-                    z0: Vector2::new(hv[2], hv[3]),
-                };
-                super::super::assert_jacobians_match_fd(
-                    preset,
-                    &Unknowns::from(xv),
-                    &Drive::from(dv),
-                    &super::super::FdScales {
-                        rows: &scales,
-                        cols: &col,
-                        length: ls,
-                    },
-                    |x, d| {
-                        let mut out = Linearization::default();
-                        linearize_into(&p, x, d, &hist, &mut out).unwrap();
-                        out
-                    },
-                    |e| e.section.yielded,
-                );
+            let n = p.section().fibres(true).len();
+            for (eps_max, peak) in spring_histories(&p, n) {
+                for (xv, dv, hv) in points {
+                    let hist = History {
+                        u0: Vector2::new(hv[0], hv[1]),
+                        z0: Vector2::new(hv[2], hv[3]),
+                        springs: SpringHistory {
+                            eps_max: &eps_max,
+                            peak,
+                        },
+                    };
+                    let skipped = super::super::assert_jacobians_match_fd(
+                        &label,
+                        &Unknowns::from(xv),
+                        &Drive::from(dv),
+                        &super::super::FdScales {
+                            rows: &scales,
+                            cols: &col,
+                            length: ls,
+                        },
+                        |x, d| {
+                            let mut out = Linearization::default();
+                            linearize_into(&p, x, d, &hist, &mut out).unwrap();
+                            out
+                        },
+                        Extra3d::kink,
+                    );
+                    checked += NX + 3 - skipped;
+                }
             }
         }
+        // 4 parameter sets × 3 histories × 5 points × 15 columns; kinks skip a few.
+        assert!(checked > 800, "only {checked} columns checked");
     }
 }

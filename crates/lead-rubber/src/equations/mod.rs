@@ -2,14 +2,89 @@
 //! geometry and used by both the local Newton solve and the static condensation:
 //! the 2-D bearing ([`bearing2d`], 7 unknowns, `docs/theory.md` §4) and the 3-D bearing
 //! ([`bearing3d`], 12 unknowns, §9). Each is a [`crate::solve::LocalSystem`].
+//!
+//! The unknowns include the centroidal strain `ε0` of the vertical springs (tension
+//! positive), not the axial force: `P = −N(ε0, φ)` follows from the section explicitly, so
+//! every axial deformation — compression, cavitation, post-cavitation tension — has a
+//! solution (`docs/theory.md` §4).
 
 pub mod bearing2d;
 pub mod bearing3d;
 
+/// The committed memory of the vertical springs that a residual depends on
+/// (`docs/theory.md` §2): the largest tensile strain of every material fibre past
+/// cavitation (0 until it cavitates) and its largest value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringHistory<'h> {
+    /// `ε_max` per material fibre (the section's order).
+    pub eps_max: &'h [f64],
+    /// Largest entry of `eps_max` (0 if none).
+    pub peak: f64,
+}
+
+impl SpringHistory<'static> {
+    /// A bearing whose springs have never cavitated.
+    pub const VIRGIN: SpringHistory<'static> = SpringHistory {
+        eps_max: &[],
+        peak: 0.0,
+    };
+}
+
+/// The axial force that loads the shear spring through the column's tilt: `P⁺ = max(P, 0)`
+/// with `dP⁺/dP` (`docs/theory.md` §4: in tension the rigid column is not pulled
+/// sideways by `P`; the tension still enters the moment equilibrium).
+#[inline]
+pub(crate) fn compressive_part(p: f64) -> (f64, f64) {
+    if p > 0.0 { (p, 1.0) } else { (0.0, 0.0) }
+}
+
+/// Parameter sets and spring histories for the Jacobian tests.
+#[cfg(test)]
+pub(crate) mod test_support {
+    use crate::params::{BearingParams, PRESETS, TensionEnvelope};
+
+    /// The presets (plateau, no memory) and both with Kumar's envelope, a tail and
+    /// damage memory.
+    pub(crate) fn parameter_sets() -> Vec<(String, BearingParams)> {
+        let mut out = Vec::new();
+        for &name in PRESETS {
+            let p = BearingParams::preset(name).unwrap();
+            let mut spec = p.spec().clone();
+            spec.rubber.tension_envelope = TensionEnvelope::Kumar;
+            spec.rubber.tension_post_yield_ratio = 0.002;
+            spec.rubber.tension_damage = 0.5;
+            out.push((name.to_string(), p));
+            out.push((format!("{name} kumar"), BearingParams::new(spec).unwrap()));
+        }
+        out
+    }
+
+    /// Histories of `n` fibres: virgin, and two with the fibres on the `y < 0` half (the
+    /// first half) pulled to 5 to 40 times the cavitation strain.
+    pub(crate) fn spring_histories(p: &BearingParams, n: usize) -> Vec<(Vec<f64>, f64)> {
+        let ec = p.section().law().eps_c;
+        let mut out = vec![(vec![0.0; n], 0.0)];
+        for scale in [5.0, 40.0] {
+            let h: Vec<f64> = (0..n)
+                .map(|k| {
+                    if 2 * k < n {
+                        scale * ec * (1.0 + (k % 3) as f64)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let peak = h.iter().cloned().fold(0.0, f64::max);
+            out.push((h, peak));
+        }
+        out
+    }
+}
+
 /// Test support: scales of [`assert_jacobians_match_fd`]. Every entry of `∂R/∂X` and `∂R/∂d` against central differences of `R`
 /// at a point that need not be a solution (the Jacobians must be right everywhere, not
 /// only at `R = 0`). Columns whose stencil changes the cavitated-spring count (a kink)
-/// are skipped. Tolerance: relative 1e-6 with a floor at 1e-3 of the entry's natural
+/// are skipped (`kink` names the smooth piece). Tolerance: relative 1e-6 with a floor at 1e-3 of the entry's natural
 /// size `row_scale/column_scale`.
 #[cfg(test)]
 pub(crate) struct FdScales<'a, const NX: usize> {
@@ -21,9 +96,9 @@ pub(crate) struct FdScales<'a, const NX: usize> {
     pub length: f64,
 }
 
-/// See [`FdScales`]; `lin` evaluates the linearization, `yielded` the kink marker.
+/// See [`FdScales`]; `lin` evaluates the linearization, `kink` names its smooth piece.
 #[cfg(test)]
-pub(crate) fn assert_jacobians_match_fd<const NX: usize, const ND: usize, E>(
+pub(crate) fn assert_jacobians_match_fd<const NX: usize, const ND: usize, E, K: PartialEq>(
     label: &str,
     x: &nalgebra::SVector<f64, NX>,
     d: &nalgebra::SVector<f64, ND>,
@@ -32,19 +107,19 @@ pub(crate) fn assert_jacobians_match_fd<const NX: usize, const ND: usize, E>(
         &nalgebra::SVector<f64, NX>,
         &nalgebra::SVector<f64, ND>,
     ) -> crate::solve::Linearization<NX, ND, E>,
-    yielded: impl Fn(&E) -> i32,
-) {
+    kink: impl Fn(&E) -> K,
+) -> usize {
     let (row_scales, col_scales, length_scale) = (scales.rows, scales.cols, scales.length);
     let centre = lin(x, d);
+    let mut skipped = 0;
     for c in 0..NX {
         let step = 1e-6 * x[c].abs().max(col_scales[c]);
         let (mut xp, mut xm) = (*x, *x);
         xp[c] += step;
         xm[c] -= step;
         let (rp, rm) = (lin(&xp, d), lin(&xm, d));
-        if yielded(&rp.extra) != yielded(&centre.extra)
-            || yielded(&rm.extra) != yielded(&centre.extra)
-        {
+        if kink(&rp.extra) != kink(&centre.extra) || kink(&rm.extra) != kink(&centre.extra) {
+            skipped += 1;
             continue;
         }
         for row in 0..NX {
@@ -63,6 +138,10 @@ pub(crate) fn assert_jacobians_match_fd<const NX: usize, const ND: usize, E>(
         dp[c] += step;
         dm[c] -= step;
         let (rp, rm) = (lin(x, &dp), lin(x, &dm));
+        if kink(&rp.extra) != kink(&centre.extra) || kink(&rm.extra) != kink(&centre.extra) {
+            skipped += 1;
+            continue;
+        }
         for row in 0..NX {
             let fd = (rp.residual[row] - rm.residual[row]) / (2.0 * step);
             let an = centre.drive_jacobian[(row, c)];
@@ -73,4 +152,5 @@ pub(crate) fn assert_jacobians_match_fd<const NX: usize, const ND: usize, E>(
             );
         }
     }
+    skipped
 }

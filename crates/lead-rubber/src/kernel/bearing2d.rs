@@ -1,35 +1,38 @@
 //! The 2-D bearing in the kernel (`docs/theory.md` §4, §7): inputs `(u, w)`, forces
-//! `(F, P, M)`, the 2×2 tangent, and the 23-value record `u, w, F, s, θ, v, P, F_L, z`
-//! followed by the sensitivities `dX/dd` row by row.
+//! `(F, P, M)`, the 2×2 tangent, and the record: the fixed part `u, w, F, s, θ, v, ε0,
+//! F_L, z`, the sensitivities `dX/dd` row by row and `eps_max_peak` (24 values), then the
+//! springs' memory `eps_max[k]` (one per spring).
 
-use nalgebra::{Matrix2, RowVector2};
+use nalgebra::{Matrix2, RowVector2, Vector2};
 use serde::{Deserialize, Serialize};
 
+use super::limits::TrialMeasures;
 use super::{
-    Geometry, Quantity, Regime, State, Step, StepReport, TangentKind, check_finite_tangent,
-    report_of, sign, solve_trial, virgin_linearization,
+    Geometry, Limits, Outcome, Quantity, Regime, State, Step, StepReport, TangentKind,
+    check_finite_tangent, report_of, sign, solve_trial, spring_history, virgin_linearization,
+    virgin_state, write_record,
 };
-use crate::equations::bearing2d::{
-    Drive, DriveJacobian, Equations2d, Extra2d, LeadHistory, NX, idx,
-};
+use crate::equations::SpringHistory;
+use crate::equations::bearing2d::{Drive, DriveJacobian, Equations2d, Extra2d, History, NX, idx};
 use crate::error::StepError;
 use crate::params::BearingParams;
-use crate::solve::NewtonOptions;
+use crate::solve::{LocalSolution, NewtonOptions};
 
 /// The 2-D bearing (marker type of [`Geometry`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct Bearing2d;
 
-/// Names of the flat record, in order: the deformation, the converged local unknowns,
-/// then the sensitivities `dX/dd` row by row (`d(X_i)/du`, `d(X_i)/dw`).
-const NAMES: [&str; 23] = [
+/// Names of the fixed part of the record, in order: the deformation, the converged local
+/// unknowns, the sensitivities `dX/dd` row by row (`d(X_i)/du`, `d(X_i)/dw`), and the
+/// largest entry of the springs' memory.
+const NAMES: [&str; 24] = [
     "u",
     "w",
     "F",
     "s",
     "theta",
     "v",
-    "P",
+    "eps0",
     "F_L",
     "z", //
     "dF/du",
@@ -40,12 +43,13 @@ const NAMES: [&str; 23] = [
     "dtheta/dw",
     "dv/du",
     "dv/dw", //
-    "dP/du",
-    "dP/dw",
+    "deps0/du",
+    "deps0/dw",
     "dF_L/du",
     "dF_L/dw",
     "dz/du",
     "dz/dw",
+    "eps_max_peak",
 ];
 
 /// Trial deformations of the 2-D bearing.
@@ -85,24 +89,24 @@ impl Tangent2d {
         self.k[(0, 0)] - self.k[(0, 1)] * self.k[(1, 0)] / self.k[(1, 1)]
     }
 
-    /// The element tangent from the sensitivities `dX/dd`: rows `F` and `P`, and the end
-    /// moment's row by the chain rule through `M2(θ, P)`.
+    /// The element tangent from the sensitivities `dX/dd`: the shear row, the axial row
+    /// `dP/dd = −(N_ε·dε0/dd + N_θ·dθ/dd)` and the end moment's row by the chain rule
+    /// through `M2(ε0, θ)`.
     fn of(dx: &DriveJacobian, e: &Extra2d) -> Tangent2d {
         let s = &e.section;
+        let through = |a: f64, b: f64, j: usize| a * dx[(idx::E0, j)] + b * dx[(idx::THETA, j)];
         let k = Matrix2::new(
             dx[(idx::F, 0)],
             dx[(idx::F, 1)],
-            dx[(idx::P, 0)],
-            dx[(idx::P, 1)],
+            -through(s.dn_de, s.dn_dphi.x, 0),
+            -through(s.dn_de, s.dn_dphi.x, 1),
         );
-        let moment = RowVector2::from_fn(|_, j| {
-            0.5 * (s.dm2_dtheta * dx[(idx::THETA, j)] + s.dm2_dp * dx[(idx::P, j)])
-        });
+        let moment = RowVector2::from_fn(|_, j| 0.5 * through(s.dm_de.x, s.dm_dphi[(0, 0)], j));
         Tangent2d { k, moment }
     }
 }
 
-impl State<Bearing2d> {
+impl<S: AsRef<[f64]>> State<Bearing2d, S> {
     /// Lateral deformation `u` (mm).
     pub fn u(&self) -> f64 {
         self.deformation()[0]
@@ -134,24 +138,28 @@ impl State<Bearing2d> {
     }
 }
 
+/// A converged 2-D trial before it is written into a record.
+#[derive(Debug, Clone, Copy)]
+pub struct Solution2d {
+    d: Drive,
+    local: LocalSolution<NX, 2, Extra2d>,
+    peak0: f64,
+}
+
 impl Geometry for Bearing2d {
     const NAME: &'static str = "2-D";
     const ND: usize = 2;
     const NX: usize = NX;
-    const STATE_LEN: usize = 23;
+    const FIXED_LEN: usize = NAMES.len();
+    const THREE_D: bool = false;
     const STATE_NAMES: &'static [&'static str] = &NAMES;
     const INPUT_NAMES: &'static [&'static str] = &["u", "w"];
-    const STATE_LENGTH_MESSAGE: &'static str = "a 2-D state record must have 23 values";
-    type Flat = [f64; 23];
     type Input = Input2d;
     type Deformation = [f64; 2];
     type Forces = Forces2d;
     type Tangent = Tangent2d;
     type Lateral = [f64; 1];
-
-    fn zero_flat() -> [f64; 23] {
-        [0.0; 23]
-    }
+    type Solution = Solution2d;
 
     fn quantity(q: Quantity) -> (usize, usize) {
         let i = match q {
@@ -159,25 +167,18 @@ impl Geometry for Bearing2d {
             Quantity::ShearDeformation => idx::S,
             Quantity::Tilt => idx::THETA,
             Quantity::GeometricShortening => idx::V,
-            Quantity::AxialForce => idx::P,
+            Quantity::CentroidalStrain => idx::E0,
             Quantity::LeadForce => idx::FL,
             Quantity::Z => idx::Z,
         };
         (i, 1)
     }
 
-    fn admissible(state: &State<Self>) -> Result<(), StepError> {
-        if state.rotation().abs() >= std::f64::consts::FRAC_PI_2 {
+    fn admissible(x: &[f64]) -> Result<(), StepError> {
+        if x[idx::THETA].abs() >= std::f64::consts::FRAC_PI_2 {
             return Err(StepError::InvalidState("state.theta outside (-pi/2, pi/2)"));
         }
         Ok(())
-    }
-
-    fn input_of(state: &State<Self>) -> Input2d {
-        Input2d {
-            u: state.u(),
-            w: state.w(),
-        }
     }
 
     fn deformation_of(input: &Input2d) -> [f64; 2] {
@@ -188,19 +189,20 @@ impl Geometry for Bearing2d {
         Input2d { u: d[0], w: d[1] }
     }
 
-    fn integrate_with(
+    fn solve(
         p: &BearingParams,
-        state0: &State<Self>,
+        state0: &State<Self, &[f64]>,
         input: &Input2d,
         kind: TangentKind,
         opts: &NewtonOptions,
-    ) -> Result<Step<Self>, StepError> {
+    ) -> Result<(Outcome<Self>, Solution2d), StepError> {
         let d = Drive::new(input.u, input.w);
-        let hist = LeadHistory {
+        let hist = History {
             u0: state0.u(),
             z0: state0.z(),
+            springs: spring_history(state0),
         };
-        let (state, sol) = solve_trial(&Equations2d::new(p), state0, &d, &hist, opts)?;
+        let sol = solve_trial(&Equations2d::new(p), state0, &d, &hist, opts)?;
         let full = Tangent2d::of(&sol.sensitivities, &sol.extra);
         let tangent = match kind {
             TangentKind::None => None,
@@ -211,32 +213,71 @@ impl Geometry for Bearing2d {
             check_finite_tangent(t.k.as_slice())?;
             check_finite_tangent(t.moment.as_slice())?;
         }
+        let sec = &sol.extra.section;
+        let axial = sol.extra.axial_force();
         let regime = Regime {
-            yielded_springs: sol.extra.section.yielded,
+            yielded_springs: sec.regime.0,
+            damaged_fibres: sec.regime.1,
+            tension: axial < 0.0,
             lead_branch: sol.extra.lead_branch,
             u_sign: sign(input.u),
             increment_sign: sign(input.u - state0.u()),
         };
         let past_critical = matches!(kind, TangentKind::Consistent)
             && full.lateral_stiffness_at_constant_axial_load() < 0.0;
-        Ok(Step {
-            forces: Forces2d {
-                shear: state.shear_force(),
-                axial: state.axial_force(),
-                moment: 0.5 * sol.extra.section.m2,
+        let (e0, th) = (sol.x[idx::E0], sol.x[idx::THETA]);
+        let limits = Limits::of_trial(
+            p,
+            &TrialMeasures {
+                lateral: input.u.abs(),
+                axial,
+                cavitated: sec.regime.0 != 0,
+                past_critical,
+                peak_strain: state0.peak().max(p.section().outer_strain(e0, th)),
             },
-            state,
+        );
+        let out = Outcome {
+            forces: Forces2d {
+                shear: sol.x[idx::F],
+                axial,
+                moment: 0.5 * sec.m.x,
+            },
             tangent,
-            report: report_of(&sol, regime, past_critical),
-        })
+            report: report_of(&sol, regime, past_critical, limits),
+        };
+        Ok((
+            out,
+            Solution2d {
+                d,
+                local: sol,
+                peak0: state0.peak(),
+            },
+        ))
+    }
+
+    fn record(p: &BearingParams, sol: &Solution2d, state1: &mut [f64]) {
+        let x = &sol.local.x;
+        write_record::<Self, NX, 2>(
+            p,
+            &sol.d,
+            x,
+            &sol.local.sensitivities,
+            x[idx::E0],
+            &Vector2::new(x[idx::THETA], 0.0),
+            sol.peak0,
+            state1,
+        );
     }
 
     fn initial_step(p: &BearingParams) -> Result<Step<Self>, StepError> {
-        let hist = LeadHistory { u0: 0.0, z0: 0.0 };
+        let hist = History {
+            u0: 0.0,
+            z0: 0.0,
+            springs: SpringHistory::VIRGIN,
+        };
         let (lin, dx) = virgin_linearization(&Equations2d::new(p), &hist)?;
-        let zero = nalgebra::SVector::<f64, NX>::zeros();
         Ok(Step {
-            state: State::from_parts(&Drive::zeros(), &zero, &dx),
+            state: virgin_state::<Self, NX, 2>(p, &dx),
             forces: Forces2d::default(),
             tangent: Some(Tangent2d::of(&dx, &lin.extra)),
             report: StepReport {
@@ -248,5 +289,9 @@ impl Geometry for Bearing2d {
 
     fn lateral_stiffness(t: &Tangent2d) -> [f64; 1] {
         [t.lateral_stiffness_at_constant_axial_load()]
+    }
+
+    fn axial_force(f: &Forces2d) -> f64 {
+        f.axial
     }
 }

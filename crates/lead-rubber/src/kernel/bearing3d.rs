@@ -1,28 +1,31 @@
 //! The 3-D (bidirectional) bearing in the kernel (`docs/theory.md` §9), with the same
 //! semantics as the 2-D one: inputs `(u_y, u_z, w)`, forces `(F_y, F_z, P, M_y, M_z)`,
-//! the tangent, and the 51-value record: the deformation, the 12 unknowns
-//! `(F, s, φ, v, P, F_L, z)` (vectors as `y, z` pairs) and their sensitivities (12×3, row
-//! by row).
+//! the tangent, and the record: the fixed part — the deformation, the 12 unknowns
+//! `(F, s, φ, v, ε0, F_L, z)` (vectors as `y, z` pairs), their sensitivities (12×3, row by
+//! row) and `eps_max_peak` (52 values) — then the fibres' memory `eps_max[k]` (one per
+//! grid cell of the section).
 
-use nalgebra::{Matrix2, Matrix3, SMatrix, SVector, Vector2};
+use nalgebra::{Matrix2, Matrix3, SMatrix, Vector2};
 use serde::{Deserialize, Serialize};
 
+use super::limits::TrialMeasures;
 use super::{
-    Geometry, Quantity, Regime, State, Step, StepReport, TangentKind, check_finite_tangent,
-    report_of, sign, solve_trial, virgin_linearization,
+    Geometry, Limits, Outcome, Quantity, Regime, State, Step, StepReport, TangentKind,
+    check_finite_tangent, report_of, sign, solve_trial, spring_history, virgin_linearization,
+    virgin_state, write_record,
 };
-use crate::equations::bearing3d::{
-    Drive, DriveJacobian, Equations3d, Extra3d, LeadHistory, NX, idx,
-};
+use crate::equations::SpringHistory;
+use crate::equations::bearing3d::{Drive, DriveJacobian, Equations3d, Extra3d, History, NX, idx};
 use crate::error::StepError;
 use crate::params::BearingParams;
-use crate::solve::NewtonOptions;
+use crate::solve::{LocalSolution, NewtonOptions};
 
 /// The 3-D bearing (marker type of [`Geometry`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct Bearing3d;
 
-const NAMES: [&str; 51] = [
+/// Names of the fixed part of the record (module docs).
+const NAMES: [&str; 52] = [
     "u_y",
     "u_z",
     "w",
@@ -33,7 +36,7 @@ const NAMES: [&str; 51] = [
     "phi_y",
     "phi_z",
     "v",
-    "P",
+    "eps0",
     "F_L_y",
     "F_L_z",
     "z_y",
@@ -59,9 +62,9 @@ const NAMES: [&str; 51] = [
     "dv/du_y",
     "dv/du_z",
     "dv/dw",
-    "dP/du_y",
-    "dP/du_z",
-    "dP/dw",
+    "deps0/du_y",
+    "deps0/du_z",
+    "deps0/dw",
     "dF_L_y/du_y",
     "dF_L_y/du_z",
     "dF_L_y/dw",
@@ -74,6 +77,7 @@ const NAMES: [&str; 51] = [
     "dz_z/du_y",
     "dz_z/du_z",
     "dz_z/dw",
+    "eps_max_peak",
 ];
 
 /// Trial deformations of the 3-D bearing.
@@ -92,8 +96,8 @@ pub struct Forces3d {
     pub shear: [f64; 2],
     /// Axial force `P` (kN, compression positive).
     pub axial: f64,
-    /// End moment vector of the spring sets at each plate, `M2(|φ|,P)·φ̂/2` (kN·mm), in
-    /// the lean convention (parallel to the tilt).
+    /// End moment vector of the spring sets at each plate, `M(ε0, φ)/2` (kN·mm), in the
+    /// lean convention (parallel to the tilt while no spring carries damage memory).
     pub moment: [f64; 2],
 }
 
@@ -114,24 +118,29 @@ impl Tangent3d {
         Matrix2::from_fn(|i, j| k[(i, j)] - k[(i, 2)] * k[(2, j)] / k[(2, 2)])
     }
 
-    /// The element tangent from the sensitivities `dX/dd`: rows `F` and `P`, and the end
-    /// moment's rows by the chain rule through `Mq(|φ|, P)·φ`.
+    /// The element tangent from the sensitivities `dX/dd`: the shear rows, the axial row
+    /// `dP/dd = −(N_ε·dε0/dd + N_φ·dφ/dd)` and the end moment's rows by the chain rule
+    /// through `M(ε0, φ)`.
     fn of(dx: &DriveJacobian, e: &Extra3d) -> Tangent3d {
+        let s = &e.section;
+        let dphi = |c: usize, j: usize| dx[(idx::PHI + c, j)];
         let k = Matrix3::from_fn(|i, j| {
-            let row = if i < 2 { idx::F + i } else { idx::P };
-            dx[(row, j)]
+            if i < 2 {
+                dx[(idx::F + i, j)]
+            } else {
+                -(s.dn_de * dx[(idx::E0, j)] + s.dn_dphi.x * dphi(0, j) + s.dn_dphi.y * dphi(1, j))
+            }
         });
         let moment = SMatrix::<f64, 2, 3>::from_fn(|i, j| {
-            0.5 * ((0..2)
-                .map(|c| e.dmoment_dphi[(i, c)] * dx[(idx::PHI + c, j)])
-                .sum::<f64>()
-                + e.dmoment_dp[i] * dx[(idx::P, j)])
+            0.5 * (s.dm_de[i] * dx[(idx::E0, j)]
+                + s.dm_dphi[(i, 0)] * dphi(0, j)
+                + s.dm_dphi[(i, 1)] * dphi(1, j))
         });
         Tangent3d { k, moment }
     }
 }
 
-impl State<Bearing3d> {
+impl<S: AsRef<[f64]>> State<Bearing3d, S> {
     fn pair(&self, i: usize) -> [f64; 2] {
         [self.unknowns()[i], self.unknowns()[i + 1]]
     }
@@ -167,24 +176,28 @@ impl State<Bearing3d> {
     }
 }
 
+/// A converged 3-D trial before it is written into a record.
+#[derive(Debug, Clone, Copy)]
+pub struct Solution3d {
+    d: Drive,
+    local: LocalSolution<NX, 3, Extra3d>,
+    peak0: f64,
+}
+
 impl Geometry for Bearing3d {
     const NAME: &'static str = "3-D";
     const ND: usize = 3;
     const NX: usize = NX;
-    const STATE_LEN: usize = 51;
+    const FIXED_LEN: usize = NAMES.len();
+    const THREE_D: bool = true;
     const STATE_NAMES: &'static [&'static str] = &NAMES;
     const INPUT_NAMES: &'static [&'static str] = &["u_y", "u_z", "w"];
-    const STATE_LENGTH_MESSAGE: &'static str = "a 3-D state record must have 51 values";
-    type Flat = [f64; 51];
     type Input = Input3d;
     type Deformation = [f64; 3];
     type Forces = Forces3d;
     type Tangent = Tangent3d;
     type Lateral = [f64; 4];
-
-    fn zero_flat() -> [f64; 51] {
-        [0.0; 51]
-    }
+    type Solution = Solution3d;
 
     fn quantity(q: Quantity) -> (usize, usize) {
         match q {
@@ -192,25 +205,17 @@ impl Geometry for Bearing3d {
             Quantity::ShearDeformation => (idx::S, 2),
             Quantity::Tilt => (idx::PHI, 2),
             Quantity::GeometricShortening => (idx::V, 1),
-            Quantity::AxialForce => (idx::P, 1),
+            Quantity::CentroidalStrain => (idx::E0, 1),
             Quantity::LeadForce => (idx::FL, 2),
             Quantity::Z => (idx::Z, 2),
         }
     }
 
-    fn admissible(state: &State<Self>) -> Result<(), StepError> {
-        let [py, pz] = state.rotation();
-        if py.hypot(pz) >= std::f64::consts::FRAC_PI_2 {
+    fn admissible(x: &[f64]) -> Result<(), StepError> {
+        if x[idx::PHI].hypot(x[idx::PHI + 1]) >= std::f64::consts::FRAC_PI_2 {
             return Err(StepError::InvalidState("state |phi| outside [0, pi/2)"));
         }
         Ok(())
-    }
-
-    fn input_of(state: &State<Self>) -> Input3d {
-        Input3d {
-            u: state.u(),
-            w: state.w(),
-        }
     }
 
     fn deformation_of(input: &Input3d) -> [f64; 3] {
@@ -224,19 +229,20 @@ impl Geometry for Bearing3d {
         }
     }
 
-    fn integrate_with(
+    fn solve(
         p: &BearingParams,
-        state0: &State<Self>,
+        state0: &State<Self, &[f64]>,
         input: &Input3d,
         kind: TangentKind,
         opts: &NewtonOptions,
-    ) -> Result<Step<Self>, StepError> {
+    ) -> Result<(Outcome<Self>, Solution3d), StepError> {
         let d = Drive::new(input.u[0], input.u[1], input.w);
-        let hist = LeadHistory {
+        let hist = History {
             u0: Vector2::from(state0.u()),
             z0: Vector2::from(state0.z()),
+            springs: spring_history(state0),
         };
-        let (state, sol) = solve_trial(&Equations3d(p), state0, &d, &hist, opts)?;
+        let sol = solve_trial(&Equations3d(p), state0, &d, &hist, opts)?;
         let full = Tangent3d::of(&sol.sensitivities, &sol.extra);
         let tangent = match kind {
             TangentKind::None => None,
@@ -254,33 +260,71 @@ impl Geometry for Bearing3d {
             let e = u / u.norm();
             e.dot(&(full.lateral_stiffness_at_constant_axial_load() * e)) < 0.0
         };
+        let sec = &sol.extra.section;
+        let axial = sol.extra.axial_force();
         let regime = Regime {
-            yielded_springs: sol.extra.section.yielded,
+            yielded_springs: sec.regime.0,
+            damaged_fibres: sec.regime.1,
+            tension: axial < 0.0,
             lead_branch: sol.extra.lead_branch,
             u_sign: sign(u.norm()),
             increment_sign: sign(du.dot(&u)),
         };
-        let m = sol.extra.moment;
-        Ok(Step {
-            forces: Forces3d {
-                shear: state.shear_force(),
-                axial: state.axial_force(),
-                moment: [0.5 * m[0], 0.5 * m[1]],
+        let rho = Vector2::new(sol.x[idx::PHI], sol.x[idx::PHI + 1]).norm();
+        let limits = Limits::of_trial(
+            p,
+            &TrialMeasures {
+                lateral: u.norm(),
+                axial,
+                cavitated: sec.regime.0 != 0,
+                past_critical,
+                peak_strain: state0
+                    .peak()
+                    .max(p.section().outer_strain(sol.x[idx::E0], rho)),
             },
-            state,
+        );
+        let out = Outcome {
+            forces: Forces3d {
+                shear: [sol.x[idx::F], sol.x[idx::F + 1]],
+                axial,
+                moment: [0.5 * sec.m.x, 0.5 * sec.m.y],
+            },
             tangent,
-            report: report_of(&sol, regime, past_critical),
-        })
+            report: report_of(&sol, regime, past_critical, limits),
+        };
+        Ok((
+            out,
+            Solution3d {
+                d,
+                local: sol,
+                peak0: state0.peak(),
+            },
+        ))
+    }
+
+    fn record(p: &BearingParams, sol: &Solution3d, state1: &mut [f64]) {
+        let x = &sol.local.x;
+        write_record::<Self, NX, 3>(
+            p,
+            &sol.d,
+            x,
+            &sol.local.sensitivities,
+            x[idx::E0],
+            &Vector2::new(x[idx::PHI], x[idx::PHI + 1]),
+            sol.peak0,
+            state1,
+        );
     }
 
     fn initial_step(p: &BearingParams) -> Result<Step<Self>, StepError> {
-        let hist = LeadHistory {
+        let hist = History {
             u0: Vector2::zeros(),
             z0: Vector2::zeros(),
+            springs: SpringHistory::VIRGIN,
         };
         let (lin, dx) = virgin_linearization(&Equations3d(p), &hist)?;
         Ok(Step {
-            state: State::from_parts(&Drive::zeros(), &SVector::<f64, NX>::zeros(), &dx),
+            state: virgin_state::<Self, NX, 3>(p, &dx),
             forces: Forces3d::default(),
             tangent: Some(Tangent3d::of(&dx, &lin.extra)),
             report: StepReport {
@@ -293,5 +337,9 @@ impl Geometry for Bearing3d {
     fn lateral_stiffness(t: &Tangent3d) -> [f64; 4] {
         let m = t.lateral_stiffness_at_constant_axial_load();
         [m[(0, 0)], m[(1, 0)], m[(0, 1)], m[(1, 1)]]
+    }
+
+    fn axial_force(f: &Forces3d) -> f64 {
+        f.axial
     }
 }

@@ -16,24 +16,27 @@
 
 mod bearing2d;
 mod bearing3d;
+mod limits;
 mod state;
 
 use std::fmt::Debug;
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
+use crate::equations::SpringHistory;
 use crate::error::{StepError, first_non_finite};
 use crate::params::BearingParams;
 use crate::solve::{Linearization, LocalSolution, LocalSystem, NewtonOptions};
 
 pub use bearing2d::{Bearing2d, Forces2d, Input2d, Tangent2d};
 pub use bearing3d::{Bearing3d, Forces3d, Input3d, Tangent3d};
-pub use state::State;
+pub use limits::{LimitState, Limits};
+pub use state::{HISTORY_NAME, State};
 
-/// State record of the 2-D bearing (23 values, [`Bearing2d`]).
+/// State record of the 2-D bearing ([`Bearing2d`]).
 pub type State2d = State<Bearing2d>;
-/// State record of the 3-D bearing (51 values, [`Bearing3d`]).
+/// State record of the 3-D bearing ([`Bearing3d`]).
 pub type State3d = State<Bearing3d>;
 /// One state determination of the 2-D bearing.
 pub type Step2d = Step<Bearing2d>;
@@ -49,16 +52,16 @@ pub trait Geometry: Copy + Debug + PartialEq + Send + Sync + 'static {
     const ND: usize;
     /// Number of local unknowns.
     const NX: usize;
-    /// Length of the flat state record, `ND + NX·(1 + ND)`.
-    const STATE_LEN: usize;
-    /// Names of the record's entries, in order.
+    /// Length of the fixed part of the record, `ND + NX·(1 + ND) + 1`; the history block
+    /// follows ([`Geometry::history_len`]).
+    const FIXED_LEN: usize;
+    /// Whether the springs' memory is kept on the 3-D fibres (grid cells) rather than the
+    /// 2-D ones (the springs).
+    const THREE_D: bool;
+    /// Names of the fixed part's entries, in order.
     const STATE_NAMES: &'static [&'static str];
-    /// Message of a record of the wrong length.
-    const STATE_LENGTH_MESSAGE: &'static str;
     /// Names of the deformations (`u, w` or `u_y, u_z, w`).
     const INPUT_NAMES: &'static [&'static str];
-    /// Storage of the flat record (`[f64; STATE_LEN]`).
-    type Flat: Copy + Debug + PartialEq + Send + Sync + AsRef<[f64]> + AsMut<[f64]>;
     /// Trial deformations.
     type Input: Copy + Debug + PartialEq + Send + Sync;
     /// The deformations of an input as values (`[f64; ND]`).
@@ -67,53 +70,63 @@ pub trait Geometry: Copy + Debug + PartialEq + Send + Sync + 'static {
     type Forces: Copy + Debug + PartialEq + Send + Sync;
     /// Tangent of the basic forces with respect to the deformations.
     type Tangent: Copy + Debug + PartialEq + Send + Sync;
+    /// Values of [`Geometry::lateral_stiffness`] (`[f64; 1]` or `[f64; 4]`).
+    type Lateral: Copy + Debug + AsRef<[f64]>;
+    /// A converged trial before it is written into a record.
+    type Solution: Copy + Debug;
 
-    /// An all-zero record.
-    fn zero_flat() -> Self::Flat;
+    /// Length of the history block for parameter set `p`: one entry per material fibre.
+    fn history_len(p: &BearingParams) -> usize {
+        p.section().fibres(Self::THREE_D).len()
+    }
+    /// Length of the whole record for parameter set `p`.
+    fn state_len(p: &BearingParams) -> usize {
+        Self::FIXED_LEN + Self::history_len(p)
+    }
     /// `(offset, length)` of a named quantity among the unknowns.
     fn quantity(q: Quantity) -> (usize, usize);
-    /// Range checks of a finite record (tilt below π/2).
-    fn admissible(state: &State<Self>) -> Result<(), StepError>;
-    /// The input a record was solved for.
-    fn input_of(state: &State<Self>) -> Self::Input;
+    /// Range checks of finite unknowns (tilt below π/2).
+    fn admissible(unknowns: &[f64]) -> Result<(), StepError>;
     /// The deformations of an input, `(u, w)` or `(u_y, u_z, w)`.
     fn deformation_of(input: &Self::Input) -> Self::Deformation;
     /// The input of deformation values (`ND` of them).
     fn input_from(d: &[f64]) -> Self::Input;
-    /// Solves the trial `input` (finite) from the committed `state0` (see [`integrate`]).
-    fn integrate_with(
+    /// Solves the trial `input` (finite) from the committed `state0` (checked).
+    fn solve(
         p: &BearingParams,
-        state0: &State<Self>,
+        state0: &State<Self, &[f64]>,
         input: &Self::Input,
         kind: TangentKind,
         opts: &NewtonOptions,
-    ) -> Result<Step<Self>, StepError>;
+    ) -> Result<(Outcome<Self>, Self::Solution), StepError>;
+    /// Writes a solved trial into `state1`, whose history block holds `state0`'s.
+    fn record(p: &BearingParams, sol: &Self::Solution, state1: &mut [f64]);
     /// The virgin state solved exactly (every unknown zero) with the initial tangent.
     fn initial_step(p: &BearingParams) -> Result<Step<Self>, StepError>;
-    /// Values of [`Geometry::lateral_stiffness`] (`[f64; 1]` or `[f64; 4]`).
-    type Lateral: Copy + Debug + AsRef<[f64]>;
     /// Lateral stiffness at constant axial load, `dF/du|_P` (2-D: one value, negative
     /// past the critical point; 3-D: the 2×2 matrix `dF_i/du_j|_P`, column-major).
     fn lateral_stiffness(t: &Self::Tangent) -> Self::Lateral;
+    /// The axial force `P` of basic forces (compression positive).
+    fn axial_force(f: &Self::Forces) -> f64;
 }
 
 /// Named quantities among the local unknowns (scalars in 2-D; `(y, z)` pairs in 3-D for
 /// the vector ones).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Quantity {
-    /// Shear force `F` (kN).
+    /// Shear force `F` (force).
     ShearForce,
-    /// Shear-spring deformation `s` (mm).
+    /// Shear-spring deformation `s` (length).
     ShearDeformation,
     /// Column tilt `θ` (2-D) or tilt vector `φ` (3-D) (rad).
     Tilt,
-    /// Geometric shortening `v` (mm).
+    /// Geometric shortening `v` (length).
     GeometricShortening,
-    /// Axial force `P` (kN, compression positive).
-    AxialForce,
-    /// Lead-core force `F_L` (kN).
+    /// Centroidal strain `ε0` of the vertical springs (tension positive).
+    CentroidalStrain,
+    /// Lead-core force `F_L` (force).
     LeadForce,
-    /// Bouc–Wen variable `z` (mm).
+    /// Bouc–Wen variable `z` (length).
     Z,
 }
 
@@ -136,6 +149,10 @@ pub struct Regime {
     /// Cavitated springs per set (signed by side; see
     /// [`crate::physics::section::SectionResponse`]).
     pub yielded_springs: i32,
+    /// Material fibres on a damaged (unloading/reloading) branch.
+    pub damaged_fibres: i32,
+    /// The bearing is in tension (`P < 0`): the `P⁺` of the shear equilibrium is zero.
+    pub tension: bool,
     /// Bouc–Wen branch `sgn(z·Δu)`.
     pub lead_branch: i8,
     /// `sgn(u)` (2-D) or `sgn(|u|)` (3-D): the shear spring uses `|u|`.
@@ -158,10 +175,24 @@ pub struct StepReport {
     /// The lateral stiffness at constant axial load (along the displacement, in 3-D) is
     /// negative: past the critical point.
     pub past_critical: bool,
+    /// The limit states this trial is past (`docs/theory.md` §13).
+    pub limits: Limits,
+}
+
+/// What one state determination returns besides the trial record: forces, tangent and
+/// report. [`integrate_into`] writes the record into a caller's buffer and returns this.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome<G: Geometry> {
+    /// Basic forces.
+    pub forces: G::Forces,
+    /// Tangent, if requested.
+    pub tangent: Option<G::Tangent>,
+    /// Diagnostics.
+    pub report: StepReport,
 }
 
 /// Everything one state determination returns.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct Step<G: Geometry> {
     /// The trial state (becomes the committed state on commit).
     pub state: State<G>,
@@ -173,11 +204,46 @@ pub struct Step<G: Geometry> {
     pub report: StepReport,
 }
 
+impl<G: Geometry> Clone for Step<G> {
+    fn clone(&self) -> Self {
+        Step::new(self.state.clone(), self.outcome())
+    }
+
+    /// Reuses the record's allocation.
+    fn clone_from(&mut self, source: &Self) {
+        self.state.clone_from(&source.state);
+        self.forces = source.forces;
+        self.tangent = source.tangent;
+        self.report = source.report;
+    }
+}
+
+impl<G: Geometry> Step<G> {
+    /// The step of a trial record and its outcome.
+    pub fn new(state: State<G>, out: Outcome<G>) -> Self {
+        Step {
+            state,
+            forces: out.forces,
+            tangent: out.tangent,
+            report: out.report,
+        }
+    }
+
+    /// Forces, tangent and report.
+    pub fn outcome(&self) -> Outcome<G> {
+        Outcome {
+            forces: self.forces,
+            tangent: self.tangent,
+            report: self.report,
+        }
+    }
+}
+
 /// The stateless kernel with default solver options: solves the trial `input` from the
 /// committed `state0`. Never modifies anything; on error nothing is produced.
-pub fn integrate<G: Geometry>(
+pub fn integrate<G: Geometry, S: AsRef<[f64]>>(
     p: &BearingParams,
-    state0: &State<G>,
+    state0: &State<G, S>,
     input: &G::Input,
     kind: TangentKind,
 ) -> Result<Step<G>, StepError> {
@@ -185,20 +251,114 @@ pub fn integrate<G: Geometry>(
 }
 
 /// [`integrate`] with explicit solver options.
-pub fn integrate_with<G: Geometry>(
+pub fn integrate_with<G: Geometry, S: AsRef<[f64]>>(
     p: &BearingParams,
-    state0: &State<G>,
+    state0: &State<G, S>,
     input: &G::Input,
     kind: TangentKind,
     opts: &NewtonOptions,
 ) -> Result<Step<G>, StepError> {
+    let mut state1 = State::with_history_len(state0.history().len());
+    let out = integrate_reusing(p, state0, input, kind, opts, &mut state1)?;
+    Ok(Step::new(state1, out))
+}
+
+/// [`integrate_with`] writing the trial record into `state1` (reusing its allocation;
+/// resized to `state0`'s length). On error `state1` is untouched.
+pub fn integrate_reusing<G: Geometry, S: AsRef<[f64]>>(
+    p: &BearingParams,
+    state0: &State<G, S>,
+    input: &G::Input,
+    kind: TangentKind,
+    opts: &NewtonOptions,
+    state1: &mut State<G>,
+) -> Result<Outcome<G>, StepError> {
+    // A `State` is a checked record; only its fit to `p` is left to check.
+    expect_len::<G>(p, state0.as_flat().len())?;
+    let state0 = State::<G, &[f64]>::view(state0.as_flat());
+    let (out, sol) = solve_checked(p, &state0, input, kind, opts)?;
+    let s1 = state1.as_vec_mut();
+    s1.clear();
+    s1.extend_from_slice(state0.as_flat());
+    G::record(p, &sol, s1);
+    Ok(out)
+}
+
+/// The kernel on host buffers, without allocating: reads the committed record `state0`
+/// (checked), solves the trial and, on success only, writes the trial record into
+/// `state1` (the same length, [`Geometry::state_len`]).
+pub fn integrate_into<G: Geometry>(
+    p: &BearingParams,
+    state0: &[f64],
+    input: &G::Input,
+    kind: TangentKind,
+    opts: &NewtonOptions,
+    state1: &mut [f64],
+) -> Result<Outcome<G>, StepError> {
+    expect_len::<G>(p, state1.len())?;
+    let state0 = checked_view::<G>(p, state0)?;
+    let (out, sol) = solve_checked(p, &state0, input, kind, opts)?;
+    state1[G::FIXED_LEN..].copy_from_slice(state0.history());
+    G::record(p, &sol, state1);
+    Ok(out)
+}
+
+/// [`integrate_into`] with the trial written over the committed record (on success
+/// only; on error `state` is untouched).
+pub fn integrate_in_place<G: Geometry>(
+    p: &BearingParams,
+    state: &mut [f64],
+    input: &G::Input,
+    kind: TangentKind,
+    opts: &NewtonOptions,
+) -> Result<Outcome<G>, StepError> {
+    let (out, sol) = {
+        let state0 = checked_view::<G>(p, state)?;
+        solve_checked(p, &state0, input, kind, opts)?
+    };
+    G::record(p, &sol, state);
+    Ok(out)
+}
+
+/// `state0` as a checked record of parameter set `p`.
+fn checked_view<'a, G: Geometry>(
+    p: &BearingParams,
+    state0: &'a [f64],
+) -> Result<State<G, &'a [f64]>, StepError> {
+    expect_len::<G>(p, state0.len())?;
+    let view = State::view(state0);
+    view.check()?;
+    Ok(view)
+}
+
+/// `Err(RecordLength)` unless `len` is the record length of `p`.
+pub(crate) fn expect_len<G: Geometry>(p: &BearingParams, len: usize) -> Result<(), StepError> {
+    let expected = G::state_len(p);
+    if len == expected {
+        Ok(())
+    } else {
+        Err(StepError::RecordLength {
+            geometry: G::NAME,
+            len,
+            expected,
+        })
+    }
+}
+
+fn solve_checked<G: Geometry>(
+    p: &BearingParams,
+    state0: &State<G, &[f64]>,
+    input: &G::Input,
+    kind: TangentKind,
+    opts: &NewtonOptions,
+) -> Result<(Outcome<G>, G::Solution), StepError> {
     if let Some((i, value)) = first_non_finite(G::deformation_of(input).as_ref()) {
         return Err(StepError::NonFinite {
             field: G::INPUT_NAMES[i],
             value,
         });
     }
-    G::integrate_with(p, state0, input, kind, opts)
+    G::solve(p, state0, input, kind, opts)
 }
 
 /// The virgin state of a bearing, solved exactly (undeformed, unloaded, every unknown
@@ -209,9 +369,17 @@ pub fn initial_step<G: Geometry>(p: &BearingParams) -> Result<Step<G>, StepError
     G::initial_step(p)
 }
 
+/// The springs' committed memory in a record.
+pub(crate) fn spring_history<'a, G: Geometry>(state0: &State<G, &'a [f64]>) -> SpringHistory<'a> {
+    SpringHistory {
+        eps_max: state0.history_slice(),
+        peak: state0.peak(),
+    }
+}
+
 /// The part of a state determination that is the same for every geometry: the
 /// predictor from `state0`'s own sensitivities, the local solve (from the committed
-/// unknowns when sub-stepping), and the trial record, checked.
+/// unknowns when sub-stepping), and the checks of the result (finite, admissible).
 pub(crate) fn solve_trial<
     G,
     S,
@@ -221,11 +389,11 @@ pub(crate) fn solve_trial<
     const ND: usize,
 >(
     sys: &S,
-    state0: &State<G>,
+    state0: &State<G, &[f64]>,
     d: &SVector<f64, ND>,
     hist: &S::History,
     opts: &NewtonOptions,
-) -> Result<(State<G>, LocalSolution<NX, ND, S::Extra>), StepError>
+) -> Result<LocalSolution<NX, ND, S::Extra>, StepError>
 where
     G: Geometry,
     S: LocalSystem<NX, NM, NL, ND>,
@@ -240,9 +408,39 @@ where
         hist,
         opts,
     )?;
-    let state = State::from_parts(d, &sol.x, &sol.sensitivities);
-    state.check()?;
-    Ok((state, sol))
+    if let Some((i, value)) = first_non_finite(sol.x.as_slice())
+        .or_else(|| first_non_finite(sol.sensitivities.as_slice()).map(|(i, v)| (NX + i, v)))
+    {
+        return Err(StepError::NonFiniteState {
+            field: G::STATE_NAMES[ND + i],
+            value,
+        });
+    }
+    G::admissible(sol.x.as_slice())?;
+    Ok(sol)
+}
+
+/// Writes a solved trial into a record whose history block holds the committed one:
+/// the fibres' memory first (`ε_max ← max(ε_max, ε)` for fibres past cavitation; skipped
+/// when no fibre can be), then the fixed part.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn write_record<G: Geometry, const NX: usize, const ND: usize>(
+    p: &BearingParams,
+    d: &SVector<f64, ND>,
+    x: &SVector<f64, NX>,
+    dx_dd: &SMatrix<f64, NX, ND>,
+    eps0: f64,
+    phi: &Vector2<f64>,
+    peak0: f64,
+    state1: &mut [f64],
+) {
+    let section = p.section();
+    let peak = if section.peak_strain_bound(eps0, phi.norm()) > section.law().eps_c {
+        section.update_history(G::THREE_D, eps0, phi, &mut state1[G::FIXED_LEN..])
+    } else {
+        peak0
+    };
+    State::<G, &mut [f64]>::view_mut(state1).set_fixed(d, x, dx_dd, peak);
 }
 
 /// The virgin point `X = 0, d = 0` (an exact solution of the bearing equations), its
@@ -268,11 +466,28 @@ where
     Ok((lin, dx))
 }
 
+/// The virgin record of parameter set `p`: zero deformation and unknowns, sensitivities
+/// `dx`, an empty memory.
+pub(crate) fn virgin_state<G: Geometry, const NX: usize, const ND: usize>(
+    p: &BearingParams,
+    dx: &SMatrix<f64, NX, ND>,
+) -> State<G> {
+    let mut state = State::zeroed(p);
+    State::<G, &mut [f64]>::view_mut(state.as_flat_mut()).set_fixed(
+        &SVector::zeros(),
+        &SVector::zeros(),
+        dx,
+        0.0,
+    );
+    state
+}
+
 /// A report from a converged local solve.
 pub(crate) fn report_of<const NX: usize, const ND: usize, E>(
     sol: &LocalSolution<NX, ND, E>,
     regime: Regime,
     past_critical: bool,
+    limits: Limits,
 ) -> StepReport {
     StepReport {
         iterations: sol.iterations,
@@ -280,6 +495,7 @@ pub(crate) fn report_of<const NX: usize, const ND: usize, E>(
         residual: sol.residual,
         regime,
         past_critical,
+        limits,
     }
 }
 

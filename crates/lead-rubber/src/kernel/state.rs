@@ -1,15 +1,22 @@
 //! The state record of one bearing, the same design for both geometries
 //! (`docs/theory.md` §7): a flat array of `f64` in a documented order — the deformation
-//! the record was solved for, the converged local unknowns, then their sensitivities to
-//! the deformation row by row — with a name for every entry ([`Geometry::STATE_NAMES`]).
-//! It *is* the checkpoint: no hidden fields. Serialised (serde) as a map from entry
-//! names to values, so a checkpoint file says what each number is.
+//! the record was solved for, the converged local unknowns, their sensitivities to the
+//! deformation row by row, the largest tensile strain any spring has reached — followed
+//! by the **history block**, the largest tensile strain `ε_max` of every material fibre of
+//! the section (the springs in 2-D, the grid cells in 3-D; its length depends on the
+//! parameters). Every entry is named ([`Geometry::STATE_NAMES`], then `eps_max[k]`). It
+//! *is* the checkpoint: no hidden fields. Serialised (serde) as a map from entry names to
+//! values (`eps_max` as an array).
 //!
-//! The history that matters physically is the lead core's (`u`, `z`). The other unknowns
-//! make the next Newton start exact to repeat, and the sensitivities `dX/dd` (the
-//! consistent tangent at this state) give the first-order predictor `X0 + (dX/dd)·Δd`
-//! of the next trial and the exact committed tangent after a restart. All-zero
-//! sensitivities are valid (no predictor).
+//! The history that matters physically is the lead core's (`u`, `z`) and the fibres'
+//! `ε_max` (tension damage). The other unknowns make the next Newton start exact to
+//! repeat, and the sensitivities `dX/dd` (the consistent tangent at this state) give the
+//! first-order predictor of the next trial and the exact committed tangent after a
+//! restart. All-zero sensitivities are valid (no predictor).
+//!
+//! `State<G, S>` is generic over its storage: `State<G>` owns a `Vec<f64>`; `State<G,
+//! &[f64]>` / `&mut [f64]` are views of a host's buffer (the C kernel reads and writes host
+//! memory through them without allocating).
 
 use std::fmt;
 use std::marker::PhantomData;
@@ -21,74 +28,180 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::{Geometry, Quantity};
 use crate::error::{StepError, first_non_finite};
+use crate::params::BearingParams;
+
+/// Name of the history block's entries (`eps_max[k]`) and of its serde array.
+pub const HISTORY_NAME: &str = "eps_max";
 
 /// Committed (or trial) state of one bearing of geometry `G` ([`super::State2d`],
-/// [`super::State3d`]). Made by the kernel, by [`State::zeroed`], or read back with
+/// [`super::State3d`]), stored in `S` (a `Vec<f64>` by default, or a view of a host
+/// buffer). Made by the kernel, by [`State::zeroed`], or read back with
 /// [`State::from_flat`] / serde, which check it.
-#[derive(Clone, Copy, PartialEq)]
-pub struct State<G: Geometry> {
-    flat: G::Flat,
+#[derive(PartialEq)]
+pub struct State<G: Geometry, S = Vec<f64>> {
+    data: S,
     geometry: PhantomData<G>,
 }
 
-impl<G: Geometry> State<G> {
-    /// Number of `f64` in the flat record.
-    pub const LEN: usize = G::STATE_LEN;
-
-    /// Names of the flat record's entries, in order.
-    pub fn names() -> &'static [&'static str] {
-        G::STATE_NAMES
-    }
-
-    /// The undeformed, unloaded state without sensitivities (every entry zero). The
-    /// virgin state of a bearing, with the initial tangent's sensitivities, is the
-    /// kernel's [`super::initial_step`].
-    pub fn zeroed() -> Self {
+impl<G: Geometry, S: Clone> Clone for State<G, S> {
+    fn clone(&self) -> Self {
         State {
-            flat: G::zero_flat(),
+            data: self.data.clone(),
             geometry: PhantomData,
         }
     }
 
-    /// Reads a flat record in one pass, checking its length, that every entry is finite
-    /// (naming the first that is not) and the geometry's range checks (tilt).
-    pub fn from_flat(v: &[f64]) -> Result<Self, StepError> {
-        if v.len() != G::STATE_LEN {
-            return Err(StepError::InvalidState(G::STATE_LENGTH_MESSAGE));
+    /// Reuses the allocation (commits and reverts copy records without allocating).
+    fn clone_from(&mut self, source: &Self) {
+        self.data.clone_from(&source.data);
+    }
+}
+
+/// Index of the last fixed entry, the largest `ε_max` of the history block.
+fn peak_index<G: Geometry>() -> usize {
+    G::FIXED_LEN - 1
+}
+
+impl<G: Geometry> State<G> {
+    /// The undeformed, unloaded state without sensitivities or history (every entry
+    /// zero), with the history block of `p`. The virgin state of a bearing, with the
+    /// initial tangent's sensitivities, is the kernel's [`super::initial_step`].
+    pub fn zeroed(p: &BearingParams) -> Self {
+        Self::with_history_len(G::history_len(p))
+    }
+
+    /// An all-zero record with a history block of `m` entries.
+    pub fn with_history_len(m: usize) -> Self {
+        State {
+            data: vec![0.0; G::FIXED_LEN + m],
+            geometry: PhantomData,
         }
-        let mut s = Self::zeroed();
-        s.flat.as_mut().copy_from_slice(v);
+    }
+
+    /// Reads a flat record, checking it ([`State::check`]). Its length must be at least
+    /// the fixed part; whether the history block fits a parameter set is checked by the
+    /// kernel against that set.
+    pub fn from_flat(v: &[f64]) -> Result<Self, StepError> {
+        let s = State {
+            data: v.to_vec(),
+            geometry: PhantomData,
+        };
         s.check()?;
         Ok(s)
+    }
+}
+
+impl<G: Geometry> State<G> {
+    /// The flat record, mutable (crate only: a `State` is always a checked record).
+    pub(crate) fn as_flat_mut(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
+
+    /// The storage, for writing a new record into it.
+    pub(crate) fn as_vec_mut(&mut self) -> &mut Vec<f64> {
+        &mut self.data
+    }
+}
+
+impl<'a, G: Geometry> State<G, &'a [f64]> {
+    /// A view of a flat record (not checked: call [`State::check`]).
+    pub fn view(v: &'a [f64]) -> Self {
+        State {
+            data: v,
+            geometry: PhantomData,
+        }
+    }
+
+    /// The history block, borrowed from the viewed buffer.
+    pub(crate) fn history_slice(&self) -> &'a [f64] {
+        &self.data[G::FIXED_LEN..]
+    }
+}
+
+impl<'a, G: Geometry> State<G, &'a mut [f64]> {
+    /// A mutable view of a flat record.
+    pub fn view_mut(v: &'a mut [f64]) -> Self {
+        State {
+            data: v,
+            geometry: PhantomData,
+        }
+    }
+}
+
+impl<G: Geometry, S: AsRef<[f64]>> State<G, S> {
+    /// Number of `f64` in the fixed part of the record.
+    pub const FIXED_LEN: usize = G::FIXED_LEN;
+
+    /// Names of the fixed part's entries, in order (the history block follows as
+    /// `eps_max[0]`, `eps_max[1]`, …).
+    pub fn names() -> &'static [&'static str] {
+        G::STATE_NAMES
+    }
+
+    /// The name of entry `i` of a record.
+    pub fn name(i: usize) -> String {
+        match G::STATE_NAMES.get(i) {
+            Some(n) => n.to_string(),
+            None => format!("{HISTORY_NAME}[{}]", i - G::FIXED_LEN),
+        }
     }
 
     /// The flat record.
     #[inline]
     pub fn as_flat(&self) -> &[f64] {
-        self.flat.as_ref()
+        self.data.as_ref()
     }
 
-    /// The flat record by value.
-    #[inline]
-    pub fn to_flat(&self) -> G::Flat {
-        self.flat
+    /// An owned copy.
+    pub fn to_owned(&self) -> State<G> {
+        State {
+            data: self.as_flat().to_vec(),
+            geometry: PhantomData,
+        }
     }
 
-    /// The entry called `name` (see [`State::names`]).
+    /// Index of the entry called `name` (a fixed entry, or `eps_max[k]`; whether `k` is
+    /// inside a given record is the caller's check).
+    pub fn index(name: &str) -> Option<usize> {
+        G::STATE_NAMES.iter().position(|n| *n == name).or_else(|| {
+            let k: usize = name
+                .strip_prefix(HISTORY_NAME)?
+                .strip_prefix('[')?
+                .strip_suffix(']')?
+                .parse()
+                .ok()?;
+            Some(G::FIXED_LEN + k)
+        })
+    }
+
+    /// The entry called `name` (see [`State::names`] and [`State::name`]).
     pub fn get(&self, name: &str) -> Option<f64> {
-        let i = G::STATE_NAMES.iter().position(|n| *n == name)?;
-        Some(self.as_flat()[i])
+        self.as_flat().get(Self::index(name)?).copied()
     }
 
-    /// Every entry finite, and the geometry's range checks (tilt below π/2).
+    /// Every entry finite, the geometry's range checks (tilt below π/2), and the peak
+    /// entry equal to the largest value of the history block (floored at 0).
     pub fn check(&self) -> Result<(), StepError> {
-        if let Some((i, value)) = first_non_finite(self.as_flat()) {
+        let v = self.as_flat();
+        if v.len() < G::FIXED_LEN {
+            return Err(StepError::RecordLength {
+                geometry: G::NAME,
+                len: v.len(),
+                expected: G::FIXED_LEN,
+            });
+        }
+        if let Some((i, value)) = first_non_finite(v) {
             return Err(StepError::NonFiniteState {
-                field: G::STATE_NAMES[i],
+                field: G::STATE_NAMES.get(i).copied().unwrap_or(HISTORY_NAME),
                 value,
             });
         }
-        G::admissible(self)
+        if history_peak(self.history()) != self.peak() {
+            return Err(StepError::InvalidState(
+                "state.eps_max_peak is not the largest entry of the eps_max block",
+            ));
+        }
+        G::admissible(self.unknowns())
     }
 
     /// The deformation the record was solved for (`(u, w)` or `(u_y, u_z, w)`).
@@ -117,10 +230,10 @@ impl<G: Geometry> State<G> {
         &self.unknowns()[offset..offset + len]
     }
 
-    /// Axial force `P` (compression positive).
+    /// Centroidal strain `ε0` of the spring sets (tension positive).
     #[inline]
-    pub fn axial_force(&self) -> f64 {
-        self.quantity(Quantity::AxialForce)[0]
+    pub fn eps0(&self) -> f64 {
+        self.quantity(Quantity::CentroidalStrain)[0]
     }
 
     /// Geometric shortening `v` of the tilted column.
@@ -132,7 +245,19 @@ impl<G: Geometry> State<G> {
     /// The sensitivities `dX/dd`, row by row (`NX` rows of `ND`).
     #[inline]
     pub fn sensitivities(&self) -> &[f64] {
-        &self.as_flat()[G::ND + G::NX..]
+        &self.as_flat()[G::ND + G::NX..G::FIXED_LEN - 1]
+    }
+
+    /// The largest tensile strain any fibre has reached (0 if none was in tension).
+    #[inline]
+    pub fn peak(&self) -> f64 {
+        self.as_flat()[peak_index::<G>()]
+    }
+
+    /// The history block: the largest tensile strain of every material fibre.
+    #[inline]
+    pub fn history(&self) -> &[f64] {
+        &self.as_flat()[G::FIXED_LEN..]
     }
 
     /// The deformation as a vector (`ND` must be the geometry's).
@@ -164,42 +289,54 @@ impl<G: Geometry> State<G> {
         }
         x
     }
+}
 
-    /// The record of a solution `x` at `d` with sensitivities `dx_dd`.
+impl<G: Geometry, S: AsRef<[f64]> + AsMut<[f64]>> State<G, S> {
+    /// Writes the fixed part of the record: the solution `x` at `d`, its sensitivities
+    /// `dx_dd`, and the peak of the history block (which the caller has written).
     #[inline]
-    pub(crate) fn from_parts<const NX: usize, const ND: usize>(
+    pub(crate) fn set_fixed<const NX: usize, const ND: usize>(
+        &mut self,
         d: &SVector<f64, ND>,
         x: &SVector<f64, NX>,
         dx_dd: &SMatrix<f64, NX, ND>,
-    ) -> Self {
-        const { assert!(G::ND == ND && G::NX == NX && G::STATE_LEN == ND + NX * (1 + ND)) };
-        let mut s = Self::zeroed();
-        let (head, sens) = s.flat.as_mut().split_at_mut(ND + NX);
+        peak: f64,
+    ) {
+        const { assert!(G::ND == ND && G::NX == NX && G::FIXED_LEN == ND + NX * (1 + ND) + 1) };
+        let v = self.data.as_mut();
+        let (head, rest) = v.split_at_mut(ND + NX);
         head[..ND].copy_from_slice(d.as_slice());
         head[ND..].copy_from_slice(x.as_slice());
-        for (i, row) in sens.chunks_exact_mut(ND).enumerate() {
+        for (i, row) in rest[..NX * ND].chunks_exact_mut(ND).enumerate() {
             for (j, v) in row.iter_mut().enumerate() {
                 *v = dx_dd[(i, j)];
             }
         }
-        s
+        rest[NX * ND] = peak;
     }
 }
 
-impl<G: Geometry> fmt::Debug for State<G> {
+/// The peak entry for a history block: its largest value, floored at 0.
+pub(crate) fn history_peak(h: &[f64]) -> f64 {
+    h.iter().fold(0.0f64, |m, &v| m.max(v))
+}
+
+impl<G: Geometry, S: AsRef<[f64]>> fmt::Debug for State<G, S> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_map()
-            .entries(G::STATE_NAMES.iter().zip(self.as_flat()))
-            .finish()
+        let mut m = f.debug_map();
+        m.entries(G::STATE_NAMES.iter().zip(self.as_flat()));
+        m.entry(&HISTORY_NAME, &self.history());
+        m.finish()
     }
 }
 
-impl<G: Geometry> Serialize for State<G> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut m = s.serialize_map(Some(G::STATE_LEN))?;
+impl<G: Geometry, S: AsRef<[f64]>> Serialize for State<G, S> {
+    fn serialize<Z: Serializer>(&self, s: Z) -> Result<Z::Ok, Z::Error> {
+        let mut m = s.serialize_map(Some(G::FIXED_LEN + 1))?;
         for (name, value) in G::STATE_NAMES.iter().zip(self.as_flat()) {
             m.serialize_entry(name, value)?;
         }
+        m.serialize_entry(HISTORY_NAME, self.history())?;
         m.end()
     }
 }
@@ -212,28 +349,37 @@ impl<'de, G: Geometry> Deserialize<'de> for State<G> {
             fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
                 write!(
                     f,
-                    "a {} state record: a map with the entries {:?}",
+                    "a {} state record: a map with the entries {:?} and `{HISTORY_NAME}`",
                     G::NAME,
                     G::STATE_NAMES
                 )
             }
             fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<State<G>, A::Error> {
-                let mut s = State::<G>::zeroed();
-                let mut seen = vec![false; G::STATE_LEN];
+                let mut fixed = vec![f64::NAN; G::FIXED_LEN];
+                let mut seen = vec![false; G::FIXED_LEN];
+                let mut history: Option<Vec<f64>> = None;
                 while let Some(key) = map.next_key::<String>()? {
+                    if key == HISTORY_NAME {
+                        if history.is_some() {
+                            return Err(de::Error::duplicate_field(HISTORY_NAME));
+                        }
+                        history = Some(map.next_value()?);
+                        continue;
+                    }
                     let Some(i) = G::STATE_NAMES.iter().position(|n| *n == key) else {
                         return Err(de::Error::unknown_field(&key, G::STATE_NAMES));
                     };
                     if std::mem::replace(&mut seen[i], true) {
                         return Err(de::Error::duplicate_field(G::STATE_NAMES[i]));
                     }
-                    s.flat.as_mut()[i] = map.next_value()?;
+                    fixed[i] = map.next_value()?;
                 }
                 if let Some(i) = seen.iter().position(|x| !x) {
                     return Err(de::Error::missing_field(G::STATE_NAMES[i]));
                 }
-                s.check().map_err(de::Error::custom)?;
-                Ok(s)
+                let history = history.ok_or_else(|| de::Error::missing_field(HISTORY_NAME))?;
+                fixed.extend(history);
+                State::from_flat(&fixed).map_err(de::Error::custom)
             }
         }
         d.deserialize_map(Entries(PhantomData))

@@ -8,6 +8,7 @@
 //! constants, so a consistent SI set works unchanged; `units` is recorded, not converted.
 
 pub mod spec;
+pub mod units;
 mod validate;
 
 use std::f64::consts::PI;
@@ -19,11 +20,17 @@ use crate::physics::geometry::Geometry;
 use crate::physics::lead_core::LeadCore;
 use crate::physics::section::Section;
 use crate::physics::shear_spring::ShearSpring;
+use crate::physics::tension::TensionLaw;
 
 pub use spec::{
-    BearingSpec, GeometrySpec, LeadSpec, RubberSpec, SectionSpec, ShapeFactor,
-    thesis_elastomeric_spec, thesis_lrb_spec,
+    BearingSpec, GeometrySpec, LeadSpec, LimitsSpec, RubberSpec, SectionSpec, ShapeFactor,
+    TensionEnvelope, thesis_elastomeric_spec, thesis_lrb_spec,
 };
+pub use units::{UNIT_SYSTEMS, UnitSystem};
+
+/// Kumar et al.'s `kc` of the post-cavitation envelope, per metre (converted to the
+/// model's length unit).
+pub const DEFAULT_CAVITATION_HARDENING_PER_M: f64 = 10.0;
 
 /// Names of the built-in presets.
 pub const PRESETS: &[&str] = &["thesis-elastomeric", "thesis-lrb"];
@@ -133,14 +140,24 @@ impl BearingParams {
         let sum_ay2: f64 = areas.iter().zip(&ys).map(|(a, y)| a * y * y).sum();
         let spring_length = 2.0 * ec * sum_ay2 / k_theta;
         let sigma_y = r.cavitation_stress.unwrap_or(3.0 * r.shear_modulus);
-        let section = Section::new(
-            &areas,
-            &ys,
+        let units = UnitSystem::parse(&spec.units).unwrap_or(UNIT_SYSTEMS[0]);
+        let law = TensionLaw {
             ec,
-            sigma_y,
-            r.tension_post_yield_ratio,
-            spring_length,
-        );
+            sigma_c: sigma_y,
+            eps_c: sigma_y / ec,
+            kappa: match r.tension_envelope {
+                TensionEnvelope::Plateau => f64::INFINITY,
+                TensionEnvelope::Kumar => {
+                    r.cavitation_hardening
+                        .unwrap_or_else(|| units.per_metre(DEFAULT_CAVITATION_HARDENING_PER_M))
+                        * tr
+                }
+            },
+            tail: r.tension_post_yield_ratio,
+            damage_max: r.tension_damage,
+            damage_rate: r.tension_damage_rate,
+        };
+        let section = Section::new(&geometry, n, spring_length, law);
         let ks0 = r.shear_modulus * ab / tr;
         let shear = ShearSpring {
             k0: ks0,

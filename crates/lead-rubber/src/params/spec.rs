@@ -87,13 +87,84 @@ pub struct RubberSpec {
     /// Cavitation stress `σy` of the vertical springs (kN/mm²); absent = `3·G0` (Gent).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cavitation_stress: Option<f64>,
-    /// Post-cavitation stiffness ratio `a_t ≥ 0` (thesis: 0).
+    /// Linear post-cavitation tail `a_t ≥ 0`, a ratio to `Ec` (thesis: 0).
     #[serde(default)]
     pub tension_post_yield_ratio: f64,
+    /// Post-cavitation envelope: `"kumar"` (the hardening envelope of Constantinou et al.
+    /// 2007 / Kumar et al. 2015, the default) or `"plateau"` (flat at the cavitation
+    /// stress, as in the thesis).
+    #[serde(default)]
+    pub tension_envelope: TensionEnvelope,
+    /// Kumar's `kc` (1/length, in the model's length unit) of the envelope
+    /// `σc·[1 + (1 − e^{−kc·Tr·(ε−εc)})/(kc·Tr)]`; absent = 10 per metre, converted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cavitation_hardening: Option<f64>,
+    /// Largest loss of cavitation strength `φ_max` in `[0, 1)` (0: no memory, the thesis's
+    /// nonlinear-elastic springs; default 0.5, Kumar et al. 2015).
+    #[serde(default = "default_damage")]
+    pub tension_damage: f64,
+    /// Damage rate `a > 0` of `φ = φ_max·[1 − e^{−a(ε_max−εc)/εc}]` (default 1).
+    #[serde(default = "default_damage_rate")]
+    pub tension_damage_rate: f64,
 }
 
 fn default_softening() -> f64 {
     0.25
+}
+
+fn default_damage() -> f64 {
+    0.5
+}
+
+fn default_damage_rate() -> f64 {
+    1.0
+}
+
+/// The post-cavitation envelope of the vertical springs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TensionEnvelope {
+    /// Kumar et al. (2015): hardening with decaying slope to `σc·(1 + 1/(kc·Tr))`.
+    #[default]
+    Kumar,
+    /// Flat at the cavitation stress (the thesis; a linear tail `a_t` may be added).
+    Plateau,
+}
+
+/// Limit states of the bearing, reported when first exceeded (`docs/theory.md` §13).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsSpec {
+    /// Rubber shear strain `|u|/Tr` at rupture (default 4.0 = 400 %: the middle of the
+    /// 300–450 % ultimate strains of tested bearings).
+    #[serde(default = "default_rupture_shear_strain")]
+    pub rupture_shear_strain: f64,
+    /// Lateral displacement capacity (length), e.g. a moat gap or the roll-out of a
+    /// doweled bearing; absent = none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub displacement_capacity: Option<f64>,
+    /// Tensile strain of the rubber at rupture, the largest spring strain (default 1.0 =
+    /// 100 %).
+    #[serde(default = "default_tensile_rupture_strain")]
+    pub tensile_rupture_strain: f64,
+}
+
+fn default_rupture_shear_strain() -> f64 {
+    4.0
+}
+
+fn default_tensile_rupture_strain() -> f64 {
+    1.0
+}
+
+impl Default for LimitsSpec {
+    fn default() -> Self {
+        LimitsSpec {
+            rupture_shear_strain: default_rupture_shear_strain(),
+            displacement_capacity: None,
+            tensile_rupture_strain: default_tensile_rupture_strain(),
+        }
+    }
 }
 
 /// Vertical-spring discretisation.
@@ -155,7 +226,8 @@ pub struct BearingSpec {
     /// Free-form name (shown in outputs).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
-    /// Unit system label; the model is unit-consistent, this is recorded, not converted.
+    /// Unit system: `"kN-mm-s"` (default), `"N-m-s"` or `"kip-in-s"`; sets the
+    /// conversion of the dimensional defaults (the model equations are unit-consistent).
     #[serde(default = "default_units")]
     pub units: String,
     /// Geometry.
@@ -168,6 +240,9 @@ pub struct BearingSpec {
     /// Lead core; absent for an elastomeric bearing.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lead: Option<LeadSpec>,
+    /// Limit states.
+    #[serde(default)]
+    pub limits: LimitsSpec,
 }
 
 pub(crate) fn default_units() -> String {
@@ -176,7 +251,8 @@ pub(crate) fn default_units() -> String {
 
 /// Thesis Table 3-1 elastomeric specimen (Sanchez et al. type 1): `G0 = 1.08 MPa`,
 /// `Do = 152`, `Di = 30`, `tr = ts = 3`, `N = 20`, hole-free `S = 10.17`, `c = 0.25`,
-/// 20 springs per set, no tension stiffness after cavitation.
+/// 20 springs per set, the thesis's springs in tension: flat at the cavitation stress, no
+/// tail, no damage memory.
 pub fn thesis_elastomeric_spec() -> BearingSpec {
     BearingSpec {
         name: Some("thesis-elastomeric".into()),
@@ -195,15 +271,20 @@ pub fn thesis_elastomeric_spec() -> BearingSpec {
             shear_softening: 0.25,
             cavitation_stress: None,
             tension_post_yield_ratio: 0.0,
+            tension_envelope: TensionEnvelope::Plateau,
+            cavitation_hardening: None,
+            tension_damage: 0.0,
+            tension_damage_rate: default_damage_rate(),
         },
         section: SectionSpec { springs: 20 },
         lead: None,
+        limits: LimitsSpec::default(),
     }
 }
 
 /// Thesis Table 4-1 LRB as the thesis ran it (code A.2): the same rubber with
-/// `G0 = 1.08 MPa` (Table 4-1 prints 1.11; `docs/theory.md` §1 "The thesis specimens"), lead-filled `S = 12.17`, and the
-/// lead core `k = 0.4 kN/mm`, `α = 0.01`, `uy = 12.5 mm`, `n = 2`, `β = 0.1`, `γ = 0.9`.
+/// `G0 = 1.08 MPa` (Table 4-1 prints 1.11; `docs/theory.md` §1 "The thesis specimens"),
+/// lead-filled `S = 12.17`, and the lead core `k = 0.4 kN/mm`, `α = 0.01`, `uy = 12.5 mm`, `n = 2`, `β = 0.1`, `γ = 0.9`.
 pub fn thesis_lrb_spec() -> BearingSpec {
     let mut s = thesis_elastomeric_spec();
     s.name = Some("thesis-lrb".into());

@@ -2,7 +2,8 @@
 //! every violated limit is reported, each naming its field (the dotted path of the TOML
 //! file) and the limit.
 
-use super::spec::{BearingSpec, LeadSpec, ShapeFactor};
+use super::spec::{BearingSpec, LeadSpec, LimitsSpec, ShapeFactor};
+use super::units::{UNIT_SYSTEMS, UnitSystem};
 use crate::error::ParamViolation;
 
 /// Collects the violations of one parameter set.
@@ -40,13 +41,49 @@ impl Checker {
 /// The violated limits of `spec` (empty when it is valid).
 pub(crate) fn violations(spec: &BearingSpec) -> Vec<ParamViolation> {
     let mut c = Checker { out: Vec::new() };
+    units(&mut c, spec);
     geometry(&mut c, spec);
     rubber(&mut c, spec);
     section(&mut c, spec);
     if let Some(l) = &spec.lead {
         lead(&mut c, l);
     }
+    limits(&mut c, &spec.limits);
     c.out
+}
+
+fn units(c: &mut Checker, spec: &BearingSpec) {
+    if UnitSystem::parse(&spec.units).is_none() {
+        let known: Vec<&str> = UNIT_SYSTEMS.iter().map(|u| u.label).collect();
+        c.fail(
+            "units",
+            &spec.units,
+            format!("must be one of {}", known.join(", ")),
+        );
+    }
+}
+
+fn limits(c: &mut Checker, l: &LimitsSpec) {
+    c.num(
+        "limits.rupture_shear_strain",
+        l.rupture_shear_strain,
+        l.rupture_shear_strain > 0.0,
+        "must be > 0 (a strain: 4.0 = 400 %)",
+    );
+    if let Some(d) = l.displacement_capacity {
+        c.num(
+            "limits.displacement_capacity",
+            d,
+            d > 0.0,
+            "must be > 0 (omit for none)",
+        );
+    }
+    c.num(
+        "limits.tensile_rupture_strain",
+        l.tensile_rupture_strain,
+        l.tensile_rupture_strain > 0.0,
+        "must be > 0 (a strain: 1.0 = 100 %)",
+    );
 }
 
 fn geometry(c: &mut Checker, spec: &BearingSpec) {
@@ -130,6 +167,26 @@ fn rubber(c: &mut Checker, spec: &BearingSpec) {
         r.tension_post_yield_ratio,
         (0.0..=1.0).contains(&r.tension_post_yield_ratio),
         "must satisfy 0 <= a_t <= 1",
+    );
+    if let Some(k) = r.cavitation_hardening {
+        c.num(
+            "rubber.cavitation_hardening",
+            k,
+            k > 0.0,
+            "must be > 0 (Kumar's kc, 1/length; omit for 10 per metre)",
+        );
+    }
+    c.num(
+        "rubber.tension_damage",
+        r.tension_damage,
+        (0.0..1.0).contains(&r.tension_damage),
+        "must satisfy 0 <= phi_max < 1",
+    );
+    c.num(
+        "rubber.tension_damage_rate",
+        r.tension_damage_rate,
+        r.tension_damage_rate > 0.0,
+        "must be > 0",
     );
 }
 

@@ -88,6 +88,84 @@ impl Geometry {
     }
 }
 
+impl Geometry {
+    /// The material fibres of the 3-D section: the cells of the `n × n` grid over the
+    /// square `[−Do/2, Do/2]²` whose lines are the strips' chords, each with the **exact**
+    /// area of its intersection with the annulus, at its centre (the strips' mid-lines).
+    /// Cells outside the annulus are dropped; the cells of a row (or column) sum to the
+    /// strip's area, so along the grid axes the fibres are the strips.
+    pub fn grid_cells(&self, n: usize) -> Vec<super::section::Fibre> {
+        let ro = self.outer_diameter / 2.0;
+        let ri = self.inner_diameter / 2.0;
+        let chord = |j: usize| ro * (2.0 * j as f64 - n as f64) / n as f64;
+        let mid = |j: usize| ro * (2.0 * j as f64 + 1.0 - n as f64) / n as f64;
+        let mut cells = Vec::new();
+        for i in 0..n {
+            for k in 0..n {
+                let (y0, y1, z0, z1) = (chord(i), chord(i + 1), chord(k), chord(k + 1));
+                let area = rect_disc_area(ro, y0, y1, z0, z1) - rect_disc_area(ri, y0, y1, z0, z1);
+                if area > 0.0 {
+                    cells.push(super::section::Fibre {
+                        r: nalgebra::Vector2::new(mid(i), mid(k)),
+                        area,
+                    });
+                }
+            }
+        }
+        cells
+    }
+}
+
+/// `∫_0^y √(r²−t²) dt` for `|y| ≤ r` (through `atan2`, accurate near `±r`).
+fn half_chord_integral(r: f64, y: f64) -> f64 {
+    let y = y.clamp(-r, r);
+    let root = ((r - y) * (r + y)).max(0.0).sqrt();
+    0.5 * (y * root + r * r * y.atan2(root))
+}
+
+/// Area of the intersection of the rectangle `[y0, y1] × [z0, z1]` with the disc of
+/// radius `r` centred at 0, exactly: `∫ (min(z1, c) − max(z0, −c))⁺ dy` with
+/// `c(y) = √(r² − y²)`, piecewise in closed form between the points where `c = |z0|` or
+/// `c = |z1|`.
+pub fn rect_disc_area(r: f64, y0: f64, y1: f64, z0: f64, z1: f64) -> f64 {
+    if r <= 0.0 {
+        return 0.0;
+    }
+    let (a, b) = (y0.max(-r), y1.min(r));
+    if a >= b {
+        return 0.0;
+    }
+    let mut cuts = vec![a, b];
+    for z in [z0, z1] {
+        if z.abs() < r {
+            let y = (r * r - z * z).sqrt();
+            cuts.extend([-y, y].into_iter().filter(|&c| c > a && c < b));
+        }
+    }
+    cuts.sort_by(f64::total_cmp);
+    let c = |y: f64| ((r - y) * (r + y)).max(0.0).sqrt();
+    let integral = |y: f64| half_chord_integral(r, y);
+    let mut area = 0.0;
+    for w in cuts.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        let m = c(0.5 * (p + q));
+        // Between cuts the upper limit is z1 or c and the lower one z0 or −c throughout.
+        let upper_is_c = m < z1;
+        let lower_is_c = -m > z0;
+        if (if upper_is_c { m } else { z1 }) <= (if lower_is_c { -m } else { z0 }) {
+            continue;
+        }
+        let (ci, len) = (integral(q) - integral(p), q - p);
+        area += match (upper_is_c, lower_is_c) {
+            (true, true) => 2.0 * ci,
+            (true, false) => ci - z0 * len,
+            (false, true) => z1 * len + ci,
+            (false, false) => (z1 - z0) * len,
+        };
+    }
+    area
+}
+
 /// Area of the disc of radius `r` (centred at 0) between the chords `y = a` and `y = b`,
 /// `a ≤ b`. Zero for `r = 0`.
 pub fn disc_strip_area(r: f64, a: f64, b: f64) -> f64 {
@@ -144,6 +222,30 @@ mod tests {
                 assert!((y[j] + y[n - 1 - j]).abs() < 1e-12);
             }
         }
+    }
+
+    #[test]
+    fn grid_cells_sum_to_the_strips_along_both_axes() {
+        let g = specimen();
+        for n in [4, 20, 40] {
+            let cells = g.grid_cells(n);
+            let (areas, ys) = g.spring_strips(n);
+            for (j, (&a, &y)) in areas.iter().zip(&ys).enumerate() {
+                let row: f64 = cells.iter().filter(|c| c.r.x == y).map(|c| c.area).sum();
+                let col: f64 = cells.iter().filter(|c| c.r.y == y).map(|c| c.area).sum();
+                assert!((row - a).abs() < 1e-10 * a, "n = {n} row {j}: {row} vs {a}");
+                assert!(
+                    (col - a).abs() < 1e-10 * a,
+                    "n = {n} column {j}: {col} vs {a}"
+                );
+            }
+            let total: f64 = cells.iter().map(|c| c.area).sum();
+            assert!((total - g.bonded_area()).abs() < 1e-10 * g.bonded_area());
+        }
+        // A cell inside the disc has the full area; a cell straddling the edge less.
+        assert!((rect_disc_area(10.0, -1.0, 1.0, -1.0, 1.0) - 4.0).abs() < 1e-12);
+        let q = rect_disc_area(1.0, 0.0, 1.0, 0.0, 1.0);
+        assert!((q - std::f64::consts::PI / 4.0).abs() < 1e-14, "{q}");
     }
 
     #[test]

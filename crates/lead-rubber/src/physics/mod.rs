@@ -1,12 +1,13 @@
 //! The physical pieces of a bearing, each as a bearing engineer names it: the laminated
-//! [`geometry`], the vertical-spring [`section`] (moment–rotation and cavitation), the
-//! nonlinear [`shear_spring`] of the rubber and the Bouc–Wen [`lead_core`]
+//! [`geometry`], the vertical-spring [`section`] (moment–rotation and cavitation) with the
+//! springs' [`tension`] law, the nonlinear [`shear_spring`] of the rubber and the Bouc–Wen [`lead_core`]
 //! (`docs/theory.md` §1–3). Nothing here knows about unknowns, solvers or elements.
 
 pub mod geometry;
 pub mod lead_core;
 pub mod section;
 pub mod shear_spring;
+pub mod tension;
 
 /// `sgn(x)` with `sgn(0) = 0` (unlike `f64::signum`): the Bouc–Wen branch and the
 /// `|u|` of the shear spring are defined with it.

@@ -1,91 +1,139 @@
-//! Vertical-spring section: the moment `M2(θ, P)` of the two spring sets and its
-//! consistent partials (`docs/theory.md` §2).
+//! The vertical-spring section (`docs/theory.md` §2): the axial force `N` of one set and
+//! the moment `M` of both sets as functions of the centroidal strain `ε0` and the tilt
+//! `φ` (a scalar `θ` in 2-D, a vector in 3-D), with their consistent partials.
 //!
-//! Each set has `n` springs of area `A_j` at `y_j`, strain `ε_j = ε0 − θ·y_j/l_s`
-//! (tension positive), stress linear `σ = Ec·ε` up to the cavitation stress `σy` in
-//! tension and `σ = σy + a_t·Ec·(ε − σy/Ec)` beyond (nonlinear elastic, no memory).
-//! Axial equilibrium `N(ε0, θ) = Σ A_j σ(ε_j) = −P` is piecewise linear and
-//! non-decreasing in `ε0`; it is solved **exactly** by walking the yield breakpoints with
-//! prefix sums (O(1) per piece, no search on `x`), which also removes the `θ = 0`
-//! singularity of the thesis's neutral-axis form (Eq. 3.20).
+//! Strain at a point `r` of the section (tension positive): `ε(r) = ε0 − φ·r/l_s`. The law
+//! of every point is [`TensionLaw`] (linear in compression, cavitation and the
+//! post-cavitation envelope in tension, damage memory).
+//!
+//! Two layers, so that a virgin bearing is exactly rotation invariant and the 3-D bearing
+//! reduces to the 2-D one along any azimuth:
+//! * the **strips**: the `n` springs of one set, strips of the annulus across the tilt
+//!   direction, with the *virgin* law. Their sums are `O(k)` in the number `k` of springs
+//!   past cavitation (the elastic rest by prefix sums), exact and `M ∥ φ`;
+//! * the **damage correction** over the **material fibres** that carry the memory (the
+//!   strips themselves in 2-D; in 3-D the cells of an `n × n` grid over the annulus, whose
+//!   rows and columns sum exactly to the strips): `Σ_k A_k·[σ(ε_k; ε_max,k) − σ_virgin(ε_k)]`,
+//!   non-zero only for fibres that have cavitated and are below their largest strain.
 
-use crate::error::StepError;
+use nalgebra::{Matrix2, Vector2};
 
-/// Precomputed spring set (one of the two identical sets).
+use super::geometry::Geometry;
+use super::tension::TensionLaw;
+
+/// One material fibre of the section: position `(y, z)` and area.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fibre {
+    /// Position `r = (y, z)`.
+    pub r: Vector2<f64>,
+    /// Area.
+    pub area: f64,
+}
+
+/// The spring sets: strips, the material fibres of both geometries, and the law.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Section {
-    ec: f64,
-    sigma_y: f64,
-    eps_y: f64,
-    a_t: f64,
+    law: TensionLaw,
     spring_length: f64,
+    /// Strip positions `y_j` (one set), increasing.
     y: Vec<f64>,
-    /// Prefix sums over springs ordered by increasing `y`: `p0[k] = Σ_{j<k} A_j`,
-    /// `p1[k] = Σ_{j<k} A_j y_j`, `p2[k] = Σ_{j<k} A_j y_j²`, length `n + 1`.
+    /// Prefix sums over strips: `p0[k] = Σ_{j<k} A_j`, `p1`: `A_j y_j`, `p2`: `A_j y_j²`.
     p0: Vec<f64>,
     p1: Vec<f64>,
     p2: Vec<f64>,
+    /// The 2-D material fibres (the strips, `z = 0`).
+    fibres_2d: Vec<Fibre>,
+    /// The 3-D material fibres (grid cells over the annulus).
+    fibres_3d: Vec<Fibre>,
+    /// Largest `|r|` of the 3-D fibres (and of the strips).
+    r_max: f64,
 }
 
-/// Response of the two spring sets at `(θ, P)`.
+/// `N`, `M` of the section at `(ε0, φ)` and their partials. In 2-D only the `y`
+/// components are used (`M2 = m.x`, `∂M2/∂θ = dm_dphi[(0, 0)]`, ...).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SectionResponse {
-    /// Moment of both sets `M2 = −2·Σ A_j σ_j y_j` (`docs/theory.md` §2).
-    pub m2: f64,
-    /// `∂M2/∂θ` at constant `P` (the consistent rotational stiffness).
-    pub dm2_dtheta: f64,
-    /// `∂M2/∂P` at constant `θ` (positive once tension springs yield).
-    pub dm2_dp: f64,
-    /// Intercept of the current linear piece: `M2 = m0 + (∂M2/∂θ)·θ` exactly within it
-    /// (zero while no spring has cavitated), computed directly, without cancellation.
-    pub m0: f64,
-    /// Centroidal axial strain `ε0` solving `N = −P`.
-    pub eps0: f64,
-    /// Number of springs past the cavitation stress, signed: positive when they are on the
-    /// `y < 0` side (θ > 0), negative on the `y > 0` side. Used to detect kinks.
-    pub yielded: i32,
+    /// Axial force of one set `N = Σ A σ` (tension positive; the bearing's `P = −N`).
+    pub n: f64,
+    /// `∂N/∂ε0`.
+    pub dn_de: f64,
+    /// `∂N/∂φ`.
+    pub dn_dphi: Vector2<f64>,
+    /// Moment of both sets `M = −2 Σ A σ r`.
+    pub m: Vector2<f64>,
+    /// `∂M/∂ε0`.
+    pub dm_de: Vector2<f64>,
+    /// `∂M/∂φ`.
+    pub dm_dphi: Matrix2<f64>,
+    /// Strips past the cavitation strain, signed by side (positive on the `y < 0` side),
+    /// and fibres on a damaged branch: the regime, for kink detection.
+    pub regime: (i32, i32),
 }
 
+/// Scalar sums of the virgin strips at `(ε0, ρ)` (`ρ` the signed tilt along `y`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Strips {
+    n: f64,
+    n_e: f64,
+    n_r: f64,
+    m: f64,
+    m_e: f64,
+    m_r: f64,
+    cavitated: i32,
+}
+
+/// Below this tilt (rad) the 3-D moment `M2(ρ)·φ/ρ` is taken as `∂M2/∂ρ·φ` (its limit;
+/// the difference is `O(ρ²)`, far below the solver's tolerance), because `M2/ρ` loses
+/// accuracy as `ρ → 0` once springs have cavitated.
+const RHO_SMALL: f64 = 1e-7;
+
 impl Section {
-    /// Builds the section from spring areas and positions (ordered by increasing `y`),
-    /// the compression modulus `Ec`, the cavitation stress `σy`, the post-cavitation
-    /// ratio `a_t` and the spring length `l_s`.
-    pub fn new(
-        areas: &[f64],
-        positions: &[f64],
-        ec: f64,
-        sigma_y: f64,
-        a_t: f64,
-        spring_length: f64,
-    ) -> Self {
-        let n = areas.len();
-        let mut p0 = vec![0.0; n + 1];
-        let mut p1 = vec![0.0; n + 1];
-        let mut p2 = vec![0.0; n + 1];
-        for j in 0..n {
-            let (a, y) = (areas[j], positions[j]);
-            p0[j + 1] = p0[j] + a;
-            p1[j + 1] = p1[j] + a * y;
-            p2[j + 1] = p2[j] + a * y * y;
+    /// The section of `geometry` with `n` springs per set (strips of exact area), spring
+    /// length `l_s` and `law`.
+    pub fn new(geometry: &Geometry, n: usize, spring_length: f64, law: TensionLaw) -> Self {
+        let (areas, y) = geometry.spring_strips(n);
+        let m = areas.len();
+        let (mut p0, mut p1, mut p2) = (vec![0.0; m + 1], vec![0.0; m + 1], vec![0.0; m + 1]);
+        for j in 0..m {
+            p0[j + 1] = p0[j] + areas[j];
+            p1[j + 1] = p1[j] + areas[j] * y[j];
+            p2[j + 1] = p2[j] + areas[j] * y[j] * y[j];
         }
-        // The strips of a circular section are exactly symmetric; summed in mirror pairs
-        // the first moment is exactly zero, so the unyielded section has M2(0) = 0 and an
-        // exactly linear M2(θ) near θ = 0 (the spatial bearing divides M2 by |θ|).
-        let pair_sum: f64 = (0..n / 2)
-            .map(|j| areas[j] * positions[j] + areas[n - 1 - j] * positions[n - 1 - j])
+        // The strips are exactly symmetric; summed in mirror pairs the first moment is
+        // exactly zero, so the uncavitated section has M(0) = 0 and an exactly linear
+        // M(φ) (the 3-D bearing divides M2 by |φ|).
+        p1[m] = (0..m / 2)
+            .map(|j| areas[j] * y[j] + areas[m - 1 - j] * y[m - 1 - j])
             .sum();
-        p1[n] = pair_sum;
+        let fibres_2d: Vec<Fibre> = areas
+            .iter()
+            .zip(&y)
+            .map(|(&area, &yj)| Fibre {
+                r: Vector2::new(yj, 0.0),
+                area,
+            })
+            .collect();
+        let fibres_3d = geometry.grid_cells(n);
+        let r_max = fibres_3d
+            .iter()
+            .chain(&fibres_2d)
+            .fold(0.0f64, |a, f| a.max(f.r.norm()));
         Section {
-            ec,
-            sigma_y,
-            eps_y: sigma_y / ec,
-            a_t,
+            law,
             spring_length,
-            y: positions.to_vec(),
+            y,
             p0,
             p1,
             p2,
+            fibres_2d,
+            fibres_3d,
+            r_max,
         }
+    }
+
+    /// The springs' law.
+    pub fn law(&self) -> &TensionLaw {
+        &self.law
     }
 
     /// Number of springs per set.
@@ -98,13 +146,37 @@ impl Section {
         self.p2[self.springs()]
     }
 
-    /// Tension capacity of the springs at cavitation, `Ab·σy`.
-    pub fn cavitation_capacity(&self) -> f64 {
-        self.sigma_y * self.p0[self.springs()]
+    /// Bonded area of one set `Σ A_j`.
+    pub fn area(&self) -> f64 {
+        self.p0[self.springs()]
     }
 
-    /// Sums `(Σ A, Σ A y, Σ A y²)` over the `k` springs that yield first: the lowest `y`
-    /// for `θ ≥ 0`, the highest for `θ < 0`.
+    /// Axial force of the section at cavitation, `Ab·σc`.
+    pub fn cavitation_capacity(&self) -> f64 {
+        self.law.sigma_c * self.area()
+    }
+
+    /// The material fibres of the 2-D (`three_d = false`) or 3-D bearing.
+    pub fn fibres(&self, three_d: bool) -> &[Fibre] {
+        if three_d {
+            &self.fibres_3d
+        } else {
+            &self.fibres_2d
+        }
+    }
+
+    /// Spring length `l_s`.
+    pub fn spring_length(&self) -> f64 {
+        self.spring_length
+    }
+
+    /// The largest strain any fibre can have at `(ε0, |φ|)`: `ε0 + |φ|·r_max/l_s`.
+    pub fn peak_strain_bound(&self, eps0: f64, rho: f64) -> f64 {
+        eps0 + rho.abs() * self.r_max / self.spring_length
+    }
+
+    /// Sums `(Σ A, Σ A y, Σ A y²)` over the `k` springs cavitated first: the lowest `y`
+    /// for `ρ ≥ 0`, the highest for `ρ < 0`.
     #[inline]
     fn yielded_sums(&self, k: usize, positive: bool) -> (f64, f64, f64) {
         let n = self.springs();
@@ -120,198 +192,349 @@ impl Section {
         }
     }
 
-    /// Solves axial equilibrium for `ε0` at `(θ, P)` and returns `M2` with its consistent
-    /// partials. Fails with [`StepError::TensionCapacity`] when `a_t = 0` and the tension
-    /// `−P` exceeds what the springs can carry at this rotation.
-    pub fn respond(&self, theta: f64, p: f64) -> Result<SectionResponse, StepError> {
+    /// The virgin strips at `(ε0, ρ)`: the springs past the cavitation strain are a
+    /// contiguous run at one end (their strains are monotone in `y`), each summed with the
+    /// envelope; the elastic rest by prefix sums.
+    #[inline]
+    fn strips(&self, eps0: f64, rho: f64) -> Strips {
         let n = self.springs();
-        let (ec, a, sy) = (self.ec, self.a_t, self.sigma_y);
-        let t = theta / self.spring_length;
-        let positive = t >= 0.0;
-        let (t0, t1, t2) = (self.p0[n], self.p1[n], self.p2[n]);
-        // Piece k (k springs yielded): N_k(ε0) = Ec·(ε0·Q0 − t·Q1) + (1−a)·σy·Y0 with
-        // Q_i = a·Y_i + (T_i − Y_i). N is continuous and non-decreasing, so walk k up while
-        // the root lies beyond the next breakpoint b_{k+1} = εy + t·y_next.
-        let target = -p;
-        let mut k = 0usize;
-        let (mut y0, mut y1, mut y2) = (0.0, 0.0, 0.0);
-        while k < n {
-            let y_next = if positive {
-                self.y[k]
-            } else {
-                self.y[n - 1 - k]
-            };
-            let b = self.eps_y + t * y_next;
-            let q0 = a * y0 + (t0 - y0);
-            let q1 = a * y1 + (t1 - y1);
-            let n_at_b = ec * (b * q0 - t * q1) + (1.0 - a) * sy * y0;
-            if n_at_b < target {
-                k += 1;
-                (y0, y1, y2) = self.yielded_sums(k, positive);
-            } else {
-                break;
-            }
-        }
-        let q0 = a * y0 + (t0 - y0);
-        let q1 = a * y1 + (t1 - y1);
-        let q2 = a * y2 + (t2 - y2);
-        if q0 <= 0.0 {
-            // Every spring cavitated and a_t = 0: N is flat at Ab·σy < −P.
-            return Err(StepError::TensionCapacity {
-                tension: -p,
-                capacity: self.cavitation_capacity(),
-            });
-        }
-        let eps0 = (target - (1.0 - a) * sy * y0 + ec * t * q1) / (ec * q0);
-        let m2 = -2.0 * (ec * eps0 * q1 - ec * t * q2 + (1.0 - a) * sy * y1);
+        let law = &self.law;
         let ls = self.spring_length;
-        let dm2_dtheta = 2.0 * ec * (q2 - q1 * q1 / q0) / ls;
-        let dm2_dp = 2.0 * q1 / q0;
-        let m0 = -2.0 * ((1.0 - a) * sy * y1 - q1 * (p + (1.0 - a) * sy * y0) / q0);
-        let yielded = if positive { k as i32 } else { -(k as i32) };
-        Ok(SectionResponse {
-            m2,
-            dm2_dtheta,
-            dm2_dp,
-            m0,
-            eps0,
-            yielded,
-        })
-    }
-
-    /// Axial force `N = Σ A_j σ(ε_j)` of one set by direct summation (reference for tests).
-    pub fn axial_force_direct(&self, eps0: f64, theta: f64, areas: &[f64]) -> f64 {
-        self.direct(eps0, theta, areas).0
-    }
-
-    /// Moment of both sets by direct summation (reference for tests).
-    pub fn moment_direct(&self, eps0: f64, theta: f64, areas: &[f64]) -> f64 {
-        self.direct(eps0, theta, areas).1
-    }
-
-    fn direct(&self, eps0: f64, theta: f64, areas: &[f64]) -> (f64, f64) {
-        let mut nsum = 0.0;
-        let mut msum = 0.0;
-        for (aj, &yj) in areas.iter().zip(&self.y) {
-            let e = eps0 - theta * yj / self.spring_length;
-            let s = if e > self.eps_y {
-                self.sigma_y + self.a_t * self.ec * (e - self.eps_y)
-            } else {
-                self.ec * e
-            };
-            nsum += aj * s;
-            msum += aj * s * yj;
+        let t = rho / ls;
+        let positive = t >= 0.0;
+        let spring = |k: usize| if positive { k } else { n - 1 - k };
+        let mut k = 0usize;
+        while k < n && eps0 - t * self.y[spring(k)] > law.eps_c {
+            k += 1;
         }
-        (nsum, -2.0 * msum)
+        let (y0, y1, y2) = self.yielded_sums(k, positive);
+        let (s0, s1, s2) = (self.p0[n] - y0, self.p1[n] - y1, self.p2[n] - y2);
+        let ec = law.ec;
+        let mut out = Strips {
+            n: ec * (eps0 * s0 - t * s1),
+            n_e: ec * s0,
+            n_r: -ec * s1 / ls,
+            m: -2.0 * ec * (eps0 * s1 - t * s2),
+            m_e: -2.0 * ec * s1,
+            m_r: 2.0 * ec * s2 / ls,
+            cavitated: if positive { k as i32 } else { -(k as i32) },
+        };
+        for i in 0..k {
+            let j = spring(i);
+            let (yj, aj) = (self.y[j], self.p0[j + 1] - self.p0[j]);
+            let (s, e) = law.envelope(eps0 - t * yj);
+            out.n += aj * s;
+            out.n_e += aj * e;
+            out.n_r -= aj * e * yj / ls;
+            out.m -= 2.0 * aj * s * yj;
+            out.m_e -= 2.0 * aj * e * yj;
+            out.m_r += 2.0 * aj * e * yj * yj / ls;
+        }
+        out
+    }
+
+    /// The 2-D section at `(ε0, θ)` with the strips' history `eps_max` (one value per
+    /// strip; `peak` its largest value).
+    #[inline]
+    pub fn respond_2d(&self, eps0: f64, theta: f64, eps_max: &[f64], peak: f64) -> SectionResponse {
+        let s = self.strips(eps0, theta);
+        let mut out = SectionResponse {
+            n: s.n,
+            dn_de: s.n_e,
+            dn_dphi: Vector2::new(s.n_r, 0.0),
+            m: Vector2::new(s.m, 0.0),
+            dm_de: Vector2::new(s.m_e, 0.0),
+            dm_dphi: Matrix2::new(s.m_r, 0.0, 0.0, 0.0),
+            regime: (s.cavitated, 0),
+        };
+        if peak > self.law.eps_c && self.law.has_memory() {
+            self.correct(
+                &self.fibres_2d,
+                eps_max,
+                eps0,
+                &Vector2::new(theta, 0.0),
+                &mut out,
+            );
+        }
+        out
+    }
+
+    /// The 3-D section at `(ε0, φ)` with the 3-D fibres' history `eps_max`. The virgin
+    /// part is the strips across the tilt direction: `M = M2(ρ)·φ/ρ`, `ρ = |φ|`, exact in
+    /// direction and smooth through `φ = 0`.
+    #[inline]
+    pub fn respond_3d(
+        &self,
+        eps0: f64,
+        phi: &Vector2<f64>,
+        eps_max: &[f64],
+        peak: f64,
+    ) -> SectionResponse {
+        let rho = phi.norm();
+        let s = self.strips(eps0, rho);
+        let (mq, mq_r) = if rho > RHO_SMALL {
+            let mq = s.m / rho;
+            (mq, (s.m_r - mq) / (rho * rho))
+        } else {
+            (s.m_r, 0.0)
+        };
+        // ∂(Mq·φ)/∂φ = Mq·I + (dMq/dρ)/ρ·φφᵀ; ∂N/∂φ = N_ρ·φ/ρ (N is even in ρ).
+        let unit = if rho > 0.0 {
+            phi / rho
+        } else {
+            Vector2::zeros()
+        };
+        let mut out = SectionResponse {
+            n: s.n,
+            dn_de: s.n_e,
+            dn_dphi: unit * s.n_r,
+            m: phi * mq,
+            dm_de: if rho > RHO_SMALL {
+                phi * (s.m_e / rho)
+            } else {
+                Vector2::zeros()
+            },
+            dm_dphi: Matrix2::identity() * mq + phi * phi.transpose() * mq_r,
+            regime: (s.cavitated, 0),
+        };
+        if peak > self.law.eps_c && self.law.has_memory() {
+            self.correct(&self.fibres_3d, eps_max, eps0, phi, &mut out);
+        }
+        out
+    }
+
+    /// Adds the damage correction of the fibres that have cavitated (module docs).
+    fn correct(
+        &self,
+        fibres: &[Fibre],
+        eps_max: &[f64],
+        eps0: f64,
+        phi: &Vector2<f64>,
+        out: &mut SectionResponse,
+    ) {
+        let law = &self.law;
+        let ls = self.spring_length;
+        for (f, &em) in fibres.iter().zip(eps_max) {
+            if em <= law.eps_c {
+                continue; // never cavitated: the virgin law
+            }
+            let eps = eps0 - phi.dot(&f.r) / ls;
+            if eps >= em || eps <= law.linear_limit(em) {
+                continue; // on the envelope or elastic: the virgin law again
+            }
+            let (s, e, _) = law.stress(eps, em);
+            let (sv, ev) = law.virgin(eps);
+            let (ds, de) = (s - sv, e - ev);
+            out.regime.1 += 1;
+            let a = f.area;
+            out.n += a * ds;
+            out.dn_de += a * de;
+            out.dn_dphi -= f.r * (a * de / ls);
+            out.m -= f.r * (2.0 * a * ds);
+            out.dm_de -= f.r * (2.0 * a * de);
+            out.dm_dphi += f.r * f.r.transpose() * (2.0 * a * de / ls);
+        }
+    }
+
+    /// The fibres' memory after a step to `(ε0, φ)`, in place: `ε_max ← max(ε_max, ε)`
+    /// for every fibre past the cavitation strain (a value at or below `εc` would change
+    /// nothing, so the memory stays 0 until a fibre cavitates). Returns the largest entry
+    /// (0 if none).
+    pub fn update_history(
+        &self,
+        three_d: bool,
+        eps0: f64,
+        phi: &Vector2<f64>,
+        eps_max: &mut [f64],
+    ) -> f64 {
+        let ls = self.spring_length;
+        let eps_c = self.law.eps_c;
+        let mut peak = 0.0f64;
+        for (f, em) in self.fibres(three_d).iter().zip(eps_max.iter_mut()) {
+            let eps = eps0 - phi.dot(&f.r) / ls;
+            if eps > eps_c && eps > *em {
+                *em = eps;
+            }
+            peak = peak.max(*em);
+        }
+        peak
+    }
+
+    /// The tensile strain of the outermost spring at `(ε0, |φ|)`, `ε0 + |φ|·y_max/l_s`
+    /// (the same in 2-D and 3-D: the strips across the tilt).
+    pub fn outer_strain(&self, eps0: f64, rho: f64) -> f64 {
+        let y_max = self.y.last().copied().unwrap_or(0.0);
+        eps0 + rho.abs() * y_max / self.spring_length
+    }
+
+    /// Axial force `N` of one set by direct summation over the 2-D fibres (reference
+    /// for tests).
+    pub fn direct_2d(&self, eps0: f64, theta: f64, eps_max: &[f64]) -> (f64, f64) {
+        let (mut n, mut m) = (0.0, 0.0);
+        for (f, &em) in self.fibres_2d.iter().zip(eps_max) {
+            let (s, _, _) = self
+                .law
+                .stress(eps0 - theta * f.r.x / self.spring_length, em);
+            n += f.area * s;
+            m -= 2.0 * f.area * s * f.r.x;
+        }
+        (n, m)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::geometry::Geometry;
 
-    fn section(a_t: f64) -> (Section, Vec<f64>) {
-        let g = Geometry {
+    fn specimen() -> Geometry {
+        Geometry {
             outer_diameter: 152.0,
             inner_diameter: 30.0,
             layer_thickness: 3.0,
             layers: 20,
             shim_thickness: 3.0,
-        };
-        let (areas, ys) = g.spring_strips(20);
+        }
+    }
+
+    fn section(kappa: f64, tail: f64, damage: f64) -> Section {
         let ec = 0.4644;
-        let s = Section::new(&areas, &ys, ec, 3.24e-3, a_t, 150.0);
-        (s, areas)
+        let sigma_c = 3.24e-3;
+        let law = TensionLaw {
+            ec,
+            sigma_c,
+            eps_c: sigma_c / ec,
+            kappa,
+            tail,
+            damage_max: damage,
+            damage_rate: 1.0,
+        };
+        Section::new(&specimen(), 20, 150.0, law)
     }
 
     #[test]
-    fn equilibrium_and_moment_match_direct_sums() {
-        for a_t in [0.0, 0.05] {
-            let (s, areas) = section(a_t);
-            for &theta in &[-0.2, -0.05, -1e-4, 0.0, 1e-4, 0.03, 0.1, 0.3] {
-                for &p in &[-30.0, 0.0, 89.0, 356.0, 1000.0] {
-                    let r = s.respond(theta, p).unwrap();
-                    let n = s.axial_force_direct(r.eps0, theta, &areas);
-                    assert!((n + p).abs() < 1e-9 * (1.0 + p.abs()), "N {n} vs -P {p}");
-                    let m = s.moment_direct(r.eps0, theta, &areas);
-                    assert!((m - r.m2).abs() < 1e-9 * (1.0 + m.abs()));
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn partials_match_central_differences_away_from_breakpoints() {
-        let (s, _) = section(0.0);
-        for &theta in &[-0.12, -0.031, 0.0137, 0.07, 0.21] {
-            for &p in &[-20.0, 10.0, 178.0, 356.0] {
-                let r = s.respond(theta, p).unwrap();
-                let h = 1e-7;
-                let rp = s.respond(theta + h, p).unwrap();
-                let rm = s.respond(theta - h, p).unwrap();
-                if rp.yielded != r.yielded || rm.yielded != r.yielded {
-                    continue;
-                }
-                let fd = (rp.m2 - rm.m2) / (2.0 * h);
-                assert!((fd - r.dm2_dtheta).abs() < 1e-6 * r.dm2_dtheta.abs().max(1.0));
-                let hp = 1e-5;
-                let rp = s.respond(theta, p + hp).unwrap();
-                let rm = s.respond(theta, p - hp).unwrap();
-                let fd = (rp.m2 - rm.m2) / (2.0 * hp);
-                assert!((fd - r.dm2_dp).abs() < 1e-6 * r.dm2_dp.abs().max(1.0));
-            }
-        }
-    }
-
-    #[test]
-    fn elastic_rotational_stiffness_and_capacity_error() {
-        let (s, _) = section(0.0);
-        let r = s.respond(1e-6, 100.0).unwrap();
-        assert_eq!(r.yielded, 0);
-        let k = 2.0 * 0.4644 * s.second_moment() / 150.0;
-        assert!((r.dm2_dtheta - k).abs() < 1e-12 * k);
-        assert!(r.dm2_dp.abs() < 1e-12);
-        let cap = s.cavitation_capacity();
-        assert!(matches!(
-            s.respond(0.0, -1.01 * cap),
-            Err(StepError::TensionCapacity { .. })
-        ));
-        assert!(s.respond(0.0, -0.99 * cap).is_ok());
-    }
-
-    #[test]
-    fn piece_intercept_is_exact_and_zero_before_cavitation() {
-        for a_t in [0.0, 0.05] {
-            let (s, _) = section(a_t);
-            for &theta in &[1e-9, 1e-4, 0.02, 0.1, 0.3] {
-                for &p in &[-30.0, 0.0, 178.0, 356.0] {
-                    let r = s.respond(theta, p).unwrap();
-                    let lin = r.m0 + r.dm2_dtheta * theta;
+    fn the_2d_section_matches_direct_sums_with_and_without_damage() {
+        for (kappa, tail, damage) in [(f64::INFINITY, 0.0, 0.0), (2.0, 0.01, 0.5)] {
+            let s = section(kappa, tail, damage);
+            let n = s.springs();
+            let ec = s.law().eps_c;
+            // A history: the springs on the y < 0 side were pulled to 3..12 εc.
+            let hist: Vec<f64> = (0..n)
+                .map(|j| if j < 8 { (12 - j) as f64 * ec } else { 0.0 })
+                .collect();
+            let peak = hist.iter().cloned().fold(0.0, f64::max);
+            for &theta in &[-0.2, -0.03, 0.0, 1e-5, 0.02, 0.1, 0.3] {
+                for &eps0 in &[-0.05, -1e-3, 0.0, 0.5 * ec, 2.0 * ec, 20.0 * ec] {
+                    let r = s.respond_2d(eps0, theta, &hist, peak);
+                    let (nd, md) = s.direct_2d(eps0, theta, &hist);
                     assert!(
-                        (lin - r.m2).abs() <= 1e-10 * r.m2.abs().max(1.0),
-                        "{theta} {p}"
+                        (r.n - nd).abs() < 1e-9 * (1.0 + nd.abs()),
+                        "N {} vs {nd}",
+                        r.n
                     );
-                    if r.yielded == 0 {
-                        assert_eq!(r.m0, 0.0);
-                        assert_eq!(r.dm2_dp, 0.0);
-                    }
+                    assert!(
+                        (r.m.x - md).abs() < 1e-9 * (1.0 + md.abs()),
+                        "M {} vs {md}",
+                        r.m.x
+                    );
                 }
             }
-            assert_eq!(s.respond(0.0, 100.0).unwrap().m2, 0.0);
         }
     }
 
     #[test]
-    fn odd_in_theta() {
-        let (s, _) = section(0.0);
-        for &theta in &[0.01, 0.1, 0.4] {
-            let a = s.respond(theta, 200.0).unwrap();
-            let b = s.respond(-theta, 200.0).unwrap();
-            assert!((a.m2 + b.m2).abs() < 1e-9 * a.m2.abs());
-            assert!((a.dm2_dtheta - b.dm2_dtheta).abs() < 1e-9 * a.dm2_dtheta);
-            assert!((a.dm2_dp + b.dm2_dp).abs() < 1e-9 * (1.0 + a.dm2_dp.abs()));
-            assert_eq!(a.yielded, -b.yielded);
+    fn the_2d_partials_match_central_differences_away_from_kinks() {
+        let s = section(2.0, 0.01, 0.5);
+        let n = s.springs();
+        let ec = s.law().eps_c;
+        let hist: Vec<f64> = (0..n)
+            .map(|j| if j < 6 { 15.0 * ec } else { 0.0 })
+            .collect();
+        for &theta in &[-0.12, -0.031, 0.0137, 0.07, 0.21] {
+            for &eps0 in &[-2e-3, 0.3 * ec, 3.0 * ec, 25.0 * ec] {
+                let r = s.respond_2d(eps0, theta, &hist, 15.0 * ec);
+                let h = 1e-7;
+                let (rp, rm) = (
+                    s.respond_2d(eps0, theta + h, &hist, 15.0 * ec),
+                    s.respond_2d(eps0, theta - h, &hist, 15.0 * ec),
+                );
+                if rp.regime == r.regime && rm.regime == r.regime {
+                    let fd = (rp.m.x - rm.m.x) / (2.0 * h);
+                    assert!(
+                        (fd - r.dm_dphi[(0, 0)]).abs() < 1e-6 * r.dm_dphi[(0, 0)].abs().max(1.0)
+                    );
+                    let fd = (rp.n - rm.n) / (2.0 * h);
+                    assert!(
+                        (fd - r.dn_dphi.x).abs()
+                            < 1e-6 * r.dn_de.abs() * 1e-2 + 1e-6 * fd.abs().max(1e-6)
+                    );
+                }
+                let he = 1e-9;
+                let (rp, rm) = (
+                    s.respond_2d(eps0 + he, theta, &hist, 15.0 * ec),
+                    s.respond_2d(eps0 - he, theta, &hist, 15.0 * ec),
+                );
+                if rp.regime == r.regime && rm.regime == r.regime {
+                    let fd = (rp.n - rm.n) / (2.0 * he);
+                    assert!((fd - r.dn_de).abs() < 1e-6 * r.dn_de.abs().max(1.0));
+                    let fd = (rp.m.x - rm.m.x) / (2.0 * he);
+                    assert!((fd - r.dm_de.x).abs() < 1e-6 * r.dn_de.abs() * 100.0 + 1e-6);
+                }
+            }
         }
+    }
+
+    #[test]
+    fn the_elastic_section_is_linear_and_symmetric() {
+        let s = section(2.0, 0.0, 0.5);
+        let ec = s.law().ec;
+        let r = s.respond_2d(-1e-3, 1e-6, &[0.0; 20], 0.0);
+        assert_eq!(r.regime, (0, 0));
+        let k = 2.0 * ec * s.second_moment() / 150.0;
+        assert!((r.dm_dphi[(0, 0)] - k).abs() < 1e-12 * k);
+        assert_eq!(r.dm_de.x, 0.0);
+        assert_eq!(s.respond_2d(-1e-3, 0.0, &[0.0; 20], 0.0).m.x, 0.0);
+        assert!((r.n - ec * (-1e-3) * s.area()).abs() < 1e-12 * (ec * 1e-3 * s.area()));
+        for &theta in &[0.01, 0.1, 0.4] {
+            let a = s.respond_2d(2e-3, theta, &[0.0; 20], 0.0);
+            let b = s.respond_2d(2e-3, -theta, &[0.0; 20], 0.0);
+            assert!((a.m.x + b.m.x).abs() < 1e-9 * a.m.x.abs());
+            assert!((a.n - b.n).abs() < 1e-12 * a.n.abs().max(1.0));
+            assert_eq!(a.regime.0, -b.regime.0);
+        }
+    }
+
+    #[test]
+    fn the_3d_section_along_y_is_the_2d_one_and_rotates_with_the_tilt() {
+        let s = section(2.0, 0.01, 0.0);
+        let n3 = s.fibres(true).len();
+        for &(eps0, rho) in &[(-1e-3, 0.05), (1e-2, 0.02), (1e-2, 2e-6), (0.03, 0.3)] {
+            let r2 = s.respond_2d(eps0, rho, &[0.0; 20], 0.0);
+            let r3 = s.respond_3d(eps0, &Vector2::new(rho, 0.0), &vec![0.0; n3], 0.0);
+            assert!((r3.m.x - r2.m.x).abs() <= 1e-12 * r2.m.x.abs());
+            assert!((r3.n - r2.n).abs() <= 1e-12 * r2.n.abs());
+            assert!(
+                (r3.dm_dphi[(0, 0)] - r2.dm_dphi[(0, 0)]).abs() <= 1e-9 * r2.dm_dphi[(0, 0)].abs()
+            );
+            let a = 0.7f64;
+            let e = Vector2::new(a.cos(), a.sin());
+            let rr = s.respond_3d(eps0, &(e * rho), &vec![0.0; n3], 0.0);
+            assert!((rr.m - e * r2.m.x).norm() <= 1e-12 * r2.m.x.abs());
+        }
+        // Below RHO_SMALL the 3-D moment is ∂M2/∂ρ·φ, its limit: the 2-D sum M2 itself
+        // cancels there (all springs cavitated, Σ A y σ of nearly equal σ).
+        let (eps0, rho) = (1e-2, 1e-9);
+        let r2 = s.respond_2d(eps0, rho, &[0.0; 20], 0.0);
+        let r3 = s.respond_3d(eps0, &Vector2::new(rho, 0.0), &vec![0.0; n3], 0.0);
+        let linear = r2.dm_dphi[(0, 0)] * rho;
+        assert!(
+            (r3.m.x - linear).abs() <= 1e-12 * linear.abs(),
+            "{} vs {linear}",
+            r3.m.x
+        );
+        assert!(
+            (r2.m.x - linear).abs() <= 1e-4 * linear.abs(),
+            "{} vs {linear}",
+            r2.m.x
+        );
     }
 }

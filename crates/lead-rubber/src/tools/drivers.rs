@@ -18,7 +18,7 @@ pub const THESIS_AXIAL_LOADS: [f64; 5] = [0.0, 89.0, 178.0, 268.0, 356.0];
 pub const THESIS_CYCLIC_RUNS: [(f64, f64); 3] = [(178.0, 150.0), (268.0, 125.0), (356.0, 100.0)];
 
 /// One committed point of a driven history, with everything a CSV row needs.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Record {
     /// The committed step (state, forces, tangent, report).
     pub step: Step2d,
@@ -66,14 +66,14 @@ pub fn trial_at_axial_load(
 ) -> Result<(u32, u32), StepError> {
     let scale = p_target.abs() + el.params().force_scale();
     // Predictor from the current trial's tangent.
-    let t0 = *el.trial();
+    let t0 = el.trial();
     let k = el.basic_tangent().k;
     let mut w =
         t0.state.w() + (p_target - t0.forces.axial - k[(1, 0)] * (u - t0.state.u())) / k[(1, 1)];
     let mut local = 0;
     let mut best = f64::INFINITY;
     for it in 1..=ctl.max_iterations {
-        let step = *el.set_trial_basic(&Input2d { u, w })?;
+        let step = el.set_trial_basic(&Input2d { u, w })?;
         local += step.report.iterations;
         let r = step.forces.axial - p_target;
         best = best.min(r.abs() / scale);
@@ -108,7 +108,7 @@ pub fn run_at_axial_load(
         let (outer, local) = trial_at_axial_load(&mut el, u, p, ctl)?;
         el.commit()?;
         out.push(Record {
-            step: *el.trial(),
+            step: el.trial().clone(),
             axial_iterations: outer,
             local_iterations: local,
         });
@@ -124,12 +124,12 @@ pub fn run_displacements(
     let mut el = BasicElement2d::new(params.clone())?;
     let mut out = Vec::with_capacity(path.len());
     for &(u, w) in path {
-        let step = *el.set_trial_basic(&Input2d { u, w })?;
+        let step = el.set_trial_basic(&Input2d { u, w })?.clone();
         el.commit()?;
         out.push(Record {
+            local_iterations: step.report.iterations,
             step,
             axial_iterations: 0,
-            local_iterations: step.report.iterations,
         });
     }
     Ok(out)

@@ -325,7 +325,7 @@ pub fn check_random_states_2d(
         if !ok {
             continue;
         }
-        let s0 = *el.committed();
+        let s0 = el.committed().clone();
         if s0.rotation().abs() > MAX_TILT {
             continue;
         }
