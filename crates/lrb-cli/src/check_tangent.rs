@@ -81,10 +81,10 @@ pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
         if let Some((s0, input, check)) = &r.worst_case {
             let _ = writeln!(
                 out,
-                "worst case: committed u = {:?} mm, w = {:.6} mm, P = {:.6} kN, z = {:?} mm; trial u = {:?} mm, w = {:.6} mm",
+                "worst case: committed u = {:?} mm, w = {:.6} mm, eps0 = {:.6e}, z = {:?} mm; trial u = {:?} mm, w = {:.6} mm",
                 s0.u(),
                 s0.w(),
-                s0.axial_force(),
+                s0.eps0(),
                 s0.z(),
                 input.u,
                 input.w
@@ -108,10 +108,10 @@ pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
         if let Some((s0, input, check)) = &r.worst_case {
             let _ = writeln!(
                 out,
-                "worst case: committed u = {:.6} mm, w = {:.6} mm, P = {:.6} kN, z = {:.6} mm; trial u = {:.6} mm, w = {:.6} mm",
+                "worst case: committed u = {:.6} mm, w = {:.6} mm, eps0 = {:.6e}, z = {:.6} mm; trial u = {:.6} mm, w = {:.6} mm",
                 s0.u(),
                 s0.w(),
-                s0.axial_force(),
+                s0.eps0(),
                 s0.z(),
                 input.u,
                 input.w

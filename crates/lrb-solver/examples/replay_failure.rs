@@ -6,7 +6,7 @@
 
 use std::sync::Arc;
 
-use lead_rubber::{BasicElement2d, BearingParams, Input2d, State2d};
+use lead_rubber::{BasicElement2d, Bearing2d, BearingParams, Geometry, Input2d, State2d};
 
 fn main() -> Result<(), String> {
     let path = std::env::args()
@@ -18,10 +18,10 @@ fn main() -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     // The element record holds the bearing record (and the nodal displacements).
     let record = &v["committed_state"];
-    let flat: Vec<f64> = State2d::names()
-        .iter()
-        .map(|n| {
-            record[*n]
+    let flat: Vec<f64> = (0..Bearing2d::state_len(&params))
+        .map(|i| {
+            let n = State2d::name(i);
+            record[&n]
                 .as_f64()
                 .ok_or(format!("no `{n}` in the 2-D committed state"))
         })
@@ -37,10 +37,10 @@ fn main() -> Result<(), String> {
             .ok_or(format!("no `{key}` in the cause: {cause}"))
     };
     let (u, w) = (after("u = ")?, after("w = ")?);
+    let (u0, w0) = (state.u(), state.w());
     let mut el =
         BasicElement2d::from_committed(Arc::new(params), state).map_err(|e| e.to_string())?;
-    let (u0, w0) = (state.u(), state.w());
-    println!("committed u = {u0}, w = {w0}, P = {}", state.axial_force());
+    println!("committed u = {u0}, w = {w0}, P = {}", el.forces().axial);
     for f in [0.25, 0.5, 0.75, 1.0] {
         let (uu, ww) = (u0 + f * (u - u0), w0 + f * (w - w0));
         println!(

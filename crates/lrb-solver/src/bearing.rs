@@ -48,10 +48,13 @@ impl<T: BearingElement + ?Sized> BearingExt for T {
     }
     fn checkpoint(&self) -> Option<(String, String)> {
         let record: serde_json::Map<String, serde_json::Value> = self
-            .record_names()
-            .iter()
-            .zip(self.committed_record())
-            .map(|(n, v)| (n.to_string(), serde_json::Value::from(v)))
+            .committed_record()
+            .into_iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let name = self.record_name(i).unwrap_or_else(|| format!("#{i}"));
+                (name, serde_json::Value::from(v))
+            })
             .collect();
         let params = self.params()?.to_toml_string();
         Some((serde_json::to_string(&record).ok()?, params))
@@ -288,8 +291,14 @@ impl BearingElement for LinearBearing {
     fn axial_force(&self) -> f64 {
         self.axial(&self.trial)
     }
-    fn record_names(&self) -> &'static [&'static str] {
-        self.input_names()
+    fn record_len(&self) -> usize {
+        self.ndof
+    }
+    fn record_name(&self, i: usize) -> Option<String> {
+        self.input_names().get(i).map(|n| n.to_string())
+    }
+    fn record_index(&self, name: &str) -> Option<usize> {
+        self.input_names().iter().position(|n| *n == name)
     }
     fn committed_record(&self) -> Vec<f64> {
         self.committed.clone()
