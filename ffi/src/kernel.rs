@@ -281,6 +281,43 @@ const NODAL: Names = Names {
     tangent: "stiffness",
 };
 
+/// Where a kernel call reads its committed record and writes its trial record.
+#[derive(Clone, Copy)]
+enum Records {
+    /// `state0` read, `state1` written (they must not overlap).
+    Pair(*const f64, *mut f64),
+    /// One buffer: committed on entry, trial on success, unchanged on failure.
+    InPlace(*mut f64),
+}
+
+impl Records {
+    /// The committed record, read and checked, and the output for the trial record.
+    ///
+    /// # Safety
+    /// The buffers must be valid for `len` doubles (reading `state0`/`state`, writing
+    /// `state1`/`state`).
+    #[inline(always)]
+    unsafe fn open<G: Geometry>(self, len: usize) -> Result<(State<G>, OutSlice), Error> {
+        match self {
+            // SAFETY: forwarded contract.
+            Records::Pair(s0, s1) => unsafe { state_pair(s0, s1, len) },
+            // SAFETY: forwarded contract.
+            Records::InPlace(s) => unsafe { state_in_place(s, len) },
+        }
+    }
+}
+
+/// The raw arguments of a kernel call after the parameters, geometry and records.
+#[derive(Clone, Copy)]
+struct Raw {
+    input: *const f64,
+    dt: f64,
+    kind: lrb_tangent_kind,
+    force: *mut f64,
+    tangent: *mut f64,
+    report: *mut lrb_step_report,
+}
+
 /// The validated arguments of one kernel call.
 struct Call<K: Kinematics> {
     input: K::Input,
@@ -299,29 +336,21 @@ struct Call<K: Kinematics> {
 /// kinematics' input length, `force` and (unless the kind is NONE) `tangent` writable
 /// for the force and tangent lengths, `report` readable and writable.
 #[inline(always)]
-unsafe fn call_args<K: Kinematics>(
-    names: &Names,
-    input: *const f64,
-    dt: f64,
-    kind: lrb_tangent_kind,
-    force: *mut f64,
-    tangent: *mut f64,
-    report: *mut lrb_step_report,
-) -> Result<Call<K>, Error> {
+unsafe fn call_args<K: Kinematics>(names: &Names, raw: Raw) -> Result<Call<K>, Error> {
     let mut d = K::Input::zeros();
     // SAFETY: forwarded contract.
-    unsafe { ptr::read_into(input, d.values_mut(), names.input) }?;
-    let kind = tangent_kind(kind)?;
+    unsafe { ptr::read_into(raw.input, d.values_mut(), names.input) }?;
+    let kind = tangent_kind(raw.kind)?;
     // SAFETY: forwarded contract.
-    let force = unsafe { OutSlice::new(force, K::Force::LEN, names.force) }?;
+    let force = unsafe { OutSlice::new(raw.force, K::Force::LEN, names.force) }?;
     let tangent = match kind {
         TangentKind::None => None,
         // SAFETY: forwarded contract (the tangent length unless the kind is NONE).
-        _ => Some(unsafe { OutSlice::new(tangent, K::Stiffness::LEN, names.tangent) }?),
+        _ => Some(unsafe { OutSlice::new(raw.tangent, K::Stiffness::LEN, names.tangent) }?),
     };
     // SAFETY: forwarded contract.
-    let (report, dt_scale) = unsafe { report_arg(report, "report") }?;
-    check_dt(dt)?;
+    let (report, dt_scale) = unsafe { report_arg(raw.report, "report") }?;
+    check_dt(raw.dt)?;
     check_finite(d.values(), names.input, K::INPUT_NAMES)?;
     Ok(Call {
         input: d,
@@ -364,6 +393,82 @@ fn run<K: Kinematics>(
 /// The basic 2-D kinematics (the bearing's own deformations and forces).
 const BASIC_2D: Basic<Bearing2d> = Basic::new();
 
+/// The body of a basic kernel call.
+///
+/// # Safety
+/// The pointer contracts of `lrb_integrate` (`records` for `state_len` doubles).
+#[inline(always)]
+unsafe fn basic_call(
+    func: &'static str,
+    params: *const lrb_params,
+    records: Records,
+    state_len: usize,
+    raw: Raw,
+) -> lrb_status {
+    guard(func, || {
+        // SAFETY: forwarded contract.
+        let p = unsafe { ptr::handle(params, "params") }?;
+        // SAFETY: forwarded contract.
+        let (s0, s1) = unsafe { records.open::<Bearing2d>(state_len) }?;
+        // SAFETY: forwarded contract.
+        let call = unsafe { call_args(&BASIC, raw) }?;
+        run(p, &BASIC_2D, &s0, call, s1)
+    })
+}
+
+/// The body of a two-node kernel call: the geometry is read with the other pointers and
+/// validated last (after every other argument), into the kinematics `kinematics` makes.
+///
+/// # Safety
+/// The pointer contracts of `lrb_integrate_2d` / `_3d`.
+#[inline(always)]
+unsafe fn nodal_call<K: Kinematics, G: Copy>(
+    func: &'static str,
+    params: *const lrb_params,
+    geometry: *const G,
+    records: Records,
+    state_len: usize,
+    raw: Raw,
+    kinematics: fn(&lead_rubber::BearingParams, &G, &str) -> Result<K, Error>,
+) -> lrb_status {
+    guard(func, || {
+        // SAFETY: forwarded contract.
+        let p = unsafe { ptr::handle(params, "params") }?;
+        // SAFETY: forwarded contract.
+        let (s0, s1) = unsafe { records.open::<K::Geometry>(state_len) }?;
+        // SAFETY: forwarded contract.
+        let geo = unsafe { ptr::read(geometry, "geometry") }?;
+        // SAFETY: forwarded contract.
+        let call = unsafe { call_args(&NODAL, raw) }?;
+        let kin = kinematics(&p.params, &geo, "geometry")?;
+        run(p, &kin, &s0, call, s1)
+    })
+}
+
+/// The body of an initial-tangent call: `tangent` receives `len` doubles.
+///
+/// # Safety
+/// `params` a live handle; `tangent` writable for `len` doubles.
+unsafe fn initial_call<K: Kinematics>(
+    func: &'static str,
+    params: *const lrb_params,
+    tangent: *mut f64,
+    arg: &str,
+    kinematics: impl FnOnce(&lead_rubber::BearingParams) -> Result<K, Error>,
+) -> lrb_status {
+    guard(func, || {
+        // SAFETY: forwarded contract.
+        let p = unsafe { ptr::handle(params, "params") }?;
+        // SAFETY: forwarded contract.
+        let out = unsafe { OutSlice::new(tangent, K::Stiffness::LEN, arg) }?;
+        let kin = kinematics(&p.params)?;
+        let k = lead_rubber::element::initial_stiffness(&kin, &p.params)
+            .map_err(|e| Error::step(&e))?;
+        out.write(k.values());
+        Ok(())
+    })
+}
+
 /// Basic-level state determination: solves the trial deformation `deformation[2]` =
 /// `(u, w)` (mm) from the committed record `state0` and writes the trial record to
 /// `state1`, the forces `force[3]` = `(F, P, M)` (kN, kN, kN mm) and, unless
@@ -404,25 +509,24 @@ pub unsafe extern "C" fn lrb_integrate(
     tangent: *mut f64,
     report: *mut lrb_step_report,
 ) -> lrb_status {
-    guard("lrb_integrate", || {
-        // SAFETY: caller contract of this function.
-        let p = unsafe { ptr::handle(params, "params") }?;
-        // SAFETY: caller contract of this function.
-        let (s0, s1) = unsafe { state_pair(state0, state1, state_len) }?;
-        // SAFETY: caller contract of this function.
-        let call = unsafe {
-            call_args(
-                &BASIC,
-                deformation,
-                dt,
-                tangent_kind,
-                force,
-                tangent,
-                report,
-            )
-        }?;
-        run(p, &BASIC_2D, &s0, call, s1)
-    })
+    let raw = Raw {
+        input: deformation,
+        dt,
+        kind: tangent_kind,
+        force,
+        tangent,
+        report,
+    };
+    // SAFETY: caller contract of this function.
+    unsafe {
+        basic_call(
+            "lrb_integrate",
+            params,
+            Records::Pair(state0, state1),
+            state_len,
+            raw,
+        )
+    }
 }
 
 /// `lrb_integrate` for hosts that keep one state array (Abaqus `SVARS`): `state` holds
@@ -443,33 +547,24 @@ pub unsafe extern "C" fn lrb_integrate_in_place(
     tangent: *mut f64,
     report: *mut lrb_step_report,
 ) -> lrb_status {
-    guard("lrb_integrate_in_place", || {
-        // SAFETY: caller contract of this function.
-        let p = unsafe { ptr::handle(params, "params") }?;
-        // SAFETY: caller contract of this function.
-        let (s0, out) = unsafe { state_in_place(state, state_len) }?;
-        // SAFETY: caller contract of this function.
-        let call = unsafe {
-            call_args(
-                &BASIC,
-                deformation,
-                dt,
-                tangent_kind,
-                force,
-                tangent,
-                report,
-            )
-        }?;
-        run(p, &BASIC_2D, &s0, call, out)
-    })
-}
-
-/// Writes the initial (elastic) stiffness of kinematics `kin` (virgin bearing, zero
-/// input) to `out`.
-fn initial<K: Kinematics>(p: &lrb_params, kin: &K, out: OutSlice) -> Result<(), Error> {
-    let k = lead_rubber::element::initial_stiffness(kin, &p.params).map_err(|e| Error::step(&e))?;
-    out.write(k.values());
-    Ok(())
+    let raw = Raw {
+        input: deformation,
+        dt,
+        kind: tangent_kind,
+        force,
+        tangent,
+        report,
+    };
+    // SAFETY: caller contract of this function.
+    unsafe {
+        basic_call(
+            "lrb_integrate_in_place",
+            params,
+            Records::InPlace(state),
+            state_len,
+            raw,
+        )
+    }
 }
 
 /// The initial (elastic) basic tangent of the virgin bearing, `tangent[6]`, same layout
@@ -482,36 +577,12 @@ pub unsafe extern "C" fn lrb_initial_tangent(
     params: *const lrb_params,
     tangent: *mut f64,
 ) -> lrb_status {
-    guard("lrb_initial_tangent", || {
-        // SAFETY: caller contract of this function.
-        let p = unsafe { ptr::handle(params, "params") }?;
-        // SAFETY: caller contract of this function.
-        let out = unsafe { OutSlice::new(tangent, LRB_BASIC_TANGENT_LEN, "tangent") }?;
-        initial(p, &BASIC_2D, out)
-    })
-}
-
-/// The validated arguments of a two-node call, with its geometry read (validated last,
-/// after the other arguments).
-///
-/// # Safety
-/// The pointer contracts of `lrb_integrate_2d` / `_3d`.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-unsafe fn nodal_args<K: Kinematics, G: Copy>(
-    geometry: *const G,
-    displacement: *const f64,
-    dt: f64,
-    kind: lrb_tangent_kind,
-    force: *mut f64,
-    stiffness: *mut f64,
-    report: *mut lrb_step_report,
-) -> Result<(G, Call<K>), Error> {
-    // SAFETY: forwarded contract.
-    let geo = unsafe { ptr::read(geometry, "geometry") }?;
-    // SAFETY: forwarded contract.
-    let call = unsafe { call_args(&NODAL, displacement, dt, kind, force, stiffness, report) }?;
-    Ok((geo, call))
+    // SAFETY: caller contract of this function.
+    unsafe {
+        initial_call("lrb_initial_tangent", params, tangent, "tangent", |_| {
+            Ok(BASIC_2D)
+        })
+    }
 }
 
 /// Two-node 2-D state determination (6 DOF, global coordinates): solves the trial
@@ -543,26 +614,27 @@ pub unsafe extern "C" fn lrb_integrate_2d(
     stiffness: *mut f64,
     report: *mut lrb_step_report,
 ) -> lrb_status {
-    guard("lrb_integrate_2d", || {
-        // SAFETY: caller contract of this function.
-        let p = unsafe { ptr::handle(params, "params") }?;
-        // SAFETY: caller contract of this function.
-        let (s0, s1) = unsafe { state_pair(state0, state1, state_len) }?;
-        // SAFETY: caller contract of this function.
-        let (geo, call) = unsafe {
-            nodal_args(
-                geometry,
-                displacement,
-                dt,
-                tangent_kind,
-                force,
-                stiffness,
-                report,
-            )
-        }?;
-        let kin = frame2d::kinematics(&p.params, &geo, "geometry")?;
-        run(p, &kin, &s0, call, s1)
-    })
+    let raw = Raw {
+        input: displacement,
+        dt,
+        kind: tangent_kind,
+        force,
+        tangent: stiffness,
+        report,
+    };
+    let records = Records::Pair(state0, state1);
+    // SAFETY: caller contract of this function.
+    unsafe {
+        nodal_call(
+            "lrb_integrate_2d",
+            params,
+            geometry,
+            records,
+            state_len,
+            raw,
+            frame2d::kinematics,
+        )
+    }
 }
 
 /// `lrb_integrate_2d` with a single state array (committed on entry, trial on success,
@@ -583,26 +655,27 @@ pub unsafe extern "C" fn lrb_integrate_2d_in_place(
     stiffness: *mut f64,
     report: *mut lrb_step_report,
 ) -> lrb_status {
-    guard("lrb_integrate_2d_in_place", || {
-        // SAFETY: caller contract of this function.
-        let p = unsafe { ptr::handle(params, "params") }?;
-        // SAFETY: caller contract of this function.
-        let (s0, out) = unsafe { state_in_place(state, state_len) }?;
-        // SAFETY: caller contract of this function.
-        let (geo, call) = unsafe {
-            nodal_args(
-                geometry,
-                displacement,
-                dt,
-                tangent_kind,
-                force,
-                stiffness,
-                report,
-            )
-        }?;
-        let kin = frame2d::kinematics(&p.params, &geo, "geometry")?;
-        run(p, &kin, &s0, call, out)
-    })
+    let raw = Raw {
+        input: displacement,
+        dt,
+        kind: tangent_kind,
+        force,
+        tangent: stiffness,
+        report,
+    };
+    let records = Records::InPlace(state);
+    // SAFETY: caller contract of this function.
+    unsafe {
+        nodal_call(
+            "lrb_integrate_2d_in_place",
+            params,
+            geometry,
+            records,
+            state_len,
+            raw,
+            frame2d::kinematics,
+        )
+    }
 }
 
 /// The initial (elastic) global stiffness `stiffness[36]` of a two-node 2-D element
@@ -616,17 +689,14 @@ pub unsafe extern "C" fn lrb_initial_tangent_2d(
     geometry: *const lrb_geometry2d,
     stiffness: *mut f64,
 ) -> lrb_status {
-    guard("lrb_initial_tangent_2d", || {
-        // SAFETY: caller contract of this function.
-        let p = unsafe { ptr::handle(params, "params") }?;
+    let kinematics = |p: &lead_rubber::BearingParams| {
         // SAFETY: caller contract of this function.
         let geo = unsafe { ptr::read(geometry, "geometry") }?;
-        // SAFETY: caller contract of this function.
-        let out =
-            unsafe { OutSlice::new(stiffness, frame2d::LRB_FRAME2D_TANGENT_LEN, "stiffness") }?;
-        let kin = frame2d::kinematics(&p.params, &geo, "geometry")?;
-        initial(p, &kin, out)
-    })
+        frame2d::kinematics(p, &geo, "geometry")
+    };
+    let func = "lrb_initial_tangent_2d";
+    // SAFETY: caller contract of this function.
+    unsafe { initial_call(func, params, stiffness, "stiffness", kinematics) }
 }
 
 /// Two-node 3-D state determination (12 DOF, global coordinates): solves the trial nodal
@@ -658,26 +728,27 @@ pub unsafe extern "C" fn lrb_integrate_3d(
     stiffness: *mut f64,
     report: *mut lrb_step_report,
 ) -> lrb_status {
-    guard("lrb_integrate_3d", || {
-        // SAFETY: caller contract of this function.
-        let p = unsafe { ptr::handle(params, "params") }?;
-        // SAFETY: caller contract of this function.
-        let (s0, s1) = unsafe { state_pair(state0, state1, state_len) }?;
-        // SAFETY: caller contract of this function.
-        let (geo, call) = unsafe {
-            nodal_args(
-                geometry,
-                displacement,
-                dt,
-                tangent_kind,
-                force,
-                stiffness,
-                report,
-            )
-        }?;
-        let kin = frame3d::kinematics(&p.params, &geo, "geometry")?;
-        run(p, &kin, &s0, call, s1)
-    })
+    let raw = Raw {
+        input: displacement,
+        dt,
+        kind: tangent_kind,
+        force,
+        tangent: stiffness,
+        report,
+    };
+    let records = Records::Pair(state0, state1);
+    // SAFETY: caller contract of this function.
+    unsafe {
+        nodal_call(
+            "lrb_integrate_3d",
+            params,
+            geometry,
+            records,
+            state_len,
+            raw,
+            frame3d::kinematics,
+        )
+    }
 }
 
 /// `lrb_integrate_3d` with a single state array (committed on entry, trial on success,
@@ -698,26 +769,27 @@ pub unsafe extern "C" fn lrb_integrate_3d_in_place(
     stiffness: *mut f64,
     report: *mut lrb_step_report,
 ) -> lrb_status {
-    guard("lrb_integrate_3d_in_place", || {
-        // SAFETY: caller contract of this function.
-        let p = unsafe { ptr::handle(params, "params") }?;
-        // SAFETY: caller contract of this function.
-        let (s0, out) = unsafe { state_in_place(state, state_len) }?;
-        // SAFETY: caller contract of this function.
-        let (geo, call) = unsafe {
-            nodal_args(
-                geometry,
-                displacement,
-                dt,
-                tangent_kind,
-                force,
-                stiffness,
-                report,
-            )
-        }?;
-        let kin = frame3d::kinematics(&p.params, &geo, "geometry")?;
-        run(p, &kin, &s0, call, out)
-    })
+    let raw = Raw {
+        input: displacement,
+        dt,
+        kind: tangent_kind,
+        force,
+        tangent: stiffness,
+        report,
+    };
+    let records = Records::InPlace(state);
+    // SAFETY: caller contract of this function.
+    unsafe {
+        nodal_call(
+            "lrb_integrate_3d_in_place",
+            params,
+            geometry,
+            records,
+            state_len,
+            raw,
+            frame3d::kinematics,
+        )
+    }
 }
 
 /// The initial (elastic) global stiffness `stiffness[144]` of a two-node 3-D element
@@ -731,15 +803,12 @@ pub unsafe extern "C" fn lrb_initial_tangent_3d(
     geometry: *const lrb_geometry3d,
     stiffness: *mut f64,
 ) -> lrb_status {
-    guard("lrb_initial_tangent_3d", || {
-        // SAFETY: caller contract of this function.
-        let p = unsafe { ptr::handle(params, "params") }?;
+    let kinematics = |p: &lead_rubber::BearingParams| {
         // SAFETY: caller contract of this function.
         let geo = unsafe { ptr::read(geometry, "geometry") }?;
-        // SAFETY: caller contract of this function.
-        let out =
-            unsafe { OutSlice::new(stiffness, frame3d::LRB_FRAME3D_TANGENT_LEN, "stiffness") }?;
-        let kin = frame3d::kinematics(&p.params, &geo, "geometry")?;
-        initial(p, &kin, out)
-    })
+        frame3d::kinematics(p, &geo, "geometry")
+    };
+    let func = "lrb_initial_tangent_3d";
+    // SAFETY: caller contract of this function.
+    unsafe { initial_call(func, params, stiffness, "stiffness", kinematics) }
 }
