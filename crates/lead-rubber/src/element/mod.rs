@@ -25,7 +25,7 @@ use std::sync::Arc;
 use nalgebra::SMatrix;
 
 use crate::error::{ElementError, StepError, first_non_finite};
-use crate::kernel::{self, Geometry, Outcome, State, Step, StepReport, TangentKind};
+use crate::kernel::{self, Geometry, Outcome, Scratch, State, Step, StepReport, TangentKind};
 use crate::params::BearingParams;
 use crate::solve::NewtonOptions;
 
@@ -388,7 +388,7 @@ impl<K: Kinematics> Snapshot<K> {
     }
 
     /// Solves the trial `input` from `state0` into this snapshot, reusing its record's
-    /// allocation. On error the snapshot's record may hold anything: it is scratch.
+    /// allocation. On error the snapshot's record may hold anything: it is the spare.
     fn solve(
         &mut self,
         kin: &K,
@@ -396,6 +396,7 @@ impl<K: Kinematics> Snapshot<K> {
         state0: &State<K::Geometry>,
         input: &K::Input,
         opts: &NewtonOptions,
+        work: &mut Scratch,
     ) -> Result<(), StepError> {
         let (local, basic) = kin.basic_input(input);
         let out = kernel::integrate_reusing(
@@ -405,6 +406,7 @@ impl<K: Kinematics> Snapshot<K> {
             TangentKind::Consistent,
             opts,
             &mut self.step.state,
+            work,
         )?;
         let tangent = out.tangent.ok_or(NO_TANGENT)?;
         let (force, stiffness) = kin.force_and_stiffness(&local, &out.forces, &tangent);
@@ -425,9 +427,10 @@ const NO_INPUT: StepError = StepError::InvalidState("internal: a record without 
 const NO_TANGENT: StepError = StepError::InvalidState("internal: an element step without tangent");
 
 /// The stateful element over kinematics `K`: the committed and the trial snapshot, the
-/// virgin one for `revert_to_start`, a scratch snapshot that a trial is solved into
+/// virgin one for `revert_to_start`, a spare snapshot that a trial is solved into
 /// (swapped with the trial on success, so a failed trial leaves the last one intact and
-/// nothing is allocated per trial), and the sticky status of the last trial.
+/// nothing is allocated per trial), the kernel's [`Scratch`], and the sticky status of
+/// the last trial.
 #[derive(Debug, Clone)]
 pub struct Element<K: Kinematics> {
     params: Arc<BearingParams>,
@@ -436,7 +439,8 @@ pub struct Element<K: Kinematics> {
     start: Snapshot<K>,
     committed: Snapshot<K>,
     trial: Snapshot<K>,
-    scratch: Snapshot<K>,
+    spare: Snapshot<K>,
+    work: Scratch,
     status: Option<ElementError>,
 }
 
@@ -451,7 +455,8 @@ impl<K: Kinematics> Element<K> {
             kin,
             committed: start.clone(),
             trial: start.clone(),
-            scratch: start.clone(),
+            spare: start.clone(),
+            work: Scratch::default(),
             start,
             status: None,
         })
@@ -522,16 +527,17 @@ impl<K: Kinematics> Element<K> {
     /// previous trial and the committed state are kept, and the error becomes the sticky
     /// [`Element::status`].
     pub fn set_trial_input(&mut self, input: &K::Input) -> Result<&Step<K::Geometry>, StepError> {
-        let solved = self.scratch.solve(
+        let solved = self.spare.solve(
             &self.kin,
             &self.params,
             &self.committed.step.state,
             input,
             &self.options,
+            &mut self.work,
         );
         match solved {
             Ok(()) => {
-                std::mem::swap(&mut self.trial, &mut self.scratch);
+                std::mem::swap(&mut self.trial, &mut self.spare);
                 self.status = None;
                 Ok(&self.trial.step)
             }

@@ -211,9 +211,7 @@ fn linearize_with(
             (ks, dks)
         }
     };
-    let sec = p
-        .section()
-        .respond_2d(e0, th, hist.springs.eps_max, hist.springs.peak);
+    let sec = p.section().respond_2d(e0, th, &hist.springs);
     // P = −N and its partials; P⁺ for R1; h' = H − v_p = H + Tr·ε0.
     let (pp, pp_e, pp_th) = (-sec.n, -sec.dn_de, -sec.dn_dphi.x);
     let (pc, dpc) = compressive_part(pp);
@@ -358,10 +356,7 @@ mod tests {
                     let hist = History {
                         u0,
                         z0,
-                        springs: SpringHistory {
-                            eps_max: &eps_max,
-                            peak,
-                        },
+                        springs: SpringHistory::new(&eps_max, peak),
                     };
                     let skipped = super::super::assert_jacobians_match_fd(
                         &label,

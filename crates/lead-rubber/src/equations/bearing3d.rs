@@ -183,9 +183,7 @@ impl Point {
         let phi = v2(x, idx::PHI);
         let e0 = x[idx::E0];
         let rho = phi.norm();
-        let sec = p
-            .section()
-            .respond_3d(e0, &phi, hist.springs.eps_max, hist.springs.peak);
+        let sec = p.section().respond_3d(e0, &phi, &hist.springs);
         let pp = -sec.n;
         Point {
             phi,
@@ -510,10 +508,7 @@ mod tests {
                     let hist = History {
                         u0: Vector2::new(hv[0], hv[1]),
                         z0: Vector2::new(hv[2], hv[3]),
-                        springs: SpringHistory {
-                            eps_max: &eps_max,
-                            peak,
-                        },
+                        springs: SpringHistory::new(&eps_max, peak),
                     };
                     let skipped = super::super::assert_jacobians_match_fd(
                         &label,

@@ -11,24 +11,7 @@
 pub mod bearing2d;
 pub mod bearing3d;
 
-/// The committed memory of the vertical springs that a residual depends on
-/// (`docs/theory.md` §2): the largest tensile strain of every material fibre past
-/// cavitation (0 until it cavitates) and its largest value.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SpringHistory<'h> {
-    /// `ε_max` per material fibre (the section's order).
-    pub eps_max: &'h [f64],
-    /// Largest entry of `eps_max` (0 if none).
-    pub peak: f64,
-}
-
-impl SpringHistory<'static> {
-    /// A bearing whose springs have never cavitated.
-    pub const VIRGIN: SpringHistory<'static> = SpringHistory {
-        eps_max: &[],
-        peak: 0.0,
-    };
-}
+pub use crate::physics::section::SpringHistory;
 
 /// The axial force that loads the shear spring through the column's tilt: `P⁺ = max(P, 0)`
 /// with `dP⁺/dP` (`docs/theory.md` §4: in tension the rigid column is not pulled

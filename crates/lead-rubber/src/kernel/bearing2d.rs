@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::limits::TrialMeasures;
 use super::{
-    Geometry, Limits, Outcome, Quantity, Regime, State, Step, StepReport, TangentKind,
+    Geometry, Limits, Outcome, Quantity, Regime, Scratch, State, Step, StepReport, TangentKind,
     check_finite_tangent, report_of, sign, solve_trial, spring_history, virgin_linearization,
     virgin_state, write_record,
 };
@@ -195,12 +195,13 @@ impl Geometry for Bearing2d {
         input: &Input2d,
         kind: TangentKind,
         opts: &NewtonOptions,
+        scratch: &mut Scratch,
     ) -> Result<(Outcome<Self>, Solution2d), StepError> {
         let d = Drive::new(input.u, input.w);
         let hist = History {
             u0: state0.u(),
             z0: state0.z(),
-            springs: spring_history(state0),
+            springs: spring_history(p, state0, scratch),
         };
         let sol = solve_trial(&Equations2d::new(p), state0, &d, &hist, opts)?;
         let full = Tangent2d::of(&sol.sensitivities, &sol.extra);

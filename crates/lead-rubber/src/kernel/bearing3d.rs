@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use super::limits::TrialMeasures;
 use super::{
-    Geometry, Limits, Outcome, Quantity, Regime, State, Step, StepReport, TangentKind,
+    Geometry, Limits, Outcome, Quantity, Regime, Scratch, State, Step, StepReport, TangentKind,
     check_finite_tangent, report_of, sign, solve_trial, spring_history, virgin_linearization,
     virgin_state, write_record,
 };
@@ -235,12 +235,14 @@ impl Geometry for Bearing3d {
         input: &Input3d,
         kind: TangentKind,
         opts: &NewtonOptions,
+        scratch: &mut Scratch,
     ) -> Result<(Outcome<Self>, Solution3d), StepError> {
         let d = Drive::new(input.u[0], input.u[1], input.w);
+        let u0 = Vector2::from(state0.u());
         let hist = History {
-            u0: Vector2::from(state0.u()),
+            u0,
             z0: Vector2::from(state0.z()),
-            springs: spring_history(state0),
+            springs: spring_history(p, state0, scratch),
         };
         let sol = solve_trial(&Equations3d(p), state0, &d, &hist, opts)?;
         let full = Tangent3d::of(&sol.sensitivities, &sol.extra);
@@ -255,7 +257,7 @@ impl Geometry for Bearing3d {
             check_finite_tangent(t.moment.as_slice())?;
         }
         let u = Vector2::from(input.u);
-        let du = u - hist.u0;
+        let du = u - u0;
         let past_critical = matches!(kind, TangentKind::Consistent) && u.norm() > 0.0 && {
             let e = u / u.norm();
             e.dot(&(full.lateral_stiffness_at_constant_axial_load() * e)) < 0.0

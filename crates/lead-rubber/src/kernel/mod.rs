@@ -19,14 +19,16 @@ mod bearing3d;
 mod limits;
 mod state;
 
+use std::cell::Cell;
 use std::fmt::Debug;
 
 use nalgebra::{SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
-use crate::equations::SpringHistory;
 use crate::error::{StepError, first_non_finite};
 use crate::params::BearingParams;
+use crate::physics::section::{Cavitated, SpringHistory};
+use crate::physics::tension::UnloadingLine;
 use crate::solve::{Linearization, LocalSolution, LocalSystem, NewtonOptions};
 
 pub use bearing2d::{Bearing2d, Forces2d, Input2d, Tangent2d};
@@ -98,6 +100,7 @@ pub trait Geometry: Copy + Debug + PartialEq + Send + Sync + 'static {
         input: &Self::Input,
         kind: TangentKind,
         opts: &NewtonOptions,
+        scratch: &mut Scratch,
     ) -> Result<(Outcome<Self>, Self::Solution), StepError>;
     /// Writes a solved trial into `state1`, whose history block holds `state0`'s.
     fn record(p: &BearingParams, sol: &Self::Solution, state1: &mut [f64]);
@@ -259,12 +262,14 @@ pub fn integrate_with<G: Geometry, S: AsRef<[f64]>>(
     opts: &NewtonOptions,
 ) -> Result<Step<G>, StepError> {
     let mut state1 = State::with_history_len(state0.history().len());
-    let out = integrate_reusing(p, state0, input, kind, opts, &mut state1)?;
+    let mut scratch = Scratch::default();
+    let out = integrate_reusing(p, state0, input, kind, opts, &mut state1, &mut scratch)?;
     Ok(Step::new(state1, out))
 }
 
 /// [`integrate_with`] writing the trial record into `state1` (reusing its allocation;
-/// resized to `state0`'s length). On error `state1` is untouched.
+/// resized to `state0`'s length), with caller-owned [`Scratch`] (keep one per bearing).
+/// On error `state1` is untouched.
 pub fn integrate_reusing<G: Geometry, S: AsRef<[f64]>>(
     p: &BearingParams,
     state0: &State<G, S>,
@@ -272,11 +277,12 @@ pub fn integrate_reusing<G: Geometry, S: AsRef<[f64]>>(
     kind: TangentKind,
     opts: &NewtonOptions,
     state1: &mut State<G>,
+    scratch: &mut Scratch,
 ) -> Result<Outcome<G>, StepError> {
     // A `State` is a checked record; only its fit to `p` is left to check.
     expect_len::<G>(p, state0.as_flat().len())?;
     let state0 = State::<G, &[f64]>::view(state0.as_flat());
-    let (out, sol) = solve_checked(p, &state0, input, kind, opts)?;
+    let (out, sol) = solve_checked(p, &state0, input, kind, opts, scratch)?;
     let s1 = state1.as_vec_mut();
     s1.clear();
     s1.extend_from_slice(state0.as_flat());
@@ -297,7 +303,7 @@ pub fn integrate_into<G: Geometry>(
 ) -> Result<Outcome<G>, StepError> {
     expect_len::<G>(p, state1.len())?;
     let state0 = checked_view::<G>(p, state0)?;
-    let (out, sol) = solve_checked(p, &state0, input, kind, opts)?;
+    let (out, sol) = with_thread_scratch(|s| solve_checked(p, &state0, input, kind, opts, s))?;
     state1[G::FIXED_LEN..].copy_from_slice(state0.history());
     G::record(p, &sol, state1);
     Ok(out)
@@ -314,7 +320,7 @@ pub fn integrate_in_place<G: Geometry>(
 ) -> Result<Outcome<G>, StepError> {
     let (out, sol) = {
         let state0 = checked_view::<G>(p, state)?;
-        solve_checked(p, &state0, input, kind, opts)?
+        with_thread_scratch(|s| solve_checked(p, &state0, input, kind, opts, s))?
     };
     G::record(p, &sol, state);
     Ok(out)
@@ -351,6 +357,7 @@ fn solve_checked<G: Geometry>(
     input: &G::Input,
     kind: TangentKind,
     opts: &NewtonOptions,
+    scratch: &mut Scratch,
 ) -> Result<(Outcome<G>, G::Solution), StepError> {
     if let Some((i, value)) = first_non_finite(G::deformation_of(input).as_ref()) {
         return Err(StepError::NonFinite {
@@ -358,7 +365,94 @@ fn solve_checked<G: Geometry>(
             value,
         });
     }
-    G::solve(p, state0, input, kind, opts)
+    G::solve(p, state0, input, kind, opts, scratch)
+}
+
+/// Scratch of a state determination, owned by the caller: the springs' unloading lines,
+/// with the memory they were computed from. They depend on the committed memory only, so
+/// a host that keeps one `Scratch` per bearing recomputes a fibre's line (two
+/// exponentials) only when its memory changed, not at every trial. Any `Scratch` works
+/// with any record (the lines are checked against the memory entry by entry).
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    eps_max: Vec<f64>,
+    lines: Vec<UnloadingLine>,
+    cavitated: Vec<u32>,
+}
+
+impl Scratch {
+    /// The springs' memory of `state0` with its cavitated fibres and their unloading
+    /// lines, brought up to date.
+    fn springs<'a, G: Geometry>(
+        &'a mut self,
+        p: &BearingParams,
+        state0: &State<G, &'a [f64]>,
+    ) -> SpringHistory<'a> {
+        let law = p.section().law();
+        let (eps_max, peak) = (state0.history_slice(), state0.peak());
+        if peak <= law.eps_c || !law.has_memory() {
+            return SpringHistory::new(eps_max, peak);
+        }
+        if self.eps_max.as_slice() != eps_max {
+            self.refresh(law, eps_max);
+        }
+        SpringHistory {
+            eps_max,
+            peak,
+            cavitated: Some(Cavitated {
+                fibres: &self.cavitated,
+                lines: &self.lines,
+            }),
+        }
+    }
+
+    /// Brings the cavitated fibres and their lines up to date with `eps_max`, recomputing
+    /// only the lines whose memory changed.
+    fn refresh(&mut self, law: &crate::physics::tension::TensionLaw, eps_max: &[f64]) {
+        if self.eps_max.len() != eps_max.len() {
+            self.eps_max.clear();
+            self.eps_max.resize(eps_max.len(), f64::NAN);
+            self.lines.clear();
+            self.lines.resize(eps_max.len(), UnloadingLine::UNUSED);
+        }
+        self.cavitated.clear();
+        for (k, ((cached, line), &em)) in self
+            .eps_max
+            .iter_mut()
+            .zip(&mut self.lines)
+            .zip(eps_max)
+            .enumerate()
+        {
+            if em <= law.eps_c {
+                continue;
+            }
+            if cached.to_bits() != em.to_bits() {
+                *cached = em;
+                *line = law.unloading_line(em);
+            }
+            // Fibre counts are far below u32::MAX (the section is validated).
+            self.cavitated.push(k as u32);
+        }
+    }
+}
+
+/// Runs `f` with this thread's [`Scratch`] (the stateless raw-buffer kernel, which has no
+/// caller-owned one). Taken out of the cell for the call, so a nested state
+/// determination gets a fresh one.
+fn with_thread_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
+    thread_local! {
+        static SCRATCH: Cell<Scratch> = const {
+            Cell::new(Scratch {
+                eps_max: Vec::new(),
+                lines: Vec::new(),
+                cavitated: Vec::new(),
+            })
+        };
+    }
+    let mut s = SCRATCH.take();
+    let r = f(&mut s);
+    SCRATCH.set(s);
+    r
 }
 
 /// The virgin state of a bearing, solved exactly (undeformed, unloaded, every unknown
@@ -369,12 +463,13 @@ pub fn initial_step<G: Geometry>(p: &BearingParams) -> Result<Step<G>, StepError
     G::initial_step(p)
 }
 
-/// The springs' committed memory in a record.
-pub(crate) fn spring_history<'a, G: Geometry>(state0: &State<G, &'a [f64]>) -> SpringHistory<'a> {
-    SpringHistory {
-        eps_max: state0.history_slice(),
-        peak: state0.peak(),
-    }
+/// The springs' committed memory of `state0`, with its unloading lines from `scratch`.
+pub(crate) fn spring_history<'a, G: Geometry>(
+    p: &BearingParams,
+    state0: &State<G, &'a [f64]>,
+    scratch: &'a mut Scratch,
+) -> SpringHistory<'a> {
+    scratch.springs(p, state0)
 }
 
 /// The part of a state determination that is the same for every geometry: the

@@ -19,7 +19,51 @@
 use nalgebra::{Matrix2, Vector2};
 
 use super::geometry::Geometry;
-use super::tension::TensionLaw;
+use super::tension::{TensionLaw, UnloadingLine};
+
+/// The committed memory of the vertical springs (`docs/theory.md` §2): the largest
+/// tensile strain of every material fibre past cavitation (0 until it cavitates), its
+/// largest value, and optionally what a state determination precomputes from it once
+/// instead of at every Newton iteration: the indices of the fibres that have cavitated
+/// and their unloading lines.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringHistory<'h> {
+    /// `ε_max` per material fibre (the section's order).
+    pub eps_max: &'h [f64],
+    /// Largest entry of `eps_max` (0 if none).
+    pub peak: f64,
+    /// Precomputed from `eps_max`, if present.
+    pub cavitated: Option<Cavitated<'h>>,
+}
+
+/// The fibres of a memory that have cavitated (`ε_max > εc`), with their unloading lines.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cavitated<'h> {
+    /// Their indices, increasing.
+    pub fibres: &'h [u32],
+    /// The unloading line of every fibre (by fibre index; unused for the others).
+    pub lines: &'h [UnloadingLine],
+}
+
+impl SpringHistory<'static> {
+    /// A bearing whose springs have never cavitated.
+    pub const VIRGIN: SpringHistory<'static> = SpringHistory {
+        eps_max: &[],
+        peak: 0.0,
+        cavitated: None,
+    };
+}
+
+impl<'h> SpringHistory<'h> {
+    /// The memory `eps_max` with its largest entry `peak`, without precomputed lines.
+    pub fn new(eps_max: &'h [f64], peak: f64) -> Self {
+        SpringHistory {
+            eps_max,
+            peak,
+            cavitated: None,
+        }
+    }
+}
 
 /// One material fibre of the section: position `(y, z)` and area.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,6 +124,50 @@ struct Strips {
     m_e: f64,
     m_r: f64,
     cavitated: i32,
+}
+
+/// Sums of the damage correction over the fibres on a damaged branch, in scalars (the
+/// hot loop of a damaged bearing): `Σ A·Δσ`, `Σ A·ΔE`, `Σ A·Δσ·r`, `Σ A·ΔE·r`,
+/// `Σ A·ΔE·r rᵀ`, and their count.
+#[derive(Debug, Clone, Copy, Default)]
+struct CorrectionSums {
+    s: f64,
+    e: f64,
+    sr: [f64; 2],
+    er: [f64; 2],
+    err: [f64; 3],
+    count: i32,
+}
+
+impl CorrectionSums {
+    #[inline]
+    fn add(&mut self, f: &Fibre, ads: f64, ade: f64) {
+        let (y, z) = (f.r.x, f.r.y);
+        self.s += ads;
+        self.e += ade;
+        self.sr[0] += ads * y;
+        self.sr[1] += ads * z;
+        self.er[0] += ade * y;
+        self.er[1] += ade * z;
+        self.err[0] += ade * y * y;
+        self.err[1] += ade * y * z;
+        self.err[2] += ade * z * z;
+        self.count += 1;
+    }
+
+    /// Adds the sums to the section response (strain `ε = ε0 − φ·r/l_s`).
+    #[inline]
+    fn apply(&self, inv_ls: f64, out: &mut SectionResponse) {
+        let er = Vector2::from(self.er);
+        out.n += self.s;
+        out.dn_de += self.e;
+        out.dn_dphi -= er * inv_ls;
+        out.m -= Vector2::from(self.sr) * 2.0;
+        out.dm_de -= er * 2.0;
+        let [yy, yz, zz] = self.err;
+        out.dm_dphi += Matrix2::new(yy, yz, yz, zz) * (2.0 * inv_ls);
+        out.regime.1 += self.count;
+    }
 }
 
 /// Below this tilt (rad) the 3-D moment `M2(ρ)·φ/ρ` is taken as `∂M2/∂ρ·φ` (its limit;
@@ -233,10 +321,9 @@ impl Section {
         out
     }
 
-    /// The 2-D section at `(ε0, θ)` with the strips' history `eps_max` (one value per
-    /// strip; `peak` its largest value).
+    /// The 2-D section at `(ε0, θ)` with the strips' memory `hist` (one value per strip).
     #[inline]
-    pub fn respond_2d(&self, eps0: f64, theta: f64, eps_max: &[f64], peak: f64) -> SectionResponse {
+    pub fn respond_2d(&self, eps0: f64, theta: f64, hist: &SpringHistory<'_>) -> SectionResponse {
         let s = self.strips(eps0, theta);
         let mut out = SectionResponse {
             n: s.n,
@@ -247,10 +334,10 @@ impl Section {
             dm_dphi: Matrix2::new(s.m_r, 0.0, 0.0, 0.0),
             regime: (s.cavitated, 0),
         };
-        if peak > self.law.eps_c && self.law.has_memory() {
+        if self.remembers(hist) {
             self.correct(
                 &self.fibres_2d,
-                eps_max,
+                hist,
                 eps0,
                 &Vector2::new(theta, 0.0),
                 &mut out,
@@ -259,7 +346,7 @@ impl Section {
         out
     }
 
-    /// The 3-D section at `(ε0, φ)` with the 3-D fibres' history `eps_max`. The virgin
+    /// The 3-D section at `(ε0, φ)` with the 3-D fibres' memory `hist`. The virgin
     /// part is the strips across the tilt direction: `M = M2(ρ)·φ/ρ`, `ρ = |φ|`, exact in
     /// direction and smooth through `φ = 0`.
     #[inline]
@@ -267,8 +354,7 @@ impl Section {
         &self,
         eps0: f64,
         phi: &Vector2<f64>,
-        eps_max: &[f64],
-        peak: f64,
+        hist: &SpringHistory<'_>,
     ) -> SectionResponse {
         let rho = phi.norm();
         let s = self.strips(eps0, rho);
@@ -297,43 +383,64 @@ impl Section {
             dm_dphi: Matrix2::identity() * mq + phi * phi.transpose() * mq_r,
             regime: (s.cavitated, 0),
         };
-        if peak > self.law.eps_c && self.law.has_memory() {
-            self.correct(&self.fibres_3d, eps_max, eps0, phi, &mut out);
+        if self.remembers(hist) {
+            self.correct(&self.fibres_3d, hist, eps0, phi, &mut out);
         }
         out
+    }
+
+    /// Whether the memory changes the response: some fibre has cavitated and the law has
+    /// memory ([`TensionLaw::has_memory`]).
+    #[inline]
+    fn remembers(&self, hist: &SpringHistory<'_>) -> bool {
+        hist.peak > self.law.eps_c && self.law.has_memory()
     }
 
     /// Adds the damage correction of the fibres that have cavitated (module docs).
     fn correct(
         &self,
         fibres: &[Fibre],
-        eps_max: &[f64],
+        hist: &SpringHistory<'_>,
         eps0: f64,
         phi: &Vector2<f64>,
         out: &mut SectionResponse,
     ) {
         let law = &self.law;
-        let ls = self.spring_length;
-        for (f, &em) in fibres.iter().zip(eps_max) {
-            if em <= law.eps_c {
-                continue; // never cavitated: the virgin law
+        let inv_ls = 1.0 / self.spring_length;
+        let floor = law.elastic_floor();
+        let (px, py) = (phi.x * inv_ls, phi.y * inv_ls);
+        let mut sums = CorrectionSums::default();
+        // One fibre k with memory ε_max: its correction if it is on a damaged branch.
+        let mut fibre = |k: usize, em: f64, line: Option<&UnloadingLine>| {
+            let f = &fibres[k];
+            let eps = eps0 - (px * f.r.x + py * f.r.y);
+            if eps >= em || eps <= floor {
+                return; // on the envelope, or elastic: the virgin law again
             }
-            let eps = eps0 - phi.dot(&f.r) / ls;
-            if eps >= em || eps <= law.linear_limit(em) {
-                continue; // on the envelope or elastic: the virgin law again
+            let line = line.copied().unwrap_or_else(|| law.unloading_line(em));
+            if eps <= line.eps_cn {
+                return; // elastic below the damaged cavitation strain
             }
-            let (s, e, _) = law.stress(eps, em);
+            let (s, e) = line.at(eps);
             let (sv, ev) = law.virgin(eps);
-            let (ds, de) = (s - sv, e - ev);
-            out.regime.1 += 1;
-            let a = f.area;
-            out.n += a * ds;
-            out.dn_de += a * de;
-            out.dn_dphi -= f.r * (a * de / ls);
-            out.m -= f.r * (2.0 * a * ds);
-            out.dm_de -= f.r * (2.0 * a * de);
-            out.dm_dphi += f.r * f.r.transpose() * (2.0 * a * de / ls);
+            sums.add(f, f.area * (s - sv), f.area * (e - ev));
+        };
+        match &hist.cavitated {
+            Some(c) => {
+                for &k in c.fibres {
+                    let k = k as usize;
+                    fibre(k, hist.eps_max[k], Some(&c.lines[k]));
+                }
+            }
+            None => {
+                for (k, &em) in hist.eps_max.iter().enumerate().take(fibres.len()) {
+                    if em > law.eps_c {
+                        fibre(k, em, None);
+                    }
+                }
+            }
         }
+        sums.apply(inv_ls, out);
     }
 
     /// The fibres' memory after a step to `(ε0, φ)`, in place: `ε_max ← max(ε_max, ε)`
@@ -424,7 +531,7 @@ mod tests {
             let peak = hist.iter().cloned().fold(0.0, f64::max);
             for &theta in &[-0.2, -0.03, 0.0, 1e-5, 0.02, 0.1, 0.3] {
                 for &eps0 in &[-0.05, -1e-3, 0.0, 0.5 * ec, 2.0 * ec, 20.0 * ec] {
-                    let r = s.respond_2d(eps0, theta, &hist, peak);
+                    let r = s.respond_2d(eps0, theta, &SpringHistory::new(&hist, peak));
                     let (nd, md) = s.direct_2d(eps0, theta, &hist);
                     assert!(
                         (r.n - nd).abs() < 1e-9 * (1.0 + nd.abs()),
@@ -451,11 +558,11 @@ mod tests {
             .collect();
         for &theta in &[-0.12, -0.031, 0.0137, 0.07, 0.21] {
             for &eps0 in &[-2e-3, 0.3 * ec, 3.0 * ec, 25.0 * ec] {
-                let r = s.respond_2d(eps0, theta, &hist, 15.0 * ec);
+                let r = s.respond_2d(eps0, theta, &SpringHistory::new(&hist, 15.0 * ec));
                 let h = 1e-7;
                 let (rp, rm) = (
-                    s.respond_2d(eps0, theta + h, &hist, 15.0 * ec),
-                    s.respond_2d(eps0, theta - h, &hist, 15.0 * ec),
+                    s.respond_2d(eps0, theta + h, &SpringHistory::new(&hist, 15.0 * ec)),
+                    s.respond_2d(eps0, theta - h, &SpringHistory::new(&hist, 15.0 * ec)),
                 );
                 if rp.regime == r.regime && rm.regime == r.regime {
                     let fd = (rp.m.x - rm.m.x) / (2.0 * h);
@@ -470,8 +577,8 @@ mod tests {
                 }
                 let he = 1e-9;
                 let (rp, rm) = (
-                    s.respond_2d(eps0 + he, theta, &hist, 15.0 * ec),
-                    s.respond_2d(eps0 - he, theta, &hist, 15.0 * ec),
+                    s.respond_2d(eps0 + he, theta, &SpringHistory::new(&hist, 15.0 * ec)),
+                    s.respond_2d(eps0 - he, theta, &SpringHistory::new(&hist, 15.0 * ec)),
                 );
                 if rp.regime == r.regime && rm.regime == r.regime {
                     let fd = (rp.n - rm.n) / (2.0 * he);
@@ -487,16 +594,21 @@ mod tests {
     fn the_elastic_section_is_linear_and_symmetric() {
         let s = section(2.0, 0.0, 0.5);
         let ec = s.law().ec;
-        let r = s.respond_2d(-1e-3, 1e-6, &[0.0; 20], 0.0);
+        let r = s.respond_2d(-1e-3, 1e-6, &SpringHistory::new(&[0.0; 20], 0.0));
         assert_eq!(r.regime, (0, 0));
         let k = 2.0 * ec * s.second_moment() / 150.0;
         assert!((r.dm_dphi[(0, 0)] - k).abs() < 1e-12 * k);
         assert_eq!(r.dm_de.x, 0.0);
-        assert_eq!(s.respond_2d(-1e-3, 0.0, &[0.0; 20], 0.0).m.x, 0.0);
+        assert_eq!(
+            s.respond_2d(-1e-3, 0.0, &SpringHistory::new(&[0.0; 20], 0.0))
+                .m
+                .x,
+            0.0
+        );
         assert!((r.n - ec * (-1e-3) * s.area()).abs() < 1e-12 * (ec * 1e-3 * s.area()));
         for &theta in &[0.01, 0.1, 0.4] {
-            let a = s.respond_2d(2e-3, theta, &[0.0; 20], 0.0);
-            let b = s.respond_2d(2e-3, -theta, &[0.0; 20], 0.0);
+            let a = s.respond_2d(2e-3, theta, &SpringHistory::new(&[0.0; 20], 0.0));
+            let b = s.respond_2d(2e-3, -theta, &SpringHistory::new(&[0.0; 20], 0.0));
             assert!((a.m.x + b.m.x).abs() < 1e-9 * a.m.x.abs());
             assert!((a.n - b.n).abs() < 1e-12 * a.n.abs().max(1.0));
             assert_eq!(a.regime.0, -b.regime.0);
@@ -508,8 +620,12 @@ mod tests {
         let s = section(2.0, 0.01, 0.0);
         let n3 = s.fibres(true).len();
         for &(eps0, rho) in &[(-1e-3, 0.05), (1e-2, 0.02), (1e-2, 2e-6), (0.03, 0.3)] {
-            let r2 = s.respond_2d(eps0, rho, &[0.0; 20], 0.0);
-            let r3 = s.respond_3d(eps0, &Vector2::new(rho, 0.0), &vec![0.0; n3], 0.0);
+            let r2 = s.respond_2d(eps0, rho, &SpringHistory::new(&[0.0; 20], 0.0));
+            let r3 = s.respond_3d(
+                eps0,
+                &Vector2::new(rho, 0.0),
+                &SpringHistory::new(&vec![0.0; n3], 0.0),
+            );
             assert!((r3.m.x - r2.m.x).abs() <= 1e-12 * r2.m.x.abs());
             assert!((r3.n - r2.n).abs() <= 1e-12 * r2.n.abs());
             assert!(
@@ -517,14 +633,18 @@ mod tests {
             );
             let a = 0.7f64;
             let e = Vector2::new(a.cos(), a.sin());
-            let rr = s.respond_3d(eps0, &(e * rho), &vec![0.0; n3], 0.0);
+            let rr = s.respond_3d(eps0, &(e * rho), &SpringHistory::new(&vec![0.0; n3], 0.0));
             assert!((rr.m - e * r2.m.x).norm() <= 1e-12 * r2.m.x.abs());
         }
         // Below RHO_SMALL the 3-D moment is ∂M2/∂ρ·φ, its limit: the 2-D sum M2 itself
         // cancels there (all springs cavitated, Σ A y σ of nearly equal σ).
         let (eps0, rho) = (1e-2, 1e-9);
-        let r2 = s.respond_2d(eps0, rho, &[0.0; 20], 0.0);
-        let r3 = s.respond_3d(eps0, &Vector2::new(rho, 0.0), &vec![0.0; n3], 0.0);
+        let r2 = s.respond_2d(eps0, rho, &SpringHistory::new(&[0.0; 20], 0.0));
+        let r3 = s.respond_3d(
+            eps0,
+            &Vector2::new(rho, 0.0),
+            &SpringHistory::new(&vec![0.0; n3], 0.0),
+        );
         let linear = r2.dm_dphi[(0, 0)] * rho;
         assert!(
             (r3.m.x - linear).abs() <= 1e-12 * linear.abs(),

@@ -26,6 +26,33 @@ pub enum Branch {
     Envelope,
 }
 
+/// The straight line a damaged spring unloads and reloads on, from `(εcn, σcn)` to
+/// `(ε_max, σ_env(ε_max))`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UnloadingLine {
+    /// Damaged cavitation strain `εcn` (the line's start).
+    pub eps_cn: f64,
+    /// Damaged cavitation stress `σcn = Ec·εcn`.
+    pub s_cn: f64,
+    /// Slope of the line.
+    pub slope: f64,
+}
+
+impl UnloadingLine {
+    /// A placeholder for fibres that have not cavitated (never read).
+    pub const UNUSED: UnloadingLine = UnloadingLine {
+        eps_cn: 0.0,
+        s_cn: 0.0,
+        slope: 0.0,
+    };
+
+    /// `(σ, dσ/dε)` on the line.
+    #[inline]
+    pub fn at(&self, eps: f64) -> (f64, f64) {
+        (self.s_cn + self.slope * (eps - self.eps_cn), self.slope)
+    }
+}
+
 /// The law's constants (one per bearing: every spring has the same law, its own
 /// history).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,9 +82,16 @@ impl TensionLaw {
         if self.kappa.is_infinite() {
             return (self.sigma_c + tail * x, tail);
         }
-        // (1 − e^{−κx})/κ through expm1: exact for small κx.
-        let e = (-self.kappa * x).exp();
-        let hardening = -(-self.kappa * x).exp_m1() / self.kappa;
+        // (1 − e^{−κx})/κ: from one exp where κx is not small, through expm1 where it is
+        // (both to round-off).
+        let kx = self.kappa * x;
+        let (e, hardening) = if kx > 0.5 {
+            let e = (-kx).exp();
+            (e, (1.0 - e) / self.kappa)
+        } else {
+            let m = (-kx).exp_m1();
+            (1.0 + m, -m / self.kappa)
+        };
         (
             self.sigma_c * (1.0 + hardening) + tail * x,
             self.sigma_c * e + tail,
@@ -70,7 +104,12 @@ impl TensionLaw {
         if eps_max <= self.eps_c || self.damage_max == 0.0 {
             return 0.0;
         }
-        -self.damage_max * (-self.damage_rate * (eps_max - self.eps_c) / self.eps_c).exp_m1()
+        let x = self.damage_rate * (eps_max - self.eps_c) / self.eps_c;
+        // e^{−x} is below half an ulp of 1 beyond x = 37.5: φ is φ_max to round-off.
+        if x > 37.5 {
+            return self.damage_max;
+        }
+        -self.damage_max * (-x).exp_m1()
     }
 
     /// The strain up to which the law is linear for history `ε_max`: `εc` for a spring
@@ -93,14 +132,32 @@ impl TensionLaw {
         }
         // A cavitated spring below its largest strain: elastic to εcn, then the line to
         // (ε_max, σ_env(ε_max)).
-        let eps_cn = self.linear_limit(eps_max);
-        if eps <= eps_cn {
+        let line = self.unloading_line(eps_max);
+        if eps <= line.eps_cn {
             return (self.ec * eps, self.ec, Branch::Elastic);
         }
+        let (s, e) = line.at(eps);
+        (s, e, Branch::Damaged)
+    }
+
+    /// The damaged unloading/reloading line of a spring that has reached `ε_max > εc`.
+    #[inline]
+    pub fn unloading_line(&self, eps_max: f64) -> UnloadingLine {
+        let eps_cn = self.linear_limit(eps_max);
         let (s_max, _) = self.envelope(eps_max);
         let s_cn = self.ec * eps_cn;
-        let slope = (s_max - s_cn) / (eps_max - eps_cn);
-        (s_cn + slope * (eps - eps_cn), slope, Branch::Damaged)
+        UnloadingLine {
+            eps_cn,
+            s_cn,
+            slope: (s_max - s_cn) / (eps_max - eps_cn),
+        }
+    }
+
+    /// The strain below which the law is elastic whatever the history,
+    /// `εc·(1 − φ_max)` (every damaged `εcn` lies above it).
+    #[inline]
+    pub fn elastic_floor(&self) -> f64 {
+        self.eps_c * (1.0 - self.damage_max)
     }
 
     /// Whether the history changes the law: with no damage and a straight envelope (the
