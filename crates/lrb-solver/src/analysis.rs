@@ -966,6 +966,36 @@ impl ModelInfo {
     }
 }
 
+/// What an observer of [`run_until`] tells the solver after a recorded step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Control {
+    /// Go on.
+    Continue,
+    /// Stop the time history at the end of the current nominal step.
+    Stop,
+}
+
+/// How the time history of [`run_until`] ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunEnd {
+    /// The whole (requested) duration was analysed.
+    Completed,
+    /// The observer asked to stop at the recorded time `Results::time.last()`.
+    Stopped,
+    /// A bearing or the global iteration failed even after cutting the step; the
+    /// results hold every step accepted before.
+    Failed(SolverError),
+}
+
+/// The results of [`run_until`] (up to where it ended) and how it ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// Everything recorded.
+    pub results: Results,
+    /// Why the time history ended.
+    pub end: RunEnd,
+}
+
 /// Runs gravity and then the ground motion: `motions[0]` along X, `motions[1]` (3-D
 /// only, optional) along Y. `progress(t, t_end)` is called about every 10 % of the
 /// record. The model's bearings are reset to their virgin state first.
@@ -975,6 +1005,24 @@ pub fn run(
     opts: &RunOptions,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<Results, SolverError> {
+    let out = run_until(model, motions, opts, progress, &mut |_| Control::Continue)?;
+    match out.end {
+        RunEnd::Failed(e) => Err(e),
+        RunEnd::Completed | RunEnd::Stopped => Ok(out.results),
+    }
+}
+
+/// [`run`] with an observer called after every recorded (sub-)step with the results so
+/// far; [`Control::Stop`] ends the time history after the current nominal step. A
+/// failure during the time history is returned with the partial results
+/// ([`RunEnd::Failed`]); invalid options and a failed gravity analysis are errors.
+pub fn run_until(
+    model: &mut Model,
+    motions: &[GroundMotion],
+    opts: &RunOptions,
+    progress: &mut dyn FnMut(f64, f64),
+    observer: &mut dyn FnMut(&Results) -> Control,
+) -> Result<Outcome, SolverError> {
     let wall = Instant::now();
     let (dt, duration) = step_and_duration(model, motions, opts)?;
     for b in &mut model.bearings {
@@ -990,9 +1038,11 @@ pub fn run(
     solver.rest_on_gravity_state();
     rec.record(&solver, 0.0);
     let t_eq = Instant::now();
-    if !opts.gravity_only {
-        time_history(&mut solver, &mut rec, dt, duration, progress)?;
-    }
+    let end = if opts.gravity_only {
+        RunEnd::Completed
+    } else {
+        time_history(&mut solver, &mut rec, dt, duration, progress, observer)
+    };
     rec.res.timing = Timing {
         wall: wall.elapsed().as_secs_f64(),
         gravity: gravity_time,
@@ -1001,7 +1051,10 @@ pub fn run(
         state_determination_time: solver.sd_time.as_secs_f64(),
         linear_solve_time: solver.lin_time.as_secs_f64(),
     };
-    Ok(rec.res)
+    Ok(Outcome {
+        results: rec.res,
+        end,
+    })
 }
 
 /// Checks the run options against the model and the motions; returns the nominal time
@@ -1050,29 +1103,38 @@ fn step_and_duration(
 }
 
 /// The ground-motion steps of nominal size `dt` up to `duration` (the last one
-/// shorter if needed); every accepted (sub-)step is recorded, `progress` is called
-/// about every 10 %.
+/// shorter if needed); every accepted (sub-)step is recorded and shown to `observer`,
+/// `progress` is called about every 10 %.
 fn time_history(
     solver: &mut Solver<'_>,
     rec: &mut Recorder,
     dt: f64,
     duration: f64,
     progress: &mut dyn FnMut(f64, f64),
-) -> Result<(), SolverError> {
+    observer: &mut dyn FnMut(&Results) -> Control,
+) -> RunEnd {
     let nsteps = (duration / dt - 1e-9).ceil().max(0.0) as usize;
     let mut next_report = 0.1;
     for k in 0..nsteps {
         let t0 = k as f64 * dt;
         let h = (duration - t0).min(dt);
-        solver.advance(Phase::Earthquake, t0, h, 0, &mut |s, stats| {
+        let mut stop = false;
+        let stepped = solver.advance(Phase::Earthquake, t0, h, 0, &mut |s, stats| {
             rec.record(s, stats.time);
             rec.res.steps.push(stats);
-        })?;
+            stop |= observer(&rec.res) == Control::Stop;
+        });
+        if let Err(e) = stepped {
+            return RunEnd::Failed(e);
+        }
+        if stop {
+            return RunEnd::Stopped;
+        }
         let frac = (k + 1) as f64 / nsteps as f64;
         if frac >= next_report {
             progress(t0 + h, duration);
             next_report += 0.1;
         }
     }
-    Ok(())
+    RunEnd::Completed
 }

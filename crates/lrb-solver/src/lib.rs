@@ -9,6 +9,7 @@
 //! * [`ground_motion`]: the recorded accelerations (CSV in g, both components);
 //! * [`analysis`]: gravity, then Newmark average acceleration with full Newton on the
 //!   global residual, step cutting, convergence records;
+//! * [`limits`]: the optional `[collapse]` criteria, checked on the recorded steps;
 //! * [`linalg`]: faer dense or sparse LU (symbolic factorisation reused);
 //! * [`output`]: CSV histories, peaks, convergence statistics and a text summary.
 //!
@@ -20,11 +21,13 @@ pub mod analysis;
 pub mod bearing;
 pub mod error;
 pub mod ground_motion;
+pub mod limits;
 pub mod linalg;
 pub mod model;
 pub mod output;
 
-pub use analysis::{Results, RunOptions, run};
+pub use analysis::{Control, Outcome, Results, RunEnd, RunOptions, run, run_until};
 pub use error::{BearingFailure, SolverError};
 pub use ground_motion::GroundMotion;
+pub use limits::{CollapseSpec, Criterion, Exceedance, LimitMonitor};
 pub use model::{Model, ModelSpec, SolverChoice};

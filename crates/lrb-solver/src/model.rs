@@ -24,6 +24,7 @@ use serde::Deserialize;
 use crate::bearing::{self, Bearing, BearingExt, LinearBearing, LinearStiffness};
 use crate::error::SolverError;
 use crate::ground_motion::G_MM_S2;
+use crate::limits::CollapseSpec;
 
 /// A number or a list of numbers (`stiffness = 2000.0` or `stiffness = [2000.0, 1800.0]`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -71,6 +72,9 @@ pub struct ModelSpec {
     /// Analysis options.
     #[serde(default)]
     pub analysis: AnalysisSpec,
+    /// Collapse criteria (used by campaigns, `lrb ida`; a single run ignores them).
+    #[serde(default)]
+    pub collapse: Option<CollapseSpec>,
 }
 
 /// The base slab.
@@ -411,6 +415,8 @@ pub struct Model {
     pub analysis: AnalysisSpec,
     /// Rotation length scale `L_ref` (mm): half the larger plan dimension.
     pub length_ref: f64,
+    /// Collapse criteria of the file's `[collapse]` table (empty if absent).
+    pub collapse: CollapseSpec,
 }
 
 /// Collects every violated constraint with its field path.
@@ -607,6 +613,7 @@ impl Model {
             fixed_base_periods,
             analysis: spec.analysis.clone(),
             length_ref: lref,
+            collapse: spec.collapse.clone().unwrap_or_default(),
         })
     }
 
@@ -702,6 +709,9 @@ fn validate(spec: &ModelSpec, dir: &Path) -> Result<Validated, SolverError> {
     });
     check_damping(&mut c, &spec.damping);
     check_analysis(&mut c, &spec.analysis);
+    if let Some(cs) = &spec.collapse {
+        c.0.extend(cs.violations());
+    }
     let groups = check_bearing_groups(&mut c, dim, &spec.bearings, dir);
     if !c.0.is_empty() {
         return Err(SolverError::Model(c.0.join("; ")));
