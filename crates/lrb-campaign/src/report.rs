@@ -1,0 +1,352 @@
+//! What people look at: per-record collapse outcomes and the fitted fragility, per-level
+//! statistics of the EDPs, the IDA curves, a one-page summary and CSV tables — all from
+//! the database alone (a merged one too).
+//!
+//! * A record's **collapse intensity** is bracketed by its lowest non-surviving run:
+//!   collapsed at `b`, surviving at the highest level `a` below it (0 if none), so
+//!   `a < X ≤ b` (interval-censored). A record that never failed is right-censored at its
+//!   highest level. A record whose lowest non-surviving run failed to converge is, by
+//!   default, right-censored at `a` (the failure says nothing about collapse);
+//!   [`NoConvergence::Exclude`] drops it, [`NoConvergence::Collapse`] counts it as
+//!   collapsed there. The summary always says which.
+//! * **Per-level statistics**: at each level, over the records that survived it, the
+//!   median and the 16 % and 84 % fractiles (linear between order statistics, Hyndman &
+//!   Fan type 7) of each EDP. A record is counted at a level if it has a run there, or
+//!   — for hunt-and-fill levels — if the level lies between two of its surviving runs
+//!   (EDP interpolated linearly in the level) or at or above its lowest non-surviving
+//!   run (counted with that run's status).
+
+use std::fmt::Write as _;
+
+use crate::edp::EDPS;
+use crate::fragility::{Fit, Observation, fit_lognormal, normal_cdf};
+use crate::schedule::{Schedule, same_level};
+use crate::store::{Meta, RunRow, Status};
+
+/// How a record whose lowest non-surviving run failed to converge enters the fit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NoConvergence {
+    /// Right-censored at its highest surviving level below the failure.
+    #[default]
+    Censor,
+    /// Left out of the fit.
+    Exclude,
+    /// Counted as collapsed at the failed level.
+    Collapse,
+}
+
+/// One record's collapse outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordOutcome {
+    /// Record id.
+    pub record: String,
+    /// Runs.
+    pub runs: usize,
+    /// Its lowest non-surviving run: level, status, criterion.
+    pub first_failure: Option<(f64, Status, Option<String>)>,
+    /// Highest surviving level below that (or overall), 0 if none.
+    pub survived_to: f64,
+    /// What enters the fit (`None`: left out).
+    pub observation: Option<Observation>,
+}
+
+fn by_record(rows: &[RunRow]) -> Vec<(String, Vec<&RunRow>)> {
+    let mut out: Vec<(String, Vec<&RunRow>)> = Vec::new();
+    for r in rows {
+        match out.iter_mut().find(|(id, _)| *id == r.record) {
+            Some((_, v)) => v.push(r),
+            None => out.push((r.record.clone(), vec![r])),
+        }
+    }
+    for (_, v) in &mut out {
+        v.sort_by(|a, b| a.im.total_cmp(&b.im));
+    }
+    out
+}
+
+/// The lowest non-surviving run of a record (runs sorted by level).
+fn first_failure<'a>(runs: &[&'a RunRow]) -> Option<&'a RunRow> {
+    runs.iter().copied().find(|r| r.status != Status::Survived)
+}
+
+/// Every record's outcome (see the module docs).
+pub fn record_outcomes(rows: &[RunRow], policy: NoConvergence) -> Vec<RecordOutcome> {
+    by_record(rows)
+        .into_iter()
+        .map(|(record, runs)| {
+            let first = first_failure(&runs);
+            let limit = first.map_or(f64::INFINITY, |f| f.im);
+            let survived_to = runs
+                .iter()
+                .filter(|r| r.status == Status::Survived && r.im < limit)
+                .map(|r| r.im)
+                .fold(0.0, f64::max);
+            let observation = match first.map(|f| (f.status, f.im)) {
+                None => Some(Observation::RightCensored(survived_to)),
+                Some((Status::NoConvergence, b)) => match policy {
+                    NoConvergence::Censor => {
+                        (survived_to > 0.0).then_some(Observation::RightCensored(survived_to))
+                    }
+                    NoConvergence::Exclude => None,
+                    NoConvergence::Collapse => Some(Observation::Interval(survived_to, b)),
+                },
+                Some((_, b)) => Some(Observation::Interval(survived_to, b)),
+            };
+            RecordOutcome {
+                record,
+                runs: runs.len(),
+                first_failure: first.map(|f| (f.im, f.status, f.ended_by.clone())),
+                survived_to,
+                observation,
+            }
+        })
+        .collect()
+}
+
+/// The fragility fit of the outcomes that enter it.
+pub fn fragility(outcomes: &[RecordOutcome]) -> Result<Fit, String> {
+    let obs: Vec<Observation> = outcomes.iter().filter_map(|o| o.observation).collect();
+    if obs.is_empty() {
+        return Err("no record enters the fit".into());
+    }
+    fit_lognormal(&obs)
+}
+
+/// The `p`-quantile of sorted values (type 7); NaN for none.
+pub fn quantile(sorted: &[f64], p: f64) -> f64 {
+    match sorted.len() {
+        0 => f64::NAN,
+        n => {
+            let h = (n - 1) as f64 * p;
+            let (i, f) = (h.floor() as usize, h - h.floor());
+            let next = sorted[(i + 1).min(n - 1)];
+            sorted[i] + f * (next - sorted[i])
+        }
+    }
+}
+
+/// Statistics of the records at one level.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LevelStats {
+    /// The level.
+    pub level: f64,
+    /// Records that survived it.
+    pub survived: usize,
+    /// Records collapsed at or below it.
+    pub collapsed: usize,
+    /// Records whose lowest failure at or below it did not converge.
+    pub no_convergence: usize,
+    /// Per EDP of [`EDPS`]: median, 16 %, 84 % over the survivors.
+    pub edp: [[f64; 3]; 5],
+}
+
+/// Where one record stands at level `x`: its EDPs if it survived, else the status of its
+/// failure; `None` if unknown there.
+fn at_level(runs: &[&RunRow], x: f64) -> Option<Result<[f64; 5], Status>> {
+    if let Some(r) = runs.iter().find(|r| same_level(r.im, x)) {
+        return Some(match r.status {
+            Status::Survived => Ok(r.peaks.reported()),
+            s => Err(s),
+        });
+    }
+    let first = first_failure(runs);
+    if let Some(f) = first.filter(|f| x >= f.im) {
+        return Some(Err(f.status));
+    }
+    let ok: Vec<&RunRow> = runs
+        .iter()
+        .copied()
+        .filter(|r| r.status == Status::Survived && first.is_none_or(|f| r.im < f.im))
+        .collect();
+    let hi = ok.iter().position(|r| r.im > x)?;
+    let (a, b) = (ok.get(hi.checked_sub(1)?)?, ok[hi]);
+    let t = (x - a.im) / (b.im - a.im);
+    let (pa, pb) = (a.peaks.reported(), b.peaks.reported());
+    Some(Ok(std::array::from_fn(|k| pa[k] + t * (pb[k] - pa[k]))))
+}
+
+/// Statistics at each of `levels`.
+pub fn level_stats(rows: &[RunRow], levels: &[f64]) -> Vec<LevelStats> {
+    let groups = by_record(rows);
+    levels
+        .iter()
+        .map(|&x| {
+            let mut edps: Vec<[f64; 5]> = Vec::new();
+            let (mut collapsed, mut nc) = (0, 0);
+            for (_, runs) in &groups {
+                match at_level(runs, x) {
+                    Some(Ok(e)) => edps.push(e),
+                    Some(Err(Status::NoConvergence)) => nc += 1,
+                    Some(Err(_)) => collapsed += 1,
+                    None => {}
+                }
+            }
+            let edp = std::array::from_fn(|k| {
+                let mut v: Vec<f64> = edps.iter().map(|e| e[k]).collect();
+                v.sort_by(f64::total_cmp);
+                [quantile(&v, 0.5), quantile(&v, 0.16), quantile(&v, 0.84)]
+            });
+            LevelStats {
+                level: x,
+                survived: edps.len(),
+                collapsed,
+                no_convergence: nc,
+                edp,
+            }
+        })
+        .collect()
+}
+
+/// The levels statistics are given at: the fixed levels, or ten levels evenly from the
+/// first hunting level to the highest level run.
+pub fn stat_levels(meta: &Meta, rows: &[RunRow]) -> Vec<f64> {
+    match &meta.schedule {
+        Schedule::Levels { levels } => levels.clone(),
+        Schedule::HuntFill(h) => {
+            let top = rows.iter().map(|r| r.im).fold(h.start, f64::max);
+            (0..10)
+                .map(|i| h.start + (top - h.start) * f64::from(i) / 9.0)
+                .collect()
+        }
+    }
+}
+
+/// A CSV field: quoted when it holds a comma, a quote or a newline.
+fn field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn num(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x}")
+    } else {
+        String::new()
+    }
+}
+
+/// Every run, one line each, with the first time of each criterion met (`t_<id>_s`).
+pub fn runs_csv(rows: &[RunRow]) -> String {
+    let mut ids: Vec<&str> = rows
+        .iter()
+        .flat_map(|r| r.limits.iter().map(|l| l.criterion.as_str()))
+        .collect();
+    ids.sort_unstable();
+    ids.dedup();
+    let mut s = String::from(
+        "record,components,seq,im,scale,status,ended_by,end_time_s,\
+         peak_isolator_displacement_mm,peak_base_displacement_mm,peak_storey_drift_ratio,\
+         peak_base_shear_kN,peak_roof_acceleration_g,min_axial_force_kN,max_axial_force_kN,\
+         past_critical_steps,steps,iterations,cut_steps,state_determinations,\
+         state_determination_time_s,wall_time_s,model_sha256,program_version",
+    );
+    for id in &ids {
+        let _ = write!(s, ",t_{id}_s");
+    }
+    s.push_str(",message\n");
+    for r in rows {
+        let p = &r.peaks;
+        let cells = [
+            field(&r.record),
+            field(&r.components),
+            r.seq.to_string(),
+            num(r.im),
+            num(r.scale),
+            r.status.as_str().into(),
+            r.ended_by.clone().unwrap_or_default(),
+            num(r.end_time),
+            num(p.isolator_displacement),
+            num(p.base_displacement),
+            num(p.storey_drift),
+            num(p.base_shear),
+            num(p.roof_acceleration),
+            num(p.min_axial),
+            num(p.max_axial),
+            p.past_critical_steps.to_string(),
+            r.steps.to_string(),
+            r.iterations.to_string(),
+            r.cut_steps.to_string(),
+            r.state_determinations.to_string(),
+            num(r.state_determination_time),
+            num(r.wall_time),
+            r.model_sha256.clone(),
+            r.program_version.clone(),
+        ];
+        s.push_str(&cells.join(","));
+        for id in &ids {
+            let t = r.limits.iter().find(|l| l.criterion == *id);
+            let _ = write!(s, ",{}", t.map_or(String::new(), |l| num(l.time)));
+        }
+        let _ = writeln!(s, ",{}", field(r.message.as_deref().unwrap_or("")));
+    }
+    s
+}
+
+/// Per record: its outcome and what entered the fit.
+pub fn collapse_csv(outcomes: &[RecordOutcome]) -> String {
+    let mut s = String::from(
+        "record,runs,first_failure_im,first_failure_status,ended_by,survived_to_im,fit_entry,lower,upper\n",
+    );
+    for o in outcomes {
+        let (fim, fst, by) = match &o.first_failure {
+            Some((im, st, by)) => (num(*im), st.as_str(), by.clone().unwrap_or_default()),
+            None => (String::new(), "", String::new()),
+        };
+        let (kind, lo, hi) = match o.observation {
+            Some(Observation::Exact(x)) => ("exact", num(x), num(x)),
+            Some(Observation::Interval(a, b)) => ("interval", num(a), num(b)),
+            Some(Observation::RightCensored(a)) => ("right-censored", num(a), String::new()),
+            None => ("excluded", String::new(), String::new()),
+        };
+        let _ = writeln!(
+            s,
+            "{},{},{fim},{fst},{by},{},{kind},{lo},{hi}",
+            field(&o.record),
+            o.runs,
+            num(o.survived_to)
+        );
+    }
+    s
+}
+
+/// Per level: counts and the EDP fractiles.
+pub fn stats_csv(stats: &[LevelStats]) -> String {
+    let mut s = String::from("level,survived,collapsed,no_convergence");
+    for (name, _) in EDPS {
+        let _ = write!(s, ",{name}_median,{name}_p16,{name}_p84");
+    }
+    s.push('\n');
+    for l in stats {
+        let _ = write!(
+            s,
+            "{},{},{},{}",
+            num(l.level),
+            l.survived,
+            l.collapsed,
+            l.no_convergence
+        );
+        for e in &l.edp {
+            let _ = write!(s, ",{},{},{}", num(e[0]), num(e[1]), num(e[2]));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The fitted fragility on a grid of 101 intensities from 0 to `top`.
+pub fn fragility_csv(fit: &Fit, top: f64) -> String {
+    let mut s = String::from("im,p_collapse\n");
+    for i in 0..=100 {
+        let x = top * f64::from(i) / 100.0;
+        let p = if x > 0.0 {
+            normal_cdf((x / fit.median).ln() / fit.beta)
+        } else {
+            0.0
+        };
+        let _ = writeln!(s, "{},{}", num(x), num(p));
+    }
+    s
+}

@@ -1,0 +1,216 @@
+//! The one-page text summary of a campaign database.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use crate::report::{NoConvergence, fragility, level_stats, record_outcomes, stat_levels};
+use crate::schedule::Schedule;
+use crate::store::{Meta, RunRow, Status};
+
+fn schedule_text(s: &Schedule) -> String {
+    match s {
+        Schedule::Levels { levels } => format!(
+            "fixed levels {}",
+            levels
+                .iter()
+                .map(|l| format!("{l}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        Schedule::HuntFill(h) => format!(
+            "hunt-and-fill: start {}, step {} growing by {}, resolution {}, budget {} runs per \
+             record{}",
+            h.start,
+            h.step,
+            h.increment,
+            h.resolution,
+            h.budget,
+            h.max.map_or(String::new(), |m| format!(", max level {m}"))
+        ),
+    }
+}
+
+/// Counts of runs by status and, for collapses, by criterion.
+fn run_counts(rows: &[RunRow]) -> String {
+    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+    let mut by: BTreeMap<&str, usize> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.status == Status::Collapsed) {
+        *by.entry(r.ended_by.as_deref().unwrap_or("?")).or_default() += 1;
+    }
+    let by: Vec<String> = by.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+    format!(
+        "{} runs: {} survived, {} collapsed ({}), {} no convergence",
+        rows.len(),
+        count(Status::Survived),
+        count(Status::Collapsed),
+        if by.is_empty() {
+            "-".into()
+        } else {
+            by.join(", ")
+        },
+        count(Status::NoConvergence)
+    )
+}
+
+fn cost_text(rows: &[RunRow]) -> String {
+    let wall: f64 = rows.iter().map(|r| r.wall_time).sum();
+    let sd: u64 = rows.iter().map(|r| r.state_determinations).sum();
+    let sd_t: f64 = rows.iter().map(|r| r.state_determination_time).sum();
+    let steps: u64 = rows.iter().map(|r| r.steps).sum();
+    let its: u64 = rows.iter().map(|r| r.iterations).sum();
+    format!(
+        "cost: {wall:.1} s of run wall time in total ({:.2} s per run), {steps} steps, {:.2} \
+         Newton iterations per step, {sd} bearing state determinations at {:.2} us each",
+        wall / rows.len().max(1) as f64,
+        its as f64 / steps.max(1) as f64,
+        1e6 * sd_t / sd.max(1) as f64
+    )
+}
+
+fn fragility_text(s: &mut String, rows: &[RunRow], policy: NoConvergence) {
+    let outcomes = record_outcomes(rows, policy);
+    let n = |f: &dyn Fn(&crate::report::RecordOutcome) -> bool| {
+        outcomes.iter().filter(|o| f(o)).count()
+    };
+    let collapsed = n(&|o| matches!(o.first_failure, Some((_, Status::Collapsed, _))));
+    let nc = n(&|o| matches!(o.first_failure, Some((_, Status::NoConvergence, _))));
+    let censored = n(&|o| o.first_failure.is_none());
+    let _ = writeln!(
+        s,
+        "collapse: {} records: {collapsed} collapsed (interval-censored between the highest \
+         survived and the lowest collapsed level), {censored} never collapsed (right-censored at \
+         their highest level), {nc} first failed to converge ({})",
+        outcomes.len(),
+        match policy {
+            NoConvergence::Censor => "right-censored at their highest survived level",
+            NoConvergence::Exclude => "left out of the fit",
+            NoConvergence::Collapse => "counted as collapsed",
+        }
+    );
+    match fragility(&outcomes) {
+        Ok(f) => {
+            let se = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v:.3}"));
+            let _ = writeln!(
+                s,
+                "fragility (lognormal, maximum likelihood): median {:.4}, beta {:.3} \
+                 (standard errors: ln median {}, beta {}; log-likelihood {:.3})",
+                f.median,
+                f.beta,
+                se(f.se_ln_median),
+                se(f.se_beta),
+                f.log_likelihood
+            );
+        }
+        Err(e) => {
+            let _ = writeln!(s, "fragility: not fitted: {e}");
+        }
+    }
+}
+
+fn levels_text(s: &mut String, meta: &Meta, rows: &[RunRow]) {
+    let stats = level_stats(rows, &stat_levels(meta, rows));
+    let _ = writeln!(
+        s,
+        "per level: survivors' median [16%, 84%]\n  {:>9} {:>4} {:>4} {:>4}  {:<26} {:<32} {:<26}",
+        "level",
+        "surv",
+        "coll",
+        "nc",
+        "isolator displacement mm",
+        "storey drift ratio",
+        "base shear kN"
+    );
+    for l in &stats {
+        let f = |k: usize, p: usize| {
+            let e = l.edp[k];
+            if e[0].is_nan() {
+                "-".to_string()
+            } else {
+                format!("{:.p$} [{:.p$}, {:.p$}]", e[0], e[1], e[2])
+            }
+        };
+        let _ = writeln!(
+            s,
+            "  {:>9.4} {:>4} {:>4} {:>4}  {:<26} {:<32} {:<26}",
+            l.level,
+            l.survived,
+            l.collapsed,
+            l.no_convergence,
+            f(0, 1),
+            f(1, 5),
+            f(2, 0)
+        );
+    }
+}
+
+fn failures_text(s: &mut String, rows: &[RunRow]) {
+    let nc: Vec<&RunRow> = rows
+        .iter()
+        .filter(|r| r.status == Status::NoConvergence)
+        .collect();
+    if nc.is_empty() {
+        return;
+    }
+    let _ = writeln!(s, "no-convergence runs ({}):", nc.len());
+    for r in nc.iter().take(12) {
+        let msg = r.message.as_deref().unwrap_or("");
+        let short: String = msg.chars().take(150).collect();
+        let _ = writeln!(
+            s,
+            "  {} at {}: {short}{}",
+            r.record,
+            r.im,
+            if msg.len() > 150 { "..." } else { "" }
+        );
+    }
+    if nc.len() > 12 {
+        let _ = writeln!(s, "  ... and {} more (runs.csv)", nc.len() - 12);
+    }
+}
+
+/// The summary (see `docs/ida.md` for what each line means).
+pub fn summary_text(meta: &Meta, rows: &[RunRow], policy: NoConvergence) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "lrb ida: model {} (`{}`, sha256 {}), {}-D; program {}{}",
+        meta.model_name,
+        meta.model_path,
+        &meta.model_sha256[..meta.model_sha256.len().min(16)],
+        meta.dimension,
+        meta.program_version,
+        meta.shard
+            .map_or(String::new(), |sh| format!("; shard {sh}"))
+    );
+    let _ = writeln!(
+        s,
+        "records: {} ({}){}",
+        meta.records.len(),
+        meta.records
+            .iter()
+            .map(|r| r.id.as_str())
+            .collect::<Vec<_>>()
+            .join(" "),
+        match (meta.settings.duration, meta.settings.dt) {
+            (None, None) => String::new(),
+            (d, dt) => format!("; settings: duration {d:?} s, dt {dt:?} s"),
+        }
+    );
+    let _ = writeln!(s, "intensity measure: {}", meta.im.definition());
+    let _ = writeln!(s, "schedule: {}", schedule_text(&meta.schedule));
+    let _ = writeln!(
+        s,
+        "collapse criteria: {}; a numerical failure is counted as no convergence, not collapse",
+        if meta.criteria.is_empty() {
+            "none (add a [collapse] table to the model)".into()
+        } else {
+            meta.criteria.join(", ")
+        }
+    );
+    let _ = writeln!(s, "{}", run_counts(rows));
+    let _ = writeln!(s, "{}", cost_text(rows));
+    fragility_text(&mut s, rows, policy);
+    levels_text(&mut s, meta, rows);
+    failures_text(&mut s, rows);
+    s
+}
