@@ -210,6 +210,13 @@ pub fn fit_lognormal(obs: &[Observation]) -> Result<Fit, String> {
         ));
     }
     let (se_ln_median, se_beta) = standard_errors(obs, x[0], beta);
+    if se_ln_median.is_none() {
+        return Err(format!(
+            "the likelihood is flat around its maximum (median {:.4}, beta {beta:.3}): the \
+             collapse brackets do not determine a fit; more levels or records are needed",
+            x[0].exp()
+        ));
+    }
     Ok(Fit {
         median: x[0].exp(),
         beta,

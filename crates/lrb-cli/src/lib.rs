@@ -7,7 +7,9 @@
 //! * `lrb check-tangent` compares the consistent tangent with finite differences;
 //! * `lrb bench` times the state determination on the thesis's cyclic protocol;
 //! * `lrb building` runs a base-isolated building model under a recorded ground motion
-//!   (crate `lrb-solver`).
+//!   (crate `lrb-solver`);
+//! * `lrb ida` runs an incremental dynamic analysis over a record set (crate
+//!   `lrb-campaign`): SQLite store, shards, collapse fragility.
 //!
 //! The binary is a thin `main` over [`execute`]; the library exists so that the
 //! integration tests can read the same reference table as the printout. Units: kN, mm, s.
@@ -18,6 +20,8 @@ pub mod bench;
 pub mod building;
 pub mod check_tangent;
 pub mod history;
+pub mod ida;
+pub mod ida_plot;
 pub mod output;
 pub mod params_source;
 pub mod plot;
@@ -81,6 +85,13 @@ pub enum Command {
     /// each bearing), gravity state, peaks, convergence records, a summary, and SVG
     /// figures (hysteresis, orbits in 3-D, axial forces, displacements) to --out.
     Building(building::BuildingArgs),
+    /// Incremental dynamic analysis of a building model over a record set.
+    ///
+    /// Every record scaled to a list of intensity levels, or traced by hunt-and-fill up
+    /// to collapse (the model file's [collapse] criteria), on every core; results go to
+    /// an SQLite database (re-running resumes it), then a summary, CSV tables, IDA curves
+    /// and the collapse fragility. `lrb ida report | export | merge` work on databases.
+    Ida(ida::IdaArgs),
 }
 
 /// Progress messages on stderr, unless `--quiet`.
@@ -93,6 +104,11 @@ impl Progress {
     /// A reporter that prints unless `quiet`.
     pub fn new(quiet: bool) -> Self {
         Progress { quiet }
+    }
+
+    /// Whether messages are suppressed.
+    pub fn is_quiet(&self) -> bool {
+        self.quiet
     }
 
     /// Prints one progress line on stderr (a closed stderr is not worth failing for).
@@ -124,6 +140,7 @@ pub fn execute(cli: &Cli) -> CliResult<()> {
         Command::CheckTangent(a) => check_tangent::run(a, progress),
         Command::Bench(a) => bench::run(a, progress),
         Command::Building(a) => building::run(a, progress),
+        Command::Ida(a) => ida::run(a, progress),
     }
 }
 

@@ -19,7 +19,7 @@ pub const COLORS: [RGBColor; 6] = [
 /// A labelled polyline.
 #[derive(Debug, Clone)]
 pub struct Series {
-    /// Legend label.
+    /// Legend label (empty: no legend entry).
     pub label: String,
     /// Colour of line and legend.
     pub color: RGBColor,
@@ -153,11 +153,15 @@ fn draw_panel(
         .map_err(perr)?;
     for s in &panel.series {
         let c = s.color;
-        chart
+        let drawn = chart
             .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
-            .map_err(perr)?
-            .label(s.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            .map_err(perr)?;
+        // An unlabelled series (one of many, e.g. a curve per record) has no legend entry.
+        if !s.label.is_empty() {
+            drawn.label(s.label.as_str()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+            });
+        }
     }
     for m in panel.markers.iter().filter(|m| !m.points.is_empty()) {
         let label = m.label.as_str();

@@ -1,0 +1,155 @@
+//! The figures of `lrb ida`: IDA curves (intensity vs peak isolator displacement and vs
+//! peak storey drift, one line per record, collapses and numerical failures marked) and
+//! the collapse fragility (fitted lognormal and the records' collapse intensities).
+
+use lrb_campaign::fragility::normal_cdf;
+use lrb_campaign::report::{NoConvergence, fragility, record_outcomes};
+use lrb_campaign::store::{Meta, RunRow, Status};
+use plotters::chart::SeriesLabelPosition;
+
+use crate::CliResult;
+use crate::plot::{COLORS, Marker, Markers, Panel, Series, render_svg};
+
+/// One record's runs, sorted by level.
+fn records(rows: &[RunRow]) -> Vec<Vec<&RunRow>> {
+    let mut out: Vec<Vec<&RunRow>> = Vec::new();
+    for r in rows {
+        match out.iter_mut().find(|v| v[0].record == r.record) {
+            Some(v) => v.push(r),
+            None => out.push(vec![r]),
+        }
+    }
+    for v in &mut out {
+        v.sort_by(|a, b| a.im.total_cmp(&b.im));
+    }
+    out
+}
+
+/// One IDA panel: `edp(run)` on x, the level on y.
+fn ida_panel(meta: &Meta, rows: &[RunRow], x_label: &str, edp: &dyn Fn(&RunRow) -> f64) -> Panel {
+    let mut series = Vec::new();
+    let mut collapsed = Vec::new();
+    let mut failed = Vec::new();
+    for (i, runs) in records(rows).iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        // The curve: survived runs up to the first non-surviving one, which ends it.
+        let mut points = Vec::new();
+        for r in runs {
+            points.push((edp(r), r.im));
+            match r.status {
+                Status::Survived => continue,
+                Status::Collapsed => collapsed.push((edp(r), r.im, color)),
+                Status::NoConvergence => failed.push((edp(r), r.im, color)),
+            }
+            break;
+        }
+        series.push(Series {
+            label: String::new(),
+            color,
+            points,
+        });
+    }
+    Panel {
+        title: format!("IDA curves ({} records)", records(rows).len()),
+        x_label: x_label.into(),
+        y_label: meta.im.label(),
+        series,
+        markers: vec![
+            Markers {
+                label: "collapse".into(),
+                marker: Marker::Cross,
+                points: collapsed,
+            },
+            Markers {
+                label: "no convergence".into(),
+                marker: Marker::Triangle,
+                points: failed,
+            },
+        ],
+        legend: SeriesLabelPosition::LowerRight,
+    }
+}
+
+/// The fragility panel: fitted CDF and the fraction of records collapsed at or below
+/// each record's collapse level.
+fn fragility_panel(meta: &Meta, rows: &[RunRow], policy: NoConvergence) -> Panel {
+    let outcomes = record_outcomes(rows, policy);
+    let mut levels: Vec<f64> = outcomes
+        .iter()
+        .filter_map(|o| match o.first_failure {
+            Some((im, Status::Collapsed, _)) => Some(im),
+            _ => None,
+        })
+        .collect();
+    levels.sort_by(f64::total_cmp);
+    let n = outcomes.len().max(1) as f64;
+    let empirical: Vec<(f64, f64, _)> = levels
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| (x, (i + 1) as f64 / n, COLORS[3]))
+        .collect();
+    let top = rows.iter().map(|r| r.im).fold(0.0, f64::max);
+    let mut series = Vec::new();
+    let mut title = "collapse fragility: not fitted".to_string();
+    if let Ok(fit) = fragility(&outcomes) {
+        let top = top.max(2.0 * fit.median);
+        title = format!(
+            "collapse fragility: median {:.3}, beta {:.3}",
+            fit.median, fit.beta
+        );
+        series.push(Series {
+            label: "lognormal (maximum likelihood)".into(),
+            color: COLORS[1],
+            points: (1..=200)
+                .map(|i| {
+                    let x = top * f64::from(i) / 200.0;
+                    (x, normal_cdf((x / fit.median).ln() / fit.beta))
+                })
+                .collect(),
+        });
+    }
+    Panel {
+        title,
+        x_label: meta.im.label(),
+        y_label: "P(collapse)".into(),
+        series,
+        markers: vec![Markers {
+            label: "records collapsed at or below (fraction of all)".into(),
+            marker: Marker::Circle,
+            points: empirical,
+        }],
+        legend: SeriesLabelPosition::LowerRight,
+    }
+}
+
+/// `(file name, SVG)` of the figures.
+pub fn figures(
+    meta: &Meta,
+    rows: &[RunRow],
+    policy: NoConvergence,
+) -> CliResult<Vec<(String, String)>> {
+    let title = format!("{}: {}", meta.model_name, meta.im.label());
+    let curves = [
+        ida_panel(meta, rows, "peak isolator displacement [mm]", &|r| {
+            r.peaks.isolator_displacement
+        }),
+        ida_panel(meta, rows, "peak storey drift ratio [-]", &|r| {
+            r.peaks.storey_drift
+        }),
+    ];
+    Ok(vec![
+        (
+            "ida-curves.svg".into(),
+            render_svg(Some(&title), &curves, (1, 2), (1400, 620))?,
+        ),
+        (
+            "fragility.svg".into(),
+            render_svg(
+                Some(&title),
+                &[fragility_panel(meta, rows, policy)],
+                (1, 1),
+                (900, 620),
+            )?,
+        ),
+    ])
+}
