@@ -11,10 +11,11 @@
 //!   collapsed there. The summary always says which.
 //! * **Per-level statistics**: at each level, over the records that survived it, the
 //!   median and the 16 % and 84 % fractiles (linear between order statistics, Hyndman &
-//!   Fan type 7) of each EDP. A record is counted at a level if it has a run there, or
-//!   — for hunt-and-fill levels — if the level lies between two of its surviving runs
-//!   (EDP interpolated linearly in the level) or at or above its lowest non-surviving
-//!   run (counted with that run's status).
+//!   Fan type 7) of each EDP. A record at or above its lowest non-surviving run counts
+//!   with that run's status (collapsed or no convergence: the first failure governs, a
+//!   survival above it is ignored); below it, it counts with its run at the level or —
+//!   for hunt-and-fill levels — with the EDPs interpolated linearly between the two
+//!   surviving runs around the level (not counted outside them).
 
 use std::fmt::Write as _;
 
@@ -143,15 +144,12 @@ pub struct LevelStats {
 /// Where one record stands at level `x`: its EDPs if it survived, else the status of its
 /// failure; `None` if unknown there.
 fn at_level(runs: &[&RunRow], x: f64) -> Option<Result<[f64; 5], Status>> {
-    if let Some(r) = runs.iter().find(|r| same_level(r.im, x)) {
-        return Some(match r.status {
-            Status::Survived => Ok(r.peaks.reported()),
-            s => Err(s),
-        });
-    }
     let first = first_failure(runs);
     if let Some(f) = first.filter(|f| x >= f.im) {
         return Some(Err(f.status));
+    }
+    if let Some(r) = runs.iter().find(|r| same_level(r.im, x)) {
+        return Some(Ok(r.peaks.reported()));
     }
     let ok: Vec<&RunRow> = runs
         .iter()
