@@ -91,7 +91,7 @@ pub enum Command {
     /// to collapse (the model file's [collapse] criteria), on every core; results go to
     /// an SQLite database (re-running resumes it), then a summary, CSV tables, IDA curves
     /// and the collapse fragility. `lrb ida report | export | merge` work on databases.
-    Ida(ida::IdaArgs),
+    Ida(Box<ida::IdaArgs>),
 }
 
 /// Progress messages on stderr, unless `--quiet`.
