@@ -57,6 +57,12 @@ pub struct Done {
     pub survived: bool,
 }
 
+/// A computed level rounded to 12 significant digits, so that sums of steps print as
+/// written (0.45, not 0.45000000000000007); deterministic like the sum itself.
+fn tidy(x: f64) -> f64 {
+    format!("{x:.11e}").parse().unwrap_or(x)
+}
+
 /// Whether two levels are the same (relative 1e-9: levels are computed, then stored).
 pub fn same_level(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
@@ -133,6 +139,7 @@ impl HuntFill {
         self.hunt(done)
             .or_else(|| self.bisect(done))
             .or_else(|| self.fill(done))
+            .map(tidy)
     }
 
     /// The first hunting level not run yet, unless a run already failed on the way.
@@ -261,6 +268,19 @@ mod tests {
         let next = s.next(&done);
         done.reverse();
         assert_eq!(s.next(&done), next);
+    }
+
+    #[test]
+    fn levels_are_tidy_decimals() {
+        let levels = trace(
+            &Schedule::HuntFill(HuntFill {
+                start: 0.05,
+                step: 0.05,
+                ..hf(6)
+            }),
+            9.0,
+        );
+        assert_eq!(levels, vec![0.05, 0.1, 0.2, 0.35, 0.55, 0.8]);
     }
 
     #[test]

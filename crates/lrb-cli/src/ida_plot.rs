@@ -83,9 +83,11 @@ fn fragility_panel(meta: &Meta, rows: &[RunRow], policy: NoConvergence) -> Panel
         .collect();
     levels.sort_by(f64::total_cmp);
     let n = outcomes.len().max(1) as f64;
+    // One point per distinct level: the fraction of all records collapsed at or below.
     let empirical: Vec<(f64, f64, _)> = levels
         .iter()
         .enumerate()
+        .filter(|&(i, x)| levels.get(i + 1) != Some(x))
         .map(|(i, &x)| (x, (i + 1) as f64 / n, COLORS[3]))
         .collect();
     let top = rows.iter().map(|r| r.im).fold(0.0, f64::max);
