@@ -339,8 +339,7 @@ pub fn execute(
         .build()
         .map_err(|e| CampaignError::Input(format!("cannot start {jobs} worker threads: {e}")))?;
     let (tx, rx) = mpsc::channel::<Msg>();
-    let mut ran = 0;
-    let mut failure = None;
+    let (mut ran, mut failure) = (0, None);
     std::thread::scope(|s| {
         let (work, done) = (&work, &done);
         s.spawn(move || {
@@ -351,28 +350,7 @@ pub fn execute(
                 }
             })
         });
-        for msg in rx {
-            match msg {
-                Msg::Run(row) => match store.insert(&row) {
-                    Ok(()) => {
-                        ran += 1;
-                        on_event(Event::Run(&row));
-                    }
-                    Err(e) => {
-                        stop.store(true, Ordering::SeqCst);
-                        failure.get_or_insert(e);
-                    }
-                },
-                Msg::RecordDone(rec, unused) => on_event(Event::RecordDone {
-                    record: &c.records[rec].0.id,
-                    unused,
-                }),
-                Msg::Failed(e) => {
-                    stop.store(true, Ordering::SeqCst);
-                    failure.get_or_insert(e);
-                }
-            }
-        }
+        (ran, failure) = receive(rx, c, store, stop, on_event);
     });
     if let Some(e) = failure {
         return Err(e);
@@ -382,6 +360,45 @@ pub fn execute(
         skipped,
         interrupted: stop.load(Ordering::SeqCst),
     })
+}
+
+/// The writer: stores each finished run as it arrives and reports it; the first failure
+/// (of the store or of a run) stops the campaign. Returns the runs stored and that
+/// failure.
+fn receive(
+    rx: mpsc::Receiver<Msg>,
+    c: &Campaign,
+    store: &mut Store,
+    stop: &AtomicBool,
+    on_event: &mut dyn FnMut(Event<'_>),
+) -> (usize, Option<CampaignError>) {
+    let mut ran = 0;
+    let mut failure = None;
+    for msg in rx {
+        let failed = match msg {
+            Msg::Run(row) => match store.insert(&row) {
+                Ok(()) => {
+                    ran += 1;
+                    on_event(Event::Run(&row));
+                    None
+                }
+                Err(e) => Some(e),
+            },
+            Msg::RecordDone(rec, unused) => {
+                on_event(Event::RecordDone {
+                    record: &c.records[rec].0.id,
+                    unused,
+                });
+                None
+            }
+            Msg::Failed(e) => Some(e),
+        };
+        if let Some(e) = failed {
+            stop.store(true, Ordering::SeqCst);
+            failure.get_or_insert(e);
+        }
+    }
+    (ran, failure)
 }
 
 /// One piece of work; results and failures go to `tx` (a closed channel only means the

@@ -25,16 +25,19 @@ fn scratch(name: &str) -> PathBuf {
     d
 }
 
-/// The 3-D sample with a [collapse] table (a 200 mm isolator limit, so that short runs
-/// collapse at moderate levels), written into `dir`.
+/// The 3-D sample with its [collapse] table replaced (a 200 mm isolator limit, so that
+/// short runs collapse at moderate levels), written into `dir`.
 fn model_file(dir: &Path, extra: &str) -> PathBuf {
     let params = repo().join("docs/examples/full-scale-lrb.toml");
-    let text = std::fs::read_to_string(repo().join("docs/examples/building-3d.toml"))
-        .unwrap()
-        .replace(
-            "params = \"full-scale-lrb.toml\"",
-            &format!("params = {:?}", params.display().to_string()),
-        );
+    let sample = std::fs::read_to_string(repo().join("docs/examples/building-3d.toml")).unwrap();
+    let (a, b) = (
+        sample.find("[collapse]").unwrap(),
+        sample.find("[analysis]").unwrap(),
+    );
+    let text = format!("{}{}", &sample[..a], &sample[b..]).replace(
+        "params = \"full-scale-lrb.toml\"",
+        &format!("params = {:?}", params.display().to_string()),
+    );
     let path = dir.join("model.toml");
     std::fs::write(
         &path,
