@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use lrb_campaign::im::PeriodSource;
+use lrb_campaign::im::{PeriodSource, period};
 use lrb_campaign::merge::merge;
 use lrb_campaign::runner::{Campaign, Event, ImChoice, Setup, execute};
 use lrb_campaign::schedule::{HuntFill, Schedule};
@@ -228,4 +228,18 @@ fn bad_inputs_name_the_problem() {
     assert!(err(s.clone()).contains("--design-displacement 0"));
     s.model = d.join("missing.toml");
     assert!(err(s).contains("missing.toml"));
+    // A model whose bearings have no stiffness cannot supply the period of Sa(T).
+    let mut model = lrb_solver::Model::from_file(&m).unwrap();
+    let (t, _) = period(&model, PeriodSource::PostYield).unwrap();
+    assert!((t - 2.4736).abs() < 1e-4, "{t}");
+    for b in &mut model.bearings {
+        b.qd_kd = (0.0, 0.0);
+    }
+    let e = period(&model, PeriodSource::PostYield)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("needs a period") && e.contains("--period"),
+        "{e}"
+    );
 }
