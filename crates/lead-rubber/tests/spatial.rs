@@ -524,3 +524,32 @@ fn elastic_tangent_has_the_virgin_bearings_end_moment_rows_in_2d_and_3d() {
         assert!(close(t3.moment[(0, 0)], t2.moment[0], 1e-12 * scale2));
     }
 }
+
+/// The 3-D bearing with spring memory (Kumar's envelope, damage 0.5): the tangent on
+/// random bidirectional states that include pulls (cavitated, damaged and reloading grid
+/// fibres, deep tension).
+#[test]
+fn spatial_tangent_matches_finite_differences_with_cavitated_and_damaged_springs() {
+    let p = BearingParams::preset("thesis-lrb")
+        .unwrap()
+        .with_spec(|s| {
+            s.rubber.tension_envelope = lead_rubber::params::TensionEnvelope::Kumar;
+            s.rubber.tension_damage = 0.5;
+        })
+        .unwrap();
+    let p = Arc::new(p);
+    let r = check_random_states_3d(&p, 3600, 5).unwrap();
+    println!(
+        "thesis-lrb 3-D with memory: checked {}, skipped {}, worst {:.3e}, {:?}",
+        r.checked, r.skipped_near_kink, r.worst, r.coverage
+    );
+    let c = r.coverage;
+    assert!(r.checked >= 2000, "only {} checked", r.checked);
+    assert!(r.worst < 1e-6, "worst relative error {}", r.worst);
+    // Most 3-D samples end far from the axis, tilted, where some fibres are not
+    // cavitated: deep tension (P < −Ab·σc) is rarer than in 2-D.
+    assert!(
+        c.cavitated > 300 && c.damaged > 500 && c.deep_tension > 5,
+        "{c:?}"
+    );
+}

@@ -100,3 +100,32 @@ fn other_bouc_wen_shapes_have_consistent_tangents() {
         assert!(r.worst < 1e-6, "n = {n}: worst {}", r.worst);
     }
 }
+
+/// The springs with memory (the defaults: Kumar's envelope, damage 0.5) on states that
+/// include cavitated, damaged, unloading and reloading springs and deep tension: the
+/// random states pull the plates apart one sample in three.
+#[test]
+fn tangent_matches_finite_differences_with_cavitated_and_damaged_springs() {
+    for name in ["thesis-lrb", "thesis-elastomeric"] {
+        let p = BearingParams::preset(name)
+            .unwrap()
+            .with_spec(|s| {
+                s.rubber.tension_envelope = lead_rubber::params::TensionEnvelope::Kumar;
+                s.rubber.tension_damage = 0.5;
+            })
+            .unwrap();
+        let p = Arc::new(p);
+        let r = check_random_states_2d(&p, 2400, 11).unwrap();
+        println!(
+            "{name} 2-D with memory: checked {}, skipped {}, worst {:.3e}, {:?}",
+            r.checked, r.skipped_near_kink, r.worst, r.coverage
+        );
+        let c = r.coverage;
+        assert!(r.checked >= 2000, "{name}: only {} checked", r.checked);
+        assert!(r.worst < 1e-6, "{name}: worst relative error {}", r.worst);
+        assert!(
+            c.cavitated > 300 && c.damaged > 100 && c.deep_tension > 50,
+            "{name}: {c:?}"
+        );
+    }
+}

@@ -7,9 +7,10 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
+use lead_rubber::{LimitState, Limits};
 use lrb_solver::analysis::Results;
 use lrb_solver::ground_motion::{self, G_MM_S2};
-use lrb_solver::{Model, RunOptions, SolverChoice, output};
+use lrb_solver::{Control, Model, RunEnd, RunOptions, SolverChoice, output};
 use plotters::chart::SeriesLabelPosition;
 
 use crate::bench::median;
@@ -65,6 +66,44 @@ pub struct BuildingArgs {
     /// Skip the SVG figures.
     #[arg(long)]
     pub no_plots: bool,
+    /// Stop the time history at the first step where any bearing reaches one of these
+    /// limit states (comma-separated: `tension`, `cavitation`, `past_critical`,
+    /// `shear_rupture`, `displacement_capacity`, `tensile_rupture`, or `any`); the run
+    /// then ends normally (exit 0) with the results up to that step.
+    #[arg(long, value_name = "STATES", value_parser = limit_states_arg)]
+    pub stop_at_limit: Option<Limits>,
+}
+
+/// `--stop-at-limit`: a comma-separated list of limit-state names, or `any`.
+fn limit_states_arg(s: &str) -> Result<Limits, String> {
+    let mut set = Limits::default();
+    for name in s.split(',').map(str::trim) {
+        if name == "any" {
+            LimitState::ALL.iter().for_each(|l| set.set(*l, true));
+            continue;
+        }
+        let l = LimitState::ALL
+            .iter()
+            .find(|l| l.name() == name)
+            .ok_or_else(|| {
+                let known: Vec<&str> = LimitState::ALL.iter().map(|l| l.name()).collect();
+                format!(
+                    "`{name}` is not a limit state (known: {}, or any)",
+                    known.join(", ")
+                )
+            })?;
+        set.set(*l, true);
+    }
+    Ok(set)
+}
+
+/// The first bearing of the last recorded step at one of the limit states in `set`.
+fn limit_reached(r: &Results, set: Limits) -> Option<(LimitState, String)> {
+    let i = r.time.len().checked_sub(1)?;
+    r.bearings.iter().find_map(|b| {
+        let at = Limits(b.limits.get(i)? & set.0);
+        at.iter().next().map(|l| (l, b.label.clone()))
+    })
 }
 
 fn solver_err(e: lrb_solver::SolverError) -> String {
@@ -133,14 +172,34 @@ pub fn run(args: &BuildingArgs, progress: Progress) -> CliResult<()> {
     let mut walls = Vec::new();
     let mut per_sd = Vec::new();
     let mut results = None;
+    let mut stopped = None;
     for rep in 0..args.repeat {
         let mut report = |t: f64, end: f64| {
             if rep == 0 {
                 progress.say(format!("building: t = {t:.2} / {end:.2} s"));
             }
         };
-        let r = lrb_solver::run(&mut model, &motions, &opts, &mut report)
+        let stop = args.stop_at_limit.unwrap_or_default();
+        let mut observer = |r: &Results| match limit_reached(r, stop) {
+            Some(_) if !stop.is_empty() => Control::Stop,
+            _ => Control::Continue,
+        };
+        let out = lrb_solver::run_until(&mut model, &motions, &opts, &mut report, &mut observer)
             .map_err(|e| failure(e, &args.out))?;
+        let r = match out.end {
+            RunEnd::Failed(e) => return Err(failure(e, &args.out)),
+            RunEnd::Completed => out.results,
+            RunEnd::Stopped => {
+                if let Some((l, label)) = limit_reached(&out.results, stop) {
+                    let t = out.results.time.last().copied().unwrap_or(0.0);
+                    stopped = Some(format!(
+                        "stopped at t = {t:.3} s: bearing {label} reached {} (--stop-at-limit)\n",
+                        l.name()
+                    ));
+                }
+                out.results
+            }
+        };
         walls.push(r.timing.wall);
         per_sd
             .push(r.timing.state_determination_time / r.timing.state_determinations.max(1) as f64);
@@ -166,7 +225,8 @@ pub fn run(args: &BuildingArgs, progress: Progress) -> CliResult<()> {
         written.len(),
         args.out.display()
     ));
-    let mut text = output::summary_text(&r);
+    let mut text = stopped.unwrap_or_default();
+    text.push_str(&output::summary_text(&r));
     if args.repeat > 1 {
         text.push_str(&format!(
             "bench: {} repeats, median wall {:.4} s per record, median {:.3} us per bearing state determination\n",

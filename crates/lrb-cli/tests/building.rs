@@ -112,7 +112,8 @@ fn building_3d_writes_histories_peaks_convergence_and_figures() {
             "Fx_kN",
             "Fy_kN",
             "P_kN",
-            "past_critical"
+            "past_critical",
+            "limits"
         ]
     );
     assert!(brows[0][6] > 1000.0, "gravity load on B1");

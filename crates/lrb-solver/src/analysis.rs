@@ -108,6 +108,8 @@ pub struct BearingHistory {
     pub location: String,
     /// Bearings this element stands for.
     pub multiplicity: f64,
+    /// Total rubber thickness `Tr` (mm; 0 for a stand-in without parameters).
+    pub rubber_thickness: f64,
     /// Shear displacement top − bottom (mm): X and, in 3-D, Y.
     pub shear: Vec<[f64; 2]>,
     /// Horizontal force on the top plate, i.e. the bearing's shear force (kN).
@@ -118,6 +120,11 @@ pub struct BearingHistory {
     pub axial: Vec<f64>,
     /// Past the critical point.
     pub past_critical: Vec<bool>,
+    /// The bearing's limit states at each step (`lead_rubber::Limits` bits,
+    /// `docs/theory.md` §13).
+    pub limits: Vec<u32>,
+    /// The largest tensile strain its springs have reached (0 while none is in tension).
+    pub peak_tensile_strain: Vec<f64>,
 }
 
 /// The state after gravity.
@@ -865,6 +872,10 @@ impl Recorder {
                 label: b.label.clone(),
                 location: b.location(model.dimension),
                 multiplicity: b.multiplicity,
+                rubber_thickness: b
+                    .element
+                    .params()
+                    .map_or(0.0, |p| p.derived().rubber_thickness),
                 ..Default::default()
             })
             .collect();
@@ -944,6 +955,9 @@ impl Recorder {
             h.shortening.push(-ue[b.top_vertical]);
             h.axial.push(b.element.axial_force());
             h.past_critical.push(b.element.past_critical());
+            h.limits.push(b.element.limits().0);
+            h.peak_tensile_strain
+                .push(b.element.report().peak_tensile_strain);
         }
         self.res.base_shear.push(shear);
     }

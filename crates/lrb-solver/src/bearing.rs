@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use lead_rubber::{
     BearingElement, BearingParams, Element2d, Element2dConfig, Element3d, Element3dConfig,
-    ElementError, Response, StepError, StepReport,
+    ElementError, Limits, Response, StepError, StepReport,
 };
 
 /// The solver's view of a bearing is the core's object-safe element (a two-node bearing
@@ -27,6 +27,8 @@ pub trait BearingExt {
     /// Whether the trial is past the critical point (negative lateral stiffness at
     /// constant axial load).
     fn past_critical(&self) -> bool;
+    /// The limit states of the trial (`docs/theory.md` §13).
+    fn limits(&self) -> Limits;
     /// The committed record as JSON (entry names to values) and the parameters as TOML,
     /// for reproducing a failed state determination outside the solver (`None` for a
     /// stand-in without parameters).
@@ -45,6 +47,9 @@ impl<T: BearingElement + ?Sized> BearingExt for T {
     }
     fn past_critical(&self) -> bool {
         self.report().past_critical
+    }
+    fn limits(&self) -> Limits {
+        self.report().limits
     }
     fn checkpoint(&self) -> Option<(String, String)> {
         let record: serde_json::Map<String, serde_json::Value> = self

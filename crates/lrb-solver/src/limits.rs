@@ -10,6 +10,7 @@
 //! A numerical failure (no convergence) is not a criterion: the solver reports it as an
 //! error, and campaigns count it separately.
 
+use lead_rubber::LimitState;
 use serde::Deserialize;
 
 use crate::analysis::Results;
@@ -29,6 +30,12 @@ pub struct CollapseSpec {
     /// at constant axial load).
     #[serde(default)]
     pub past_critical: bool,
+    /// Bearing limit states that count as collapse when any bearing reaches them
+    /// (`docs/theory.md` §13): `"shear_rupture"`, `"tensile_rupture"`,
+    /// `"displacement_capacity"`, `"tension"`, `"cavitation"` (the critical point is
+    /// `past_critical`).
+    #[serde(default)]
+    pub bearing_limit_states: Vec<String>,
     /// Continue the analysis after the first criterion is met (to time the others);
     /// default false: the run stops at the first one.
     #[serde(default)]
@@ -49,6 +56,12 @@ impl CollapseSpec {
         if self.past_critical {
             c.push(Criterion::PastCritical);
         }
+        c.extend(
+            bearing_limit_states(&self.bearing_limit_states)
+                .unwrap_or_default()
+                .into_iter()
+                .map(|state| Criterion::BearingLimit { state }),
+        );
         c
     }
 
@@ -66,8 +79,35 @@ impl CollapseSpec {
         };
         pos("storey_drift_ratio", self.storey_drift_ratio);
         pos("isolator_displacement", self.isolator_displacement);
+        if let Err(e) = bearing_limit_states(&self.bearing_limit_states) {
+            out.push(format!("collapse.bearing_limit_states: {e}"));
+        }
         out
     }
+}
+
+/// The bearing limit states named in `names` (each once; `past_critical` has its own
+/// field), or the first unknown name with the known ones.
+pub fn bearing_limit_states(names: &[String]) -> Result<Vec<LimitState>, String> {
+    let known: Vec<LimitState> = LimitState::ALL
+        .into_iter()
+        .filter(|l| *l != LimitState::PastCritical)
+        .collect();
+    let mut out = Vec::new();
+    for n in names {
+        let Some(l) = known.iter().find(|l| l.name() == n) else {
+            let list: Vec<&str> = known.iter().map(|l| l.name()).collect();
+            return Err(format!(
+                "`{n}` is not a bearing limit state (known: {}; the critical point is \
+                 `past_critical = true`)",
+                list.join(", ")
+            ));
+        };
+        if !out.contains(l) {
+            out.push(*l);
+        }
+    }
+    Ok(out)
 }
 
 /// One collapse criterion.
@@ -85,6 +125,11 @@ pub enum Criterion {
     },
     /// Any bearing past its critical point.
     PastCritical,
+    /// Any bearing at or past one of its limit states (reported by the element).
+    BearingLimit {
+        /// The limit state.
+        state: LimitState,
+    },
 }
 
 /// A criterion met at one step: when, by how much, where.
@@ -107,6 +152,7 @@ impl Criterion {
             Criterion::StoreyDrift { .. } => "storey_drift_ratio",
             Criterion::IsolatorDisplacement { .. } => "isolator_displacement",
             Criterion::PastCritical => "past_critical",
+            Criterion::BearingLimit { state } => state.name(),
         }
     }
 
@@ -118,6 +164,7 @@ impl Criterion {
                 format!("bearing shear displacement >= {limit} mm")
             }
             Criterion::PastCritical => "a bearing past its critical point".into(),
+            Criterion::BearingLimit { state } => format!("a bearing at its {}", state.name()),
         }
     }
 
@@ -162,6 +209,15 @@ impl Criterion {
                     .map(|b| b.label.as_str())
                     .collect();
                 (!past.is_empty()).then(|| hit(past.len() as f64, past[0].to_string()))
+            }
+            Criterion::BearingLimit { state } => {
+                let at: Vec<&str> = r
+                    .bearings
+                    .iter()
+                    .filter(|b| b.limits.get(i).is_some_and(|&l| l & state.bit() != 0))
+                    .map(|b| b.label.as_str())
+                    .collect();
+                (!at.is_empty()).then(|| hit(at.len() as f64, at[0].to_string()))
             }
         }
     }

@@ -5,6 +5,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use lead_rubber::LimitState;
+
 use crate::analysis::{RATIO_FLOOR, Results};
 use crate::error::SolverError;
 use crate::ground_motion::G_MM_S2;
@@ -163,6 +165,24 @@ impl Results {
             "mm",
             label(x.shear.0),
         );
+        let (bi, i, g) = self
+            .bearings
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.rubber_thickness > 0.0)
+            .flat_map(|(bi, b)| {
+                b.shear
+                    .iter()
+                    .enumerate()
+                    .map(move |(i, s)| (bi, i, s[0].hypot(s[1]) / b.rubber_thickness))
+            })
+            .fold((0, 0, 0.0f64), |a, b| if b.2 > a.2 { b } else { a });
+        peaks.push(
+            "bearing rubber shear strain |u|/Tr".into(),
+            (i, g),
+            "-",
+            if g > 0.0 { label(bi) } else { String::new() },
+        );
         peaks.push(
             "bearing axial force P max (compression)".into(),
             (x.max_p.1, x.max_p.2),
@@ -180,6 +200,25 @@ impl Results {
             (0, x.past_critical as f64),
             "-",
             String::new(),
+        );
+        let (bi, i, e) = self
+            .bearings
+            .iter()
+            .enumerate()
+            .filter_map(|(bi, b)| {
+                let (i, e) = b
+                    .peak_tensile_strain
+                    .iter()
+                    .enumerate()
+                    .fold((0, 0.0f64), |a, (i, &e)| if e > a.1 { (i, e) } else { a });
+                (e > 0.0).then_some((bi, i, e))
+            })
+            .fold((0, 0, 0.0f64), |a, b| if b.2 > a.2 { b } else { a });
+        peaks.push(
+            "bearing peak tensile strain of the springs".into(),
+            (i, e),
+            "-",
+            if e > 0.0 { label(bi) } else { String::new() },
         );
     }
 
@@ -285,13 +324,58 @@ pub fn dofs_csv(r: &Results) -> String {
 }
 
 /// One bearing's history.
+/// The first time each bearing reached each limit state (`docs/theory.md` §13), one row
+/// per bearing and limit state reached: `bearing,limit_state,first_time_s,steps`
+/// (`steps`: recorded steps at or past it).
+pub fn limit_states_csv(r: &Results) -> String {
+    let mut s = String::from("bearing,limit_state,first_time_s,steps\n");
+    for b in &r.bearings {
+        for l in LimitState::ALL {
+            let mut at = b
+                .limits
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| **v & l.bit() != 0);
+            if let Some((first, _)) = at.next() {
+                let steps = 1 + at.count();
+                let _ = writeln!(s, "{},{},{},{steps}", b.label, l.name(), num(r.time[first]));
+            }
+        }
+    }
+    s
+}
+
+/// Per limit state: the bearings that reached it, and the first of them with its time
+/// (in time order of first exceedance).
+pub fn limit_state_summary(r: &Results) -> Vec<(LimitState, usize, f64, String)> {
+    let mut out = Vec::new();
+    for l in LimitState::ALL {
+        let mut count = 0;
+        let mut first: Option<(usize, &str)> = None;
+        for b in &r.bearings {
+            if let Some(i) = b.limits.iter().position(|v| v & l.bit() != 0) {
+                count += 1;
+                if first.is_none_or(|(j, _)| i < j) {
+                    first = Some((i, &b.label));
+                }
+            }
+        }
+        if let Some((i, label)) = first {
+            out.push((l, count, r.time[i], label.to_string()));
+        }
+    }
+    out.sort_by(|a, b| a.2.total_cmp(&b.2));
+    out
+}
+
+/// One CSV file per bearing: its history.
 pub fn bearing_csv(r: &Results, bi: usize) -> String {
     let b = &r.bearings[bi];
     let three = r.dimension == 3;
     let mut s = String::from(if three {
-        "time_s,ux_mm,uy_mm,w_mm,Fx_kN,Fy_kN,P_kN,past_critical\n"
+        "time_s,ux_mm,uy_mm,w_mm,Fx_kN,Fy_kN,P_kN,past_critical,limits\n"
     } else {
-        "time_s,ux_mm,w_mm,Fx_kN,P_kN,past_critical\n"
+        "time_s,ux_mm,w_mm,Fx_kN,P_kN,past_critical,limits\n"
     });
     for i in 0..r.time.len() {
         let row = if three {
@@ -304,6 +388,7 @@ pub fn bearing_csv(r: &Results, bi: usize) -> String {
                 num(b.force[i][1]),
                 num(b.axial[i]),
                 u8::from(b.past_critical[i]).to_string(),
+                b.limits[i].to_string(),
             ]
         } else {
             vec![
@@ -313,6 +398,7 @@ pub fn bearing_csv(r: &Results, bi: usize) -> String {
                 num(b.force[i][0]),
                 num(b.axial[i]),
                 u8::from(b.past_critical[i]).to_string(),
+                b.limits[i].to_string(),
             ]
         };
         s.push_str(&row.join(","));
@@ -450,6 +536,20 @@ pub fn summary_text(r: &Results) -> String {
             p.location
         );
     }
+    let limits = limit_state_summary(r);
+    if limits.is_empty() {
+        let _ = writeln!(s, "bearing limit states: none reached");
+    } else {
+        let _ = writeln!(s, "bearing limit states (first exceedance):");
+        for (l, count, t, label) in limits {
+            let _ = writeln!(
+                s,
+                "  {:<22} first at t = {t:>7.3} s by {label} ({count} of {} bearing elements)",
+                l.name(),
+                r.bearings.len()
+            );
+        }
+    }
     let hist: Vec<String> = c
         .histogram
         .iter()
@@ -509,6 +609,7 @@ pub fn write_all(r: &Results, dir: &Path) -> Result<Vec<String>, SolverError> {
     write(dir, "peaks.csv", &peaks_csv(r), &mut written)?;
     write(dir, "convergence.csv", &convergence_csv(r), &mut written)?;
     write(dir, "summary.txt", &summary_text(r), &mut written)?;
+    write(dir, "limit_states.csv", &limit_states_csv(r), &mut written)?;
     for (bi, b) in r.bearings.iter().enumerate() {
         write(
             dir,

@@ -5,15 +5,15 @@
 //! Unknowns `X = (F, s, θ, v, ε0, F_L, z)`: shear force, shear-spring deformation, column
 //! tilt, geometric shortening, centroidal strain of the vertical springs (tension
 //! positive), lead force, Bouc–Wen variable. The axial force is explicit,
-//! `P = −N(ε0, θ)` (compression positive), and the rubber's axial shortening is
-//! `v_p = −Tr·ε0` — `c_p·P` while no spring has cavitated, plus the opening of the
-//! cavitated springs (`docs/theory.md` §4) — so `h' = H + Tr·ε0`. Rows:
+//! `P = −N(ε0, θ)` (compression positive), and the rubber's axial shortening `v_p(ε0, P)`
+//! is the thesis's `c_p·P` in compression and the springs' extension `−Tr·ε0` in tension
+//! ([`AxialShortening`], `docs/theory.md` §4), with `h' = H − v_p`. Rows:
 //! ```text
 //! R1 = F cosθ + P⁺ sinθ − k_s(u)·s − F_L cosθ         (4.3) shear equilibrium along the column
 //! R2 = F (h' − v) + P u − M2(ε0, θ)                   (4.4) moment equilibrium
 //! R3 = s cosθ + h' sinθ − u                           (4.5) horizontal compatibility
 //! R4 = h' (cosθ − 1) − s sinθ + v                     (4.6) vertical compatibility (tilt)
-//! R5 = −Tr·ε0 + v − w                                 axial compatibility
+//! R5 = v_p + v − w                                    axial compatibility
 //! R6 = F_L − α k u − (1−α) k z                        (4.6b) lead force
 //! R7 = z − z0 − Δu·[1 − |z/uy|^n (β + γ sgn(zΔu))]    (4.7) backward Euler
 //! ```
@@ -25,7 +25,7 @@ use std::cell::Cell;
 
 use nalgebra::{SMatrix, SVector, Vector2};
 
-use super::{SpringHistory, compressive_part};
+use super::{AxialShortening, SpringHistory, compressive_part};
 use crate::error::StepError;
 use crate::params::BearingParams;
 use crate::physics::section::SectionResponse;
@@ -91,9 +91,12 @@ impl Extra2d {
     }
 
     /// The smooth piece of the equations this point is on: the section's regime and the
-    /// sign of `P` (the `P⁺` of R1).
-    pub fn kink(&self) -> ((i32, i32), bool) {
-        (self.section.regime, self.section.n < 0.0)
+    /// axial regime (the `P⁺` of R1, the pieces of `v_p`).
+    pub fn kink(&self, p: &BearingParams) -> ((i32, i32), i8) {
+        (
+            self.section.regime,
+            crate::kernel::axial_regime(p, self.axial_force()),
+        )
     }
 }
 
@@ -201,7 +204,6 @@ fn linearize_with(
     let (u, w) = (d[0], d[1]);
     let (f, s, th, v, e0) = (x[idx::F], x[idx::S], x[idx::THETA], x[idx::V], x[idx::E0]);
     let der = p.derived();
-    let tr = der.rubber_thickness;
     let (sn, cs) = th.sin_cos();
     let (ks, dks) = match cache.shear.get() {
         Some((uc, ks, dks)) if uc == u => (ks, dks),
@@ -212,10 +214,12 @@ fn linearize_with(
         }
     };
     let sec = p.section().respond_2d(e0, th, &hist.springs);
-    // P = −N and its partials; P⁺ for R1; h' = H − v_p = H + Tr·ε0.
+    // P = −N and its partials; P⁺ for R1; v_p and h' = H − v_p with their partials.
     let (pp, pp_e, pp_th) = (-sec.n, -sec.dn_de, -sec.dn_dphi.x);
     let (pc, dpc) = compressive_part(pp);
-    let hp = der.height + tr * e0;
+    let vp = AxialShortening::of(p, e0, pp, pp_e);
+    let (vp_e, vp_th) = (vp.d_e, vp.d_p * pp_th);
+    let hp = der.height - vp.v;
 
     // Every structurally non-zero entry is written below (the same set with and without a
     // lead core); the structural zeros are never touched, so `out` must come from
@@ -237,29 +241,30 @@ fn linearize_with(
     // R2 (4.4)
     r[1] = f * (hp - v) + pp * u - sec.m.x;
     j[(1, idx::F)] = hp - v;
-    j[(1, idx::THETA)] = pp_th * u - sec.dm_dphi[(0, 0)];
+    j[(1, idx::THETA)] = -f * vp_th + pp_th * u - sec.dm_dphi[(0, 0)];
     j[(1, idx::V)] = -f;
-    j[(1, idx::E0)] = f * tr + pp_e * u - sec.dm_de.x;
+    j[(1, idx::E0)] = -f * vp_e + pp_e * u - sec.dm_de.x;
     rd[(1, 0)] = pp;
 
     // R3 (4.5)
     r[2] = s * cs + hp * sn - u;
     j[(2, idx::S)] = cs;
-    j[(2, idx::THETA)] = -s * sn + hp * cs;
-    j[(2, idx::E0)] = tr * sn;
+    j[(2, idx::THETA)] = -s * sn + hp * cs - vp_th * sn;
+    j[(2, idx::E0)] = -vp_e * sn;
     rd[(2, 0)] = -1.0;
 
     // R4 (4.6)
     r[3] = hp * (cs - 1.0) - s * sn + v;
     j[(3, idx::S)] = -sn;
-    j[(3, idx::THETA)] = -hp * sn - s * cs;
+    j[(3, idx::THETA)] = -hp * sn - s * cs - vp_th * (cs - 1.0);
     j[(3, idx::V)] = 1.0;
-    j[(3, idx::E0)] = tr * (cs - 1.0);
+    j[(3, idx::E0)] = -vp_e * (cs - 1.0);
 
-    // R5: v_p + v − w with v_p = −Tr·ε0.
-    r[4] = -tr * e0 + v - w;
+    // R5: v_p + v − w.
+    r[4] = vp.v + v - w;
+    j[(4, idx::THETA)] = vp_th;
     j[(4, idx::V)] = 1.0;
-    j[(4, idx::E0)] = -tr;
+    j[(4, idx::E0)] = vp_e;
     rd[(4, 1)] = -1.0;
 
     let lead_branch = lead_rows(p, x, u, hist, out);
@@ -372,7 +377,7 @@ mod tests {
                             linearize_into(&p, x, d, &hist, &mut out).unwrap();
                             out
                         },
-                        Extra2d::kink,
+                        |e| e.kink(&p),
                     );
                     checked += NX + 2 - skipped;
                 }

@@ -13,17 +13,18 @@
 //! R2 = (h' − v)·F + P·u − M(ε0, φ)                              moment equilibrium
 //! R3 = s − C2·(φ·s)·φ + h'·S1·φ − u                             horizontal compatibility
 //! R4 = −h'·C2·ρ² − S1·(φ·s) + v                                 vertical compatibility
-//! R5 = −Tr·ε0 + v − w                                           axial compatibility
+//! R5 = v_p + v − w                                              axial compatibility
 //! R6 = F_L − α·k·u − (1−α)·k·z                                  lead force
 //! R7 = z − z0 − Δu + |z|^(n−2)·z·(z·Δu)·ψ/uy^n                  biaxial Bouc–Wen (BE)
 //! ```
-//! with `P = −N`, `P⁺ = max(P, 0)` and `h' = H + Tr·ε0` (`docs/theory.md` §4). Along a fixed azimuth (`φ`, `s`,
+//! with `P = −N`, `P⁺ = max(P, 0)`, `v_p(ε0, P)` as in 2-D and `h' = H − v_p`
+//! (`docs/theory.md` §4). Along a fixed azimuth (`φ`, `s`,
 //! `F`, `z` all parallel to `u`) these are the planar rows rotated, so the spatial bearing
 //! reduces to the planar one.
 
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2, Vector3};
 
-use super::{SpringHistory, compressive_part};
+use super::{AxialShortening, SpringHistory, compressive_part};
 use crate::error::StepError;
 use crate::params::BearingParams;
 use crate::physics::section::SectionResponse;
@@ -86,9 +87,12 @@ impl Extra3d {
     }
 
     /// The smooth piece of the equations this point is on (the section's regime, the
-    /// sign of `P`).
-    pub fn kink(&self) -> ((i32, i32), bool) {
-        (self.section.regime, self.section.n < 0.0)
+    /// axial regime).
+    pub fn kink(&self, p: &BearingParams) -> ((i32, i32), i8) {
+        (
+            self.section.regime,
+            crate::kernel::axial_regime(p, self.axial_force()),
+        )
     }
 }
 
@@ -167,9 +171,10 @@ struct Point {
     rho2: f64,
     ppt: Matrix2<f64>,
     tilt: (f64, f64, f64, f64),
-    /// `h' = H + Tr·ε0`.
+    /// `h' = H − v_p`.
     hp: f64,
-    tr: f64,
+    /// `v_p` and its total partials `dv_p/dε0`, `dv_p/dφ`.
+    vp: (f64, f64, Vector2<f64>),
     sec: SectionResponse,
     /// `P`, `∂P/∂ε0`, `∂P/∂φ`.
     axial: (f64, f64, Vector2<f64>),
@@ -185,13 +190,14 @@ impl Point {
         let rho = phi.norm();
         let sec = p.section().respond_3d(e0, &phi, &hist.springs);
         let pp = -sec.n;
+        let vp = AxialShortening::of(p, e0, pp, -sec.dn_de);
         Point {
             phi,
             rho2: rho * rho,
             ppt: phi * phi.transpose(),
             tilt: tilt_functions(rho),
-            hp: der.height + der.rubber_thickness * e0,
-            tr: der.rubber_thickness,
+            hp: der.height - vp.v,
+            vp: (vp.v, vp.d_e, -sec.dn_dphi * vp.d_p),
             axial: (pp, -sec.dn_de, -sec.dn_dphi),
             compressive: compressive_part(pp),
             sec,
@@ -269,11 +275,17 @@ fn moment_rows(x: &Unknowns, u: &Vector2<f64>, at: &Point, out: &mut Linearizati
     let v = x[idx::V];
     let (pp, pp_e, pp_phi) = at.axial;
     let sec = &at.sec;
+    let (_, vp_e, vp_phi) = at.vp;
     let r2 = f * (at.hp - v) + u * pp - sec.m;
     let j = &mut out.jacobian;
     put(j, 2, idx::F, &(eye * (at.hp - v)));
-    put(j, 2, idx::PHI, &(u * pp_phi.transpose() - sec.dm_dphi));
-    let r2e = f * at.tr + u * pp_e - sec.dm_de;
+    put(
+        j,
+        2,
+        idx::PHI,
+        &(u * pp_phi.transpose() - f * vp_phi.transpose() - sec.dm_dphi),
+    );
+    let r2e = -f * vp_e + u * pp_e - sec.dm_de;
     for a in 0..2 {
         out.residual[2 + a] = r2[a];
         j[(2 + a, idx::V)] = -f[a];
@@ -292,8 +304,9 @@ fn compatibility_rows(
 ) {
     let eye = Matrix2::identity();
     let s = v2(x, idx::S);
-    let (v, e0) = (x[idx::V], x[idx::E0]);
-    let (phi, ppt, hp, tr) = (&at.phi, &at.ppt, at.hp, at.tr);
+    let v = x[idx::V];
+    let (phi, ppt, hp) = (&at.phi, &at.ppt, at.hp);
+    let (vp, vp_e, vp_phi) = at.vp;
     let (s1, s3, c2, c4) = at.tilt;
     let ps = phi.dot(&s);
     let r = &mut out.residual;
@@ -301,27 +314,32 @@ fn compatibility_rows(
     // R3
     let r3 = s - phi * (c2 * ps) + phi * (hp * s1) - u;
     put(j, 4, idx::S, &(eye - ppt * c2));
-    let d3 =
-        -((eye * ps + phi * s.transpose()) * c2 + ppt * (c4 * ps)) + (eye * s1 + ppt * s3) * hp;
+    let d3 = -((eye * ps + phi * s.transpose()) * c2 + ppt * (c4 * ps))
+        + (eye * s1 + ppt * s3) * hp
+        - phi * vp_phi.transpose() * s1;
     put(j, 4, idx::PHI, &d3);
     for a in 0..2 {
         r[4 + a] = r3[a];
-        j[(4 + a, idx::E0)] = tr * s1 * phi[a];
+        j[(4 + a, idx::E0)] = -vp_e * s1 * phi[a];
         out.drive_jacobian[(4 + a, a)] = -1.0;
     }
     // R4
     r[6] = -hp * c2 * at.rho2 - s1 * ps + v;
-    let d4 = -phi * (hp * (2.0 * c2 + at.rho2 * c4)) - s * s1 - phi * (ps * s3);
+    let d4 = -phi * (hp * (2.0 * c2 + at.rho2 * c4)) - s * s1 - phi * (ps * s3)
+        + vp_phi * (c2 * at.rho2);
     for a in 0..2 {
         j[(6, idx::S + a)] = -s1 * phi[a];
         j[(6, idx::PHI + a)] = d4[a];
     }
     j[(6, idx::V)] = 1.0;
-    j[(6, idx::E0)] = -tr * c2 * at.rho2;
-    // R5: v_p + v − w with v_p = −Tr·ε0.
-    r[7] = -tr * e0 + v - d[2];
+    j[(6, idx::E0)] = vp_e * c2 * at.rho2;
+    // R5: v_p + v − w.
+    r[7] = vp + v - d[2];
+    for a in 0..2 {
+        j[(7, idx::PHI + a)] = vp_phi[a];
+    }
     j[(7, idx::V)] = 1.0;
-    j[(7, idx::E0)] = -tr;
+    j[(7, idx::E0)] = vp_e;
     out.drive_jacobian[(7, 2)] = -1.0;
 }
 
@@ -503,8 +521,9 @@ mod tests {
                 ),
             ];
             let n = p.section().fibres(true).len();
-            for (eps_max, peak) in spring_histories(&p, n) {
-                for (xv, dv, hv) in points {
+            for (hi, (eps_max, peak)) in spring_histories(&p, n).into_iter().enumerate() {
+                for (pi, (xv, dv, hv)) in points.into_iter().enumerate() {
+                    let label = format!("{label} history {hi} point {pi}");
                     let hist = History {
                         u0: Vector2::new(hv[0], hv[1]),
                         z0: Vector2::new(hv[2], hv[3]),
@@ -524,7 +543,7 @@ mod tests {
                             linearize_into(&p, x, d, &hist, &mut out).unwrap();
                             out
                         },
-                        Extra3d::kink,
+                        |e| e.kink(&p),
                     );
                     checked += NX + 3 - skipped;
                 }

@@ -13,6 +13,59 @@ pub mod bearing3d;
 
 pub use crate::physics::section::SpringHistory;
 
+/// The rubber's axial shortening `v_p` at centroidal strain `ε0` and axial force `P`
+/// (`docs/theory.md` §4), with its total partials through `P(ε0, φ)`:
+/// `v_p = (1 − χ)·c_p·P + χ·(−Tr·ε0)`, `χ = smoothstep(−P/(Ab·σc))`. In compression it is
+/// the thesis's `c_p·P` (cavities inside a compressed bearing do not lengthen it); from a
+/// tension equal to the springs' cavitation capacity on, it is the springs' own
+/// extension `−Tr·ε0`, which adds the opening of the cavitated springs; `C¹` between.
+/// The two agree wherever no spring has cavitated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AxialShortening {
+    /// `v_p`.
+    pub v: f64,
+    /// `dv_p/dε0` (through `P` too).
+    pub d_e: f64,
+    /// `dv_p/dφ` per unit `∂P/∂φ` (multiply by `∂P/∂φ`).
+    pub d_p: f64,
+}
+
+impl AxialShortening {
+    /// `v_p` at `ε0` with `P` and `∂P/∂ε0`.
+    #[inline]
+    pub(crate) fn of(p: &crate::params::BearingParams, e0: f64, pp: f64, pp_e: f64) -> Self {
+        let der = p.derived();
+        let (cp, tr) = (der.axial_flexibility, der.rubber_thickness);
+        let thesis = cp * pp;
+        if pp >= 0.0 {
+            return AxialShortening {
+                v: thesis,
+                d_e: cp * pp_e,
+                d_p: cp,
+            };
+        }
+        let springs = -tr * e0;
+        let capacity = p.section().cavitation_capacity();
+        let t = -pp / capacity;
+        if t >= 1.0 {
+            return AxialShortening {
+                v: springs,
+                d_e: -tr,
+                d_p: 0.0,
+            };
+        }
+        // χ = 3t² − 2t³, dχ/dP = −6t(1 − t)/capacity.
+        let chi = t * t * (3.0 - 2.0 * t);
+        let dchi = -6.0 * t * (1.0 - t) / capacity;
+        let d_p = (1.0 - chi) * cp + dchi * (springs - thesis);
+        AxialShortening {
+            v: (1.0 - chi) * thesis + chi * springs,
+            d_e: d_p * pp_e - chi * tr,
+            d_p,
+        }
+    }
+}
+
 /// The axial force that loads the shear spring through the column's tilt: `P⁺ = max(P, 0)`
 /// with `dP⁺/dP` (`docs/theory.md` §4: in tension the rigid column is not pulled
 /// sideways by `P`; the tension still enters the moment equilibrium).

@@ -8,9 +8,9 @@ use serde::{Deserialize, Serialize};
 
 use super::limits::TrialMeasures;
 use super::{
-    Geometry, Limits, Outcome, Quantity, Regime, Scratch, State, Step, StepReport, TangentKind,
-    check_finite_tangent, report_of, sign, solve_trial, spring_history, virgin_linearization,
-    virgin_state, write_record,
+    Geometry, Outcome, Quantity, Regime, Scratch, State, Step, StepReport, TangentKind,
+    axial_regime, check_finite_tangent, report_of, sign, solve_trial, spring_history,
+    virgin_linearization, virgin_state, write_record,
 };
 use crate::equations::SpringHistory;
 use crate::equations::bearing2d::{Drive, DriveJacobian, Equations2d, Extra2d, History, NX, idx};
@@ -219,7 +219,8 @@ impl Geometry for Bearing2d {
         let regime = Regime {
             yielded_springs: sec.regime.0,
             damaged_fibres: sec.regime.1,
-            tension: axial < 0.0,
+            fibre_pattern: sec.pattern,
+            tension: axial_regime(p, axial),
             lead_branch: sol.extra.lead_branch,
             u_sign: sign(input.u),
             increment_sign: sign(input.u - state0.u()),
@@ -227,16 +228,13 @@ impl Geometry for Bearing2d {
         let past_critical = matches!(kind, TangentKind::Consistent)
             && full.lateral_stiffness_at_constant_axial_load() < 0.0;
         let (e0, th) = (sol.x[idx::E0], sol.x[idx::THETA]);
-        let limits = Limits::of_trial(
-            p,
-            &TrialMeasures {
-                lateral: input.u.abs(),
-                axial,
-                cavitated: sec.regime.0 != 0,
-                past_critical,
-                peak_strain: state0.peak().max(p.section().outer_strain(e0, th)),
-            },
-        );
+        let trial = TrialMeasures {
+            lateral: input.u.abs(),
+            axial,
+            cavitated: sec.regime.0 != 0,
+            past_critical,
+            peak_strain: state0.peak().max(p.section().outer_strain(e0, th)),
+        };
         let out = Outcome {
             forces: Forces2d {
                 shear: sol.x[idx::F],
@@ -244,7 +242,7 @@ impl Geometry for Bearing2d {
                 moment: 0.5 * sec.m.x,
             },
             tangent,
-            report: report_of(&sol, regime, past_critical, limits),
+            report: report_of(p, &sol, regime, &trial),
         };
         Ok((
             out,

@@ -10,9 +10,9 @@ use serde::{Deserialize, Serialize};
 
 use super::limits::TrialMeasures;
 use super::{
-    Geometry, Limits, Outcome, Quantity, Regime, Scratch, State, Step, StepReport, TangentKind,
-    check_finite_tangent, report_of, sign, solve_trial, spring_history, virgin_linearization,
-    virgin_state, write_record,
+    Geometry, Outcome, Quantity, Regime, Scratch, State, Step, StepReport, TangentKind,
+    axial_regime, check_finite_tangent, report_of, sign, solve_trial, spring_history,
+    virgin_linearization, virgin_state, write_record,
 };
 use crate::equations::SpringHistory;
 use crate::equations::bearing3d::{Drive, DriveJacobian, Equations3d, Extra3d, History, NX, idx};
@@ -267,24 +267,22 @@ impl Geometry for Bearing3d {
         let regime = Regime {
             yielded_springs: sec.regime.0,
             damaged_fibres: sec.regime.1,
-            tension: axial < 0.0,
+            fibre_pattern: sec.pattern,
+            tension: axial_regime(p, axial),
             lead_branch: sol.extra.lead_branch,
             u_sign: sign(u.norm()),
             increment_sign: sign(du.dot(&u)),
         };
         let rho = Vector2::new(sol.x[idx::PHI], sol.x[idx::PHI + 1]).norm();
-        let limits = Limits::of_trial(
-            p,
-            &TrialMeasures {
-                lateral: u.norm(),
-                axial,
-                cavitated: sec.regime.0 != 0,
-                past_critical,
-                peak_strain: state0
-                    .peak()
-                    .max(p.section().outer_strain(sol.x[idx::E0], rho)),
-            },
-        );
+        let trial = TrialMeasures {
+            lateral: u.norm(),
+            axial,
+            cavitated: sec.regime.0 != 0,
+            past_critical,
+            peak_strain: state0
+                .peak()
+                .max(p.section().outer_strain(sol.x[idx::E0], rho).max(0.0)),
+        };
         let out = Outcome {
             forces: Forces3d {
                 shear: [sol.x[idx::F], sol.x[idx::F + 1]],
@@ -292,7 +290,7 @@ impl Geometry for Bearing3d {
                 moment: [0.5 * sec.m.x, 0.5 * sec.m.y],
             },
             tangent,
-            report: report_of(&sol, regime, past_critical, limits),
+            report: report_of(p, &sol, regime, &trial),
         };
         Ok((
             out,

@@ -154,8 +154,13 @@ pub struct Regime {
     pub yielded_springs: i32,
     /// Material fibres on a damaged (unloading/reloading) branch.
     pub damaged_fibres: i32,
-    /// The bearing is in tension (`P < 0`): the `P⁺` of the shear equilibrium is zero.
-    pub tension: bool,
+    /// Which fibres are on which branch (a hash; see
+    /// [`crate::physics::section::SectionResponse::pattern`]).
+    pub fibre_pattern: u64,
+    /// Axial regime: 0 compression (`P ≥ 0`), 1 tension below the springs' cavitation
+    /// capacity, 2 beyond it (the pieces of `P⁺` and of the axial shortening,
+    /// `docs/theory.md` §4).
+    pub tension: i8,
     /// Bouc–Wen branch `sgn(z·Δu)`.
     pub lead_branch: i8,
     /// `sgn(u)` (2-D) or `sgn(|u|)` (3-D): the shear spring uses `|u|`.
@@ -180,6 +185,9 @@ pub struct StepReport {
     pub past_critical: bool,
     /// The limit states this trial is past (`docs/theory.md` §13).
     pub limits: Limits,
+    /// The largest tensile strain of the springs, over the committed history and this
+    /// trial (0 while none is in tension; judged against the tensile rupture strain).
+    pub peak_tensile_strain: f64,
 }
 
 /// What one state determination returns besides the trial record: forces, tangent and
@@ -579,18 +587,30 @@ pub(crate) fn virgin_state<G: Geometry, const NX: usize, const ND: usize>(
 
 /// A report from a converged local solve.
 pub(crate) fn report_of<const NX: usize, const ND: usize, E>(
+    p: &BearingParams,
     sol: &LocalSolution<NX, ND, E>,
     regime: Regime,
-    past_critical: bool,
-    limits: Limits,
+    trial: &limits::TrialMeasures,
 ) -> StepReport {
     StepReport {
         iterations: sol.iterations,
         substeps: sol.substeps,
         residual: sol.residual,
         regime,
-        past_critical,
-        limits,
+        past_critical: trial.past_critical,
+        limits: Limits::of_trial(p, trial),
+        peak_tensile_strain: trial.peak_strain,
+    }
+}
+
+/// The axial regime of [`Regime::tension`].
+pub(crate) fn axial_regime(p: &BearingParams, axial: f64) -> i8 {
+    if axial >= 0.0 {
+        0
+    } else if axial > -p.section().cavitation_capacity() {
+        1
+    } else {
+        2
     }
 }
 

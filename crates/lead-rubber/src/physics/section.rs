@@ -19,7 +19,7 @@
 use nalgebra::{Matrix2, Vector2};
 
 use super::geometry::Geometry;
-use super::tension::{TensionLaw, UnloadingLine};
+use super::tension::{Branch, TensionLaw, UnloadingLine};
 
 /// The committed memory of the vertical springs (`docs/theory.md` §2): the largest
 /// tensile strain of every material fibre past cavitation (0 until it cavitates), its
@@ -109,9 +109,14 @@ pub struct SectionResponse {
     pub dm_de: Vector2<f64>,
     /// `∂M/∂φ`.
     pub dm_dphi: Matrix2<f64>,
-    /// Strips past the cavitation strain, signed by side (positive on the `y < 0` side),
-    /// and fibres on a damaged branch: the regime, for kink detection.
+    /// The regime, for kink detection: strips past the cavitation strain, signed by side
+    /// (positive on the `y < 0` side), and fibres on a damaged branch; for the 3-D
+    /// fibres of a law with memory, fibres on the envelope and on a damaged branch.
     pub regime: (i32, i32),
+    /// Which fibres are on which branch, as a hash (equal patterns at two points: the
+    /// same fibres on the same branches, unless two sets collide; counts alone miss one
+    /// fibre entering a branch while another leaves it).
+    pub pattern: u64,
 }
 
 /// Scalar sums of the virgin strips at `(ε0, ρ)` (`ρ` the signed tilt along `y`).
@@ -137,11 +142,18 @@ struct CorrectionSums {
     er: [f64; 2],
     err: [f64; 3],
     count: i32,
+    pattern: u64,
 }
 
 impl CorrectionSums {
+    /// Adds fibre `k` on branch `code` (1 damaged, 2 envelope) with `A·Δσ`, `A·ΔE`.
     #[inline]
-    fn add(&mut self, f: &Fibre, ads: f64, ade: f64) {
+    fn add(&mut self, k: usize, code: u64, f: &Fibre, ads: f64, ade: f64) {
+        self.pattern = self.pattern.wrapping_add(
+            (k as u64 + 1)
+                .wrapping_mul(code)
+                .wrapping_mul(0x9E37_79B9_7F4A_7C15),
+        );
         let (y, z) = (f.r.x, f.r.y);
         self.s += ads;
         self.e += ade;
@@ -167,6 +179,7 @@ impl CorrectionSums {
         let [yy, yz, zz] = self.err;
         out.dm_dphi += Matrix2::new(yy, yz, yz, zz) * (2.0 * inv_ls);
         out.regime.1 += self.count;
+        out.pattern = out.pattern.wrapping_add(self.pattern);
     }
 }
 
@@ -333,6 +346,7 @@ impl Section {
             dm_de: Vector2::new(s.m_e, 0.0),
             dm_dphi: Matrix2::new(s.m_r, 0.0, 0.0, 0.0),
             regime: (s.cavitated, 0),
+            pattern: 0,
         };
         if self.remembers(hist) {
             self.correct(
@@ -346,9 +360,13 @@ impl Section {
         out
     }
 
-    /// The 3-D section at `(ε0, φ)` with the 3-D fibres' memory `hist`. The virgin
-    /// part is the strips across the tilt direction: `M = M2(ρ)·φ/ρ`, `ρ = |φ|`, exact in
-    /// direction and smooth through `φ = 0`.
+    /// The 3-D section at `(ε0, φ)` with the 3-D fibres' memory `hist`. A law without
+    /// memory is integrated on the strips across the tilt direction: `M = M2(ρ)·φ/ρ`,
+    /// `ρ = |φ|`, exact in direction and smooth through `φ = 0`. A law with memory is
+    /// integrated on the material fibres that carry it ([`Section::fibres_3d_response`]):
+    /// strips across a changing direction and fibres fixed in the section would integrate
+    /// the virgin law differently, and their mismatch, whose kinks do not line up, would
+    /// dominate the small slopes of damaged springs.
     #[inline]
     pub fn respond_3d(
         &self,
@@ -356,6 +374,9 @@ impl Section {
         phi: &Vector2<f64>,
         hist: &SpringHistory<'_>,
     ) -> SectionResponse {
+        if self.law.has_memory() {
+            return self.fibres_3d_response(eps0, phi, hist);
+        }
         let rho = phi.norm();
         let s = self.strips(eps0, rho);
         let (mq, mq_r) = if rho > RHO_SMALL {
@@ -370,7 +391,7 @@ impl Section {
         } else {
             Vector2::zeros()
         };
-        let mut out = SectionResponse {
+        let out = SectionResponse {
             n: s.n,
             dn_de: s.n_e,
             dn_dphi: unit * s.n_r,
@@ -382,10 +403,74 @@ impl Section {
             },
             dm_dphi: Matrix2::identity() * mq + phi * phi.transpose() * mq_r,
             regime: (s.cavitated, 0),
+            pattern: 0,
         };
-        if self.remembers(hist) {
-            self.correct(&self.fibres_3d, hist, eps0, phi, &mut out);
+        out
+    }
+
+    /// The 3-D section on its material fibres, `N = Σ A·σ`, `M = −2·Σ A·σ·r`: the elastic
+    /// fibres by their area moments, the others by their stress. When no fibre can be past
+    /// its linear limit, in closed form (`N = Ec·Ab·ε0`, `M = 2·Ec·I_s·φ/l_s` with
+    /// `I_s = Σ A_j y_j²`: the grid's rows sum to the strips, so it is exactly isotropic and
+    /// equal to the strips'). Regime: fibres on the envelope, fibres on a damaged branch.
+    fn fibres_3d_response(
+        &self,
+        eps0: f64,
+        phi: &Vector2<f64>,
+        hist: &SpringHistory<'_>,
+    ) -> SectionResponse {
+        let law = &self.law;
+        let (ec, inv_ls) = (law.ec, 1.0 / self.spring_length);
+        let floor = law.elastic_floor();
+        if self.peak_strain_bound(eps0, phi.norm()) <= floor {
+            let k = 2.0 * ec * self.second_moment() * inv_ls;
+            return SectionResponse {
+                n: ec * self.area() * eps0,
+                dn_de: ec * self.area(),
+                m: phi * k,
+                dm_dphi: Matrix2::identity() * k,
+                ..SectionResponse::default()
+            };
         }
+        let lines = hist.cavitated.map(|c| c.lines);
+        let (px, py) = (phi.x * inv_ls, phi.y * inv_ls);
+        let mut elastic = CorrectionSums::default();
+        let mut other = CorrectionSums::default();
+        let mut envelope = 0;
+        for (j, f) in self.fibres_3d.iter().enumerate() {
+            let eps = eps0 - (px * f.r.x + py * f.r.y);
+            let em = hist.eps_max.get(j).copied().unwrap_or(0.0);
+            let (s, e, branch) = if eps <= floor {
+                (ec * eps, ec, Branch::Elastic)
+            } else {
+                match lines {
+                    Some(l) if em > law.eps_c && eps < em && eps > l[j].eps_cn => {
+                        let (s, e) = l[j].at(eps);
+                        (s, e, Branch::Damaged)
+                    }
+                    Some(_) if em > law.eps_c && eps < em => (ec * eps, ec, Branch::Elastic),
+                    _ => law.stress(eps, em),
+                }
+            };
+            let code = match branch {
+                Branch::Elastic => {
+                    elastic.add(j, 0, f, f.area * s, f.area * e);
+                    continue;
+                }
+                Branch::Envelope => {
+                    envelope += 1;
+                    2
+                }
+                Branch::Damaged => 1,
+            };
+            other.add(j, code, f, f.area * s, f.area * e);
+        }
+        let damaged = other.count - envelope;
+        let mut out = SectionResponse::default();
+        for sums in [&elastic, &other] {
+            sums.apply(inv_ls, &mut out);
+        }
+        out.regime = (envelope, damaged);
         out
     }
 
@@ -423,7 +508,7 @@ impl Section {
             }
             let (s, e) = line.at(eps);
             let (sv, ev) = law.virgin(eps);
-            sums.add(f, f.area * (s - sv), f.area * (e - ev));
+            sums.add(k, 1, f, f.area * (s - sv), f.area * (e - ev));
         };
         match &hist.cavitated {
             Some(c) => {
@@ -617,7 +702,8 @@ mod tests {
 
     #[test]
     fn the_3d_section_along_y_is_the_2d_one_and_rotates_with_the_tilt() {
-        let s = section(2.0, 0.01, 0.0);
+        // A law without memory: the strips across the tilt.
+        let s = section(f64::INFINITY, 0.01, 0.0);
         let n3 = s.fibres(true).len();
         for &(eps0, rho) in &[(-1e-3, 0.05), (1e-2, 0.02), (1e-2, 2e-6), (0.03, 0.3)] {
             let r2 = s.respond_2d(eps0, rho, &SpringHistory::new(&[0.0; 20], 0.0));
@@ -656,5 +742,43 @@ mod tests {
             "{} vs {linear}",
             r2.m.x
         );
+    }
+
+    #[test]
+    fn the_3d_fibres_of_a_law_with_memory_reduce_to_the_2d_strips_along_y() {
+        let s = section(2.0, 0.01, 0.5);
+        let ec = s.law().eps_c;
+        let cells = s.fibres(true).to_vec();
+        // The same memory on both: a function of y only (the grid's rows are the strips).
+        let memory = |y: f64| if y < 0.0 { 12.0 * ec } else { 0.0 };
+        let h2: Vec<f64> = s.fibres(false).iter().map(|f| memory(f.r.x)).collect();
+        let h3: Vec<f64> = cells.iter().map(|f| memory(f.r.x)).collect();
+        let peak = 12.0 * ec;
+        for &(eps0, rho) in &[(-1e-3, 0.05), (3.0 * ec, 0.02), (1e-2, 1e-6), (0.03, 0.3)] {
+            let r2 = s.respond_2d(eps0, rho, &SpringHistory::new(&h2, peak));
+            let r3 = s.respond_3d(
+                eps0,
+                &Vector2::new(rho, 0.0),
+                &SpringHistory::new(&h3, peak),
+            );
+            let tol = 1e-11 * (s.area() * s.law().sigma_c);
+            assert!((r3.n - r2.n).abs() <= tol, "N {} vs {}", r3.n, r2.n);
+            assert!(
+                (r3.m.x - r2.m.x).abs() <= tol * 100.0,
+                "M {} vs {}",
+                r3.m.x,
+                r2.m.x
+            );
+            assert!(r3.m.y.abs() <= tol * 100.0, "M_z {}", r3.m.y);
+            let k = r2.dm_dphi[(0, 0)];
+            assert!((r3.dm_dphi[(0, 0)] - k).abs() <= 1e-9 * k.abs());
+        }
+        // In the elastic range the fibres are exactly isotropic.
+        let a = s.respond_3d(
+            -1e-3,
+            &Vector2::new(1e-4, 2e-4),
+            &SpringHistory::new(&h3, 0.0),
+        );
+        assert!((a.dm_dphi[(0, 1)]).abs() == 0.0 && a.dm_dphi[(0, 0)] == a.dm_dphi[(1, 1)]);
     }
 }

@@ -184,6 +184,12 @@ pub struct Coverage {
     pub compression: usize,
     /// Past the critical point (`dF/du|_P < 0`).
     pub past_critical: usize,
+    /// Some vertical springs past cavitation at the trial.
+    pub cavitated: usize,
+    /// Some material fibres on a damaged (unloading/reloading) branch at the trial.
+    pub damaged: usize,
+    /// Tension beyond the springs' cavitation capacity `Ab·σc`.
+    pub deep_tension: usize,
 }
 
 /// Summary of [`check_random_states_2d`] and [`check_random_states_3d`].
@@ -199,6 +205,8 @@ pub struct RandomCheck<S, I, C> {
     pub worst_case: Option<(S, I, C)>,
     /// What the checked states covered.
     pub coverage: Coverage,
+    /// The springs' cavitation capacity `Ab·σc` (for the coverage of deep tension).
+    capacity: f64,
 }
 
 /// Summary of [`check_random_states_2d`].
@@ -207,13 +215,14 @@ pub type RandomCheck2d = RandomCheck<State2d, Input2d, TangentCheck2d>;
 pub type RandomCheck3d = RandomCheck<State3d, Input3d, TangentCheck3d>;
 
 impl<S, I, C> RandomCheck<S, I, C> {
-    fn new() -> Self {
+    fn new(p: &BearingParams) -> Self {
         RandomCheck {
             checked: 0,
             skipped_near_kink: 0,
             worst: 0.0,
             worst_case: None,
             coverage: Coverage::default(),
+            capacity: p.section().cavitation_capacity(),
         }
     }
 
@@ -251,6 +260,15 @@ impl<S, I, C> RandomCheck<S, I, C> {
         if past_critical {
             c.past_critical += 1;
         }
+        if regime.yielded_springs != 0 {
+            c.cavitated += 1;
+        }
+        if regime.damaged_fibres > 0 {
+            c.damaged += 1;
+        }
+        if axial < -self.capacity {
+            c.deep_tension += 1;
+        }
         if worst > self.worst || self.worst_case.is_none() {
             self.worst = worst.max(self.worst);
             self.worst_case = Some(case);
@@ -261,6 +279,35 @@ impl<S, I, C> RandomCheck<S, I, C> {
 /// Committed states tilted more than this (rad) are not used: the column would have
 /// rolled over long before (the thesis's curves stay below 0.3 rad).
 const MAX_TILT: f64 = 0.6;
+
+/// A random pull by displacement after the lateral legs, one sample in three: the plates
+/// are pulled apart by 1 to 30 times the cavitation strain over `Tr` and let back part
+/// of the way or not at all (so springs cavitate, are damaged and unload or reload, or
+/// stay in deep tension). `None`: no pull this sample.
+fn random_pull(p: &BearingParams, rng: &mut SplitMix64) -> Option<(f64, f64)> {
+    if rng.unit() >= 1.0 / 3.0 {
+        return None;
+    }
+    let tr = p.derived().rubber_thickness;
+    let pull = rng.uniform(1.0, 30.0) * p.section().law().eps_c * tr;
+    // Two in five stay pulled (deep tension), the others come back part of the way.
+    let back = if rng.unit() < 0.4 { 0.0 } else { rng.unit() };
+    Some((pull, back))
+}
+
+/// The `w` path of a pull from `w0` (module docs of [`random_pull`]): out by `pull`,
+/// back by `back·pull`, in steps of at most 0.2 % of `Tr`.
+fn pull_path(p: &BearingParams, w0: f64, (pull, back): (f64, f64)) -> Vec<f64> {
+    let step = 2e-3 * p.derived().rubber_thickness;
+    let mut path = Vec::new();
+    let mut go = |from: f64, to: f64| {
+        let n = ((to - from).abs() / step).ceil().max(1.0) as usize;
+        path.extend((1..=n).map(|i| from + (to - from) * i as f64 / n as f64));
+    };
+    go(w0, w0 - pull);
+    go(w0 - pull, w0 - pull + back * pull);
+    path
+}
 
 /// A random axial load: tension (to half the cavitation capacity) one time in five,
 /// otherwise compression up to 80 % of the two-spring critical load.
@@ -275,7 +322,9 @@ fn random_load(p: &BearingParams, rng: &mut SplitMix64) -> f64 {
 /// Random committed states and trials (seeded, reproducible): each sample drives a fresh
 /// element at a random axial load (tension to 80 % of the two-spring critical load)
 /// through one or two random lateral excursions (so the lead has a loading history, often
-/// with a reversal), commits, then checks a random trial increment `(Δu, Δw)` from there.
+/// with a reversal), one sample in three then pulls the plates apart by displacement
+/// ([`random_pull`]: cavitation, damage, unloading, deep tension), commits, then checks a
+/// random trial increment `(Δu, Δw)` from there.
 pub fn check_random_states_2d(
     params: &Arc<BearingParams>,
     samples: usize,
@@ -285,7 +334,7 @@ pub fn check_random_states_2d(
     let mut rng = SplitMix64::new(seed);
     let d = p.derived();
     let u_range = 1.2 * d.geometry.outer_diameter;
-    let mut out = RandomCheck::new();
+    let mut out = RandomCheck::new(p);
     let ctl = AxialControl::default();
     let mut attempts = 0usize;
     while out.checked + out.skipped_near_kink < samples {
@@ -324,6 +373,18 @@ pub fn check_random_states_2d(
         }
         if !ok {
             continue;
+        }
+        if let Some(pull) = random_pull(p, &mut rng) {
+            let u = el.committed().u();
+            for w in pull_path(p, el.committed().w(), pull) {
+                if el.set_trial_basic(&Input2d { u, w }).is_err() || el.commit().is_err() {
+                    ok = false;
+                    break;
+                }
+            }
+            if !ok {
+                continue;
+            }
         }
         let s0 = el.committed().clone();
         if s0.rotation().abs() > MAX_TILT {
@@ -371,7 +432,7 @@ pub fn check_random_states_3d(
     let d = p.derived();
     let u_range = 1.2 * d.geometry.outer_diameter;
     let cp = d.axial_flexibility;
-    let mut out = RandomCheck::new();
+    let mut out = RandomCheck::new(p);
     let mut attempts = 0usize;
     while out.checked + out.skipped_near_kink < samples {
         attempts += 1;
@@ -427,6 +488,18 @@ pub fn check_random_states_3d(
                     let a = a0 + sweep * i as f64 / n as f64;
                     ok &= step_to(&mut s, [r * a.cos(), r * a.sin()]);
                     if !ok {
+                        break;
+                    }
+                }
+            }
+        }
+        if ok && let Some(pull) = random_pull(p, &mut rng) {
+            let u = s.u();
+            for w in pull_path(p, s.w(), pull) {
+                match integrate(p, &s, &Input3d { u, w }, TangentKind::Consistent) {
+                    Ok(step) => s = step.state,
+                    Err(_) => {
+                        ok = false;
                         break;
                     }
                 }
