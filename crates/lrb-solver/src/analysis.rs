@@ -121,7 +121,7 @@ pub struct BearingHistory {
     /// Past the critical point.
     pub past_critical: Vec<bool>,
     /// The bearing's limit states at each step (`lead_rubber::Limits` bits,
-    /// `docs/theory.md` §13).
+    /// `docs/theory.md` §12).
     pub limits: Vec<u32>,
     /// The largest tensile strain its springs have reached (0 while none is in tension).
     pub peak_tensile_strain: Vec<f64>,

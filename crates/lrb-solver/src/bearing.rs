@@ -27,7 +27,7 @@ pub trait BearingExt {
     /// Whether the trial is past the critical point (negative lateral stiffness at
     /// constant axial load).
     fn past_critical(&self) -> bool;
-    /// The limit states of the trial (`docs/theory.md` §13).
+    /// The limit states of the trial (`docs/theory.md` §12).
     fn limits(&self) -> Limits;
     /// The committed record as JSON (entry names to values) and the parameters as TOML,
     /// for reproducing a failed state determination outside the solver (`None` for a

@@ -31,7 +31,7 @@ pub struct CollapseSpec {
     #[serde(default)]
     pub past_critical: bool,
     /// Bearing limit states that count as collapse when any bearing reaches them
-    /// (`docs/theory.md` §13): `"shear_rupture"`, `"tensile_rupture"`,
+    /// (`docs/theory.md` §12): `"shear_rupture"`, `"tensile_rupture"`,
     /// `"displacement_capacity"`, `"tension"`, `"cavitation"` (the critical point is
     /// `past_critical`).
     #[serde(default)]

@@ -324,7 +324,7 @@ pub fn dofs_csv(r: &Results) -> String {
 }
 
 /// One bearing's history.
-/// The first time each bearing reached each limit state (`docs/theory.md` §13), one row
+/// The first time each bearing reached each limit state (`docs/theory.md` §12), one row
 /// per bearing and limit state reached: `bearing,limit_state,first_time_s,steps`
 /// (`steps`: recorded steps at or past it).
 pub fn limit_states_csv(r: &Results) -> String {

@@ -1,4 +1,4 @@
-//! The limit states of a bearing (`docs/theory.md` §13), flagged on every trial the
+//! The limit states of a bearing (`docs/theory.md` §12), flagged on every trial the
 //! bearing is past them. The model keeps running past every one of them (an analysis
 //! that must go on, e.g. to collapse, is not stopped by the element); hosts read the
 //! flags to stop, to count exceedances or to record the first one.

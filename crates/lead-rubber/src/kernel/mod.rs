@@ -183,7 +183,7 @@ pub struct StepReport {
     /// The lateral stiffness at constant axial load (along the displacement, in 3-D) is
     /// negative: past the critical point.
     pub past_critical: bool,
-    /// The limit states this trial is past (`docs/theory.md` §13).
+    /// The limit states this trial is past (`docs/theory.md` §12).
     pub limits: Limits,
     /// The largest tensile strain of the springs, over the committed history and this
     /// trial (0 while none is in tension; judged against the tensile rupture strain).

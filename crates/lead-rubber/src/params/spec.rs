@@ -131,7 +131,7 @@ pub enum TensionEnvelope {
     Plateau,
 }
 
-/// Limit states of the bearing, reported when first exceeded (`docs/theory.md` §13).
+/// Limit states of the bearing, reported when first exceeded (`docs/theory.md` §12).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LimitsSpec {
