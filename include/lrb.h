@@ -9,21 +9,26 @@
  * Units: kN, mm, s; rotations in rad. Matrices are column-major: m[i + rows*j].
  *
  * Two layers:
- *  - stateless kernel (lrb_integrate, lrb_integrate_2d, *_in_place): the host owns flat
- *    state records of LRB_STATE_LEN doubles (lrb_state_len, lrb_state_variable,
- *    lrb_state_offset, lrb_state_init). state0 is read, state1 written; commit = copy
+ *  - stateless kernel (lrb_integrate, lrb_integrate_2d, lrb_integrate_3d, *_in_place):
+ *    the host owns flat state records whose length depends on the parameters (a fixed
+ *    part of LRB_STATE_FIXED_LEN doubles, then the springs' memory eps_max[k]): size them
+ *    with lrb_state_len(p, &len) (lrb_element2d_state_len, lrb_element3d_state_len for
+ *    the two-node kernels), name them with lrb_state_variable, lrb_state_offset, and
+ *    initialise them with lrb_state_init. state0 is read, state1 written; commit = copy
  *    state1 over state0, revert = discard state1. Thread-safe on disjoint buffers.
  *  - handle API (lrb_element_*): the element keeps committed and trial state
  *    (OpenSees style): set_trial, resisting_force, tangent, commit, revert_to_last_commit,
  *    revert_to_start, sticky status, committed-state export/import, named responses.
  *    Basic level (inputs u, w; forces F, P, M), two-node 2-D (6 global DOF) and
- *    two-node 3-D (12 global DOF, state record of LRB_STATE3D_LEN doubles).
+ *    two-node 3-D (12 global DOF; 3-D records start with LRB_STATE3D_FIXED_LEN doubles).
  *
  * Ownership: lrb_params_* and lrb_element_new* return new handles that the caller frees
  * exactly once with lrb_params_free / lrb_element_free (NULL is a no-op). An element keeps
  * its own reference to its parameters, so the parameters may be freed first. Parameters
  * are immutable and may be shared by any number of elements and threads; an element must
- * be used by one thread at a time. Strings returned by the library are static.
+ * be used by one thread at a time. Strings returned by the library are static, except the
+ * names, units and descriptions of record entries, which are owned by the parameter or
+ * element handle they were asked of and stay valid until it is freed.
  *
  * Errors: every fallible function returns an lrb_status (int32_t): LRB_OK = 0, distinct
  * LRB_ERR_* codes otherwise. Outputs are written only on success (the step report
@@ -31,7 +36,9 @@
  * gets dt_scale < 1). The message of the last failure, naming the function and the
  * argument, is kept per thread: lrb_last_error_message(). Codes 20..39 are recoverable
  * (cut the step and retry from the same committed state): lrb_status_is_recoverable().
- * A failed trial never changes committed state. Panics never cross the boundary: they
+ * A failed trial never changes committed state. Tension is solved, not refused: the
+ * report's limits field (LRB_LIMIT_* bits) says when the bearing is in tension, its
+ * springs cavitate, or it is past a limit state. Panics never cross the boundary: they
  * return LRB_ERR_PANIC and poison the element concerned until it is reverted.
  *
  * Versioning: compare lrb_abi_version() with LRB_ABI_VERSION at start-up. Before 1.0 the
@@ -49,7 +56,7 @@
 #define LRB_VERSION_MAJOR 0
 
 // Minor version of the library.
-#define LRB_VERSION_MINOR 1
+#define LRB_VERSION_MINOR 2
 
 // Patch version of the library.
 #define LRB_VERSION_PATCH 0
@@ -74,22 +81,23 @@
 // (lead-filled hole).
 #define LRB_SHAPE_FACTOR_LEAD_FILLED (0.0 - 2.0)
 
-// Number of doubles in one 2-D state record (the kernels `lrb_integrate`,
-// `lrb_integrate_2d` and the basic and 2-D handles' bearing part; fixed for this ABI
-// version). Entries, in order (see `lrb_state_variable` for names and units): the
+// Number of doubles in the fixed part of a 2-D bearing record, the same for every
+// parameter set. Entries, in order (see `lrb_state_variable` for names and units): the
 // deformation `u`, `w` (mm) the record was solved for; the converged local unknowns
-// `F` (kN), `s` (mm), `theta` (rad), `v` (mm), `P` (kN), `F_L` (kN), `z` (mm); then
-// their sensitivities to the deformation, row by row (`dF/du`, `dF/dw`, `ds/du`, ...,
-// `dz/dw`), i.e. the consistent tangent at this state, used as the predictor of the
-// next trial.
-#define LRB_STATE_LEN 23
+// `F` (kN), `s` (mm), `theta` (rad), `v` (mm), `eps0` (1), `F_L` (kN), `z` (mm); their
+// sensitivities to the deformation, row by row (`dF/du`, `dF/dw`, `ds/du`, ...,
+// `dz/dw`), i.e. the consistent tangent at this state, the predictor of the next trial;
+// and `eps_max_peak`, the largest entry of the history block that follows. The whole
+// record is longer: `lrb_state_len` gives its length for a parameter set.
+#define LRB_STATE_FIXED_LEN 24
 
-// Number of doubles in one 3-D state record (`lrb_integrate_3d`; the 3-D handle's
-// bearing part): the deformation `(u_y, u_z, w)`, the 12 converged unknowns
-// `(F_y, F_z, s_y, s_z, phi_y, phi_z, v, P, F_L_y, F_L_z, z_y, z_z)` and their
-// sensitivities to the deformation (12x3, row by row). Names and units:
+// Number of doubles in the fixed part of a 3-D bearing record: the deformation
+// `(u_y, u_z, w)`, the 12 converged unknowns
+// `(F_y, F_z, s_y, s_z, phi_y, phi_z, v, eps0, F_L_y, F_L_z, z_y, z_z)`, their
+// sensitivities to the deformation (12x3, row by row) and `eps_max_peak`. The history
+// block follows; `lrb_state3d_len` gives the whole length. Names and units:
 // `lrb_state3d_variable`.
-#define LRB_STATE3D_LEN 51
+#define LRB_STATE3D_FIXED_LEN 52
 
 // Number of basic trial inputs: `(u, w)` = lateral deformation and vertical
 // shortening, compression positive (mm).
@@ -112,6 +120,29 @@
 // Step report flag: some vertical springs are cavitated (past the tensile yield).
 #define LRB_FLAG_CAVITATED 4
 
+// Limit state bit of `lrb_step_report.limits`: the bearing carries tension (`P < 0`),
+// e.g. uplift of the superstructure.
+#define LRB_LIMIT_TENSION 1
+
+// Limit state bit: some vertical spring is past its cavitation strain.
+#define LRB_LIMIT_CAVITATION 2
+
+// Limit state bit: past the critical point (the lateral stiffness at constant axial
+// load is negative; along the displacement in 3-D).
+#define LRB_LIMIT_PAST_CRITICAL 4
+
+// Limit state bit: the rubber shear strain `|u|/Tr` is at or beyond the parameters'
+// `limits.rupture_shear_strain`.
+#define LRB_LIMIT_SHEAR_RUPTURE 8
+
+// Limit state bit: the lateral displacement `|u|` is at or beyond the parameters'
+// `limits.displacement_capacity` (never set without one).
+#define LRB_LIMIT_DISPLACEMENT_CAPACITY 16
+
+// Limit state bit: the largest tensile strain any spring has reached is at or beyond
+// the parameters' `limits.tensile_rupture_strain`.
+#define LRB_LIMIT_TENSILE_RUPTURE 32
+
 // Nodal DOFs of the two-node 2-D element: `(ux_I, uy_I, rz_I, ux_J, uy_J, rz_J)`
 // (mm, rad), global coordinates.
 #define LRB_FRAME2D_DOF 6
@@ -119,21 +150,12 @@
 // Length of the 2-D stiffness: 6x6 column-major, `k[i + 6*j] = d force_i / d u_j`.
 #define LRB_FRAME2D_TANGENT_LEN 36
 
-// Number of doubles in the record of a 2-D handle (`lrb_element_state_len`): the 2-D
-// bearing record (`LRB_STATE_LEN`), then the committed global nodal displacements (6).
-#define LRB_ELEMENT2D_STATE_LEN 29
-
 // Nodal DOFs of the two-node 3-D element: `(ux, uy, uz, rx, ry, rz)` of node I, then of
 // node J (mm, rad), global coordinates.
 #define LRB_FRAME3D_DOF 12
 
 // Length of the 3-D stiffness: 12x12 column-major, `k[i + 12*j] = d force_i / d u_j`.
 #define LRB_FRAME3D_TANGENT_LEN 144
-
-// Number of doubles in the record of a 3-D handle (`lrb_element_state_len`): the 3-D
-// bearing record (`LRB_STATE3D_LEN`), then the committed global nodal displacements
-// (12).
-#define LRB_ELEMENT3D_STATE_LEN 63
 
 // Response ids (`lrb_response_id`); lengths depend on the element kind.
 // Resisting force: basic `(F, P, M)` (3), 2-D global (6), 3-D global (12).
@@ -188,6 +210,21 @@
 // `(local iterations, sub-steps, scaled residual)` of the last trial (3).
 #define LRB_RESPONSE_LOCAL_SOLVE 15
 
+// Centroidal strain `eps0` of the vertical springs, tension positive (1) (1 value).
+#define LRB_RESPONSE_EPS0 16
+
+// Largest tensile strain any vertical spring has reached past cavitation,
+// `eps_max_peak` (1) (1 value; 0 until one cavitates).
+#define LRB_RESPONSE_EPS_MAX_PEAK 17
+
+// The springs' memory, `eps_max[k]` for every fibre of the section (1): the history
+// block of the record (the springs of a set in 2-D, the grid cells in 3-D).
+#define LRB_RESPONSE_EPS_MAX 18
+
+// The limit states of the trial as one value, the sum of its `LRB_LIMIT_*` bits (the
+// `limits` of `lrb_step_report`) (1 value).
+#define LRB_RESPONSE_LIMIT_STATES 19
+
 // A bearing element with its own committed and trial state (opaque). Made by
 // `lrb_element_new` (basic level), `lrb_element_new_2d` (two-node 2-D) or
 // `lrb_element_new_3d` (two-node 3-D), freed by `lrb_element_free`. Not thread-safe:
@@ -237,11 +274,11 @@ typedef int32_t lrb_tangent_kind;
 // large). It must be finite and > 0; the other fields are not read. The element only
 // ever lowers it: on success it comes back as `min(in, 1)` when the local solve had to
 // sub-step, otherwise unchanged; on every failed state determination it comes back
-// below 1 (`min(in, 0.25)` for `LRB_ERR_NO_CONVERGENCE`, `min(in, 0.5)` for
-// `LRB_ERR_TENSION_CAPACITY` and the fatal step errors): cut the step by it when
-// `lrb_status_is_recoverable` says so. Take the minimum over all elements, as Abaqus
-// and MGIS do. The report is written on success and on every failure of the state
-// determination itself, but not when an argument is rejected.
+// below 1 (`min(in, 0.25)` for `LRB_ERR_NO_CONVERGENCE`, `min(in, 0.5)` for the fatal
+// step errors): cut the step by it when `lrb_status_is_recoverable` says so. Take the
+// minimum over all elements, as Abaqus and MGIS do. The report is written on success
+// and on every failure of the state determination itself, but not when an argument
+// (including the committed record) is rejected.
 typedef struct lrb_step_report {
     // In: largest step growth the host accepts (> 0). Out: `min(in, suggestion)`.
     double dt_scale;
@@ -254,8 +291,9 @@ typedef struct lrb_step_report {
     uint32_t substeps;
     // `LRB_FLAG_*` bits.
     uint32_t flags;
-    // Reserved, written as 0.
-    uint32_t reserved;
+    // `LRB_LIMIT_*` bits: the limit states the trial is past (0 after a failure). The
+    // model keeps running past every one of them; the host decides what to do.
+    uint32_t limits;
 } lrb_step_report;
 
 // Geometry of a two-node element (global coordinates, mm).
@@ -340,7 +378,8 @@ typedef struct lrb_geometry3d {
 // Unknown name (preset, state variable).
 #define LRB_ERR_UNKNOWN_NAME 9
 
-// A state record is inconsistent (e.g. tilt outside (-pi/2, pi/2)).
+// A state record is inconsistent (e.g. tilt outside (-pi/2, pi/2), or `eps_max_peak`
+// not the largest entry of the `eps_max` block).
 #define LRB_ERR_INVALID_STATE 10
 
 // `lrb_element_commit` refused: the last `lrb_element_set_trial` failed. Revert or set
@@ -350,10 +389,6 @@ typedef struct lrb_geometry3d {
 // Recoverable: the local Newton iteration did not converge (even with line search and
 // sub-stepping). Cut the step.
 #define LRB_ERR_NO_CONVERGENCE 20
-
-// Recoverable: the axial tension asked of the bearing exceeds the cavitation capacity
-// of its vertical springs. Cut the step.
-#define LRB_ERR_TENSION_CAPACITY 21
 
 // The element handle is poisoned by an earlier panic; revert it
 // (`lrb_element_revert_to_last_commit`, `_revert_to_start`) or import a committed state.
@@ -381,7 +416,7 @@ extern "C" {
 // should do so before calling anything else).
 uint32_t lrb_abi_version(void);
 
-// The library version as a static NUL-terminated string, e.g. `"0.1.0"`. Never free it.
+// The library version as a static NUL-terminated string, e.g. `"0.2.0"`. Never free it.
 const char *lrb_version(void);
 
 // TEST ONLY: panics inside the panic boundary, to show that a panic is caught rather
@@ -390,9 +425,10 @@ const char *lrb_version(void);
 lrb_status lrb_debug_panic(void);
 
 // True for the codes where cutting the step (time or load increment) and retrying from
-// the same committed state may succeed: `LRB_ERR_NO_CONVERGENCE` and
-// `LRB_ERR_TENSION_CAPACITY` (the range 20 to 39 is reserved for such codes). False
-// for `LRB_OK` and for every fatal error (bad arguments, panics).
+// the same committed state may succeed: `LRB_ERR_NO_CONVERGENCE` (the range 20 to 39 is
+// reserved for such codes; 21, `LRB_ERR_TENSION_CAPACITY` of ABI 0.1, is retired and
+// never returned). False for `LRB_OK` and for every fatal error (bad arguments,
+// panics).
 bool lrb_status_is_recoverable(lrb_status status);
 
 // The name of a status code as a static NUL-terminated string (e.g.
@@ -462,6 +498,17 @@ lrb_status lrb_params_preset(const char *name, struct lrb_params **out);
 // 15 lead.exponent n (thesis 2)
 // 16 lead.beta (thesis 0.1)
 // 17 lead.gamma (thesis 0.9)
+//
+// The fields of the TOML schema that have no entry here take the schema's defaults:
+// the tension law `rubber.tension_envelope = "kumar"`, `rubber.cavitation_hardening`
+// absent (10 per metre, i.e. 0.01 1/mm), `rubber.tension_damage = 0.5`,
+// `rubber.tension_damage_rate = 1`, and the limit states
+// `limits.rupture_shear_strain = 4`, no `limits.displacement_capacity`,
+// `limits.tensile_rupture_strain = 1`, with `units = "kN-mm-s"`. (The thesis presets
+// are not such a set: their springs stay flat at the cavitation stress without damage,
+// so a flat array reproduces them only as long as no spring cavitates. Use TOML or JSON
+// text to set these fields.)
+//
 // Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_BAD_LENGTH`, `LRB_ERR_NON_FINITE` (names the
 // index), `LRB_ERR_INVALID_PARAMS` (names index and field of every violation).
 //
@@ -472,7 +519,10 @@ lrb_status lrb_params_from_values(const double *values, size_t len, struct lrb_p
 
 // Writes the flat array of `p` (the order of `lrb_params_from_values`) into `values`,
 // which must have exactly `LRB_PARAM_VALUES_LEN` (18) entries; without a lead core,
-// entries 12 to 17 are 0. Round-trips bit-exactly through `lrb_params_from_values`.
+// entries 12 to 17 are 0. The array round-trips bit-exactly through
+// `lrb_params_from_values` (the same 18 values come back); the parameter set does only
+// when its tension-law and limit-state fields are the defaults, which the array cannot
+// carry (see `lrb_params_from_values`).
 //
 // # Safety
 // `p` must be a live parameter handle; `values` must be valid for writing `len` doubles.
@@ -493,67 +543,167 @@ lrb_status lrb_params_info(const struct lrb_params *p, struct lrb_bearing_info *
 // not freed yet.
 void lrb_params_free(struct lrb_params *p);
 
-// Number of doubles in one 2-D state record, `LRB_STATE_LEN`. The layout does not
-// depend on the parameters.
-size_t lrb_state_len(void);
-
-// Describes 2-D state entry `index` (0 to `LRB_STATE_LEN - 1`): its name (as used by
-// `lrb_state_offset`, e.g. `"z"`, `"dP/dw"`), unit (`"mm"`, `"kN/mm"`, `"1"` for
-// dimensionless) and a one-line description, all static NUL-terminated strings (never
-// free them), and its offset in the record (= `index`; every entry is one double).
-// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_INVALID_ARGUMENT` (index out of range).
+// Number of doubles of one 2-D bearing record for parameters `p` into `*len`:
+// `LRB_STATE_FIXED_LEN` (24) plus one `eps_max[k]` per vertical spring of a set
+// (`section.springs`). This is the `state_len` of `lrb_integrate` and the length of a
+// basic handle's record (`lrb_element_state_len`). Errors: `LRB_ERR_NULL_ARGUMENT`.
 //
 // # Safety
-// `name`, `unit`, `description` and `offset` must each be valid for one write.
-lrb_status lrb_state_variable(size_t index,
+// `p` must be a live parameter handle; `len` valid for one write.
+lrb_status lrb_state_len(const struct lrb_params *p, size_t *len);
+
+// Describes entry `index` (0 to `lrb_state_len - 1`) of the 2-D bearing record of
+// parameters `p`: its name (as used by `lrb_state_offset`, e.g. `"z"`, `"deps0/dw"`,
+// `"eps_max[3]"`), unit (`"mm"`, `"kN/mm"`, `"1"` for dimensionless) and a one-line
+// description, NUL-terminated strings owned by `p` (valid until `lrb_params_free(p)`;
+// never free them), and its offset in the record (= `index`; every entry is one
+// double). The table is built on the first call for `p`. Errors:
+// `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_INVALID_ARGUMENT` (index out of range).
+//
+// # Safety
+// `p` must be a live parameter handle; `name`, `unit`, `description` and `offset` must
+// each be valid for one write.
+lrb_status lrb_state_variable(const struct lrb_params *p,
+                              size_t index,
                               const char **name,
                               const char **unit,
                               const char **description,
                               size_t *offset);
 
-// Offset of the 2-D state entry called `name` (NUL-terminated, e.g. `"z"`, `"theta"`,
-// `"P"`). Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_UNKNOWN_NAME`.
+// Offset of the 2-D bearing record entry called `name` (NUL-terminated, e.g. `"z"`,
+// `"theta"`, `"eps0"`, `"eps_max[0]"`) for parameters `p`. Errors:
+// `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_UNKNOWN_NAME` (also for `eps_max[k]` past the
+// record's end).
 //
 // # Safety
-// `name` must be a NUL-terminated string; `offset` must be valid for one write.
-lrb_status lrb_state_offset(const char *name, size_t *offset);
+// `p` must be a live parameter handle; `name` a NUL-terminated string; `offset` valid
+// for one write.
+lrb_status lrb_state_offset(const struct lrb_params *p, const char *name, size_t *offset);
 
-// Writes the virgin 2-D state of a bearing with parameters `p` into `state`, which must
-// have exactly `LRB_STATE_LEN` entries: undeformed and unloaded (deformation and
-// unknowns 0), with the sensitivities of the initial tangent. This is the
-// `revert_to_start` state and the `state0` of a host's first step.
+// Writes the virgin 2-D bearing record of parameters `p` into `state`, which must have
+// exactly `len` = `lrb_state_len` entries: undeformed and unloaded (deformation,
+// unknowns and memory 0), with the sensitivities of the initial tangent. This is the
+// `revert_to_start` state and the `state0` of a host's first step. Errors:
+// `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_BAD_LENGTH`.
 //
 // # Safety
 // `p` must be a live parameter handle; `state` valid for writing `len` doubles.
 lrb_status lrb_state_init(const struct lrb_params *p, double *state, size_t len);
 
-// Number of doubles in one 3-D state record, `LRB_STATE3D_LEN`.
-size_t lrb_state3d_len(void);
-
-// Describes 3-D state entry `index` (0 to `LRB_STATE3D_LEN - 1`), as
-// `lrb_state_variable` does for the 2-D record (names such as `"u_y"`, `"phi_z"`,
-// `"dP/du_y"`).
+// Number of doubles of one 3-D bearing record for parameters `p` into `*len`:
+// `LRB_STATE3D_FIXED_LEN` (52) plus one `eps_max[k]` per cell of the section's grid
+// inside the annulus (a few hundred for 20 springs).
 //
 // # Safety
-// `name`, `unit`, `description` and `offset` must each be valid for one write.
-lrb_status lrb_state3d_variable(size_t index,
+// `p` must be a live parameter handle; `len` valid for one write.
+lrb_status lrb_state3d_len(const struct lrb_params *p, size_t *len);
+
+// Describes entry `index` (0 to `lrb_state3d_len - 1`) of the 3-D bearing record of
+// parameters `p`, as `lrb_state_variable` does for the 2-D record (names such as
+// `"u_y"`, `"phi_z"`, `"deps0/du_y"`, `"eps_max[12]"`; strings owned by `p`).
+//
+// # Safety
+// `p` must be a live parameter handle; `name`, `unit`, `description` and `offset` must
+// each be valid for one write.
+lrb_status lrb_state3d_variable(const struct lrb_params *p,
+                                size_t index,
                                 const char **name,
                                 const char **unit,
                                 const char **description,
                                 size_t *offset);
 
-// Offset of the 3-D state entry called `name` (e.g. `"z_y"`, `"P"`).
+// Offset of the 3-D bearing record entry called `name` (e.g. `"z_y"`, `"eps0"`) for
+// parameters `p`.
 //
 // # Safety
-// `name` must be a NUL-terminated string; `offset` must be valid for one write.
-lrb_status lrb_state3d_offset(const char *name, size_t *offset);
+// `p` must be a live parameter handle; `name` a NUL-terminated string; `offset` valid
+// for one write.
+lrb_status lrb_state3d_offset(const struct lrb_params *p, const char *name, size_t *offset);
 
-// Writes the virgin 3-D state of a bearing with parameters `p` into `state`
-// (`LRB_STATE3D_LEN` entries), as `lrb_state_init` does for the 2-D record.
+// Writes the virgin 3-D bearing record of parameters `p` into `state` (`len` =
+// `lrb_state3d_len` entries), as `lrb_state_init` does for the 2-D record.
 //
 // # Safety
 // `p` must be a live parameter handle; `state` valid for writing `len` doubles.
 lrb_status lrb_state3d_init(const struct lrb_params *p, double *state, size_t len);
+
+// Number of doubles of one two-node 2-D record for parameters `p` into `*len`: the 2-D
+// bearing record (`lrb_state_len`), then the 6 global nodal displacements
+// `ux_I, uy_I, rz_I, ux_J, uy_J, rz_J` the record was solved for. This is the
+// `state_len` of `lrb_integrate_2d` and the length of a 2-D handle's record
+// (`lrb_element_state_len`).
+//
+// # Safety
+// `p` must be a live parameter handle; `len` valid for one write.
+lrb_status lrb_element2d_state_len(const struct lrb_params *p, size_t *len);
+
+// Describes entry `index` (0 to `lrb_element2d_state_len - 1`) of the two-node 2-D
+// record of parameters `p`, as `lrb_state_variable` does (the last 6 are `"ux_I"`, ...,
+// `"rz_J"`; strings owned by `p`).
+//
+// # Safety
+// `p` must be a live parameter handle; `name`, `unit`, `description` and `offset` must
+// each be valid for one write.
+lrb_status lrb_element2d_state_variable(const struct lrb_params *p,
+                                        size_t index,
+                                        const char **name,
+                                        const char **unit,
+                                        const char **description,
+                                        size_t *offset);
+
+// Offset of the two-node 2-D record entry called `name` (e.g. `"z"`, `"uy_J"`) for
+// parameters `p`.
+//
+// # Safety
+// `p` must be a live parameter handle; `name` a NUL-terminated string; `offset` valid
+// for one write.
+lrb_status lrb_element2d_state_offset(const struct lrb_params *p, const char *name, size_t *offset);
+
+// Writes the virgin two-node 2-D record of parameters `p` into `state` (`len` =
+// `lrb_element2d_state_len`): the virgin bearing record of `lrb_state_init`, then zero
+// nodal displacements.
+//
+// # Safety
+// `p` must be a live parameter handle; `state` valid for writing `len` doubles.
+lrb_status lrb_element2d_state_init(const struct lrb_params *p, double *state, size_t len);
+
+// Number of doubles of one two-node 3-D record for parameters `p` into `*len`: the 3-D
+// bearing record (`lrb_state3d_len`), then the 12 global nodal displacements
+// `ux_I, ..., rz_I, ux_J, ..., rz_J`. This is the `state_len` of `lrb_integrate_3d` and
+// the length of a 3-D handle's record (`lrb_element_state_len`).
+//
+// # Safety
+// `p` must be a live parameter handle; `len` valid for one write.
+lrb_status lrb_element3d_state_len(const struct lrb_params *p, size_t *len);
+
+// Describes entry `index` (0 to `lrb_element3d_state_len - 1`) of the two-node 3-D
+// record of parameters `p`, as `lrb_state_variable` does (strings owned by `p`).
+//
+// # Safety
+// `p` must be a live parameter handle; `name`, `unit`, `description` and `offset` must
+// each be valid for one write.
+lrb_status lrb_element3d_state_variable(const struct lrb_params *p,
+                                        size_t index,
+                                        const char **name,
+                                        const char **unit,
+                                        const char **description,
+                                        size_t *offset);
+
+// Offset of the two-node 3-D record entry called `name` (e.g. `"z_y"`, `"rx_J"`) for
+// parameters `p`.
+//
+// # Safety
+// `p` must be a live parameter handle; `name` a NUL-terminated string; `offset` valid
+// for one write.
+lrb_status lrb_element3d_state_offset(const struct lrb_params *p, const char *name, size_t *offset);
+
+// Writes the virgin two-node 3-D record of parameters `p` into `state` (`len` =
+// `lrb_element3d_state_len`): the virgin bearing record of `lrb_state3d_init`, then
+// zero nodal displacements.
+//
+// # Safety
+// `p` must be a live parameter handle; `state` valid for writing `len` doubles.
+lrb_status lrb_element3d_state_init(const struct lrb_params *p, double *state, size_t len);
 
 // Basic-level state determination: solves the trial deformation `deformation[2]` =
 // `(u, w)` (mm) from the committed record `state0` and writes the trial record to
@@ -564,18 +714,24 @@ lrb_status lrb_state3d_init(const struct lrb_params *p, double *state, size_t le
 // rate-independent model but must be finite and >= 0. `report` is in/out (see
 // `lrb_step_report`).
 //
-// `state0` and `state1` hold `state_len` = `LRB_STATE_LEN` doubles each and must not
-// overlap (`LRB_ERR_OVERLAP`; use `lrb_integrate_in_place` for one buffer). Nothing
-// is written unless the call succeeds (the report excepted): `state0` is never
-// modified, so after a failure the host simply retries from it with a smaller step.
+// `state0` and `state1` hold `state_len` doubles each, the 2-D bearing record of these
+// parameters (`lrb_state_len`; its length depends on the parameters), and must not
+// overlap (`LRB_ERR_OVERLAP`; use `lrb_integrate_in_place` for one buffer). `state0`
+// is read in place and checked (finite, tilt in range, `eps_max_peak` the largest
+// `eps_max`); `state1` is written in place. Nothing is written unless the call
+// succeeds (the report excepted): `state0` is never modified, so after a failure the
+// host simply retries from it with a smaller step. Tension is always solved: a bearing
+// pulled apart cavitates (`LRB_LIMIT_TENSION`, `LRB_LIMIT_CAVITATION` in the report),
+// and the springs' memory `eps_max[k]` of the trial record carries the damage on.
 // Never allocates on success, never prints, reads no global state; thread-safe on
 // disjoint buffers.
 //
-// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_BAD_LENGTH` (`state_len`), `LRB_ERR_OVERLAP`,
-// `LRB_ERR_NON_FINITE` (deformation, `dt`, `dt_scale` or `state0` entry),
-// `LRB_ERR_UNKNOWN_ENUM` (`tangent_kind`), `LRB_ERR_INVALID_ARGUMENT` (`dt < 0`,
-// `dt_scale <= 0`, misaligned pointer), `LRB_ERR_INVALID_STATE` (`state0`), and the
-// step failures `LRB_ERR_NO_CONVERGENCE`, `LRB_ERR_TENSION_CAPACITY` (recoverable).
+// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_BAD_LENGTH` (`state_len`; the message
+// gives the length expected), `LRB_ERR_OVERLAP`, `LRB_ERR_NON_FINITE` (deformation,
+// `dt`, `dt_scale` or `state0` entry), `LRB_ERR_UNKNOWN_ENUM` (`tangent_kind`),
+// `LRB_ERR_INVALID_ARGUMENT` (`dt < 0`, `dt_scale <= 0`, misaligned pointer),
+// `LRB_ERR_INVALID_STATE` (`state0`), and the step failure `LRB_ERR_NO_CONVERGENCE`
+// (recoverable).
 //
 // # Safety
 // `params` must be a live parameter handle; `state0` readable and `state1` writable for
@@ -618,13 +774,16 @@ lrb_status lrb_initial_tangent(const struct lrb_params *params, double *tangent)
 
 // Two-node 2-D state determination (6 DOF, global coordinates): solves the trial
 // nodal displacements `displacement[6]` = `(ux_I, uy_I, rz_I, ux_J, uy_J, rz_J)` (mm,
-// rad) of the element described by `geometry` from the committed bearing record
+// rad) of the element described by `geometry` from the committed two-node record
 // `state0`, and writes the trial record to `state1`, the global resisting force
 // `force[6]` (kN, kN mm) and, unless the kind is NONE, the global stiffness
 // `stiffness[36]`, 6x6 column-major: `stiffness[i + 6*j] = d force_i / d displacement_j`.
 // `LRB_TANGENT_ELASTIC` gives the initial stiffness (virgin bearing, zero displacement).
-// The state record, `dt`, the report and the errors are those of `lrb_integrate`; a
-// bad geometry gives `LRB_ERR_INVALID_ARGUMENT` or `LRB_ERR_NON_FINITE` naming the field.
+// The records hold `state_len` = `lrb_element2d_state_len` doubles: the 2-D bearing
+// record, then the displacements it was solved for (written into `state1`; those of
+// `state0` are not read, the input gives them), the same record as a 2-D handle's.
+// `dt`, the report and the errors are those of `lrb_integrate`; a bad geometry gives
+// `LRB_ERR_INVALID_ARGUMENT` or `LRB_ERR_NON_FINITE` naming the field.
 //
 // # Safety
 // `params` a live handle; `geometry` readable; `state0` readable and `state1` writable
@@ -670,8 +829,9 @@ lrb_status lrb_initial_tangent_2d(const struct lrb_params *params,
 
 // Two-node 3-D state determination (12 DOF, global coordinates): solves the trial nodal
 // displacements `displacement[12]` = `(ux, uy, uz, rx, ry, rz)` of node I then node J
-// (mm, rad) of the element described by `geometry` from the committed 3-D bearing
-// record `state0` (`state_len` = `LRB_STATE3D_LEN`), and writes the trial record to
+// (mm, rad) of the element described by `geometry` from the committed two-node 3-D
+// record `state0` (`state_len` = `lrb_element3d_state_len`: the 3-D bearing record,
+// then the 12 displacements it was solved for), and writes the trial record to
 // `state1`, the global resisting force `force[12]` (kN, kN mm) and, unless the kind is
 // NONE, the global stiffness `stiffness[144]`, 12x12 column-major:
 // `stiffness[i + 12*j] = d force_i / d displacement_j`. `LRB_TANGENT_ELASTIC` gives the
@@ -772,10 +932,12 @@ size_t lrb_element_force_len(const struct lrb_element *e);
 
 // Number of doubles in the element's own record (`lrb_element_committed_state`,
 // `lrb_element_set_committed_state`, responses `state` and `committedState`): the
-// bearing record (`LRB_STATE_LEN` = 23 for the basic and 2-D elements,
-// `LRB_STATE3D_LEN` = 51 for the 3-D element), followed for the two-node elements by
-// the committed global nodal displacements (6 or 12), which fix the end rotations and
-// the chord of the force vector after a restart: 23, 29 or 63. Entries are named by
+// bearing record of its parameters (2-D for the basic and 2-D elements,
+// `lrb_state_len`; 3-D for the 3-D element, `lrb_state3d_len`), followed for the
+// two-node elements by the committed global nodal displacements (6 or 12), which fix
+// the end rotations and the chord of the force vector after a restart; so it is
+// `lrb_state_len`, `lrb_element2d_state_len` or `lrb_element3d_state_len` of the
+// element's parameters (44, 50 or 404 for the thesis presets). Entries are named by
 // `lrb_element_state_variable`. 0 if `e` is NULL.
 //
 // # Safety
@@ -783,8 +945,10 @@ size_t lrb_element_force_len(const struct lrb_element *e);
 size_t lrb_element_state_len(const struct lrb_element *e);
 
 // Describes entry `index` (0 to `lrb_element_state_len - 1`) of the element's record,
-// as `lrb_state_variable` does for the bearing records: name (e.g. `"z"`, `"uy_J"`),
-// unit, description (static strings) and offset (= `index`).
+// as `lrb_state_variable` does for the bearing records: name (e.g. `"z"`,
+// `"eps_max[3]"`, `"uy_J"`), unit, description and offset (= `index`). The strings are
+// owned by the element (valid until `lrb_element_free(e)`; never free them); its table
+// is built on the first call.
 //
 // # Safety
 // `e` a live element; `name`, `unit`, `description` and `offset` valid for one write.
@@ -866,9 +1030,8 @@ lrb_status lrb_element_revert_to_start(struct lrb_element *e);
 // `e` must be NULL or a live element.
 lrb_status lrb_element_status(const struct lrb_element *e);
 
-// Exports the committed state record (`len` = `lrb_element_state_len`: `LRB_STATE_LEN`,
-// or `LRB_STATE3D_LEN` for a 3-D element) for a checkpoint, parallel transfer or
-// inspection. Allowed on a poisoned element (the committed state is
+// Exports the committed record (`len` = `lrb_element_state_len`) for a checkpoint,
+// parallel transfer or inspection. Allowed on a poisoned element (the committed state is
 // only changed by commit, revert and import, which cannot be interrupted half way).
 //
 // # Safety
@@ -878,7 +1041,8 @@ lrb_status lrb_element_committed_state(struct lrb_element *e, double *state, siz
 // Imports a committed record (restart) as `lrb_element_committed_state` wrote it
 // (`len` = `lrb_element_state_len`): validates it (finite, tilt in range, and for a
 // two-node element that the bearing record's deformation is that of the stored nodal
-// displacements, `LRB_ERR_INVALID_STATE` otherwise), re-solves forces and tangent at
+// displacements, and that `eps_max_peak` is the largest `eps_max[k]`;
+// `LRB_ERR_INVALID_STATE` otherwise), re-solves forces and tangent at
 // the committed deformation with the element's own kinematics, and makes it both the
 // committed state and the current trial. Later trials are bit-identical to those of an
 // uninterrupted run. Clears the sticky status and the poisoning. On error the element is
@@ -892,9 +1056,11 @@ lrb_status lrb_element_set_committed_state(struct lrb_element *e, const double *
 // exist): `"force"`/`"globalForce"`, `"basicForce"`, `"basicDeformation"`,
 // `"localForce"`, `"tangent"`, `"state"`, `"committedState"`, `"z"`, `"theta"`, `"P"`,
 // `"F"`, `"leadForce"`, `"shearDeformation"`, `"geometricShortening"`,
-// `"lateralStiffness"`, `"localSolve"` (see the `LRB_RESPONSE_*` constants). Returns -1
-// for an unknown name or NULL (and sets the last error message). Look it up once, then
-// use the id.
+// `"lateralStiffness"`, `"localSolve"`, `"eps0"`/`"centroidalStrain"`,
+// `"eps_max_peak"`/`"peakTensileStrain"`, `"eps_max"`/`"springMemory"`,
+// `"limitStates"`/`"limits"` (see the `LRB_RESPONSE_*` constants; more aliases such as
+// `"axialForce"` are accepted). Returns -1 for an unknown name or NULL (and sets the
+// last error message). Look it up once, then use the id.
 //
 // # Safety
 // `name` must be NULL or a NUL-terminated string.

@@ -5,9 +5,9 @@
 //! 1 mm steps: 1302 state determinations with the consistent tangent). Each pass replays
 //! all pairs, so the time per element is the cost of one converged state determination:
 //!
-//! * `kernel`: `lead_rubber::integrate` on `State` values (Rust) against `lrb_integrate`
-//!   on flat host buffers (validation, copies, panic boundary, report), called through
-//!   the C ABI exactly as a C host calls it;
+//! * `kernel`: `lead_rubber::integrate_into` on flat records (Rust, no allocation)
+//!   against `lrb_integrate` on the same host buffers (validation, panic boundary,
+//!   report), called through the C ABI exactly as a C host calls it;
 //! * `handle`: the whole protocol through `BasicElement2d` (set trial, read force and
 //!   tangent, commit) against `lrb_element_*`.
 //!
@@ -24,8 +24,8 @@ use std::time::Instant;
 
 use lead_rubber::drivers::{AxialControl, cyclic_path, trial_at_axial_load};
 use lead_rubber::{
-    BasicElement2d, Bearing2d, BearingParams, Input2d, State2d, TangentKind, initial_step,
-    integrate,
+    BasicElement2d, Bearing2d, BearingParams, Geometry, Input2d, NewtonOptions, State2d,
+    TangentKind, initial_step, integrate, integrate_into,
 };
 use lrb::*;
 
@@ -44,11 +44,10 @@ fn workload(params: &Arc<BearingParams>, path: &[(f64, f64)]) -> Vec<(State2d, I
     path.iter()
         .map(|&(u, w)| {
             let input = Input2d { u, w };
-            let pair = (s, input);
-            s = integrate(params, &s, &input, TangentKind::Consistent)
+            let next = integrate(params, &s, &input, TangentKind::Consistent)
                 .unwrap()
                 .state;
-            pair
+            (std::mem::replace(&mut s, next), input)
         })
         .collect()
 }
@@ -60,7 +59,7 @@ fn report() -> lrb_step_report {
         local_iterations: 0,
         substeps: 0,
         flags: 0,
-        reserved: 0,
+        limits: 0,
     }
 }
 
@@ -112,9 +111,10 @@ fn main() {
     let params = Arc::new(BearingParams::preset("thesis-lrb").unwrap());
     let path = protocol(&params);
     let pairs = workload(&params, &path);
-    let flat: Vec<([f64; LRB_STATE_LEN], [f64; 2])> = pairs
+    let len = Bearing2d::state_len(&params);
+    let flat: Vec<(Vec<f64>, [f64; 2])> = pairs
         .iter()
-        .map(|(s, i)| (s.to_flat(), [i.u, i.w]))
+        .map(|(s, i)| (s.as_flat().to_vec(), [i.u, i.w]))
         .collect();
     let mut p: *mut lrb_params = std::ptr::null_mut();
     // SAFETY: NUL-terminated name, valid out-pointer.
@@ -124,12 +124,22 @@ fn main() {
     );
     let n = pairs.len();
 
+    let opts = NewtonOptions::default();
+    let mut r1 = vec![0.0; len];
     let mut rust_kernel = || {
         for (s0, input) in &pairs {
-            black_box(integrate(&params, s0, input, TangentKind::Consistent).unwrap());
+            let out = integrate_into::<Bearing2d>(
+                &params,
+                s0.as_flat(),
+                input,
+                TangentKind::Consistent,
+                &opts,
+                &mut r1,
+            );
+            black_box((out.unwrap(), &r1));
         }
     };
-    let (mut s1, mut f, mut t) = ([0.0; LRB_STATE_LEN], [0.0; 3], [0.0; 6]);
+    let (mut s1, mut f, mut t) = (vec![0.0; len], [0.0; 3], [0.0; 6]);
     let mut c_kernel = || {
         for (s0, d) in &flat {
             let mut rep = report();
@@ -139,7 +149,7 @@ fn main() {
                     p,
                     s0.as_ptr(),
                     s1.as_mut_ptr(),
-                    LRB_STATE_LEN,
+                    len,
                     d.as_ptr(),
                     0.0,
                     LRB_TANGENT_CONSISTENT,

@@ -15,7 +15,7 @@ use lead_rubber::{
 use crate::frame2d::{self, lrb_geometry2d};
 use crate::frame3d::{self, lrb_geometry3d};
 use crate::kernel::{check_dt, lrb_step_report, report_arg, report_err, report_ok};
-use crate::layout::describe_entry;
+use crate::layout::{Record, Variable, build_table, describe_entry};
 use crate::params::lrb_params;
 use crate::ptr::{self, Out};
 use crate::status::{
@@ -30,6 +30,11 @@ use crate::status::{
 /// threads).
 pub struct lrb_element {
     inner: Box<dyn BearingElement>,
+    /// The layout of its record.
+    record: Record,
+    /// The name table of its record, built on the first `lrb_element_state_variable`
+    /// and owned here (the strings live as long as the element).
+    names: Option<Box<[Variable]>>,
     /// Set when a panic was caught inside a call on this element.
     poisoned: bool,
     /// Scratch for responses (reused: no allocation after the first call).
@@ -63,7 +68,15 @@ impl lrb_element {
     }
 
     fn record_len(&self) -> usize {
-        self.inner.record_names().len()
+        self.inner.record_len()
+    }
+
+    /// Its record's name table, built on first use.
+    fn names(&mut self) -> &[Variable] {
+        let (inner, three_d) = (&self.inner, self.record.three_d());
+        self.names.get_or_insert_with(|| {
+            build_table(inner.record_len(), three_d, |i| inner.record_name(i))
+        })
     }
 }
 
@@ -97,9 +110,11 @@ fn with_element(
 }
 
 /// Hands a new element to the caller.
-fn hand_out(out: Out<*mut lrb_element>, inner: Box<dyn BearingElement>) {
+fn hand_out(out: Out<*mut lrb_element>, inner: Box<dyn BearingElement>, record: Record) {
     out.write(Box::into_raw(Box::new(lrb_element {
         inner,
+        record,
+        names: None,
         poisoned: false,
         scratch: Vec::new(),
     })));
@@ -134,7 +149,7 @@ pub unsafe extern "C" fn lrb_element_new(
         // SAFETY: caller contract of this function.
         let p = unsafe { ptr::handle(params, "params") }?;
         let el = BasicElement2d::new(p.params.clone()).map_err(|e| element_error("params", &e))?;
-        hand_out(out, Box::new(el));
+        hand_out(out, Box::new(el), Record::Bearing2d);
         Ok(())
     })
 }
@@ -159,7 +174,7 @@ pub unsafe extern "C" fn lrb_element_new_2d(
         // SAFETY: caller contract of this function.
         let geo = unsafe { ptr::read(geometry, "geometry") }?;
         let kin = frame2d::kinematics(&p.params, &geo, "geometry")?;
-        hand_out(out, element(&p.params, kin)?);
+        hand_out(out, element(&p.params, kin)?, Record::Element2d);
         Ok(())
     })
 }
@@ -186,7 +201,7 @@ pub unsafe extern "C" fn lrb_element_new_3d(
         // SAFETY: caller contract of this function.
         let geo = unsafe { ptr::read(geometry, "geometry") }?;
         let kin = frame3d::kinematics(&p.params, &geo, "geometry")?;
-        hand_out(out, element(&p.params, kin)?);
+        hand_out(out, element(&p.params, kin)?, Record::Element3d);
         Ok(())
     })
 }
@@ -246,10 +261,12 @@ pub unsafe extern "C" fn lrb_element_force_len(e: *const lrb_element) -> usize {
 
 /// Number of doubles in the element's own record (`lrb_element_committed_state`,
 /// `lrb_element_set_committed_state`, responses `state` and `committedState`): the
-/// bearing record (`LRB_STATE_LEN` = 23 for the basic and 2-D elements,
-/// `LRB_STATE3D_LEN` = 51 for the 3-D element), followed for the two-node elements by
-/// the committed global nodal displacements (6 or 12), which fix the end rotations and
-/// the chord of the force vector after a restart: 23, 29 or 63. Entries are named by
+/// bearing record of its parameters (2-D for the basic and 2-D elements,
+/// `lrb_state_len`; 3-D for the 3-D element, `lrb_state3d_len`), followed for the
+/// two-node elements by the committed global nodal displacements (6 or 12), which fix
+/// the end rotations and the chord of the force vector after a restart; so it is
+/// `lrb_state_len`, `lrb_element2d_state_len` or `lrb_element3d_state_len` of the
+/// element's parameters (44, 50 or 404 for the thesis presets). Entries are named by
 /// `lrb_element_state_variable`. 0 if `e` is NULL.
 ///
 /// # Safety
@@ -261,8 +278,10 @@ pub unsafe extern "C" fn lrb_element_state_len(e: *const lrb_element) -> usize {
 }
 
 /// Describes entry `index` (0 to `lrb_element_state_len - 1`) of the element's record,
-/// as `lrb_state_variable` does for the bearing records: name (e.g. `"z"`, `"uy_J"`),
-/// unit, description (static strings) and offset (= `index`).
+/// as `lrb_state_variable` does for the bearing records: name (e.g. `"z"`,
+/// `"eps_max[3]"`, `"uy_J"`), unit, description and offset (= `index`). The strings are
+/// owned by the element (valid until `lrb_element_free(e)`; never free them); its table
+/// is built on the first call.
 ///
 /// # Safety
 /// `e` a live element; `name`, `unit`, `description` and `offset` valid for one write.
@@ -276,9 +295,8 @@ pub unsafe extern "C" fn lrb_element_state_variable(
     offset: *mut usize,
 ) -> lrb_status {
     with_element("lrb_element_state_variable", e, true, |el| {
-        let names = el.inner.record_names();
         // SAFETY: caller contract of this function.
-        unsafe { describe_entry(names, index, name, unit, description, offset) }
+        unsafe { describe_entry(el.names(), index, name, unit, description, offset) }
     })
 }
 
@@ -475,9 +493,8 @@ pub unsafe extern "C" fn lrb_element_status(e: *const lrb_element) -> lrb_status
     })
 }
 
-/// Exports the committed state record (`len` = `lrb_element_state_len`: `LRB_STATE_LEN`,
-/// or `LRB_STATE3D_LEN` for a 3-D element) for a checkpoint, parallel transfer or
-/// inspection. Allowed on a poisoned element (the committed state is
+/// Exports the committed record (`len` = `lrb_element_state_len`) for a checkpoint,
+/// parallel transfer or inspection. Allowed on a poisoned element (the committed state is
 /// only changed by commit, revert and import, which cannot be interrupted half way).
 ///
 /// # Safety
@@ -498,7 +515,8 @@ pub unsafe extern "C" fn lrb_element_committed_state(
 /// Imports a committed record (restart) as `lrb_element_committed_state` wrote it
 /// (`len` = `lrb_element_state_len`): validates it (finite, tilt in range, and for a
 /// two-node element that the bearing record's deformation is that of the stored nodal
-/// displacements, `LRB_ERR_INVALID_STATE` otherwise), re-solves forces and tangent at
+/// displacements, and that `eps_max_peak` is the largest `eps_max[k]`;
+/// `LRB_ERR_INVALID_STATE` otherwise), re-solves forces and tangent at
 /// the committed deformation with the element's own kinematics, and makes it both the
 /// committed state and the current trial. Later trials are bit-identical to those of an
 /// uninterrupted run. Clears the sticky status and the poisoning. On error the element is
@@ -514,11 +532,12 @@ pub unsafe extern "C" fn lrb_element_set_committed_state(
 ) -> lrb_status {
     with_element("lrb_element_set_committed_state", e, true, |el| {
         el.check_len("state", len, el.record_len())?;
-        let names = el.inner.record_names();
         // SAFETY: caller contract of this function (`state` readable for `len` doubles).
         unsafe {
             ptr::with_slice(state, len, "state", |v| {
-                el.inner.restart(v).map_err(|e| restart_error(&e, v, names))
+                let inner = &mut el.inner;
+                let result = inner.restart(v);
+                result.map_err(|e| restart_error(&e, v, |i| inner.record_name(i)))
             })
         }??;
         el.poisoned = false;
@@ -529,9 +548,14 @@ pub unsafe extern "C" fn lrb_element_set_committed_state(
 /// A refused restart record, the offending entry named by index and name where there is
 /// one.
 #[cold]
-fn restart_error(e: &ElementError, record: &[f64], names: &[&str]) -> Error {
+fn restart_error(
+    e: &ElementError,
+    record: &[f64],
+    name: impl Fn(usize) -> Option<String>,
+) -> Error {
     if let Some((i, value)) = lead_rubber::error::first_non_finite(record) {
-        return Error::non_finite(&format!("state[{i}] ({})", names[i]), value);
+        let n = name(i).unwrap_or_default();
+        return Error::non_finite(&format!("state[{i}] ({n})"), value);
     }
     match e {
         ElementError::Step(s) => {
@@ -580,9 +604,20 @@ pub const LRB_RESPONSE_GEOMETRIC_SHORTENING: i32 = 13;
 pub const LRB_RESPONSE_LATERAL_STIFFNESS: i32 = 14;
 /// `(local iterations, sub-steps, scaled residual)` of the last trial (3).
 pub const LRB_RESPONSE_LOCAL_SOLVE: i32 = 15;
+/// Centroidal strain `eps0` of the vertical springs, tension positive (1) (1 value).
+pub const LRB_RESPONSE_EPS0: i32 = 16;
+/// Largest tensile strain any vertical spring has reached past cavitation,
+/// `eps_max_peak` (1) (1 value; 0 until one cavitates).
+pub const LRB_RESPONSE_EPS_MAX_PEAK: i32 = 17;
+/// The springs' memory, `eps_max[k]` for every fibre of the section (1): the history
+/// block of the record (the springs of a set in 2-D, the grid cells in 3-D).
+pub const LRB_RESPONSE_EPS_MAX: i32 = 18;
+/// The limit states of the trial as one value, the sum of its `LRB_LIMIT_*` bits (the
+/// `limits` of `lrb_step_report`) (1 value).
+pub const LRB_RESPONSE_LIMIT_STATES: i32 = 19;
 
 /// The C response ids and the core responses they stand for.
-const RESPONSE_IDS: [(i32, Response); 16] = [
+const RESPONSE_IDS: [(i32, Response); 20] = [
     (LRB_RESPONSE_FORCE, Response::Force),
     (LRB_RESPONSE_BASIC_FORCE, Response::BasicForce),
     (LRB_RESPONSE_BASIC_DEFORMATION, Response::BasicDeformation),
@@ -602,6 +637,10 @@ const RESPONSE_IDS: [(i32, Response); 16] = [
     ),
     (LRB_RESPONSE_LATERAL_STIFFNESS, Response::LateralStiffness),
     (LRB_RESPONSE_LOCAL_SOLVE, Response::LocalSolve),
+    (LRB_RESPONSE_EPS0, Response::CentroidalStrain),
+    (LRB_RESPONSE_EPS_MAX_PEAK, Response::PeakTensileStrain),
+    (LRB_RESPONSE_EPS_MAX, Response::SpringMemory),
+    (LRB_RESPONSE_LIMIT_STATES, Response::LimitStates),
 ];
 
 fn response_of(id: i32) -> Result<Response, Error> {
@@ -621,9 +660,11 @@ fn response_of(id: i32) -> Result<Response, Error> {
 /// exist): `"force"`/`"globalForce"`, `"basicForce"`, `"basicDeformation"`,
 /// `"localForce"`, `"tangent"`, `"state"`, `"committedState"`, `"z"`, `"theta"`, `"P"`,
 /// `"F"`, `"leadForce"`, `"shearDeformation"`, `"geometricShortening"`,
-/// `"lateralStiffness"`, `"localSolve"` (see the `LRB_RESPONSE_*` constants). Returns -1
-/// for an unknown name or NULL (and sets the last error message). Look it up once, then
-/// use the id.
+/// `"lateralStiffness"`, `"localSolve"`, `"eps0"`/`"centroidalStrain"`,
+/// `"eps_max_peak"`/`"peakTensileStrain"`, `"eps_max"`/`"springMemory"`,
+/// `"limitStates"`/`"limits"` (see the `LRB_RESPONSE_*` constants; more aliases such as
+/// `"axialForce"` are accepted). Returns -1 for an unknown name or NULL (and sets the
+/// last error message). Look it up once, then use the id.
 ///
 /// # Safety
 /// `name` must be NULL or a NUL-terminated string.
@@ -717,4 +758,23 @@ pub unsafe extern "C" fn lrb_element_debug_panic(e: *mut lrb_element) -> lrb_sta
     with_element("lrb_element_debug_panic", e, true, |_| {
         panic!("deliberate panic (lrb_element_debug_panic, test only)")
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_core_response_has_a_c_id_and_every_name_finds_it() {
+        for (name, r) in Response::NAMES {
+            let c = std::ffi::CString::new(*name).unwrap();
+            // SAFETY: NUL-terminated name.
+            let id = unsafe { lrb_response_id(c.as_ptr()) };
+            assert!(id >= 0, "{name}");
+            assert_eq!(response_of(id).unwrap(), *r, "{name}");
+        }
+        let mut ids: Vec<i32> = RESPONSE_IDS.iter().map(|(i, _)| *i).collect();
+        ids.sort();
+        assert_eq!(ids, (0..RESPONSE_IDS.len() as i32).collect::<Vec<_>>());
+    }
 }

@@ -11,14 +11,6 @@ use crate::status::{Error, element_error};
 pub const LRB_FRAME2D_DOF: usize = 6;
 /// Length of the 2-D stiffness: 6x6 column-major, `k[i + 6*j] = d force_i / d u_j`.
 pub const LRB_FRAME2D_TANGENT_LEN: usize = 36;
-/// Number of doubles in the record of a 2-D handle (`lrb_element_state_len`): the 2-D
-/// bearing record (`LRB_STATE_LEN`), then the committed global nodal displacements (6).
-pub const LRB_ELEMENT2D_STATE_LEN: usize = 29;
-
-const _: () = assert!(
-    LRB_ELEMENT2D_STATE_LEN == <Kinematics2d as lead_rubber::Kinematics>::RECORD_NAMES.len()
-);
-
 /// Geometry of a two-node element (global coordinates, mm).
 ///
 /// Local x (axial) runs from node I (bottom plate) to node J (top plate), or along

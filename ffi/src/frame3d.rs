@@ -11,15 +11,6 @@ use crate::status::{Error, element_error};
 pub const LRB_FRAME3D_DOF: usize = 12;
 /// Length of the 3-D stiffness: 12x12 column-major, `k[i + 12*j] = d force_i / d u_j`.
 pub const LRB_FRAME3D_TANGENT_LEN: usize = 144;
-/// Number of doubles in the record of a 3-D handle (`lrb_element_state_len`): the 3-D
-/// bearing record (`LRB_STATE3D_LEN`), then the committed global nodal displacements
-/// (12).
-pub const LRB_ELEMENT3D_STATE_LEN: usize = 63;
-
-const _: () = assert!(
-    LRB_ELEMENT3D_STATE_LEN == <Kinematics3d as lead_rubber::Kinematics>::RECORD_NAMES.len()
-);
-
 /// Geometry of a two-node 3-D element (global coordinates, mm).
 ///
 /// Local x (axial) runs from node I (bottom plate) to node J (top plate), or along

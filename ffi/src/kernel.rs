@@ -1,7 +1,9 @@
 //! The stateless kernel over host-owned state buffers (MGIS `s0`/`s1`, Abaqus `SVARS`,
 //! OpenSees `cState`/`tState`): basic level (`u`, `w`), two-node 2-D (6 global DOF) and
-//! two-node 3-D (12 global DOF). All three are the core's one element pipeline
-//! (`integrate_element`) over a kinematics; the arguments are validated once, here.
+//! two-node 3-D (12 global DOF). All three are the core's one element pipeline on raw
+//! records (`integrate_element_into` / `integrate_element_in_place`) over a kinematics;
+//! the arguments are validated once, here, and the records are read and written in
+//! place in host memory, so a successful call allocates nothing.
 //!
 //! Committing is copying `state1` over `state0`; reverting is discarding `state1`. The
 //! result depends only on `(params, state0, input)`, so a repeated trial is
@@ -11,12 +13,12 @@
 use lead_rubber::element::{Basic, Values};
 use lead_rubber::{
     Bearing2d, Geometry, Kinematics, NewtonOptions, State, StepError, TangentKind,
-    integrate_element,
+    integrate_element_in_place, integrate_element_into,
 };
 
 use crate::frame2d::{self, lrb_geometry2d};
 use crate::frame3d::{self, lrb_geometry3d};
-use crate::layout::{len_macro, read_state};
+use crate::layout::{Record, length_error, record_fault};
 use crate::params::lrb_params;
 use crate::ptr::{self, Out, OutSlice, f64_range, ranges_overlap};
 use crate::status::{Error, LRB_ERR_OVERLAP, LRB_ERR_UNKNOWN_ENUM, guard, lrb_status};
@@ -49,6 +51,50 @@ pub const LRB_FLAG_SUBSTEPPED: u32 = 2;
 /// Step report flag: some vertical springs are cavitated (past the tensile yield).
 pub const LRB_FLAG_CAVITATED: u32 = 4;
 
+/// Limit state bit of `lrb_step_report.limits`: the bearing carries tension (`P < 0`),
+/// e.g. uplift of the superstructure.
+pub const LRB_LIMIT_TENSION: u32 = 1;
+/// Limit state bit: some vertical spring is past its cavitation strain.
+pub const LRB_LIMIT_CAVITATION: u32 = 2;
+/// Limit state bit: past the critical point (the lateral stiffness at constant axial
+/// load is negative; along the displacement in 3-D).
+pub const LRB_LIMIT_PAST_CRITICAL: u32 = 4;
+/// Limit state bit: the rubber shear strain `|u|/Tr` is at or beyond the parameters'
+/// `limits.rupture_shear_strain`.
+pub const LRB_LIMIT_SHEAR_RUPTURE: u32 = 8;
+/// Limit state bit: the lateral displacement `|u|` is at or beyond the parameters'
+/// `limits.displacement_capacity` (never set without one).
+pub const LRB_LIMIT_DISPLACEMENT_CAPACITY: u32 = 16;
+/// Limit state bit: the largest tensile strain any spring has reached is at or beyond
+/// the parameters' `limits.tensile_rupture_strain`.
+pub const LRB_LIMIT_TENSILE_RUPTURE: u32 = 32;
+
+/// The `LRB_LIMIT_*` bits and the core's limit states they stand for.
+const LIMIT_BITS: [(u32, lead_rubber::LimitState); 6] = {
+    use lead_rubber::LimitState as L;
+    [
+        (LRB_LIMIT_TENSION, L::Tension),
+        (LRB_LIMIT_CAVITATION, L::Cavitation),
+        (LRB_LIMIT_PAST_CRITICAL, L::PastCritical),
+        (LRB_LIMIT_SHEAR_RUPTURE, L::ShearRupture),
+        (LRB_LIMIT_DISPLACEMENT_CAPACITY, L::DisplacementCapacity),
+        (LRB_LIMIT_TENSILE_RUPTURE, L::TensileRupture),
+    ]
+};
+
+// The header's bits are the core's, and they cover every limit state of the core: the
+// crate does not compile otherwise.
+const _: () = {
+    let all = lead_rubber::LimitState::ALL;
+    assert!(all.len() == LIMIT_BITS.len());
+    let mut i = 0;
+    while i < all.len() {
+        assert!(LIMIT_BITS[i].0 == LIMIT_BITS[i].1 as u32);
+        assert!(LIMIT_BITS[i].1 as u32 == all[i] as u32);
+        i += 1;
+    }
+};
+
 /// Diagnostics of one state determination; an in/out argument.
 ///
 /// Before the call the host sets `dt_scale` (the first field) to the largest step growth
@@ -56,11 +102,11 @@ pub const LRB_FLAG_CAVITATED: u32 = 4;
 /// large). It must be finite and > 0; the other fields are not read. The element only
 /// ever lowers it: on success it comes back as `min(in, 1)` when the local solve had to
 /// sub-step, otherwise unchanged; on every failed state determination it comes back
-/// below 1 (`min(in, 0.25)` for `LRB_ERR_NO_CONVERGENCE`, `min(in, 0.5)` for
-/// `LRB_ERR_TENSION_CAPACITY` and the fatal step errors): cut the step by it when
-/// `lrb_status_is_recoverable` says so. Take the minimum over all elements, as Abaqus
-/// and MGIS do. The report is written on success and on every failure of the state
-/// determination itself, but not when an argument is rejected.
+/// below 1 (`min(in, 0.25)` for `LRB_ERR_NO_CONVERGENCE`, `min(in, 0.5)` for the fatal
+/// step errors): cut the step by it when `lrb_status_is_recoverable` says so. Take the
+/// minimum over all elements, as Abaqus and MGIS do. The report is written on success
+/// and on every failure of the state determination itself, but not when an argument
+/// (including the committed record) is rejected.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct lrb_step_report {
@@ -75,8 +121,9 @@ pub struct lrb_step_report {
     pub substeps: u32,
     /// `LRB_FLAG_*` bits.
     pub flags: u32,
-    /// Reserved, written as 0.
-    pub reserved: u32,
+    /// `LRB_LIMIT_*` bits: the limit states the trial is past (0 after a failure). The
+    /// model keeps running past every one of them; the host decides what to do.
+    pub limits: u32,
 }
 
 #[inline(always)]
@@ -157,7 +204,7 @@ pub(crate) fn report_ok(r: &lead_rubber::StepReport, dt_in: f64) -> lrb_step_rep
         local_iterations: r.iterations,
         substeps: r.substeps,
         flags,
-        reserved: 0,
+        limits: r.limits.0,
     }
 }
 
@@ -177,7 +224,7 @@ pub(crate) fn report_err(e: &StepError, dt_in: f64) -> lrb_step_report {
         local_iterations: iterations,
         substeps,
         flags: 0,
-        reserved: 0,
+        limits: 0,
     }
 }
 
@@ -194,72 +241,12 @@ fn check_finite(v: &[f64], arg: &str, names: &[&str]) -> Result<(), Error> {
 
 #[cold]
 #[inline(never)]
-fn state_len_error<G: Geometry>(len: usize) -> Error {
-    Error::new(
-        crate::status::LRB_ERR_BAD_LENGTH,
-        format!(
-            "argument `state_len` = {len}, expected {} = {} (the length of `state0` and \
-             `state1`)",
-            len_macro::<G>(),
-            G::STATE_LEN
-        ),
-    )
-}
-
-#[cold]
-#[inline(never)]
 fn overlap_error() -> Error {
     Error::new(
         LRB_ERR_OVERLAP,
         "arguments `state0` and `state1` overlap (use the `_in_place` variant for a single \
          state buffer)",
     )
-}
-
-/// Validated host state pointers: `state0` read (copied), `state1` checked for writing.
-///
-/// # Safety
-/// `state0` must be valid for reading, `state1` for writing, `len` doubles each.
-#[inline(always)]
-unsafe fn state_pair<G: Geometry>(
-    state0: *const f64,
-    state1: *mut f64,
-    len: usize,
-) -> Result<(State<G>, OutSlice), Error> {
-    if state0.is_null() {
-        return Err(Error::null("state0"));
-    }
-    if state1.is_null() {
-        return Err(Error::null("state1"));
-    }
-    if len != G::STATE_LEN {
-        return Err(state_len_error::<G>(len));
-    }
-    // SAFETY: forwarded contract.
-    let s1 = unsafe { OutSlice::new(state1, len, "state1") }?;
-    if ranges_overlap(f64_range(state0, len), s1.range()) {
-        return Err(overlap_error());
-    }
-    // SAFETY: forwarded contract; checked not to overlap `state1`, which is only written
-    // after this copy.
-    let s0 = unsafe { read_state::<G>(state0, len, "state0") }?;
-    Ok((s0, s1))
-}
-
-/// A single state buffer: read now (copied), written at the end on success.
-///
-/// # Safety
-/// `state` must be valid for reading and writing `len` doubles.
-#[inline(always)]
-unsafe fn state_in_place<G: Geometry>(
-    state: *mut f64,
-    len: usize,
-) -> Result<(State<G>, OutSlice), Error> {
-    // SAFETY: forwarded contract (read now, copied).
-    let s0 = unsafe { read_state::<G>(state, len, "state") }?;
-    // SAFETY: forwarded contract (written at the end).
-    let out = unsafe { OutSlice::new(state, len, "state") }?;
-    Ok((s0, out))
 }
 
 /// Argument names of a kernel flavour (for messages): the input, the force and the
@@ -291,18 +278,107 @@ enum Records {
 }
 
 impl Records {
-    /// The committed record, read and checked, and the output for the trial record.
+    /// Checks the record pointers (non-NULL, aligned, `state0` and `state1` disjoint) and
+    /// `len` against `want`, the record length of the parameters.
+    fn check(self, rec: Record, len: usize, want: usize) -> Result<(), Error> {
+        let aligned = |p: *const f64, arg: &str| {
+            if p.is_aligned() {
+                Ok(())
+            } else {
+                Err(Error::invalid(arg, "is not suitably aligned"))
+            }
+        };
+        match self {
+            Records::Pair(s0, s1) => {
+                if s0.is_null() {
+                    return Err(Error::null("state0"));
+                }
+                if s1.is_null() {
+                    return Err(Error::null("state1"));
+                }
+                if len != want {
+                    return Err(length_error(rec, "state_len", len, want));
+                }
+                aligned(s0, "state0")?;
+                aligned(s1, "state1")?;
+                if ranges_overlap(f64_range(s0, len), f64_range(s1, len)) {
+                    return Err(overlap_error());
+                }
+            }
+            Records::InPlace(s) => {
+                if s.is_null() {
+                    return Err(Error::null("state"));
+                }
+                if len != want {
+                    return Err(length_error(rec, "state_len", len, want));
+                }
+                aligned(s, "state")?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs the element pipeline on the records: the committed one read and the trial
+    /// one written in place in host memory (the trial only on success).
     ///
     /// # Safety
-    /// The buffers must be valid for `len` doubles (reading `state0`/`state`, writing
-    /// `state1`/`state`).
+    /// The records passed [`Records::check`] for `len`, and are valid for `len` doubles
+    /// (reading `state0`/`state`, writing `state1`/`state`), used by nothing else during
+    /// the call.
     #[inline(always)]
-    unsafe fn open<G: Geometry>(self, len: usize) -> Result<(State<G>, OutSlice), Error> {
+    unsafe fn integrate<K: Kinematics>(
+        self,
+        kin: &K,
+        p: &lead_rubber::BearingParams,
+        len: usize,
+        input: &K::Input,
+        kind: TangentKind,
+    ) -> Result<Result<lead_rubber::ElementOutcome<K>, StepError>, Error> {
+        let opts = NewtonOptions::default();
         match self {
-            // SAFETY: forwarded contract.
-            Records::Pair(s0, s1) => unsafe { state_pair(s0, s1, len) },
-            // SAFETY: forwarded contract.
-            Records::InPlace(s) => unsafe { state_in_place(s, len) },
+            Records::Pair(s0, s1) => {
+                // SAFETY: forwarded contract: non-NULL, aligned, disjoint (checked),
+                // valid for `len` doubles, not touched by anyone else during the call.
+                unsafe {
+                    ptr::with_pair(s0, s1, len, |a, b| {
+                        integrate_element_into(kin, p, a, input, kind, &opts, b)
+                    })
+                }
+            }
+            Records::InPlace(s) => {
+                // SAFETY: forwarded contract: non-NULL, aligned (checked), valid for
+                // `len` doubles, not touched by anyone else during the call.
+                unsafe {
+                    ptr::with_slice_mut(s, len, "state", |a| {
+                        integrate_element_in_place(kin, p, a, input, kind, &opts)
+                    })
+                }
+            }
+        }
+    }
+
+    /// After a failed call: the argument error if the committed record itself is at
+    /// fault (which the core found while checking it), naming the entry.
+    ///
+    /// # Safety
+    /// As for [`Records::integrate`] (the committed record is read again; after a
+    /// failure it is unchanged).
+    #[cold]
+    unsafe fn fault<G: Geometry>(
+        self,
+        p: &lead_rubber::BearingParams,
+        len: usize,
+    ) -> Result<Option<Error>, Error> {
+        let (committed, arg) = match self {
+            Records::Pair(s0, _) => (s0, "state0"),
+            Records::InPlace(s) => (s.cast_const(), "state"),
+        };
+        let n = G::state_len(p).min(len);
+        // SAFETY: forwarded contract (readable for `len >= n` doubles, unchanged).
+        unsafe {
+            ptr::with_slice(committed, n, arg, |v| {
+                record_fault::<G>(v, arg, State::<G>::name)
+            })
         }
     }
 }
@@ -362,28 +438,37 @@ unsafe fn call_args<K: Kinematics>(names: &Names, raw: Raw) -> Result<Call<K>, E
     })
 }
 
-/// Runs a validated call through the core's element pipeline; `state1` receives the
-/// trial record on success.
+/// Runs a validated call through the core's element pipeline on the host's records;
+/// the outputs are written on success only (the report also after a failed state
+/// determination, not after a refused committed record).
+///
+/// # Safety
+/// As for [`Records::integrate`].
 #[inline(always)]
-fn run<K: Kinematics>(
+unsafe fn run<K: Kinematics>(
     p: &lrb_params,
     kin: &K,
-    s0: &State<K::Geometry>,
+    records: Records,
+    len: usize,
     call: Call<K>,
-    state1: OutSlice,
 ) -> Result<(), Error> {
-    let opts = NewtonOptions::default();
-    match integrate_element(kin, &p.params, s0, &call.input, call.kind, &opts) {
-        Ok(s) => {
-            state1.write(s.step.state.as_flat());
-            call.force.write(s.force.values());
-            if let (Some(out), Some(k)) = (call.tangent, s.stiffness) {
-                out.write(k.values());
+    // SAFETY: forwarded contract.
+    let result = unsafe { records.integrate(kin, &p.params, len, &call.input, call.kind) }?;
+    match result {
+        Ok(out) => {
+            call.force.write(out.force.values());
+            if let (Some(buf), Some(k)) = (call.tangent, out.stiffness) {
+                buf.write(k.values());
             }
-            call.report.write(report_ok(&s.step.report, call.dt_scale));
+            call.report
+                .write(report_ok(&out.basic.report, call.dt_scale));
             Ok(())
         }
         Err(e) => {
+            // SAFETY: forwarded contract.
+            if let Some(fault) = unsafe { records.fault::<K::Geometry>(&p.params, len) }? {
+                return Err(fault);
+            }
             call.report.write(report_err(&e, call.dt_scale));
             Err(Error::step(&e))
         }
@@ -408,22 +493,26 @@ unsafe fn basic_call(
     guard(func, || {
         // SAFETY: forwarded contract.
         let p = unsafe { ptr::handle(params, "params") }?;
-        // SAFETY: forwarded contract.
-        let (s0, s1) = unsafe { records.open::<Bearing2d>(state_len) }?;
+        let rec = Record::Bearing2d;
+        records.check(rec, state_len, rec.len(&p.params))?;
         // SAFETY: forwarded contract.
         let call = unsafe { call_args(&BASIC, raw) }?;
-        run(p, &BASIC_2D, &s0, call, s1)
+        // SAFETY: forwarded contract; the records are checked.
+        unsafe { run(p, &BASIC_2D, records, state_len, call) }
     })
 }
 
-/// The body of a two-node kernel call: the geometry is read with the other pointers and
-/// validated last (after every other argument), into the kinematics `kinematics` makes.
+/// The body of a two-node kernel call (record layout `rec`): the geometry is read with
+/// the other pointers and validated last (after every other argument), into the
+/// kinematics `kinematics` makes.
 ///
 /// # Safety
 /// The pointer contracts of `lrb_integrate_2d` / `_3d`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 unsafe fn nodal_call<K: Kinematics, G: Copy>(
     func: &'static str,
+    rec: Record,
     params: *const lrb_params,
     geometry: *const G,
     records: Records,
@@ -434,14 +523,14 @@ unsafe fn nodal_call<K: Kinematics, G: Copy>(
     guard(func, || {
         // SAFETY: forwarded contract.
         let p = unsafe { ptr::handle(params, "params") }?;
-        // SAFETY: forwarded contract.
-        let (s0, s1) = unsafe { records.open::<K::Geometry>(state_len) }?;
+        records.check(rec, state_len, rec.len(&p.params))?;
         // SAFETY: forwarded contract.
         let geo = unsafe { ptr::read(geometry, "geometry") }?;
         // SAFETY: forwarded contract.
         let call = unsafe { call_args(&NODAL, raw) }?;
         let kin = kinematics(&p.params, &geo, "geometry")?;
-        run(p, &kin, &s0, call, s1)
+        // SAFETY: forwarded contract; the records are checked.
+        unsafe { run(p, &kin, records, state_len, call) }
     })
 }
 
@@ -478,18 +567,24 @@ unsafe fn initial_call<K: Kinematics>(
 /// rate-independent model but must be finite and >= 0. `report` is in/out (see
 /// `lrb_step_report`).
 ///
-/// `state0` and `state1` hold `state_len` = `LRB_STATE_LEN` doubles each and must not
-/// overlap (`LRB_ERR_OVERLAP`; use `lrb_integrate_in_place` for one buffer). Nothing
-/// is written unless the call succeeds (the report excepted): `state0` is never
-/// modified, so after a failure the host simply retries from it with a smaller step.
+/// `state0` and `state1` hold `state_len` doubles each, the 2-D bearing record of these
+/// parameters (`lrb_state_len`; its length depends on the parameters), and must not
+/// overlap (`LRB_ERR_OVERLAP`; use `lrb_integrate_in_place` for one buffer). `state0`
+/// is read in place and checked (finite, tilt in range, `eps_max_peak` the largest
+/// `eps_max`); `state1` is written in place. Nothing is written unless the call
+/// succeeds (the report excepted): `state0` is never modified, so after a failure the
+/// host simply retries from it with a smaller step. Tension is always solved: a bearing
+/// pulled apart cavitates (`LRB_LIMIT_TENSION`, `LRB_LIMIT_CAVITATION` in the report),
+/// and the springs' memory `eps_max[k]` of the trial record carries the damage on.
 /// Never allocates on success, never prints, reads no global state; thread-safe on
 /// disjoint buffers.
 ///
-/// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_BAD_LENGTH` (`state_len`), `LRB_ERR_OVERLAP`,
-/// `LRB_ERR_NON_FINITE` (deformation, `dt`, `dt_scale` or `state0` entry),
-/// `LRB_ERR_UNKNOWN_ENUM` (`tangent_kind`), `LRB_ERR_INVALID_ARGUMENT` (`dt < 0`,
-/// `dt_scale <= 0`, misaligned pointer), `LRB_ERR_INVALID_STATE` (`state0`), and the
-/// step failures `LRB_ERR_NO_CONVERGENCE`, `LRB_ERR_TENSION_CAPACITY` (recoverable).
+/// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_BAD_LENGTH` (`state_len`; the message
+/// gives the length expected), `LRB_ERR_OVERLAP`, `LRB_ERR_NON_FINITE` (deformation,
+/// `dt`, `dt_scale` or `state0` entry), `LRB_ERR_UNKNOWN_ENUM` (`tangent_kind`),
+/// `LRB_ERR_INVALID_ARGUMENT` (`dt < 0`, `dt_scale <= 0`, misaligned pointer),
+/// `LRB_ERR_INVALID_STATE` (`state0`), and the step failure `LRB_ERR_NO_CONVERGENCE`
+/// (recoverable).
 ///
 /// # Safety
 /// `params` must be a live parameter handle; `state0` readable and `state1` writable for
@@ -587,13 +682,16 @@ pub unsafe extern "C" fn lrb_initial_tangent(
 
 /// Two-node 2-D state determination (6 DOF, global coordinates): solves the trial
 /// nodal displacements `displacement[6]` = `(ux_I, uy_I, rz_I, ux_J, uy_J, rz_J)` (mm,
-/// rad) of the element described by `geometry` from the committed bearing record
+/// rad) of the element described by `geometry` from the committed two-node record
 /// `state0`, and writes the trial record to `state1`, the global resisting force
 /// `force[6]` (kN, kN mm) and, unless the kind is NONE, the global stiffness
 /// `stiffness[36]`, 6x6 column-major: `stiffness[i + 6*j] = d force_i / d displacement_j`.
 /// `LRB_TANGENT_ELASTIC` gives the initial stiffness (virgin bearing, zero displacement).
-/// The state record, `dt`, the report and the errors are those of `lrb_integrate`; a
-/// bad geometry gives `LRB_ERR_INVALID_ARGUMENT` or `LRB_ERR_NON_FINITE` naming the field.
+/// The records hold `state_len` = `lrb_element2d_state_len` doubles: the 2-D bearing
+/// record, then the displacements it was solved for (written into `state1`; those of
+/// `state0` are not read, the input gives them), the same record as a 2-D handle's.
+/// `dt`, the report and the errors are those of `lrb_integrate`; a bad geometry gives
+/// `LRB_ERR_INVALID_ARGUMENT` or `LRB_ERR_NON_FINITE` naming the field.
 ///
 /// # Safety
 /// `params` a live handle; `geometry` readable; `state0` readable and `state1` writable
@@ -627,6 +725,7 @@ pub unsafe extern "C" fn lrb_integrate_2d(
     unsafe {
         nodal_call(
             "lrb_integrate_2d",
+            Record::Element2d,
             params,
             geometry,
             records,
@@ -668,6 +767,7 @@ pub unsafe extern "C" fn lrb_integrate_2d_in_place(
     unsafe {
         nodal_call(
             "lrb_integrate_2d_in_place",
+            Record::Element2d,
             params,
             geometry,
             records,
@@ -701,8 +801,9 @@ pub unsafe extern "C" fn lrb_initial_tangent_2d(
 
 /// Two-node 3-D state determination (12 DOF, global coordinates): solves the trial nodal
 /// displacements `displacement[12]` = `(ux, uy, uz, rx, ry, rz)` of node I then node J
-/// (mm, rad) of the element described by `geometry` from the committed 3-D bearing
-/// record `state0` (`state_len` = `LRB_STATE3D_LEN`), and writes the trial record to
+/// (mm, rad) of the element described by `geometry` from the committed two-node 3-D
+/// record `state0` (`state_len` = `lrb_element3d_state_len`: the 3-D bearing record,
+/// then the 12 displacements it was solved for), and writes the trial record to
 /// `state1`, the global resisting force `force[12]` (kN, kN mm) and, unless the kind is
 /// NONE, the global stiffness `stiffness[144]`, 12x12 column-major:
 /// `stiffness[i + 12*j] = d force_i / d displacement_j`. `LRB_TANGENT_ELASTIC` gives the
@@ -741,6 +842,7 @@ pub unsafe extern "C" fn lrb_integrate_3d(
     unsafe {
         nodal_call(
             "lrb_integrate_3d",
+            Record::Element3d,
             params,
             geometry,
             records,
@@ -782,6 +884,7 @@ pub unsafe extern "C" fn lrb_integrate_3d_in_place(
     unsafe {
         nodal_call(
             "lrb_integrate_3d_in_place",
+            Record::Element3d,
             params,
             geometry,
             records,

@@ -7,8 +7,10 @@
 //! Two layers, as MGIS does it:
 //! * a **stateless kernel** ([`lrb_integrate`], [`lrb_integrate_2d`],
 //!   [`lrb_integrate_3d`] and their `_in_place` variants) over host-owned flat state
-//!   records, with state layout introspection for both records ([`lrb_state_len`],
-//!   [`lrb_state_variable`], [`lrb_state_offset`] and their `lrb_state3d_*` twins);
+//!   records, with state layout introspection for every record ([`lrb_state_len`],
+//!   [`lrb_state_variable`], [`lrb_state_offset`], [`lrb_state_init`] and their
+//!   `lrb_state3d_*`, `lrb_element2d_state_*`, `lrb_element3d_state_*` twins; a record's
+//!   length depends on the parameters);
 //! * a **handle API** (`lrb_element_*`), OpenSees style, for hosts that let the element
 //!   keep its state: set-trial / commit / revert, sticky status, restart, responses;
 //!   basic level, two-node 2-D (6 DOF) and two-node 3-D (12 DOF).
@@ -34,7 +36,7 @@ mod layout;
 mod kernel;
 // 5. 2-D kinematics (the geometry struct)
 mod frame2d;
-// 5b. 3-D geometry (the geometry struct, DOF and state lengths)
+// 5b. 3-D geometry (the geometry struct and DOF)
 mod frame3d;
 // 6. handle API
 mod element;
@@ -44,27 +46,23 @@ mod ptr;
 use std::ffi::{CStr, c_char};
 
 pub use element::*;
-pub use frame2d::{
-    LRB_ELEMENT2D_STATE_LEN, LRB_FRAME2D_DOF, LRB_FRAME2D_TANGENT_LEN, lrb_geometry2d,
-};
-pub use frame3d::{
-    LRB_ELEMENT3D_STATE_LEN, LRB_FRAME3D_DOF, LRB_FRAME3D_TANGENT_LEN, lrb_geometry3d,
-};
+pub use frame2d::{LRB_FRAME2D_DOF, LRB_FRAME2D_TANGENT_LEN, lrb_geometry2d};
+pub use frame3d::{LRB_FRAME3D_DOF, LRB_FRAME3D_TANGENT_LEN, lrb_geometry3d};
 pub use kernel::*;
 pub use layout::*;
 pub use params::*;
 pub use status::{
     LRB_ERR_BAD_LENGTH, LRB_ERR_INVALID_ARGUMENT, LRB_ERR_INVALID_PARAMS, LRB_ERR_INVALID_STATE,
     LRB_ERR_NO_CONVERGENCE, LRB_ERR_NON_FINITE, LRB_ERR_NULL_ARGUMENT, LRB_ERR_OVERLAP,
-    LRB_ERR_PANIC, LRB_ERR_PARSE, LRB_ERR_POISONED, LRB_ERR_TENSION_CAPACITY, LRB_ERR_TRIAL_FAILED,
-    LRB_ERR_UNKNOWN_ENUM, LRB_ERR_UNKNOWN_NAME, LRB_OK, lrb_last_error_message, lrb_status,
-    lrb_status_is_recoverable, lrb_status_name,
+    LRB_ERR_PANIC, LRB_ERR_PARSE, LRB_ERR_POISONED, LRB_ERR_TRIAL_FAILED, LRB_ERR_UNKNOWN_ENUM,
+    LRB_ERR_UNKNOWN_NAME, LRB_OK, lrb_last_error_message, lrb_status, lrb_status_is_recoverable,
+    lrb_status_name,
 };
 
 /// Major version of the library (the `version` of the workspace `Cargo.toml`).
 pub const LRB_VERSION_MAJOR: u32 = 0;
 /// Minor version of the library.
-pub const LRB_VERSION_MINOR: u32 = 1;
+pub const LRB_VERSION_MINOR: u32 = 2;
 /// Patch version of the library.
 pub const LRB_VERSION_PATCH: u32 = 0;
 /// ABI version `(MAJOR << 16) | MINOR`, as returned by `lrb_abi_version()`. Before 1.0,
@@ -105,7 +103,7 @@ pub extern "C" fn lrb_abi_version() -> u32 {
     status::guard_value("lrb_abi_version", LRB_ABI_VERSION, || LRB_ABI_VERSION)
 }
 
-/// The library version as a static NUL-terminated string, e.g. `"0.1.0"`. Never free it.
+/// The library version as a static NUL-terminated string, e.g. `"0.2.0"`. Never free it.
 #[unsafe(no_mangle)]
 pub extern "C" fn lrb_version() -> *const c_char {
     status::guard_value("lrb_version", VERSION.as_ptr(), || VERSION.as_ptr())
@@ -145,9 +143,22 @@ mod tests {
         sorted.dedup();
         assert_eq!(sorted.len(), codes.len());
         for &c in &codes {
-            let recoverable = c == LRB_ERR_NO_CONVERGENCE || c == LRB_ERR_TENSION_CAPACITY;
-            assert_eq!(lrb_status_is_recoverable(c), recoverable, "{c}");
+            assert_eq!(
+                lrb_status_is_recoverable(c),
+                c == LRB_ERR_NO_CONVERGENCE,
+                "{c}"
+            );
         }
+    }
+
+    #[test]
+    fn the_retired_tension_capacity_code_is_unknown_but_stays_in_the_recoverable_range() {
+        // 21 was LRB_ERR_TENSION_CAPACITY in ABI 0.1; no code may take its place.
+        assert!(status::STATUS_NAMES.iter().all(|(c, _)| *c != 21));
+        // SAFETY: `lrb_status_name` returns a static NUL-terminated string.
+        let name = unsafe { CStr::from_ptr(lrb_status_name(21)) };
+        assert_eq!(name.to_str().unwrap(), "LRB_UNKNOWN_STATUS");
+        assert!(lrb_status_is_recoverable(21));
     }
 
     #[test]
@@ -173,9 +184,10 @@ mod tests {
                 u: 0.0,
                 w: 0.0,
             },
-            StepError::TensionCapacity {
-                tension: 1.0,
-                capacity: 0.5,
+            StepError::RecordLength {
+                geometry: "2-D",
+                len: 3,
+                expected: 44,
             },
             StepError::InvalidState("x"),
         ] {

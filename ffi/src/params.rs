@@ -3,13 +3,14 @@
 //! (`BearingParams::new`), which names every violated limit.
 
 use std::ffi::c_char;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use lead_rubber::BearingParams;
 use lead_rubber::params::{
-    BearingSpec, GeometrySpec, LeadSpec, RubberSpec, SectionSpec, ShapeFactor,
+    BearingSpec, GeometrySpec, LeadSpec, LimitsSpec, RubberSpec, SectionSpec, ShapeFactor,
 };
 
+use crate::layout::{RECORDS, Variable};
 use crate::ptr::{self, Out};
 use crate::status::{
     Error, LRB_ERR_BAD_LENGTH, LRB_ERR_INVALID_PARAMS, guard, guard_value, lrb_status,
@@ -20,6 +21,19 @@ use crate::status::{
 /// reference, so it may be freed while elements made from it are still alive.
 pub struct lrb_params {
     pub(crate) params: Arc<BearingParams>,
+    /// The name tables of its four record layouts (`layout::Record`), built on first use
+    /// and owned here: the strings `lrb_state_variable` & co. hand out live as long as
+    /// the handle.
+    pub(crate) tables: [OnceLock<Box<[Variable]>>; RECORDS],
+}
+
+impl lrb_params {
+    pub(crate) fn new(params: BearingParams) -> Self {
+        lrb_params {
+            params: Arc::new(params),
+            tables: [const { OnceLock::new() }; RECORDS],
+        }
+    }
 }
 
 /// Number of doubles of the flat parameter array with a lead core (`lrb_params_from_values`).
@@ -71,8 +85,26 @@ fn integer(v: &[f64], i: usize) -> Result<i64, Error> {
     Ok(x as i64)
 }
 
-/// Builds the parameter spec from the flat array (documented in `docs/ffi.md` and at
-/// `lrb_params_from_values`), then validates it through `BearingParams::new`.
+/// The smallest parameter text the schema accepts: every field that has a default is
+/// left out, so the rubber it gives carries the schema's defaults of the fields that the
+/// flat array has no entry for (the tension law).
+const DEFAULTS_TOML: &str = "[geometry]\nouter_diameter = 152.0\ninner_diameter = 30.0\n\
+    rubber_layer_thickness = 3.0\nrubber_layers = 20\nshim_thickness = 3.0\n[rubber]\n\
+    shear_modulus = 0.00108\nshape_factor = \"hole-free\"\n";
+
+/// A rubber spec whose fields without a flat entry (`tension_envelope`,
+/// `cavitation_hardening`, `tension_damage`, `tension_damage_rate`) are the schema's
+/// defaults; the flat entries are overwritten by the caller.
+fn tension_defaults() -> Result<RubberSpec, Error> {
+    let p = BearingParams::from_toml_str(DEFAULTS_TOML).map_err(|e| {
+        Error::new(
+            LRB_ERR_INVALID_PARAMS,
+            format!("internal: the schema's defaults did not parse: {e}"),
+        )
+    })?;
+    Ok(p.spec().rubber.clone())
+}
+
 fn length_error(len: usize) -> Error {
     Error::new(
         LRB_ERR_BAD_LENGTH,
@@ -83,6 +115,8 @@ fn length_error(len: usize) -> Error {
     )
 }
 
+/// Builds the parameter spec from the flat array (documented in `docs/ffi.md` and at
+/// `lrb_params_from_values`), then validates it through `BearingParams::new`.
 pub(crate) fn from_values(v: &[f64]) -> Result<BearingParams, Error> {
     if v.len() != LRB_PARAM_VALUES_LEN && v.len() != LRB_PARAM_VALUES_LEN_NO_LEAD {
         return Err(length_error(v.len()));
@@ -117,6 +151,7 @@ pub(crate) fn from_values(v: &[f64]) -> Result<BearingParams, Error> {
     } else {
         None
     };
+    let defaults = tension_defaults()?;
     let spec = BearingSpec {
         name: None,
         units: "kN-mm-s".to_string(),
@@ -134,11 +169,13 @@ pub(crate) fn from_values(v: &[f64]) -> Result<BearingParams, Error> {
             shear_softening: v[8],
             cavitation_stress: optional(v[9]),
             tension_post_yield_ratio: v[10],
+            ..defaults
         },
         section: SectionSpec {
             springs: integer(v, 11)?,
         },
         lead,
+        limits: LimitsSpec::default(),
     };
     BearingParams::new(spec).map_err(|e| {
         let mut err = Error::params(&e);
@@ -190,9 +227,7 @@ pub(crate) fn to_values(p: &BearingParams) -> [f64; LRB_PARAM_VALUES_LEN] {
 }
 
 fn hand_out(out: Out<*mut lrb_params>, p: BearingParams) {
-    out.write(Box::into_raw(Box::new(lrb_params {
-        params: Arc::new(p),
-    })));
+    out.write(Box::into_raw(Box::new(lrb_params::new(p))));
 }
 
 /// Parses and validates TOML parameter text (the schema of the core's `BearingSpec`, see
@@ -288,6 +323,17 @@ pub unsafe extern "C" fn lrb_params_preset(
 /// 15 lead.exponent n (thesis 2)
 /// 16 lead.beta (thesis 0.1)
 /// 17 lead.gamma (thesis 0.9)
+///
+/// The fields of the TOML schema that have no entry here take the schema's defaults:
+/// the tension law `rubber.tension_envelope = "kumar"`, `rubber.cavitation_hardening`
+/// absent (10 per metre, i.e. 0.01 1/mm), `rubber.tension_damage = 0.5`,
+/// `rubber.tension_damage_rate = 1`, and the limit states
+/// `limits.rupture_shear_strain = 4`, no `limits.displacement_capacity`,
+/// `limits.tensile_rupture_strain = 1`, with `units = "kN-mm-s"`. (The thesis presets
+/// are not such a set: their springs stay flat at the cavitation stress without damage,
+/// so a flat array reproduces them only as long as no spring cavitates. Use TOML or JSON
+/// text to set these fields.)
+///
 /// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_BAD_LENGTH`, `LRB_ERR_NON_FINITE` (names the
 /// index), `LRB_ERR_INVALID_PARAMS` (names index and field of every violation).
 ///
@@ -326,7 +372,10 @@ pub unsafe extern "C" fn lrb_params_from_values(
 
 /// Writes the flat array of `p` (the order of `lrb_params_from_values`) into `values`,
 /// which must have exactly `LRB_PARAM_VALUES_LEN` (18) entries; without a lead core,
-/// entries 12 to 17 are 0. Round-trips bit-exactly through `lrb_params_from_values`.
+/// entries 12 to 17 are 0. The array round-trips bit-exactly through
+/// `lrb_params_from_values` (the same 18 values come back); the parameter set does only
+/// when its tension-law and limit-state fields are the defaults, which the array cannot
+/// carry (see `lrb_params_from_values`).
 ///
 /// # Safety
 /// `p` must be a live parameter handle; `values` must be valid for writing `len` doubles.
@@ -429,6 +478,25 @@ mod tests {
                 assert_eq!(q.derived(), p.derived());
             }
         }
+    }
+
+    #[test]
+    fn flat_values_give_the_documented_defaults_of_the_tension_law_and_the_limits() {
+        let v = to_values(&BearingParams::preset("thesis-lrb").unwrap());
+        let p = from_values(&v).unwrap();
+        let (r, l) = (&p.spec().rubber, &p.spec().limits);
+        assert_eq!(
+            r.tension_envelope,
+            lead_rubber::params::TensionEnvelope::Kumar
+        );
+        assert_eq!(r.cavitation_hardening, None);
+        assert_eq!((r.tension_damage, r.tension_damage_rate), (0.5, 1.0));
+        assert_eq!(l.rupture_shear_strain, 4.0);
+        assert_eq!(l.displacement_capacity, None);
+        assert_eq!(l.tensile_rupture_strain, 1.0);
+        assert_eq!(p.spec().units, "kN-mm-s");
+        // Every flat entry is the array's, not the defaults text's.
+        assert_eq!(to_values(&p), v);
     }
 
     #[test]

@@ -3,10 +3,14 @@
 //!
 //! Design: inputs are *copied* out of host memory as soon as they are validated (a few
 //! doubles), and outputs are *written* through [`Out`] only after the whole computation
-//! succeeded. No Rust reference to host memory outlives a helper call (except the
-//! handles and the parameter text, which the caller owns for the duration of the call),
-//! so host buffers that alias each other cannot cause undefined behaviour in Rust; the
-//! one aliasing the API forbids (`state0`/`state1`) is checked explicitly.
+//! succeeded. The one exception is the kernel's state records, which are read and
+//! written in place (they are long, and the kernel must not allocate): they are borrowed
+//! as slices for the duration of one closure ([`with_slice`], [`with_slice_mut`],
+//! [`with_pair`]), after every other input was copied and before any output is written,
+//! and the one aliasing the API forbids (`state0`/`state1`) is checked explicitly. No
+//! other Rust reference to host memory outlives a helper call (except the handles and
+//! the parameter text, which the caller owns for the duration of the call), so host
+//! buffers that alias each other cannot cause undefined behaviour in Rust.
 
 use std::ffi::{CStr, c_char};
 
@@ -94,12 +98,6 @@ impl OutSlice {
         // (the constructor's contract); `values` is Rust memory, so no overlap.
         unsafe { std::ptr::copy_nonoverlapping(values.as_ptr(), self.ptr, n) }
     }
-
-    /// Address range `[start, end)` of the buffer.
-    #[inline(always)]
-    pub fn range(&self) -> (usize, usize) {
-        f64_range(self.ptr, self.len)
-    }
 }
 
 /// Copies `n` doubles out of host memory into `out`.
@@ -137,13 +135,86 @@ pub(crate) unsafe fn with_slice<R>(
     if !p.is_aligned() {
         return Err(Error::invalid(arg, "is not suitably aligned"));
     }
-    if len > isize::MAX as usize / 8 {
-        return Err(Error::length(arg, len, isize::MAX as usize / 8));
+    if len > MAX_DOUBLES {
+        return Err(Error::length(arg, len, MAX_DOUBLES));
     }
     // SAFETY: non-NULL, aligned, `len` readable doubles (caller contract) within
     // `isize::MAX` bytes; the borrow ends with `f`, and nothing writes the buffer meanwhile.
     let v = unsafe { std::slice::from_raw_parts(p, len) };
     Ok(f(v))
+}
+
+/// The largest number of doubles a slice may have (`isize::MAX` bytes).
+const MAX_DOUBLES: usize = isize::MAX as usize / 8;
+
+/// Runs `f` on the `len` doubles at `p`, borrowed mutably for the duration of `f` only.
+///
+/// # Safety
+/// If `p` is not NULL it must be valid for reading and writing `len` doubles, accessed
+/// by nothing else during the call.
+#[inline(always)]
+pub(crate) unsafe fn with_slice_mut<R>(
+    p: *mut f64,
+    len: usize,
+    arg: &str,
+    f: impl FnOnce(&mut [f64]) -> R,
+) -> Result<R, Error> {
+    if p.is_null() {
+        return Err(Error::null(arg));
+    }
+    if !p.is_aligned() {
+        return Err(Error::invalid(arg, "is not suitably aligned"));
+    }
+    if len > MAX_DOUBLES {
+        return Err(Error::length(arg, len, MAX_DOUBLES));
+    }
+    // SAFETY: non-NULL, aligned, `len` readable and writable doubles (caller contract)
+    // within `isize::MAX` bytes; the borrow ends with `f`, and nothing else accesses the
+    // buffer meanwhile (caller contract).
+    let v = unsafe { std::slice::from_raw_parts_mut(p, len) };
+    Ok(f(v))
+}
+
+/// Runs `f` on `state0` (`len` doubles, read) and `state1` (`len` doubles, written),
+/// borrowed for the duration of `f` only. Refuses overlapping buffers
+/// (`LRB_ERR_OVERLAP`).
+///
+/// # Safety
+/// If `state0` is not NULL it must be valid for reading `len` doubles and not written
+/// during the call; if `state1` is not NULL it must be valid for writing `len` doubles
+/// and accessed by nothing else during the call.
+#[inline(always)]
+pub(crate) unsafe fn with_pair<R>(
+    state0: *const f64,
+    state1: *mut f64,
+    len: usize,
+    f: impl FnOnce(&[f64], &mut [f64]) -> R,
+) -> Result<R, Error> {
+    for (p, arg) in [(state0, "state0"), (state1.cast_const(), "state1")] {
+        if p.is_null() {
+            return Err(Error::null(arg));
+        }
+        if !p.is_aligned() {
+            return Err(Error::invalid(arg, "is not suitably aligned"));
+        }
+    }
+    if len > MAX_DOUBLES {
+        return Err(Error::length("state_len", len, MAX_DOUBLES));
+    }
+    if ranges_overlap(f64_range(state0, len), f64_range(state1, len)) {
+        return Err(Error::new(
+            crate::status::LRB_ERR_OVERLAP,
+            "arguments `state0` and `state1` overlap",
+        ));
+    }
+    // SAFETY: non-NULL, aligned, `len` readable doubles within `isize::MAX` bytes, not
+    // written during the borrow (caller contract), and disjoint from `state1` (checked),
+    // so the shared and the mutable borrow do not alias.
+    let s0 = unsafe { std::slice::from_raw_parts(state0, len) };
+    // SAFETY: non-NULL, aligned, `len` writable doubles within `isize::MAX` bytes, used by
+    // nothing else during the borrow (caller contract), disjoint from `state0` (checked).
+    let s1 = unsafe { std::slice::from_raw_parts_mut(state1, len) };
+    Ok(f(s0, s1))
 }
 
 /// Writes the first `n` of `values` to a host buffer of `len >= n` doubles.

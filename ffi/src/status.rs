@@ -40,7 +40,8 @@ pub const LRB_ERR_PARSE: lrb_status = 7;
 pub const LRB_ERR_INVALID_PARAMS: lrb_status = 8;
 /// Unknown name (preset, state variable).
 pub const LRB_ERR_UNKNOWN_NAME: lrb_status = 9;
-/// A state record is inconsistent (e.g. tilt outside (-pi/2, pi/2)).
+/// A state record is inconsistent (e.g. tilt outside (-pi/2, pi/2), or `eps_max_peak`
+/// not the largest entry of the `eps_max` block).
 pub const LRB_ERR_INVALID_STATE: lrb_status = 10;
 /// `lrb_element_commit` refused: the last `lrb_element_set_trial` failed. Revert or set
 /// a successful trial first.
@@ -48,9 +49,10 @@ pub const LRB_ERR_TRIAL_FAILED: lrb_status = 11;
 /// Recoverable: the local Newton iteration did not converge (even with line search and
 /// sub-stepping). Cut the step.
 pub const LRB_ERR_NO_CONVERGENCE: lrb_status = 20;
-/// Recoverable: the axial tension asked of the bearing exceeds the cavitation capacity
-/// of its vertical springs. Cut the step.
-pub const LRB_ERR_TENSION_CAPACITY: lrb_status = 21;
+// 21 is retired: it was `LRB_ERR_TENSION_CAPACITY` in ABI 0.1, when the bearing could not
+// follow a tension beyond the cavitation capacity of its springs. Since 0.2 tension is
+// always solved (cavitation with damage memory, reported by `LRB_LIMIT_*`), and 21 is
+// never returned; it stays reserved so that it cannot come back with another meaning.
 /// The element handle is poisoned by an earlier panic; revert it
 /// (`lrb_element_revert_to_last_commit`, `_revert_to_start`) or import a committed state.
 pub const LRB_ERR_POISONED: lrb_status = 98;
@@ -72,15 +74,15 @@ pub(crate) const STATUS_NAMES: &[(lrb_status, &std::ffi::CStr)] = &[
     (LRB_ERR_INVALID_STATE, c"LRB_ERR_INVALID_STATE"),
     (LRB_ERR_TRIAL_FAILED, c"LRB_ERR_TRIAL_FAILED"),
     (LRB_ERR_NO_CONVERGENCE, c"LRB_ERR_NO_CONVERGENCE"),
-    (LRB_ERR_TENSION_CAPACITY, c"LRB_ERR_TENSION_CAPACITY"),
     (LRB_ERR_POISONED, c"LRB_ERR_POISONED"),
     (LRB_ERR_PANIC, c"LRB_ERR_PANIC"),
 ];
 
 /// True for the codes where cutting the step (time or load increment) and retrying from
-/// the same committed state may succeed: `LRB_ERR_NO_CONVERGENCE` and
-/// `LRB_ERR_TENSION_CAPACITY` (the range 20 to 39 is reserved for such codes). False
-/// for `LRB_OK` and for every fatal error (bad arguments, panics).
+/// the same committed state may succeed: `LRB_ERR_NO_CONVERGENCE` (the range 20 to 39 is
+/// reserved for such codes; 21, `LRB_ERR_TENSION_CAPACITY` of ABI 0.1, is retired and
+/// never returned). False for `LRB_OK` and for every fatal error (bad arguments,
+/// panics).
 #[unsafe(no_mangle)]
 pub extern "C" fn lrb_status_is_recoverable(status: lrb_status) -> bool {
     guard_value("lrb_status_is_recoverable", false, || {
@@ -197,7 +199,13 @@ impl Error {
     #[cold]
     #[inline(never)]
     pub fn step(e: &StepError) -> Self {
-        Error::new(step_code(e), format!("state determination failed: {e}"))
+        match e {
+            StepError::RecordLength { .. } => Error::new(
+                step_code(e),
+                format!("state record of the wrong length: {e}"),
+            ),
+            _ => Error::new(step_code(e), format!("state determination failed: {e}")),
+        }
     }
 
     #[cold]
@@ -219,7 +227,7 @@ pub(crate) fn step_code(e: &StepError) -> lrb_status {
         StepError::NoConvergence { .. } | StepError::LeadCoreNoConvergence { .. } => {
             LRB_ERR_NO_CONVERGENCE
         }
-        StepError::TensionCapacity { .. } => LRB_ERR_TENSION_CAPACITY,
+        StepError::RecordLength { .. } => LRB_ERR_BAD_LENGTH,
         StepError::InvalidState(_) => LRB_ERR_INVALID_STATE,
     }
 }

@@ -55,20 +55,42 @@ fn status_table_matches_the_library() {
     }
 }
 
+/// The table's offset column: `24 + k` for the history block.
+fn offset_of(cell: &str, fixed: usize) -> usize {
+    match cell.strip_prefix(&format!("{fixed} + ")) {
+        Some("k") => fixed,
+        _ => cell.parse().unwrap(),
+    }
+}
+
 #[test]
 fn state_table_matches_the_library() {
     let table = rows(&doc(), "state-table");
-    assert_eq!(table.len(), lrb::lrb_state_len());
-    assert!(doc().contains(&format!("`LRB_STATE_LEN` = {}", lrb::LRB_STATE_LEN)));
+    let fixed = lrb::LRB_STATE_FIXED_LEN;
+    assert!(doc().contains(&format!("`LRB_STATE_FIXED_LEN` = {fixed}")));
+    // Every fixed entry, then one row for the history block `eps_max[k]`.
+    assert_eq!(table.len(), fixed + 1);
+    let mut p = std::ptr::null_mut();
+    // SAFETY: NUL-terminated name, valid out-pointer.
+    let rc = unsafe { lrb::lrb_params_preset(c"thesis-lrb".as_ptr(), &mut p) };
+    assert_eq!(rc, lrb::LRB_OK);
     for (i, row) in table.iter().enumerate() {
         let (mut name, mut unit, mut descr, mut offset) =
             (std::ptr::null(), std::ptr::null(), std::ptr::null(), 0usize);
-        // SAFETY: valid out-pointers.
+        // SAFETY: live params, valid out-pointers.
         let rc =
-            unsafe { lrb::lrb_state_variable(i, &mut name, &mut unit, &mut descr, &mut offset) };
+            unsafe { lrb::lrb_state_variable(p, i, &mut name, &mut unit, &mut descr, &mut offset) };
         assert_eq!(rc, lrb::LRB_OK);
-        assert_eq!(row[0].parse::<usize>().unwrap(), offset);
-        assert_eq!(row[1], c_str(name), "name of entry {i}");
+        assert_eq!(offset_of(&row[0], fixed), offset, "offset of entry {i}");
+        let name = c_str(name);
+        let want = if i < fixed {
+            name.clone()
+        } else {
+            "eps_max[k]".into()
+        };
+        assert_eq!(row[1], want, "name of entry {i}");
         assert_eq!(row[2], c_str(unit), "unit of entry {i}");
     }
+    // SAFETY: freed once.
+    unsafe { lrb::lrb_params_free(p) };
 }

@@ -1,5 +1,8 @@
-//! Handle API through the Rust view of the C ABI: 2-D restart, revert-to-start and
-//! responses (the C programs in `tests/` cover the basic element).
+//! Handle API through the Rust view of the C ABI: 2-D restart, revert-to-start,
+//! responses and the record's names (the C programs in `tests/` cover the basic
+//! element).
+
+use std::ffi::CStr;
 
 use lrb::*;
 
@@ -56,9 +59,10 @@ fn history(i: usize) -> [f64; 6] {
     [0.0, 0.0, 0.0, 60.0 * t.sin(), -0.9, 1e-4 * t.cos()]
 }
 
-fn committed(e: &El) -> [f64; LRB_ELEMENT2D_STATE_LEN] {
-    let mut s = [0.0; LRB_ELEMENT2D_STATE_LEN];
-    // SAFETY: live element; LRB_ELEMENT2D_STATE_LEN doubles.
+fn committed(e: &El) -> Vec<f64> {
+    // SAFETY: live element.
+    let mut s = vec![0.0; unsafe { lrb_element_state_len(e.0) }];
+    // SAFETY: live element; `s` has its record length.
     assert_eq!(
         unsafe { lrb_element_committed_state(e.0, s.as_mut_ptr(), s.len()) },
         LRB_OK
@@ -76,7 +80,7 @@ fn two_d_restart_continues_bit_for_bit() {
         step(&a, &history(i));
     }
     let s = committed(&a);
-    // SAFETY: live element; LRB_ELEMENT2D_STATE_LEN doubles.
+    // SAFETY: live element; `s` has its record length.
     assert_eq!(
         unsafe { lrb_element_set_committed_state(b.0, s.as_ptr(), s.len()) },
         LRB_OK
@@ -137,4 +141,88 @@ fn responses_of_a_2d_element() {
     assert!(get(c"lateralStiffness")[0].is_finite());
     let solve = get(c"localSolve");
     assert!(solve[0] >= 1.0 && solve[1] >= 1.0);
+    // In compression nothing cavitates: no limit state, an empty memory.
+    assert_eq!(get(c"limitStates"), vec![0.0]);
+    assert_eq!(get(c"eps_max_peak"), vec![0.0]);
+    assert!(get(c"eps0")[0] < 0.0, "compression shortens the springs");
+    let memory = get(c"eps_max");
+    assert_eq!(memory.len(), 20, "one entry per spring of a set");
+    assert!(memory.iter().all(|&e| e == 0.0));
+    // Pulled up by 3 mm the bearing is in tension and its springs cavitate.
+    step(&e, &[0.0, 0.0, 0.0, 0.0, 3.0, 0.0]);
+    let limits = get(c"limitStates")[0] as u32;
+    assert_eq!(
+        limits & (LRB_LIMIT_TENSION | LRB_LIMIT_CAVITATION),
+        LRB_LIMIT_TENSION | LRB_LIMIT_CAVITATION,
+        "{limits}"
+    );
+    assert_eq!(get(c"limits"), get(c"limitStates"));
+    assert!(get(c"P")[0] < 0.0 && get(c"eps0")[0] > 0.0);
+    let peak = get(c"eps_max_peak")[0];
+    assert!(peak > 0.0);
+    assert_eq!(get(c"eps_max").iter().cloned().fold(0.0, f64::max), peak);
+}
+
+fn c_str(p: *const std::ffi::c_char) -> String {
+    // SAFETY: the library hands out NUL-terminated strings that outlive this call.
+    unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_string()
+}
+
+/// `(name, unit)` of entry `i` of a record through one of the `*_state_variable` shapes.
+fn entry(
+    f: impl Fn(usize, &mut [*const std::ffi::c_char; 3], &mut usize) -> i32,
+    i: usize,
+) -> (String, String) {
+    let mut s = [std::ptr::null(); 3];
+    let mut offset = usize::MAX;
+    assert_eq!(f(i, &mut s, &mut offset), LRB_OK, "entry {i}");
+    assert_eq!(offset, i);
+    (c_str(s[0]), c_str(s[1]))
+}
+
+#[test]
+fn a_2d_handle_names_its_record_as_the_parameters_name_the_two_node_record() {
+    let p = params();
+    let e = new_2d(p);
+    let mut n = 0;
+    // SAFETY: live params, valid out-pointer.
+    assert_eq!(unsafe { lrb_element2d_state_len(p, &mut n) }, LRB_OK);
+    // SAFETY: live element.
+    assert_eq!(unsafe { lrb_element_state_len(e.0) }, n);
+    let mut bearing = 0;
+    // SAFETY: live params, valid out-pointer.
+    assert_eq!(unsafe { lrb_state_len(p, &mut bearing) }, LRB_OK);
+    assert_eq!(n, bearing + 6);
+    assert_eq!(bearing, LRB_STATE_FIXED_LEN + 20);
+    let of_params = |i: usize, s: &mut [*const std::ffi::c_char; 3], o: &mut usize| {
+        let [a, b, c] = s;
+        // SAFETY: live params; valid out-pointers.
+        unsafe { lrb_element2d_state_variable(p, i, a, b, c, o) }
+    };
+    let of_handle = |i: usize, s: &mut [*const std::ffi::c_char; 3], o: &mut usize| {
+        let [a, b, c] = s;
+        // SAFETY: live element used by this thread; valid out-pointers.
+        unsafe { lrb_element_state_variable(e.0, i, a, b, c, o) }
+    };
+    for i in 0..n {
+        assert_eq!(entry(of_params, i), entry(of_handle, i), "entry {i}");
+    }
+    assert_eq!(entry(of_handle, 6).0, "eps0");
+    assert_eq!(entry(of_handle, LRB_STATE_FIXED_LEN - 1).0, "eps_max_peak");
+    assert_eq!(entry(of_handle, LRB_STATE_FIXED_LEN).0, "eps_max[0]");
+    assert_eq!(entry(of_handle, bearing - 1).0, "eps_max[19]");
+    assert_eq!(entry(of_handle, bearing + 4), ("uy_J".into(), "mm".into()));
+    // The strings stay valid after the parameters are freed: the handle owns its table.
+    let (name, _) = entry(of_handle, LRB_STATE_FIXED_LEN);
+    // SAFETY: freed once; the element keeps its own reference.
+    unsafe { lrb_params_free(p) };
+    let mut s = [std::ptr::null(); 3];
+    let mut o = 0;
+    let [a, b, c] = &mut s;
+    // SAFETY: live element; valid out-pointers.
+    assert_eq!(
+        unsafe { lrb_element_state_variable(e.0, LRB_STATE_FIXED_LEN, a, b, c, &mut o) },
+        LRB_OK
+    );
+    assert_eq!(c_str(s[0]), name);
 }
