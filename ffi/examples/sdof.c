@@ -18,8 +18,10 @@
  * iterations on (u, w) using the element's consistent tangent (quadratic convergence).
  * The bearing state is host-owned (the stateless kernel lrb_integrate, UMAT style):
  * each iteration solves the trial from the committed record state0 into state1; the
- * converged state1 is committed by copying it over state0. A failed state determination
- * that lrb_status_is_recoverable() accepts (or a Newton failure) cuts the step in halves.
+ * converged state1 is committed by copying it over state0. The records are sized at
+ * run time with lrb_state_len (their length depends on the parameters: the springs'
+ * tension memory). A failed state determination that lrb_status_is_recoverable()
+ * accepts (or a Newton failure) cuts the step in halves.
  *
  * Build (after `cargo build --release -p lead-rubber-ffi`, from the repository root):
  *     cc -std=c99 -O2 -Iinclude ffi/examples/sdof.c target/release/liblrb.a \
@@ -29,8 +31,8 @@
  * Run:
  *     ./sdof ffi/examples/data/FF02a_NORTHR_LOS000.csv ffi/examples/data/lrb-700.toml \
  *            [weight_kN = 2000] [scale = 1] [max_steps]
- * Prints one line per time step (time, ground acceleration, u, F, P, Newton iterations)
- * and the peak displacement.
+ * Prints one line per time step (time, ground acceleration, u, F, P, Newton iterations),
+ * the peak displacement and the limit states the bearing went past (LRB_LIMIT_*).
  */
 #include "lrb.h"
 
@@ -39,7 +41,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define LEN LRB_STATE_LEN
 #define G_MM_S2 9806.65 /* standard gravity in mm/s^2 */
 #define ZETA 0.02
 #define BETA 0.25
@@ -47,23 +48,48 @@
 #define MAX_ITERATIONS 25
 #define MAX_CUTS 6
 
+/* Names of the LRB_LIMIT_* bits, bit k = 1 << k. */
+static const char *const LIMIT_NAMES[] = {"tension",       "cavitation",
+                                          "past_critical", "shear_rupture",
+                                          "displacement_capacity", "tensile_rupture"};
+
 typedef struct {
     const lrb_params *params;
+    size_t len; /* doubles in one state record (lrb_state_len) */
+    double *s1; /* the trial record of the current state determination */
     double m, c, weight, tol;
 } model;
 
-/* Committed state of the host: displacement, velocity, acceleration, shortening and the
-   bearing's state record. */
+/* Committed state of the host: displacement, velocity, acceleration, shortening, the
+   bearing's forces (F, P, M) and its state record (md->len doubles). */
 typedef struct {
     double u, v, a, w;
-    double s[LEN];
+    double f[3];
+    double *s;
 } dof_state;
 
 typedef struct {
     long iterations;
     int max_iterations;
     int cuts;
+    unsigned limits; /* LRB_LIMIT_* bits of every committed step */
 } stats;
+
+/* A host state with its own record of `len` doubles (0 on success). */
+static int dof_new(dof_state *x, size_t len) {
+    x->u = x->v = x->a = x->w = 0.0;
+    x->f[0] = x->f[1] = x->f[2] = 0.0;
+    x->s = calloc(len, sizeof(double));
+    return x->s == NULL ? -1 : 0;
+}
+
+/* Copies a host state, record included. */
+static void dof_copy(dof_state *to, const dof_state *from, size_t len) {
+    double *s = to->s;
+    *to = *from;
+    to->s = s;
+    memcpy(to->s, from->s, len * sizeof(double));
+}
 
 static void fail(const char *what, lrb_status rc) {
     char msg[512];
@@ -73,10 +99,9 @@ static void fail(const char *what, lrb_status rc) {
 
 /* Static preload: Newton on w at u = 0 until P = W. */
 static int preload(const model *md, dof_state *x) {
-    double s1[LEN];
     int it;
     x->u = x->v = x->a = x->w = 0.0;
-    if (lrb_state_init(md->params, x->s, LEN) != LRB_OK) {
+    if (lrb_state_init(md->params, x->s, md->len) != LRB_OK) {
         return -1;
     }
     for (it = 1; it <= MAX_ITERATIONS; it++) {
@@ -86,13 +111,15 @@ static int preload(const model *md, dof_state *x) {
         d[0] = 0.0;
         d[1] = x->w;
         rep.dt_scale = 1.0;
-        rc = lrb_integrate(md->params, x->s, s1, LEN, d, 0.0, LRB_TANGENT_CONSISTENT, f, k, &rep);
+        rc = lrb_integrate(md->params, x->s, md->s1, md->len, d, 0.0, LRB_TANGENT_CONSISTENT, f,
+                           k, &rep);
         if (rc != LRB_OK) {
             fail("preload", rc);
             return -1;
         }
         if (fabs(f[1] - md->weight) <= md->tol) {
-            memcpy(x->s, s1, sizeof s1); /* commit */
+            memcpy(x->s, md->s1, md->len * sizeof(double)); /* commit */
+            memcpy(x->f, f, sizeof f);
             printf("# preload: w = %.6f mm gives P = %.6f kN after %d iterations\n", x->w, f[1],
                    it);
             return 0;
@@ -106,9 +133,9 @@ static int preload(const model *md, dof_state *x) {
    (mm/s^2) at the end. Returns LRB_OK, a status of lrb_integrate, or -1 when Newton does
    not converge. */
 static lrb_status newmark_step(const model *md, const dof_state *x, double dt, double ag1,
-                               dof_state *y, int *iterations) {
+                               dof_state *y, int *iterations, stats *st) {
     const double a0 = 1.0 / (BETA * dt * dt), a1 = GAMMA / (BETA * dt);
-    double u = x->u, w = x->w, s1[LEN];
+    double u = x->u, w = x->w;
     int it;
     for (it = 1; it <= MAX_ITERATIONS; it++) {
         double d[2], f[3], k[6], acc, vel, ru, rw, j11, j12, j21, j22, det;
@@ -117,7 +144,8 @@ static lrb_status newmark_step(const model *md, const dof_state *x, double dt, d
         d[0] = u;
         d[1] = w;
         rep.dt_scale = 1.0;
-        rc = lrb_integrate(md->params, x->s, s1, LEN, d, dt, LRB_TANGENT_CONSISTENT, f, k, &rep);
+        rc = lrb_integrate(md->params, x->s, md->s1, md->len, d, dt, LRB_TANGENT_CONSISTENT, f, k,
+                           &rep);
         *iterations = it;
         if (rc != LRB_OK) {
             return rc; /* rep.dt_scale < 1 tells how much to cut */
@@ -131,7 +159,9 @@ static lrb_status newmark_step(const model *md, const dof_state *x, double dt, d
             y->v = vel;
             y->a = acc;
             y->w = w;
-            memcpy(y->s, s1, sizeof s1);
+            memcpy(y->f, f, sizeof f);
+            memcpy(y->s, md->s1, md->len * sizeof(double));
+            st->limits |= rep.limits;
             return LRB_OK;
         }
         /* Consistent tangent, column-major 3x2: k = {dF/du, dP/du, dM/du, dF/dw, dP/dw, dM/dw}. */
@@ -150,7 +180,7 @@ static lrb_status newmark_step(const model *md, const dof_state *x, double dt, d
    interpolated linearly), recursively. */
 static lrb_status advance(const model *md, const dof_state *x, double dt, double ag0, double ag1,
                           dof_state *y, int *iterations, stats *st, int depth) {
-    lrb_status rc = newmark_step(md, x, dt, ag1, y, iterations);
+    lrb_status rc = newmark_step(md, x, dt, ag1, y, iterations, st);
     dof_state half;
     int i1 = 0, i2 = 0;
     double mid;
@@ -160,12 +190,16 @@ static lrb_status advance(const model *md, const dof_state *x, double dt, double
     if (depth >= MAX_CUTS || (rc != -1 && !lrb_status_is_recoverable(rc))) {
         return rc;
     }
+    if (dof_new(&half, md->len) != 0) {
+        return rc;
+    }
     st->cuts++;
     mid = 0.5 * (ag0 + ag1);
     rc = advance(md, x, 0.5 * dt, ag0, mid, &half, &i1, st, depth + 1);
     if (rc == LRB_OK) {
         rc = advance(md, &half, 0.5 * dt, mid, ag1, y, &i2, st, depth + 1);
     }
+    free(half.s);
     *iterations += i1 + i2;
     return rc;
 }
@@ -246,10 +280,10 @@ int main(int argc, char **argv) {
     lrb_bearing_info info;
     model md;
     dof_state x, y;
-    stats st = {0, 0, 0};
+    stats st = {0, 0, 0, 0};
     double *ag, dt, weight = 2000.0, scale = 1.0, omega, peak = 0.0, t_peak = 0.0, f_peak = 0.0;
     double p_dev = 0.0;
-    size_t n, i, max_steps = (size_t)-1;
+    size_t n, i, k, max_steps = (size_t)-1, off_f = 0;
     lrb_status rc;
 
     if (argc < 3) {
@@ -282,6 +316,17 @@ int main(int argc, char **argv) {
         return 1;
     }
     md.params = p;
+    /* The record length depends on the parameters (one tension memory per spring). */
+    if ((rc = lrb_state_len(p, &md.len)) != LRB_OK ||
+        (rc = lrb_state_offset(p, "F", &off_f)) != LRB_OK) {
+        fail("state layout", rc);
+        return 1;
+    }
+    md.s1 = calloc(md.len, sizeof(double));
+    if (md.s1 == NULL || dof_new(&x, md.len) != 0 || dof_new(&y, md.len) != 0) {
+        fprintf(stderr, "sdof: out of memory\n");
+        return 1;
+    }
     md.weight = weight;
     md.m = weight / G_MM_S2; /* kN s^2 / mm */
     omega = sqrt(info.shear_stiffness / md.m);
@@ -293,14 +338,15 @@ int main(int argc, char **argv) {
     printf("# record %s: %u samples, dt = %.4f s, scale %.3f\n", argv[1], (unsigned)n, dt, scale);
     printf("# rubber period 2 pi sqrt(m / (G0 Ab/Tr)) = %.3f s, damping %.0f %%, Qd = %.2f kN\n",
            2.0 * 3.14159265358979323846 / omega, 100.0 * ZETA, info.characteristic_strength);
+    printf("# state record: %u doubles (LRB_STATE_FIXED_LEN = %u, then eps_max[k])\n",
+           (unsigned)md.len, (unsigned)LRB_STATE_FIXED_LEN);
     if (preload(&md, &x) != 0) {
         return 1;
     }
     printf("# step t_s ag_g u_mm F_kN P_kN iterations\n");
     for (i = 1; i < n && i <= max_steps; i++) {
         int iterations = 0;
-        double f[3] = {0.0, 0.0, 0.0}, s_u = 0.0;
-        size_t off;
+        double f[3], s_u = 0.0;
         rc = advance(&md, &x, dt, scale * ag[i - 1], scale * ag[i], &y, &iterations, &st, 0);
         if (rc != LRB_OK) {
             if (rc == -1) {
@@ -310,14 +356,11 @@ int main(int argc, char **argv) {
             }
             return 1;
         }
-        x = y;
-        /* Forces of the committed record, read by name from the state layout. */
-        if (lrb_state_offset("F", &off) == LRB_OK) {
-            f[0] = x.s[off];
-        }
-        if (lrb_state_offset("P", &off) == LRB_OK) {
-            f[1] = x.s[off];
-        }
+        dof_copy(&x, &y, md.len);
+        /* The shear force of the committed record, read by name from the state layout;
+           the axial force is an output of the state determination, not a record entry. */
+        f[0] = x.s[off_f];
+        f[1] = x.f[1];
         s_u = x.u;
         st.iterations += iterations;
         if (iterations > st.max_iterations) {
@@ -340,7 +383,17 @@ int main(int argc, char **argv) {
     printf("peak shear force: %.6f kN; largest |P - W| = %.3g kN\n", f_peak, p_dev);
     printf("Newton iterations: %ld in total, at most %d per step, %d step cuts\n", st.iterations,
            st.max_iterations, st.cuts);
+    printf("limit states reached:%s", st.limits == 0 ? " none" : "");
+    for (k = 0; k < sizeof LIMIT_NAMES / sizeof LIMIT_NAMES[0]; k++) {
+        if (st.limits & (1u << k)) {
+            printf(" %s", LIMIT_NAMES[k]);
+        }
+    }
+    printf("\n");
     free(ag);
+    free(md.s1);
+    free(x.s);
+    free(y.s);
     lrb_params_free(p);
     return 0;
 }

@@ -20,6 +20,9 @@ static_assert(std::is_same<lrb_status, std::int32_t>::value, "lrb_status is int3
 static_assert(std::is_same<lrb_tangent_kind, std::int32_t>::value, "enum inputs are int32_t");
 static_assert(sizeof(lrb_step_report) == 32, "lrb_step_report layout is frozen");
 static_assert(offsetof(lrb_step_report, dt_scale) == 0, "dt_scale is the first field");
+static_assert(offsetof(lrb_step_report, limits) == 28, "limits is the last field");
+static_assert(LRB_STATE_FIXED_LEN == 24 && LRB_STATE3D_FIXED_LEN == 52,
+              "the fixed parts of the records");
 static_assert(LRB_TANGENT_CONSISTENT == 4 && LRB_TANGENT_ELASTIC == 1 && LRB_TANGENT_NONE == 0,
               "MGIS numbering");
 
@@ -62,6 +65,15 @@ Params preset(const char *name) {
     lrb_params *p = nullptr;
     ok(lrb_params_preset(name, &p));
     return Params(p);
+}
+
+// A record of the layout whose length `query` gives for `p` (the length depends on the
+// parameters).
+std::vector<double> record(const lrb_params *p, lrb_status (*query)(const lrb_params *,
+                                                                    std::size_t *)) {
+    std::size_t n = 0;
+    ok(query(p, &n));
+    return std::vector<double>(n);
 }
 
 class Element {
@@ -108,7 +120,7 @@ extern "C" int cpptest_handle(const double *u, const double *w, std::size_t n, d
 }
 
 // The 3-D kernel with std::vector buffers (a vertical bearing along global Z of height
-// `height`): the host owns the 51-value bearing record.
+// `height`): the host owns the two-node record, sized by lrb_element3d_state_len.
 extern "C" int cpptest_kernel_3d(double height, const double *ug, std::size_t n, double *force) {
     lrb_params *raw = nullptr;
     if (lrb_params_preset("thesis-lrb", &raw) != LRB_OK) {
@@ -120,9 +132,13 @@ extern "C" int cpptest_kernel_3d(double height, const double *ug, std::size_t n,
     g.shear_distance = 0.5;
     g.rotational_stiffness = -1.0;
     g.torsional_stiffness = -1.0;
-    std::vector<double> s0(lrb_state3d_len()), s1(lrb_state3d_len());
+    std::size_t len = 0;
+    if (lrb_element3d_state_len(p.get(), &len) != LRB_OK) {
+        return -2;
+    }
+    std::vector<double> s0(len), s1(len);
     std::vector<double> k(LRB_FRAME3D_TANGENT_LEN);
-    lrb_status rc = lrb_state3d_init(p.get(), s0.data(), s0.size());
+    lrb_status rc = lrb_element3d_state_init(p.get(), s0.data(), s0.size());
     for (std::size_t i = 0; rc == LRB_OK && i < n; ++i) {
         lrb_step_report rep{};
         rep.dt_scale = 1.0;
@@ -137,8 +153,10 @@ extern "C" int cpptest_kernel_3d(double height, const double *ug, std::size_t n,
 extern "C" int cpptest_threads(const double *u, const double *w, std::size_t n,
                                const double *ref_state, int threads) {
     Params p;
+    std::size_t len = 0;
     try {
         p = preset("thesis-lrb");
+        len = record(p.get(), lrb_state_len).size();
     } catch (const Error &) {
         return 1000;
     }
@@ -147,7 +165,7 @@ extern "C" int cpptest_threads(const double *u, const double *w, std::size_t n,
     for (int k = 0; k < threads; ++k) {
         pool.emplace_back([&, k] {
             // Disjoint buffers per thread; the parameters are shared.
-            std::vector<double> s0(LRB_STATE_LEN), s1(LRB_STATE_LEN);
+            std::vector<double> s0(len), s1(len);
             if (lrb_state_init(p.get(), s0.data(), s0.size()) != LRB_OK) {
                 ++failures;
                 return;
@@ -163,8 +181,7 @@ extern "C" int cpptest_threads(const double *u, const double *w, std::size_t n,
                     return;
                 }
                 s0.swap(s1); // commit
-                if (std::memcmp(s0.data(), ref_state + LRB_STATE_LEN * i,
-                                LRB_STATE_LEN * sizeof(double)) != 0) {
+                if (std::memcmp(s0.data(), ref_state + len * i, len * sizeof(double)) != 0) {
                     ++failures;
                     return;
                 }
@@ -214,11 +231,14 @@ extern "C" int cpptest_errors(char *log, std::size_t log_len) {
         e.set_trial(20.0, 0.9);
         e.commit();
         const auto before = e.force();
+        e.set_trial(0.0, -3.0); // 3 mm of uplift: tension, solved
+        check(e.force()[1] < 0.0, "tension trial: P < 0");
+        e.revert();
         try {
-            e.set_trial(0.0, -1000.0); // 1 m of uplift: no equilibrium
-            check(false, "tension trial throws");
+            e.set_trial(1.0e5, -1000.0); // 100 m sideways, 1 m up: no equilibrium found
+            check(false, "hopeless trial throws");
         } catch (const Error &err) {
-            check(err.recoverable(), "tension trial throws a recoverable error");
+            check(err.recoverable(), "hopeless trial throws a recoverable error");
             check(e.status() == err.status(), "sticky status holds it");
         }
         check(e.force() == before, "forces unchanged after the failed trial");
@@ -228,10 +248,22 @@ extern "C" int cpptest_errors(char *log, std::size_t log_len) {
         double f[3], t[6];
         lrb_step_report rep{};
         rep.dt_scale = 1.0;
-        double s0[LRB_STATE_LEN], s1[LRB_STATE_LEN];
-        ok(lrb_state_init(p.get(), s0, LRB_STATE_LEN));
-        const lrb_status s = lrb_integrate(p.get(), s0, s1, LRB_STATE_LEN, bad, 0.0, 3, f, t, &rep);
+        std::vector<double> s0 = record(p.get(), lrb_state_len), s1(s0.size());
+        ok(lrb_state_init(p.get(), s0.data(), s0.size()));
+        const lrb_status s =
+            lrb_integrate(p.get(), s0.data(), s1.data(), s0.size(), bad, 0.0, 3, f, t, &rep);
         check(s == LRB_ERR_UNKNOWN_ENUM, "tangent kind 3 is rejected");
+        try {
+            ok(lrb_integrate(p.get(), s0.data(), s1.data(), s0.size() - 1, bad, 0.0,
+                             LRB_TANGENT_CONSISTENT, f, t, &rep));
+            check(false, "a short record throws");
+        } catch (const Error &err) {
+            check(err.status() == LRB_ERR_BAD_LENGTH && !err.recoverable(),
+                  "a short record throws LRB_ERR_BAD_LENGTH");
+            check(std::string(err.what()).find("expected " + std::to_string(s0.size())) !=
+                      std::string::npos,
+                  "its message gives the length expected");
+        }
         check(lrb_debug_panic() == LRB_ERR_PANIC, "a panic is caught in C++ too");
         check(last_error().find("deliberate panic") != std::string::npos, "panic message");
     } catch (const Error &err) {

@@ -20,24 +20,35 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use lead_rubber::drivers::{AxialControl, cyclic_path, trial_at_axial_load};
+use lead_rubber::element::record_len;
 use lead_rubber::{
-    BasicElement2d, BearingElement, BearingParams, Element2d, Element2dConfig, Element3d,
-    Element3dConfig, Input2d, State2d, State3d,
+    BasicElement2d, Bearing2d, Bearing3d, BearingElement, BearingParams, Element2d,
+    Element2dConfig, Element3d, Element3dConfig, Geometry, Input2d, Kinematics2d, Kinematics3d,
 };
 // Link the ffi rlib: the C objects' `lrb_*` references resolve against it.
 pub use lrb;
 
-/// Flat 2-D state length (kernel record).
-pub const LEN: usize = State2d::LEN;
+/// Length of a 2-D bearing record of `p` (the basic kernel's and the basic handle's).
+pub fn len_2d(p: &BearingParams) -> usize {
+    Bearing2d::state_len(p)
+}
 
-/// Flat 3-D state length (kernel record).
-pub const LEN3: usize = State3d::LEN;
+/// Length of a 3-D bearing record of `p`.
+pub fn len_3d(p: &BearingParams) -> usize {
+    Bearing3d::state_len(p)
+}
 
-/// Record length of a 2-D handle (bearing record, then the 6 nodal displacements).
-pub const ELEMENT_LEN: usize = LEN + 6;
+/// Length of a two-node 2-D record of `p` (the 2-D kernel's and the 2-D handle's: the
+/// bearing record, then the 6 nodal displacements).
+pub fn element_len_2d(p: &BearingParams) -> usize {
+    record_len::<Kinematics2d>(p)
+}
 
-/// Record length of a 3-D handle (bearing record, then the 12 nodal displacements).
-pub const ELEMENT_LEN3: usize = LEN3 + 12;
+/// Length of a two-node 3-D record of `p` (bearing record, then the 12 nodal
+/// displacements).
+pub fn element_len_3d(p: &BearingParams) -> usize {
+    record_len::<Kinematics3d>(p)
+}
 
 /// Length of the C side's message buffer.
 pub const LOG_LEN: usize = 16384;
@@ -45,8 +56,15 @@ pub const LOG_LEN: usize = 16384;
 unsafe extern "C" {
     /// Library/ABI version checks (C). Returns the number of failed checks.
     pub fn ctest_version(log: *mut c_char, log_len: usize) -> i32;
+    /// Record layouts (C): the length queries, every entry's name, unit and offset, the
+    /// history block `eps_max[k]`. Returns the number of failed checks.
+    pub fn ctest_layout(log: *mut c_char, log_len: usize) -> i32;
+    /// A kernel step into tension and back, and failed calls that leave `state0` alone
+    /// (C). Returns the number of failed checks.
+    pub fn ctest_tension(log: *mut c_char, log_len: usize) -> i32;
     /// Basic protocol through the handle API (C): per step `force[3]`, `tangent[6]`,
-    /// committed state, report flags. Returns 0 or the failing status.
+    /// committed state (`lrb_state_len` doubles), report flags. Returns 0 or the
+    /// failing status.
     pub fn ctest_basic_handle(
         u: *const f64,
         w: *const f64,
@@ -90,8 +108,8 @@ unsafe extern "C" {
     /// per check.
     pub fn ctest_bad_inputs(log: *mut c_char, log_len: usize) -> i32;
     /// 3-D protocol (vertical bearing along global Z of height `height`) through the
-    /// handle API (C): per step `force[12]`, `stiffness[144]`, committed `state[51]`.
-    /// Returns 0 or the failing status.
+    /// handle API (C): per step `force[12]`, `stiffness[144]`, the committed record
+    /// (`lrb_element3d_state_len` doubles). Returns 0 or the failing status.
     pub fn ctest_3d_handle(
         height: f64,
         ug: *const f64,
@@ -101,8 +119,8 @@ unsafe extern "C" {
         state: *mut f64,
     ) -> i32;
     /// 3-D protocol through the stateless kernel (C); `in_place` selects
-    /// `lrb_integrate_3d_in_place`: per step `force[12]`, `stiffness[144]`, the bearing
-    /// record `state[51]`. Returns 0 or the failing status.
+    /// `lrb_integrate_3d_in_place`: per step `force[12]`, `stiffness[144]`, the committed
+    /// record (`lrb_element3d_state_len` doubles). Returns 0 or the failing status.
     pub fn ctest_3d_kernel(
         height: f64,
         ug: *const f64,
@@ -137,12 +155,19 @@ unsafe extern "C" {
         log: *mut c_char,
         log_len: usize,
     ) -> i32;
-    /// Restart: export the committed state mid-protocol, import it into a new element and
-    /// continue; returns the number of mismatches against the uninterrupted run (C).
-    pub fn ctest_restart(u: *const f64, w: *const f64, n: usize, split: usize) -> i32;
+    /// Restart: export the committed state mid-protocol, import it into a new element
+    /// made from the TOML text `toml` and continue; returns the number of mismatches
+    /// against the uninterrupted run (C).
+    pub fn ctest_restart(
+        toml: *const c_char,
+        u: *const f64,
+        w: *const f64,
+        n: usize,
+        split: usize,
+    ) -> i32;
 
     /// C++17: the kernel protocol on `threads` threads at once on disjoint buffers, each
-    /// compared bit for bit with `ref_state` (committed states, `LEN` per step), plus a
+    /// compared bit for bit with `ref_state` (committed states, `lrb_state_len` per step), plus a
     /// thread-local error message check per thread. Returns the number of failures.
     pub fn cpptest_threads(
         u: *const f64,
@@ -192,7 +217,7 @@ pub struct BasicReference {
     pub force: Vec<f64>,
     /// `6 n` tangents.
     pub tangent: Vec<f64>,
-    /// `LEN n` committed states.
+    /// Committed states, `lrb_state_len` per step.
     pub state: Vec<f64>,
     /// Past-critical flag per step.
     pub past_critical: Vec<bool>,
@@ -208,9 +233,10 @@ pub fn reference_basic(params: &Arc<BearingParams>, u: &[f64], w: &[f64]) -> Bas
         past_critical: Vec::new(),
     };
     for (&u, &w) in u.iter().zip(w) {
-        let step = *el
+        let step = el
             .set_trial_basic(&Input2d { u, w })
-            .expect("reference trial");
+            .expect("reference trial")
+            .clone();
         el.commit().expect("commit");
         let t = step.tangent.expect("consistent tangent");
         r.force
@@ -223,7 +249,7 @@ pub fn reference_basic(params: &Arc<BearingParams>, u: &[f64], w: &[f64]) -> Bas
             t.k[(1, 1)],
             t.moment[1],
         ]);
-        r.state.extend(el.committed().to_flat());
+        r.state.extend_from_slice(el.committed().as_flat());
         r.past_critical.push(step.report.past_critical);
     }
     r
@@ -243,15 +269,13 @@ pub fn protocol_2d(u: &[f64], w: &[f64]) -> Vec<f64> {
 }
 
 /// Per-step results of a two-node element: global force, global stiffness
-/// (column-major), committed bearing record (the kernel's) and committed element record
-/// (the handle's: the bearing record, then the nodal displacements).
+/// (column-major) and committed element record (the handle's and the kernel's: the
+/// bearing record, then the nodal displacements).
 pub struct NodalReference {
     /// Global forces, `ndof` per step.
     pub force: Vec<f64>,
     /// Global stiffness, `ndof²` per step.
     pub stiffness: Vec<f64>,
-    /// Committed bearing records.
-    pub state: Vec<f64>,
     /// Committed element records.
     pub record: Vec<f64>,
 }
@@ -261,7 +285,6 @@ fn run_nodal(el: &mut dyn BearingElement, ug: &[f64]) -> NodalReference {
     let mut r = NodalReference {
         force: Vec::new(),
         stiffness: Vec::new(),
-        state: Vec::new(),
         record: Vec::new(),
     };
     for d in ug.chunks_exact(n) {
@@ -269,9 +292,7 @@ fn run_nodal(el: &mut dyn BearingElement, ug: &[f64]) -> NodalReference {
         el.commit().expect("commit");
         r.force.extend_from_slice(el.resisting_force());
         r.stiffness.extend_from_slice(el.tangent());
-        let record = el.committed_record();
-        r.state.extend_from_slice(&record[..record.len() - n]);
-        r.record.extend(record);
+        r.record.extend(el.committed_record());
     }
     r
 }

@@ -13,10 +13,26 @@ fn run_logged(f: unsafe extern "C" fn(*mut c_char, usize) -> i32) -> (i32, Strin
 }
 
 #[test]
-fn versions_layout_and_status_names() {
+fn versions_and_status_names() {
     let (failures, log) = run_logged(ctest_version);
     println!("{log}");
     assert_eq!(failures, 0, "{log}");
+}
+
+#[test]
+fn record_lengths_names_and_offsets_follow_the_parameters() {
+    let (failures, log) = run_logged(ctest_layout);
+    println!("{log}");
+    assert_eq!(failures, 0, "{log}");
+    assert!(log.contains("checks failed"), "{log}");
+}
+
+#[test]
+fn a_kernel_step_into_tension_reports_cavitation_and_keeps_the_springs_memory() {
+    let (failures, log) = run_logged(ctest_tension);
+    println!("{log}");
+    assert_eq!(failures, 0, "{log}");
+    assert!(log.contains("checks failed"), "{log}");
 }
 
 #[test]
@@ -25,8 +41,9 @@ fn basic_protocol_handle_and_kernel_match_rust_bit_for_bit() {
     let (u, w) = thesis_protocol(&params);
     let n = u.len();
     let r = reference_basic(&params, &u, &w);
+    let len = len_2d(&params);
     for mode in ["handle", "kernel", "kernel in place"] {
-        let (mut f, mut t, mut s) = (vec![0.0; 3 * n], vec![0.0; 6 * n], vec![0.0; LEN * n]);
+        let (mut f, mut t, mut s) = (vec![0.0; 3 * n], vec![0.0; 6 * n], vec![0.0; len * n]);
         let mut flags = vec![0u32; n];
         // SAFETY: the buffers have the sizes the C functions document.
         let rc = unsafe {
@@ -76,13 +93,10 @@ fn two_d_protocol_handle_and_kernel_match_rust_bit_for_bit() {
     let n = u.len();
     let r = reference_2d(&params, &ug);
     let h = params.derived().height;
+    // The handle and the kernel keep the same record: the bearing record, then the nodal
+    // displacements.
+    let len = element_len_2d(&params);
     for mode in ["handle", "kernel", "kernel in place"] {
-        // The handle exports its own record (bearing record and nodal displacements),
-        // the kernel the bearing record.
-        let (len, rs) = match mode {
-            "handle" => (ELEMENT_LEN, &r.record),
-            _ => (LEN, &r.state),
-        };
         let (mut f, mut k, mut s) = (vec![0.0; 6 * n], vec![0.0; 36 * n], vec![0.0; len * n]);
         // SAFETY: the buffers have the sizes the C functions document.
         let rc = unsafe {
@@ -109,7 +123,7 @@ fn two_d_protocol_handle_and_kernel_match_rust_bit_for_bit() {
         assert_eq!(rc, 0, "{mode}: C returned {rc}");
         assert_bits_eq(&format!("2-D {mode}: global forces"), &f, &r.force);
         assert_bits_eq(&format!("2-D {mode}: global stiffness"), &k, &r.stiffness);
-        assert_bits_eq(&format!("2-D {mode}: committed states"), &s, rs);
+        assert_bits_eq(&format!("2-D {mode}: committed records"), &s, &r.record);
     }
 }
 
@@ -117,9 +131,10 @@ fn two_d_protocol_handle_and_kernel_match_rust_bit_for_bit() {
 fn restart_from_an_exported_state_is_bit_identical() {
     let params = thesis_lrb();
     let (u, w) = thesis_protocol(&params);
+    let toml = CString::new(params.to_toml_string()).unwrap();
     for split in [1, 137, 700] {
-        // SAFETY: `u` and `w` have `u.len()` entries.
-        let bad = unsafe { ctest_restart(u.as_ptr(), w.as_ptr(), u.len(), split) };
+        // SAFETY: NUL-terminated text; `u` and `w` have `u.len()` entries.
+        let bad = unsafe { ctest_restart(toml.as_ptr(), u.as_ptr(), w.as_ptr(), u.len(), split) };
         assert_eq!(bad, 0, "restart at step {split}: {bad} mismatches");
     }
 }
@@ -159,12 +174,13 @@ fn kernel_from_several_threads_on_disjoint_buffers() {
     let (u, w) = thesis_protocol(&params);
     let n = u.len();
     let r = reference_basic(&params, &u, &w);
+    let len = len_2d(&params);
     std::thread::scope(|scope| {
         let handles: Vec<_> = (0..4)
             .map(|_| {
                 scope.spawn(|| {
                     let (mut f, mut t, mut s) =
-                        (vec![0.0; 3 * n], vec![0.0; 6 * n], vec![0.0; LEN * n]);
+                        (vec![0.0; 3 * n], vec![0.0; 6 * n], vec![0.0; len * n]);
                     let mut flags = vec![0u32; n];
                     // SAFETY: per-thread buffers of the documented sizes.
                     let rc = unsafe {
@@ -204,11 +220,8 @@ fn three_d_protocol_through_the_handle_and_the_kernel_matches_rust_bit_for_bit()
     let n = ug.len() / 12;
     let r = reference_3d(&params, &ug);
     let h = params.derived().height;
-    let (mut f, mut k, mut s) = (
-        vec![0.0; 12 * n],
-        vec![0.0; 144 * n],
-        vec![0.0; ELEMENT_LEN3 * n],
-    );
+    let len = element_len_3d(&params);
+    let (mut f, mut k, mut s) = (vec![0.0; 12 * n], vec![0.0; 144 * n], vec![0.0; len * n]);
     // SAFETY: the buffers have the sizes the C function documents.
     let rc = unsafe {
         ctest_3d_handle(
@@ -224,10 +237,9 @@ fn three_d_protocol_through_the_handle_and_the_kernel_matches_rust_bit_for_bit()
     assert_bits_eq("3-D handle: global forces", &f, &r.force);
     assert_bits_eq("3-D handle: global stiffness", &k, &r.stiffness);
     assert_bits_eq("3-D handle: committed states", &s, &r.record);
-    // The stateless 3-D kernel gives the same forces and stiffness, and the bearing part
-    // of the handle's records.
+    // The stateless 3-D kernel gives the same forces, stiffness and records.
     for in_place in [0, 1] {
-        let (mut f, mut k, mut s) = (vec![0.0; 12 * n], vec![0.0; 144 * n], vec![0.0; LEN3 * n]);
+        let (mut f, mut k, mut s) = (vec![0.0; 12 * n], vec![0.0; 144 * n], vec![0.0; len * n]);
         // SAFETY: the buffers have the sizes the C function documents.
         let rc = unsafe {
             ctest_3d_kernel(
@@ -243,7 +255,7 @@ fn three_d_protocol_through_the_handle_and_the_kernel_matches_rust_bit_for_bit()
         assert_eq!(rc, 0, "3-D kernel (in place: {in_place}): C returned {rc}");
         assert_bits_eq("3-D kernel: global forces", &f, &r.force);
         assert_bits_eq("3-D kernel: global stiffness", &k, &r.stiffness);
-        assert_bits_eq("3-D kernel: bearing records", &s, &r.state);
+        assert_bits_eq("3-D kernel: records", &s, &r.record);
     }
     // The orbit is bidirectional and reaches the thesis amplitude.
     let max = |i: usize| (0..n).map(|j| ug[12 * j + i].abs()).fold(0.0, f64::max);
@@ -286,10 +298,14 @@ fn three_d_responses_match_the_rust_api() {
         "geometricShortening",
         "lateralStiffness",
         "localSolve",
+        "eps0",
+        "eps_max_peak",
+        "eps_max",
+        "limitStates",
     ];
     let cnames: Vec<CString> = names.iter().map(|n| CString::new(*n).unwrap()).collect();
     let ptrs: Vec<*const c_char> = cnames.iter().map(|c| c.as_ptr()).collect();
-    let mut out = vec![0.0; 512];
+    let mut out = vec![0.0; 4096];
     let mut lens = vec![0usize; names.len()];
     // SAFETY: NUL-terminated names; `out` and `lens` have the lengths passed.
     let rc = unsafe {
@@ -327,7 +343,8 @@ fn three_d_responses_match_the_rust_api() {
     assert_eq!(want[0], el.resisting_force());
     assert_eq!(want[4], el.tangent());
     assert_eq!(want[5], el.committed_record());
-    assert_eq!(want[5].len(), ELEMENT_LEN3);
+    assert_eq!(want[5].len(), element_len_3d(&params));
+    assert_eq!(want[17].len(), len_3d(&params) - lrb::LRB_STATE3D_FIXED_LEN);
     assert_eq!(want[8], vec![el.axial_force()]);
     let mut at = 0;
     for ((name, want), &len) in names.iter().zip(&want).zip(&lens) {

@@ -21,7 +21,7 @@ fn kernel_on_eight_std_threads_with_thread_local_messages() {
     let params = thesis_lrb();
     let (u, w) = thesis_protocol(&params);
     let r = reference_basic(&params, &u, &w);
-    // SAFETY: `r.state` has `LEN` doubles per step.
+    // SAFETY: `r.state` has `lrb_state_len` doubles per step.
     let failures = unsafe { cpptest_threads(u.as_ptr(), w.as_ptr(), u.len(), r.state.as_ptr(), 8) };
     assert_eq!(failures, 0);
 }

@@ -8,7 +8,7 @@ use std::ffi::{CStr, c_char};
 use lead_rubber_ffi_tests::*;
 use libloading::{Library, Symbol};
 use lrb::{
-    LRB_OK, LRB_STATE_LEN, LRB_TANGENT_CONSISTENT, lrb_element, lrb_params, lrb_step_report,
+    LRB_OK, LRB_STATE_FIXED_LEN, LRB_TANGENT_CONSISTENT, lrb_element, lrb_params, lrb_step_report,
 };
 
 /// The entry points this host uses, resolved once.
@@ -27,7 +27,7 @@ struct Api<'l> {
     tangent: Symbol<'l, unsafe extern "C" fn(*mut lrb_element, *mut f64, usize) -> i32>,
     commit: Symbol<'l, unsafe extern "C" fn(*mut lrb_element) -> i32>,
     committed_state: Symbol<'l, unsafe extern "C" fn(*mut lrb_element, *mut f64, usize) -> i32>,
-    state_len: Symbol<'l, unsafe extern "C" fn() -> usize>,
+    state_len: Symbol<'l, unsafe extern "C" fn(*const lrb_params, *mut usize) -> i32>,
     state_init: Symbol<'l, unsafe extern "C" fn(*const lrb_params, *mut f64, usize) -> i32>,
     #[allow(clippy::type_complexity)]
     integrate: Symbol<
@@ -109,9 +109,6 @@ fn dlopen_the_cdylib_check_the_abi_and_run_the_protocol() {
         "ABI version of the loaded library"
     );
     assert_eq!(version.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
-    // SAFETY: no arguments.
-    assert_eq!(unsafe { (api.state_len)() }, LEN);
-    assert_eq!(LRB_STATE_LEN, LEN);
 
     let params = thesis_lrb();
     let (u, w) = thesis_protocol(&params);
@@ -124,12 +121,18 @@ fn dlopen_the_cdylib_check_the_abi_and_run_the_protocol() {
         unsafe { (api.params_preset)(c"thesis-lrb".as_ptr(), &mut p) },
         LRB_OK
     );
+    // The record length comes from the loaded library, for these parameters.
+    let mut len = 0;
+    // SAFETY: `p` is live; valid out-pointer.
+    assert_eq!(unsafe { (api.state_len)(p, &mut len) }, LRB_OK);
+    assert_eq!(len, len_2d(&params));
+    assert_eq!(len, LRB_STATE_FIXED_LEN + 20);
 
     // Handle API.
     let mut e: *mut lrb_element = std::ptr::null_mut();
     // SAFETY: `p` is live; valid out-pointer.
     assert_eq!(unsafe { (api.element_new)(p, &mut e) }, LRB_OK);
-    let (mut f, mut t, mut s) = (vec![0.0; 3 * n], vec![0.0; 6 * n], vec![0.0; LEN * n]);
+    let (mut f, mut t, mut s) = (vec![0.0; 3 * n], vec![0.0; 6 * n], vec![0.0; len * n]);
     for i in 0..n {
         let d = [u[i], w[i]];
         let mut rep = lrb_step_report {
@@ -138,7 +141,7 @@ fn dlopen_the_cdylib_check_the_abi_and_run_the_protocol() {
             local_iterations: 0,
             substeps: 0,
             flags: 0,
-            reserved: 0,
+            limits: 0,
         };
         // SAFETY: `e` is live and used by this thread only; buffers of the documented sizes.
         unsafe {
@@ -147,7 +150,7 @@ fn dlopen_the_cdylib_check_the_abi_and_run_the_protocol() {
             assert_eq!((api.tangent)(e, t[6 * i..].as_mut_ptr(), 6), LRB_OK);
             assert_eq!((api.commit)(e), LRB_OK);
             assert_eq!(
-                (api.committed_state)(e, s[LEN * i..].as_mut_ptr(), LEN),
+                (api.committed_state)(e, s[len * i..].as_mut_ptr(), len),
                 LRB_OK
             );
         }
@@ -157,9 +160,9 @@ fn dlopen_the_cdylib_check_the_abi_and_run_the_protocol() {
     assert_bits_eq("dlopen handle: states", &s, &r.state);
 
     // Kernel.
-    let (mut s0, mut s1) = (vec![0.0; LEN], vec![0.0; LEN]);
-    // SAFETY: `p` is live; `s0` has LEN doubles.
-    assert_eq!(unsafe { (api.state_init)(p, s0.as_mut_ptr(), LEN) }, LRB_OK);
+    let (mut s0, mut s1) = (vec![0.0; len], vec![0.0; len]);
+    // SAFETY: `p` is live; `s0` has `len` doubles.
+    assert_eq!(unsafe { (api.state_init)(p, s0.as_mut_ptr(), len) }, LRB_OK);
     for i in 0..n {
         let d = [u[i], w[i]];
         let mut rep = lrb_step_report {
@@ -168,15 +171,15 @@ fn dlopen_the_cdylib_check_the_abi_and_run_the_protocol() {
             local_iterations: 0,
             substeps: 0,
             flags: 0,
-            reserved: 0,
+            limits: 0,
         };
-        // SAFETY: live params, disjoint state buffers of LEN doubles, documented sizes.
+        // SAFETY: live params, disjoint state buffers of `len` doubles, documented sizes.
         let rc = unsafe {
             (api.integrate)(
                 p,
                 s0.as_ptr(),
                 s1.as_mut_ptr(),
-                LEN,
+                len,
                 d.as_ptr(),
                 0.01,
                 LRB_TANGENT_CONSISTENT,
@@ -187,7 +190,7 @@ fn dlopen_the_cdylib_check_the_abi_and_run_the_protocol() {
         };
         assert_eq!(rc, LRB_OK);
         std::mem::swap(&mut s0, &mut s1);
-        s[LEN * i..LEN * (i + 1)].copy_from_slice(&s0);
+        s[len * i..len * (i + 1)].copy_from_slice(&s0);
     }
     assert_bits_eq("dlopen kernel: forces", &f, &r.force);
     assert_bits_eq("dlopen kernel: tangents", &t, &r.tangent);
