@@ -76,11 +76,15 @@ PRESETS = ("thesis-lrb", "thesis-elastomeric")
 RESPONSES = (
     "globalForce", "force", "basicForce", "basicDeformation", "localForce", "tangent",
     "state", "committedState", "z", "theta", "P", "F", "leadForce", "shearDeformation",
-    "geometricShortening", "lateralStiffness", "localSolve",
+    "geometricShortening", "lateralStiffness", "localSolve", "eps0", "eps_max_peak",
+    "eps_max", "limitStates",
 )
 """Response names for ``ops.eleResponse`` and ``Element`` recorders (docs/ffi.md has the
 lengths: 2-D ``basicForce`` is (N, V, M), 3-D (N, Vy, Vz, T, My, Mz); ``z``, ``theta``,
-``F``... are 2-vectors in 3-D)."""
+``F``... are 2-vectors in 3-D; ``state`` and ``eps_max`` depend on the parameters (one
+tension memory per spring, per grid cell in 3-D); ``limitStates`` is the sum of the
+``LRB_LIMIT_*`` bits: 1 tension, 2 cavitation, 4 past the critical point, 8 shear
+rupture, 16 displacement capacity, 32 tensile rupture)."""
 
 FLAT_PARAMS = (
     "geometry.outer_diameter", "geometry.inner_diameter", "geometry.rubber_layer_thickness",
@@ -93,7 +97,8 @@ FLAT_PARAMS = (
 """The order of the flat parameter values (``params=[...]``): the schema field of each
 entry, as ``lrb_params_from_values`` in include/lrb.h (units kN, mm; 12 entries without a
 lead core, 18 with; shape factor -1 and -2 select the hole-free and lead-filled rules,
-bulk modulus and cavitation stress 0 their defaults)."""
+bulk modulus and cavitation stress 0 their defaults; the tension law and the limit states,
+which have no entry, take the schema's defaults)."""
 
 _lib: Library | None = None
 

@@ -382,6 +382,9 @@ Response *LeadRubberElement::setResponse(const char **argv, int argc, OPS_Stream
     if (id < 0 || lrb_element_response_len(lrb_, id, &n) != LRB_OK || n == 0) {
         return NULL;
     }
+    if (out_.size() < n) {
+        out_.resize(n); /* the lengths are fixed per element: getResponse never resizes */
+    }
     Vector shape((int)n);
     void *mem = ::operator new(kResponseAlloc);
     memset(mem, 0, kResponseAlloc);
@@ -391,12 +394,11 @@ Response *LeadRubberElement::setResponse(const char **argv, int argc, OPS_Stream
 
 int LeadRubberElement::getResponse(int id, Information &info) {
     size_t written = 0;
-    if (lrb_element_response(lrb_, id, out_, sizeof out_ / sizeof out_[0], &written) !=
-        LRB_OK) {
+    if (lrb_element_response(lrb_, id, out_.data(), out_.size(), &written) != LRB_OK) {
         fail(format("getResponse: %s", lrb_message().c_str()));
         return -1;
     }
-    Vector v(out_, (int)written);
+    Vector v(out_.data(), (int)written);
     return info.setVector(v);
 }
 

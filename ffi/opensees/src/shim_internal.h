@@ -32,6 +32,7 @@
 #include <cstddef>
 #include <set>
 #include <string>
+#include <vector>
 
 /* An exported function of the C API: its declaration and its definition. */
 #define LRBOS_EXPORT_DECL __attribute__((visibility("default")))
@@ -202,7 +203,7 @@ class LeadRubberElement : public Element {
     Node *theNodes_[2];
     Matrix *K_, *K0_, *M_, *C0_;
     Vector *R_, *RI_, *load_;
-    double out_[LRB_FRAME3D_TANGENT_LEN];
+    std::vector<double> out_; /* responses; sized by setResponse (records are long) */
     std::string lastError_;
     BearingDescription bearing_;
 };

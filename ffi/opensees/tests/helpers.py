@@ -199,6 +199,19 @@ class Lrb:
         L.lrb_element_commit.argtypes = [vp]
         L.lrb_params_to_values.argtypes = [vp, dp, sz]
 
+    def record_len(self, preset: str, query: str) -> int:
+        """The record length that `lrb_<query>` (e.g. ``"element2d_state_len"``) gives for
+        a preset: it depends on the parameters (one tension memory per fibre)."""
+        p = ctypes.c_void_p()
+        assert self.lib.lrb_params_preset(preset.encode(), ctypes.byref(p)) == 0
+        f = getattr(self.lib, f"lrb_{query}")
+        f.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_size_t)]
+        n = ctypes.c_size_t(0)
+        rc = f(p, ctypes.byref(n))
+        self.lib.lrb_params_free(p)
+        assert rc == 0 and n.value > 0
+        return n.value
+
     def preset_values(self, preset: str) -> list[float]:
         """The flat values (lrb_params_to_values, 18 entries) of a preset."""
         p = ctypes.c_void_p()

@@ -10,7 +10,7 @@ import openseespy.opensees as ops
 import pytest
 
 import lead_rubber_opensees as lro
-from helpers import (FULL_SCALE, analysis_static, bearing_2d, cyclic_path, push,
+from helpers import (FULL_SCALE, Lrb, analysis_static, bearing_2d, cyclic_path, push,
                      read_ground_motion, rel_diff)
 
 H = 117.0
@@ -62,9 +62,13 @@ def test_3d_element_along_an_azimuth_reproduces_the_2d_element(azimuth):
     print(f"azimuth {azimuth}: worst {worst:.2e}")
     assert worst < 1e-8
     assert ops.eleType(1) == "LeadRubberMechanistic3d"
+    lrb = Lrb()
+    record = lrb.record_len("thesis-lrb", "element3d_state_len")
+    cells = lrb.record_len("thesis-lrb", "state3d_len") - 52  # LRB_STATE3D_FIXED_LEN
     lengths = {"globalForce": 12, "basicForce": 6, "basicDeformation": 6, "localForce": 12,
-               "tangent": 144, "committedState": 63, "z": 2, "theta": 2, "P": 1, "F": 2,
-               "lateralStiffness": 4}
+               "tangent": 144, "committedState": record, "state": record, "z": 2, "theta": 2,
+               "P": 1, "F": 2, "lateralStiffness": 4, "eps0": 1, "eps_max_peak": 1,
+               "eps_max": cells, "limitStates": 1}
     for name, n in lengths.items():
         assert len(ops.eleResponse(1, name)) == n, name
 

@@ -32,11 +32,15 @@ def test_element_is_a_first_class_opensees_element(tmp_path):
     flat = [x for row in rows for x in row]
     assert len(recorded) == len(flat)
     assert recorded == pytest.approx(flat, rel=1e-5, abs=1e-9)  # the file has 6 digits
-    # Every response name has the documented length; values are consistent.
+    # Every response name has the documented length; values are consistent. The record
+    # is the bearing record of the parameters, then the 6 nodal displacements.
+    record = Lrb().record_len("thesis-lrb", "element2d_state_len")
+    assert record == Lrb().record_len("thesis-lrb", "state_len") + 6
     lengths = {"globalForce": 6, "force": 6, "basicForce": 3, "basicDeformation": 3,
-               "localForce": 6, "tangent": 36, "state": 29, "committedState": 29, "z": 1,
-               "theta": 1, "P": 1, "F": 1, "leadForce": 1, "shearDeformation": 1,
-               "geometricShortening": 1, "lateralStiffness": 1, "localSolve": 3}
+               "localForce": 6, "tangent": 36, "state": record, "committedState": record,
+               "z": 1, "theta": 1, "P": 1, "F": 1, "leadForce": 1, "shearDeformation": 1,
+               "geometricShortening": 1, "lateralStiffness": 1, "localSolve": 3, "eps0": 1,
+               "eps_max_peak": 1, "eps_max": 20, "limitStates": 1}
     for name in lro.RESPONSES:
         assert len(ops.eleResponse(1, name)) == lengths[name], name
     assert ops.eleResponse(1, "globalForce") == ops.eleForce(1)
@@ -44,6 +48,8 @@ def test_element_is_a_first_class_opensees_element(tmp_path):
     assert ops.eleResponse(1, "basicForce")[0] == -ops.eleResponse(1, "P")[0]
     # Node 2 moved by -40 mm along local y... global x = -local y: the basic shear is -40.
     assert ops.eleResponse(1, "basicDeformation")[1] == pytest.approx(-40.0, abs=1e-12)
+    assert ops.eleResponse(1, "limitStates") == [0.0]  # in compression, short of any limit
+    assert ops.eleResponse(1, "eps0")[0] < 0.0  # compression shortens the springs
     assert ops.eleResponse(1, "nothingOfThatName") == []
 
 
@@ -64,41 +70,80 @@ def test_commit_revert_and_reset_map_onto_the_element():
     assert flat(again) == pytest.approx(flat(first), rel=1e-12, abs=1e-12)
 
 
-def test_a_failed_state_determination_fails_the_step_and_step_cutting_recovers():
-    """An uplift past the cavitation capacity cannot be followed (thesis-lrb has no
-    post-cavitation stiffness, so the tension is capped at Ab 3 G0 = 56.5 kN): the usual
-    OpenSees loop "analyze; on failure halve the step" pushes the top plate up as far as
-    the bearing can follow. Each failure is a negative update() (our message is kept),
-    the step fails, the domain and the element stay at the committed state, and the loop
-    continues from there."""
+def uplift_model() -> None:
+    """A vertical thesis-lrb bearing whose top plate (node 2) moves vertically only."""
     ops.model("basic", "-ndm", 2, "-ndf", 3)
     ops.node(1, 0.0, 0.0)
     ops.node(2, 0.0, 117.0)
     ops.fix(1, 1, 1, 1)
     ops.fix(2, 1, 0, 1)
     lro.lead_rubber_element(1, 1, 2, preset="thesis-lrb")
+
+
+def test_an_uplifted_bearing_reports_tension_and_cavitation_in_limit_states():
+    """Pulling the top plate up puts the bearing in tension and, past the cavitation
+    strain, its springs cavitate: every step converges (tension is solved, not refused),
+    `limitStates` has the tension (1) and cavitation (2) bits, the axial force levels off
+    at the cavitation capacity Ab 3 G0 = 56.5 kN (thesis-lrb's springs stay flat past it),
+    and the springs remember the largest strain they reached."""
+    uplift_model()
     ops.timeSeries("Linear", 1)
     ops.pattern("Plain", 1, 1)
     ops.load(2, 0.0, 1.0, 0.0)
     analysis_static()
-    ops.test("NormDispIncr", 1e-12, 20, 0)
-    done, step, cuts = 0.0, 0.1, 0
+    limits = []
+    for _ in range(10):
+        ops.integrator("DisplacementControl", 2, 2, 0.1)
+        ops.analysis("Static")
+        assert ops.analyze(1) == 0
+        limits.append(int(ops.eleResponse(1, "limitStates")[0]))
+    assert ops.nodeDisp(2, 2) == pytest.approx(1.0, abs=1e-12)
+    p = ops.eleResponse(1, "P")[0]
+    capacity = math.pi * (152.0**2 - 30.0**2) / 4.0 * 3.0 * 1.08e-3
+    print(f"uplift 1 mm: P = {p:.6f} kN (capacity {capacity:.6f} kN), limits {limits}")
+    assert p == pytest.approx(-capacity, rel=1e-9)
+    assert all(x & 1 for x in limits), "tension from the first step"
+    assert limits[-1] & 3 == 3, "tension and cavitation at 1 mm"
+    assert limits[-1] & ~(1 | 2 | 32) == 0, "no shear or displacement limit state"
+    peak = ops.eleResponse(1, "eps_max_peak")[0]
+    memory = ops.eleResponse(1, "eps_max")
+    assert len(memory) == 20 and peak > 0.0
+    assert max(memory) == peak and ops.eleResponse(1, "eps0")[0] == pytest.approx(peak)
+
+
+def test_a_failed_state_determination_fails_the_step_and_step_cutting_recovers():
+    """A trial the local solve cannot reach in one step (the top plate imposed 30 m
+    sideways and 300 mm down at once; tension alone no longer fails, it is solved):
+    `update` fails (our message is kept), the step fails, the domain and the element stay
+    at the committed state, and the usual OpenSees loop "analyze; on failure halve the
+    step" gets there in smaller steps."""
+    ops.model("basic", "-ndm", 2, "-ndf", 3)
+    ops.node(1, 0.0, 0.0)
+    ops.node(2, 0.0, 117.0)
+    ops.fix(1, 1, 1, 1)
+    lro.lead_rubber_element(1, 1, 2, preset="thesis-lrb")
+    ops.timeSeries("Linear", 1)
+    ops.pattern("Plain", 1, 1)
+    ops.sp(2, 1, -30000.0)  # imposed displacements (the top rotation stays free)
+    ops.sp(2, 2, -300.0)
+    analysis_static()
+    ops.constraints("Transformation")  # non-homogeneous single-point constraints
+    done, step, cuts = 0.0, 1.0, 0
     while step > 1e-3 and done < 1.0:
-        ops.integrator("DisplacementControl", 2, 2, step)
+        ops.integrator("LoadControl", step)
         ops.analysis("Static")
         if ops.analyze(1) == 0:
             done += step
             continue
         cuts += 1
         assert "state determination failed" in lro.last_error(1)
-        assert ops.nodeDisp(2, 2) == pytest.approx(done, abs=1e-12)  # reverted
-        assert ops.eleResponse(1, "basicDeformation")[0] == pytest.approx(done, abs=1e-12)
+        assert ops.nodeDisp(2, 1) == pytest.approx(-30000.0 * done, rel=1e-12)  # reverted
+        assert ops.eleResponse(1, "basicDeformation")[0] == pytest.approx(-300.0 * done)
         step /= 2.0
-    assert cuts >= 3
-    p = ops.eleResponse(1, "P")[0]
-    print(f"uplift {done:.4f} mm after {cuts} cuts, P = {p:.2f} kN")
-    assert 0.2 < done < 0.35  # stopped at the capacity, not at the first failure
-    assert -56.6 < p < -50.0
+    print(f"{cuts} cuts, done {done}")
+    assert cuts >= 1
+    assert done == pytest.approx(1.0, abs=1e-12)
+    assert ops.nodeDisp(2, 2) == pytest.approx(-300.0, rel=1e-12)
 
 
 def test_remove_and_wipe_delete_the_element():
@@ -229,10 +274,30 @@ class FlatValues:
         lro.lead_rubber_element(tag, i, j, params=self.values)
 
 
+def schema_reading(values) -> dict:
+    """The parameter mapping with the same fields as flat `values` (the order of
+    lro.FLAT_PARAMS), every other field left to the schema's default: what the flat
+    array means (its 0 = default entries and shape-factor rules written as the schema
+    writes them)."""
+    spec: dict = {}
+    for name, v in zip(lro.FLAT_PARAMS, values):
+        section, key = name.split(".")
+        if key in ("bulk_modulus", "cavitation_stress") and v == 0:
+            continue
+        if key == "shape_factor" and v in (-1, -2):
+            v = "hole-free" if v == -1 else "lead-filled"
+        elif key in ("rubber_layers", "springs"):
+            v = int(v)
+        spec.setdefault(section, {})[key] = v
+    if spec.get("lead", {}).get("stiffness", 0) == 0:
+        spec.pop("lead", None)
+    return spec
+
+
 def run_cycle(preset: str, element=None) -> list[list[float]]:
     """The thesis test: P = 178 kN, then one cycle to +/-60 mm (100 % shear strain, past
     the lead's 12.5 mm yield) at 2 mm steps. Per step: the element's global force (6), its
-    tangent (36), its record (29: the 23-value bearing record, then the nodal
+    tangent (36), its record (50: the 44-value bearing record, then the nodal
     displacements) and node 2's displacements (3)."""
     bearing_2d(preset, 178.0, element=element)
     path = cyclic_path([60.0], 1, 2.0)
@@ -255,20 +320,43 @@ def test_the_thesis_flat_values_are_the_presets_own_values_to_the_bit():
 
 
 @pytest.mark.parametrize("preset", ["thesis-lrb", "thesis-elastomeric"])
-def test_an_element_from_flat_values_is_bit_identical_to_its_preset_over_a_cycle(preset):
+def test_an_element_from_flat_values_is_bit_identical_to_the_schema_reading_of_them(preset):
     """No conversion is involved: the Python floats reach lrb_params_from_values as the
-    same doubles, which build the preset's parameter set. So forces, tangents, state
-    records and the equilibrium displacements are equal to the bit at every step (120
-    steps x 74 numbers), and Print says the same."""
-    reference = run_cycle(preset)
+    same doubles, which build the parameter set the schema builds from the same fields.
+    So forces, tangents, state records and the equilibrium displacements are equal to the
+    bit at every step (120 steps x 95 numbers), and Print says the same. (That set is
+    not the preset itself: the flat array has no entry for the tension law, which takes
+    the schema's default, while the presets keep the thesis's plateau without damage;
+    this cycle cavitates springs on the tension side, so it tells them apart, see the
+    next test.)"""
+    reference = run_cycle(preset, element=FlatValues(schema_reading(FLAT[preset])))
     ref_print = element_block(print_text(), 1)
     flat = run_cycle(preset, element=FlatValues(FLAT[preset]))
     a, b = bits(reference), bits(flat)
     differing = sum(x != y for x, y in zip(a, b))
     print(f"{preset}: {len(a)} numbers compared, {differing} differ")
-    assert len(a) == len(b) == 120 * 74
+    assert len(a) == len(b) == 120 * 95
     assert a == b
     assert element_block(print_text(), 1) == ref_print
+
+
+def test_flat_values_differ_from_their_preset_only_where_springs_cavitate():
+    """Up to the first step where a spring cavitates, the flat values' element is the
+    preset to the bit; from there the schema's default (kumar) envelope with damage and
+    the preset's plateau part."""
+    def cycle(element=None):
+        bearing_2d("thesis-lrb", 178.0, element=element)
+        path = cyclic_path([60.0], 1, 2.0)
+        return push(path, record=lambda: (ops.eleForce(1)
+                                          + ops.eleResponse(1, "limitStates")))
+    preset = cycle()
+    flat = cycle(FlatValues(FLAT["thesis-lrb"]))
+    cavitated = [i for i, row in enumerate(preset) if int(row[-1]) & 2]
+    assert cavitated, "the cycle cavitates springs"
+    first = cavitated[0]
+    print(f"first cavitation at step {first} of {len(preset)}")
+    assert bits(preset[:first]) == bits(flat[:first])
+    assert bits(preset) != bits(flat)
 
 
 def test_flat_values_with_the_shape_factor_as_a_number_match_the_rule_to_1e_12():
@@ -278,7 +366,7 @@ def test_flat_values_with_the_shape_factor_as_a_number_match_the_rule_to_1e_12()
     values = list(FLAT["thesis-lrb"])
     do, di, tr = values[0], values[1], values[2]
     values[6] = (do * do - di * di) / (4.0 * do * tr)
-    reference = run_cycle("thesis-lrb")
+    reference = run_cycle("thesis-lrb", element=FlatValues(FLAT["thesis-lrb"]))
     converted = run_cycle("thesis-lrb", element=FlatValues(values))
     worst = 0.0
     for ra, rb in zip(reference, converted):
