@@ -100,6 +100,22 @@ impl Record {
     /// Index of the entry called `name`, if the record has one (only the canonical
     /// spelling `eps_max[k]`, `k` in decimal without sign or leading zeros, is accepted).
     fn index(self, p: &BearingParams, name: &str) -> Option<usize> {
+        // A history entry past the block is refused here, before the core adds its index
+        // to the fixed length (which would overflow for a huge `k`).
+        if let Some(k) = history_fibre(name) {
+            let fixed = if self.three_d() {
+                Bearing3d::FIXED_LEN
+            } else {
+                Bearing2d::FIXED_LEN
+            };
+            let bearing = match self {
+                Record::Bearing2d | Record::Element2d => Bearing2d::state_len(p),
+                Record::Bearing3d | Record::Element3d => Bearing3d::state_len(p),
+            };
+            if k.parse::<usize>().ok()? >= bearing - fixed {
+                return None;
+            }
+        }
         let i = match self {
             Record::Bearing2d => State::<Bearing2d>::index(name),
             Record::Bearing3d => State::<Bearing3d>::index(name),
@@ -819,6 +835,14 @@ mod tests {
         assert_eq!(Record::Bearing2d.index(&p.params, &past), None);
         assert_eq!(Record::Bearing2d.index(&p.params, "eps_max[01]"), None);
         assert_eq!(Record::Bearing2d.index(&p.params, "eps_max[+1]"), None);
+        assert_eq!(Record::Bearing2d.index(&p.params, "eps_max[-1]"), None);
+        let huge = format!("eps_max[{}]", usize::MAX);
+        assert_eq!(Record::Bearing2d.index(&p.params, &huge), None);
+        assert_eq!(Record::Element3d.index(&p.params, &huge), None);
+        assert_eq!(
+            Record::Bearing2d.index(&p.params, "eps_max[99999999999999999999]"),
+            None
+        );
         assert_eq!(Record::Bearing2d.index(&p.params, "P"), None);
         assert_eq!(Record::Bearing2d.index(&p.params, "uy_J"), None);
         assert_eq!(Record::Element2d.index(&p.params, "uy_J"), Some(n + 4));
