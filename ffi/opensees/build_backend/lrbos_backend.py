@@ -10,19 +10,25 @@ It needs nothing from PyPI at build time. Building the wheel:
    honoured);
 3. compiles the C++ shim (the sources :data:`SHIM_SOURCES` in ``src/``) with the system
    C++ compiler (``CXX``, default ``g++``) against ``include/lrb.h`` and our own OpenSees
-   declarations ``src/ops_min_abi.h``. It links the host library by name only: a two-line
+   declarations ``src/ops_min_abi.h``, once per binary layout of
+   ``lead_rubber_opensees/_layouts.py`` (``-DLRBOS_LAYOUT=<id>``, into
+   ``liblrb_opensees.<layout>.so``; the loader picks the one of the installed release). It links the host library by name only: a two-line
    stub called ``opensees.so`` stands in for it at link time, so that the shim records
    ``DT_NEEDED opensees.so`` with the run path ``$ORIGIN/../openseespylinux`` and, at load
    time, binds to the very ``opensees.so`` that openseespy loaded (the runtime guard checks
    that). No OpenSees file is needed to build;
-4. writes a ``py3-none-linux_x86_64`` wheel holding the Python package, the shim and
-   ``liblrb.so.MAJOR.MINOR`` (the shim's ``DT_NEEDED``, found through ``$ORIGIN``).
+4. writes a ``py3-none-linux_x86_64`` wheel holding the Python package, the shims and
+   ``liblrb.so.MAJOR.MINOR`` (the shims' ``DT_NEEDED``, found through ``$ORIGIN``). It
+   requires a version *range* of openseespy (:data:`REQUIRES`): the package installs next
+   to any release, and the loader refuses at import, naming the supported releases, one
+   whose layout it does not know.
 """
 
 from __future__ import annotations
 
 import base64
 import hashlib
+import importlib.util
 import json
 import os
 import re
@@ -36,20 +42,42 @@ from pathlib import Path
 NAME = "lead_rubber_opensees"
 DIST = "lead-rubber-opensees"
 VERSION = "0.1.0"
-OPENSEESPY = "3.7.1.2"
 TAG = "py3-none-linux_x86_64"
 
 HERE = Path(__file__).resolve().parent
 PKG_ROOT = HERE.parent  # ffi/opensees
+
+
+def layouts():
+    """lead_rubber_opensees/_layouts.py, loaded by path (it is plain data)."""
+    spec = importlib.util.spec_from_file_location("_lrbos_layouts",
+                                                  PKG_ROOT / NAME / "_layouts.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+REQUIRES = (f"openseespy>={layouts().OLDEST}", f"openseespylinux>={layouts().OLDEST}")
+"""The wheel's dependencies: the oldest supported release on, no upper bound (a newer
+release installs, and the loader refuses it at import with the supported versions and how
+to add one; an upper bound would make pip refuse or downgrade instead, without saying
+why). Mirrored by pyproject.toml."""
 
 SHIM_SOURCES = (
     "common.cpp",       # string helpers, host look-ups, output to host streams
     "element.cpp",      # the element class (state determination, responses, Print)
     "abi_guard.cpp",    # the runtime ABI guard (vtable slots, data layout)
     "add_element.cpp",  # an lrbos_element_spec -> an element in the domain
+    "element_args.cpp", # the element's command syntax (Tcl's element LeadRubber ...)
     "api.cpp",          # the exported lrbos_* functions
 )
 """The shim's translation units in ``src/`` (all compiled into one shared object)."""
+
+TCL_SOURCES = ("tcl_package.cpp",)  # OPS_LeadRubber, for Tcl OpenSees's package loader
+"""Added to :data:`SHIM_SOURCES` for the Tcl OpenSees package ``LeadRubber.so``."""
+
+TCL_LIBRARY = "LeadRubber.so"
+"""The Tcl package's file name: ``element LeadRubber`` makes Tcl OpenSees dlopen it."""
 
 
 def _log(msg: str) -> None:
@@ -122,7 +150,7 @@ def shim_sources() -> list[Path]:
     listed (it would silently be left out of the build) or misses a listed one."""
     src = PKG_ROOT / "src"
     present = {p.name for p in src.glob("*.cpp")}
-    listed = set(SHIM_SOURCES)
+    listed = set(SHIM_SOURCES) | set(TCL_SOURCES)
     if present != listed:
         raise RuntimeError(
             f"the C++ sources in {src} ({sorted(present)}) are not the ones SHIM_SOURCES in "
@@ -131,9 +159,42 @@ def shim_sources() -> list[Path]:
     return [src / name for name in SHIM_SOURCES]
 
 
+def compile_tcl_library(root: Path, libdir: Path, soname: str, out: Path,
+                        layout: str | None = None, extra_flags: list[str] | None = None) -> None:
+    """Compiles the Tcl OpenSees package (the shim's sources and :data:`TCL_SOURCES`) for
+    `layout` (default: the newest release's) into `out`, linking `libdir/<soname>`. The
+    host's symbols stay undefined (resolved from the OpenSees executable at load time);
+    liblrb is found through the run path ``$ORIGIN:$ORIGIN/..``."""
+    lay = layouts()
+    layout_id = lay.LAYOUTS[layout or lay.RELEASES[lay.NEWEST]].id
+    cxx = os.environ.get("CXX", "g++")
+    sources = shim_sources() + [PKG_ROOT / "src" / name for name in TCL_SOURCES]
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        shutil.copy2(libdir / soname, tmp / soname)
+        (tmp / "liblrb.so").symlink_to(soname)
+        cmd = [
+            cxx, "-std=c++11", "-O2", "-fPIC", "-shared", "-fvisibility=hidden",
+            "-Wall", "-Wextra", "-Werror", f"-DLRBOS_LAYOUT={layout_id}",
+            *(extra_flags or []),
+            f"-I{root / 'include'}", f"-I{PKG_ROOT / 'src'}",
+            *(str(p) for p in sources), "-o", str(out),
+            f"-L{tmp}", "-llrb", "-Wl,-rpath,$ORIGIN:$ORIGIN/..", "-ldl",
+        ]
+        _log(" ".join(cmd))
+        subprocess.run(cmd, check=True)
+
+
+def shim_name(layout: str) -> str:
+    return f"liblrb_opensees.{layout}.so"
+
+
 def compile_shim(root: Path, libdir: Path, soname: str, out: Path,
-                 extra_flags: list[str] | None = None) -> None:
-    """Compiles the shim into `out`, linking `libdir/<soname>` and a stub opensees.so."""
+                 extra_flags: list[str] | None = None, layout: str | None = None) -> None:
+    """Compiles the shim for `layout` (default: the newest release's) into `out`, linking
+    `libdir/<soname>` and a stub opensees.so."""
+    lay = layouts()
+    layout_id = lay.LAYOUTS[layout or lay.RELEASES[lay.NEWEST]].id
     cxx = os.environ.get("CXX", "g++")
     sources = shim_sources()
     with tempfile.TemporaryDirectory() as tmp:
@@ -149,7 +210,7 @@ def compile_shim(root: Path, libdir: Path, soname: str, out: Path,
         (tmp / "lrb" / "liblrb.so").symlink_to(soname)
         cmd = [
             cxx, "-std=c++11", "-O2", "-fPIC", "-shared", "-fvisibility=hidden",
-            "-Wall", "-Wextra", "-Werror",
+            "-Wall", "-Wextra", "-Werror", f"-DLRBOS_LAYOUT={layout_id}",
             *(extra_flags or []),
             f"-I{root / 'include'}", f"-I{PKG_ROOT / 'src'}",
             *(str(p) for p in sources), "-o", str(out),
@@ -169,7 +230,7 @@ def _metadata() -> str:
         "Summary: The mechanistic lead-rubber bearing element (Lalwani 2017) inside openseespy\n"
         "License: MIT OR Apache-2.0\n"
         "Requires-Python: >=3.8\n"
-        f"Requires-Dist: openseespy=={OPENSEESPY}\n"
+        + "".join(f"Requires-Dist: {r}\n" for r in REQUIRES)
     )
 
 
@@ -191,15 +252,21 @@ def _files(root: Path, build: Path) -> dict[str, bytes]:
     libdir = build / "lib"
     libdir.mkdir()
     shutil.copy2(lib, libdir / soname)
-    shim = build / "liblrb_opensees.so"
-    compile_shim(root, libdir, soname, shim)
     files: dict[str, bytes] = {}
+    shims = {}
+    for layout in sorted(layouts().LAYOUTS):
+        shim = build / shim_name(layout)
+        compile_shim(root, libdir, soname, shim, layout=layout)
+        files[f"{NAME}/{shim.name}"] = shim.read_bytes()
+        shims[layout] = shim.name
+    tcl = build / TCL_LIBRARY
+    compile_tcl_library(root, libdir, soname, tcl)
+    files[f"{NAME}/tcl/{TCL_LIBRARY}"] = tcl.read_bytes()
     for py in sorted((PKG_ROOT / NAME).glob("*.py")):
         files[f"{NAME}/{py.name}"] = py.read_bytes()
-    files[f"{NAME}/liblrb_opensees.so"] = shim.read_bytes()
     files[f"{NAME}/{soname}"] = (libdir / soname).read_bytes()
-    info = {"openseespy": OPENSEESPY, "liblrb_soname": soname, "version": VERSION,
-            "shim": "liblrb_opensees.so"}
+    info = {"requires": list(REQUIRES), "liblrb_soname": soname, "version": VERSION,
+            "shims": shims, "tcl_library": f"tcl/{TCL_LIBRARY}"}
     files[f"{NAME}/build_info.json"] = (json.dumps(info, indent=2) + "\n").encode()
     return files
 
@@ -256,6 +323,22 @@ def build_sdist(sdist_directory, config_settings=None):
     )
 
 
-if __name__ == "__main__":  # manual use: python lrbos_backend.py OUT_DIR
-    out = sys.argv[1] if len(sys.argv) > 1 else "."
-    print(build_wheel(out))
+def build_tcl(out_dir: str) -> Path:
+    """The Tcl OpenSees package alone: ``OUT_DIR/LeadRubber.so`` and liblrb next to it."""
+    root = _repo_root()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    lib = _liblrb(root)
+    soname = _soname(lib)
+    shutil.copy2(lib, out / soname)
+    compile_tcl_library(root, out, soname, out / TCL_LIBRARY)
+    return out / TCL_LIBRARY
+
+
+if __name__ == "__main__":
+    # python lrbos_backend.py OUT_DIR         the wheel (prints its file name)
+    # python lrbos_backend.py --tcl OUT_DIR   the Tcl package LeadRubber.so (and liblrb)
+    if len(sys.argv) > 1 and sys.argv[1] == "--tcl":
+        print(build_tcl(sys.argv[2] if len(sys.argv) > 2 else "."))
+    else:
+        print(build_wheel(sys.argv[1] if len(sys.argv) > 1 else "."))

@@ -27,7 +27,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from ._loader import (
-    SUPPORTED_OPENSEESPY,
+    SUPPORTED_RELEASES,
     AbiGuardError,
     GeometryError,
     LeadRubberError,
@@ -57,7 +57,7 @@ __all__ = [
     "RESPONSES",
     "PRESETS",
     "FLAT_PARAMS",
-    "SUPPORTED_OPENSEESPY",
+    "SUPPORTED_RELEASES",
     "LeadRubberError",
     "OpenSeesImportError",
     "OpenSeesVersionError",
@@ -66,6 +66,7 @@ __all__ = [
     "ParameterError",
     "GeometryError",
     "build_info",
+    "tcl_library",
 ]
 
 __version__ = "0.1.0"
@@ -230,6 +231,13 @@ def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None 
     lib.add_element(s)
     del keep
     return int(tag)
+
+
+def tcl_library() -> Path:
+    """The Tcl OpenSees package built with this installation: ``LeadRubber.so`` (Tcl
+    OpenSees finds it on ``LD_LIBRARY_PATH`` for ``element LeadRubber ...``; see
+    docs/opensees.md, "Tcl OpenSees")."""
+    return Path(__file__).resolve().parent / build_info()["tcl_library"]
 
 
 def last_error(tag: int) -> str:

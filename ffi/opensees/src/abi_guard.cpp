@@ -2,7 +2,7 @@
  * abi_guard.cpp -- the runtime ABI guard.
  *
  * The shim is compiled against our own declarations of one binary layout of the host
- * (ops_min_abi.h, openseespy 3.7.1.2). Before any element is made, the guard compares that
+ * (ops_min_abi.h, layout LRBOS_LAYOUT of lead_rubber_opensees/_layouts.py). Before any element is made, the guard compares that
  * layout with the loaded host: every virtual slot of our Element declaration with the
  * host's Element vtable (and its MovableObject secondary table) and with the vtable of a
  * concrete host element (TwoNodeLink), the vtable sizes, then -- only when the slots agree
@@ -557,8 +557,8 @@ int run_abi_guard(bool verbose, int shift, std::string *report) {
     check_domain(r);
 
     g_guard_passed = shift == 0 && r.mismatches == 0;
-    *report = format("lead-rubber OpenSees ABI guard: %d checks, %d mismatches\n", r.checks,
-                     r.mismatches) +
+    *report = format("lead-rubber OpenSees ABI guard (layout %d): %d checks, %d mismatches\n",
+                     LRBOS_LAYOUT, r.checks, r.mismatches) +
               r.text;
     return r.mismatches;
 }

@@ -1,8 +1,9 @@
 /*
  * add_element.cpp -- lrbos_add_element's work: from an lrbos_element_spec (filled by the
- * Python loader) to a LeadRubberElement in the interpreter's domain. In order: the guard
- * and the domain, the model dimension, the two nodes, the bearing parameters, the liblrb
- * element (2-D or 3-D geometry), and the domain's addElement. Every step returns 0 or an
+ * Python loader, or parsed from a command line) to a LeadRubberElement in the interpreter's
+ * domain. In order: the guard and the domain, the model dimension, the two nodes, the
+ * bearing parameters, the liblrb element (2-D or 3-D geometry), and the domain's
+ * addElement (make_element stops before it: the Tcl interpreter adds the element itself). Every step returns 0 or an
  * LRBOS_ERR_* code with a message naming the problem; nothing is added on an error.
  */
 #include "shim_internal.h"
@@ -166,22 +167,25 @@ BearingDescription describe_bearing(const lrbos_element_spec &s, const lrb_param
     return b;
 }
 
-/* Wraps `e` (owned from here on) in a LeadRubberElement and hands it to the domain. */
-int add_to_domain(Domain *d, const lrbos_element_spec &s, int ndm, lrb_element *e,
-                  const BearingDescription &bearing, std::string *err) {
-    LeadRubberElement *ele = new LeadRubberElement(s.tag, ndm, s.node_i, s.node_j, e, s.mass,
-                                                   s.do_rayleigh != 0, bearing);
-    if (!d->addElement(ele)) {
+} // namespace
+
+int add_element(const lrbos_element_spec *spec, std::string *err) {
+    LeadRubberElement *ele = NULL;
+    int rc = make_element(spec, &ele, err);
+    if (rc != 0) {
+        return rc;
+    }
+    if (!ops_getdomain_()->addElement(ele)) {
+        const int tag = spec->tag;
         delete ele;
-        *err = format("the domain refused element %d", s.tag);
+        *err = format("the domain refused element %d", tag);
         return LRBOS_ERR_HOST;
     }
     return 0;
 }
 
-} // namespace
-
-int add_element(const lrbos_element_spec *spec, std::string *err) {
+int make_element(const lrbos_element_spec *spec, LeadRubberElement **out, std::string *err) {
+    *out = NULL;
     Domain *d = NULL;
     int rc = check_preconditions(spec, &d, err);
     if (rc != 0) {
@@ -212,7 +216,10 @@ int add_element(const lrbos_element_spec *spec, std::string *err) {
     if (rc != 0) {
         return rc;
     }
-    return add_to_domain(d, s, ndm, e, bearing, err);
+    /* `e` is owned by the element from here on. */
+    *out = new LeadRubberElement(s.tag, ndm, s.node_i, s.node_j, e, s.mass, s.do_rayleigh != 0,
+                                 bearing);
+    return 0;
 }
 
 } // namespace lrbos

@@ -7,6 +7,10 @@
 
 using namespace lrbos;
 
+/* The binary layout this build declares (LRBOS_LAYOUT: the `id` of a layout in
+   lead_rubber_opensees/_layouts.py). The loader checks it is the layout it chose. */
+LRBOS_EXPORT int lrbos_layout(void) { return LRBOS_LAYOUT; }
+
 /* Path of the host library this shim is bound to (the object defining ops_getdomain_), or
    "" if unknown. The loader compares it with openseespylinux.opensees.__file__. */
 LRBOS_EXPORT const char *lrbos_host_path(void) { return host_path().c_str(); }
@@ -32,6 +36,24 @@ LRBOS_EXPORT int lrbos_abi_check(int verbose, int shift, char *report, size_t re
 LRBOS_EXPORT int lrbos_add_element(const lrbos_element_spec *s, char *err, size_t err_len) {
     std::string msg;
     int rc = add_element(s, &msg);
+    if (rc != 0) {
+        copy_out(msg, err, err_len);
+    }
+    return rc;
+}
+
+/* The same element from its command-line words (element_args.cpp): `argv` = $tag $iNode
+   $jNode <parameters> <options>, as Tcl's `element LeadRubber ...` passes them to
+   OPS_LeadRubber. Parses, makes and adds the element; 0 or an LRBOS_ERR_* code. (Python
+   uses it to test the Tcl syntax in openseespy.) */
+LRBOS_EXPORT int lrbos_add_element_args(int argc, const char *const *argv, char *err,
+                                        size_t err_len) {
+    std::string msg;
+    ParsedElement parsed;
+    int rc = g_guard_passed ? parse_element_args(argc, argv, &parsed, &msg) : 0;
+    if (rc == 0) {
+        rc = add_element(&parsed.spec, &msg);
+    }
     if (rc != 0) {
         copy_out(msg, err, err_len);
     }

@@ -43,6 +43,10 @@ void copy_out(const std::string &s, char *buf, size_t len) {
 
 /* --------------------------------------------------------- host look-ups -- */
 
+/* The object that defines ops_getdomain_: openseespylinux/opensees.so under Python, the
+   OpenSees executable (or the library defining the interpreter) under Tcl. The main
+   program is not found by its path: its handle is dlopen(NULL), whose look-ups search the
+   program and its dependencies. */
 void *host_handle() {
     static void *h = NULL;
     if (h == NULL) {
@@ -50,6 +54,14 @@ void *host_handle() {
         if (dladdr(reinterpret_cast<void *>(&ops_getdomain_), &info) != 0 &&
             info.dli_fname != NULL) {
             h = dlopen(info.dli_fname, RTLD_NOW | RTLD_NOLOAD);
+            if (h == NULL) {
+                void *main_program = dlopen(NULL, RTLD_NOW);
+                Dl_info main_info;
+                if (main_program != NULL && dladdr(dlsym(main_program, "main"), &main_info) != 0 &&
+                    main_info.dli_fbase == info.dli_fbase) {
+                    h = main_program;
+                }
+            }
         }
     }
     return h;

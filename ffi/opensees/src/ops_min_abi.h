@@ -1,13 +1,21 @@
 /*
  * ops_min_abi.h -- our own minimal declarations of the binary interface of the OpenSees
- * library inside the openseespy 3.7.1.2 wheel (openseespylinux/opensees.so).
+ * library inside the openseespy wheels (openseespylinux/opensees.so), layout by layout.
  *
- * Written for this project from what the wheel itself exposes: its exported symbol names,
- * the slot order of its vtables (ffi/opensees/tools/dump_vtable.py prints them) and the
- * class sizes and member offsets in its debug information. It contains no OpenSees source
- * or header text. It is tied to that one binary layout; the shim's runtime guard
- * (abi_guard.cpp, lrbos_abi_check) compares every slot and offset used here with the
- * loaded host and refuses to run on any difference.
+ * Written for this project from what the wheels themselves expose: their exported symbol
+ * names, the slot order of their vtables (ffi/opensees/tools/dump_vtable.py prints them)
+ * and the class sizes and member offsets in their debug information. It contains no
+ * OpenSees source or header text.
+ *
+ * Layouts. The shim is compiled once per binary layout listed in
+ * lead_rubber_opensees/_layouts.py (LAYOUTS), with -DLRBOS_LAYOUT=<its id>; the loader
+ * picks the build for the installed openseespylinux release (RELEASES). This header
+ * declares layout 1 ("v1": every openseespylinux release from 3.5.1.12 to 3.7.1.2 has
+ * it, the dumps of their Element vtables are identical). A release with another layout
+ * adds its differences here under `#if LRBOS_LAYOUT == <new id>` and a LAYOUTS entry.
+ * Whatever the table says, the shim's runtime guard (abi_guard.cpp, lrbos_abi_check)
+ * compares every slot and offset used here with the loaded host and refuses to run on
+ * any difference.
  *
  * Conventions:
  *  - The polymorphic bases of our element (TaggedObject, MovableObject, DomainComponent,
@@ -27,6 +35,13 @@
 #define LRB_OPS_MIN_ABI_H
 
 #include <cstddef>
+
+#ifndef LRBOS_LAYOUT
+#error "compile with -DLRBOS_LAYOUT=<id> of a layout in lead_rubber_opensees/_layouts.py"
+#endif
+#if LRBOS_LAYOUT != 1
+#error "unknown LRBOS_LAYOUT: ops_min_abi.h declares layout 1 (v1) only"
+#endif
 
 class Channel;
 class FEM_ObjectBroker;

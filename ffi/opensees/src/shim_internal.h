@@ -18,7 +18,10 @@
  *   element.cpp      LeadRubberElement: state determination, matrices, responses, Print
  *   abi_guard.cpp    the runtime ABI guard: vtable slots, data layout, stream slot
  *   add_element.cpp  an lrbos_element_spec -> a LeadRubberElement in the domain
+ *   element_args.cpp the element's command syntax (Tcl's `element LeadRubber ...`)
  *   api.cpp          the exported lrbos_* functions (called from Python through ctypes)
+ * and, for Tcl OpenSees only (LeadRubber.so, built by the same backend):
+ *   tcl_package.cpp  OPS_LeadRubber, which Tcl OpenSees's package loader calls
  *
  * Units: the element works in kN, mm, s (the model must use them too).
  */
@@ -32,6 +35,7 @@
 #include <cstddef>
 #include <set>
 #include <string>
+#include <vector>
 
 /* An exported function of the C API: its declaration and its definition. */
 #define LRBOS_EXPORT_DECL __attribute__((visibility("default")))
@@ -69,9 +73,12 @@ typedef struct lrbos_element_spec {
 
 /* The exported C API (api.cpp; documented there, bound by lead_rubber_opensees._loader). */
 extern "C" {
+LRBOS_EXPORT_DECL int lrbos_layout(void);
 LRBOS_EXPORT_DECL const char *lrbos_host_path(void);
 LRBOS_EXPORT_DECL int lrbos_abi_check(int verbose, int shift, char *report, size_t report_len);
 LRBOS_EXPORT_DECL int lrbos_add_element(const lrbos_element_spec *s, char *err, size_t err_len);
+LRBOS_EXPORT_DECL int lrbos_add_element_args(int argc, const char *const *argv, char *err,
+                                             size_t err_len);
 LRBOS_EXPORT_DECL size_t lrbos_element_last_error(int tag, char *buf, size_t len);
 LRBOS_EXPORT_DECL int lrbos_is_lead_rubber_element(int tag);
 LRBOS_EXPORT_DECL int lrbos_live_elements(void);
@@ -224,6 +231,22 @@ int run_abi_guard(bool verbose, int shift, std::string *report);
 /* Makes the element `spec` describes and adds it to the interpreter's domain. Returns 0,
    or one of the LRBOS_ERR_* codes with the message in `err`. */
 int add_element(const lrbos_element_spec *spec, std::string *err);
+/* The same without adding it: the new element (owned by the caller) in `*out`. The Tcl
+   package hands it to the Tcl interpreter, which adds it. */
+int make_element(const lrbos_element_spec *spec, LeadRubberElement **out, std::string *err);
+
+/* ------------------------------------------------------ element_args.cpp -- */
+
+/* A parsed command line: the spec and the storage its pointers point into. */
+struct ParsedElement {
+    lrbos_element_spec spec;
+    std::string text;           /* preset name or parameter-file contents */
+    std::vector<double> values; /* flat values */
+};
+/* Parses `argv` ($tag $iNode $jNode <parameters> <options>, element_args.cpp documents
+   the syntax) into `out`. Returns 0, or an LRBOS_ERR_* code with the message in `err`. */
+int parse_element_args(int argc, const char *const *argv, ParsedElement *out,
+                       std::string *err);
 
 } // namespace lrbos
 

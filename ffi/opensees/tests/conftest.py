@@ -17,8 +17,8 @@ try:
     import openseespy.opensees as ops  # noqa: E402,F401
 except Exception as e:  # pragma: no cover - the failure is the message
     raise RuntimeError(
-        "the OpenSees tests need openseespy==3.7.1.2 importable (ffi/opensees/ci.sh "
-        f"installs it): {e}"
+        "the OpenSees tests need a supported openseespy importable (ffi/opensees/ci.sh "
+        f"installs one): {e}"
     ) from e
 
 import lead_rubber_opensees as lro  # noqa: E402

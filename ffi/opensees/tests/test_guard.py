@@ -1,12 +1,12 @@
-"""The runtime ABI guard: it passes on the pinned wheel, and it refuses a wrong layout (a
+"""The runtime ABI guard: it passes on the installed wheel, and it refuses a wrong layout (a
 test hook that shifts the expected slot table, and a real shim build whose declarations
-have one virtual function more) and a wrong host library (a path that is not the one
-openseespy loaded, and a real second copy of opensees.so)."""
+have one virtual function more, which is what a wrong entry in the release table would
+load) and a wrong host library (a path that is not the one openseespy loaded, and a real
+second copy of opensees.so)."""
 
 from __future__ import annotations
 
 import importlib.util
-import os
 import shutil
 import subprocess
 import sys
@@ -21,7 +21,7 @@ from helpers import REPO
 from lead_rubber_opensees import _loader
 
 
-def test_the_guard_passes_on_the_pinned_wheel_and_checks_every_slot():
+def test_the_guard_passes_on_the_installed_wheel_and_checks_every_slot():
     report = lro.guard_report(verbose=True)
     assert ", 0 mismatches" in report.splitlines()[0]
     oks = [line for line in report.splitlines() if line.startswith("ok")]
@@ -106,7 +106,7 @@ def test_the_same_shim_in_the_same_layout_loads(tmp_path):
     """Control for the test above: the unmodified shim in the same temporary layout."""
     host_dir = Path(_loader._import_openseespy()[1].__file__).parent
     pkg = _site_like(tmp_path, host_dir)
-    shim = pkg / "liblrb_opensees.so"
+    shim = pkg / _loader.shim_path().name
     shutil.copy2(_loader.shim_path(), shim)
     assert _load_in_subprocess(shim).startswith("LOADED")
 
@@ -128,7 +128,7 @@ def test_a_second_copy_of_opensees_is_refused_before_anything_runs(tmp_path):
     shutil.copy2(host, copy_dir / "opensees.so")
     (copy_dir / "lib").symlink_to(host.parent / "lib", target_is_directory=True)
     pkg = _site_like(tmp_path, copy_dir)
-    shim = pkg / "liblrb_opensees.so"
+    shim = pkg / _loader.shim_path().name
     shutil.copy2(_loader.shim_path(), shim)
     try:
         out = _load_in_subprocess(shim)
@@ -155,15 +155,3 @@ def test_elements_need_a_passed_guard_even_without_the_loader():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                        timeout=120)
     assert r.stdout.startswith("1 the OpenSees ABI guard has not passed"), r.stdout + r.stderr
-
-
-def test_the_openseespy_version_is_pinned(monkeypatch):
-    real = importlib.metadata.version
-    monkeypatch.setattr(importlib.metadata, "version",
-                        lambda d: "3.8.0" if d.startswith("openseespy") else real(d))
-    monkeypatch.delenv("LRB_OPENSEES_ALLOW_ANY_VERSION", raising=False)
-    with pytest.raises(lro.OpenSeesVersionError, match="3.7.1.2"):
-        _loader._check_version()
-    monkeypatch.setenv("LRB_OPENSEES_ALLOW_ANY_VERSION", "1")
-    _loader._check_version()  # the guard decides then
-    assert os.environ["LRB_OPENSEES_ALLOW_ANY_VERSION"] == "1"
