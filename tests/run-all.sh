@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # All tests: the Rust workspace (core, CLI, solver, C ABI with its C/C++/dlopen tests),
-# then the element inside OpenSees (openseespy, pinned, in a virtualenv it installs).
+# then the element inside OpenSees (the newest and the oldest supported openseespy, in
+# virtualenvs it installs).
 # This is the README's test command; .ci/run calls it after fmt and clippy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
