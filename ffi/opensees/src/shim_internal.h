@@ -239,6 +239,7 @@ int make_element(const lrbos_element_spec *spec, LeadRubberElement **out, std::s
 
 /* A parsed command line: the spec and the storage its pointers point into. */
 struct ParsedElement {
+    ParsedElement() : spec() {}
     lrbos_element_spec spec;
     std::string text;           /* preset name or parameter-file contents */
     std::vector<double> values; /* flat values */
