@@ -162,3 +162,12 @@ def test_the_package_requires_a_version_range_not_a_pin():
     deps = re.search(r"^dependencies = \[(.*)\]$", pyproject, re.M).group(1)
     assert [d.strip().strip('"') for d in deps.split(",")] == req
     assert not any("==" in r for r in req)
+
+
+def test_dump_vtable_match_names_the_installed_releases_layout_and_finds_it_supported():
+    r = subprocess.run([sys.executable, str(PKG / "tools" / "dump_vtable.py"), "--match",
+                        "--installed"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    layout = _layouts.RELEASES[importlib.metadata.version("openseespylinux")]
+    assert f"layout {layout!r}" in r.stdout
+    assert "is in RELEASES with this layout: supported." in r.stdout

@@ -34,7 +34,9 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import mmap
+import re
 import shutil
+import signal
 import struct
 import subprocess
 import sys
@@ -163,6 +165,17 @@ def installed_host() -> Path:
     return Path(list(spec.submodule_search_locations)[0]) / "opensees.so"
 
 
+def release_of(so: str | Path) -> str | None:
+    """The openseespylinux version of an installed opensees.so (its dist-info beside the
+    package), or None."""
+    pkg = Path(so).resolve().parent
+    for info in pkg.parent.glob(f"{pkg.name}-*.dist-info"):
+        m = re.fullmatch(re.escape(pkg.name) + r"-(.+)\.dist-info", info.name)
+        if m:
+            return m.group(1)
+    return None
+
+
 def print_tables(so: str, names: list[str]) -> None:
     elf = Elf(so)
     for name in names:
@@ -189,9 +202,13 @@ def match(so: str) -> int:
             releases = [v for v, lay in mod.RELEASES.items() if lay == name]
             print(f"{so}: layout {name!r} ({layout.summary}); releases with it: "
                   f"{', '.join(releases) or 'none yet'}")
-            print(f"To support this release, add it to RELEASES in {LAYOUTS_PY} as "
-                  f"\"<openseespylinux version>\": {name!r}, then run "
-                  "ffi/opensees/test_all_versions.sh.")
+            release = release_of(so)
+            if release is not None and mod.RELEASES.get(release) == name:
+                print(f"openseespylinux {release} is in RELEASES with this layout: supported.")
+            else:
+                print(f"To support this release, add \"{release or '<openseespylinux version>'}\": "
+                      f"{name!r} to RELEASES in {LAYOUTS_PY}, then run "
+                      "ffi/opensees/test_all_versions.sh.")
             return 0
     print(f"{so}: its {LAYOUT_TABLE} ({len(entries)} words) matches no known layout.")
     for name, layout in mod.LAYOUTS.items():
@@ -208,6 +225,7 @@ def match(so: str) -> int:
 
 
 def main(argv=None) -> int:
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `| head` ends the output quietly
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("so", nargs="?", help="the host library (openseespylinux/opensees.so)")
