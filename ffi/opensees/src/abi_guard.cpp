@@ -231,7 +231,12 @@ size_t symbol_size(const char *name) {
    name, e.g. "11TwoNodeLink", or NULL for Element's own table) against our slots. */
 void check_slots(Report &r, const char *table, void *const *vt, const SlotSpec *s, int n,
                  const char *cls, long shift) {
+    /* What a pure virtual slot holds in the host: __cxa_pure_virtual, or NULL where the
+       host has none to look up. The compiler references __cxa_pure_virtual weakly, so an
+       executable linked with -static-libstdc++ (the CMake build of Tcl OpenSees) has 0 in
+       its pure slots; a shared library (openseespy's) has the libstdc++ function. */
     void *pure = host_sym("__cxa_pure_virtual");
+    const char *pure_name = pure != NULL ? "__cxa_pure_virtual" : "0 (no __cxa_pure_virtual)";
     for (int i = 0; i < n; i++) {
         long slot = s[i].ours + shift;
         std::string what =
@@ -242,12 +247,12 @@ void check_slots(Report &r, const char *table, void *const *vt, const SlotSpec *
         }
         void *found = vt[slot];
         void *base = s[i].base != NULL ? host_sym(s[i].base) : pure;
-        if (base == NULL) {
+        if (base == NULL && s[i].base != NULL) {
             r.bad(what + ": host symbol " + s[i].base + " not found");
             continue;
         }
         bool good = found == base;
-        std::string want = s[i].base != NULL ? s[i].base : "__cxa_pure_virtual";
+        std::string want = s[i].base != NULL ? s[i].base : pure_name;
         if (cls != NULL) {
             std::string own = std::string("_ZN") + s[i].konst + cls + s[i].tail;
             void *override_ = host_sym(own.c_str());

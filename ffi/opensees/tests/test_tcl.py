@@ -8,6 +8,10 @@ their commands and Tcl OpenSees's package loader emulated for `element LeadRubbe
 reads the command's words through the host's elementAPI and returns the element, which is
 added to the domain. The syntax itself (src/element_args.cpp, the same code) is also tested
 directly, against the Python call it corresponds to.
+
+With LRB_TCL_OPENSEES=/path/to/OpenSees (a Tcl OpenSees executable of layout v1, e.g. one
+built from the v3.7.1 sources as docs/opensees.md describes), the script tests also run in
+that executable, with the same bounds.
 """
 
 from __future__ import annotations
@@ -33,21 +37,31 @@ BOUND = 1e-8
 FLOOR_KN = 1.0
 
 
-def run_tcl(script: Path, *args, lib_dir: Path | None = None, timeout=300):
+TCL_HOSTS = ["openseespy"] + (["executable"] if os.environ.get("LRB_TCL_OPENSEES") else [])
+"""Where the Tcl scripts run: openseespy behind Python's Tcl interpreter (always), and the
+Tcl OpenSees executable LRB_TCL_OPENSEES names (when set)."""
+
+
+def run_tcl(host: str, script: Path, *args, lib_dir: Path | None = None, timeout=300):
     env = dict(os.environ, LD_LIBRARY_PATH=str(lib_dir or lro.tcl_library().parent))
-    return subprocess.run([sys.executable, str(BRIDGE), str(script), *map(str, args)],
-                          env=env, capture_output=True, text=True, timeout=timeout)
+    if host == "openseespy":
+        cmd = [sys.executable, str(BRIDGE), str(script)]
+    else:
+        cmd = [os.environ["LRB_TCL_OPENSEES"], str(script)]
+    return subprocess.run(cmd + [str(a) for a in args], env=env, capture_output=True,
+                          text=True, timeout=timeout, cwd=script.parent)
 
 
 # ------------------------------------------------ the Tcl script, end to end --
 
+@pytest.mark.parametrize("host", TCL_HOSTS)
 @pytest.mark.parametrize("p_axial,amplitude", [(178.0, 150.0), (268.0, 125.0), (356.0, 100.0)])
-def test_the_tcl_script_of_the_thesis_cyclic_test_gives_lrb_runs_forces(tmp_path, p_axial,
-                                                                          amplitude):
+def test_the_tcl_script_of_the_thesis_cyclic_test_gives_lrb_runs_forces(tmp_path, host,
+                                                                          p_axial, amplitude):
     out = tmp_path / "cyclic.out"
-    r = run_tcl(SCRIPT, p_axial, amplitude, out)
-    assert r.returncode == 0, r.stdout + r.stderr
-    assert f"{len(cyclic_path([amplitude], 2, 1.0))} steps written" in r.stdout
+    r = run_tcl(host, SCRIPT, p_axial, amplitude, out)
+    assert r.returncode == 0 and out.is_file(), r.stdout + r.stderr
+    assert f"{len(cyclic_path([amplitude], 2, 1.0))} steps written" in r.stdout + r.stderr
     rows = [tuple(float(x) for x in line.split()) for line in out.read_text().splitlines()]
     assert len(rows) == len(cyclic_path([amplitude], 2, 1.0))
     u = [0.0] + [row[0] for row in rows]
@@ -59,13 +73,17 @@ def test_the_tcl_script_of_the_thesis_cyclic_test_gives_lrb_runs_forces(tmp_path
         worst["P"] = max(worst["P"], rel_diff(po, rr["P"], FLOOR_KN))
         worst["w"] = max(worst["w"], rel_diff(wo, rr["w"], 1e-3))
     assert max(worst.values()) < BOUND, worst
-    # and the Tcl package's element is the Python element, to the last bit
+    print(f"{host}: P = {p_axial} kN, +/-{amplitude} mm: worst relative differences {worst}")
+    if host != "openseespy":
+        return
+    # and in openseespy the Tcl package's element is the Python element, to the last bit
     bearing_2d("thesis-lrb", p_axial)
     python = push(cyclic_path([amplitude], 2, 1.0), record=our_record_2d)
     assert rows == [tuple(x) for x in python]
 
 
-def test_a_tcl_package_built_for_another_layout_refuses_to_make_elements(tmp_path):
+@pytest.mark.parametrize("host", TCL_HOSTS)
+def test_a_tcl_package_built_for_another_layout_refuses_to_make_elements(tmp_path, host):
     """LeadRubber.so with one virtual function more in its Element declaration (what a
     stale header gives): the host's loader finds it, its guard refuses, the element
     command fails with the report; nothing is added."""
@@ -76,20 +94,21 @@ def test_a_tcl_package_built_for_another_layout_refuses_to_make_elements(tmp_pat
                            extra_flags=["-DLRBOS_TEST_EXTRA_VIRTUAL"])
     script = tmp_path / "one.tcl"
     script.write_text("model basic -ndm 2 -ndf 3\nnode 1 0 0\nnode 2 0 117\n"
-                      "element LeadRubber 1 1 2 -preset thesis-lrb\nputs [getEleTags]\n")
-    r = run_tcl(script, lib_dir=tmp_path)
-    assert r.returncode != 0, r.stdout + r.stderr
+                      "element LeadRubber 1 1 2 -preset thesis-lrb\nputs \"after: [getEleTags]\"\n")
+    r = run_tcl(host, script, lib_dir=tmp_path)
+    assert "after:" not in r.stdout + r.stderr, r.stdout + r.stderr  # the command failed
     assert "does not have the binary layout LeadRubber.so was built for" in r.stderr
     assert "MISMATCH Element slot 16 (isSubdomain" in r.stderr
-    assert "the package returned no element" in r.stderr
 
 
-def test_the_tcl_package_reports_a_bad_command_and_returns_no_element(tmp_path):
+@pytest.mark.parametrize("host", TCL_HOSTS)
+def test_the_tcl_package_reports_a_bad_command_and_returns_no_element(tmp_path, host):
     script = tmp_path / "bad.tcl"
     script.write_text("model basic -ndm 2 -ndf 3\nnode 1 0 0\nnode 2 0 117\n"
-                      "element LeadRubber 1 1 2 -preset thesis-lrb -orient 1 2 3 4\n")
-    r = run_tcl(script)
-    assert r.returncode != 0
+                      "element LeadRubber 1 1 2 -preset thesis-lrb -orient 1 2 3 4\n"
+                      "puts \"after: [getEleTags]\"\n")
+    r = run_tcl(host, script)
+    assert "after:" not in r.stdout + r.stderr, r.stdout + r.stderr
     assert "WARNING element LeadRubber 1: -orient takes 2, 3 or 6 values, got 4" in r.stderr
 
 

@@ -90,7 +90,7 @@ class Elf:
                 if not name or st_shndx == 0:
                     continue
                 self.symbols.setdefault(name, (st_value, st_size))
-                if st_info & 0xF == 2 and st_value:  # STT_FUNC
+                if st_info & 0xF in (1, 2) and st_value:  # STT_OBJECT (typeinfo), STT_FUNC
                     self.functions.setdefault(st_value, name)
             if sec_name == ".dynsym":
                 dynsym_names = names
@@ -194,21 +194,33 @@ def print_layout(so: str) -> None:
     print("),")
 
 
+def same_layout(known: tuple[str, ...], entries: tuple[str, ...]) -> bool:
+    """`entries` is the `known` record, a pure virtual slot holding 0 counting as
+    __cxa_pure_virtual (the compiler references it weakly: an executable linked with
+    -static-libstdc++, such as the CMake build of Tcl OpenSees, has 0 there)."""
+    return len(known) == len(entries) and all(
+        a == b or (a == "__cxa_pure_virtual" and b == "0") for a, b in zip(known, entries))
+
+
 def match(so: str) -> int:
     mod = known_layouts()
     entries = layout_of(so)
     for name, layout in mod.LAYOUTS.items():
-        if tuple(layout.element_vtable) == entries:
+        if same_layout(tuple(layout.element_vtable), entries):
             releases = [v for v, lay in mod.RELEASES.items() if lay == name]
             print(f"{so}: layout {name!r} ({layout.summary}); releases with it: "
                   f"{', '.join(releases) or 'none yet'}")
             release = release_of(so)
             if release is not None and mod.RELEASES.get(release) == name:
                 print(f"openseespylinux {release} is in RELEASES with this layout: supported.")
+            elif release is not None:
+                print(f"To support openseespylinux {release}, add \"{release}\": {name!r} to "
+                      f"RELEASES in {LAYOUTS_PY}, then run ffi/opensees/test_all_versions.sh.")
             else:
-                print(f"To support this release, add \"{release or '<openseespylinux version>'}\": "
-                      f"{name!r} to RELEASES in {LAYOUTS_PY}, then run "
-                      "ffi/opensees/test_all_versions.sh.")
+                print("Not an installed openseespylinux release. An openseespylinux release "
+                      f"with this layout is added as \"<version>\": {name!r} to RELEASES in "
+                      f"{LAYOUTS_PY}; a Tcl OpenSees with it can load LeadRubber.so (built for "
+                      f"layout {name!r}).")
             return 0
     print(f"{so}: its {LAYOUT_TABLE} ({len(entries)} words) matches no known layout.")
     for name, layout in mod.LAYOUTS.items():
