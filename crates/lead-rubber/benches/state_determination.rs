@@ -36,8 +36,9 @@ fn protocol(
         calls += u64::from(outer);
         if let Some(rec) = record.as_deref_mut() {
             // The converged trial's input is the last one the driver solved.
-            let s = el.trial().state;
-            rec.push((*el.committed(), Input2d { u: s.u(), w: s.w() }));
+            let s = &el.trial().state;
+            let input = Input2d { u: s.u(), w: s.w() };
+            rec.push((el.committed().clone(), input));
         }
         el.commit().unwrap();
     }
@@ -47,8 +48,25 @@ fn protocol(
 fn bench(c: &mut Criterion) {
     let path = cyclic_path(&[25.0, 50.0, 100.0, 150.0], 2, 1.0);
     let mut g = c.benchmark_group("state_determination");
-    for name in ["thesis-lrb", "thesis-elastomeric"] {
-        let params = Arc::new(BearingParams::preset(name).unwrap());
+    // The presets have the thesis's springs (no memory); `thesis-lrb+kumar` the default
+    // tension law (Kumar's envelope, damage memory), active wherever springs cavitate.
+    let kumar = BearingParams::preset("thesis-lrb")
+        .unwrap()
+        .with_spec(|s| {
+            s.rubber.tension_envelope = lead_rubber::params::TensionEnvelope::Kumar;
+            s.rubber.tension_damage = 0.5;
+        })
+        .unwrap();
+    let sets = [
+        ("thesis-lrb", BearingParams::preset("thesis-lrb").unwrap()),
+        (
+            "thesis-elastomeric",
+            BearingParams::preset("thesis-elastomeric").unwrap(),
+        ),
+        ("thesis-lrb+kumar", kumar),
+    ];
+    for (name, params) in sets {
+        let params = Arc::new(params);
         let calls = protocol(&params, &path, None);
         g.throughput(Throughput::Elements(calls));
         g.bench_function(format!("{name}/cyclic-178kN/element"), |b| {

@@ -37,7 +37,7 @@ fn thesis_model(preset: &str) -> Vec<(f64, f64, f64)> {
 fn check_critical_points(preset: &str, table: &[(f64, f64, f64)]) {
     let p = Arc::new(BearingParams::preset(preset).unwrap());
     for &(load, fcr, ucr) in table {
-        let (recs, cp) = monotonic_sweep(&p, load, 150.0, 1.0).unwrap();
+        let (_, cp) = monotonic_sweep(&p, load, 150.0, 1.0).unwrap();
         let cp = cp.unwrap_or_else(|| panic!("{preset}: no critical point at P = {load}"));
         let f_tol = (0.05 * fcr).max(0.15);
         println!(
@@ -49,23 +49,9 @@ fn check_critical_points(preset: &str, table: &[(f64, f64, f64)]) {
             "{preset} P = {load}: Fcr {} vs thesis {fcr} (tolerance {f_tol})",
             cp.force
         );
-        // ucr within 5 mm, or, where our peak is flat, the thesis's ucr on our plateau:
-        // our force there within 1 % of our Fcr (docs/validation.md §1: the opening of
-        // the cavitated springs flattens the LRB's peak at 89 kN).
-        let at_thesis_ucr = recs
-            .iter()
-            .min_by(|a, b| {
-                (a.step.state.u() - ucr)
-                    .abs()
-                    .total_cmp(&(b.step.state.u() - ucr).abs())
-            })
-            .unwrap()
-            .step
-            .forces
-            .shear;
         assert!(
-            (cp.u - ucr).abs() <= 5.0 || at_thesis_ucr >= 0.99 * cp.force,
-            "{preset} P = {load}: ucr {} vs thesis {ucr}, F there {at_thesis_ucr}",
+            (cp.u - ucr).abs() <= 5.0,
+            "{preset} P = {load}: ucr {} vs thesis {ucr}",
             cp.u
         );
     }

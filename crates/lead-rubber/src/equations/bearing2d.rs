@@ -363,11 +363,11 @@ mod tests {
                         z0,
                         springs: SpringHistory::new(&eps_max, peak),
                     };
-                    let skipped = super::super::assert_jacobians_match_fd(
+                    let skipped = crate::equations::test_support::assert_jacobians_match_fd(
                         &label,
                         &Unknowns::from(xv),
                         &Drive::new(u, w),
-                        &super::super::FdScales {
+                        &crate::equations::test_support::FdScales {
                             rows: &row_scales(&p),
                             cols: &[fs, ls, 1.0, ls, 0.01, fs, lz],
                             length: ls,

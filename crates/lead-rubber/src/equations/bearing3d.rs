@@ -529,11 +529,11 @@ mod tests {
                         z0: Vector2::new(hv[2], hv[3]),
                         springs: SpringHistory::new(&eps_max, peak),
                     };
-                    let skipped = super::super::assert_jacobians_match_fd(
+                    let skipped = crate::equations::test_support::assert_jacobians_match_fd(
                         &label,
                         &Unknowns::from(xv),
                         &Drive::from(dv),
-                        &super::super::FdScales {
+                        &crate::equations::test_support::FdScales {
                             rows: &scales,
                             cols: &col,
                             length: ls,

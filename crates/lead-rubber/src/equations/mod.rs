@@ -14,12 +14,13 @@ pub mod bearing3d;
 pub use crate::physics::section::SpringHistory;
 
 /// The rubber's axial shortening `v_p` at centroidal strain `ε0` and axial force `P`
-/// (`docs/theory.md` §4), with its total partials through `P(ε0, φ)`:
-/// `v_p = (1 − χ)·c_p·P + χ·(−Tr·ε0)`, `χ = smoothstep(−P/(Ab·σc))`. In compression it is
-/// the thesis's `c_p·P` (cavities inside a compressed bearing do not lengthen it); from a
-/// tension equal to the springs' cavitation capacity on, it is the springs' own
-/// extension `−Tr·ε0`, which adds the opening of the cavitated springs; `C¹` between.
-/// The two agree wherever no spring has cavitated.
+/// (`docs/theory.md` §4), with its total partials through `P(ε0, φ)`. Springs with memory
+/// (the default law): the springs' own extension `−Tr·ε0`, their law being the bearing's
+/// axial law (cavitation, its opening and its memory act in compression too). The
+/// thesis's memoryless springs: `v_p = (1 − χ)·c_p·P + χ·(−Tr·ε0)`,
+/// `χ = smoothstep(−P/(Ab·σc))`: the thesis's `c_p·P` in compression, the springs'
+/// extension from a tension equal to their cavitation capacity on, `C¹` between. The two
+/// agree wherever no spring has cavitated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct AxialShortening {
     /// `v_p`.
@@ -37,6 +38,14 @@ impl AxialShortening {
         let der = p.derived();
         let (cp, tr) = (der.axial_flexibility, der.rubber_thickness);
         let thesis = cp * pp;
+        if p.section().law().has_memory() {
+            // Springs with memory: their law is the bearing's axial law throughout.
+            return AxialShortening {
+                v: -tr * e0,
+                d_e: -tr,
+                d_p: 0.0,
+            };
+        }
         if pp >= 0.0 {
             return AxialShortening {
                 v: thesis,
@@ -74,7 +83,8 @@ pub(crate) fn compressive_part(p: f64) -> (f64, f64) {
     if p > 0.0 { (p, 1.0) } else { (0.0, 0.0) }
 }
 
-/// Parameter sets and spring histories for the Jacobian tests.
+/// Test support: parameter sets, spring histories and the finite-difference check of the
+/// Jacobians.
 #[cfg(test)]
 pub(crate) mod test_support {
     use crate::params::{BearingParams, PRESETS, TensionEnvelope};
@@ -115,78 +125,76 @@ pub(crate) mod test_support {
         }
         out
     }
-}
 
-/// Test support: scales of [`assert_jacobians_match_fd`]. Every entry of `∂R/∂X` and `∂R/∂d` against central differences of `R`
-/// at a point that need not be a solution (the Jacobians must be right everywhere, not
-/// only at `R = 0`). Columns whose stencil changes the cavitated-spring count (a kink)
-/// are skipped (`kink` names the smooth piece). Tolerance: relative 1e-6 with a floor at 1e-3 of the entry's natural
-/// size `row_scale/column_scale`.
-#[cfg(test)]
-pub(crate) struct FdScales<'a, const NX: usize> {
-    /// Nominal magnitudes of the residual rows.
-    pub rows: &'a nalgebra::SVector<f64, NX>,
-    /// Nominal magnitudes of the unknowns.
-    pub cols: &'a [f64; NX],
-    /// Length scale of the deformations.
-    pub length: f64,
-}
+    /// Test support: scales of [`assert_jacobians_match_fd`]. Every entry of `∂R/∂X` and `∂R/∂d` against central differences of `R`
+    /// at a point that need not be a solution (the Jacobians must be right everywhere, not
+    /// only at `R = 0`). Columns whose stencil changes the cavitated-spring count (a kink)
+    /// are skipped (`kink` names the smooth piece). Tolerance: relative 1e-6 with a floor at 1e-3 of the entry's natural
+    /// size `row_scale/column_scale`.
+    pub(crate) struct FdScales<'a, const NX: usize> {
+        /// Nominal magnitudes of the residual rows.
+        pub rows: &'a nalgebra::SVector<f64, NX>,
+        /// Nominal magnitudes of the unknowns.
+        pub cols: &'a [f64; NX],
+        /// Length scale of the deformations.
+        pub length: f64,
+    }
 
-/// See [`FdScales`]; `lin` evaluates the linearization, `kink` names its smooth piece.
-#[cfg(test)]
-pub(crate) fn assert_jacobians_match_fd<const NX: usize, const ND: usize, E, K: PartialEq>(
-    label: &str,
-    x: &nalgebra::SVector<f64, NX>,
-    d: &nalgebra::SVector<f64, ND>,
-    scales: &FdScales<'_, NX>,
-    lin: impl Fn(
-        &nalgebra::SVector<f64, NX>,
-        &nalgebra::SVector<f64, ND>,
-    ) -> crate::solve::Linearization<NX, ND, E>,
-    kink: impl Fn(&E) -> K,
-) -> usize {
-    let (row_scales, col_scales, length_scale) = (scales.rows, scales.cols, scales.length);
-    let centre = lin(x, d);
-    let mut skipped = 0;
-    for c in 0..NX {
-        let step = 1e-6 * x[c].abs().max(col_scales[c]);
-        let (mut xp, mut xm) = (*x, *x);
-        xp[c] += step;
-        xm[c] -= step;
-        let (rp, rm) = (lin(&xp, d), lin(&xm, d));
-        if kink(&rp.extra) != kink(&centre.extra) || kink(&rm.extra) != kink(&centre.extra) {
-            skipped += 1;
-            continue;
+    /// See [`FdScales`]; `lin` evaluates the linearization, `kink` names its smooth piece.
+    pub(crate) fn assert_jacobians_match_fd<const NX: usize, const ND: usize, E, K: PartialEq>(
+        label: &str,
+        x: &nalgebra::SVector<f64, NX>,
+        d: &nalgebra::SVector<f64, ND>,
+        scales: &FdScales<'_, NX>,
+        lin: impl Fn(
+            &nalgebra::SVector<f64, NX>,
+            &nalgebra::SVector<f64, ND>,
+        ) -> crate::solve::Linearization<NX, ND, E>,
+        kink: impl Fn(&E) -> K,
+    ) -> usize {
+        let (row_scales, col_scales, length_scale) = (scales.rows, scales.cols, scales.length);
+        let centre = lin(x, d);
+        let mut skipped = 0;
+        for c in 0..NX {
+            let step = 1e-6 * x[c].abs().max(col_scales[c]);
+            let (mut xp, mut xm) = (*x, *x);
+            xp[c] += step;
+            xm[c] -= step;
+            let (rp, rm) = (lin(&xp, d), lin(&xm, d));
+            if kink(&rp.extra) != kink(&centre.extra) || kink(&rm.extra) != kink(&centre.extra) {
+                skipped += 1;
+                continue;
+            }
+            for row in 0..NX {
+                let fd = (rp.residual[row] - rm.residual[row]) / (2.0 * step);
+                let an = centre.jacobian[(row, c)];
+                let tol = 1e-6 * an.abs().max(1e-3 * row_scales[row] / col_scales[c]);
+                assert!(
+                    (fd - an).abs() < tol,
+                    "{label}: dR[{row}]/dX[{c}]: fd {fd} vs {an}"
+                );
+            }
         }
-        for row in 0..NX {
-            let fd = (rp.residual[row] - rm.residual[row]) / (2.0 * step);
-            let an = centre.jacobian[(row, c)];
-            let tol = 1e-6 * an.abs().max(1e-3 * row_scales[row] / col_scales[c]);
-            assert!(
-                (fd - an).abs() < tol,
-                "{label}: dR[{row}]/dX[{c}]: fd {fd} vs {an}"
-            );
+        for c in 0..ND {
+            let step = 1e-6 * length_scale;
+            let (mut dp, mut dm) = (*d, *d);
+            dp[c] += step;
+            dm[c] -= step;
+            let (rp, rm) = (lin(x, &dp), lin(x, &dm));
+            if kink(&rp.extra) != kink(&centre.extra) || kink(&rm.extra) != kink(&centre.extra) {
+                skipped += 1;
+                continue;
+            }
+            for row in 0..NX {
+                let fd = (rp.residual[row] - rm.residual[row]) / (2.0 * step);
+                let an = centre.drive_jacobian[(row, c)];
+                let tol = 1e-6 * an.abs().max(1e-3 * row_scales[row] / length_scale);
+                assert!(
+                    (fd - an).abs() < tol,
+                    "{label}: dR[{row}]/dd[{c}]: fd {fd} vs {an}"
+                );
+            }
         }
+        skipped
     }
-    for c in 0..ND {
-        let step = 1e-6 * length_scale;
-        let (mut dp, mut dm) = (*d, *d);
-        dp[c] += step;
-        dm[c] -= step;
-        let (rp, rm) = (lin(x, &dp), lin(x, &dm));
-        if kink(&rp.extra) != kink(&centre.extra) || kink(&rm.extra) != kink(&centre.extra) {
-            skipped += 1;
-            continue;
-        }
-        for row in 0..NX {
-            let fd = (rp.residual[row] - rm.residual[row]) / (2.0 * step);
-            let an = centre.drive_jacobian[(row, c)];
-            let tol = 1e-6 * an.abs().max(1e-3 * row_scales[row] / length_scale);
-            assert!(
-                (fd - an).abs() < tol,
-                "{label}: dR[{row}]/dd[{c}]: fd {fd} vs {an}"
-            );
-        }
-    }
-    skipped
 }

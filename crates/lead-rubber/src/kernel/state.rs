@@ -170,7 +170,7 @@ impl<G: Geometry, S: AsRef<[f64]>> State<G, S> {
                 .strip_suffix(']')?
                 .parse()
                 .ok()?;
-            Some(G::FIXED_LEN + k)
+            G::FIXED_LEN.checked_add(k)
         })
     }
 

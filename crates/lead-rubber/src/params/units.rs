@@ -28,7 +28,7 @@ pub const UNIT_SYSTEMS: [UnitSystem; 3] = [
     UnitSystem {
         label: "kip-in-s",
         length_m: 0.0254,
-        force_n: 4448.221615260500,
+        force_n: 4_448.221_615_260_5,
     },
 ];
 

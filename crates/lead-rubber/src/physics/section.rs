@@ -391,7 +391,7 @@ impl Section {
         } else {
             Vector2::zeros()
         };
-        let out = SectionResponse {
+        SectionResponse {
             n: s.n,
             dn_de: s.n_e,
             dn_dphi: unit * s.n_r,
@@ -404,8 +404,7 @@ impl Section {
             dm_dphi: Matrix2::identity() * mq + phi * phi.transpose() * mq_r,
             regime: (s.cavitated, 0),
             pattern: 0,
-        };
-        out
+        }
     }
 
     /// The 3-D section on its material fibres, `N = Σ A·σ`, `M = −2·Σ A·σ·r`: the elastic

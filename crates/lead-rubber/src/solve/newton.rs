@@ -17,10 +17,14 @@
 //!   consistent to ~1e-10 relative, for one factorisation and one evaluation less per
 //!   state determination. (At 1e-8 the offset became visible, ~2e-6, in the
 //!   finite-difference check of the smallest coupling entries; 1e-10 keeps it ~1e-8.)
-//! * If Newton fails from the start guess, the increment from the committed deformation is
-//!   cut into 2, 4, … `max_substeps` sub-steps, each solved from the previous one. The
-//!   mechanical part has no memory and the lead step is always taken from the committed
-//!   history, so sub-stepping changes only the start guess, never the answer.
+//! * If the damped Newton fails, an undamped one (full steps, shortened only to stay
+//!   admissible) is tried from the same start: the section's many kinks can make the
+//!   residual along a Newton direction a valley that the line search crawls through,
+//!   which full steps jump (any root found is checked like every other).
+//! * If both fail from the start guess, the increment from the committed deformation is
+//!   cut into 2, 4, … `max_substeps` sub-steps, each solved from the previous one (damped,
+//!   then undamped). Every history (lead, springs' memory) is taken from the committed
+//!   record, so sub-stepping changes only the start guess, never the answer.
 
 use nalgebra::{SMatrix, SVector};
 
@@ -214,6 +218,17 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> BlockLu<'a, NX, NM, 
     }
 }
 
+/// How a Newton attempt globalises its steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// Backtracking line search on the scaled residual (Armijo).
+    Damped,
+    /// Full steps (shortened only to stay admissible): for the section's many kinks,
+    /// where the residual along a Newton direction is a valley of kinks that the line
+    /// search crawls through, while the undamped iteration jumps them.
+    Undamped,
+}
+
 /// Newton with line search from `start`. Works in two caller-owned linearization
 /// buffers that swap roles (no copies of the Jacobian per iteration); returns the
 /// converged unknowns, the index of the buffer holding their linearization, the
@@ -231,7 +246,7 @@ fn newton<
     d: &SVector<f64, ND>,
     hist: &S::History,
     inv: &SVector<f64, NX>,
-    opts: &NewtonOptions,
+    (opts, mode): (&NewtonOptions, Mode),
     bufs: &mut [Linearization<NX, ND, S::Extra>; 2],
 ) -> Result<(SVector<f64, NX>, usize, u32, f64), Failure> {
     let fail = |iterations, residual, error| Failure {
@@ -261,7 +276,8 @@ fn newton<
         let Some(dx) = step else {
             return Err(fail(it, r, None));
         };
-        // Backtracking line search on the scaled residual.
+        // Backtracking line search on the scaled residual (damped), or the full step
+        // shortened only to stay admissible (undamped, see `solve`).
         let next = 1 - cur;
         let mut lambda = 1.0;
         let mut accepted = None;
@@ -271,7 +287,8 @@ fn newton<
                 match sys.linearize_into(&xt, d, hist, &mut bufs[next]) {
                     Ok(()) => {
                         let rt = scaled_norm(&bufs[next].residual, inv);
-                        if rt <= (1.0 - 1e-4 * lambda) * r || rt <= opts.tolerance {
+                        let descent = rt <= (1.0 - 1e-4 * lambda) * r || rt <= opts.tolerance;
+                        if rt.is_finite() && (descent || mode == Mode::Undamped) {
                             accepted = Some((xt, rt));
                             break;
                         }
@@ -351,13 +368,15 @@ pub fn solve<
         best = best.min(f.residual);
         error = error.or(f.error);
     };
-    match newton(sys, start, d, hist, &inv, opts, &mut bufs) {
-        Ok((x, cur, it, r)) => {
-            if let Some(sol) = finish(sys, &x, &bufs[cur], &inv, (it, r, 1)) {
-                return Ok(sol);
+    for mode in [Mode::Damped, Mode::Undamped] {
+        match newton(sys, start, d, hist, &inv, (opts, mode), &mut bufs) {
+            Ok((x, cur, it, r)) => {
+                if let Some(sol) = finish(sys, &x, &bufs[cur], &inv, (total + it, r, 1)) {
+                    return Ok(sol);
+                }
             }
+            Err(f) => note(f, &mut total),
         }
-        Err(f) => note(f, &mut total),
     }
     let mut m = 2u32;
     let mut last_m = 1;
@@ -368,18 +387,23 @@ pub fn solve<
         for i in 1..=m {
             let t = f64::from(i) / f64::from(m);
             let di = d0 + (d - d0) * t;
-            match newton(sys, &x, &di, hist, &inv, opts, &mut bufs) {
-                Ok((xi, cur, it, r)) => {
-                    total += it;
-                    x = xi;
-                    if i == m {
-                        done = Some((cur, r));
+            let mut solved = None;
+            for mode in [Mode::Damped, Mode::Undamped] {
+                match newton(sys, &x, &di, hist, &inv, (opts, mode), &mut bufs) {
+                    Ok(ok) => {
+                        solved = Some(ok);
+                        break;
                     }
+                    Err(f) => note(f, &mut total),
                 }
-                Err(f) => {
-                    note(f, &mut total);
-                    break;
-                }
+            }
+            let Some((xi, cur, it, r)) = solved else {
+                break;
+            };
+            total += it;
+            x = xi;
+            if i == m {
+                done = Some((cur, r));
             }
         }
         if let Some(sol) =
