@@ -75,6 +75,18 @@ static int same(const double *a, const double *b, size_t n) {
     return memcmp(a, b, n * sizeof(double)) == 0;
 }
 
+/* Every entry within `rel` of the larger magnitude of the pair (0 == 0). */
+static int close_to(const double *a, const double *b, size_t n, double rel) {
+    size_t i;
+    for (i = 0; i < n; i++) {
+        double scale = fabs(a[i]) > fabs(b[i]) ? fabs(a[i]) : fabs(b[i]);
+        if (fabs(a[i] - b[i]) > rel * scale) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 static lrb_params *preset(const char *name) {
     lrb_params *p = NULL;
     if (lrb_params_preset(name, &p) != LRB_OK) {
@@ -956,9 +968,16 @@ int ctest_params(const char *toml, const char *json, char *buf, size_t len) {
         if (k == 0) {
             memcpy(ref_force, f, sizeof f);
             memcpy(ref_state, s1, n * sizeof(double));
-        } else {
+        } else if (k < 3) {
             check(&l, same(f, ref_force, 3) && same(s1, ref_state, n),
                   "same forces and state as the preset in compression");
+        } else {
+            /* The default law keeps memory, so its axial shortening is the springs' own
+               extension -Tr*eps0 (docs/theory.md section 4), which equals the preset's
+               c_p*P while no spring has cavitated: the same state to round-off (measured
+               2.2e-16; 1e-12 leaves room for other compilers and CPUs). */
+            check(&l, close_to(f, ref_force, 3, 1e-12) && close_to(s1, ref_state, n, 1e-12),
+                  "flat values: the preset's forces and state in compression, to round-off");
         }
         /* 3 mm of uplift: every spring cavitates. */
         expect(&l, virgin_trial(ps[k], 0.0, -3.0, f, s1, n, &rep), LRB_OK, NULL,

@@ -206,7 +206,8 @@ pub fn run(args: &BuildingArgs, progress: Progress) -> CliResult<()> {
         results = Some(r);
     }
     let r = results.expect("at least one repeat");
-    let mut written = output::write_all(&r, &args.out).map_err(solver_err)?;
+    let stopped = stopped.unwrap_or_default();
+    let mut written = output::write_all(&r, &args.out, &stopped).map_err(solver_err)?;
     if !args.no_plots {
         for (name, svg) in figures(&r)? {
             let path = args.out.join(&name);
@@ -225,7 +226,7 @@ pub fn run(args: &BuildingArgs, progress: Progress) -> CliResult<()> {
         written.len(),
         args.out.display()
     ));
-    let mut text = stopped.unwrap_or_default();
+    let mut text = stopped;
     text.push_str(&output::summary_text(&r));
     if args.repeat > 1 {
         text.push_str(&format!(

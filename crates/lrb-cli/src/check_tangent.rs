@@ -53,7 +53,7 @@ fn matrix<const R: usize, const C: usize>(k: &nalgebra::SMatrix<f64, R, C>) -> S
 
 fn coverage_line(c: &Coverage, side: &str) -> String {
     format!(
-        "coverage: loading {}, unloading {}, reloading {}, {side}>0 {}, {side}<0 {}, compression {}, tension {}, past critical {}",
+        "coverage: loading {}, unloading {}, reloading {}, {side}>0 {}, {side}<0 {}, compression {}, tension {}, past critical {}, cavitated springs {}, damaged springs {}, deep tension {}",
         c.loading,
         c.unloading,
         c.reloading,
@@ -61,7 +61,10 @@ fn coverage_line(c: &Coverage, side: &str) -> String {
         c.negative_u,
         c.compression,
         c.tension,
-        c.past_critical
+        c.past_critical,
+        c.cavitated,
+        c.damaged,
+        c.deep_tension
     )
 }
 

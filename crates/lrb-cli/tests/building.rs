@@ -200,3 +200,89 @@ fn building_errors_are_one_line() {
     }
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The first exceedance time of limit state `name` in a summary, if listed.
+fn first_exceedance(summary: &str, name: &str) -> Option<f64> {
+    summary
+        .lines()
+        .find(|l| l.split_whitespace().next() == Some(name) && l.contains("first at t ="))
+        .and_then(|l| l.split("first at t =").nth(1))
+        .and_then(|rest| rest.split_whitespace().next())
+        .and_then(|t| t.parse().ok())
+}
+
+/// `lrb building` on the 3-D sample building, FF01 × 4 for its first 10.5 s; returns
+/// (exit status, summary.txt).
+fn ff01_times_four(name: &str, extra: &[&str]) -> (Output, String) {
+    let out = temp(name);
+    let model = examples("building-3d.toml");
+    let mut args = vec![
+        "building",
+        "-q",
+        "--model",
+        &model,
+        "--record",
+        "FF01",
+        "--scale",
+        "4",
+        "--duration",
+        "10.5",
+        "--no-plots",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = lrb(&args);
+    let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap_or_default();
+    let _ = std::fs::remove_dir_all(&out);
+    (o, summary)
+}
+
+/// Before the tension work this run stopped at t = 9.99 s with "local Newton did not
+/// converge" in corner bearing B4 in uplift (docs/validation.md §5). Now it runs through
+/// the uplift and the summary lists the limit states in the order they were first reached.
+#[test]
+fn building_3d_at_four_times_ff01_runs_through_uplift_and_reports_limit_states() {
+    let (o, summary) = ff01_times_four("x4", &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(summary.contains("10.50 s analysed"), "{summary}");
+    let cavitation = first_exceedance(&summary, "cavitation").expect("cavitation listed");
+    let tension = first_exceedance(&summary, "tension").expect("net tension listed");
+    let rupture = first_exceedance(&summary, "shear_rupture").expect("shear rupture listed");
+    let tensile = first_exceedance(&summary, "tensile_rupture").expect("tensile rupture");
+    assert!(cavitation < tension && tension < tensile, "{summary}");
+    assert!(rupture < 10.5 && tensile < 10.5, "{summary}");
+    assert!(
+        summary.contains("bearing rubber shear strain |u|/Tr")
+            && summary.contains("bearing peak tensile strain of the springs"),
+        "{summary}"
+    );
+}
+
+/// `--stop-at-limit` ends the same run cleanly (exit 0) at the first shear rupture and the
+/// summary says which bearing, which limit state and when, matching the time the full
+/// run lists for it.
+#[test]
+fn building_stop_at_limit_ends_at_the_first_shear_rupture_with_exit_zero() {
+    let (full, full_summary) = ff01_times_four("x4-full", &[]);
+    assert!(full.status.success());
+    let rupture = first_exceedance(&full_summary, "shear_rupture").unwrap();
+    let (o, summary) = ff01_times_four("x4-stop", &["--stop-at-limit", "shear_rupture"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let first = summary.lines().next().unwrap_or_default();
+    assert!(
+        first.starts_with(&format!("stopped at t = {rupture:.3} s: bearing B"))
+            && first.contains("reached shear_rupture"),
+        "{first}"
+    );
+    assert!(
+        summary.contains(&format!("{rupture:.2} s analysed")),
+        "{summary}"
+    );
+    assert_eq!(first_exceedance(&summary, "tensile_rupture"), None);
+}

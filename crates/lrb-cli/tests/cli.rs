@@ -323,6 +323,9 @@ fn elastomeric_shear_force_is_odd_in_u() {
     }
 }
 
+/// A JSON file stating the preset's bearing and its tension law (the thesis's plateau
+/// without damage; a file's default law has memory) gives the preset's output digit for
+/// digit.
 #[test]
 fn json_parameters_give_the_preset_results() {
     let tmp = TempDir::new("json");
@@ -330,7 +333,8 @@ fn json_parameters_give_the_preset_results() {
         "e.json",
         r#"{"geometry": {"outer_diameter": 152, "inner_diameter": 30,
              "rubber_layer_thickness": 3, "rubber_layers": 20, "shim_thickness": 3},
-            "rubber": {"shear_modulus": 1.08e-3, "shape_factor": "hole-free"}}"#,
+            "rubber": {"shear_modulus": 1.08e-3, "shape_factor": "hole-free",
+                       "tension_envelope": "plateau", "tension_damage": 0}}"#,
     );
     let h = tmp.file("h.csv", "u,P\n0,100\n20,100\n40,100\n");
     let a = lrb(&["run", "--params", &params, "--history", &h]);

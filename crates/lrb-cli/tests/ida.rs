@@ -193,3 +193,44 @@ fn bad_inputs_fail_in_one_line_and_write_nothing() {
     ]));
     assert!(e.contains("is not a shard"), "{e}");
 }
+
+/// A bearing limit state named in `[collapse] bearing_limit_states` is a collapse
+/// criterion: FF01 × 4 (the first 10.5 s) collapses by the first shear rupture, at the
+/// time `lrb building` reports for it (8.90 s, `docs/validation.md` §5), and the run
+/// records the criterion.
+#[test]
+fn a_bearing_limit_state_in_the_collapse_table_ends_the_run_as_collapse() {
+    let model = sample();
+    let dir = temp("bearing-limit");
+    std::fs::create_dir_all(&dir).unwrap();
+    let params = Path::new(&model).with_file_name("full-scale-lrb.toml");
+    let text = std::fs::read_to_string(&model).unwrap().replace(
+        "params = \"full-scale-lrb.toml\"",
+        &format!("params = {:?}", s(&params)),
+    );
+    let (start, end) = (
+        text.find("[collapse]").unwrap(),
+        text.find("[analysis]").unwrap(),
+    );
+    let text = format!(
+        "{}[collapse]\nbearing_limit_states = [\"shear_rupture\"]\n\n{}",
+        &text[..start],
+        &text[end..]
+    );
+    let copy = dir.join("model.toml");
+    std::fs::write(&copy, &text).unwrap();
+    let mut a = vec!["ida", "-q", "--model", s(&copy), "--records", "FF01"];
+    a.extend(["--im", "scale", "--levels", "4", "--duration", "10.5"]);
+    a.extend(["--out", s(&dir)]);
+    let o = lrb(&a);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let header: Vec<&str> = runs.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = runs.lines().nth(1).unwrap().split(',').collect();
+    let col = |name: &str| row[header.iter().position(|h| *h == name).unwrap()];
+    assert_eq!(col("status"), "collapsed", "{runs}");
+    assert_eq!(col("ended_by"), "shear_rupture", "{runs}");
+    let t: f64 = col("end_time_s").parse().unwrap();
+    assert!((t - 8.90).abs() < 0.005, "ended at {t} s");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -593,9 +593,10 @@ pub fn summary_text(r: &Results) -> String {
     s
 }
 
-/// Writes every CSV and the summary into `dir` (created if missing); returns the file
-/// names written, relative to `dir`.
-pub fn write_all(r: &Results, dir: &Path) -> Result<Vec<String>, SolverError> {
+/// Writes every CSV and the summary into `dir` (created if missing), the summary opened by
+/// `note` (e.g. why the run stopped; may be empty); returns the file names written,
+/// relative to `dir`.
+pub fn write_all(r: &Results, dir: &Path, note: &str) -> Result<Vec<String>, SolverError> {
     let io = |e: std::io::Error, p: &Path| {
         SolverError::Io(format!("cannot create directory `{}`: {e}", p.display()))
     };
@@ -608,7 +609,8 @@ pub fn write_all(r: &Results, dir: &Path) -> Result<Vec<String>, SolverError> {
     write(dir, "gravity.csv", &gravity_csv(r), &mut written)?;
     write(dir, "peaks.csv", &peaks_csv(r), &mut written)?;
     write(dir, "convergence.csv", &convergence_csv(r), &mut written)?;
-    write(dir, "summary.txt", &summary_text(r), &mut written)?;
+    let summary = format!("{note}{}", summary_text(r));
+    write(dir, "summary.txt", &summary, &mut written)?;
     write(dir, "limit_states.csv", &limit_states_csv(r), &mut written)?;
     for (bi, b) in r.bearings.iter().enumerate() {
         write(

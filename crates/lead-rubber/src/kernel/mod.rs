@@ -269,7 +269,8 @@ pub fn integrate_with<G: Geometry, S: AsRef<[f64]>>(
     kind: TangentKind,
     opts: &NewtonOptions,
 ) -> Result<Step<G>, StepError> {
-    let mut state1 = State::with_history_len(state0.history().len());
+    // Not zeroed: `integrate_reusing` writes the whole record.
+    let mut state1 = State::buffer(state0.as_flat().len());
     let mut scratch = Scratch::default();
     let out = integrate_reusing(p, state0, input, kind, opts, &mut state1, &mut scratch)?;
     Ok(Step::new(state1, out))
@@ -291,10 +292,8 @@ pub fn integrate_reusing<G: Geometry, S: AsRef<[f64]>>(
     expect_len::<G>(p, state0.as_flat().len())?;
     let state0 = State::<G, &[f64]>::view(state0.as_flat());
     let (out, sol) = solve_checked(p, &state0, input, kind, opts, scratch)?;
-    let s1 = state1.as_vec_mut();
-    s1.clear();
-    s1.extend_from_slice(state0.as_flat());
-    G::record(p, &sol, s1);
+    state1.copy_from(state0.as_flat());
+    G::record(p, &sol, state1.as_vec_mut());
     Ok(out)
 }
 

@@ -43,7 +43,7 @@ pub struct State<G: Geometry, S = Vec<f64>> {
     geometry: PhantomData<G>,
 }
 
-impl<G: Geometry, S: Clone> Clone for State<G, S> {
+impl<G: Geometry> Clone for State<G> {
     fn clone(&self) -> Self {
         State {
             data: self.data.clone(),
@@ -53,9 +53,17 @@ impl<G: Geometry, S: Clone> Clone for State<G, S> {
 
     /// Reuses the allocation (commits and reverts copy records without allocating).
     fn clone_from(&mut self, source: &Self) {
-        self.data.clone_from(&source.data);
+        self.copy_from(source.as_flat());
     }
 }
+
+impl<G: Geometry> Clone for State<G, &[f64]> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<G: Geometry> Copy for State<G, &[f64]> {}
 
 /// Index of the last fixed entry, the largest `ε_max` of the history block.
 fn peak_index<G: Geometry>() -> usize {
@@ -68,6 +76,30 @@ impl<G: Geometry> State<G> {
     /// initial tangent's sensitivities, is the kernel's [`super::initial_step`].
     pub fn zeroed(p: &BearingParams) -> Self {
         Self::with_history_len(G::history_len(p))
+    }
+
+    /// Makes this record a copy of the valid record `src` of the same geometry. A zero peak
+    /// means an all-zero history block ([`State::check`]), so between two such records of
+    /// one length only the fixed part is copied: the 3-D block (hundreds of entries) of a
+    /// bearing whose springs never cavitated costs nothing per step.
+    pub(crate) fn copy_from(&mut self, src: &[f64]) {
+        let k = peak_index::<G>();
+        let zero_block = |v: &[f64]| v.get(k) == Some(&0.0);
+        if self.data.len() == src.len() && zero_block(&self.data) && zero_block(src) {
+            self.data[..G::FIXED_LEN].copy_from_slice(&src[..G::FIXED_LEN]);
+        } else {
+            self.data.clear();
+            self.data.extend_from_slice(src);
+        }
+    }
+
+    /// An empty buffer with room for a record of `len` entries, for a kernel call to fill
+    /// (`kernel::integrate_reusing` overwrites its target whole); not a record until then.
+    pub(crate) fn buffer(len: usize) -> Self {
+        State {
+            data: Vec::with_capacity(len),
+            geometry: PhantomData,
+        }
     }
 
     /// An all-zero record with a history block of `m` entries.
@@ -179,8 +211,9 @@ impl<G: Geometry, S: AsRef<[f64]>> State<G, S> {
         self.as_flat().get(Self::index(name)?).copied()
     }
 
-    /// Every entry finite, the geometry's range checks (tilt below π/2), and the peak
-    /// entry equal to the largest value of the history block (floored at 0).
+    /// Every entry finite, the geometry's range checks (tilt below π/2), no negative
+    /// history entry, and the peak entry equal to the largest value of the history block
+    /// (floored at 0; so a zero peak means an all-zero block).
     pub fn check(&self) -> Result<(), StepError> {
         let v = self.as_flat();
         if v.len() < G::FIXED_LEN {
@@ -195,6 +228,11 @@ impl<G: Geometry, S: AsRef<[f64]>> State<G, S> {
                 field: G::STATE_NAMES.get(i).copied().unwrap_or(HISTORY_NAME),
                 value,
             });
+        }
+        if self.history().iter().any(|&e| e < 0.0) {
+            return Err(StepError::InvalidState(
+                "state.eps_max entries are strains reached in tension: none may be negative",
+            ));
         }
         if history_peak(self.history()) != self.peak() {
             return Err(StepError::InvalidState(
