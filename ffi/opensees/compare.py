@@ -3,6 +3,7 @@
 same openseespy process, on the thesis specimens (Lalwani 2017; Sanchez et al. 2013).
 
     .venv/bin/python ffi/opensees/compare.py [--repeats 5] [--write docs/opensees.md]
+    .venv/bin/python ffi/opensees/compare.py tension [--figures docs/img] [--write docs/opensees.md]
 
 (after ffi/opensees/ci.sh, or pip install ./ffi/opensees into a venv with a supported
 openseespy). It prints Markdown; --write replaces the generated section of docs/opensees.md
@@ -23,6 +24,14 @@ built in N, m and converted):
    determination in excess of an elastic twoNodeLink run of the same dimension; medians
    of --repeats paired runs (element, link, element, link, ...).
 
+`tension` runs the tension protocol instead (issue 9): on the thesis LRB and the 900 mm
+LRB of docs/examples/full-scale-lrb.toml, at u = 0 and u = 0.5 Do, the top plate pulled to
+5 uc0, let back, pulled to 10 uc0, let back and pushed to -3 uc0 (uc0 = 3 G0 Ab/Kv0, the
+elastic cavitation displacement), for ours (the default Kumar law with damage, and the
+preset's or file's own law) and LeadRubberX/ElastomericX with cavitation on (tag1 = 1);
+--figures writes the P-w plots (SVG), --write the section between `compare-tension:begin`
+and `compare-tension:end`.
+
 The parameter mapping is derived here from the specimens' own parameters (liblrb's flat
 values and derived quantities); docs/opensees.md tabulates it.
 """
@@ -32,7 +41,9 @@ from __future__ import annotations
 import argparse
 import csv
 import ctypes
+import json
 import math
+import os
 import statistics
 import sys
 import time
@@ -70,6 +81,9 @@ def read_thesis_table(path=THESIS_TABLE):
 THESIS_MODEL, EXPERIMENT = read_thesis_table()
 TOL_MM = 1e-8  # Newton: displacement increment norm (mm) for every element and run
 MAX_ITER = 200
+# Kumar's kc (1/m): ours' default (converted to 1/mm by the library) and LeadRubberX's /
+# ElastomericX's (given in the model's 1/mm)
+KC_PER_M = 10.0
 
 
 # ------------------------------------------------------------- specimen data --
@@ -82,10 +96,17 @@ class Specimen:
             "height", "rubber_thickness", "bonded_area", "shear_stiffness",
             "rotational_stiffness", "critical_load", "characteristic_strength")]
 
-    def __init__(self, preset: str):
+    def __init__(self, preset: str, params: dict | None = None):
+        """The preset `preset`, or (`params` given) the parameter mapping `params` named
+        `preset`."""
         lib = ctypes.CDLL(str(Path(lro.__file__).parent / lro.build_info()["liblrb_soname"]))
         p = ctypes.c_void_p()
-        assert lib.lrb_params_preset(preset.encode(), ctypes.byref(p)) == 0
+        if params is None:
+            assert lib.lrb_params_preset(preset.encode(), ctypes.byref(p)) == 0
+        else:
+            text = json.dumps(params).encode()
+            assert lib.lrb_params_from_json(text, len(text), ctypes.byref(p)) == 0
+        self.params = params
         vals = (ctypes.c_double * 18)()
         n = 18 if lib.lrb_params_to_values(p, vals, 18) == 0 else 12
         if n == 12:
@@ -111,6 +132,7 @@ class Specimen:
         self.Ec = 3.0 * self.k_theta * self.Tr / (math.pi ** 2 * inertia)  # k_theta = pi^2 Ec/3 I/Tr
         self.Kv = self.Ab * self.Ec / self.Tr
         self.sigma_cav = 3.0 * self.G
+        self.bulk = v[7]  # 0: incompressible
 
 
 # ------------------------------------------------------------------ elements --
@@ -231,7 +253,7 @@ class KumarModel(Model):
         fy, alpha = kumar_shear(s)
         return [fy, alpha, s.G, self.kbulk, s.Di, s.Do, s.ts, s.tr, s.n,
                 0.0, 0.0, 1.0, 0.0, 1.0, 0.0,  # local x = Z, y = Y
-                10.0, 0.5, 1.0, 0.5, 0.0, 0.0, 0.0]  # kc, PhiM, ac, sDratio, m, cd, tc
+                KC_PER_M / 1000.0, 0.5, 1.0, 0.5, 0.0, 0.0, 0.0]  # kc, PhiM, ac, sD, m, cd, tc
 
 
 class ElastomericX(KumarModel):
@@ -545,6 +567,331 @@ def cost(spec, repeats):
     return out
 
 
+# ------------------------------------------------------------------- tension --
+#
+# The tension protocol (issue 9): at a fixed lateral offset u (0 and 0.5 Do) the top plate
+# is pulled up by displacement control to PULLS[0] times the elastic cavitation
+# displacement uc0 = Fc/Kv0 (Fc = 3 G0 Ab), let back to the unloaded position, pulled again
+# to PULLS[1] uc0, let back, and pushed down to -PULLS[2] uc0 (compression). Both plate
+# displacements are prescribed (sp constraints, Penalty handler), so every element sees the
+# same kinematics; w is measured from where the plate rests at u with no axial force.
+
+PULLS = (5.0, 10.0, 3.0)
+STEPS_PER_UC = 10
+LRB900 = _HERE.parent.parent / "docs" / "examples" / "full-scale-lrb.toml"
+THESIS_LRB_TOML = _HERE.parent.parent / "docs" / "examples" / "thesis-lrb.toml"
+
+
+def load_toml(path: Path) -> dict:
+    import tomllib
+    return tomllib.loads(path.read_text())
+
+
+def kumar_law(params: dict, tail: float = 0.0) -> dict:
+    """`params` with the default tension law of the schema written out: Kumar envelope,
+    kc 10/m (absent: converted by the library), damage 0.5, rate 1, tail `tail`."""
+    out = json.loads(json.dumps(params))
+    r = out["rubber"]
+    r["tension_envelope"] = "kumar"
+    r.pop("cavitation_hardening", None)
+    r["tension_damage"] = 0.5
+    r["tension_damage_rate"] = 1.0
+    r["tension_post_yield_ratio"] = tail
+    return out
+
+
+def tension_specimens():
+    """(label, Specimen, [(our variant's name, element kwargs)]) of the two bearings."""
+    thesis = load_toml(THESIS_LRB_TOML)
+    thesis.pop("name", None)
+    lrb900 = load_toml(LRB900)
+    lrb900.pop("name", None)
+    return [
+        ("thesis-lrb", Specimen("thesis-lrb"), [
+            ("ours, Kumar + damage (default law)", dict(params=kumar_law(thesis))),
+            ("ours, thesis plateau (preset)", dict(preset="thesis-lrb")),
+        ]),
+        ("LRB900", Specimen("LRB900", lrb900), [
+            ("ours, Kumar + damage (default law)", dict(params=kumar_law(lrb900))),
+            ("ours, file law (Kumar + damage, tail 0.02)", dict(params=lrb900)),
+        ]),
+    ]
+
+
+class TensionOurs(Model):
+    def __init__(self, spec, name, kwargs, ndm=2):
+        super().__init__(spec)
+        self.name, self.kwargs, self.ndm = name, kwargs, ndm
+
+    def build(self):
+        lro.lead_rubber_element(1, 1, 2, **self.kwargs)
+
+
+class TensionKumar(Model):
+    """LeadRubberX / ElastomericX with cavitation on (tag1 = 1) and the other tags as in
+    the bearing comparison; kc = 10/m in mm, PhiM 0.5, ac 1 (ours' defaults)."""
+    ndm = 3
+
+    def __init__(self, spec, kind, kbulk=None):
+        super().__init__(spec)
+        self.kind, self.name = kind, f"{kind} (tag1 = 1)"
+        self.kbulk = kbulk or (spec.bulk if spec.bulk > 0 else KumarModel.kbulk)
+
+    def build(self):
+        s = self.s
+        fy, alpha = kumar_shear(s)
+        common = [fy, alpha, s.G, self.kbulk, s.Di, s.Do, s.ts, s.tr, s.n, 0.0, 0.0, 1.0,
+                  0.0, 1.0, 0.0, KC_PER_M / 1000.0, 0.5, 1.0, 0.5, 0.0, 0.0, 0.0]
+        tags = (1, 1, 1, 1)
+        if self.kind == "LeadRubberX":
+            ops.element("LeadRubberX", 1, 1, 2, *common, 11200.0, 130.0, 50.0, 1.41e-5,
+                        *tags, 0)
+        else:
+            ops.element("ElastomericX", 1, 1, 2, *common, *tags)
+
+
+def tension_path(uc0):
+    """The vertical path, uplift from the resting position (mm)."""
+    out, last = [], 0.0
+    a, b, c = PULLS
+    for target in (a, 0.0, b, 0.0, -c):
+        n = max(1, round(abs(target - last) * STEPS_PER_UC))
+        out.extend(uc0 * (last + (target - last) * i / n) for i in range(1, n + 1))
+        last = target
+    return out
+
+
+def tension_run(m: Model, u_lat: float, path):
+    """[(dw, P)] along `path` at lateral offset `u_lat` (P tension positive), or the
+    records so far and the step that failed."""
+    m.nodes()
+    m.build()
+    vert = m.axial_dof()
+    ops.constraints("Penalty", 1.0e14, 1.0e14)
+    ops.system("FullGeneral")
+    ops.numberer("Plain")
+    ops.test("NormDispIncr", TOL_MM, MAX_ITER, 0)
+    ops.algorithm("Newton")
+    ops.timeSeries("Linear", 1)
+    ops.pattern("Plain", 1, 1)
+    n_lat = max(1, round(u_lat))  # 1 mm steps to the offset
+    ops.sp(2, 1, u_lat)
+    ops.integrator("LoadControl", 1.0 / n_lat)
+    ops.analysis("Static")
+    if u_lat != 0.0 and ops.analyze(n_lat) != 0:
+        return [], "lateral offset did not converge"
+    ops.loadConst("-time", 0.0)
+    w0 = ops.nodeDisp(2, vert)
+    times = list(range(len(path) + 1))
+    ops.timeSeries("Path", 2, "-time", *times, "-values", w0, *[w0 + d for d in path])
+    ops.pattern("Plain", 2, 2)
+    ops.sp(2, vert, 1.0)
+    ops.integrator("LoadControl", 1.0)
+    ops.analysis("Static")
+    out = []
+    for k, d in enumerate(path):
+        if ops.analyze(1) != 0:
+            return out, f"stopped at step {k} (dw = {d:.3f} mm)"
+        f = ops.eleForce(1)
+        out.append((ops.nodeDisp(2, vert) - w0, f[4] if m.ndm == 2 else f[8]))
+    return out, None
+
+
+def tension_numbers(rec, uc0):
+    """Key numbers of a run on `tension_path(uc0)` (records after each step; the run starts
+    at (0, 0))."""
+    a, b, c = PULLS
+    n1 = round(a * STEPS_PER_UC)
+    n2 = n1 + n1
+    n3 = n2 + round(b * STEPS_PER_UC)
+    n4 = n3 + round(b * STEPS_PER_UC)
+    pts = [(0.0, 0.0)] + list(rec)  # pts[k]: after step k
+    w = [q[0] for q in pts]
+    p = [q[1] for q in pts]
+    slope = [(p[k + 1] - p[k]) / (w[k + 1] - w[k]) for k in range(len(pts) - 1)]
+
+    def kink(lo, hi):
+        """The force at the first kink of the leg of steps lo+1..hi (the first segment
+        whose slope is below half the leg's first one): the intersection of the lines
+        of the segments on either side of it."""
+        for i in range(lo + 1, hi - 1):
+            if slope[i] < 0.5 * slope[lo]:
+                sa, sb = slope[i - 1], slope[i + 1]
+                if sa == sb:
+                    return p[i]
+                wk = (p[i + 1] - p[i] - sb * w[i + 1] + sa * w[i]) / (sa - sb)
+                return p[i] + sa * (wk - w[i])
+        return None
+
+    out = dict(k0=slope[0], fcav=kink(0, n1), kpost=slope[n1 - 1], p1=p[n1])
+    if len(rec) >= n3:
+        j = n2 + n1  # the second pull back at the first pull's end
+        out.update(fcav2=kink(n2, n3), p2_at_1=p[j], p2=p[n3], k2=slope[j - 1])
+    if len(rec) >= n4:
+        out.update(res=p[n4], pc=p[-1], kc=slope[-1])
+    return out
+
+
+def tension(specimens=None):
+    """{(bearing, u label): [(element name, records, note, numbers)]} and uc0 per bearing."""
+    results, uc = {}, {}
+    for label, s, ours in specimens or tension_specimens():
+        fc = 3.0 * s.G * s.Ab
+        uc0 = fc / s.Kv
+        uc[label] = (fc, uc0, s)
+        path = tension_path(uc0)
+        models = [TensionOurs(s, name, kw) for name, kw in ours]
+        models.insert(1, TensionOurs(s, ours[0][0].replace("ours", "ours (3-D)"), ours[0][1],
+                                     ndm=3))
+        models += [TensionKumar(s, "LeadRubberX"), TensionKumar(s, "ElastomericX")]
+        for u_lat, u_label in ((0.0, "u = 0"), (0.5 * s.Do, "u = 0.5 Do")):
+            rows = []
+            for m in models:
+                rec, note = tension_run(m, u_lat, path)
+                nums = tension_numbers(rec, uc0) if len(rec) > 2 else {}
+                rows.append((m.name, rec, note, nums))
+            results[(label, u_label)] = rows
+    return results, uc
+
+
+def svg_plot(panels, path: Path, title: str):
+    """A row of P-w panels as SVG (no plotting library needed): panels = [(subtitle,
+    [(name, [(w, P)])])]."""
+    colours = ["#1f77b4", "#2ca02c", "#d62728", "#ff7f0e", "#9467bd"]
+    dashes = ["", "6,3", "", "2,2", "8,2,2,2"]
+    pw, ph, ml, mt, mb = 420, 300, 62, 40, 48
+    width = ml + len(panels) * (pw + 30)
+    height = mt + ph + mb + 22 * max(len(c) for _, c in panels)
+    el = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+          f'font-family="sans-serif" font-size="12">',
+          f'<rect width="{width}" height="{height}" fill="white"/>',
+          f'<text x="{width / 2}" y="18" text-anchor="middle" font-size="14">{title}</text>']
+    for i, (sub, curves) in enumerate(panels):
+        x0 = ml + i * (pw + 30)
+        pts = [q for _, c in curves for q in c]
+        wmin, wmax = min(q[0] for q in pts), max(q[0] for q in pts)
+        pmin, pmax = min(q[1] for q in pts), max(q[1] for q in pts)
+        pad = 0.05 * (pmax - pmin)
+        pmin, pmax = pmin - pad, pmax + pad
+
+        def X(w):
+            return x0 + (w - wmin) / (wmax - wmin) * pw
+
+        def Y(p):
+            return mt + ph - (p - pmin) / (pmax - pmin) * ph
+
+        el.append(f'<rect x="{x0}" y="{mt}" width="{pw}" height="{ph}" fill="none" '
+                  'stroke="black"/>')
+        el.append(f'<text x="{x0 + pw / 2}" y="{mt - 6}" text-anchor="middle">{sub}</text>')
+        for t in _ticks(wmin, wmax):
+            el.append(f'<line x1="{X(t):.1f}" y1="{mt + ph}" x2="{X(t):.1f}" '
+                      f'y2="{mt + ph + 4}" stroke="black"/><text x="{X(t):.1f}" '
+                      f'y="{mt + ph + 16}" text-anchor="middle">{t:g}</text>')
+        for t in _ticks(pmin, pmax):
+            el.append(f'<line x1="{x0 - 4}" y1="{Y(t):.1f}" x2="{x0}" y2="{Y(t):.1f}" '
+                      f'stroke="black"/><text x="{x0 - 6}" y="{Y(t) + 4:.1f}" '
+                      f'text-anchor="end">{t:g}</text>')
+        if pmin < 0 < pmax:
+            el.append(f'<line x1="{x0}" y1="{Y(0):.1f}" x2="{x0 + pw}" y2="{Y(0):.1f}" '
+                      'stroke="#bbb"/>')
+        el.append(f'<text x="{x0 + pw / 2}" y="{mt + ph + 34}" text-anchor="middle">'
+                  'uplift w from the resting position (mm)</text>')
+        if i == 0:
+            el.append(f'<text transform="translate(14,{mt + ph / 2}) rotate(-90)" '
+                      'text-anchor="middle">axial force P, tension + (kN)</text>')
+        for j, (name, c) in enumerate(curves):
+            d = " ".join(f"{X(w):.1f},{Y(p):.1f}" for w, p in [(0.0, 0.0)] + c)
+            dash = f' stroke-dasharray="{dashes[j]}"' if dashes[j] else ""
+            el.append(f'<polyline points="{d}" fill="none" stroke="{colours[j]}" '
+                      f'stroke-width="1.6"{dash}/>')
+            ly = mt + ph + mb + 22 * j
+            el.append(f'<line x1="{x0}" y1="{ly}" x2="{x0 + 30}" y2="{ly}" '
+                      f'stroke="{colours[j]}" stroke-width="1.6"{dash}/>'
+                      f'<text x="{x0 + 36}" y="{ly + 4}">{name}</text>')
+    el.append("</svg>")
+    path.write_text("\n".join(el) + "\n")
+
+
+def _ticks(lo, hi, n=6):
+    step = 10 ** math.floor(math.log10((hi - lo) / n))
+    for m in (1, 2, 5, 10):
+        if (hi - lo) / (m * step) <= n:
+            step *= m
+            break
+    t = math.ceil(lo / step) * step
+    out = []
+    while t <= hi + 1e-12 * step:
+        out.append(round(t, 10))
+        t += step
+    return out
+
+
+def _f(x, fmt=".2f"):
+    return "–" if x is None else format(x, fmt)
+
+
+def tension_markdown(results, uc):
+    lines = []
+    add = lines.append
+    a, b, c = PULLS
+    add("### Tension protocol: pull, unload, pull again, compression\n")
+    add(f"Pull to {a:g}·uc0, back to the resting position, pull to {b:g}·uc0, back, push to "
+        f"−{c:g}·uc0 ({STEPS_PER_UC} steps per uc0; uc0 = Fc/Kv0, Fc = 3·G0·Ab). Ours: "
+        "2-D; LeadRubberX/ElastomericX: 3-D, kc = 10/m = 0.01/mm, PhiM = 0.5, ac = 1, "
+        "tags 1 1 1 1.\n")
+    for label, (fc, uc0, s) in uc.items():
+        add(f"**{label}**: Do = {s.Do:g} mm, Ab = {s.Ab:.0f} mm^2, Tr = {s.Tr:g} mm, "
+            f"Ec = {s.Ec * 1e3:.1f} MPa, Kv0 = {s.Kv:.1f} kN/mm, Fc = 3 G0 Ab = {fc:.2f} kN, "
+            f"uc0 = {uc0:.4f} mm, Fc/Tr = {fc / s.Tr:.4f} kN/mm\n")
+        add("| u | element | K first pull (kN/mm) | cavitation force (kN) | "
+            f"P at {a:g} uc0 | slope there (kN/mm) | cavitation force, 2nd pull (kN) | "
+            f"strength loss 1 − F2/F1 | P at {a:g} uc0, 2nd pull | slope there | "
+            f"P at {b:g} uc0 | P back at w = 0 | P at −{c:g} uc0 | K compression (kN/mm) "
+            "| notes |")
+        add("|---|---|" + "---|" * 13)
+        for u_label in ("u = 0", "u = 0.5 Do"):
+            for name, _, note, n in results[(label, u_label)]:
+                loss = (1 - n["fcav2"] / n["fcav"]) if n.get("fcav2") and n.get("fcav") \
+                    else None
+                add(f"| {u_label} | {name} | {_f(n.get('k0'), '.1f')} | "
+                    f"{_f(n.get('fcav'))} | {_f(n.get('p1'))} | {_f(n.get('kpost'), '.3f')} | "
+                    f"{_f(n.get('fcav2'))} | {_f(loss, '.3f')} | {_f(n.get('p2_at_1'))} | "
+                    f"{_f(n.get('k2'), '.3f')} | {_f(n.get('p2'))} | {_f(n.get('res'), '.3f')} | "
+                    f"{_f(n.get('pc'))} | {_f(n.get('kc'), '.1f')} | {note or ''} |")
+        add("")
+    add("(cavitation force: P where the step slope first falls below half the pull's "
+        "initial slope; slopes are secants over one step)\n")
+    return "\n".join(lines)
+
+
+def tension_main(args):
+    t0 = time.perf_counter()
+    results, uc = tension()
+    md = tension_markdown(results, uc)
+    if args.figures:
+        args.figures.mkdir(parents=True, exist_ok=True)
+        for label in uc:
+            panels = [(u_label, [(name, rec) for name, rec, _, _ in results[(label, u_label)]])
+                      for u_label in ("u = 0", "u = 0.5 Do")]
+            out = args.figures / f"tension_{label.lower().replace('-', '_')}.svg"
+            svg_plot(panels, out, f"{label}: tension protocol, P-w")
+            link = os.path.relpath(out, args.write.parent if args.write else Path.cwd())
+            md += f"\n![{label}: P-w]({link})\n"
+    md += (f"\n_Generated by `ffi/opensees/compare.py tension` with openseespy "
+           f"(openseespylinux) {lro.library().release} in {time.perf_counter() - t0:.0f} s._\n")
+    print(md)
+    if args.write:
+        replace_section(args.write, md, "compare-tension")
+
+
+def replace_section(path: Path, md: str, key: str):
+    text = path.read_text()
+    begin, end = f"<!-- {key}:begin -->", f"<!-- {key}:end -->"
+    i, j = text.index(begin) + len(begin), text.index(end)
+    path.write_text(text[:i] + "\n" + md + "\n" + text[j:])
+    print(f"wrote {path}", file=sys.stderr)
+
+
 # -------------------------------------------------------------------- output --
 
 def fmt_cp(cp):
@@ -569,7 +916,7 @@ def markdown(specs, cps, past, costs, repeats):
         add(f"| ElastomericX / LeadRubberX | Fy = {fy:.4g} kN (qYield), alpha = {alpha:.4f}, "
             f"Gr = {s.G:g}, Kbulk = {KumarModel.kbulk:g} kN/mm^2 (incompressible), "
             f"D1 = {s.Di:g}, D2 = {s.Do:g}, ts = {s.ts:g}, tr = {s.tr:g}, n = {s.n}, "
-            "kc 10, PhiM 0.5, ac 1, sDratio 0.5, tc 0, tags: cavitation 0, buckling-load "
+            "kc 0.01 (10/m), PhiM 0.5, ac 1, sDratio 0.5, tc 0, tags: cavitation 0, buckling-load "
             "variation 1, horizontal-stiffness variation 1, vertical-stiffness variation 1, "
             "heating 0 |")
         add(f"| elastomericBearingBoucWen | kInit = {k_init:.4f} kN/mm, qd = {qd:.4g} kN, "
@@ -657,10 +1004,16 @@ def markdown(specs, cps, past, costs, repeats):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("protocol", nargs="?", default="bearing", choices=("bearing", "tension"),
+                    help="bearing: critical points, past them, cost (default); tension: "
+                    "the tension protocol")
     ap.add_argument("--repeats", type=int, default=5, help="paired runs per element (median)")
     ap.add_argument("--write", type=Path, help="replace the generated section of this file")
+    ap.add_argument("--figures", type=Path, help="tension: write the P-w figures (SVG) here")
     args = ap.parse_args(argv)
     lro.set_warnings(False)
+    if args.protocol == "tension":
+        return tension_main(args)
     specs = {p: Specimen(p) for p in ("thesis-lrb", "thesis-elastomeric")}
     t0 = time.perf_counter()
     cps = critical_points(specs)
@@ -671,11 +1024,7 @@ def main(argv=None):
            f"(openseespylinux) {lro.library().release} in {time.perf_counter() - t0:.0f} s._\n")
     print(md)
     if args.write:
-        text = args.write.read_text()
-        begin, end = "<!-- compare:begin -->", "<!-- compare:end -->"
-        i, j = text.index(begin) + len(begin), text.index(end)
-        args.write.write_text(text[:i] + "\n" + md + "\n" + text[j:])
-        print(f"wrote {args.write}", file=sys.stderr)
+        replace_section(args.write, md, "compare")
 
 
 if __name__ == "__main__":
