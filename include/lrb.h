@@ -528,6 +528,32 @@ lrb_status lrb_params_from_values(const double *values, size_t len, struct lrb_p
 // `p` must be a live parameter handle; `values` must be valid for writing `len` doubles.
 lrb_status lrb_params_to_values(const struct lrb_params *p, double *values, size_t len);
 
+// A new parameter handle: `p` converted into the unit system named by the NUL-terminated
+// `units` (`"kN-mm-s"`, `"N-m-s"` or `"kip-in-s"`), for a host model in those units.
+// Every dimensional parameter is multiplied by the factor of its dimension (lengths,
+// stresses and moduli, stiffnesses, constants per length; ratios, exponents, strains and
+// counts are unchanged; the table is in docs/ffi.md); absent fields keep their defaults,
+// which are physical quantities (`3 G0`, Kumar's `kc` of 10 per metre). An element made
+// from it takes deformations and gives forces in `units`; `lrb_params_to_values` and
+// `lrb_params_info` of it are in `units` too. Converting into the units `p` is already
+// in gives an equal copy.
+// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_INVALID_PARAMS` (an unknown name; the message
+// names the argument `units` and the known systems).
+//
+// # Safety
+// `p` must be a live parameter handle; `units` a NUL-terminated string; `out` valid for
+// writing one pointer.
+lrb_status lrb_params_to_units(const struct lrb_params *p,
+                               const char *units,
+                               struct lrb_params **out);
+
+// Writes to `*units` the unit system `p` is written in, a static NUL-terminated label
+// (`"kN-mm-s"`, `"N-m-s"` or `"kip-in-s"`; the presets and flat arrays are `kN-mm-s`).
+//
+// # Safety
+// `p` must be a live parameter handle; `units` valid for writing one pointer.
+lrb_status lrb_params_units(const struct lrb_params *p, const char **units);
+
 // Fills `*info` with the derived quantities of `p`.
 //
 // # Safety

@@ -2,12 +2,13 @@
 //! doubles (for UMAT/UEL-style `PROPS` hosts). All go through the core validation
 //! (`BearingParams::new`), which names every violated limit.
 
-use std::ffi::c_char;
+use std::ffi::{CStr, c_char};
 use std::sync::{Arc, OnceLock};
 
 use lead_rubber::BearingParams;
 use lead_rubber::params::{
     BearingSpec, GeometrySpec, LeadSpec, LimitsSpec, RubberSpec, SectionSpec, ShapeFactor,
+    UNIT_SYSTEMS, UnitSystem,
 };
 
 use crate::layout::{RECORDS, Variable};
@@ -395,6 +396,76 @@ pub unsafe extern "C" fn lrb_params_to_values(
     })
 }
 
+/// The unit systems of `lrb_params_to_units` and `lrb_params_units`, NUL-terminated, in
+/// the order of the core's `UNIT_SYSTEMS`.
+const UNIT_LABELS: [&CStr; 3] = [c"kN-mm-s", c"N-m-s", c"kip-in-s"];
+
+/// A new parameter handle: `p` converted into the unit system named by the NUL-terminated
+/// `units` (`"kN-mm-s"`, `"N-m-s"` or `"kip-in-s"`), for a host model in those units.
+/// Every dimensional parameter is multiplied by the factor of its dimension (lengths,
+/// stresses and moduli, stiffnesses, constants per length; ratios, exponents, strains and
+/// counts are unchanged; the table is in docs/ffi.md); absent fields keep their defaults,
+/// which are physical quantities (`3 G0`, Kumar's `kc` of 10 per metre). An element made
+/// from it takes deformations and gives forces in `units`; `lrb_params_to_values` and
+/// `lrb_params_info` of it are in `units` too. Converting into the units `p` is already
+/// in gives an equal copy.
+/// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_INVALID_PARAMS` (an unknown name; the message
+/// names the argument `units` and the known systems).
+///
+/// # Safety
+/// `p` must be a live parameter handle; `units` a NUL-terminated string; `out` valid for
+/// writing one pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_params_to_units(
+    p: *const lrb_params,
+    units: *const c_char,
+    out: *mut *mut lrb_params,
+) -> lrb_status {
+    guard("lrb_params_to_units", || {
+        // SAFETY: caller contract of this function.
+        let out = unsafe { Out::new(out, "out") }?;
+        // SAFETY: caller contract of this function.
+        let p = unsafe { ptr::handle(p, "p") }?;
+        // SAFETY: caller contract of this function.
+        let units = unsafe { ptr::c_str(units, "units") }?;
+        let to = UnitSystem::named("units", units).map_err(|e| Error::params(&e))?;
+        let spec = p
+            .params
+            .spec()
+            .to_units(&to)
+            .map_err(|e| Error::params(&e))?;
+        let q = BearingParams::new(spec).map_err(|e| Error::params(&e))?;
+        hand_out(out, q);
+        Ok(())
+    })
+}
+
+/// Writes to `*units` the unit system `p` is written in, a static NUL-terminated label
+/// (`"kN-mm-s"`, `"N-m-s"` or `"kip-in-s"`; the presets and flat arrays are `kN-mm-s`).
+///
+/// # Safety
+/// `p` must be a live parameter handle; `units` valid for writing one pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_params_units(
+    p: *const lrb_params,
+    units: *mut *const c_char,
+) -> lrb_status {
+    guard("lrb_params_units", || {
+        // SAFETY: caller contract of this function.
+        let p = unsafe { ptr::handle(p, "p") }?;
+        // SAFETY: caller contract of this function.
+        let out = unsafe { Out::new(units, "units") }?;
+        let label = &p.params.spec().units;
+        // A validated parameter set holds one of the known labels.
+        let i = UNIT_SYSTEMS
+            .iter()
+            .position(|u| u.label == label)
+            .unwrap_or(0);
+        out.write(UNIT_LABELS[i].as_ptr());
+        Ok(())
+    })
+}
+
 /// Derived quantities of a parameter set (units kN, mm, rad).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -497,6 +568,51 @@ mod tests {
         assert_eq!(p.spec().units, "kN-mm-s");
         // Every flat entry is the array's, not the defaults text's.
         assert_eq!(to_values(&p), v);
+    }
+
+    #[test]
+    fn unit_labels_are_the_core_systems_in_order() {
+        for (c, u) in UNIT_LABELS.iter().zip(UNIT_SYSTEMS) {
+            assert_eq!(c.to_str().unwrap(), u.label);
+        }
+        assert_eq!(UNIT_LABELS.len(), UNIT_SYSTEMS.len());
+    }
+
+    #[test]
+    fn to_units_converts_and_names_an_unknown_system() {
+        let p = lrb_params::new(BearingParams::preset("thesis-lrb").unwrap());
+        let mut q: *mut lrb_params = std::ptr::null_mut();
+        // SAFETY: live handle, NUL-terminated name, valid out pointer.
+        let rc = unsafe { lrb_params_to_units(&p, c"N-m-s".as_ptr(), &mut q) };
+        assert_eq!(rc, crate::status::LRB_OK);
+        // SAFETY: `q` was just handed out.
+        let qp = unsafe { &*q };
+        assert_eq!(qp.params.spec().units, "N-m-s");
+        assert!((qp.params.derived().height - 0.117).abs() < 1e-15);
+        let mut label: *const c_char = std::ptr::null();
+        // SAFETY: live handle, valid out pointer.
+        assert_eq!(
+            unsafe { lrb_params_units(q, &mut label) },
+            crate::status::LRB_OK
+        );
+        // SAFETY: a static NUL-terminated label.
+        assert_eq!(unsafe { CStr::from_ptr(label) }, c"N-m-s");
+        // SAFETY: `q` from lrb_params_to_units, freed once.
+        unsafe { lrb_params_free(q) };
+        let mut r: *mut lrb_params = std::ptr::null_mut();
+        // SAFETY: as above.
+        let rc = unsafe { lrb_params_to_units(&p, c"furlong".as_ptr(), &mut r) };
+        assert_eq!(rc, LRB_ERR_INVALID_PARAMS);
+        assert!(r.is_null());
+        let mut buf = [0 as c_char; 512];
+        // SAFETY: `buf` has 512 writable bytes.
+        unsafe { crate::status::lrb_last_error_message(buf.as_mut_ptr(), buf.len()) };
+        // SAFETY: NUL-terminated by lrb_last_error_message.
+        let msg = unsafe { CStr::from_ptr(buf.as_ptr()) }.to_string_lossy();
+        assert!(
+            msg.contains("units = furlong") && msg.contains("N-m-s"),
+            "{msg}"
+        );
     }
 
     #[test]

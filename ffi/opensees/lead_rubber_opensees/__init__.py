@@ -5,7 +5,7 @@
     import openseespy.opensees as ops
     from lead_rubber_opensees import lead_rubber_element
 
-    ops.model("basic", "-ndm", 2, "-ndf", 3)          # units: kN, mm, s
+    ops.model("basic", "-ndm", 2, "-ndf", 3)          # units: kN, mm, s (or units=...)
     ops.node(1, 0.0, 0.0); ops.node(2, 0.0, 117.0)
     ops.fix(1, 1, 1, 1)
     lead_rubber_element(1, 1, 2, preset="thesis-lrb")  # instead of ops.element(...)
@@ -56,6 +56,7 @@ __all__ = [
     "element_seconds",
     "RESPONSES",
     "PRESETS",
+    "UNITS",
     "FLAT_PARAMS",
     "SUPPORTED_RELEASES",
     "LeadRubberError",
@@ -73,6 +74,9 @@ __version__ = "0.1.0"
 
 PRESETS = ("thesis-lrb", "thesis-elastomeric")
 """Built-in parameter sets (the thesis specimens, 152 mm, kN-mm)."""
+
+UNITS = ("kN-mm-s", "N-m-s", "kip-in-s")
+"""Unit systems of a model (``units=``) and of a parameter file (its ``units`` field)."""
 
 RESPONSES = (
     "globalForce", "force", "basicForce", "basicDeformation", "localForce", "tangent",
@@ -172,12 +176,13 @@ def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None 
                         params=None, orient: Sequence[float] | None = None,
                         shear_dist: float = 0.5, mass: float = 0.0, do_rayleigh: bool = False,
                         rot_stiffness: float | None = None,
-                        tor_stiffness: float | None = None) -> int:
+                        tor_stiffness: float | None = None, units: str | None = None) -> int:
     """Adds a lead-rubber bearing element between nodes ``iNode`` (bottom plate) and
     ``jNode`` (top plate) to the current openseespy model, in place of ``ops.element``.
 
-    The model must be in kN, mm, s and 2-D (``-ndm 2 -ndf 3``) or 3-D (``-ndm 3 -ndf 6``);
-    both nodes must exist.
+    The model is 2-D (``-ndm 2 -ndf 3``) or 3-D (``-ndm 3 -ndf 6``), in the unit system
+    ``units`` (default: the parameters' own, kN-mm-s for presets and flat values); both
+    nodes must exist.
 
     * ``preset``: ``"thesis-lrb"`` or ``"thesis-elastomeric"``; or ``params``: a mapping in
       the parameter schema (sections ``geometry``, ``rubber``, ``section``, ``lead``, as
@@ -189,11 +194,18 @@ def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None 
       ``-orient``), or ``(x1, x2, x3, y1, y2, y3)``. Default: local x from node I to node J
       (required when the nodes coincide), local y global Y (global X if x is along Y).
     * ``shear_dist``: shear distance ratio from node I (OpenSees ``-shearDist``).
-    * ``mass``: total mass (kN s^2/mm), lumped half on each node's translations.
+    * ``mass``: total mass (model units: kN s^2/mm in kN-mm-s), lumped half on each
+      node's translations.
     * ``do_rayleigh``: the domain's Rayleigh damping applies to the element (OpenSees
       bearings' ``-doRayleigh``); without it the element adds no damping.
-    * ``rot_stiffness``, ``tor_stiffness``: elastic bending and torsion springs (kN mm/rad);
+    * ``rot_stiffness``, ``tor_stiffness``: elastic bending and torsion springs (moment per
+      radian, kN mm/rad in kN-mm-s);
       default the parameters' ``k_theta`` and ``G0 J / Tr``.
+    * ``units``: the model's unit system, one of :data:`UNITS` (``"N-m-s"``,
+      ``"kip-in-s"``, ``"kN-mm-s"``). The parameters are in their own units (presets and
+      flat values kN-mm-s, a mapping or file its ``units`` field) and are converted into
+      it, every field by its dimension; ``mass``, ``rot_stiffness``, ``tor_stiffness``
+      and every response are in the model's units. Default: the parameters' own units.
 
     Raises :class:`ModelError`, :class:`ParameterError` or :class:`GeometryError` with the
     library's message; the element is not added then. Returns ``tag``.
@@ -233,6 +245,9 @@ def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None 
         raise GeometryError(f"tor_stiffness = {tor_stiffness} must be >= 0")
     s.mass = float(mass)
     s.do_rayleigh = 1 if do_rayleigh else 0
+    if units is not None and not isinstance(units, str):
+        raise ParameterError(f"units must be one of {UNITS}, got {units!r}")
+    s.units = units.encode() if units else None
     lib.add_element(s)
     del keep
     return int(tag)

@@ -91,6 +91,7 @@ class _Spec(ctypes.Structure):
         ("tor_stiffness", ctypes.c_double),
         ("mass", ctypes.c_double),
         ("do_rayleigh", ctypes.c_int),
+        ("units", ctypes.c_char_p),
     ]
 
 

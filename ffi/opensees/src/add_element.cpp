@@ -92,7 +92,25 @@ int collect_nodes(Domain *d, const lrbos_element_spec &s, int ndm, NodeCoords *c
     return 0;
 }
 
-/* The bearing parameters from the spec's source (preset, TOML, JSON or flat values). */
+/* Converts `*p` into the host model's units `s.units` (none given: kept as they are);
+   on an error `*p` is freed. */
+int to_host_units(const lrbos_element_spec &s, lrb_params **p, std::string *err) {
+    if (s.units == NULL || s.units[0] == 0) {
+        return 0;
+    }
+    lrb_params *q = NULL;
+    const lrb_status rc = lrb_params_to_units(*p, s.units, &q);
+    lrb_params_free(*p);
+    *p = q;
+    if (rc != LRB_OK) {
+        *err = lrb_message();
+        return LRBOS_ERR_PARAMS;
+    }
+    return 0;
+}
+
+/* The bearing parameters from the spec's source (preset, TOML, JSON or flat values), in
+   the host model's units. */
 int make_params(const lrbos_element_spec &s, lrb_params **p, std::string *err) {
     lrb_status rc;
     switch (s.params_kind) {
@@ -118,7 +136,7 @@ int make_params(const lrbos_element_spec &s, lrb_params **p, std::string *err) {
         *err = lrb_message();
         return LRBOS_ERR_PARAMS;
     }
-    return 0;
+    return to_host_units(s, p, err);
 }
 
 /* The liblrb element of parameters `p` between the nodes at `c`, with the spec's
@@ -164,6 +182,8 @@ BearingDescription describe_bearing(const lrbos_element_spec &s, const lrb_param
     b.shear_dist = s.shear_dist;
     b.rot_stiffness = s.rot_stiffness;
     b.tor_stiffness = s.tor_stiffness;
+    b.units = NULL;
+    b.known = b.known && lrb_params_units(p, &b.units) == LRB_OK;
     return b;
 }
 

@@ -76,34 +76,51 @@ std::string geometry_text(const BearingDescription &b, int ndm) {
     return text + "\n";
 }
 
-/* The parameters by section of the schema (units kN, mm), the derived quantities, and the
-   flat values (lrb_params_from_values order, shortest round-trip form). */
+/* The names of the force and length units of a unit-system label "F-L-s". */
+struct UnitNames {
+    std::string f, l, stress, stiffness;
+    explicit UnitNames(const char *label) {
+        const std::string s = label != NULL ? label : "kN-mm-s";
+        const size_t a = s.find('-'), b = s.find('-', a + 1);
+        f = s.substr(0, a);
+        l = s.substr(a + 1, b - a - 1);
+        stress = f + "/" + l + "^2";
+        stiffness = f + "/" + l;
+    }
+};
+
+/* The parameters by section of the schema (in the element's units), the derived
+   quantities, and the flat values (lrb_params_from_values order, shortest round-trip
+   form). */
 std::string parameters_text(const BearingDescription &b) {
     const double *v = b.values;
-    std::string text = format("  geometry: outer_diameter %g mm, inner_diameter %g mm, "
-                              "rubber_layer_thickness %g mm, rubber_layers %g, "
-                              "shim_thickness %g mm\n",
-                              v[0], v[1], v[2], v[3], v[4]);
+    const UnitNames u(b.units);
+    const char *L = u.l.c_str(), *S = u.stress.c_str(), *K = u.stiffness.c_str();
+    std::string text = format("  units: %s\n", b.units);
+    text += format("  geometry: outer_diameter %g %s, inner_diameter %g %s, "
+                   "rubber_layer_thickness %g %s, rubber_layers %g, shim_thickness %g %s\n",
+                   v[0], L, v[1], L, v[2], L, v[3], v[4], L);
     std::string shape = v[6] == LRB_SHAPE_FACTOR_HOLE_FREE     ? std::string("hole-free")
                         : v[6] == LRB_SHAPE_FACTOR_LEAD_FILLED ? std::string("lead-filled")
                                                                : format("%g", v[6]);
-    std::string bulk = v[7] == 0.0 ? std::string("incompressible") : format("%g kN/mm^2", v[7]);
-    std::string cavitation =
-        v[9] == 0.0 ? std::string("3 G0") : format("%g kN/mm^2", v[9]);
-    text += format("  rubber: shear_modulus %g kN/mm^2, shape_factor %s, bulk_modulus %s, "
+    std::string bulk = v[7] == 0.0 ? std::string("incompressible") : format("%g %s", v[7], S);
+    std::string cavitation = v[9] == 0.0 ? std::string("3 G0") : format("%g %s", v[9], S);
+    text += format("  rubber: shear_modulus %g %s, shape_factor %s, bulk_modulus %s, "
                    "shear_softening %g, cavitation_stress %s, tension_post_yield_ratio %g\n",
-                   v[5], shape.c_str(), bulk.c_str(), v[8], cavitation.c_str(), v[10]);
+                   v[5], S, shape.c_str(), bulk.c_str(), v[8], cavitation.c_str(), v[10]);
     text += format("  section: springs %g\n", v[11]);
     text += v[12] == 0.0 ? std::string("  lead: none\n")
-                         : format("  lead: stiffness %g kN/mm, alpha %g, yield_displacement %g "
-                                  "mm, exponent %g, beta %g, gamma %g\n",
-                                  v[12], v[13], v[14], v[15], v[16], v[17]);
+                         : format("  lead: stiffness %g %s, alpha %g, yield_displacement %g "
+                                  "%s, exponent %g, beta %g, gamma %g\n",
+                                  v[12], K, v[13], v[14], L, v[15], v[16], v[17]);
     const lrb_bearing_info &d = b.info;
-    text += format("  derived: height %g mm, rubber_thickness %g mm, bonded_area %g mm^2, "
-                   "shear_stiffness %g kN/mm, rotational_stiffness %g kN mm/rad, "
-                   "critical_load %g kN, characteristic_strength %g kN\n",
-                   d.height, d.rubber_thickness, d.bonded_area, d.shear_stiffness,
-                   d.rotational_stiffness, d.critical_load, d.characteristic_strength);
+    const char *F = u.f.c_str();
+    text += format("  derived: height %g %s, rubber_thickness %g %s, bonded_area %g %s^2, "
+                   "shear_stiffness %g %s, rotational_stiffness %g %s %s/rad, "
+                   "critical_load %g %s, characteristic_strength %g %s\n",
+                   d.height, L, d.rubber_thickness, L, d.bonded_area, L, d.shear_stiffness, K,
+                   d.rotational_stiffness, F, L, d.critical_load, F,
+                   d.characteristic_strength, F);
     text += "  flat values:";
     for (int i = 0; i < LRB_PARAM_VALUES_LEN; i++) {
         text += " " + shortest(v[i]);
@@ -132,7 +149,8 @@ std::string parameters_json(const BearingDescription &b) {
     std::string shape = v[6] == LRB_SHAPE_FACTOR_HOLE_FREE     ? std::string("\"hole-free\"")
                         : v[6] == LRB_SHAPE_FACTOR_LEAD_FILLED ? std::string("\"lead-filled\"")
                                                                : shortest(v[6]);
-    std::string text = ", \"params\": {\"units\": \"kN-mm-s\", \"geometry\": {";
+    std::string text = std::string(", \"params\": {\"units\": \"") + b.units +
+                       "\", \"geometry\": {";
     text += "\"outer_diameter\": " + shortest(v[0]) + ", \"inner_diameter\": " +
             shortest(v[1]) + ", \"rubber_layer_thickness\": " + shortest(v[2]) +
             ", \"rubber_layers\": " + shortest(v[3]) + ", \"shim_thickness\": " +

@@ -18,6 +18,10 @@
  *     -doRayleigh            the domain's Rayleigh damping applies to the element
  *     -rotStiffness $k       elastic bending spring (kN mm/rad; default the parameters')
  *     -torStiffness $k       elastic torsion spring (3-D; default G0 J / Tr)
+ *     -units NAME            the model's unit system, kN-mm-s | N-m-s | kip-in-s: the
+ *                            parameters (in their own units: presets and flat values
+ *                            kN-mm-s, files their `units`) are converted into it; default
+ *                            the parameters' own units
  *
  * `argv` starts at $tag (the words after the element type). Every error names the word.
  */
@@ -77,7 +81,7 @@ bool ends_with(const std::string &s, const char *suffix) {
 const char *kUsage =
     "element LeadRubber $tag $iNode $jNode (-preset NAME | -file PATH.toml|.json | $v1 ... "
     "$v18) <-orient ...> <-shearDist $sDratio> <-mass $m> <-doRayleigh> <-rotStiffness $k> "
-    "<-torStiffness $k>";
+    "<-torStiffness $k> <-units kN-mm-s|N-m-s|kip-in-s>";
 
 } // namespace
 
@@ -90,6 +94,7 @@ int parse_element_args(int argc, const char *const *argv, ParsedElement *out,
     s.tor_stiffness = -1.0;
     out->text.clear();
     out->values.clear();
+    out->units.clear();
     if (argc < 3 || argv == NULL) {
         *err = std::string("too few arguments; usage: ") + kUsage;
         return LRBOS_ERR_MODEL;
@@ -205,6 +210,12 @@ int parse_element_args(int argc, const char *const *argv, ParsedElement *out,
             } else {
                 s.tor_stiffness = x;
             }
+        } else if (opt == "-units") {
+            if (i + 1 >= argc || is_option(argv[i + 1])) {
+                *err = "-units needs a unit system (kN-mm-s, N-m-s or kip-in-s)";
+                return LRBOS_ERR_PARAMS;
+            }
+            out->units = argv[++i];
         } else if (opt == "-doRayleigh") {
             s.do_rayleigh = 1;
         } else {
@@ -225,6 +236,7 @@ int parse_element_args(int argc, const char *const *argv, ParsedElement *out,
         s.text = out->text.c_str();
         s.text_len = out->text.size();
     }
+    s.units = out->units.empty() ? NULL : out->units.c_str();
     return 0;
 }
 

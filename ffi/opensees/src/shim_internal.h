@@ -62,6 +62,9 @@ typedef struct lrbos_element_spec {
     double tor_stiffness;  /* < 0: G0 J / Tr (3-D) */
     double mass;           /* total, lumped half on each node's translations */
     int do_rayleigh;       /* Rayleigh damping of the domain applies to the element */
+    const char *units;     /* the host model's unit system ("kN-mm-s", "N-m-s", "kip-in-s"):
+                              the parameters are converted into it; NULL or "": the
+                              parameters' own units */
 } lrbos_element_spec;
 
 /* Error categories of lrbos_add_element (the Python loader maps them to exceptions). */
@@ -144,6 +147,7 @@ struct BearingDescription {
     double shear_dist;                   /* the geometry as given */
     double rot_stiffness;                /* < 0: the parameters' k_theta */
     double tor_stiffness;                /* < 0: G0 J / Tr (3-D only) */
+    const char *units;                   /* lrb_params_units: the element's unit system */
 };
 
 /* The lead-rubber bearing element: every virtual forwards to the liblrb element handle. */
@@ -243,6 +247,7 @@ struct ParsedElement {
     lrbos_element_spec spec;
     std::string text;           /* preset name or parameter-file contents */
     std::vector<double> values; /* flat values */
+    std::string units;          /* -units NAME */
 };
 /* Parses `argv` ($tag $iNode $jNode <parameters> <options>, element_args.cpp documents
    the syntax) into `out`. Returns 0, or an LRBOS_ERR_* code with the message in `err`. */

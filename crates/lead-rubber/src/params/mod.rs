@@ -5,7 +5,9 @@
 //!
 //! Units: any consistent set; the presets, the docs and the CLI use **kN, mm, s**
 //! (moduli in kN/mm²: 1.08 MPa = 1.08e-3 kN/mm²). The model has no dimensional
-//! constants, so a consistent SI set works unchanged; `units` is recorded, not converted.
+//! constants, so a consistent SI set works unchanged. `units` declares the set a spec is
+//! written in (it converts the dimensional defaults); [`BearingSpec::to_units`] converts a
+//! spec into another declared set, field by field ([`units::FIELD_DIMENSIONS`]).
 
 pub mod spec;
 pub mod units;
@@ -26,7 +28,9 @@ pub use spec::{
     BearingSpec, GeometrySpec, LeadSpec, LimitsSpec, RubberSpec, SectionSpec, ShapeFactor,
     TensionEnvelope, thesis_elastomeric_spec, thesis_lrb_spec,
 };
-pub use units::{UNIT_SYSTEMS, UnitSystem};
+pub use units::{
+    COUNT_FIELDS, Dimension, FIELD_DIMENSIONS, UNIT_SYSTEMS, UnitSystem, field_dimension,
+};
 
 /// Kumar et al.'s `kc` of the post-cavitation envelope, per metre (converted to the
 /// model's length unit).
