@@ -591,10 +591,8 @@ mod tests {
         assert!((qp.params.derived().height - 0.117).abs() < 1e-15);
         let mut label: *const c_char = std::ptr::null();
         // SAFETY: live handle, valid out pointer.
-        assert_eq!(
-            unsafe { lrb_params_units(q, &mut label) },
-            crate::status::LRB_OK
-        );
+        let rc = unsafe { lrb_params_units(q, &mut label) };
+        assert_eq!(rc, crate::status::LRB_OK);
         // SAFETY: a static NUL-terminated label.
         assert_eq!(unsafe { CStr::from_ptr(label) }, c"N-m-s");
         // SAFETY: `q` from lrb_params_to_units, freed once.
