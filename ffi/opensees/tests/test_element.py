@@ -112,8 +112,9 @@ def test_an_uplifted_bearing_reports_tension_and_cavitation_in_limit_states():
 
 
 def test_a_failed_state_determination_fails_the_step_and_step_cutting_recovers():
-    """A trial the local solve cannot reach in one step (the top plate imposed 30 m
-    sideways and 300 mm down at once; tension alone no longer fails, it is solved):
+    """A trial the local solve cannot reach in one step (the top plate imposed 3000 m
+    sideways and 3 m down at once: since the undamped Newton fallback of issue 9 the
+    local solve reaches 30 m and 300 mm, and tension alone, in one step):
     `update` fails (our message is kept), the step fails, the domain and the element stay
     at the committed state, and the usual OpenSees loop "analyze; on failure halve the
     step" gets there in smaller steps."""
@@ -124,8 +125,8 @@ def test_a_failed_state_determination_fails_the_step_and_step_cutting_recovers()
     lro.lead_rubber_element(1, 1, 2, preset="thesis-lrb")
     ops.timeSeries("Linear", 1)
     ops.pattern("Plain", 1, 1)
-    ops.sp(2, 1, -30000.0)  # imposed displacements (the top rotation stays free)
-    ops.sp(2, 2, -300.0)
+    ops.sp(2, 1, -3.0e6)  # imposed displacements (the top rotation stays free)
+    ops.sp(2, 2, -3000.0)
     analysis_static()
     ops.constraints("Transformation")  # non-homogeneous single-point constraints
     done, step, cuts = 0.0, 1.0, 0
@@ -137,13 +138,13 @@ def test_a_failed_state_determination_fails_the_step_and_step_cutting_recovers()
             continue
         cuts += 1
         assert "state determination failed" in lro.last_error(1)
-        assert ops.nodeDisp(2, 1) == pytest.approx(-30000.0 * done, rel=1e-12)  # reverted
-        assert ops.eleResponse(1, "basicDeformation")[0] == pytest.approx(-300.0 * done)
+        assert ops.nodeDisp(2, 1) == pytest.approx(-3.0e6 * done, rel=1e-12)  # reverted
+        assert ops.eleResponse(1, "basicDeformation")[0] == pytest.approx(-3000.0 * done)
         step /= 2.0
     print(f"{cuts} cuts, done {done}")
     assert cuts >= 1
     assert done == pytest.approx(1.0, abs=1e-12)
-    assert ops.nodeDisp(2, 2) == pytest.approx(-300.0, rel=1e-12)
+    assert ops.nodeDisp(2, 2) == pytest.approx(-3000.0, rel=1e-12)
 
 
 def test_remove_and_wipe_delete_the_element():
@@ -342,8 +343,11 @@ def test_an_element_from_flat_values_is_bit_identical_to_the_schema_reading_of_t
 
 def test_flat_values_differ_from_their_preset_only_where_springs_cavitate():
     """Up to the first step where a spring cavitates, the flat values' element is the
-    preset to the bit; from there the schema's default (kumar) envelope with damage and
-    the preset's plateau part."""
+    preset to round-off; from there the schema's default (kumar) envelope with damage and
+    the preset's plateau part. (Round-off, not the bit: the two laws write the rubber's
+    axial shortening differently, as the springs' extension -Tr eps0 for a law with
+    memory and c_p P for the preset's, equal while no spring has cavitated, theory.md §4;
+    measured 4.8e-16 relative before the first cavitation, 1.8e-3 after.)"""
     def cycle(element=None):
         bearing_2d("thesis-lrb", 178.0, element=element)
         path = cyclic_path([60.0], 1, 2.0)
@@ -355,8 +359,13 @@ def test_flat_values_differ_from_their_preset_only_where_springs_cavitate():
     assert cavitated, "the cycle cavitates springs"
     first = cavitated[0]
     print(f"first cavitation at step {first} of {len(preset)}")
-    assert bits(preset[:first]) == bits(flat[:first])
-    assert bits(preset) != bits(flat)
+
+    def worst(a, b):
+        return max(abs(x - y) / max(abs(x), 1e-3)
+                   for ra, rb in zip(a, b) for x, y in zip(ra[:-1], rb[:-1]))
+
+    assert worst(preset[:first], flat[:first]) < 1e-13
+    assert worst(preset[first:], flat[first:]) > 1e-4
 
 
 def test_flat_values_with_the_shape_factor_as_a_number_match_the_rule_to_1e_12():
