@@ -836,8 +836,9 @@ def tension_markdown(results, uc):
     a, b, c = PULLS
     add("### Tension protocol: pull, unload, pull again, compression\n")
     add(f"Pull to {a:g}·uc0, back to the resting position, pull to {b:g}·uc0, back, push to "
-        f"−{c:g}·uc0 ({STEPS_PER_UC} steps per uc0; uc0 = Fc/Kv0, Fc = 3·G0·Ab). Ours: "
-        "2-D; LeadRubberX/ElastomericX: 3-D, kc = 10/m = 0.01/mm, PhiM = 0.5, ac = 1, "
+        f"−{c:g}·uc0 ({STEPS_PER_UC} steps per uc0; uc0 = Fc/Kv0, Fc = 3·G0·Ab). Ours: 2-D, and "
+        "3-D with the default law; LeadRubberX/ElastomericX: 3-D, kc = 10/m = 0.01/mm, "
+        "PhiM = 0.5, ac = 1, "
         "tags 1 1 1 1.\n")
     for label, (fc, uc0, s) in uc.items():
         add(f"**{label}**: Do = {s.Do:g} mm, Ab = {s.Ab:.0f} mm^2, Tr = {s.Tr:g} mm, "
