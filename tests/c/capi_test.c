@@ -75,6 +75,18 @@ static int same(const double *a, const double *b, size_t n) {
     return memcmp(a, b, n * sizeof(double)) == 0;
 }
 
+/* Equal to round-off: |a - b| <= 1e-12 max(|a|, |b|) + 1e-14 entry by entry. */
+static int near(const double *a, const double *b, size_t n) {
+    size_t i;
+    for (i = 0; i < n; i++) {
+        double m = fabs(a[i]) > fabs(b[i]) ? fabs(a[i]) : fabs(b[i]);
+        if (!(fabs(a[i] - b[i]) <= 1e-12 * m + 1e-14)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 static lrb_params *preset(const char *name) {
     lrb_params *p = NULL;
     if (lrb_params_preset(name, &p) != LRB_OK) {
@@ -913,8 +925,9 @@ static lrb_status virgin_trial(const lrb_params *p, double u, double w, double *
     return rc;
 }
 
-/* TOML, JSON and flat-array parameters give the same element as the preset; the flat
-   array carries no tension law, so past cavitation it is the schema's default one. */
+/* TOML, JSON and flat-array parameters give the same element as the preset (the flat
+   array to round-off); the flat array carries no tension law, so past cavitation it is
+   the schema's default one. */
 int ctest_params(const char *toml, const char *json, char *buf, size_t len) {
     log_t l = {0};
     lrb_params *ps[4] = {NULL, NULL, NULL, NULL};
@@ -956,9 +969,15 @@ int ctest_params(const char *toml, const char *json, char *buf, size_t len) {
         if (k == 0) {
             memcpy(ref_force, f, sizeof f);
             memcpy(ref_state, s1, n * sizeof(double));
-        } else {
+        } else if (k < 3) {
             check(&l, same(f, ref_force, 3) && same(s1, ref_state, n),
                   "same forces and state as the preset in compression");
+        } else {
+            /* the default tension law has memory: its axial shortening is the springs'
+               extension -Tr eps0, the preset's c_p P, equal while nothing cavitates
+               (docs/theory.md section 4), so to round-off */
+            check(&l, near(f, ref_force, 3) && near(s1, ref_state, n),
+                  "flat values: the preset's forces and state in compression to round-off");
         }
         /* 3 mm of uplift: every spring cavitates. */
         expect(&l, virgin_trial(ps[k], 0.0, -3.0, f, s1, n, &rep), LRB_OK, NULL,
