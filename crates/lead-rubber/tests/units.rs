@@ -92,41 +92,25 @@ fn factors(to: &UnitSystem) -> (f64, f64, f64) {
     )
 }
 
-#[test]
-fn a_converted_2d_bearing_gives_the_converted_forces_and_tangent() {
-    let reference = run2d(&UNIT_SYSTEMS[0]);
-    let cavitated = reference.iter().filter(|s| s.forces.axial < -50.0).count();
-    assert!(
-        cavitated > 10,
-        "the path pulls past cavitation ({cavitated} steps)"
-    );
-    for to in &UNIT_SYSTEMS[1..] {
+/// `(reference, converted, scale)` triples of one run, by kind: forces, moments, the
+/// tangent's stiffness block and its moment rows.
+#[derive(Default)]
+struct Pairs {
+    f: Vec<(f64, f64, f64)>,
+    m: Vec<(f64, f64, f64)>,
+    k: Vec<(f64, f64, f64)>,
+    km: Vec<(f64, f64, f64)>,
+}
+
+impl Pairs {
+    /// Every kind within `TOL` of the reference converted into `to`.
+    fn assert_converted(&self, to: &UnitSystem) {
         let (force, moment, stiffness) = factors(to);
-        let steps = run2d(to);
-        let (mut f, mut m, mut k, mut km) = (vec![], vec![], vec![], vec![]);
-        for (a, b) in reference.iter().zip(&steps) {
-            let fs = a.forces.shear.abs().max(a.forces.axial.abs());
-            f.push((a.forces.shear, b.forces.shear, fs));
-            f.push((a.forces.axial, b.forces.axial, fs));
-            m.push((
-                a.forces.moment,
-                b.forces.moment,
-                a.forces.moment.abs().max(1.0),
-            ));
-            let (ta, tb) = (a.tangent.unwrap(), b.tangent.unwrap());
-            let ks = ta.k.abs().max();
-            for i in 0..4 {
-                k.push((ta.k[i], tb.k[i], ks));
-            }
-            for i in 0..2 {
-                km.push((ta.moment[i], tb.moment[i], ta.moment.abs().max()));
-            }
-        }
         let errs = [
-            worst(&f, force),
-            worst(&m, moment),
-            worst(&k, stiffness),
-            worst(&km, force),
+            worst(&self.f, force),
+            worst(&self.m, moment),
+            worst(&self.k, stiffness),
+            worst(&self.km, force),
         ];
         println!(
             "{}: forces {:.1e}, moment {:.1e}, tangent {:.1e}, moment row {:.1e}",
@@ -137,42 +121,61 @@ fn a_converted_2d_bearing_gives_the_converted_forces_and_tangent() {
 }
 
 #[test]
+fn a_converted_2d_bearing_gives_the_converted_forces_and_tangent() {
+    let reference = run2d(&UNIT_SYSTEMS[0]);
+    let cavitated = reference.iter().filter(|s| s.forces.axial < -50.0).count();
+    assert!(
+        cavitated > 10,
+        "the path pulls past cavitation ({cavitated} steps)"
+    );
+    for to in &UNIT_SYSTEMS[1..] {
+        let mut pairs = Pairs::default();
+        for (a, b) in reference.iter().zip(&run2d(to)) {
+            let (fa, fb) = (&a.forces, &b.forces);
+            let fs = fa.shear.abs().max(fa.axial.abs());
+            pairs.f.push((fa.shear, fb.shear, fs));
+            pairs.f.push((fa.axial, fb.axial, fs));
+            pairs
+                .m
+                .push((fa.moment, fb.moment, fa.moment.abs().max(1.0)));
+            let (ta, tb) = (a.tangent.unwrap(), b.tangent.unwrap());
+            for i in 0..4 {
+                pairs.k.push((ta.k[i], tb.k[i], ta.k.abs().max()));
+            }
+            for i in 0..2 {
+                pairs
+                    .km
+                    .push((ta.moment[i], tb.moment[i], ta.moment.abs().max()));
+            }
+        }
+        pairs.assert_converted(to);
+    }
+}
+
+#[test]
 fn a_converted_3d_bearing_gives_the_converted_forces_and_tangent() {
     let reference = run3d(&UNIT_SYSTEMS[0]);
     for to in &UNIT_SYSTEMS[1..] {
-        let (force, moment, stiffness) = factors(to);
-        let steps = run3d(to);
-        let (mut f, mut m, mut k, mut km) = (vec![], vec![], vec![], vec![]);
-        for (a, b) in reference.iter().zip(&steps) {
-            let fa = &a.forces;
+        let mut pairs = Pairs::default();
+        for (a, b) in reference.iter().zip(&run3d(to)) {
+            let (fa, fb) = (&a.forces, &b.forces);
             let fs = fa.shear[0].abs().max(fa.shear[1].abs()).max(fa.axial.abs());
+            let ms = fa.moment[0].abs().max(fa.moment[1].abs()).max(1.0);
             for i in 0..2 {
-                f.push((fa.shear[i], b.forces.shear[i], fs));
-                m.push((
-                    fa.moment[i],
-                    b.forces.moment[i],
-                    fa.moment[0].abs().max(1.0),
-                ));
+                pairs.f.push((fa.shear[i], fb.shear[i], fs));
+                pairs.m.push((fa.moment[i], fb.moment[i], ms));
             }
-            f.push((fa.axial, b.forces.axial, fs));
+            pairs.f.push((fa.axial, fb.axial, fs));
             let (ta, tb) = (a.tangent.unwrap(), b.tangent.unwrap());
             for i in 0..9 {
-                k.push((ta.k[i], tb.k[i], ta.k.abs().max()));
+                pairs.k.push((ta.k[i], tb.k[i], ta.k.abs().max()));
             }
             for i in 0..6 {
-                km.push((ta.moment[i], tb.moment[i], ta.moment.abs().max()));
+                pairs
+                    .km
+                    .push((ta.moment[i], tb.moment[i], ta.moment.abs().max()));
             }
         }
-        let errs = [
-            worst(&f, force),
-            worst(&m, moment),
-            worst(&k, stiffness),
-            worst(&km, force),
-        ];
-        println!(
-            "{}: forces {:.1e}, moment {:.1e}, tangent {:.1e}, moment row {:.1e}",
-            to.label, errs[0], errs[1], errs[2], errs[3]
-        );
-        assert!(errs.iter().all(|&e| e < TOL), "{}: {errs:?}", to.label);
+        pairs.assert_converted(to);
     }
 }

@@ -330,8 +330,12 @@ fn json_parameters_give_the_preset_results() {
         "e.json",
         r#"{"geometry": {"outer_diameter": 152, "inner_diameter": 30,
              "rubber_layer_thickness": 3, "rubber_layers": 20, "shim_thickness": 3},
-            "rubber": {"shear_modulus": 1.08e-3, "shape_factor": "hole-free"}}"#,
+            "rubber": {"shear_modulus": 1.08e-3, "shape_factor": "hole-free",
+                       "tension_envelope": "plateau", "tension_damage": 0}}"#,
     );
+    // The preset's tension law written out: with the schema's default law (Kumar with
+    // damage) the axial shortening is the springs' extension, equal to the preset's only
+    // to round-off (docs/theory.md §4).
     let h = tmp.file("h.csv", "u,P\n0,100\n20,100\n40,100\n");
     let a = lrb(&["run", "--params", &params, "--history", &h]);
     let b = lrb(&["run", "--preset", "thesis-elastomeric", "--history", &h]);
