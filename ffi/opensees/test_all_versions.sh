@@ -48,7 +48,8 @@ for release in "${RELEASES[@]}"; do
         failed=$((failed + 1))
         tail -n 30 "$log"
     fi
-    summary=$(grep -E '^[0-9]+ (passed|failed)|^=+ .*(passed|failed|error).* =+$' "$log" | tail -n 1)
+    # (no summary line with pytest -qq, e.g. `test_all_versions.sh -q`: not an error)
+    summary=$(grep -E '^[0-9]+ (passed|failed)|^=+ .*(passed|failed|error).* =+$' "$log" | tail -n 1 || true)
     opensees=$(grep -m1 '^openseespy ' "$log" | sed 's/.*OpenSees /OpenSees /')
     results+=("$(printf '%-10s %-15s %-7s %s (%d s)' "$release" "$opensees" "$status" \
         "$summary" $(($(date +%s) - t0)))")
