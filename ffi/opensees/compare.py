@@ -754,62 +754,69 @@ def tension(specimens=None):
     return results, uc
 
 
+_COLOURS = ["#1f77b4", "#2ca02c", "#d62728", "#ff7f0e", "#9467bd"]
+_DASHES = ["", "6,3", "", "2,2", "8,2,2,2"]
+_PW, _PH, _ML, _MT, _MB = 420, 300, 62, 40, 48  # panel size, left/top/bottom margins
+
+
 def svg_plot(panels, path: Path, title: str):
     """A row of P-w panels as SVG (no plotting library needed): panels = [(subtitle,
     [(name, [(w, P)])])]."""
-    colours = ["#1f77b4", "#2ca02c", "#d62728", "#ff7f0e", "#9467bd"]
-    dashes = ["", "6,3", "", "2,2", "8,2,2,2"]
-    pw, ph, ml, mt, mb = 420, 300, 62, 40, 48
-    width = ml + len(panels) * (pw + 30)
-    height = mt + ph + mb + 22 * max(len(c) for _, c in panels)
+    width = _ML + len(panels) * (_PW + 30)
+    height = _MT + _PH + _MB + 22 * max(len(c) for _, c in panels)
     el = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
           f'font-family="sans-serif" font-size="12">',
           f'<rect width="{width}" height="{height}" fill="white"/>',
-          f'<text x="{width / 2}" y="18" text-anchor="middle" font-size="14">{title}</text>']
+          f'<text x="{width / 2}" y="18" text-anchor="middle" font-size="14">{title}</text>',
+          f'<text transform="translate(14,{_MT + _PH / 2}) rotate(-90)" '
+          'text-anchor="middle">axial force P, tension + (kN)</text>']
     for i, (sub, curves) in enumerate(panels):
-        x0 = ml + i * (pw + 30)
-        pts = [q for _, c in curves for q in c]
-        wmin, wmax = min(q[0] for q in pts), max(q[0] for q in pts)
-        pmin, pmax = min(q[1] for q in pts), max(q[1] for q in pts)
-        pad = 0.05 * (pmax - pmin)
-        pmin, pmax = pmin - pad, pmax + pad
-
-        def X(w):
-            return x0 + (w - wmin) / (wmax - wmin) * pw
-
-        def Y(p):
-            return mt + ph - (p - pmin) / (pmax - pmin) * ph
-
-        el.append(f'<rect x="{x0}" y="{mt}" width="{pw}" height="{ph}" fill="none" '
-                  'stroke="black"/>')
-        el.append(f'<text x="{x0 + pw / 2}" y="{mt - 6}" text-anchor="middle">{sub}</text>')
-        for t in _ticks(wmin, wmax):
-            el.append(f'<line x1="{X(t):.1f}" y1="{mt + ph}" x2="{X(t):.1f}" '
-                      f'y2="{mt + ph + 4}" stroke="black"/><text x="{X(t):.1f}" '
-                      f'y="{mt + ph + 16}" text-anchor="middle">{t:g}</text>')
-        for t in _ticks(pmin, pmax):
-            el.append(f'<line x1="{x0 - 4}" y1="{Y(t):.1f}" x2="{x0}" y2="{Y(t):.1f}" '
-                      f'stroke="black"/><text x="{x0 - 6}" y="{Y(t) + 4:.1f}" '
-                      f'text-anchor="end">{t:g}</text>')
-        if pmin < 0 < pmax:
-            el.append(f'<line x1="{x0}" y1="{Y(0):.1f}" x2="{x0 + pw}" y2="{Y(0):.1f}" '
-                      'stroke="#bbb"/>')
-        el.append(f'<text x="{x0 + pw / 2}" y="{mt + ph + 34}" text-anchor="middle">'
-                  'uplift w from the resting position (mm)</text>')
-        if i == 0:
-            el.append(f'<text transform="translate(14,{mt + ph / 2}) rotate(-90)" '
-                      'text-anchor="middle">axial force P, tension + (kN)</text>')
-        for j, (name, c) in enumerate(curves):
-            d = " ".join(f"{X(w):.1f},{Y(p):.1f}" for w, p in [(0.0, 0.0)] + c)
-            dash = f' stroke-dasharray="{dashes[j]}"' if dashes[j] else ""
-            el.append(f'<polyline points="{d}" fill="none" stroke="{colours[j]}" '
-                      f'stroke-width="1.6"{dash}/>')
-            ly = mt + ph + mb + 22 * j
-            el.append(f'<line x1="{x0}" y1="{ly}" x2="{x0 + 30}" y2="{ly}" '
-                      f'stroke="{colours[j]}" stroke-width="1.6"{dash}/>'
-                      f'<text x="{x0 + 36}" y="{ly + 4}">{name}</text>')
+        el.extend(_svg_panel(_ML + i * (_PW + 30), sub, curves))
     el.append("</svg>")
     path.write_text("\n".join(el) + "\n")
+
+
+def _svg_panel(x0, sub, curves):
+    """One panel at x0: frame, ticks, zero line, the curves (from the origin) and their
+    legend below."""
+    pts = [q for _, c in curves for q in c]
+    wmin, wmax = min(q[0] for q in pts), max(q[0] for q in pts)
+    pmin, pmax = min(q[1] for q in pts), max(q[1] for q in pts)
+    pad = 0.05 * (pmax - pmin)
+    pmin, pmax = pmin - pad, pmax + pad
+    bottom = _MT + _PH
+
+    def X(w):
+        return x0 + (w - wmin) / (wmax - wmin) * _PW
+
+    def Y(p):
+        return bottom - (p - pmin) / (pmax - pmin) * _PH
+
+    el = [f'<rect x="{x0}" y="{_MT}" width="{_PW}" height="{_PH}" fill="none" stroke="black"/>',
+          f'<text x="{x0 + _PW / 2}" y="{_MT - 6}" text-anchor="middle">{sub}</text>',
+          f'<text x="{x0 + _PW / 2}" y="{bottom + 34}" text-anchor="middle">'
+          'uplift w from the resting position (mm)</text>']
+    for t in _ticks(wmin, wmax):
+        el.append(f'<line x1="{X(t):.1f}" y1="{bottom}" x2="{X(t):.1f}" y2="{bottom + 4}" '
+                  f'stroke="black"/><text x="{X(t):.1f}" y="{bottom + 16}" '
+                  f'text-anchor="middle">{t:g}</text>')
+    for t in _ticks(pmin, pmax):
+        el.append(f'<line x1="{x0 - 4}" y1="{Y(t):.1f}" x2="{x0}" y2="{Y(t):.1f}" '
+                  f'stroke="black"/><text x="{x0 - 6}" y="{Y(t) + 4:.1f}" '
+                  f'text-anchor="end">{t:g}</text>')
+    if pmin < 0 < pmax:
+        el.append(f'<line x1="{x0}" y1="{Y(0):.1f}" x2="{x0 + _PW}" y2="{Y(0):.1f}" '
+                  'stroke="#bbb"/>')
+    for j, (name, c) in enumerate(curves):
+        d = " ".join(f"{X(w):.1f},{Y(p):.1f}" for w, p in [(0.0, 0.0)] + c)
+        dash = f' stroke-dasharray="{_DASHES[j]}"' if _DASHES[j] else ""
+        el.append(f'<polyline points="{d}" fill="none" stroke="{_COLOURS[j]}" '
+                  f'stroke-width="1.6"{dash}/>')
+        ly = bottom + _MB + 22 * j
+        el.append(f'<line x1="{x0}" y1="{ly}" x2="{x0 + 30}" y2="{ly}" '
+                  f'stroke="{_COLOURS[j]}" stroke-width="1.6"{dash}/>'
+                  f'<text x="{x0 + 36}" y="{ly + 4}">{name}</text>')
+    return el
 
 
 def _ticks(lo, hi, n=6):
