@@ -571,3 +571,107 @@ fn two_node_element_restarts_from_a_checkpoint() {
 fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
+
+/// The tension law's and the limit states' parameters (`docs/theory.md` §1, §12): each
+/// out-of-range value is `ParamError::Invalid` naming its field; an unknown envelope is a
+/// parse error naming the value.
+#[test]
+fn invalid_tension_and_limit_parameters_name_field_and_limit() {
+    let good = BearingParams::preset("thesis-lrb")
+        .unwrap()
+        .to_toml_string();
+    // (table, key, bad value, field named): the line is replaced, or added to its table.
+    let cases: &[(&str, &str, &str, &str)] = &[
+        ("rubber", "tension_damage", "1.0", "rubber.tension_damage"),
+        ("rubber", "tension_damage", "-0.1", "rubber.tension_damage"),
+        (
+            "rubber",
+            "tension_damage_rate",
+            "0.0",
+            "rubber.tension_damage_rate",
+        ),
+        (
+            "rubber",
+            "tension_post_yield_ratio",
+            "1.5",
+            "rubber.tension_post_yield_ratio",
+        ),
+        (
+            "rubber",
+            "cavitation_hardening",
+            "-10.0",
+            "rubber.cavitation_hardening",
+        ),
+        (
+            "rubber",
+            "cavitation_stress",
+            "0.0",
+            "rubber.cavitation_stress",
+        ),
+        (
+            "limits",
+            "rupture_shear_strain",
+            "0.0",
+            "limits.rupture_shear_strain",
+        ),
+        (
+            "limits",
+            "tensile_rupture_strain",
+            "-1.0",
+            "limits.tensile_rupture_strain",
+        ),
+        (
+            "limits",
+            "tensile_rupture_strain",
+            "nan",
+            "limits.tensile_rupture_strain",
+        ),
+        (
+            "limits",
+            "displacement_capacity",
+            "0.0",
+            "limits.displacement_capacity",
+        ),
+    ];
+    for (table, key, value, field) in cases {
+        let text = with_line(&good, table, key, value);
+        match BearingParams::from_toml_str(&text) {
+            Err(ParamError::Invalid(v)) => {
+                assert!(
+                    v.iter().any(|x| x.field == *field),
+                    "{key} = {value}: violations {v:?} do not name {field}"
+                );
+                assert!(ParamError::Invalid(v).to_string().contains(field));
+            }
+            other => panic!("{key} = {value}: expected Invalid naming {field}, got {other:?}"),
+        }
+    }
+    let text = with_line(&good, "rubber", "tension_envelope", "\"cone\"");
+    match BearingParams::from_toml_str(&text) {
+        Err(ParamError::Parse { message, .. }) => assert!(message.contains("cone"), "{message}"),
+        other => panic!("tension_envelope = cone: {other:?}"),
+    }
+}
+
+/// `text` with `key = value` in `[table]`: the existing line replaced, else added under
+/// the table's header.
+fn with_line(text: &str, table: &str, key: &str, value: &str) -> String {
+    let line = format!("{key} = {value}");
+    let prefix = format!("{key} = ");
+    if text.lines().any(|l| l.starts_with(&prefix)) {
+        text.lines()
+            .map(|l| {
+                if l.starts_with(&prefix) {
+                    line.as_str()
+                } else {
+                    l
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    } else {
+        let header = format!("[{table}]");
+        assert!(text.contains(&header), "no [{table}] in:\n{text}");
+        text.replacen(&header, &format!("{header}\n{line}"), 1)
+    }
+}
