@@ -203,7 +203,15 @@ impl BearingSpec {
         let mut out = self.clone();
         out.units = to.label.to_string();
         for (path, value) in numeric_fields_mut(&mut out) {
-            let dim = field_dimension(path).expect("every numeric field has a dimension");
+            // Every numeric field declares one (tested); a field without is refused by
+            // name rather than converted wrongly.
+            let Some(dim) = field_dimension(path) else {
+                return Err(ParamError::Invalid(vec![ParamViolation {
+                    field: path.to_string(),
+                    limit: "has no declared dimension, so it cannot be converted".into(),
+                    value: value.to_string(),
+                }]));
+            };
             if dim != Dimension::NONE {
                 *value *= from.factor_to(to, dim);
             }
