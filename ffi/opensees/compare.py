@@ -24,7 +24,7 @@ built in N, m and converted):
    determination in excess of an elastic twoNodeLink run of the same dimension; medians
    of --repeats paired runs (element, link, element, link, ...).
 
-`tension` runs the tension protocol instead (issue 9): on the thesis LRB and the 900 mm
+`tension` runs the tension protocol instead: on the thesis LRB and the 900 mm
 LRB of docs/examples/full-scale-lrb.toml, at u = 0 and u = 0.5 Do, the top plate pulled to
 5 uc0, let back, pulled to 10 uc0, let back and pushed to -3 uc0 (uc0 = 3 G0 Ab/Kv0, the
 elastic cavitation displacement), for ours (the default Kumar law with damage, and the
@@ -569,7 +569,7 @@ def cost(spec, repeats):
 
 # ------------------------------------------------------------------- tension --
 #
-# The tension protocol (issue 9): at a fixed lateral offset u (0 and 0.5 Do) the top plate
+# The tension protocol: at a fixed lateral offset u (0 and 0.5 Do) the top plate
 # is pulled up by displacement control to PULLS[0] times the elastic cavitation
 # displacement uc0 = Fc/Kv0 (Fc = 3 G0 Ab), let back to the unloaded position, pulled again
 # to PULLS[1] uc0, let back, and pushed down to -PULLS[2] uc0 (compression). Both plate

@@ -113,7 +113,7 @@ def test_an_uplifted_bearing_reports_tension_and_cavitation_in_limit_states():
 
 def test_a_failed_state_determination_fails_the_step_and_step_cutting_recovers():
     """A trial the local solve cannot reach in one step (the top plate imposed 3000 m
-    sideways and 3 m down at once: since the undamped Newton fallback of issue 9 the
+    sideways and 3 m down at once: since the undamped Newton fallback (theory.md §5) the
     local solve reaches 30 m and 300 mm, and tension alone, in one step):
     `update` fails (our message is kept), the step fails, the domain and the element stay
     at the committed state, and the usual OpenSees loop "analyze; on failure halve the

@@ -1,6 +1,6 @@
 """Models in N-m-s and kip-in-s (`units=` / `-units`): the bearing's parameters, in their
 own units (presets kN-mm-s, files their `units` field), are converted into the model's,
-and the model gives the kN-mm-s results converted (issue 13: to 1e-10 relative)."""
+and the model gives the kN-mm-s results converted (to 1e-10 relative)."""
 
 from __future__ import annotations
 
