@@ -386,6 +386,11 @@ typedef struct lrb_geometry3d {
 // a successful trial first.
 #define LRB_ERR_TRIAL_FAILED 11
 
+// A finite input deformation is outside the model's documented range (lateral
+// `|u| <= 10 (Do + H)` per component, shortening `-10 H <= w <= Tr`; the message names
+// the input and the range). Not recoverable: no step size cures it.
+#define LRB_ERR_OUT_OF_RANGE 12
+
 // Recoverable: the local Newton iteration did not converge (even with line search and
 // sub-stepping). Cut the step.
 #define LRB_ERR_NO_CONVERGENCE 20

@@ -19,9 +19,20 @@ use crate::layout::{Record, Variable, build_table, describe_entry};
 use crate::params::lrb_params;
 use crate::ptr::{self, Out};
 use crate::status::{
-    Error, LRB_ERR_BAD_LENGTH, LRB_ERR_POISONED, LRB_ERR_UNKNOWN_ENUM, LRB_OK, element_code,
-    element_error, guard, guard_value, guard_with, lrb_status,
+    Error, LRB_ERR_BAD_LENGTH, LRB_ERR_POISONED, LRB_ERR_TRIAL_FAILED, LRB_ERR_UNKNOWN_ENUM,
+    LRB_OK, element_code, element_error, guard, guard_value, guard_with, lrb_status,
 };
+
+/// The name of a status code (for messages).
+fn status_name(code: lrb_status) -> String {
+    crate::status::STATUS_NAMES
+        .iter()
+        .find(|(c, _)| *c == code)
+        .map_or_else(
+            || code.to_string(),
+            |(_, n)| n.to_string_lossy().into_owned(),
+        )
+}
 
 /// A bearing element with its own committed and trial state (opaque). Made by
 /// `lrb_element_new` (basic level), `lrb_element_new_2d` (two-node 2-D) or
@@ -37,6 +48,10 @@ pub struct lrb_element {
     names: Option<Box<[Variable]>>,
     /// Set when a panic was caught inside a call on this element.
     poisoned: bool,
+    /// The code of the last `lrb_element_set_trial` if it failed (also when its
+    /// arguments were refused before the state determination: `dt`, `report`, NULL
+    /// input), `LRB_OK` otherwise; cleared by a successful trial, a revert or an import.
+    rejected: lrb_status,
     /// Scratch for responses (reused: no allocation after the first call).
     scratch: Vec<f64>,
 }
@@ -116,6 +131,7 @@ fn hand_out(out: Out<*mut lrb_element>, inner: Box<dyn BearingElement>, record: 
         record,
         names: None,
         poisoned: false,
+        rejected: LRB_OK,
         scratch: Vec::new(),
     })));
 }
@@ -322,6 +338,25 @@ pub unsafe extern "C" fn lrb_element_set_trial(
     report: *mut lrb_step_report,
 ) -> lrb_status {
     with_element("lrb_element_set_trial", e, false, |el| {
+        // SAFETY: caller contract of this function, forwarded.
+        let result = unsafe { set_trial(el, input, len, dt, report) };
+        el.rejected = result.as_ref().map_or_else(|e| e.code, |_| LRB_OK);
+        result
+    })
+}
+
+/// The body of [`lrb_element_set_trial`].
+///
+/// # Safety
+/// As [`lrb_element_set_trial`].
+unsafe fn set_trial(
+    el: &mut lrb_element,
+    input: *const f64,
+    len: usize,
+    dt: f64,
+    report: *mut lrb_step_report,
+) -> Result<(), Error> {
+    {
         let report = if report.is_null() {
             None
         } else {
@@ -346,7 +381,7 @@ pub unsafe extern "C" fn lrb_element_set_trial(
                 Err(trial_error(&err, el.inner.input_names()))
             }
         }
-    })
+    }
 }
 
 /// A failed trial; a non-finite input is named by index and name.
@@ -440,6 +475,16 @@ pub unsafe extern "C" fn lrb_element_initial_tangent(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn lrb_element_commit(e: *mut lrb_element) -> lrb_status {
     with_element("lrb_element_commit", e, false, |el| {
+        if el.rejected != LRB_OK && el.inner.status().is_none() {
+            return Err(Error::new(
+                LRB_ERR_TRIAL_FAILED,
+                format!(
+                    "the last set_trial failed ({}); revert or set a successful trial before \
+                     committing",
+                    status_name(el.rejected)
+                ),
+            ));
+        }
         el.inner.commit().map_err(|e| element_error("e", &e))
     })
 }
@@ -454,6 +499,7 @@ pub unsafe extern "C" fn lrb_element_revert_to_last_commit(e: *mut lrb_element) 
     with_element("lrb_element_revert_to_last_commit", e, true, |el| {
         el.inner.revert_to_last_commit();
         el.poisoned = false;
+        el.rejected = LRB_OK;
         Ok(())
     })
 }
@@ -467,6 +513,7 @@ pub unsafe extern "C" fn lrb_element_revert_to_start(e: *mut lrb_element) -> lrb
     with_element("lrb_element_revert_to_start", e, true, |el| {
         el.inner.revert_to_start();
         el.poisoned = false;
+        el.rejected = LRB_OK;
         Ok(())
     })
 }
@@ -488,7 +535,7 @@ pub unsafe extern "C" fn lrb_element_status(e: *const lrb_element) -> lrb_status
                 crate::status::LRB_ERR_NULL_ARGUMENT
             }
             Some(el) if el.poisoned => LRB_ERR_POISONED,
-            Some(el) => el.inner.status().map_or(LRB_OK, element_code),
+            Some(el) => el.inner.status().map_or(el.rejected, element_code),
         }
     })
 }
@@ -541,6 +588,7 @@ pub unsafe extern "C" fn lrb_element_set_committed_state(
             })
         }??;
         el.poisoned = false;
+        el.rejected = LRB_OK;
         Ok(())
     })
 }

@@ -151,7 +151,10 @@ pub(crate) fn check_dt(dt: f64) -> Result<(), Error> {
         return Err(Error::non_finite("dt", dt));
     }
     if dt < 0.0 {
-        return Err(Error::invalid("dt", format!("= {dt} must be >= 0")));
+        return Err(Error::invalid(
+            "dt",
+            format!("= {} must be >= 0", lead_rubber::error::num(dt)),
+        ));
     }
     Ok(())
 }
@@ -176,7 +179,10 @@ pub(crate) unsafe fn report_arg(
     if dt_in <= 0.0 {
         return Err(Error::invalid(
             &format!("{arg}->dt_scale"),
-            format!("= {dt_in} must be > 0 (the largest step growth accepted)"),
+            format!(
+                "= {} must be > 0 (the largest step growth accepted)",
+                lead_rubber::error::num(dt_in)
+            ),
         ));
     }
     Ok((out, dt_in))

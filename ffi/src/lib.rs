@@ -53,10 +53,10 @@ pub use layout::*;
 pub use params::*;
 pub use status::{
     LRB_ERR_BAD_LENGTH, LRB_ERR_INVALID_ARGUMENT, LRB_ERR_INVALID_PARAMS, LRB_ERR_INVALID_STATE,
-    LRB_ERR_NO_CONVERGENCE, LRB_ERR_NON_FINITE, LRB_ERR_NULL_ARGUMENT, LRB_ERR_OVERLAP,
-    LRB_ERR_PANIC, LRB_ERR_PARSE, LRB_ERR_POISONED, LRB_ERR_TRIAL_FAILED, LRB_ERR_UNKNOWN_ENUM,
-    LRB_ERR_UNKNOWN_NAME, LRB_OK, lrb_last_error_message, lrb_status, lrb_status_is_recoverable,
-    lrb_status_name,
+    LRB_ERR_NO_CONVERGENCE, LRB_ERR_NON_FINITE, LRB_ERR_NULL_ARGUMENT, LRB_ERR_OUT_OF_RANGE,
+    LRB_ERR_OVERLAP, LRB_ERR_PANIC, LRB_ERR_PARSE, LRB_ERR_POISONED, LRB_ERR_TRIAL_FAILED,
+    LRB_ERR_UNKNOWN_ENUM, LRB_ERR_UNKNOWN_NAME, LRB_OK, lrb_last_error_message, lrb_status,
+    lrb_status_is_recoverable, lrb_status_name,
 };
 
 /// Major version of the library (the `version` of the workspace `Cargo.toml`).
@@ -190,6 +190,13 @@ mod tests {
                 expected: 44,
             },
             StepError::InvalidState("x"),
+            StepError::OutOfRange {
+                field: "w",
+                value: 1e154,
+                min: -1170.0,
+                max: 60.0,
+                basis: "-10 H <= w <= Tr",
+            },
         ] {
             assert_eq!(
                 lrb_status_is_recoverable(status::step_code(&e)),

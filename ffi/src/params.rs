@@ -79,7 +79,11 @@ fn integer(v: &[f64], i: usize) -> Result<i64, Error> {
     if x.fract() != 0.0 || x.abs() > 9.0e15 {
         return Err(Error::new(
             LRB_ERR_INVALID_PARAMS,
-            format!("{} = {x}: must be an integer", label(i)),
+            format!(
+                "{} = {}: must be an integer",
+                label(i),
+                lead_rubber::error::num(x)
+            ),
         ));
     }
     Ok(x as i64)
@@ -121,7 +125,13 @@ pub(crate) fn from_values(v: &[f64]) -> Result<BearingParams, Error> {
     if v.len() != LRB_PARAM_VALUES_LEN && v.len() != LRB_PARAM_VALUES_LEN_NO_LEAD {
         return Err(length_error(v.len()));
     }
-    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+    // Entries 13 to 17 are ignored (not even read) when entry 12, `lead.stiffness`, is 0.
+    let read = if v.len() == LRB_PARAM_VALUES_LEN && v[12] == 0.0 {
+        &v[..=12]
+    } else {
+        v
+    };
+    if let Some(i) = read.iter().position(|x| !x.is_finite()) {
         return Err(Error::non_finite(&label(i), v[i]));
     }
     let shape_factor = match v[6] {
@@ -132,8 +142,9 @@ pub(crate) fn from_values(v: &[f64]) -> Result<BearingParams, Error> {
             return Err(Error::new(
                 LRB_ERR_INVALID_PARAMS,
                 format!(
-                    "{} = {x}: must be > 0 (a value), -1 (hole-free rule) or -2 (lead-filled rule)",
-                    label(6)
+                    "{} = {}: must be > 0 (a value), -1 (hole-free rule) or -2 (lead-filled rule)",
+                    label(6),
+                    lead_rubber::error::num(x)
                 ),
             ));
         }

@@ -46,6 +46,10 @@ pub const LRB_ERR_INVALID_STATE: lrb_status = 10;
 /// `lrb_element_commit` refused: the last `lrb_element_set_trial` failed. Revert or set
 /// a successful trial first.
 pub const LRB_ERR_TRIAL_FAILED: lrb_status = 11;
+/// A finite input deformation is outside the model's documented range (lateral
+/// `|u| <= 10 (Do + H)` per component, shortening `-10 H <= w <= Tr`; the message names
+/// the input and the range). Not recoverable: no step size cures it.
+pub const LRB_ERR_OUT_OF_RANGE: lrb_status = 12;
 /// Recoverable: the local Newton iteration did not converge (even with line search and
 /// sub-stepping). Cut the step.
 pub const LRB_ERR_NO_CONVERGENCE: lrb_status = 20;
@@ -73,6 +77,7 @@ pub(crate) const STATUS_NAMES: &[(lrb_status, &std::ffi::CStr)] = &[
     (LRB_ERR_UNKNOWN_NAME, c"LRB_ERR_UNKNOWN_NAME"),
     (LRB_ERR_INVALID_STATE, c"LRB_ERR_INVALID_STATE"),
     (LRB_ERR_TRIAL_FAILED, c"LRB_ERR_TRIAL_FAILED"),
+    (LRB_ERR_OUT_OF_RANGE, c"LRB_ERR_OUT_OF_RANGE"),
     (LRB_ERR_NO_CONVERGENCE, c"LRB_ERR_NO_CONVERGENCE"),
     (LRB_ERR_POISONED, c"LRB_ERR_POISONED"),
     (LRB_ERR_PANIC, c"LRB_ERR_PANIC"),
@@ -106,9 +111,27 @@ thread_local! {
     static LAST_ERROR: RefCell<String> = const { RefCell::new(String::new()) };
 }
 
+/// Longest message kept (bytes); longer ones are cut at a character boundary.
+pub(crate) const MAX_MESSAGE: usize = 1024;
+
+/// Stores `msg` for this thread as a clean C string: control characters (an embedded
+/// NUL would cut the host's string short) become spaces, and it is at most
+/// [`MAX_MESSAGE`] bytes.
 pub(crate) fn set_last_error(msg: String) {
+    let mut clean: String = msg
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    if clean.len() > MAX_MESSAGE {
+        let mut n = MAX_MESSAGE - 3;
+        while !clean.is_char_boundary(n) {
+            n -= 1;
+        }
+        clean.truncate(n);
+        clean.push_str("...");
+    }
     // `try_with`: during thread teardown the slot may be gone; never panic here.
-    let _ = LAST_ERROR.try_with(|m| *m.borrow_mut() = msg);
+    let _ = LAST_ERROR.try_with(|m| *m.borrow_mut() = clean);
 }
 
 /// Copies the calling thread's last error message into `buf` (at most `len - 1` bytes,
@@ -185,7 +208,10 @@ impl Error {
     pub fn non_finite(arg: &str, value: f64) -> Self {
         Error::new(
             LRB_ERR_NON_FINITE,
-            format!("argument `{arg}` is not finite ({value})"),
+            format!(
+                "argument `{arg}` is not finite ({})",
+                lead_rubber::error::num(value)
+            ),
         )
     }
 
@@ -229,6 +255,7 @@ pub(crate) fn step_code(e: &StepError) -> lrb_status {
         }
         StepError::RecordLength { .. } => LRB_ERR_BAD_LENGTH,
         StepError::InvalidState(_) => LRB_ERR_INVALID_STATE,
+        StepError::OutOfRange { .. } => LRB_ERR_OUT_OF_RANGE,
     }
 }
 

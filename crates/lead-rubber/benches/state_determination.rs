@@ -15,7 +15,9 @@ use std::sync::Arc;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use lead_rubber::drivers::{AxialControl, cyclic_path, trial_at_axial_load};
-use lead_rubber::{BasicElement2d, BearingParams, Input2d, State2d, TangentKind, integrate};
+use lead_rubber::{
+    BasicElement2d, BearingParams, Input2d, State2d, TangentKind, integrate, resolve_deviation,
+};
 
 const LOAD: f64 = 178.0;
 
@@ -83,6 +85,19 @@ fn bench(c: &mut Criterion) {
                 }
             })
         });
+        // The same with the fixed-point check after every step (docs/reliability.md §3):
+        // what a per-call check would cost.
+        g.bench_function(
+            format!("{name}/cyclic-178kN/kernel-converged-steps+resolve"),
+            |b| {
+                b.iter(|| {
+                    for (s0, input) in &pairs {
+                        let s = integrate(&params, s0, input, TangentKind::Consistent).unwrap();
+                        black_box(resolve_deviation(&params, &s.state, input).unwrap());
+                    }
+                })
+            },
+        );
     }
     g.finish();
 }

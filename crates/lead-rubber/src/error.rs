@@ -60,7 +60,7 @@ fn join(v: &[ParamViolation]) -> String {
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum StepError {
     /// An input deformation (or a state value read back) is NaN or infinite.
-    #[error("non-finite {field} = {value}")]
+    #[error("non-finite {field} = {}", num(*.value))]
     NonFinite {
         /// Which input, e.g. `u`, `w`, `state.z`.
         field: &'static str,
@@ -69,7 +69,7 @@ pub enum StepError {
     },
     /// A value of a state record read from outside (checkpoint, host buffer) is NaN or
     /// infinite.
-    #[error("non-finite state value {field} = {value}")]
+    #[error("non-finite state value {field} = {}", num(*.value))]
     NonFiniteState {
         /// Name of the entry in the flat record (`State::NAMES`).
         field: &'static str,
@@ -79,7 +79,9 @@ pub enum StepError {
     /// The local Newton iteration did not converge, even with line search and sub-stepping.
     #[error(
         "local Newton did not converge after {iterations} iterations and {substeps} sub-steps \
-         (scaled residual {residual:.3e}) at u = {u} mm, w = {w} mm"
+         (scaled residual {residual:.3e}) at u = {} mm, w = {} mm",
+        num(*.u),
+        num(*.w)
     )]
     NoConvergence {
         /// Newton iterations spent in total.
@@ -118,6 +120,21 @@ pub enum StepError {
     /// A state record read from outside (checkpoint, host buffer) is inconsistent.
     #[error("invalid state record: {0}")]
     InvalidState(&'static str),
+    /// A finite input deformation outside the documented range of the model
+    /// (`docs/reliability.md` §1): no step size can cure it.
+    #[error("{field} = {} is outside the model's range {}..={} ({basis})", num(*.value), num(*.min), num(*.max))]
+    OutOfRange {
+        /// Which input, e.g. `u`, `u_y`, `w`.
+        field: &'static str,
+        /// The value received.
+        value: f64,
+        /// Smallest value accepted.
+        min: f64,
+        /// Largest value accepted.
+        max: f64,
+        /// How the range follows from the bearing, e.g. `|u| <= 10 (Do + H)`.
+        basis: &'static str,
+    },
 }
 
 impl StepError {
@@ -129,6 +146,58 @@ impl StepError {
             StepError::NoConvergence { .. } | StepError::LeadCoreNoConvergence { .. }
         )
     }
+}
+
+/// A number for a message: shortest round-trip form when it is short, else scientific
+/// with at most 7 significant digits (`1e300`, `3.333333e-7`, never 300 digits).
+pub fn num(x: f64) -> ShortNum {
+    ShortNum(x)
+}
+
+/// See [`num`].
+#[derive(Debug, Clone, Copy)]
+pub struct ShortNum(f64);
+
+impl fmt::Display for ShortNum {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        let a = x.abs();
+        if !x.is_finite() || x == 0.0 || (1e-5..1e9).contains(&a) {
+            let s = x.to_string();
+            if s.len() <= 20 {
+                return f.write_str(&s);
+            }
+        }
+        let s = format!("{x:.6e}");
+        match s.split_once('e') {
+            Some((m, e)) if m.contains('.') => {
+                write!(f, "{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+            }
+            _ => f.write_str(&s),
+        }
+    }
+}
+
+/// Longest text of an outside source (a parser's excerpt) that a message quotes.
+pub const MAX_EXCERPT: usize = 400;
+
+/// `text` made fit for a message: control characters (NUL, newlines, ...) replaced by
+/// spaces, runs of spaces collapsed, at most [`MAX_EXCERPT`] bytes (cut at a character
+/// boundary, `...` appended).
+pub fn excerpt(text: &str) -> String {
+    let mut out = String::with_capacity(text.len().min(MAX_EXCERPT + 3));
+    for c in text.chars() {
+        let c = if c.is_control() { ' ' } else { c };
+        if c == ' ' && out.ends_with(' ') {
+            continue;
+        }
+        if out.len() + c.len_utf8() > MAX_EXCERPT {
+            out.push_str("...");
+            break;
+        }
+        out.push(c);
+    }
+    out.trim().to_string()
 }
 
 /// `Err(ElementError::Config)` naming the field, the value and the limit.
@@ -177,12 +246,67 @@ pub(crate) fn check_shear_distance_and_spring(
             "must be in [0, 1]",
         );
     }
-    let k = spring.unwrap_or(default);
-    check_finite(spring_field, &[k])?;
+    check_spring(spring_field, spring.unwrap_or(default), default)
+}
+
+/// Largest ratio of an elastic spring's stiffness to its default (a penalty stiffness
+/// of 1e15 times the bearing's own stays well inside `f64`; `docs/reliability.md` §1).
+pub const MAX_SPRING_RATIO: f64 = 1e15;
+
+/// An elastic spring stiffness: finite, `>= 0` and at most [`MAX_SPRING_RATIO`] times
+/// its `default`.
+pub(crate) fn check_spring(field: &'static str, k: f64, default: f64) -> Result<f64, ElementError> {
+    check_finite(field, &[k])?;
     if k < 0.0 {
-        return config_error(spring_field, k.to_string(), "must be >= 0");
+        return config_error(field, num(k).to_string(), "must be >= 0");
+    }
+    if k > MAX_SPRING_RATIO * default {
+        return config_error(
+            field,
+            num(k).to_string(),
+            "must be at most 1e15 times the default of the parameters (docs/reliability.md §1)",
+        );
     }
     Ok(k)
+}
+
+/// Largest node coordinate, in bearing sizes `max(Do, H)` (`docs/reliability.md` §1).
+pub const MAX_COORDINATE: f64 = 1e9;
+/// Largest element length, in bearing sizes `max(Do, H)` (`docs/reliability.md` §1).
+pub const MAX_LENGTH: f64 = 1e4;
+
+/// The nodes of a two-node element: finite, every coordinate within
+/// [`MAX_COORDINATE`] bearing sizes of the origin and the element at most
+/// [`MAX_LENGTH`] bearing sizes long (`size = max(Do, H)`), so that no product of the
+/// kinematics overflows.
+pub(crate) fn check_nodes(size: f64, xi: &[f64], xj: &[f64]) -> Result<(), ElementError> {
+    check_finite("node_i", xi)?;
+    check_finite("node_j", xj)?;
+    for (field, x) in [("node_i", xi), ("node_j", xj)] {
+        if let Some(v) = x.iter().find(|v| v.abs() > MAX_COORDINATE * size) {
+            return config_error(
+                field,
+                num(*v).to_string(),
+                "a coordinate must be within 1e9 bearing sizes max(Do, H) of the origin \
+                 (docs/reliability.md §1)",
+            );
+        }
+    }
+    let length = xi
+        .iter()
+        .zip(xj)
+        .map(|(a, b)| (b - a) * (b - a))
+        .sum::<f64>()
+        .sqrt();
+    if length > MAX_LENGTH * size {
+        return config_error(
+            "node_j",
+            num(length).to_string(),
+            "the element length must be at most 1e4 bearing sizes max(Do, H) \
+             (docs/reliability.md §1)",
+        );
+    }
+    Ok(())
 }
 
 impl ElementError {

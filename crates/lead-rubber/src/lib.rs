@@ -57,10 +57,11 @@ pub use element::{
 };
 pub use error::{ElementError, ParamError, StepError};
 pub use kernel::{
-    Bearing2d, Bearing3d, Forces2d, Forces3d, Geometry, Input2d, Input3d, LimitState, Limits,
-    Outcome, Quantity, Regime, Scratch, State, State2d, State3d, Step, Step2d, Step3d, StepReport,
-    Tangent2d, Tangent3d, TangentKind, initial_step, integrate, integrate_in_place, integrate_into,
-    integrate_reusing, integrate_with,
+    Bearing2d, Bearing3d, DeformationRange, Forces2d, Forces3d, Geometry, Input2d, Input3d,
+    LimitState, Limits, Outcome, Quantity, Regime, Scratch, State, State2d, State3d, Step, Step2d,
+    Step3d, StepReport, Tangent2d, Tangent3d, TangentKind, initial_step, integrate,
+    integrate_in_place, integrate_into, integrate_reusing, integrate_with, record_deviation,
+    resolve_deviation,
 };
 pub use params::BearingParams;
 pub use solve::NewtonOptions;

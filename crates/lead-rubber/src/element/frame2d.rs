@@ -24,7 +24,9 @@ use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use super::{Element, Kinematics};
-use crate::error::{ElementError, check_finite, check_shear_distance_and_spring, config_error};
+use crate::error::{
+    ElementError, check_finite, check_nodes, check_shear_distance_and_spring, config_error,
+};
 use crate::kernel::{Bearing2d, Forces2d, Input2d, State, Tangent2d};
 use crate::params::BearingParams;
 
@@ -89,8 +91,8 @@ impl Kinematics2d {
             "rotational_stiffness",
             params.derived().rotational_stiffness,
         )?;
-        check_finite("node_i", &xi)?;
-        check_finite("node_j", &xj)?;
+        let der = params.derived();
+        check_nodes(der.geometry.outer_diameter.max(der.height), &xi, &xj)?;
         let dx = [xj[0] - xi[0], xj[1] - xi[1]];
         let dist = dx[0].hypot(dx[1]);
         let (cos, sin, length) = match cfg.orientation {

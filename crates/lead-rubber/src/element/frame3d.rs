@@ -22,7 +22,17 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::{Element, Kinematics};
-use crate::error::{ElementError, check_finite, check_shear_distance_and_spring, config_error};
+use crate::error::{
+    ElementError, check_finite, check_nodes, check_shear_distance_and_spring, check_spring,
+    config_error,
+};
+
+/// `v` divided by its largest absolute component (unchanged if zero), so that its norm
+/// cannot overflow or underflow (a direction given as `[1e200, 0, 0]` or `[1e-310, 0, 0]`).
+fn rescaled(v: Vector3<f64>) -> Vector3<f64> {
+    let m = v.amax();
+    if m > 0.0 { v / m } else { v }
+}
 use crate::kernel::{Bearing3d, Forces3d, Input3d, State, Tangent3d};
 use crate::params::BearingParams;
 
@@ -102,21 +112,19 @@ impl Kinematics3d {
         let g = der.geometry;
         let polar =
             std::f64::consts::PI * (g.outer_diameter.powi(4) - g.inner_diameter.powi(4)) / 32.0;
-        let k_tor = cfg
-            .torsional_stiffness
-            .unwrap_or(params.spec().rubber.shear_modulus * polar / der.rubber_thickness);
-        check_finite("torsional_stiffness", &[k_tor])?;
-        if k_tor < 0.0 {
-            return config_error("torsional_stiffness", k_tor.to_string(), "must be >= 0");
-        }
-        check_finite("node_i", &xi)?;
-        check_finite("node_j", &xj)?;
+        let k_tor_default = params.spec().rubber.shear_modulus * polar / der.rubber_thickness;
+        let k_tor = check_spring(
+            "torsional_stiffness",
+            cfg.torsional_stiffness.unwrap_or(k_tor_default),
+            k_tor_default,
+        )?;
+        check_nodes(g.outer_diameter.max(der.height), &xi, &xj)?;
         let d = Vector3::from(xj) - Vector3::from(xi);
         let dist = d.norm();
         let ex = match cfg.orientation {
             Some(o) => {
                 check_finite("orientation", &o)?;
-                let o = Vector3::from(o);
+                let o = rescaled(Vector3::from(o));
                 let n = o.norm();
                 if n <= 0.0 {
                     return config_error(
@@ -150,7 +158,7 @@ impl Kinematics3d {
         let yv = match cfg.local_y {
             Some(y) => {
                 check_finite("local_y", &y)?;
-                Vector3::from(y)
+                rescaled(Vector3::from(y))
             }
             None if ex.y.abs() > 0.99 => Vector3::x(),
             None => Vector3::y(),

@@ -334,6 +334,43 @@ pub fn integrate_in_place<G: Geometry>(
     Ok(out)
 }
 
+/// Tolerance of the fixed-point property (`docs/reliability.md` §3): a record returned
+/// with success, re-solved at its own input, gives a record within this
+/// [`record_deviation`] of it.
+pub const FIXED_POINT_TOLERANCE: f64 = 1e-6;
+
+/// The fixed-point check of a successful state determination (`docs/reliability.md`
+/// §3): solves `input` again from the record `state1` that solving it returned, and gives
+/// the [`record_deviation`] between `state1` and the record of the re-solve. Not run by
+/// the kernel on every call (it costs a second state determination); the property
+/// tests and the fuzzer run it after every success.
+pub fn resolve_deviation<G: Geometry, S: AsRef<[f64]>>(
+    p: &BearingParams,
+    state1: &State<G, S>,
+    input: &G::Input,
+) -> Result<f64, StepError> {
+    let again = integrate(p, state1, input, TangentKind::None)?;
+    Ok(record_deviation(state1.as_flat(), again.state.as_flat()))
+}
+
+/// The largest entrywise difference of two records, each relative to the larger of the
+/// two entries, floored at 1e-9 of the records' largest entry (entries of different
+/// units share the record, and some are zero).
+pub fn record_deviation(a: &[f64], b: &[f64]) -> f64 {
+    if a.len() != b.len() {
+        return f64::INFINITY;
+    }
+    let big = a.iter().chain(b).fold(0.0f64, |m, v| m.max(v.abs()));
+    let floor = (1e-9 * big).max(f64::MIN_POSITIVE);
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / x.abs().max(y.abs()).max(floor))
+        .fold(
+            0.0f64,
+            |m, v| if v.is_nan() { f64::INFINITY } else { m.max(v) },
+        )
+}
+
 /// `state0` as a checked record of parameter set `p`.
 fn checked_view<'a, G: Geometry>(
     p: &BearingParams,
@@ -367,13 +404,65 @@ fn solve_checked<G: Geometry>(
     opts: &NewtonOptions,
     scratch: &mut Scratch,
 ) -> Result<(Outcome<G>, G::Solution), StepError> {
-    if let Some((i, value)) = first_non_finite(G::deformation_of(input).as_ref()) {
+    let d = G::deformation_of(input);
+    if let Some((i, value)) = first_non_finite(d.as_ref()) {
         return Err(StepError::NonFinite {
-            field: G::INPUT_NAMES[i],
+            field: G::INPUT_NAMES.get(i).copied().unwrap_or("deformation"),
             value,
         });
     }
+    DeformationRange::of(p).check(G::INPUT_NAMES, d.as_ref())?;
     G::solve(p, state0, input, kind, opts, scratch)
+}
+
+/// The range of the input deformations the model is defined on
+/// (`docs/reliability.md` §2): each lateral component `|u| <= 10 (Do + H)`, the
+/// shortening `-10 H <= w <= Tr` (pulled apart by ten bearing heights; compressed by the
+/// whole rubber thickness). Outside it a state determination fails with the
+/// non-recoverable [`StepError::OutOfRange`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeformationRange {
+    /// Largest `|u|` of each lateral component.
+    pub lateral: f64,
+    /// Smallest `w` (tension).
+    pub w_min: f64,
+    /// Largest `w` (compression).
+    pub w_max: f64,
+}
+
+impl DeformationRange {
+    /// The range of parameter set `p`.
+    pub fn of(p: &BearingParams) -> Self {
+        let d = p.derived();
+        DeformationRange {
+            lateral: 10.0 * (d.geometry.outer_diameter + d.height),
+            w_min: -10.0 * d.height,
+            w_max: d.rubber_thickness,
+        }
+    }
+
+    /// `Err(OutOfRange)` for the first deformation outside the range; the last of
+    /// `names`/`values` is the shortening `w`, the others lateral components.
+    pub fn check(&self, names: &[&'static str], values: &[f64]) -> Result<(), StepError> {
+        let last = values.len().saturating_sub(1);
+        for (i, (&field, &value)) in names.iter().zip(values).enumerate() {
+            let (min, max, basis) = if i == last {
+                (self.w_min, self.w_max, "-10 H <= w <= Tr")
+            } else {
+                (-self.lateral, self.lateral, "|u| <= 10 (Do + H)")
+            };
+            if !(min..=max).contains(&value) {
+                return Err(StepError::OutOfRange {
+                    field,
+                    value,
+                    min,
+                    max,
+                    basis,
+                });
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Scratch of a state determination, owned by the caller: the springs' unloading lines,

@@ -105,7 +105,13 @@ impl BearingParams {
         if !violations.is_empty() {
             return Err(ParamError::Invalid(violations));
         }
-        Ok(Self::build(spec))
+        let params = Self::build(spec);
+        let violations =
+            validate::derived_violations(&params.derived, params.section.cavitation_capacity());
+        if !violations.is_empty() {
+            return Err(ParamError::Invalid(violations));
+        }
+        Ok(params)
     }
 
     fn build(spec: BearingSpec) -> Self {
@@ -204,28 +210,44 @@ impl BearingParams {
     pub fn from_toml_str(text: &str) -> Result<Self, ParamError> {
         let spec: BearingSpec = toml::from_str(text).map_err(|e| ParamError::Parse {
             format: "TOML",
-            message: e.to_string().trim().replace('\n', " "),
+            message: crate::error::excerpt(&e.to_string()),
         })?;
         Self::new(spec)
     }
 
     /// Parses and validates JSON text.
     pub fn from_json_str(text: &str) -> Result<Self, ParamError> {
+        if !text.trim_start().starts_with('{') {
+            return Err(ParamError::Parse {
+                format: "JSON",
+                message: "the text must be a JSON object (`{...}`, the parameter tables) at \
+                          the top level"
+                    .into(),
+            });
+        }
         let spec: BearingSpec = serde_json::from_str(text).map_err(|e| ParamError::Parse {
             format: "JSON",
-            message: e.to_string(),
+            message: crate::error::excerpt(&e.to_string()),
         })?;
         Self::new(spec)
     }
 
-    /// Serialises to TOML (round-trips through [`BearingParams::from_toml_str`]).
+    /// Serialises to TOML (round-trips through [`BearingParams::from_toml_str`]). A
+    /// validated spec (finite numbers) always serialises; were it ever not to, the text is
+    /// a TOML comment with the reason, which does not parse back (never a panic).
     pub fn to_toml_string(&self) -> String {
-        toml::to_string(&self.spec).expect("a validated spec always serialises")
+        toml::to_string(&self.spec).unwrap_or_else(|e| format!("# cannot serialise: {e}\n"))
     }
 
-    /// Serialises to JSON (round-trips through [`BearingParams::from_json_str`]).
+    /// Serialises to JSON (round-trips through [`BearingParams::from_json_str`]); as
+    /// [`BearingParams::to_toml_string`], never a panic.
     pub fn to_json_string(&self) -> String {
-        serde_json::to_string_pretty(&self.spec).expect("a validated spec always serialises")
+        serde_json::to_string_pretty(&self.spec).unwrap_or_else(|e| {
+            format!(
+                "\"cannot serialise: {}\"",
+                crate::error::excerpt(&e.to_string())
+            )
+        })
     }
 
     /// A built-in preset by name (see [`PRESETS`]).

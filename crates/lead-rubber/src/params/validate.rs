@@ -1,10 +1,13 @@
 //! Validation of a parameter file against the model's limits (`docs/theory.md` §1):
 //! every violated limit is reported, each naming its field (the dotted path of the TOML
-//! file) and the limit.
+//! file) and the limit. Past the per-field limits, the domain of validity
+//! (`docs/reliability.md` §1): magnitudes and ratios within generous bounds, and every
+//! derived quantity finite and positive ([`derived_violations`]).
 
+use super::Derived;
 use super::spec::{BearingSpec, LeadSpec, LimitsSpec, ShapeFactor};
 use super::units::{UNIT_SYSTEMS, UnitSystem};
-use crate::error::ParamViolation;
+use crate::error::{ParamViolation, num};
 
 /// Collects the violations of one parameter set.
 pub(crate) struct Checker {
@@ -21,16 +24,16 @@ impl Checker {
         self.out.push(ParamViolation {
             field: field.to_string(),
             limit: limit.into(),
-            value: value.to_string(),
+            value: crate::error::excerpt(&value.to_string()),
         });
     }
     /// Finite and satisfying `ok`, else a violation with `limit`.
     pub(crate) fn num(&mut self, field: &str, v: f64, ok: bool, limit: &str) -> bool {
         if !v.is_finite() {
-            self.fail(field, v, "must be a finite number");
+            self.fail(field, num(v), "must be a finite number");
             false
         } else if !ok {
-            self.fail(field, v, limit);
+            self.fail(field, num(v), limit);
             false
         } else {
             true
@@ -49,6 +52,173 @@ pub(crate) fn violations(spec: &BearingSpec) -> Vec<ParamViolation> {
         lead(&mut c, l);
     }
     limits(&mut c, &spec.limits);
+    if c.out.is_empty() {
+        domain(&mut c, spec);
+    }
+    c.out
+}
+
+/// `lo <= v <= hi`, else a violation naming the bound (`what` says what `v` is when it
+/// is a ratio, e.g. `geometry.inner_diameter / geometry.outer_diameter`).
+fn within(c: &mut Checker, field: &str, what: &str, v: f64, lo: f64, hi: f64) {
+    if !(v >= lo && v <= hi) {
+        c.fail(
+            field,
+            num(v),
+            format!(
+                "{what} must be in [{}, {}] (domain of validity, docs/reliability.md §1)",
+                num(lo),
+                num(hi)
+            ),
+        );
+    }
+}
+
+/// The domain of validity (`docs/reliability.md` §1): magnitudes and ratios within
+/// bounds generous for any real bearing in any consistent unit set. Run only when every
+/// per-field limit holds (all values finite, positive where required).
+fn domain(c: &mut Checker, spec: &BearingSpec) {
+    let g = &spec.geometry;
+    let r = &spec.rubber;
+    let (d_o, t_r) = (g.outer_diameter, g.rubber_layer_thickness);
+    within(c, "geometry.outer_diameter", "Do", d_o, 1e-6, 1e9);
+    let ratio = "geometry.inner_diameter / geometry.outer_diameter";
+    within(
+        c,
+        "geometry.inner_diameter",
+        ratio,
+        g.inner_diameter / d_o,
+        0.0,
+        0.9,
+    );
+    let ratio = "geometry.rubber_layer_thickness / geometry.outer_diameter";
+    within(
+        c,
+        "geometry.rubber_layer_thickness",
+        ratio,
+        t_r / d_o,
+        1e-5,
+        10.0,
+    );
+    let ratio = "geometry.shim_thickness / geometry.rubber_layer_thickness";
+    within(
+        c,
+        "geometry.shim_thickness",
+        ratio,
+        g.shim_thickness / t_r,
+        1e-6,
+        1e3,
+    );
+    let n = g.rubber_layers as f64;
+    let h = n * t_r + (n - 1.0) * g.shim_thickness;
+    within(
+        c,
+        "geometry.rubber_layers",
+        "H / Do (slenderness)",
+        h / d_o,
+        0.0,
+        100.0,
+    );
+    let g0 = r.shear_modulus;
+    within(c, "rubber.shear_modulus", "G0", g0, 1e-9, 1e9);
+    if let ShapeFactor::Value(s) = r.shape_factor {
+        within(c, "rubber.shape_factor", "S", s, 0.05, 1e3);
+    }
+    if let Some(k) = r.bulk_modulus {
+        within(c, "rubber.bulk_modulus", "K / G0", k / g0, 1e-3, 1e12);
+    }
+    if let Some(s) = r.cavitation_stress {
+        within(
+            c,
+            "rubber.cavitation_stress",
+            "sigma_c / G0",
+            s / g0,
+            1e-6,
+            1e6,
+        );
+    }
+    let tr = n * t_r;
+    if let Some(k) = r.cavitation_hardening {
+        within(
+            c,
+            "rubber.cavitation_hardening",
+            "kc * Tr",
+            k * tr,
+            1e-6,
+            1e6,
+        );
+    }
+    within(
+        c,
+        "rubber.tension_damage_rate",
+        "the rate",
+        r.tension_damage_rate,
+        0.0,
+        1e6,
+    );
+    if let Some(l) = &spec.lead {
+        lead_domain(c, l, g0 * std::f64::consts::PI * d_o * d_o / 4.0 / tr, tr);
+    }
+}
+
+/// The lead core's part of [`domain`]; `ks` is the rubber's shear stiffness scale
+/// `G0·π Do²/4 / Tr`, `tr` the rubber thickness.
+fn lead_domain(c: &mut Checker, l: &LeadSpec, ks: f64, tr: f64) {
+    within(
+        c,
+        "lead.stiffness",
+        "k / (G0 Ab / Tr)",
+        l.stiffness / ks,
+        1e-6,
+        1e6,
+    );
+    let ratio = "lead.yield_displacement / Tr";
+    within(
+        c,
+        "lead.yield_displacement",
+        ratio,
+        l.yield_displacement / tr,
+        1e-6,
+        10.0,
+    );
+    within(c, "lead.exponent", "n", l.exponent, 0.1, 100.0);
+    within(c, "lead.beta", "beta", l.beta, -1e3, 1e3);
+    within(c, "lead.gamma", "gamma", l.gamma, -1e3, 1e3);
+    let sum = l.beta + l.gamma;
+    within(c, "lead.beta + lead.gamma", "beta + gamma", sum, 1e-3, 2e3);
+}
+
+/// Every derived quantity of an accepted parameter set must be a finite, positive,
+/// normal number (`docs/reliability.md` §1); a violation names `derived.<quantity>`.
+pub(crate) fn derived_violations(d: &Derived, cavitation_capacity: f64) -> Vec<ParamViolation> {
+    let mut c = Checker { out: Vec::new() };
+    let quantities = [
+        ("height", d.height),
+        ("rubber_thickness", d.rubber_thickness),
+        ("bonded_area", d.bonded_area),
+        ("inertia", d.inertia),
+        ("shape_factor", d.shape_factor),
+        ("annular_factor", d.annular_factor),
+        ("compression_modulus", d.compression_modulus),
+        ("bending_modulus", d.bending_modulus),
+        ("rotational_stiffness", d.rotational_stiffness),
+        ("spring_length", d.spring_length),
+        ("cavitation_stress", d.cavitation_stress),
+        ("axial_flexibility", d.axial_flexibility),
+        ("shear_stiffness", d.shear_stiffness),
+        ("critical_load", d.critical_load),
+        ("cavitation_capacity", cavitation_capacity),
+    ];
+    for (name, v) in quantities {
+        if !(v.is_finite() && v >= f64::MIN_POSITIVE) {
+            c.fail(
+                &format!("derived.{name}"),
+                num(v),
+                "must be finite and > 0 (it follows from geometry.* and rubber.*; \
+                 docs/reliability.md §1)",
+            );
+        }
+    }
     c.out
 }
 
@@ -105,7 +275,10 @@ fn geometry(c: &mut Checker, spec: &BearingSpec) {
         c.fail(
             "geometry.inner_diameter",
             g.inner_diameter,
-            format!("must be < geometry.outer_diameter = {}", g.outer_diameter),
+            format!(
+                "must be < geometry.outer_diameter = {}",
+                num(g.outer_diameter)
+            ),
         );
     }
     c.num(
@@ -223,7 +396,7 @@ fn lead(c: &mut Checker, l: &LeadSpec) {
         if l.beta + l.gamma <= 0.0 {
             c.fail(
                 "lead.beta + lead.gamma",
-                l.beta + l.gamma,
+                num(l.beta + l.gamma),
                 "must be > 0 (otherwise z is unbounded)",
             );
         }
@@ -234,7 +407,7 @@ fn lead(c: &mut Checker, l: &LeadSpec) {
                 format!(
                     "must be >= lead.beta = {} (keeps z bounded and the backward-Euler \
                      step unique; Nagarajaiah convention, OpenSees/Park-Wen swap the names)",
-                    l.beta
+                    num(l.beta)
                 ),
             );
         }
