@@ -53,7 +53,40 @@ pub fn element_len_3d(p: &BearingParams) -> usize {
 /// Length of the C side's message buffer.
 pub const LOG_LEN: usize = 16384;
 
+/// A reproducer of `c/repro/` (issue 11): writes its checks into the log, returns the
+/// number that failed.
+pub type Repro = unsafe extern "C" fn(log: *mut c_char, log_len: usize) -> i32;
+
 unsafe extern "C" {
+    /// `c/repro/params.c`: `params_panic.c` (values that panicked).
+    pub fn repro_params_panic(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/params.c`: `params_negative_derived.c` (unusable derived quantities).
+    pub fn repro_params_negative_derived(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/params.c`: `params_threshold.c` (every decade of four fields).
+    pub fn repro_params_threshold(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/params.c`: `ignored_lead_nan.c` (entries 13-17 ignored when k = 0).
+    pub fn repro_ignored_lead_nan(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/inputs.c`: `absurd_inputs.c` (far nodes, u = 1e300, w = 1e154, dt).
+    pub fn repro_absurd_inputs(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/inputs.c`: `huge_w_scan.c`.
+    pub fn repro_huge_w_scan(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/inputs.c`: `huge_w_trap.c`.
+    pub fn repro_huge_w_trap(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/messages.c`: `msg_nul.c`.
+    pub fn repro_msg_nul(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/messages.c`: the long and misleading parse messages of D7.
+    pub fn repro_long_messages(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/element.c`: `tangent_none_sens.c`.
+    pub fn repro_tangent_none_sens(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/element.c`: `sticky_args.c`.
+    pub fn repro_sticky_args(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/tension.c`: `tension_code.c`.
+    pub fn repro_tension_code(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/tension.c`: `resolve_grid.c`.
+    pub fn repro_resolve_grid(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/tension.c`: a `record_*.txt` file (NUL-terminated path).
+    pub fn repro_record(path: *const c_char, log: *mut c_char, log_len: usize) -> i32;
+
     /// Library/ABI version checks (C). Returns the number of failed checks.
     pub fn ctest_version(log: *mut c_char, log_len: usize) -> i32;
     /// Record layouts (C): the length queries, every entry's name, unit and offset, the

@@ -132,7 +132,7 @@ pub enum StepError {
         min: f64,
         /// Largest value accepted.
         max: f64,
-        /// How the range follows from the bearing, e.g. `|u| <= 10 (Do + H)`.
+        /// How the range follows from the bearing, e.g. `|u| <= 2 (Do + H)`.
         basis: &'static str,
     },
 }

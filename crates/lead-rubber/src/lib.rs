@@ -61,7 +61,7 @@ pub use kernel::{
     LimitState, Limits, Outcome, Quantity, Regime, Scratch, State, State2d, State3d, Step, Step2d,
     Step3d, StepReport, Tangent2d, Tangent3d, TangentKind, initial_step, integrate,
     integrate_in_place, integrate_into, integrate_reusing, integrate_with, record_deviation,
-    resolve_deviation,
+    resolve_deviation, state_deviation,
 };
 pub use params::BearingParams;
 pub use solve::NewtonOptions;

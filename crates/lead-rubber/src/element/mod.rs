@@ -217,6 +217,7 @@ pub fn integrate_element<K: Kinematics>(
     kind: TangentKind,
     opts: &NewtonOptions,
 ) -> Result<ElementStep<K>, StepError> {
+    check_nodal_range::<K>(p, input)?;
     let (local, basic) = kin.basic_input(input);
     let step = kernel::integrate_with(p, state0, &basic, basic_kind(kind), opts)?;
     let (force, stiffness) = host_response(kin, p, &local, &step.outcome(), kind)?;
@@ -227,6 +228,38 @@ pub fn integrate_element<K: Kinematics>(
         force,
         stiffness,
     })
+}
+
+/// The range of a two-node element's nodal displacements (`docs/reliability.md` §2):
+/// translations within [`crate::error::MAX_COORDINATE`] bearing sizes `max(Do, H)`,
+/// rotations within ±π/2; outside it [`StepError::OutOfRange`] naming the DOF (NaN and
+/// infinities are left to the kernel's finiteness check). The bearing's own deformations
+/// are then checked by the kernel ([`kernel::DeformationRange`]); this bound keeps the
+/// elastic springs and the transformation to global forces finite.
+pub fn check_nodal_range<K: Kinematics>(p: &BearingParams, input: &K::Input) -> Result<(), StepError> {
+    if K::STORED_INPUT_NAMES.is_empty() {
+        return Ok(());
+    }
+    let d = p.derived();
+    let reach = crate::error::MAX_COORDINATE * d.geometry.outer_diameter.max(d.height);
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    for (&field, &value) in K::INPUT_NAMES.iter().zip(input.values()) {
+        let (max, basis) = if field.starts_with('r') {
+            (half_pi, "nodal rotations within +-pi/2")
+        } else {
+            (reach, "nodal displacements within 1e9 max(Do, H)")
+        };
+        if value.is_finite() && value.abs() > max {
+            return Err(StepError::OutOfRange {
+                field,
+                value,
+                min: -max,
+                max,
+                basis,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The kernel's tangent kind for an element-level kind (the element's elastic
@@ -252,6 +285,7 @@ pub fn integrate_element_into<K: Kinematics>(
 ) -> Result<ElementOutcome<K>, StepError> {
     let n = element_record_split::<K>(p, state0.len())?;
     element_record_split::<K>(p, state1.len())?;
+    check_nodal_range::<K>(p, input)?;
     let (local, basic) = kin.basic_input(input);
     let out = kernel::integrate_into(
         p,
@@ -275,6 +309,7 @@ pub fn integrate_element_in_place<K: Kinematics>(
     opts: &NewtonOptions,
 ) -> Result<ElementOutcome<K>, StepError> {
     let n = element_record_split::<K>(p, state.len())?;
+    check_nodal_range::<K>(p, input)?;
     let (local, basic) = kin.basic_input(input);
     // The host response is computed before the record is written, so a failure leaves
     // the buffer as it was.
@@ -398,6 +433,7 @@ impl<K: Kinematics> Snapshot<K> {
         opts: &NewtonOptions,
         work: &mut Scratch,
     ) -> Result<(), StepError> {
+        check_nodal_range::<K>(p, input)?;
         let (local, basic) = kin.basic_input(input);
         let out = kernel::integrate_reusing(
             p,

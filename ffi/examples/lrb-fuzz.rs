@@ -1,0 +1,42 @@
+//! `lrb-fuzz`: the in-project fuzz driver (`ffi/tests/fuzz/driver.rs`,
+//! `docs/reliability.md` §5) as a program, for long runs (`scripts/fuzz.sh`).
+//!
+//! ```text
+//! cargo run --release -p lead-rubber-ffi --example lrb-fuzz -- [--seconds S] [--seed N] [--case K]
+//! ```
+//! `--case K` replays case `K` of the seed alone and prints what it drew. Exits 1 if
+//! anything was found but the known defect of the tension law (`NoFixedPointAfterCavitation`,
+//! finding D4), which is reported.
+
+#[path = "../tests/fuzz/driver.rs"]
+mod driver;
+
+use std::time::Duration;
+
+fn arg(args: &[String], flag: &str) -> Option<u64> {
+    let i = args.iter().position(|a| a == flag)?;
+    match args.get(i + 1).and_then(|v| v.parse().ok()) {
+        Some(v) => Some(v),
+        None => {
+            eprintln!("lrb-fuzz: {flag} needs a non-negative integer");
+            std::process::exit(2);
+        }
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let seconds = arg(&args, "--seconds").unwrap_or(60);
+    let seed = arg(&args, "--seed").unwrap_or(11);
+    let (tally, elapsed) = match arg(&args, "--case") {
+        Some(k) => {
+            println!("{}", driver::describe_case(seed, k));
+            driver::run(seed, Duration::from_secs(3600), k, Some(1))
+        }
+        None => driver::run(seed, Duration::from_secs(seconds), 0, None),
+    };
+    println!("{}", tally.report(seed, elapsed));
+    if tally.findings_of_this_issue() > 0 {
+        std::process::exit(1);
+    }
+}
