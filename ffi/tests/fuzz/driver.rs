@@ -46,12 +46,12 @@ pub enum Finding {
     /// Accepted parameters with a non-finite or non-positive derived quantity, or no
     /// virgin state or initial tangent.
     UnusableParams,
-    /// A success whose record does not re-solve at its own input to itself, the trial
-    /// having left the springs' memory as it was.
+    /// A success whose record does not re-solve at its own input to itself (a record
+    /// without springs' memory).
     NoFixedPoint,
-    /// The same after a trial that changed the springs' memory (`eps_max[k]`, cavitated
-    /// springs): finding D4 of issue 11, which belongs to the tension law (reported, not
-    /// fixed here; `docs/reliability.md` §5).
+    /// The same for a record that carries springs' memory (`eps_max[k] > 0`: springs
+    /// that cavitated): finding D4 of issue 11, which belongs to the tension law
+    /// (reported, not fixed here; `docs/reliability.md` §5).
     NoFixedPointAfterCavitation,
     /// The C ABI and the Rust API disagree (acceptance or bits).
     Disagreement,
@@ -639,8 +639,8 @@ fn basic_step(
         c.find(Finding::NonFiniteSuccess, format!("lrb_integrate at {d:?}: {f:?} {k:?}"));
         return None;
     }
-    let memory_changed = bits(&s0[LRB_STATE_FIXED_LEN..]) != bits(&s1[LRB_STATE_FIXED_LEN..]);
-    resolve(c, p, &s1, d, memory_changed);
+    let memory = s1[LRB_STATE_FIXED_LEN..].iter().any(|&x| x != 0.0);
+    resolve(c, p, &s1, d, memory);
     Some(s1)
 }
 
@@ -676,7 +676,7 @@ fn compare_rust(c: &mut Case, rp: &BearingParams, s0: &[f64], d: [f64; 2], rc: i
 /// The fixed-point check: the same input from the record just returned succeeds and
 /// gives it back within `FIXED_POINT_TOLERANCE` (state entries; `docs/reliability.md`
 /// §3).
-fn resolve(c: &mut Case, p: &Params, s1: &[f64], d: [f64; 2], memory_changed: bool) {
+fn resolve(c: &mut Case, p: &Params, s1: &[f64], d: [f64; 2], memory: bool) {
     let n = s1.len();
     let (mut s2, mut f, mut k) = (vec![0.0; n], [0.0; 3], [0.0; 6]);
     let mut r = lrb_step_report {
@@ -716,7 +716,7 @@ fn resolve(c: &mut Case, p: &Params, s1: &[f64], d: [f64; 2], memory_changed: bo
                 e(i).total_cmp(&e(j))
             })
             .unwrap_or(0);
-        let kind = if memory_changed {
+        let kind = if memory {
             Finding::NoFixedPointAfterCavitation
         } else {
             Finding::NoFixedPoint
