@@ -20,6 +20,9 @@ fn a_bounded_fuzz_run_finds_no_contract_violation_but_the_known_tension_memory_o
     println!("{report}");
     assert_eq!(tally.findings_of_this_issue(), 0, "{report}");
     // The run did exercise the library: parameter sets both ways, successes re-solved.
-    assert!(tally.params_accepted > 10 && tally.params_refused > 10, "{report}");
+    assert!(
+        tally.params_accepted > 10 && tally.params_refused > 10,
+        "{report}"
+    );
     assert!(tally.resolves > 100, "{report}");
 }

@@ -27,7 +27,7 @@ pub struct BenchArgs {
     #[command(flatten)]
     pub params: ParamsSource,
     /// Timed repeats of the whole protocol (after one warm-up).
-    #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 15, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub repeats: u32,
 }
 

@@ -47,10 +47,10 @@ pub struct BuildingArgs {
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// Analyse only the first seconds of the record.
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, allow_negative_numbers = true, value_name = "SECONDS")]
     pub duration: Option<f64>,
     /// Time step (s); default the model file's, else the record's.
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, allow_negative_numbers = true, value_name = "SECONDS")]
     pub dt: Option<f64>,
     /// Directory that record names resolve against (default: $LRB_GROUND_MOTIONS, else
     /// the repository's tests/data/ground-motions).
@@ -61,7 +61,7 @@ pub struct BuildingArgs {
     pub solver: Option<SolverArg>,
     /// Run this many times and report the median wall time and the cost per bearing
     /// state determination (outputs are written once).
-    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub repeat: u32,
     /// Skip the SVG figures.
     #[arg(long)]

@@ -18,13 +18,13 @@ pub struct CheckTangentArgs {
     #[command(flatten)]
     pub params: ParamsSource,
     /// Random states to draw (checked plus skipped near kinks).
-    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
     pub samples: u64,
     /// Seed of the random states (same seed, same states).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     pub seed: u64,
     /// Largest acceptable relative error; exit code 1 above it.
-    #[arg(long, default_value = "1e-6", value_parser = positive_number)]
+    #[arg(long, allow_negative_numbers = true, default_value = "1e-6", value_parser = positive_number)]
     pub max_error: f64,
     /// Check the spatial (bidirectional) bearing's 3×3 tangent on random orbits instead
     /// of the planar 2×2 one.

@@ -105,40 +105,45 @@ pub struct IdaRunArgs {
     pub im: ImArg,
     /// Period of Sa(T) (s); default the model's isolated period from the post-yield
     /// stiffness, 2*pi*sqrt(M/sum Kd).
-    #[arg(long, value_name = "SECONDS", conflicts_with = "design_displacement")]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "SECONDS",
+        conflicts_with = "design_displacement"
+    )]
     pub period: Option<f64>,
     /// Use the effective isolated period at this design displacement (mm) for Sa(T).
-    #[arg(long, value_name = "MM")]
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
     pub design_displacement: Option<f64>,
     /// Fixed intensity levels (comma-separated, increasing); without it, hunt-and-fill.
-    #[arg(long, value_name = "L1,L2,...", value_delimiter = ',', num_args = 1..)]
+    #[arg(long, allow_negative_numbers = true, value_name = "L1,L2,...", value_delimiter = ',', num_args = 1..)]
     pub levels: Vec<f64>,
     /// Hunt-and-fill: runs per record at most.
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 12)]
     pub budget: usize,
     /// Hunt-and-fill: first level.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
     pub hunt_start: f64,
     /// Hunt-and-fill: first step.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.1)]
     pub hunt_step: f64,
     /// Hunt-and-fill: growth of each further step.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.05)]
     pub hunt_increment: f64,
     /// Hunt-and-fill: bisection and gap-filling resolution (level units).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.05)]
     pub resolution: f64,
     /// Hunt-and-fill: no level above this.
-    #[arg(long, value_name = "LEVEL")]
+    #[arg(long, allow_negative_numbers = true, value_name = "LEVEL")]
     pub max_level: Option<f64>,
     /// Analyse only the first seconds of each record.
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, allow_negative_numbers = true, value_name = "SECONDS")]
     pub duration: Option<f64>,
     /// Time step (s); default the model file's, else the record's.
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, allow_negative_numbers = true, value_name = "SECONDS")]
     pub dt: Option<f64>,
     /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
+    #[arg(long, allow_negative_numbers = true, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub jobs: Option<u32>,
     /// Run only part k of N of the records (batch job arrays; merge the databases).
     #[arg(long, value_name = "k/N")]

@@ -119,16 +119,14 @@ impl Progress {
     }
 }
 
-/// Writes `text` to stdout. A closed pipe (`lrb … | head`) is not an error: the reader
-/// has what it wanted. Unlike `println!`, never panics.
+/// Writes `text` to stdout. Any write error, a closed pipe (`lrb … | head`) or a full
+/// disk included, is an error (exit 1): the output is truncated, and a script must not
+/// take it for a whole one. Unlike `println!`, never panics.
 pub fn print_stdout(text: &str) -> CliResult<()> {
     let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-            Err(format!("cannot write to standard output: {e}"))
-        }
-        _ => Ok(()),
-    }
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|e| format!("cannot write to standard output: {e}"))
 }
 
 /// Runs a parsed command line.

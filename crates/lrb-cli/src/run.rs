@@ -105,13 +105,9 @@ pub fn run(args: &RunArgs, progress: Progress) -> CliResult<()> {
     let result = drive(params, &hist, &mut out, &label, progress);
     // Rows done so far are kept even when a later row fails.
     let flushed = out.flush();
-    let io_error = |e: io::Error| {
-        if args.out.is_none() && e.kind() == io::ErrorKind::BrokenPipe {
-            Ok(()) // the reader closed the pipe: it has what it wanted
-        } else {
-            Err(format!("cannot write {target}: {e}"))
-        }
-    };
+    // A closed pipe or a full disk truncates the output: a failure (exit 1), so that
+    // a script does not take a truncated result for a whole one.
+    let io_error = |e: io::Error| Err(format!("cannot write {target}: {e}"));
     match result {
         Ok(()) => flushed.or_else(io_error),
         Err(Stop::Io(e)) => io_error(e),

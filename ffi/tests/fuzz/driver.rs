@@ -27,8 +27,7 @@ use std::time::{Duration, Instant};
 use lead_rubber::kernel::FIXED_POINT_TOLERANCE;
 use lead_rubber::tools::rng::SplitMix64;
 use lead_rubber::{
-    Bearing2d, BearingParams, Input2d, NewtonOptions, TangentKind, integrate_into,
-    state_deviation,
+    Bearing2d, BearingParams, Input2d, NewtonOptions, TangentKind, integrate_into, state_deviation,
 };
 use lrb::*;
 
@@ -106,7 +105,8 @@ impl Tally {
     fn finding(&mut self, kind: Finding, case: u64, detail: String) {
         *self.findings.entry(kind).or_default() += 1;
         if self.examples.len() < 20 {
-            self.examples.push(format!("case {case}: {kind:?}: {detail}"));
+            self.examples
+                .push(format!("case {case}: {kind:?}: {detail}"));
         }
     }
 
@@ -217,7 +217,10 @@ fn message_is_clean() -> bool {
     let mut buf = vec![0 as c_char; 4096];
     // SAFETY: `buf` has 4096 writable bytes.
     let n = unsafe { lrb_last_error_message(buf.as_mut_ptr(), buf.len()) };
-    n <= 1024 && buf[..n].iter().all(|&c| (c as u8) >= 0x20 && (c as u8) != 0x7f)
+    n <= 1024
+        && buf[..n]
+            .iter()
+            .all(|&c| (c as u8) >= 0x20 && (c as u8) != 0x7f)
 }
 
 // ------------------------------------------------------------------ parameters --
@@ -233,7 +236,11 @@ enum Kind {
 /// A realistic bearing in kN-mm, scaled to a random consistent unit set.
 fn realistic(c: &mut Case) -> Vec<f64> {
     let d_o = c.uniform(100.0, 1500.0);
-    let d_i = if c.chance(0.3) { 0.0 } else { d_o * c.uniform(0.05, 0.35) };
+    let d_i = if c.chance(0.3) {
+        0.0
+    } else {
+        d_o * c.uniform(0.05, 0.35)
+    };
     let tr = c.uniform(2.0, 15.0);
     let n = (4 + c.below(37)) as f64;
     let ts = c.uniform(1.0, 5.0);
@@ -243,12 +250,22 @@ fn realistic(c: &mut Case) -> Vec<f64> {
         1 => -2.0,
         _ => c.uniform(5.0, 40.0),
     };
-    let bulk = if c.chance(0.5) { 0.0 } else { c.uniform(1.0, 3.0) };
+    let bulk = if c.chance(0.5) {
+        0.0
+    } else {
+        c.uniform(1.0, 3.0)
+    };
     let soft = c.uniform(0.0, 0.5);
-    let sigma = if c.chance(0.5) { 0.0 } else { g0 * c.uniform(1.0, 5.0) };
+    let sigma = if c.chance(0.5) {
+        0.0
+    } else {
+        g0 * c.uniform(1.0, 5.0)
+    };
     let a_t = if c.chance(0.5) { 0.0 } else { c.unit() };
     let springs = (2 * (2 + c.below(29))) as f64;
-    let mut v = vec![d_o, d_i, tr, n, ts, g0, shape, bulk, soft, sigma, a_t, springs];
+    let mut v = vec![
+        d_o, d_i, tr, n, ts, g0, shape, bulk, soft, sigma, a_t, springs,
+    ];
     if c.chance(0.6) {
         let ks = g0 * std::f64::consts::PI * (d_o * d_o - d_i * d_i) / 4.0 / (n * tr);
         let beta = c.uniform(0.05, 0.5);
@@ -378,7 +395,14 @@ fn toml_of(v: &[f64]) -> String {
     }
     s += &format!("[section]\nsprings = {}\n", toml_int(v[11]));
     if v.len() == 18 && v[12] != 0.0 {
-        let keys = ["stiffness", "alpha", "yield_displacement", "exponent", "beta", "gamma"];
+        let keys = [
+            "stiffness",
+            "alpha",
+            "yield_displacement",
+            "exponent",
+            "beta",
+            "gamma",
+        ];
         s += "[lead]\n";
         for (k, x) in keys.iter().zip(&v[12..]) {
             s += &format!("{k} = {}\n", toml_num(*x));
@@ -406,7 +430,10 @@ fn params_from_values(c: &mut Case, v: &[f64]) -> Option<Params> {
     c.status("lrb_params_from_values", rc);
     if rc != LRB_OK {
         if out != sentinel {
-            c.find(Finding::WriteOnFailure, "lrb_params_from_values wrote `out`".into());
+            c.find(
+                Finding::WriteOnFailure,
+                "lrb_params_from_values wrote `out`".into(),
+            );
         }
         return None;
     }
@@ -434,7 +461,9 @@ fn check_usable(c: &mut Case, p: &Params) -> bool {
         characteristic_strength: 0.0,
     };
     // SAFETY: a live handle and a writable struct.
-    c.status("lrb_params_info", unsafe { lrb_params_info(p.0, &mut info) });
+    c.status("lrb_params_info", unsafe {
+        lrb_params_info(p.0, &mut info)
+    });
     let derived = [
         info.height,
         info.rubber_thickness,
@@ -497,9 +526,21 @@ fn hostile_texts(c: &mut Case, toml: &str) {
             let depth = 1 + c.below(200_000) as usize;
             b = format!("a = {}{}", "[".repeat(depth), "]".repeat(depth)).into_bytes();
         }
-        4 => b = format!("{toml}\n[x]\ny = 1e{}\n", "9".repeat(1 + c.below(400) as usize)).into_bytes(),
+        4 => {
+            b = format!(
+                "{toml}\n[x]\ny = 1e{}\n",
+                "9".repeat(1 + c.below(400) as usize)
+            )
+            .into_bytes()
+        }
         _ => {
-            let json = ["[1, 2]", "{\"geometry\": []}", "\"a\"", "{\"a\u{0}\": 1}", "{"];
+            let json = [
+                "[1, 2]",
+                "{\"geometry\": []}",
+                "\"a\"",
+                "{\"a\u{0}\": 1}",
+                "{",
+            ];
             let j = json[c.below(json.len() as u64) as usize];
             let mut out = null_mut();
             // SAFETY: `j` has `j.len()` readable bytes.
@@ -536,14 +577,24 @@ fn sizes(c: &mut Case, p: &Params, v: &[f64]) -> (f64, f64, f64) {
         characteristic_strength: 0.0,
     };
     // SAFETY: a live handle and a writable struct.
-    c.status("lrb_params_info", unsafe { lrb_params_info(p.0, &mut info) });
+    c.status("lrb_params_info", unsafe {
+        lrb_params_info(p.0, &mut info)
+    });
     (v[0], info.height, info.rubber_thickness)
 }
 
 /// A hostile value: NaN, ±inf, huge, subnormal, -0.
 fn hostile_value(c: &mut Case) -> f64 {
-    [f64::NAN, f64::INFINITY, -f64::INFINITY, 1e300, -1e300, 5e-324, -0.0, f64::MAX]
-        [c.below(8) as usize]
+    [
+        f64::NAN,
+        f64::INFINITY,
+        -f64::INFINITY,
+        1e300,
+        -1e300,
+        5e-324,
+        -0.0,
+        f64::MAX,
+    ][c.below(8) as usize]
 }
 
 /// A trial deformation `(u, w)` near the committed `(u0, w0)`, anywhere in the range,
@@ -551,7 +602,10 @@ fn hostile_value(c: &mut Case) -> f64 {
 fn draw_deformation(c: &mut Case, u0: f64, w0: f64, (d_o, h, tr): (f64, f64, f64)) -> [f64; 2] {
     let range = 2.0 * (d_o + h);
     match c.below(20) {
-        0..=12 => [u0 + c.uniform(-0.1, 0.1) * h, w0 + c.uniform(-0.003, 0.003) * h],
+        0..=12 => [
+            u0 + c.uniform(-0.1, 0.1) * h,
+            w0 + c.uniform(-0.003, 0.003) * h,
+        ],
         13..=15 => [c.uniform(-range, range), c.uniform(-h, tr)],
         16 => {
             let e = 1.0 + c.uniform(-1e-9, 1e-9);
@@ -596,7 +650,11 @@ fn basic_step(
         flags: 0,
         limits: 0,
     };
-    let kind = [LRB_TANGENT_NONE, LRB_TANGENT_ELASTIC, LRB_TANGENT_CONSISTENT][c.below(3) as usize];
+    let kind = [
+        LRB_TANGENT_NONE,
+        LRB_TANGENT_ELASTIC,
+        LRB_TANGENT_CONSISTENT,
+    ][c.below(3) as usize];
     // SAFETY: buffers of the documented lengths; `p` a live handle.
     let rc = unsafe {
         lrb_integrate(
@@ -618,7 +676,10 @@ fn basic_step(
     }
     let finite_in = d.iter().all(|x| x.is_finite());
     if finite_in && !in_range(&d, size) && rc != LRB_ERR_OUT_OF_RANGE {
-        c.find(Finding::WrongStatus, format!("{d:?} outside the range gave {}", name(rc)));
+        c.find(
+            Finding::WrongStatus,
+            format!("{d:?} outside the range gave {}", name(rc)),
+        );
     }
     if rc == LRB_ERR_OUT_OF_RANGE && lrb_status_is_recoverable(rc) {
         c.find(Finding::WrongStatus, "OUT_OF_RANGE is recoverable".into());
@@ -627,16 +688,26 @@ fn basic_step(
         compare_rust(c, rp, s0, d, rc, &s1);
     }
     if rc != LRB_OK {
-        let untouched = s1.iter().chain(&f).chain(&k).all(|x| x.to_bits() == SENTINEL.to_bits());
+        let untouched = s1
+            .iter()
+            .chain(&f)
+            .chain(&k)
+            .all(|x| x.to_bits() == SENTINEL.to_bits());
         if !untouched {
-            c.find(Finding::WriteOnFailure, format!("lrb_integrate at {d:?}: {}", name(rc)));
+            c.find(
+                Finding::WriteOnFailure,
+                format!("lrb_integrate at {d:?}: {}", name(rc)),
+            );
         }
         return None;
     }
     c.t.successes += 1;
     let k_used: &[f64] = if kind == LRB_TANGENT_NONE { &[] } else { &k };
     if !(finite(&s1) && finite(&f) && finite(k_used) && r.residual.is_finite()) {
-        c.find(Finding::NonFiniteSuccess, format!("lrb_integrate at {d:?}: {f:?} {k:?}"));
+        c.find(
+            Finding::NonFiniteSuccess,
+            format!("lrb_integrate at {d:?}: {f:?} {k:?}"),
+        );
         return None;
     }
     let memory = s1[LRB_STATE_FIXED_LEN..].iter().any(|&x| x != 0.0);
@@ -704,7 +775,11 @@ fn resolve(c: &mut Case, p: &Params, s1: &[f64], d: [f64; 2], memory: bool) {
     };
     c.status("lrb_integrate (re-solve)", rc);
     c.t.resolves += 1;
-    let dev = if rc == LRB_OK { state_deviation::<Bearing2d>(s1, &s2) } else { f64::INFINITY };
+    let dev = if rc == LRB_OK {
+        state_deviation::<Bearing2d>(s1, &s2)
+    } else {
+        f64::INFINITY
+    };
     if dev.is_finite() {
         c.t.max_deviation = c.t.max_deviation.max(dev);
     }
@@ -739,7 +814,9 @@ fn basic_walk(c: &mut Case, p: &Params, rp: Option<&BearingParams>, v: &[f64], s
     let size = sizes(c, p, v);
     let mut s0 = vec![0.0; n];
     // SAFETY: `s0` has `n` doubles.
-    c.status("lrb_state_init", unsafe { lrb_state_init(p.0, s0.as_mut_ptr(), n) });
+    c.status("lrb_state_init", unsafe {
+        lrb_state_init(p.0, s0.as_mut_ptr(), n)
+    });
     for _ in 0..steps {
         let d = draw_deformation(c, s0[0], s0[1], size);
         if let Some(s1) = basic_step(c, p, rp, &s0, d, size)
@@ -773,39 +850,104 @@ fn hostile_abi(c: &mut Case, p: &Params, s0: &[f64]) {
         0 => (LRB_ERR_NULL_ARGUMENT, {
             // SAFETY: a NULL `state0`, which the function must refuse.
             unsafe {
-                lrb_integrate(p.0, null(), s1.as_mut_ptr(), n, d.as_ptr(), 0.0, 4, f.as_mut_ptr(), k.as_mut_ptr(), &mut r)
+                lrb_integrate(
+                    p.0,
+                    null(),
+                    s1.as_mut_ptr(),
+                    n,
+                    d.as_ptr(),
+                    0.0,
+                    4,
+                    f.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    &mut r,
+                )
             }
         }),
         1 => (LRB_ERR_BAD_LENGTH, {
             // SAFETY: buffers of `n + 1` doubles, the length passed is wrong on purpose.
             let s0b: Vec<f64> = s0.iter().copied().chain([0.0]).collect();
             unsafe {
-                lrb_integrate(p.0, s0b.as_ptr(), s1.as_mut_ptr(), n + 1, d.as_ptr(), 0.0, 4, f.as_mut_ptr(), k.as_mut_ptr(), &mut r)
+                lrb_integrate(
+                    p.0,
+                    s0b.as_ptr(),
+                    s1.as_mut_ptr(),
+                    n + 1,
+                    d.as_ptr(),
+                    0.0,
+                    4,
+                    f.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    &mut r,
+                )
             }
         }),
         2 => (LRB_ERR_OVERLAP, {
             s1[..n].copy_from_slice(s0);
             let base = s1.as_mut_ptr();
             // SAFETY: `state0` and `state1` overlap inside one buffer of `n + 1` doubles.
-            unsafe { lrb_integrate(p.0, base, base.add(1), n, d.as_ptr(), 0.0, 4, f.as_mut_ptr(), k.as_mut_ptr(), &mut r) }
+            unsafe {
+                lrb_integrate(
+                    p.0,
+                    base,
+                    base.add(1),
+                    n,
+                    d.as_ptr(),
+                    0.0,
+                    4,
+                    f.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    &mut r,
+                )
+            }
         }),
         3 => (LRB_ERR_INVALID_ARGUMENT, {
             // SAFETY: a misaligned `state1` inside a byte buffer of `8 (n + 2)` bytes.
             let p1 = unsafe { raw.as_mut_ptr().add(1) }.cast::<f64>();
-            unsafe { lrb_integrate(p.0, s0.as_ptr(), p1, n, d.as_ptr(), 0.0, 4, f.as_mut_ptr(), k.as_mut_ptr(), &mut r) }
+            unsafe {
+                lrb_integrate(
+                    p.0,
+                    s0.as_ptr(),
+                    p1,
+                    n,
+                    d.as_ptr(),
+                    0.0,
+                    4,
+                    f.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    &mut r,
+                )
+            }
         }),
         _ => (LRB_ERR_UNKNOWN_ENUM, {
             // SAFETY: buffers of the documented lengths, an unknown tangent kind.
             unsafe {
-                lrb_integrate(p.0, s0.as_ptr(), s1.as_mut_ptr(), n, d.as_ptr(), 0.0, 2, f.as_mut_ptr(), k.as_mut_ptr(), &mut r)
+                lrb_integrate(
+                    p.0,
+                    s0.as_ptr(),
+                    s1.as_mut_ptr(),
+                    n,
+                    d.as_ptr(),
+                    0.0,
+                    2,
+                    f.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    &mut r,
+                )
             }
         }),
     };
     c.status("lrb_integrate (hostile)", rc);
     if rc != want {
-        c.find(Finding::WrongStatus, format!("hostile case {which}: {} not {}", name(rc), name(want)));
+        c.find(
+            Finding::WrongStatus,
+            format!("hostile case {which}: {} not {}", name(rc), name(want)),
+        );
     }
-    let written = f.iter().chain(&k).any(|x| x.to_bits() != SENTINEL.to_bits())
+    let written = f
+        .iter()
+        .chain(&k)
+        .any(|x| x.to_bits() != SENTINEL.to_bits())
         || raw.iter().any(|&b| b != 0)
         || (which != 2 && s1.iter().any(|x| x.to_bits() != SENTINEL.to_bits()));
     if written {
@@ -843,10 +985,14 @@ fn frame2d_walk(c: &mut Case, p: &Params, v: &[f64], steps: usize) {
     let g = draw_geometry2d(c, size);
     let mut n = 0;
     // SAFETY: a live handle, a writable `usize`.
-    c.status("lrb_element2d_state_len", unsafe { lrb_element2d_state_len(p.0, &mut n) });
+    c.status("lrb_element2d_state_len", unsafe {
+        lrb_element2d_state_len(p.0, &mut n)
+    });
     let mut s0 = vec![0.0; n];
     // SAFETY: `s0` has `n` doubles.
-    c.status("lrb_element2d_state_init", unsafe { lrb_element2d_state_init(p.0, s0.as_mut_ptr(), n) });
+    c.status("lrb_element2d_state_init", unsafe {
+        lrb_element2d_state_init(p.0, s0.as_mut_ptr(), n)
+    });
     let mut ug = [0.0; 6];
     for _ in 0..steps {
         let h = size.1;
@@ -870,7 +1016,19 @@ fn frame2d_walk(c: &mut Case, p: &Params, v: &[f64], steps: usize) {
         };
         // SAFETY: buffers of the documented lengths; `g` readable.
         let rc = unsafe {
-            lrb_integrate_2d(p.0, &g, s0.as_ptr(), s1.as_mut_ptr(), n, ug.as_ptr(), 0.0, 4, f.as_mut_ptr(), k.as_mut_ptr(), &mut r)
+            lrb_integrate_2d(
+                p.0,
+                &g,
+                s0.as_ptr(),
+                s1.as_mut_ptr(),
+                n,
+                ug.as_ptr(),
+                0.0,
+                4,
+                f.as_mut_ptr(),
+                k.as_mut_ptr(),
+                &mut r,
+            )
         };
         c.status("lrb_integrate_2d", rc);
         if bits(&s0) != before {
@@ -879,12 +1037,23 @@ fn frame2d_walk(c: &mut Case, p: &Params, v: &[f64], steps: usize) {
         if rc == LRB_OK {
             c.t.successes += 1;
             if !(finite(&s1) && finite(&f) && finite(&k)) {
-                c.find(Finding::NonFiniteSuccess, format!("lrb_integrate_2d {g:?} {ug:?}"));
+                c.find(
+                    Finding::NonFiniteSuccess,
+                    format!("lrb_integrate_2d {g:?} {ug:?}"),
+                );
             } else if c.chance(0.6) {
                 s0 = s1;
             }
-        } else if s1.iter().chain(&f).chain(&k).any(|x| x.to_bits() != SENTINEL.to_bits()) {
-            c.find(Finding::WriteOnFailure, format!("lrb_integrate_2d: {}", name(rc)));
+        } else if s1
+            .iter()
+            .chain(&f)
+            .chain(&k)
+            .any(|x| x.to_bits() != SENTINEL.to_bits())
+        {
+            c.find(
+                Finding::WriteOnFailure,
+                format!("lrb_integrate_2d: {}", name(rc)),
+            );
         }
     }
 }
@@ -896,16 +1065,27 @@ fn handle3d_walk(c: &mut Case, p: &Params, v: &[f64], steps: usize) {
     let x0 = [c.uniform(-100.0, 100.0) * d_o, 0.0, 0.0];
     let g = lrb_geometry3d {
         node_i: x0,
-        node_j: if c.chance(0.2) { [x0[0], x0[1], x0[2] + c.log_uniform(-10.0, 300.0)] } else { [x0[0], x0[1], x0[2] + h] },
+        node_j: if c.chance(0.2) {
+            [x0[0], x0[1], x0[2] + c.log_uniform(-10.0, 300.0)]
+        } else {
+            [x0[0], x0[1], x0[2] + h]
+        },
         orientation: [0.0; 3],
-        local_y: if c.chance(0.2) { [c.log_uniform(-320.0, 308.0), 0.0, 0.0] } else { [0.0; 3] },
+        local_y: if c.chance(0.2) {
+            [c.log_uniform(-320.0, 308.0), 0.0, 0.0]
+        } else {
+            [0.0; 3]
+        },
         shear_distance: 0.5,
         rotational_stiffness: -1.0,
         torsional_stiffness: -1.0,
     };
     let mut e = null_mut();
     // SAFETY: a live handle, a readable geometry, a writable out pointer.
-    if c.status("lrb_element_new_3d", unsafe { lrb_element_new_3d(p.0, &g, &mut e) }) != LRB_OK {
+    if c.status("lrb_element_new_3d", unsafe {
+        lrb_element_new_3d(p.0, &g, &mut e)
+    }) != LRB_OK
+    {
         return;
     }
     // SAFETY: a live element.
@@ -935,13 +1115,18 @@ fn handle3d_walk(c: &mut Case, p: &Params, v: &[f64], steps: usize) {
         // SAFETY: a live element.
         let st = unsafe { lrb_element_status(e) };
         if rc != LRB_OK && st != rc {
-            c.find(Finding::WrongStatus, format!("set_trial {} but status {}", name(rc), name(st)));
+            c.find(
+                Finding::WrongStatus,
+                format!("set_trial {} but status {}", name(rc), name(st)),
+            );
         }
         if rc == LRB_OK {
             c.t.successes += 1;
             let mut f = [0.0; 12];
             // SAFETY: a live element, `f` has 12 doubles.
-            c.status("lrb_element_resisting_force", unsafe { lrb_element_resisting_force(e, f.as_mut_ptr(), 12) });
+            c.status("lrb_element_resisting_force", unsafe {
+                lrb_element_resisting_force(e, f.as_mut_ptr(), 12)
+            });
             if !finite(&f) {
                 c.find(Finding::NonFiniteSuccess, format!("3-D handle {ug:?}"));
             }
@@ -951,19 +1136,28 @@ fn handle3d_walk(c: &mut Case, p: &Params, v: &[f64], steps: usize) {
             }
         } else {
             // SAFETY: a live element.
-            c.status("lrb_element_revert_to_last_commit", unsafe { lrb_element_revert_to_last_commit(e) });
+            c.status("lrb_element_revert_to_last_commit", unsafe {
+                lrb_element_revert_to_last_commit(e)
+            });
             ug = [0.0; 12];
         }
     }
     let (_, mut s) = committed(e);
     let i = c.below(n as u64) as usize;
-    s[i] = if c.chance(0.5) { hostile_value(c) } else { s[i] * c.log_uniform(-3.0, 3.0) + 1.0 };
+    s[i] = if c.chance(0.5) {
+        hostile_value(c)
+    } else {
+        s[i] * c.log_uniform(-3.0, 3.0) + 1.0
+    };
     let (_, before) = committed(e);
     // SAFETY: a live element, `s` has `n` doubles.
     let rc = unsafe { lrb_element_set_committed_state(e, s.as_ptr(), n) };
     c.status("lrb_element_set_committed_state (hostile)", rc);
     if rc != LRB_OK && bits(&committed(e).1) != bits(&before) {
-        c.find(Finding::CommittedChanged, "refused import changed the committed state".into());
+        c.find(
+            Finding::CommittedChanged,
+            "refused import changed the committed state".into(),
+        );
     }
     // SAFETY: a live element, freed once.
     unsafe { lrb_element_free(e) };
@@ -976,12 +1170,19 @@ fn run_case(c: &mut Case) {
     let rust = if v.len() == 12 || v.len() == 18 {
         let text = toml_of(&v);
         let c_toml = params_from_toml(c, text.as_bytes());
-        let r = c.rust("BearingParams::from_toml_str", || BearingParams::from_toml_str(&text));
+        let r = c.rust("BearingParams::from_toml_str", || {
+            BearingParams::from_toml_str(&text)
+        });
         let r = r.and_then(|r| r.ok());
         if p.is_some() != c_toml.is_some() || c_toml.is_some() != r.is_some() {
             c.find(
                 Finding::Disagreement,
-                format!("{kind:?} {v:?}: values {} toml(C) {} toml(Rust) {}", p.is_some(), c_toml.is_some(), r.is_some()),
+                format!(
+                    "{kind:?} {v:?}: values {} toml(C) {} toml(Rust) {}",
+                    p.is_some(),
+                    c_toml.is_some(),
+                    r.is_some()
+                ),
             );
         }
         if c.chance(0.15) {
@@ -1014,7 +1215,11 @@ pub fn run(seed: u64, budget: Duration, first: u64, max_cases: Option<u64>) -> (
     let mut id = first;
     while start.elapsed() < budget && max_cases.is_none_or(|m| id - first < m) {
         let r = SplitMix64::new(seed ^ id.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-        let mut case = Case { r, id, t: &mut tally };
+        let mut case = Case {
+            r,
+            id,
+            t: &mut tally,
+        };
         run_case(&mut case);
         tally.cases += 1;
         id += 1;
@@ -1028,7 +1233,11 @@ pub fn describe_case(seed: u64, id: u64) -> String {
     let r = SplitMix64::new(seed ^ id.wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let mut c = Case { r, id, t: &mut t };
     let (kind, v) = draw_params(&mut c);
-    let text = if v.len() == 12 || v.len() == 18 { toml_of(&v) } else { String::new() };
+    let text = if v.len() == 12 || v.len() == 18 {
+        toml_of(&v)
+    } else {
+        String::new()
+    };
     let _ = CString::new("");
     format!("case {id} ({kind:?}): values {v:?}\n{text}")
 }

@@ -236,7 +236,10 @@ pub fn integrate_element<K: Kinematics>(
 /// infinities are left to the kernel's finiteness check). The bearing's own deformations
 /// are then checked by the kernel ([`kernel::DeformationRange`]); this bound keeps the
 /// elastic springs and the transformation to global forces finite.
-pub fn check_nodal_range<K: Kinematics>(p: &BearingParams, input: &K::Input) -> Result<(), StepError> {
+pub fn check_nodal_range<K: Kinematics>(
+    p: &BearingParams,
+    input: &K::Input,
+) -> Result<(), StepError> {
     if K::STORED_INPUT_NAMES.is_empty() {
         return Ok(());
     }
