@@ -1,0 +1,120 @@
+//! The domain of validity and the fixed-point property (issue 11,
+//! `docs/reliability.md` §1–3) through the Rust API.
+
+use lead_rubber::kernel::FIXED_POINT_TOLERANCE;
+use lead_rubber::tools::rng::SplitMix64;
+use lead_rubber::{
+    Bearing2d, BearingParams, DeformationRange, Input2d, ParamError, StepError, TangentKind,
+    initial_step, integrate, resolve_deviation,
+};
+
+fn thesis() -> BearingParams {
+    BearingParams::preset("thesis-lrb").unwrap()
+}
+
+/// The fields named by a refusal.
+fn refused_fields(e: ParamError) -> Vec<String> {
+    match e {
+        ParamError::Invalid(v) => v.into_iter().map(|x| x.field).collect(),
+        other => panic!("not a validation error: {other}"),
+    }
+}
+
+#[test]
+fn the_presets_are_accepted_in_metres_micrometres_newtons_and_meganewtons() {
+    for (l, f) in [(1e-3, 1e3), (1e3, 1.0), (1.0, 1e-3), (1e-3, 1.0)] {
+        let p = thesis().with_spec(|s| {
+            let g = &mut s.geometry;
+            g.outer_diameter *= l;
+            g.inner_diameter *= l;
+            g.rubber_layer_thickness *= l;
+            g.shim_thickness *= l;
+            s.rubber.shear_modulus *= f / (l * l);
+            if let Some(lead) = &mut s.lead {
+                lead.stiffness *= f / l;
+                lead.yield_displacement *= l;
+            }
+        });
+        let p = p.unwrap_or_else(|e| panic!("length x{l}, force x{f}: {e}"));
+        let d = p.derived();
+        assert!(d.critical_load.is_finite() && d.critical_load > 0.0);
+        assert!(initial_step::<Bearing2d>(&p).is_ok());
+    }
+}
+
+#[test]
+fn values_outside_the_domain_are_refused_naming_the_field() {
+    let cases: [(&str, fn(&mut lead_rubber::params::BearingSpec)); 5] = [
+        ("geometry.outer_diameter", |s| s.geometry.outer_diameter = 1e200),
+        ("geometry.inner_diameter", |s| s.geometry.inner_diameter = s.geometry.outer_diameter * 0.95),
+        ("rubber.shear_modulus", |s| s.rubber.shear_modulus = 1e-220),
+        ("geometry.shim_thickness", |s| s.geometry.shim_thickness = 1e300),
+        ("lead.yield_displacement", |s| s.lead.as_mut().unwrap().yield_displacement = 1e-300),
+    ];
+    for (field, set) in cases {
+        let e = thesis().with_spec(set).unwrap_err();
+        let fields = refused_fields(e.clone());
+        assert!(fields.iter().any(|f| f == field), "{field}: {e}");
+        assert!(e.to_string().contains("docs/reliability.md"), "{e}");
+    }
+}
+
+#[test]
+fn deformations_outside_the_range_fail_with_a_non_recoverable_out_of_range() {
+    let p = thesis();
+    let r = DeformationRange::of(&p);
+    // thesis-lrb: Do = 152, H = 117, Tr = 60 mm.
+    assert_eq!((r.lateral, r.w_min, r.w_max), (538.0, -117.0, 60.0));
+    let s0 = initial_step::<Bearing2d>(&p).unwrap().state;
+    for (u, w, field) in [(538.1, 0.0, "u"), (-1e300, 0.0, "u"), (0.0, 60.1, "w"), (0.0, -117.1, "w")] {
+        let e = integrate(&p, &s0, &Input2d { u, w }, TangentKind::Consistent).unwrap_err();
+        assert!(matches!(e, StepError::OutOfRange { field: f, .. } if f == field), "{e}");
+        assert!(!e.is_recoverable());
+        assert!(e.to_string().len() < 120, "{e}");
+    }
+}
+
+/// A random walk over the range: 70 % small steps, 30 % jumps anywhere in it,
+/// committing 60 % of the successes; every success is re-solved.
+fn walk(p: &BearingParams, seed: u64, steps: usize) -> (usize, f64) {
+    let r = DeformationRange::of(p);
+    let h = p.derived().height;
+    let mut rng = SplitMix64::new(seed);
+    let mut s0 = initial_step::<Bearing2d>(p).unwrap().state;
+    let (mut checked, mut worst) = (0, 0.0f64);
+    for _ in 0..steps {
+        let input = if rng.unit() < 0.7 {
+            Input2d {
+                u: (s0.u() + rng.uniform(-0.1, 0.1) * h).clamp(-r.lateral, r.lateral),
+                w: (s0.w() + rng.uniform(-0.003, 0.003) * h).clamp(r.w_min, r.w_max),
+            }
+        } else {
+            Input2d {
+                u: rng.uniform(-r.lateral, r.lateral),
+                w: rng.uniform(r.w_min, r.w_max),
+            }
+        };
+        let Ok(step) = integrate(p, &s0, &input, TangentKind::Consistent) else {
+            continue;
+        };
+        let dev = resolve_deviation(p, &step.state, &input)
+            .unwrap_or_else(|e| panic!("{input:?}: the re-solve failed: {e}"));
+        assert!(dev <= FIXED_POINT_TOLERANCE, "{input:?}: deviation {dev:e}");
+        worst = worst.max(dev);
+        checked += 1;
+        if rng.unit() < 0.6 {
+            s0 = step.state;
+        }
+    }
+    (checked, worst)
+}
+
+#[test]
+fn every_success_of_a_random_walk_re_solves_to_itself() {
+    for name in ["thesis-lrb", "thesis-elastomeric"] {
+        let p = BearingParams::preset(name).unwrap();
+        let (checked, worst) = walk(&p, 11, 3000);
+        println!("{name}: {checked} successes re-solved, largest state deviation {worst:.3e}");
+        assert!(checked > 1000, "{name}: only {checked} successes");
+    }
+}
