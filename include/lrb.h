@@ -387,7 +387,7 @@ typedef struct lrb_geometry3d {
 #define LRB_ERR_TRIAL_FAILED 11
 
 // A finite input deformation is outside the model's documented range (lateral
-// `|u| <= 10 (Do + H)` per component, shortening `-10 H <= w <= Tr`; the message names
+// `|u| <= 2 (Do + H)` per component, shortening `-H <= w <= Tr`; the message names
 // the input and the range). Not recoverable: no step size cures it.
 #define LRB_ERR_OUT_OF_RANGE 12
 
@@ -497,7 +497,8 @@ lrb_status lrb_params_preset(const char *name, struct lrb_params **out);
 //  9 rubber.cavitation_stress sigma_y (kN/mm^2; 0 = 3 G0)
 // 10 rubber.tension_post_yield_ratio a_t (thesis 0)
 // 11 section.springs n (an even integer, thesis 20)
-// 12 lead.stiffness k (kN/mm; 0 = no lead core, entries 13 to 17 then ignored)
+// 12 lead.stiffness k (kN/mm; 0 = no lead core, entries 13 to 17 then ignored: not
+//    read, any value accepted there)
 // 13 lead.alpha (post/pre-yield ratio)
 // 14 lead.yield_displacement uy (mm)
 // 15 lead.exponent n (thesis 2)
@@ -1058,14 +1059,17 @@ lrb_status lrb_element_committed_state(struct lrb_element *e, double *state, siz
 lrb_status lrb_element_set_committed_state(struct lrb_element *e, const double *state, size_t len);
 
 // The id of a named response (NUL-terminated, case-sensitive; OpenSees names where they
-// exist): `"force"`/`"globalForce"`, `"basicForce"`, `"basicDeformation"`,
-// `"localForce"`, `"tangent"`, `"state"`, `"committedState"`, `"z"`, `"theta"`, `"P"`,
-// `"F"`, `"leadForce"`, `"shearDeformation"`, `"geometricShortening"`,
-// `"lateralStiffness"`, `"localSolve"`, `"eps0"`/`"centroidalStrain"`,
-// `"eps_max_peak"`/`"peakTensileStrain"`, `"eps_max"`/`"springMemory"`,
-// `"limitStates"`/`"limits"` (see the `LRB_RESPONSE_*` constants; more aliases such as
-// `"axialForce"` are accepted). Returns -1 for an unknown name or NULL (and sets the
-// last error message). Look it up once, then use the id.
+// exist), with its aliases: `"force"` (`"forces"`, `"globalForce"`, `"globalForces"`),
+// `"basicForce"` (`"basicForces"`), `"basicDeformation"` (`"basicDeformations"`,
+// `"deformation"`), `"localForce"` (`"localForces"`), `"tangent"` (`"stiffness"`),
+// `"state"`, `"committedState"`, `"z"`, `"theta"`, `"P"` (`"axialForce"`), `"F"`
+// (`"shearForce"`), `"leadForce"` (`"F_L"`), `"shearDeformation"` (`"s"`),
+// `"geometricShortening"` (`"v"`), `"lateralStiffness"`, `"localSolve"`, `"eps0"`
+// (`"centroidalStrain"`), `"eps_max_peak"` (`"peakTensileStrain"`), `"eps_max"`
+// (`"springMemory"`), `"limitStates"` (`"limits"`); see the `LRB_RESPONSE_*` constants
+// and the table of `docs/ffi.md`, which a test checks against the library. Returns -1
+// for an unknown name or NULL (and sets the last error message). Look it up once, then
+// use the id.
 //
 // # Safety
 // `name` must be NULL or a NUL-terminated string.

@@ -705,14 +705,17 @@ fn response_of(id: i32) -> Result<Response, Error> {
 }
 
 /// The id of a named response (NUL-terminated, case-sensitive; OpenSees names where they
-/// exist): `"force"`/`"globalForce"`, `"basicForce"`, `"basicDeformation"`,
-/// `"localForce"`, `"tangent"`, `"state"`, `"committedState"`, `"z"`, `"theta"`, `"P"`,
-/// `"F"`, `"leadForce"`, `"shearDeformation"`, `"geometricShortening"`,
-/// `"lateralStiffness"`, `"localSolve"`, `"eps0"`/`"centroidalStrain"`,
-/// `"eps_max_peak"`/`"peakTensileStrain"`, `"eps_max"`/`"springMemory"`,
-/// `"limitStates"`/`"limits"` (see the `LRB_RESPONSE_*` constants; more aliases such as
-/// `"axialForce"` are accepted). Returns -1 for an unknown name or NULL (and sets the
-/// last error message). Look it up once, then use the id.
+/// exist), with its aliases: `"force"` (`"forces"`, `"globalForce"`, `"globalForces"`),
+/// `"basicForce"` (`"basicForces"`), `"basicDeformation"` (`"basicDeformations"`,
+/// `"deformation"`), `"localForce"` (`"localForces"`), `"tangent"` (`"stiffness"`),
+/// `"state"`, `"committedState"`, `"z"`, `"theta"`, `"P"` (`"axialForce"`), `"F"`
+/// (`"shearForce"`), `"leadForce"` (`"F_L"`), `"shearDeformation"` (`"s"`),
+/// `"geometricShortening"` (`"v"`), `"lateralStiffness"`, `"localSolve"`, `"eps0"`
+/// (`"centroidalStrain"`), `"eps_max_peak"` (`"peakTensileStrain"`), `"eps_max"`
+/// (`"springMemory"`), `"limitStates"` (`"limits"`); see the `LRB_RESPONSE_*` constants
+/// and the table of `docs/ffi.md`, which a test checks against the library. Returns -1
+/// for an unknown name or NULL (and sets the last error message). Look it up once, then
+/// use the id.
 ///
 /// # Safety
 /// `name` must be NULL or a NUL-terminated string.

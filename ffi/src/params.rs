@@ -328,7 +328,8 @@ pub unsafe extern "C" fn lrb_params_preset(
 ///  9 rubber.cavitation_stress sigma_y (kN/mm^2; 0 = 3 G0)
 /// 10 rubber.tension_post_yield_ratio a_t (thesis 0)
 /// 11 section.springs n (an even integer, thesis 20)
-/// 12 lead.stiffness k (kN/mm; 0 = no lead core, entries 13 to 17 then ignored)
+/// 12 lead.stiffness k (kN/mm; 0 = no lead core, entries 13 to 17 then ignored: not
+///    read, any value accepted there)
 /// 13 lead.alpha (post/pre-yield ratio)
 /// 14 lead.yield_displacement uy (mm)
 /// 15 lead.exponent n (thesis 2)

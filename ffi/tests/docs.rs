@@ -94,3 +94,45 @@ fn state_table_matches_the_library() {
     // SAFETY: freed once.
     unsafe { lrb::lrb_params_free(p) };
 }
+
+/// The backticked names of the first column of the response table.
+fn documented_response_names(doc: &str) -> Vec<String> {
+    let start = doc.find("<!-- response-table -->").expect("table start");
+    let end = doc.find("<!-- /response-table -->").expect("table end");
+    doc[start..end]
+        .lines()
+        .filter(|l| l.starts_with('|'))
+        .skip(2)
+        .flat_map(|l| {
+            let first = l
+                .trim_matches('|')
+                .split('|')
+                .next()
+                .unwrap_or("")
+                .to_string();
+            first
+                .split('`')
+                .skip(1)
+                .step_by(2)
+                .map(str::to_string)
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+#[test]
+fn response_table_lists_every_name_the_library_accepts_and_nothing_else() {
+    let names = documented_response_names(&doc());
+    for (name, _) in lead_rubber::Response::NAMES {
+        assert!(
+            names.iter().any(|n| n == name),
+            "`{name}` is accepted but not documented"
+        );
+    }
+    for name in &names {
+        let c = std::ffi::CString::new(name.as_str()).unwrap();
+        // SAFETY: a NUL-terminated string.
+        let id = unsafe { lrb::lrb_response_id(c.as_ptr()) };
+        assert!(id >= 0, "`{name}` is documented but not accepted");
+    }
+}

@@ -8,9 +8,18 @@
 use std::path::{Path, PathBuf};
 
 const ALLOWED: &[(&str, &str)] = &[
-    ("ffi/src/lib.rs", "panic!(\"the package version contains a NUL byte\")"),
-    ("ffi/src/lib.rs", "panic!(\"deliberate panic (lrb_debug_panic, test only)\")"),
-    ("ffi/src/element.rs", "panic!(\"deliberate panic (lrb_element_debug_panic, test only)\")"),
+    (
+        "ffi/src/lib.rs",
+        "panic!(\"the package version contains a NUL byte\")",
+    ),
+    (
+        "ffi/src/lib.rs",
+        "panic!(\"deliberate panic (lrb_debug_panic, test only)\")",
+    ),
+    (
+        "ffi/src/element.rs",
+        "panic!(\"deliberate panic (lrb_element_debug_panic, test only)\")",
+    ),
 ];
 
 const PATTERNS: &[&str] = &[
@@ -43,7 +52,11 @@ fn non_test_code_has_no_panicking_calls() {
     assert!(files.len() > 20, "found only {} files", files.len());
     let mut found = Vec::new();
     for f in &files {
-        let rel = f.strip_prefix(&root).unwrap().to_string_lossy().replace('\\', "/");
+        let rel = f
+            .strip_prefix(&root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
         let text = std::fs::read_to_string(f).unwrap();
         for (n, line) in text.lines().enumerate() {
             if line.trim_start().starts_with("#[cfg(test)]") {
@@ -51,11 +64,17 @@ fn non_test_code_has_no_panicking_calls() {
             }
             let code = line.split("//").next().unwrap_or("");
             let hit = PATTERNS.iter().any(|p| code.contains(p));
-            let allowed = ALLOWED.iter().any(|(file, s)| rel == *file && code.contains(s));
+            let allowed = ALLOWED
+                .iter()
+                .any(|(file, s)| rel == *file && code.contains(s));
             if hit && !allowed {
                 found.push(format!("{rel}:{}: {}", n + 1, line.trim()));
             }
         }
     }
-    assert!(found.is_empty(), "panicking calls in non-test code:\n{}", found.join("\n"));
+    assert!(
+        found.is_empty(),
+        "panicking calls in non-test code:\n{}",
+        found.join("\n")
+    );
 }

@@ -45,11 +45,19 @@ fn the_presets_are_accepted_in_metres_micrometres_newtons_and_meganewtons() {
 #[test]
 fn values_outside_the_domain_are_refused_naming_the_field() {
     let cases: [(&str, fn(&mut lead_rubber::params::BearingSpec)); 5] = [
-        ("geometry.outer_diameter", |s| s.geometry.outer_diameter = 1e200),
-        ("geometry.inner_diameter", |s| s.geometry.inner_diameter = s.geometry.outer_diameter * 0.95),
+        ("geometry.outer_diameter", |s| {
+            s.geometry.outer_diameter = 1e200
+        }),
+        ("geometry.inner_diameter", |s| {
+            s.geometry.inner_diameter = s.geometry.outer_diameter * 0.95
+        }),
         ("rubber.shear_modulus", |s| s.rubber.shear_modulus = 1e-220),
-        ("geometry.shim_thickness", |s| s.geometry.shim_thickness = 1e300),
-        ("lead.yield_displacement", |s| s.lead.as_mut().unwrap().yield_displacement = 1e-300),
+        ("geometry.shim_thickness", |s| {
+            s.geometry.shim_thickness = 1e300
+        }),
+        ("lead.yield_displacement", |s| {
+            s.lead.as_mut().unwrap().yield_displacement = 1e-300
+        }),
     ];
     for (field, set) in cases {
         let e = thesis().with_spec(set).unwrap_err();
@@ -66,9 +74,17 @@ fn deformations_outside_the_range_fail_with_a_non_recoverable_out_of_range() {
     // thesis-lrb: Do = 152, H = 117, Tr = 60 mm.
     assert_eq!((r.lateral, r.w_min, r.w_max), (538.0, -117.0, 60.0));
     let s0 = initial_step::<Bearing2d>(&p).unwrap().state;
-    for (u, w, field) in [(538.1, 0.0, "u"), (-1e300, 0.0, "u"), (0.0, 60.1, "w"), (0.0, -117.1, "w")] {
+    for (u, w, field) in [
+        (538.1, 0.0, "u"),
+        (-1e300, 0.0, "u"),
+        (0.0, 60.1, "w"),
+        (0.0, -117.1, "w"),
+    ] {
         let e = integrate(&p, &s0, &Input2d { u, w }, TangentKind::Consistent).unwrap_err();
-        assert!(matches!(e, StepError::OutOfRange { field: f, .. } if f == field), "{e}");
+        assert!(
+            matches!(e, StepError::OutOfRange { field: f, .. } if f == field),
+            "{e}"
+        );
         assert!(!e.is_recoverable());
         assert!(e.to_string().len() < 120, "{e}");
     }

@@ -711,7 +711,7 @@ fn basic_step(
         return None;
     }
     let memory = s1[LRB_STATE_FIXED_LEN..].iter().any(|&x| x != 0.0);
-    resolve(c, p, &s1, d, memory);
+    resolve(c, p, rp, &s1, d, memory);
     Some(s1)
 }
 
@@ -747,7 +747,14 @@ fn compare_rust(c: &mut Case, rp: &BearingParams, s0: &[f64], d: [f64; 2], rc: i
 /// The fixed-point check: the same input from the record just returned succeeds and
 /// gives it back within `FIXED_POINT_TOLERANCE` (state entries; `docs/reliability.md`
 /// §3).
-fn resolve(c: &mut Case, p: &Params, s1: &[f64], d: [f64; 2], memory: bool) {
+fn resolve(
+    c: &mut Case,
+    p: &Params,
+    rp: Option<&BearingParams>,
+    s1: &[f64],
+    d: [f64; 2],
+    memory: bool,
+) {
     let n = s1.len();
     let (mut s2, mut f, mut k) = (vec![0.0; n], [0.0; 3], [0.0; 6]);
     let mut r = lrb_step_report {
@@ -775,10 +782,12 @@ fn resolve(c: &mut Case, p: &Params, s1: &[f64], d: [f64; 2], memory: bool) {
     };
     c.status("lrb_integrate (re-solve)", rc);
     c.t.resolves += 1;
-    let dev = if rc == LRB_OK {
-        state_deviation::<Bearing2d>(s1, &s2)
-    } else {
-        f64::INFINITY
+    // The Rust parameters (the same values through TOML) give the deviation's scale;
+    // without them (a disagreement, already reported) only the status is checked.
+    let dev = match (rc, rp) {
+        (LRB_OK, Some(rp)) => state_deviation::<Bearing2d>(rp, s1, &s2),
+        (LRB_OK, None) => 0.0,
+        _ => f64::INFINITY,
     };
     if dev.is_finite() {
         c.t.max_deviation = c.t.max_deviation.max(dev);

@@ -124,14 +124,15 @@ static inline lrb_status repro_step(const lrb_params *p, const double *s0, doubl
 }
 
 /* The record deviation of the Rust kernel (`record_deviation`): the largest entrywise
- * difference relative to the larger entry, floored at 1e-6 of the largest entry. */
-static inline double repro_deviation(const double *a, const double *b, size_t n) {
+ * difference relative to the larger entry, floored at `abs_floor` and at 1e-6 of the
+ * largest entry. */
+static inline double repro_deviation(const double *a, const double *b, size_t n, double abs_floor) {
     double big = 0, floor_, worst = 0;
     size_t i;
     for (i = 0; i < n; i++) {
         big = fmax(big, fmax(fabs(a[i]), fabs(b[i])));
     }
-    floor_ = fmax(1e-6 * big, 2.2250738585072014e-308);
+    floor_ = fmax(fmax(1e-6 * big, abs_floor), 2.2250738585072014e-308);
     for (i = 0; i < n; i++) {
         double d = fabs(a[i] - b[i]) / fmax(fmax(fabs(a[i]), fabs(b[i])), floor_);
         if (d != d) {
@@ -142,11 +143,13 @@ static inline double repro_deviation(const double *a, const double *b, size_t n)
     return worst;
 }
 
-/* The deviation of two 2-D bearing records over their state (`state_deviation` of the
- * Rust kernel): entries 0-8 (u, w, the 7 unknowns) and 23.. (eps_max_peak, the memory);
- * not the sensitivities 9-22, the step's algorithmic tangent, which depends on the
- * increment (the lead core's backward-Euler step). */
-static inline double repro_state_deviation(const double *a, const double *b, size_t n) {
+/* The deviation of two 2-D bearing records of `p` over their state (`state_deviation`
+ * of the Rust kernel): entries 0-8 (u, w, the 7 unknowns) and 23.. (eps_max_peak, the
+ * memory); not the sensitivities 9-22, the step's algorithmic tangent, which depends on
+ * the increment (the lead core's backward-Euler step). Absolute floor: 1e-12 of the
+ * bearing's scale max(H, G0 Ab/Tr H, 1). */
+static inline double repro_state_deviation(const lrb_params *p, const double *a, const double *b, size_t n) {
+    lrb_bearing_info bi;
     double *x = (double *)calloc(n, sizeof(double)), *y = (double *)calloc(n, sizeof(double)), d;
     size_t i, m = 0;
     for (i = 0; i < n; i++) {
@@ -156,7 +159,8 @@ static inline double repro_state_deviation(const double *a, const double *b, siz
             m++;
         }
     }
-    d = repro_deviation(x, y, m);
+    lrb_params_info(p, &bi);
+    d = repro_deviation(x, y, m, 1e-12 * fmax(fmax(bi.height, bi.shear_stiffness * bi.height), 1.0));
     free(x);
     free(y);
     return d;
@@ -169,7 +173,7 @@ static inline double repro_resolve(const lrb_params *p, const double *s1, size_t
     double *s2 = (double *)calloc(n, sizeof(double)), f[3], k[6], dev = INFINITY;
     lrb_step_report r;
     if (repro_step(p, s1, s2, n, u, w, f, k, &r) == LRB_OK) {
-        dev = repro_state_deviation(s1, s2, n);
+        dev = repro_state_deviation(p, s1, s2, n);
     }
     free(s2);
     return dev;

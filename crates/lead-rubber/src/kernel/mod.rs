@@ -355,16 +355,20 @@ pub fn resolve_deviation<G: Geometry, S: AsRef<[f64]>>(
 ) -> Result<f64, StepError> {
     let again = integrate(p, state1, input, TangentKind::None)?;
     Ok(state_deviation::<G>(
+        p,
         state1.as_flat(),
         again.state.as_flat(),
     ))
 }
 
-/// The [`record_deviation`] of two records of geometry `G` over their state: the
-/// deformation, the unknowns, `eps_max_peak` and the memory, not the sensitivities (the
-/// step's algorithmic tangent, which depends on the increment the step was solved over,
-/// e.g. through the backward-Euler step of the lead core).
-pub fn state_deviation<G: Geometry>(a: &[f64], b: &[f64]) -> f64 {
+/// The [`record_deviation`] of two records of geometry `G` of parameter set `p` over
+/// their state: the deformation, the unknowns, `eps_max_peak` and the memory, not the
+/// sensitivities (the step's algorithmic tangent, which depends on the increment the
+/// step was solved over, e.g. through the backward-Euler step of the lead core). Entries
+/// near zero are compared in absolute terms, to the larger of 1e-6 of the records'
+/// largest entry and 1e-12 of the bearing's scale (its height `H`, its shear force
+/// `G0 Ab/Tr·H` at `u = H`, and 1 for strains and angles).
+pub fn state_deviation<G: Geometry>(p: &BearingParams, a: &[f64], b: &[f64]) -> f64 {
     let sens = G::ND + G::NX..G::ND + G::NX + G::NX * G::ND;
     if a.len() != b.len() || a.len() < sens.end {
         return f64::INFINITY;
@@ -376,19 +380,21 @@ pub fn state_deviation<G: Geometry>(a: &[f64], b: &[f64]) -> f64 {
             .copied()
             .collect()
     };
-    record_deviation(&state(a), &state(b))
+    let d = p.derived();
+    let scale = d.height.max(d.shear_stiffness * d.height).max(1.0);
+    record_deviation(&state(a), &state(b), 1e-12 * scale)
 }
 
 /// The largest entrywise difference of two records, each relative to the larger of the
-/// two entries, floored at 1e-6 of the records' largest entry (entries of different
-/// units share the record, and some are zero: an entry near zero is compared in
-/// absolute terms, to 1e-12 of the largest entry at the tolerance 1e-6).
-pub fn record_deviation(a: &[f64], b: &[f64]) -> f64 {
+/// two entries, floored at `floor` and at 1e-6 of the records' largest entry (entries of
+/// different units share the record, and some are zero: an entry near zero is compared
+/// in absolute terms).
+pub fn record_deviation(a: &[f64], b: &[f64], floor: f64) -> f64 {
     if a.len() != b.len() {
         return f64::INFINITY;
     }
     let big = a.iter().chain(b).fold(0.0f64, |m, v| m.max(v.abs()));
-    let floor = (1e-6 * big).max(f64::MIN_POSITIVE);
+    let floor = (1e-6 * big).max(floor).max(f64::MIN_POSITIVE);
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y).abs() / x.abs().max(y.abs()).max(floor))
