@@ -42,9 +42,12 @@ fn the_presets_are_accepted_in_metres_micrometres_newtons_and_meganewtons() {
     }
 }
 
+/// A change to a parameter spec.
+type SpecEdit = fn(&mut lead_rubber::params::BearingSpec);
+
 #[test]
 fn values_outside_the_domain_are_refused_naming_the_field() {
-    let cases: [(&str, fn(&mut lead_rubber::params::BearingSpec)); 5] = [
+    let cases: [(&str, SpecEdit); 5] = [
         ("geometry.outer_diameter", |s| {
             s.geometry.outer_diameter = 1e200
         }),

@@ -792,7 +792,7 @@ fn resolve(
     if dev.is_finite() {
         c.t.max_deviation = c.t.max_deviation.max(dev);
     }
-    if !(dev <= FIXED_POINT_TOLERANCE) {
+    if dev.is_nan() || dev > FIXED_POINT_TOLERANCE {
         let worst = (0..n)
             .filter(|i| !(9..23).contains(i))
             .max_by(|&i, &j| {
