@@ -750,13 +750,14 @@ int ctest_3d_bad_inputs(char *buf, size_t len) {
     lrb_element_resisting_force(e, f_before, DOF3);
     lrb_element_tangent(e, k_before, TAN3);
 
-    /* A recoverable failure: 100 m sideways and 1 m of uplift, no equilibrium found. */
+    /* A failed state determination: 100 m sideways and 1 m of uplift, outside the
+       model's range (docs/reliability.md section 2): not recoverable, dt_scale 0.5. */
     ug[6] = 1.0e5;
     ug[8] = 1000.0;
     rep.dt_scale = 1.0;
     rc = lrb_element_set_trial(e, ug, DOF3, 0.01, &rep);
-    check(&l, rc != LRB_OK && lrb_status_is_recoverable(rc) && rep.dt_scale < 1.0,
-          "3-D set_trial: recoverable failure with dt_scale < 1");
+    check(&l, rc == LRB_ERR_OUT_OF_RANGE && !lrb_status_is_recoverable(rc) && rep.dt_scale == 0.5,
+          "3-D set_trial: out of range, not recoverable, dt_scale 0.5");
     check(&l, lrb_element_status(e) == rc, "3-D sticky status holds the failure");
     expect(&l, lrb_element_commit(e), LRB_ERR_TRIAL_FAILED, "set_trial failed",
            "3-D commit refused after a failed trial");
@@ -1088,18 +1089,18 @@ int ctest_tension(char *buf, size_t len) {
     check(&l, s1[off_peak] == peak && s1[off_first] == s0[off_first],
           "the springs' memory is carried into the new trial");
 
-    /* Failed calls leave state0 alone: a recoverable failure ... */
+    /* Failed calls leave state0 alone: a failed step (out of the model's range) ... */
     d[0] = 1.0e5;
     d[1] = -1000.0;
     rep.dt_scale = 1.5;
     fill(f, 3);
     rc = lrb_integrate(p, s0, s1, n, d, 0.01, LRB_TANGENT_CONSISTENT, f, t, &rep);
-    check(&l, rc == LRB_ERR_NO_CONVERGENCE && lrb_status_is_recoverable(rc) && rep.dt_scale < 1.0,
-          "100 m sideways, 1 m up: no convergence, recoverable, dt_scale < 1");
+    check(&l, rc == LRB_ERR_OUT_OF_RANGE && !lrb_status_is_recoverable(rc) && rep.dt_scale == 0.5,
+          "100 m sideways, 1 m up: out of range, not recoverable, dt_scale 0.5");
     check(&l, same(s0, s_before, n) && untouched(f, 3),
           "state0 and the force unchanged after the failed step");
     rc = lrb_integrate_in_place(p, s0, n, d, 0.01, LRB_TANGENT_CONSISTENT, f, t, &rep);
-    check(&l, lrb_status_is_recoverable(rc) && same(s0, s_before, n),
+    check(&l, rc == LRB_ERR_OUT_OF_RANGE && same(s0, s_before, n),
           "in place: the committed record unchanged after the failed step");
     /* ... and a committed record whose memory is inconsistent. */
     d[0] = 0.0;
@@ -1261,16 +1262,17 @@ int ctest_bad_inputs(char *buf, size_t len) {
     s0[4] = 0.0;
     check(&l, same(s0, s_before, LEN), "state0 never modified");
 
-    /* A recoverable failure: 100 m sideways and 1 m of uplift, no equilibrium found. */
+    /* A failed step: 100 m sideways and 1 m of uplift, outside the model's range
+       (docs/reliability.md section 2). */
     d[0] = 1.0e5;
     d[1] = -1000.0;
     rep.dt_scale = 1.5;
     rc = KERNEL(p, s0, s1, LEN, d, 0.01, LRB_TANGENT_CONSISTENT, f, t, &rep);
-    check(&l, rc != LRB_OK && lrb_status_is_recoverable(rc),
-          "kernel: step failure is recoverable");
+    check(&l, rc == LRB_ERR_OUT_OF_RANGE && !lrb_status_is_recoverable(rc),
+          "kernel: out of range, not recoverable");
     say(&l, "     -> %s, dt_scale %g, %u iterations\n", lrb_status_name(rc), rep.dt_scale,
         rep.local_iterations);
-    check(&l, rep.dt_scale < 1.0, "kernel: dt_scale < 1 after a recoverable failure");
+    check(&l, rep.dt_scale == 0.5, "kernel: dt_scale 0.5 after a fatal step failure");
     check(&l, untouched(f, 6) && untouched(t, 36) && untouched(s1, LEN),
           "kernel: nothing but the report written after a step failure");
     check(&l, same(s0, s_before, LEN), "kernel: state0 unchanged after a step failure");
@@ -1278,8 +1280,8 @@ int ctest_bad_inputs(char *buf, size_t len) {
     /* In place: unchanged on failure. */
     rep.dt_scale = 1.0;
     rc = lrb_integrate_in_place(p, s0, LEN, d, 0.01, LRB_TANGENT_CONSISTENT, f, t, &rep);
-    check(&l, lrb_status_is_recoverable(rc) && same(s0, s_before, LEN),
-          "in place: state unchanged after a recoverable failure");
+    check(&l, rc == LRB_ERR_OUT_OF_RANGE && same(s0, s_before, LEN),
+          "in place: state unchanged after a step failure");
     expect(&l, lrb_integrate_in_place(p, s0, LEN - 2, d, 0.0, 4, f, t, &rep), LRB_ERR_BAD_LENGTH,
            "`state_len`", "in place wrong length");
 
@@ -1356,11 +1358,11 @@ int ctest_bad_inputs(char *buf, size_t len) {
         expect(&l, lrb_element_set_trial(e, d, 2, inf, NULL), LRB_ERR_NON_FINITE, "`dt`",
                "set_trial infinite dt");
         d[0] = 1.0e5;
-        d[1] = -1000.0; /* 100 m sideways, 1 m up: no equilibrium found */
+        d[1] = -1000.0; /* 100 m sideways, 1 m up: outside the model's range */
         rep.dt_scale = 1.0;
         rc = lrb_element_set_trial(e, d, 2, 0.01, &rep);
-        check(&l, rc != LRB_OK && lrb_status_is_recoverable(rc) && rep.dt_scale < 1.0,
-              "set_trial: recoverable failure with dt_scale < 1");
+        check(&l, rc == LRB_ERR_OUT_OF_RANGE && !lrb_status_is_recoverable(rc) && rep.dt_scale == 0.5,
+              "set_trial: out of range, not recoverable, dt_scale 0.5");
         check(&l, lrb_element_status(e) == rc, "sticky status holds the failure");
         expect(&l, lrb_element_commit(e), LRB_ERR_TRIAL_FAILED, "set_trial failed",
                "commit refused after a failed trial");

@@ -235,10 +235,11 @@ extern "C" int cpptest_errors(char *log, std::size_t log_len) {
         check(e.force()[1] < 0.0, "tension trial: P < 0");
         e.revert();
         try {
-            e.set_trial(1.0e5, -1000.0); // 100 m sideways, 1 m up: no equilibrium found
+            e.set_trial(1.0e5, -1000.0); // 100 m sideways, 1 m up: outside the model's range
             check(false, "hopeless trial throws");
         } catch (const Error &err) {
-            check(err.recoverable(), "hopeless trial throws a recoverable error");
+            check(err.status() == LRB_ERR_OUT_OF_RANGE && !err.recoverable(),
+                  "hopeless trial throws a non-recoverable out-of-range error");
             check(e.status() == err.status(), "sticky status holds it");
         }
         check(e.force() == before, "forces unchanged after the failed trial");
