@@ -387,7 +387,7 @@ typedef struct lrb_geometry3d {
 #define LRB_ERR_TRIAL_FAILED 11
 
 // A finite input deformation is outside the model's documented range (lateral
-// `|u| <= 2 (Do + H)` per component, shortening `-H <= w <= Tr`; the message names
+// `|u| <= 2 (Do + H)` per component, shortening `-2 H <= w <= Tr`; the message names
 // the input and the range). Not recoverable: no step size cures it.
 #define LRB_ERR_OUT_OF_RANGE 12
 

@@ -195,7 +195,7 @@ mod tests {
                 value: 1e154,
                 min: -1170.0,
                 max: 60.0,
-                basis: "-H <= w <= Tr",
+                basis: "-2 H <= w <= Tr",
             },
         ] {
             assert_eq!(

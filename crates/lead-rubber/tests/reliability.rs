@@ -75,13 +75,13 @@ fn deformations_outside_the_range_fail_with_a_non_recoverable_out_of_range() {
     let p = thesis();
     let r = DeformationRange::of(&p);
     // thesis-lrb: Do = 152, H = 117, Tr = 60 mm.
-    assert_eq!((r.lateral, r.w_min, r.w_max), (538.0, -117.0, 60.0));
+    assert_eq!((r.lateral, r.w_min, r.w_max), (538.0, -234.0, 60.0));
     let s0 = initial_step::<Bearing2d>(&p).unwrap().state;
     for (u, w, field) in [
         (538.1, 0.0, "u"),
         (-1e300, 0.0, "u"),
         (0.0, 60.1, "w"),
-        (0.0, -117.1, "w"),
+        (0.0, -234.1, "w"),
     ] {
         let e = integrate(&p, &s0, &Input2d { u, w }, TangentKind::Consistent).unwrap_err();
         assert!(

@@ -606,12 +606,12 @@ fn draw_deformation(c: &mut Case, u0: f64, w0: f64, (d_o, h, tr): (f64, f64, f64
             u0 + c.uniform(-0.1, 0.1) * h,
             w0 + c.uniform(-0.003, 0.003) * h,
         ],
-        13..=15 => [c.uniform(-range, range), c.uniform(-h, tr)],
+        13..=15 => [c.uniform(-range, range), c.uniform(-2.0 * h, tr)],
         16 => {
             let e = 1.0 + c.uniform(-1e-9, 1e-9);
             [range * e * if c.chance(0.5) { 1.0 } else { -1.0 }, tr * e]
         }
-        17 => [u0, -h * (1.0 + c.uniform(-1e-9, 1e-9))],
+        17 => [u0, -2.0 * h * (1.0 + c.uniform(-1e-9, 1e-9))],
         _ => {
             let mut d = [u0, w0];
             let i = c.below(2) as usize;
@@ -624,7 +624,7 @@ fn draw_deformation(c: &mut Case, u0: f64, w0: f64, (d_o, h, tr): (f64, f64, f64
 /// Whether a deformation is inside the documented range (`docs/reliability.md` §2).
 fn in_range(d: &[f64; 2], (d_o, h, tr): (f64, f64, f64)) -> bool {
     let range = 2.0 * (d_o + h);
-    d[0].abs() <= range && d[1] >= -h && d[1] <= tr
+    d[0].abs() <= range && d[1] >= -2.0 * h && d[1] <= tr
 }
 
 /// One basic kernel call with every check: `state0` untouched, nothing written on

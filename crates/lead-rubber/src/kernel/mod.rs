@@ -450,8 +450,8 @@ fn solve_checked<G: Geometry>(
 
 /// The range of the input deformations the model is defined on
 /// (`docs/reliability.md` §2): each lateral component `|u| <= 2 (Do + H)`, the
-/// shortening `-H <= w <= Tr` (pulled apart by the bearing's height; compressed by the
-/// whole rubber thickness). Outside it a state determination fails with the
+/// shortening `-2 H <= w <= Tr` (pulled apart by twice the bearing's height; compressed
+/// by the whole rubber thickness). Outside it a state determination fails with the
 /// non-recoverable [`StepError::OutOfRange`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DeformationRange {
@@ -469,7 +469,7 @@ impl DeformationRange {
         let d = p.derived();
         DeformationRange {
             lateral: 2.0 * (d.geometry.outer_diameter + d.height),
-            w_min: -d.height,
+            w_min: -2.0 * d.height,
             w_max: d.rubber_thickness,
         }
     }
@@ -480,7 +480,7 @@ impl DeformationRange {
         let last = values.len().saturating_sub(1);
         for (i, (&field, &value)) in names.iter().zip(values).enumerate() {
             let (min, max, basis) = if i == last {
-                (self.w_min, self.w_max, "-H <= w <= Tr")
+                (self.w_min, self.w_max, "-2 H <= w <= Tr")
             } else {
                 (-self.lateral, self.lateral, "|u| <= 2 (Do + H)")
             };
