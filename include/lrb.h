@@ -736,8 +736,9 @@ lrb_status lrb_element3d_state_init(const struct lrb_params *p, double *state, s
 // gives the length expected), `LRB_ERR_OVERLAP`, `LRB_ERR_NON_FINITE` (deformation,
 // `dt`, `dt_scale` or `state0` entry), `LRB_ERR_UNKNOWN_ENUM` (`tangent_kind`),
 // `LRB_ERR_INVALID_ARGUMENT` (`dt < 0`, `dt_scale <= 0`, misaligned pointer),
-// `LRB_ERR_INVALID_STATE` (`state0`), and the step failure `LRB_ERR_NO_CONVERGENCE`
-// (recoverable).
+// `LRB_ERR_INVALID_STATE` (`state0`), `LRB_ERR_OUT_OF_RANGE` (a deformation outside the
+// model's range, `|u| <= 2 (Do + H)`, `-2 H <= w <= Tr`; not recoverable), and the step
+// failure `LRB_ERR_NO_CONVERGENCE` (recoverable).
 //
 // # Safety
 // `params` must be a live parameter handle; `state0` readable and `state1` writable for
@@ -970,7 +971,8 @@ lrb_status lrb_element_state_variable(struct lrb_element *e,
 // rad). The
 // consistent tangent is always formed. `dt` (s) is unused by the model but must be
 // finite and >= 0. `report` may be NULL; if given it is in/out as for `lrb_integrate`.
-// On failure of the state determination (or a wrong `len`) the previous trial and the
+// On failure (of the state determination, or an argument refused: a wrong `len`, `dt`,
+// `report`, a NULL `input`) the previous trial and the
 // committed state are kept, the code is stored as the sticky status
 // (`lrb_element_status`) and `lrb_element_commit` is refused until the next successful
 // trial or a revert.

@@ -321,7 +321,8 @@ pub unsafe extern "C" fn lrb_element_state_variable(
 /// rad). The
 /// consistent tangent is always formed. `dt` (s) is unused by the model but must be
 /// finite and >= 0. `report` may be NULL; if given it is in/out as for `lrb_integrate`.
-/// On failure of the state determination (or a wrong `len`) the previous trial and the
+/// On failure (of the state determination, or an argument refused: a wrong `len`, `dt`,
+/// `report`, a NULL `input`) the previous trial and the
 /// committed state are kept, the code is stored as the sticky status
 /// (`lrb_element_status`) and `lrb_element_commit` is refused until the next successful
 /// trial or a revert.
