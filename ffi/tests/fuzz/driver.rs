@@ -82,7 +82,7 @@ pub struct Tally {
     pub status: BTreeMap<i32, u64>,
     /// Findings by kind.
     pub findings: BTreeMap<Finding, u64>,
-    /// The first findings, with case and detail.
+    /// The first findings of every kind, with case and detail.
     pub examples: Vec<String>,
 }
 
