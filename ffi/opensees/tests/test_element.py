@@ -111,12 +111,13 @@ def test_an_uplifted_bearing_reports_tension_and_cavitation_in_limit_states():
     assert max(memory) == peak and ops.eleResponse(1, "eps0")[0] == pytest.approx(peak)
 
 
-def test_a_failed_state_determination_fails_the_step_and_step_cutting_recovers():
-    """A trial the local solve cannot reach in one step (the top plate imposed 30 m
-    sideways and 300 mm down at once; tension alone no longer fails, it is solved):
-    `update` fails (our message is kept), the step fails, the domain and the element stay
-    at the committed state, and the usual OpenSees loop "analyze; on failure halve the
-    step" gets there in smaller steps."""
+def test_a_failed_state_determination_fails_the_step_and_step_cutting_recovers_up_to_the_range():
+    """A trial the element refuses (the top plate imposed 30 m sideways and 300 mm down at
+    once, far outside the model's range |u| <= 2 (Do + H) = 538 mm, -2 H <= w <= Tr =
+    60 mm; docs/reliability.md section 2): `update` fails (our message is kept), the step
+    fails, the domain and the element stay at the committed state, and the usual OpenSees
+    loop "analyze; on failure halve the step" advances in smaller steps up to the edge of
+    the range, where every further step is refused naming it."""
     ops.model("basic", "-ndm", 2, "-ndf", 3)
     ops.node(1, 0.0, 0.0)
     ops.node(2, 0.0, 117.0)
@@ -137,13 +138,14 @@ def test_a_failed_state_determination_fails_the_step_and_step_cutting_recovers()
             continue
         cuts += 1
         assert "state determination failed" in lro.last_error(1)
+        assert "outside the model's range" in lro.last_error(1)
         assert ops.nodeDisp(2, 1) == pytest.approx(-30000.0 * done, rel=1e-12)  # reverted
         assert ops.eleResponse(1, "basicDeformation")[0] == pytest.approx(-300.0 * done)
         step /= 2.0
     print(f"{cuts} cuts, done {done}")
     assert cuts >= 1
-    assert done == pytest.approx(1.0, abs=1e-12)
-    assert ops.nodeDisp(2, 2) == pytest.approx(-300.0, rel=1e-12)
+    # Within the last step (1e-3 of 30 m) of the lateral range's edge, not past it.
+    assert 538.0 - 2 * 30.0 <= 30000.0 * done <= 538.0
 
 
 def test_remove_and_wipe_delete_the_element():
