@@ -448,9 +448,20 @@ fn params_from_toml(c: &mut Case, text: &[u8]) -> Option<Params> {
     (c.status("lrb_params_from_toml", rc) == LRB_OK).then_some(Params(out))
 }
 
-/// The derived quantities of accepted parameters are finite and > 0 and the virgin
-/// state and initial tangent exist and are finite.
-fn check_usable(c: &mut Case, p: &Params) -> bool {
+/// A report whose `dt_scale` is 1 (the host accepts no growth).
+fn new_report() -> lrb_step_report {
+    lrb_step_report {
+        dt_scale: 1.0,
+        residual: 0.0,
+        local_iterations: 0,
+        substeps: 0,
+        flags: 0,
+        limits: 0,
+    }
+}
+
+/// `lrb_params_info` of a live handle.
+fn bearing_info(c: &mut Case, p: &Params) -> lrb_bearing_info {
     let mut info = lrb_bearing_info {
         height: 0.0,
         rubber_thickness: 0.0,
@@ -464,6 +475,13 @@ fn check_usable(c: &mut Case, p: &Params) -> bool {
     c.status("lrb_params_info", unsafe {
         lrb_params_info(p.0, &mut info)
     });
+    info
+}
+
+/// The derived quantities of accepted parameters are finite and > 0 and the virgin
+/// state and initial tangent exist and are finite.
+fn check_usable(c: &mut Case, p: &Params) -> bool {
+    let info = bearing_info(c, p);
     let derived = [
         info.height,
         info.rubber_thickness,
@@ -567,19 +585,7 @@ fn hostile_texts(c: &mut Case, toml: &str) {
 
 /// The bearing's size: `(Do, H, Tr)` from the values and the info.
 fn sizes(c: &mut Case, p: &Params, v: &[f64]) -> (f64, f64, f64) {
-    let mut info = lrb_bearing_info {
-        height: 0.0,
-        rubber_thickness: 0.0,
-        bonded_area: 0.0,
-        shear_stiffness: 0.0,
-        rotational_stiffness: 0.0,
-        critical_load: 0.0,
-        characteristic_strength: 0.0,
-    };
-    // SAFETY: a live handle and a writable struct.
-    c.status("lrb_params_info", unsafe {
-        lrb_params_info(p.0, &mut info)
-    });
+    let info = bearing_info(c, p);
     (v[0], info.height, info.rubber_thickness)
 }
 
@@ -642,14 +648,7 @@ fn basic_step(
     let n = s0.len();
     let before = bits(s0);
     let (mut s1, mut f, mut k) = (vec![SENTINEL; n], [SENTINEL; 3], [SENTINEL; 6]);
-    let mut r = lrb_step_report {
-        dt_scale: 1.0,
-        residual: 0.0,
-        local_iterations: 0,
-        substeps: 0,
-        flags: 0,
-        limits: 0,
-    };
+    let mut r = new_report();
     let kind = [
         LRB_TANGENT_NONE,
         LRB_TANGENT_ELASTIC,
@@ -757,14 +756,7 @@ fn resolve(
 ) {
     let n = s1.len();
     let (mut s2, mut f, mut k) = (vec![0.0; n], [0.0; 3], [0.0; 6]);
-    let mut r = lrb_step_report {
-        dt_scale: 1.0,
-        residual: 0.0,
-        local_iterations: 0,
-        substeps: 0,
-        flags: 0,
-        limits: 0,
-    };
+    let mut r = new_report();
     // SAFETY: buffers of the documented lengths; `p` a live handle.
     let rc = unsafe {
         lrb_integrate(
@@ -846,14 +838,7 @@ fn hostile_abi(c: &mut Case, p: &Params, s0: &[f64]) {
     let mut f = [SENTINEL; 3];
     let mut k = [SENTINEL; 6];
     let mut raw = vec![0u8; 8 * (n + 2)];
-    let mut r = lrb_step_report {
-        dt_scale: 1.0,
-        residual: 0.0,
-        local_iterations: 0,
-        substeps: 0,
-        flags: 0,
-        limits: 0,
-    };
+    let mut r = new_report();
     let which = c.below(5);
     let (want, rc) = match which {
         0 => (LRB_ERR_NULL_ARGUMENT, {
@@ -1015,14 +1000,7 @@ fn frame2d_walk(c: &mut Case, p: &Params, v: &[f64], steps: usize) {
         }
         let before = bits(&s0);
         let (mut s1, mut f, mut k) = (vec![SENTINEL; n], [SENTINEL; 6], [SENTINEL; 36]);
-        let mut r = lrb_step_report {
-            dt_scale: 1.0,
-            residual: 0.0,
-            local_iterations: 0,
-            substeps: 0,
-            flags: 0,
-            limits: 0,
-        };
+        let mut r = new_report();
         // SAFETY: buffers of the documented lengths; `g` readable.
         let rc = unsafe {
             lrb_integrate_2d(
