@@ -3,8 +3,10 @@
 //!
 //! ```text
 //! cargo run --release -p lead-rubber-ffi --example lrb-fuzz -- [--seconds S] [--seed N] [--case K]
+//!     [--from K [--count N]]
 //! ```
-//! `--case K` replays case `K` of the seed alone and prints what it drew. Exits 1 if
+//! `--case K` replays case `K` of the seed alone and prints what it drew; `--from K`
+//! starts at case `K` (and stops after `N` cases). Exits 1 if
 //! anything was found but the known defect of the tension law (`NoFixedPointAfterCavitation`,
 //! finding D4), which is reported.
 
@@ -28,12 +30,16 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let seconds = arg(&args, "--seconds").unwrap_or(60);
     let seed = arg(&args, "--seed").unwrap_or(11);
-    let (tally, elapsed) = match arg(&args, "--case") {
-        Some(k) => {
+    let (tally, elapsed) = match (arg(&args, "--case"), arg(&args, "--from")) {
+        (Some(k), _) => {
             println!("{}", driver::describe_case(seed, k));
             driver::run(seed, Duration::from_secs(3600), k, Some(1))
         }
-        None => driver::run(seed, Duration::from_secs(seconds), 0, None),
+        (None, Some(k)) => {
+            let count = arg(&args, "--count");
+            driver::run(seed, Duration::from_secs(seconds), k, count)
+        }
+        (None, None) => driver::run(seed, Duration::from_secs(seconds), 0, None),
     };
     println!("{}", tally.report(seed, elapsed));
     if tally.findings_of_this_issue() > 0 {

@@ -103,8 +103,10 @@ impl Tally {
     }
 
     fn finding(&mut self, kind: Finding, case: u64, detail: String) {
-        *self.findings.entry(kind).or_default() += 1;
-        if self.examples.len() < 20 {
+        let n = self.findings.entry(kind).or_default();
+        *n += 1;
+        // The first 8 of every kind.
+        if *n <= 8 {
             self.examples
                 .push(format!("case {case}: {kind:?}: {detail}"));
         }
