@@ -336,11 +336,12 @@ pub fn integrate_in_place<G: Geometry>(
 
 /// Tolerance of the fixed-point property (`docs/reliability.md` §3): a record returned
 /// with success, re-solved at its own input, gives a record whose state is within this
-/// [`state_deviation`] of it. Measured: up to 1.4e-3 (a 20-minute fuzz run, 3.2 million
-/// re-solves) in tension past cavitation, where the local Jacobian is ill-conditioned (the
-/// worst cases inspected: a bearing pulled straight up onto the plateau, whose unknowns the scaled residual 1e-10 fixes only to
-/// ~1e-10 times its condition number), below 1e-10 elsewhere; the tolerance has a margin
-/// of 7 over the worst measured.
+/// [`state_deviation`] of it. Measured: up to 1.4e-3 (20-minute fuzz runs, 3 to 4 million
+/// re-solves each) in tension past cavitation, where the local Jacobian is
+/// ill-conditioned (the worst cases inspected: a bearing pulled straight up onto the
+/// plateau, whose unknowns the scaled residual 1e-10 fixes only to ~1e-10 times the
+/// condition number), below 1e-10 elsewhere; the tolerance has a margin of 7 over the
+/// worst measured.
 pub const FIXED_POINT_TOLERANCE: f64 = 1e-2;
 
 /// The fixed-point check of a successful state determination (`docs/reliability.md`
