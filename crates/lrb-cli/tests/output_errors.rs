@@ -7,9 +7,11 @@ fn lrb() -> Command {
     Command::new(env!("CARGO_BIN_EXE_lrb"))
 }
 
-/// A deformation history of `n` rows in a scratch file.
-fn history(n: usize) -> std::path::PathBuf {
-    let path = std::env::temp_dir().join(format!("lrb-output-errors-{}.csv", std::process::id()));
+/// A deformation history of `n` rows in a scratch file of its own (`tag`: the tests run
+/// in parallel).
+fn history(tag: &str, n: usize) -> std::path::PathBuf {
+    let name = format!("lrb-output-errors-{}-{tag}.csv", std::process::id());
+    let path = std::env::temp_dir().join(name);
     let mut text = String::from("u,w\n");
     for i in 0..n {
         text += &format!("{},0.1\n", (i % 100) as f64 * 0.5);
@@ -20,7 +22,7 @@ fn history(n: usize) -> std::path::PathBuf {
 
 #[test]
 fn a_closed_standard_output_fails_the_run() {
-    let h = history(20_000);
+    let h = history("closed", 20_000);
     let mut child = lrb()
         .args(["run", "--preset", "thesis-lrb", "--history"])
         .arg(&h)
@@ -39,7 +41,7 @@ fn a_closed_standard_output_fails_the_run() {
 #[cfg(target_os = "linux")]
 #[test]
 fn a_full_disk_fails_the_run() {
-    let h = history(100);
+    let h = history("full", 100);
     let full = std::fs::OpenOptions::new()
         .write(true)
         .open("/dev/full")

@@ -121,9 +121,25 @@ fn domain(c: &mut Checker, spec: &BearingSpec) {
     );
     let g0 = r.shear_modulus;
     within(c, "rubber.shear_modulus", "G0", g0, 1e-9, 1e9);
-    if let ShapeFactor::Value(s) = r.shape_factor {
-        within(c, "rubber.shape_factor", "S", s, 0.05, 1e3);
-    }
+    // The shape factor, given or from its rule (a rule on a very thin layer gives an S
+    // of thousands, whose axial stiffness the local solve cannot resolve).
+    let (d_i, area) = (
+        g.inner_diameter,
+        d_o * d_o - g.inner_diameter * g.inner_diameter,
+    );
+    let s = match r.shape_factor {
+        ShapeFactor::Value(s) => s,
+        ShapeFactor::HoleFree => (d_o - d_i) / (4.0 * t_r),
+        ShapeFactor::LeadFilled => area / (4.0 * d_o * t_r),
+    };
+    within(
+        c,
+        "rubber.shape_factor",
+        "S (given or from its rule)",
+        s,
+        0.05,
+        1e3,
+    );
     if let Some(k) = r.bulk_modulus {
         within(c, "rubber.bulk_modulus", "K / G0", k / g0, 1e-3, 1e12);
     }
