@@ -386,6 +386,11 @@ typedef struct lrb_geometry3d {
 // a successful trial first.
 #define LRB_ERR_TRIAL_FAILED 11
 
+// A finite input deformation is outside the model's documented range (lateral
+// `|u| <= 2 (Do + H)` per component, shortening `-2 H <= w <= Tr + min(|u|, H)`; the message names
+// the input and the range). Not recoverable: no step size cures it.
+#define LRB_ERR_OUT_OF_RANGE 12
+
 // Recoverable: the local Newton iteration did not converge (even with line search and
 // sub-stepping). Cut the step.
 #define LRB_ERR_NO_CONVERGENCE 20
@@ -492,7 +497,8 @@ lrb_status lrb_params_preset(const char *name, struct lrb_params **out);
 //  9 rubber.cavitation_stress sigma_y (kN/mm^2; 0 = 3 G0)
 // 10 rubber.tension_post_yield_ratio a_t (thesis 0)
 // 11 section.springs n (an even integer, thesis 20)
-// 12 lead.stiffness k (kN/mm; 0 = no lead core, entries 13 to 17 then ignored)
+// 12 lead.stiffness k (kN/mm; 0 = no lead core, entries 13 to 17 then ignored: not
+//    read, any value accepted there)
 // 13 lead.alpha (post/pre-yield ratio)
 // 14 lead.yield_displacement uy (mm)
 // 15 lead.exponent n (thesis 2)
@@ -756,8 +762,9 @@ lrb_status lrb_element3d_state_init(const struct lrb_params *p, double *state, s
 // gives the length expected), `LRB_ERR_OVERLAP`, `LRB_ERR_NON_FINITE` (deformation,
 // `dt`, `dt_scale` or `state0` entry), `LRB_ERR_UNKNOWN_ENUM` (`tangent_kind`),
 // `LRB_ERR_INVALID_ARGUMENT` (`dt < 0`, `dt_scale <= 0`, misaligned pointer),
-// `LRB_ERR_INVALID_STATE` (`state0`), and the step failure `LRB_ERR_NO_CONVERGENCE`
-// (recoverable).
+// `LRB_ERR_INVALID_STATE` (`state0`), `LRB_ERR_OUT_OF_RANGE` (a deformation outside the
+// model's range, `|u| <= 2 (Do + H)`, `-2 H <= w <= Tr + min(|u|, H)`; not recoverable), and the step
+// failure `LRB_ERR_NO_CONVERGENCE` (recoverable).
 //
 // # Safety
 // `params` must be a live parameter handle; `state0` readable and `state1` writable for
@@ -990,7 +997,8 @@ lrb_status lrb_element_state_variable(struct lrb_element *e,
 // rad). The
 // consistent tangent is always formed. `dt` (s) is unused by the model but must be
 // finite and >= 0. `report` may be NULL; if given it is in/out as for `lrb_integrate`.
-// On failure of the state determination (or a wrong `len`) the previous trial and the
+// On failure (of the state determination, or an argument refused: a wrong `len`, `dt`,
+// `report`, a NULL `input`) the previous trial and the
 // committed state are kept, the code is stored as the sticky status
 // (`lrb_element_status`) and `lrb_element_commit` is refused until the next successful
 // trial or a revert.
@@ -1079,14 +1087,17 @@ lrb_status lrb_element_committed_state(struct lrb_element *e, double *state, siz
 lrb_status lrb_element_set_committed_state(struct lrb_element *e, const double *state, size_t len);
 
 // The id of a named response (NUL-terminated, case-sensitive; OpenSees names where they
-// exist): `"force"`/`"globalForce"`, `"basicForce"`, `"basicDeformation"`,
-// `"localForce"`, `"tangent"`, `"state"`, `"committedState"`, `"z"`, `"theta"`, `"P"`,
-// `"F"`, `"leadForce"`, `"shearDeformation"`, `"geometricShortening"`,
-// `"lateralStiffness"`, `"localSolve"`, `"eps0"`/`"centroidalStrain"`,
-// `"eps_max_peak"`/`"peakTensileStrain"`, `"eps_max"`/`"springMemory"`,
-// `"limitStates"`/`"limits"` (see the `LRB_RESPONSE_*` constants; more aliases such as
-// `"axialForce"` are accepted). Returns -1 for an unknown name or NULL (and sets the
-// last error message). Look it up once, then use the id.
+// exist), with its aliases: `"force"` (`"forces"`, `"globalForce"`, `"globalForces"`),
+// `"basicForce"` (`"basicForces"`), `"basicDeformation"` (`"basicDeformations"`,
+// `"deformation"`), `"localForce"` (`"localForces"`), `"tangent"` (`"stiffness"`),
+// `"state"`, `"committedState"`, `"z"`, `"theta"`, `"P"` (`"axialForce"`), `"F"`
+// (`"shearForce"`), `"leadForce"` (`"F_L"`), `"shearDeformation"` (`"s"`),
+// `"geometricShortening"` (`"v"`), `"lateralStiffness"`, `"localSolve"`, `"eps0"`
+// (`"centroidalStrain"`), `"eps_max_peak"` (`"peakTensileStrain"`), `"eps_max"`
+// (`"springMemory"`), `"limitStates"` (`"limits"`); see the `LRB_RESPONSE_*` constants
+// and the table of `docs/ffi.md`, which a test checks against the library. Returns -1
+// for an unknown name or NULL (and sets the last error message). Look it up once, then
+// use the id.
 //
 // # Safety
 // `name` must be NULL or a NUL-terminated string.

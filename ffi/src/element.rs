@@ -19,9 +19,20 @@ use crate::layout::{Record, Variable, build_table, describe_entry};
 use crate::params::lrb_params;
 use crate::ptr::{self, Out};
 use crate::status::{
-    Error, LRB_ERR_BAD_LENGTH, LRB_ERR_POISONED, LRB_ERR_UNKNOWN_ENUM, LRB_OK, element_code,
-    element_error, guard, guard_value, guard_with, lrb_status,
+    Error, LRB_ERR_BAD_LENGTH, LRB_ERR_POISONED, LRB_ERR_TRIAL_FAILED, LRB_ERR_UNKNOWN_ENUM,
+    LRB_OK, element_code, element_error, guard, guard_value, guard_with, lrb_status,
 };
+
+/// The name of a status code (for messages).
+fn status_name(code: lrb_status) -> String {
+    crate::status::STATUS_NAMES
+        .iter()
+        .find(|(c, _)| *c == code)
+        .map_or_else(
+            || code.to_string(),
+            |(_, n)| n.to_string_lossy().into_owned(),
+        )
+}
 
 /// A bearing element with its own committed and trial state (opaque). Made by
 /// `lrb_element_new` (basic level), `lrb_element_new_2d` (two-node 2-D) or
@@ -37,6 +48,10 @@ pub struct lrb_element {
     names: Option<Box<[Variable]>>,
     /// Set when a panic was caught inside a call on this element.
     poisoned: bool,
+    /// The code of the last `lrb_element_set_trial` if it failed (also when its
+    /// arguments were refused before the state determination: `dt`, `report`, NULL
+    /// input), `LRB_OK` otherwise; cleared by a successful trial, a revert or an import.
+    rejected: lrb_status,
     /// Scratch for responses (reused: no allocation after the first call).
     scratch: Vec<f64>,
 }
@@ -116,6 +131,7 @@ fn hand_out(out: Out<*mut lrb_element>, inner: Box<dyn BearingElement>, record: 
         record,
         names: None,
         poisoned: false,
+        rejected: LRB_OK,
         scratch: Vec::new(),
     })));
 }
@@ -305,7 +321,8 @@ pub unsafe extern "C" fn lrb_element_state_variable(
 /// rad). The
 /// consistent tangent is always formed. `dt` (s) is unused by the model but must be
 /// finite and >= 0. `report` may be NULL; if given it is in/out as for `lrb_integrate`.
-/// On failure of the state determination (or a wrong `len`) the previous trial and the
+/// On failure (of the state determination, or an argument refused: a wrong `len`, `dt`,
+/// `report`, a NULL `input`) the previous trial and the
 /// committed state are kept, the code is stored as the sticky status
 /// (`lrb_element_status`) and `lrb_element_commit` is refused until the next successful
 /// trial or a revert.
@@ -322,6 +339,25 @@ pub unsafe extern "C" fn lrb_element_set_trial(
     report: *mut lrb_step_report,
 ) -> lrb_status {
     with_element("lrb_element_set_trial", e, false, |el| {
+        // SAFETY: caller contract of this function, forwarded.
+        let result = unsafe { set_trial(el, input, len, dt, report) };
+        el.rejected = result.as_ref().map_or_else(|e| e.code, |_| LRB_OK);
+        result
+    })
+}
+
+/// The body of [`lrb_element_set_trial`].
+///
+/// # Safety
+/// As [`lrb_element_set_trial`].
+unsafe fn set_trial(
+    el: &mut lrb_element,
+    input: *const f64,
+    len: usize,
+    dt: f64,
+    report: *mut lrb_step_report,
+) -> Result<(), Error> {
+    {
         let report = if report.is_null() {
             None
         } else {
@@ -346,7 +382,7 @@ pub unsafe extern "C" fn lrb_element_set_trial(
                 Err(trial_error(&err, el.inner.input_names()))
             }
         }
-    })
+    }
 }
 
 /// A failed trial; a non-finite input is named by index and name.
@@ -440,6 +476,16 @@ pub unsafe extern "C" fn lrb_element_initial_tangent(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn lrb_element_commit(e: *mut lrb_element) -> lrb_status {
     with_element("lrb_element_commit", e, false, |el| {
+        if el.rejected != LRB_OK && el.inner.status().is_none() {
+            return Err(Error::new(
+                LRB_ERR_TRIAL_FAILED,
+                format!(
+                    "the last set_trial failed ({}); revert or set a successful trial before \
+                     committing",
+                    status_name(el.rejected)
+                ),
+            ));
+        }
         el.inner.commit().map_err(|e| element_error("e", &e))
     })
 }
@@ -454,6 +500,7 @@ pub unsafe extern "C" fn lrb_element_revert_to_last_commit(e: *mut lrb_element) 
     with_element("lrb_element_revert_to_last_commit", e, true, |el| {
         el.inner.revert_to_last_commit();
         el.poisoned = false;
+        el.rejected = LRB_OK;
         Ok(())
     })
 }
@@ -467,6 +514,7 @@ pub unsafe extern "C" fn lrb_element_revert_to_start(e: *mut lrb_element) -> lrb
     with_element("lrb_element_revert_to_start", e, true, |el| {
         el.inner.revert_to_start();
         el.poisoned = false;
+        el.rejected = LRB_OK;
         Ok(())
     })
 }
@@ -488,7 +536,7 @@ pub unsafe extern "C" fn lrb_element_status(e: *const lrb_element) -> lrb_status
                 crate::status::LRB_ERR_NULL_ARGUMENT
             }
             Some(el) if el.poisoned => LRB_ERR_POISONED,
-            Some(el) => el.inner.status().map_or(LRB_OK, element_code),
+            Some(el) => el.inner.status().map_or(el.rejected, element_code),
         }
     })
 }
@@ -541,6 +589,7 @@ pub unsafe extern "C" fn lrb_element_set_committed_state(
             })
         }??;
         el.poisoned = false;
+        el.rejected = LRB_OK;
         Ok(())
     })
 }
@@ -657,14 +706,17 @@ fn response_of(id: i32) -> Result<Response, Error> {
 }
 
 /// The id of a named response (NUL-terminated, case-sensitive; OpenSees names where they
-/// exist): `"force"`/`"globalForce"`, `"basicForce"`, `"basicDeformation"`,
-/// `"localForce"`, `"tangent"`, `"state"`, `"committedState"`, `"z"`, `"theta"`, `"P"`,
-/// `"F"`, `"leadForce"`, `"shearDeformation"`, `"geometricShortening"`,
-/// `"lateralStiffness"`, `"localSolve"`, `"eps0"`/`"centroidalStrain"`,
-/// `"eps_max_peak"`/`"peakTensileStrain"`, `"eps_max"`/`"springMemory"`,
-/// `"limitStates"`/`"limits"` (see the `LRB_RESPONSE_*` constants; more aliases such as
-/// `"axialForce"` are accepted). Returns -1 for an unknown name or NULL (and sets the
-/// last error message). Look it up once, then use the id.
+/// exist), with its aliases: `"force"` (`"forces"`, `"globalForce"`, `"globalForces"`),
+/// `"basicForce"` (`"basicForces"`), `"basicDeformation"` (`"basicDeformations"`,
+/// `"deformation"`), `"localForce"` (`"localForces"`), `"tangent"` (`"stiffness"`),
+/// `"state"`, `"committedState"`, `"z"`, `"theta"`, `"P"` (`"axialForce"`), `"F"`
+/// (`"shearForce"`), `"leadForce"` (`"F_L"`), `"shearDeformation"` (`"s"`),
+/// `"geometricShortening"` (`"v"`), `"lateralStiffness"`, `"localSolve"`, `"eps0"`
+/// (`"centroidalStrain"`), `"eps_max_peak"` (`"peakTensileStrain"`), `"eps_max"`
+/// (`"springMemory"`), `"limitStates"` (`"limits"`); see the `LRB_RESPONSE_*` constants
+/// and the table of `docs/ffi.md`, which a test checks against the library. Returns -1
+/// for an unknown name or NULL (and sets the last error message). Look it up once, then
+/// use the id.
 ///
 /// # Safety
 /// `name` must be NULL or a NUL-terminated string.

@@ -151,7 +151,10 @@ pub(crate) fn check_dt(dt: f64) -> Result<(), Error> {
         return Err(Error::non_finite("dt", dt));
     }
     if dt < 0.0 {
-        return Err(Error::invalid("dt", format!("= {dt} must be >= 0")));
+        return Err(Error::invalid(
+            "dt",
+            format!("= {} must be >= 0", lead_rubber::error::num(dt)),
+        ));
     }
     Ok(())
 }
@@ -176,7 +179,10 @@ pub(crate) unsafe fn report_arg(
     if dt_in <= 0.0 {
         return Err(Error::invalid(
             &format!("{arg}->dt_scale"),
-            format!("= {dt_in} must be > 0 (the largest step growth accepted)"),
+            format!(
+                "= {} must be > 0 (the largest step growth accepted)",
+                lead_rubber::error::num(dt_in)
+            ),
         ));
     }
     Ok((out, dt_in))
@@ -583,8 +589,9 @@ unsafe fn initial_call<K: Kinematics>(
 /// gives the length expected), `LRB_ERR_OVERLAP`, `LRB_ERR_NON_FINITE` (deformation,
 /// `dt`, `dt_scale` or `state0` entry), `LRB_ERR_UNKNOWN_ENUM` (`tangent_kind`),
 /// `LRB_ERR_INVALID_ARGUMENT` (`dt < 0`, `dt_scale <= 0`, misaligned pointer),
-/// `LRB_ERR_INVALID_STATE` (`state0`), and the step failure `LRB_ERR_NO_CONVERGENCE`
-/// (recoverable).
+/// `LRB_ERR_INVALID_STATE` (`state0`), `LRB_ERR_OUT_OF_RANGE` (a deformation outside the
+/// model's range, `|u| <= 2 (Do + H)`, `-2 H <= w <= Tr + min(|u|, H)`; not recoverable), and the step
+/// failure `LRB_ERR_NO_CONVERGENCE` (recoverable).
 ///
 /// # Safety
 /// `params` must be a live parameter handle; `state0` readable and `state1` writable for

@@ -333,6 +333,78 @@ pub fn integrate_in_place<G: Geometry>(
     Ok(out)
 }
 
+/// Tolerance of the fixed-point property (`docs/reliability.md` §3): a record returned
+/// with success, re-solved at its own input, gives a record whose state is within this
+/// [`state_deviation`] of it. Measured: up to 1.4e-3 (20-minute fuzz runs, 3 to 4 million
+/// re-solves each) in tension past cavitation, where the local Jacobian is
+/// ill-conditioned (the worst cases inspected: a bearing pulled straight up onto the
+/// plateau, whose unknowns the scaled residual 1e-10 fixes only to ~1e-10 times the
+/// condition number), below 1e-10 elsewhere; the tolerance has a margin of 7 over the
+/// worst measured.
+pub const FIXED_POINT_TOLERANCE: f64 = 1e-2;
+
+/// The fixed-point check of a successful state determination (`docs/reliability.md`
+/// §3): solves `input` again from the record `state1` that solving it returned, and gives
+/// the [`state_deviation`] between `state1` and the record of the re-solve. Not run by
+/// the kernel on every call (it costs a second state determination, see
+/// `docs/reliability.md` §3); the property tests and the fuzzer run it after every
+/// success.
+pub fn resolve_deviation<G: Geometry, S: AsRef<[f64]>>(
+    p: &BearingParams,
+    state1: &State<G, S>,
+    input: &G::Input,
+) -> Result<f64, StepError> {
+    let again = integrate(p, state1, input, TangentKind::None)?;
+    Ok(state_deviation::<G>(
+        p,
+        state1.as_flat(),
+        again.state.as_flat(),
+    ))
+}
+
+/// The [`record_deviation`] of two records of geometry `G` of parameter set `p` over
+/// their state: the deformation, the unknowns, `eps_max_peak` and the memory, not the
+/// sensitivities (the step's algorithmic tangent, which depends on the increment the
+/// step was solved over, e.g. through the backward-Euler step of the lead core). Entries
+/// near zero are compared in absolute terms, to the larger of 1e-6 of the records'
+/// largest entry and 1e-12 of the bearing's scale (its height `H`, its shear force
+/// `G0 Ab/Tr·H` at `u = H`, and 1 for strains and angles).
+pub fn state_deviation<G: Geometry>(p: &BearingParams, a: &[f64], b: &[f64]) -> f64 {
+    let sens = G::ND + G::NX..G::ND + G::NX + G::NX * G::ND;
+    if a.len() != b.len() || a.len() < sens.end {
+        return f64::INFINITY;
+    }
+    let state = |r: &[f64]| -> Vec<f64> {
+        r[..sens.start]
+            .iter()
+            .chain(&r[sens.end..])
+            .copied()
+            .collect()
+    };
+    let d = p.derived();
+    let scale = d.height.max(d.shear_stiffness * d.height).max(1.0);
+    record_deviation(&state(a), &state(b), 1e-12 * scale)
+}
+
+/// The largest entrywise difference of two records, each relative to the larger of the
+/// two entries, floored at `floor` and at 1e-6 of the records' largest entry (entries of
+/// different units share the record, and some are zero: an entry near zero is compared
+/// in absolute terms).
+pub fn record_deviation(a: &[f64], b: &[f64], floor: f64) -> f64 {
+    if a.len() != b.len() {
+        return f64::INFINITY;
+    }
+    let big = a.iter().chain(b).fold(0.0f64, |m, v| m.max(v.abs()));
+    let floor = (1e-6 * big).max(floor).max(f64::MIN_POSITIVE);
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / x.abs().max(y.abs()).max(floor))
+        .fold(
+            0.0f64,
+            |m, v| if v.is_nan() { f64::INFINITY } else { m.max(v) },
+        )
+}
+
 /// `state0` as a checked record of parameter set `p`.
 fn checked_view<'a, G: Geometry>(
     p: &BearingParams,
@@ -366,13 +438,85 @@ fn solve_checked<G: Geometry>(
     opts: &NewtonOptions,
     scratch: &mut Scratch,
 ) -> Result<(Outcome<G>, G::Solution), StepError> {
-    if let Some((i, value)) = first_non_finite(G::deformation_of(input).as_ref()) {
+    let d = G::deformation_of(input);
+    if let Some((i, value)) = first_non_finite(d.as_ref()) {
         return Err(StepError::NonFinite {
-            field: G::INPUT_NAMES[i],
+            field: G::INPUT_NAMES.get(i).copied().unwrap_or("deformation"),
             value,
         });
     }
+    DeformationRange::of(p).check(G::INPUT_NAMES, d.as_ref())?;
     G::solve(p, state0, input, kind, opts, scratch)
+}
+
+/// The range of the input deformations the model is defined on
+/// (`docs/reliability.md` §2): each lateral component `|u| <= 2 (Do + H)`, the
+/// shortening `-2 H <= w <= Tr + min(|u|, H)`: pulled apart by twice the bearing's
+/// height; shortened by the rubber's whole thickness plus what the column's tilt can
+/// shorten it (at most `H`, and at most how far the tilt moves it sideways, `|u|` the
+/// magnitude of the lateral deformation). Outside it a state determination fails with
+/// the non-recoverable [`StepError::OutOfRange`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeformationRange {
+    /// Largest `|u|` of each lateral component.
+    pub lateral: f64,
+    /// Smallest `w` (tension).
+    pub w_min: f64,
+    /// Rubber thickness `Tr`: the largest `w` at `u = 0`.
+    pub rubber_thickness: f64,
+    /// Height `H`: the most the tilt adds to the largest `w`.
+    pub height: f64,
+}
+
+impl DeformationRange {
+    /// The range of parameter set `p`.
+    pub fn of(p: &BearingParams) -> Self {
+        let d = p.derived();
+        DeformationRange {
+            lateral: 2.0 * (d.geometry.outer_diameter + d.height),
+            w_min: -2.0 * d.height,
+            rubber_thickness: d.rubber_thickness,
+            height: d.height,
+        }
+    }
+
+    /// The largest `w` at lateral deformation magnitude `u`, `Tr + min(|u|, H)`.
+    pub fn w_max(&self, u: f64) -> f64 {
+        self.rubber_thickness + u.abs().min(self.height)
+    }
+
+    /// `Err(OutOfRange)` for the first deformation outside the range; the last of
+    /// `names`/`values` is the shortening `w`, the others lateral components.
+    pub fn check(&self, names: &[&'static str], values: &[f64]) -> Result<(), StepError> {
+        let (w, lateral) = values.split_last().unwrap_or((&0.0, &[]));
+        for (&field, &value) in names.iter().zip(lateral) {
+            within(field, value, -self.lateral, self.lateral, "|u| <= 2 (Do + H)")?;
+        }
+        let u = lateral.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let field = names.get(lateral.len()).copied().unwrap_or("w");
+        let basis = "-2 H <= w <= Tr + min(|u|, H)";
+        within(field, *w, self.w_min, self.w_max(u), basis)
+    }
+}
+
+/// `Err(OutOfRange)` unless `min <= value <= max` (NaN is outside).
+fn within(
+    field: &'static str,
+    value: f64,
+    min: f64,
+    max: f64,
+    basis: &'static str,
+) -> Result<(), StepError> {
+    if (min..=max).contains(&value) {
+        return Ok(());
+    }
+    Err(StepError::OutOfRange {
+        field,
+        value,
+        min,
+        max,
+        basis,
+    })
 }
 
 /// Scratch of a state determination, owned by the caller: the springs' unloading lines,
