@@ -6,9 +6,9 @@
 //!     [--from K [--count N]]
 //! ```
 //! `--case K` replays case `K` of the seed alone and prints what it drew; `--from K`
-//! starts at case `K` (and stops after `N` cases). Exits 1 if
-//! anything was found but the known defect of the tension law (`NoFixedPointAfterCavitation`,
-//! finding D4), which is reported.
+//! starts at case `K` (and stops after `N` cases). Exits 1 if anything was found. With
+//! `LRB_FUZZ_DUMP` set, a success that does not re-solve prints its input and record
+//! (shortest round-trip decimals) to stderr, to replay it through the Rust API.
 
 #[path = "../tests/fuzz/driver.rs"]
 mod driver;
@@ -42,7 +42,7 @@ fn main() {
         (None, None) => driver::run(seed, Duration::from_secs(seconds), 0, None),
     };
     println!("{}", tally.report(seed, elapsed));
-    if tally.findings_of_this_issue() > 0 {
+    if tally.total_findings() > 0 {
         std::process::exit(1);
     }
 }

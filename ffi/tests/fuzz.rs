@@ -1,8 +1,7 @@
 //! A bounded run of the in-project fuzz driver (`fuzz/driver.rs`, `docs/reliability.md`
 //! §5): `LRB_FUZZ_SECONDS` seconds (default 30) of seed 11, which must find no violation
-//! of the contract but the known one of the tension law (finding D4: a record whose
-//! springs' memory the trial changed does not always re-solve; it belongs to the tension
-//! issue and is printed, not asserted). Long runs: `scripts/fuzz.sh [SECONDS]`.
+//! of the contract of any kind (records with springs' memory included). Long runs:
+//! `scripts/fuzz.sh [SECONDS]`.
 
 #[path = "fuzz/driver.rs"]
 mod driver;
@@ -10,7 +9,7 @@ mod driver;
 use std::time::Duration;
 
 #[test]
-fn a_bounded_fuzz_run_finds_no_contract_violation_but_the_known_tension_memory_one() {
+fn a_bounded_fuzz_run_finds_no_contract_violation() {
     let seconds: u64 = std::env::var("LRB_FUZZ_SECONDS")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -18,7 +17,7 @@ fn a_bounded_fuzz_run_finds_no_contract_violation_but_the_known_tension_memory_o
     let (tally, elapsed) = driver::run(11, Duration::from_secs(seconds), 0, None);
     let report = tally.report(11, elapsed);
     println!("{report}");
-    assert_eq!(tally.findings_of_this_issue(), 0, "{report}");
+    assert_eq!(tally.total_findings(), 0, "{report}");
     // The run did exercise the library: parameter sets both ways, successes re-solved.
     assert!(
         tally.params_accepted > 10 && tally.params_refused > 10,

@@ -4,7 +4,7 @@
 use lead_rubber::kernel::FIXED_POINT_TOLERANCE;
 use lead_rubber::tools::rng::SplitMix64;
 use lead_rubber::{
-    Bearing2d, BearingParams, DeformationRange, Input2d, ParamError, StepError, TangentKind,
+    Bearing2d, BearingParams, DeformationRange, Input2d, ParamError, State, StepError, TangentKind,
     initial_step, integrate, resolve_deviation,
 };
 
@@ -76,7 +76,10 @@ fn deformations_outside_the_range_fail_with_a_non_recoverable_out_of_range() {
     let r = DeformationRange::of(&p);
     // thesis-lrb: Do = 152, H = 117, Tr = 60 mm.
     assert_eq!((r.lateral, r.w_min), (538.0, -234.0));
-    assert_eq!((r.w_max(0.0), r.w_max(-50.0), r.w_max(300.0)), (60.0, 110.0, 177.0));
+    assert_eq!(
+        (r.w_max(0.0), r.w_max(-50.0), r.w_max(300.0)),
+        (60.0, 110.0, 177.0)
+    );
     let s0 = initial_step::<Bearing2d>(&p).unwrap().state;
     for (u, w, field) in [
         (538.1, 0.0, "u"),
@@ -142,4 +145,68 @@ fn every_success_of_a_random_walk_re_solves_to_itself() {
         println!("{name}: {checked} successes re-solved, largest state deviation {worst:.3e}");
         assert!(checked > 1000, "{name}: only {checked} successes");
     }
+}
+
+/// A parameter file and a record (input `u, w`, then the 2-D record) from
+/// `tests/data/fixed-point/` (found by the in-project fuzzer).
+fn fixed_point_case(name: &str) -> (BearingParams, State<Bearing2d>, Input2d) {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/fixed-point/");
+    let read = |ext: &str| std::fs::read_to_string(format!("{dir}{name}.{ext}")).unwrap();
+    let p = BearingParams::from_toml_str(&read("toml")).unwrap();
+    let v: Vec<f64> = read("record")
+        .trim()
+        .trim_matches(['[', ']'])
+        .split(',')
+        .map(|x| x.trim().parse().unwrap())
+        .collect();
+    let input = Input2d { u: v[0], w: v[1] };
+    (p, State::from_flat(&v).unwrap(), input)
+}
+
+#[test]
+fn a_record_at_the_round_off_floor_of_its_residual_re_solves_to_itself() {
+    // The shear force is 1e5 force scales: the scaled residual cannot fall below ~1e-10.
+    let (p, s1, input) = fixed_point_case("large-bearing-pulled-apart");
+    let step = integrate(&p, &s1, &input, TangentKind::Consistent).unwrap();
+    let dev = resolve_deviation(&p, &s1, &input).unwrap();
+    assert!(dev <= 1e-12, "deviation {dev:e}");
+    assert!(step.report.residual > 1e-10, "{:e}", step.report.residual);
+    let f = s1.shear_force();
+    assert!((step.state.shear_force() - f).abs() <= 1e-14 * f.abs());
+}
+
+#[test]
+fn a_solution_shortening_the_rubber_past_its_thickness_is_out_of_range() {
+    // thesis-lrb, Tr = 60 mm: at u = 10 mm the input range reaches w = 70 mm, but the
+    // tilt can shorten the bearing by well under a millimetre there, so beyond w = 60 mm
+    // the rubber itself would shorten by more than its thickness (the fuzzer found
+    // such successes, eps0 = -5.4 at a tilt of 1.5 rad, that did not re-solve).
+    let p = thesis();
+    let s0 = initial_step::<Bearing2d>(&p).unwrap().state;
+    let ok = integrate(
+        &p,
+        &s0,
+        &Input2d { u: 10.0, w: 59.0 },
+        TangentKind::Consistent,
+    );
+    assert!(ok.unwrap().state.unknowns()[4] > -1.0);
+    let e = integrate(
+        &p,
+        &s0,
+        &Input2d { u: 10.0, w: 61.0 },
+        TangentKind::Consistent,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            StepError::OutOfRange {
+                field: "eps0",
+                min: -1.0,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(!e.is_recoverable());
 }

@@ -49,8 +49,8 @@ pub enum Finding {
     /// without springs' memory).
     NoFixedPoint,
     /// The same for a record that carries springs' memory (`eps_max[k] > 0`: springs
-    /// that cavitated): finding D4 of issue 11, which belongs to the tension law
-    /// (reported, not fixed here; `docs/reliability.md` §5).
+    /// that cavitated), counted apart because the memory is a cause of its own
+    /// (`docs/reliability.md` §5).
     NoFixedPointAfterCavitation,
     /// The C ABI and the Rust API disagree (acceptance or bits).
     Disagreement,
@@ -90,16 +90,6 @@ impl Tally {
     /// Number of findings of every kind.
     pub fn total_findings(&self) -> u64 {
         self.findings.values().sum()
-    }
-
-    /// Number of findings of every kind but the known defect of the tension law
-    /// ([`Finding::NoFixedPointAfterCavitation`]).
-    pub fn findings_of_this_issue(&self) -> u64 {
-        self.findings
-            .iter()
-            .filter(|(k, _)| **k != Finding::NoFixedPointAfterCavitation)
-            .map(|(_, n)| n)
-            .sum()
     }
 
     fn finding(&mut self, kind: Finding, case: u64, detail: String) {
@@ -626,7 +616,10 @@ fn draw_deformation(c: &mut Case, u0: f64, w0: f64, (d_o, h, tr): (f64, f64, f64
         }
         16 => {
             let e = 1.0 + c.uniform(-1e-9, 1e-9);
-            [range * e * if c.chance(0.5) { 1.0 } else { -1.0 }, w_max(range, h, tr) * e]
+            [
+                range * e * if c.chance(0.5) { 1.0 } else { -1.0 },
+                w_max(range, h, tr) * e,
+            ]
         }
         17 => [u0, -2.0 * h * (1.0 + c.uniform(-1e-9, 1e-9))],
         _ => {

@@ -89,7 +89,8 @@ static void absurd_deformations(repro_log *l, lrb_params *p) {
 }
 
 /* huge_w_scan.c: a first step to w = W, then an ordinary step and its re-solve. Every W
- * past Tr + |u| (67.4 mm) is refused; every success re-solves to itself. */
+ * past Tr (60 mm) is refused: beyond Tr + |u| (67.4 mm) as an input, below it because the
+ * rubber would shorten by more than its thickness (eps0 < -1); every success re-solves. */
 static void huge_w_scan(repro_log *l, lrb_params *p) {
     static const double W[] = {1, 10, 60, 67.35, 67.36, 100, 1e3, 1e4, 1e6, 1e10, 1e20, 1e50, 1e100, 1e154, 1e200, 1e300};
     size_t n = repro_state_len(p), i;
@@ -110,7 +111,7 @@ static void huge_w_scan(repro_log *l, lrb_params *p) {
         }
         /* Within the range a step may fail to converge (recoverable), but every success
          * must re-solve to itself. */
-        repro_check(l, W[i] > 60 + 7.3573938535396586 ? a == LRB_ERR_OUT_OF_RANGE
+        repro_check(l, W[i] > 60 ? a == LRB_ERR_OUT_OF_RANGE
                                  : ((a == LRB_OK || lrb_status_is_recoverable(a)) &&
                                     (b == LRB_OK || lrb_status_is_recoverable(b)) &&
                                     dev1 <= REPRO_FIXED_POINT_TOL && dev2 <= REPRO_FIXED_POINT_TOL),

@@ -490,7 +490,13 @@ impl DeformationRange {
     pub fn check(&self, names: &[&'static str], values: &[f64]) -> Result<(), StepError> {
         let (w, lateral) = values.split_last().unwrap_or((&0.0, &[]));
         for (&field, &value) in names.iter().zip(lateral) {
-            within(field, value, -self.lateral, self.lateral, "|u| <= 2 (Do + H)")?;
+            within(
+                field,
+                value,
+                -self.lateral,
+                self.lateral,
+                "|u| <= 2 (Do + H)",
+            )?;
         }
         let u = lateral.iter().map(|v| v * v).sum::<f64>().sqrt();
         let field = names.get(lateral.len()).copied().unwrap_or("w");
@@ -663,7 +669,22 @@ where
         });
     }
     G::admissible(sol.x.as_slice())?;
+    let e0 = G::quantity(Quantity::CentroidalStrain).0;
+    check_compression(G::STATE_NAMES[ND + e0], sol.x[e0])?;
     Ok(sol)
+}
+
+/// The rubber cannot shorten by more than its own thickness: a solution with a centroidal
+/// strain `ε0 < −1` (`v = −Tr·ε0`, `docs/theory.md` §4) lies outside the model's range
+/// (`docs/reliability.md` §2), whatever the step.
+fn check_compression(field: &'static str, eps0: f64) -> Result<(), StepError> {
+    within(
+        field,
+        eps0,
+        -1.0,
+        f64::INFINITY,
+        "eps0 >= -1: the rubber shortened by at most its thickness",
+    )
 }
 
 /// Writes a solved trial into a record whose history block holds the committed one:

@@ -17,6 +17,9 @@
 //!   consistent to ~1e-10 relative, for one factorisation and one evaluation less per
 //!   state determination. (At 1e-8 the offset became visible, ~2e-6, in the
 //!   finite-difference check of the smallest coupling entries; 1e-10 keeps it ~1e-8.)
+//!   An iterate whose Newton correction is at round-off ([`at_round_off`]) also counts as
+//!   converged, up to 1e4 times the tolerance: the residual's round-off floor can lie
+//!   above the tolerance for a bearing at an extreme deformation.
 //! * If the damped Newton fails, an undamped one (full steps, shortened only to stay
 //!   admissible) is tried from the same start: the section's many kinks can make the
 //!   residual along a Newton direction a valley that the line search crawls through,
@@ -218,6 +221,24 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> BlockLu<'a, NX, NM, 
     }
 }
 
+/// How far above the tolerance a residual may stay when the Newton correction is at
+/// round-off ([`at_round_off`]).
+const ROUND_OFF_SLACK: f64 = 1e4;
+
+/// Whether the Newton correction `dx` is within 64 ulps of every unknown of `x`: the
+/// iterate is then a root to the precision of the arithmetic. For a bearing whose
+/// residual terms are much larger than its row scales (a shear force of 1e5 times the
+/// force scale at a large deformation) the scaled residual's round-off floor lies above
+/// the tolerance; an iterate that met the tolerance once by chance would not meet it
+/// again when re-solved, and a record would not be a fixed point
+/// (`docs/reliability.md` §3).
+#[inline]
+fn at_round_off<const NX: usize>(x: &SVector<f64, NX>, dx: &SVector<f64, NX>) -> bool {
+    x.iter()
+        .zip(dx.iter())
+        .all(|(a, d)| d.abs() <= 64.0 * f64::EPSILON * a.abs())
+}
+
 /// How a Newton attempt globalises its steps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Mode {
@@ -276,6 +297,9 @@ fn newton<
         let Some(dx) = step else {
             return Err(fail(it, r, None));
         };
+        if r <= ROUND_OFF_SLACK * opts.tolerance && at_round_off(&x, &dx) {
+            return Ok((x, cur, it, r));
+        }
         // Backtracking line search on the scaled residual (damped), or the full step
         // shortened only to stay admissible (undamped, see `solve`).
         let next = 1 - cur;
