@@ -17,6 +17,8 @@
 //!   consistent to ~1e-10 relative, for one factorisation and one evaluation less per
 //!   state determination. (At 1e-8 the offset became visible, ~2e-6, in the
 //!   finite-difference check of the smallest coupling entries; 1e-10 keeps it ~1e-8.)
+//!   If both attempts below stagnate within 1e3 of the tolerance, their best iterate is
+//!   taken as converged: the residual's round-off floor ([`accept_stagnated`]).
 //!   An iterate whose Newton correction is at round-off ([`at_round_off`]) also counts as
 //!   converged, up to 1e4 times the tolerance: the residual's round-off floor can lie
 //!   above the tolerance for a bearing at an extreme deformation.
@@ -135,10 +137,12 @@ pub struct LocalSolution<const NX: usize, const ND: usize, E> {
 }
 
 #[derive(Debug, Clone, Copy)]
-struct Failure {
+struct Failure<const NX: usize> {
     iterations: u32,
     residual: f64,
     error: Option<StepError>,
+    /// The iterate of the smallest residual (`residual`).
+    best: SVector<f64, NX>,
 }
 
 #[inline]
@@ -221,23 +225,9 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> BlockLu<'a, NX, NM, 
     }
 }
 
-/// How far above the tolerance a residual may stay when the Newton correction is at
-/// round-off ([`at_round_off`]).
-const ROUND_OFF_SLACK: f64 = 1e4;
-
-/// Whether the Newton correction `dx` is within 64 ulps of every unknown of `x`: the
-/// iterate is then a root to the precision of the arithmetic. For a bearing whose
-/// residual terms are much larger than its row scales (a shear force of 1e5 times the
-/// force scale at a large deformation) the scaled residual's round-off floor lies above
-/// the tolerance; an iterate that met the tolerance once by chance would not meet it
-/// again when re-solved, and a record would not be a fixed point
-/// (`docs/reliability.md` §3).
-#[inline]
-fn at_round_off<const NX: usize>(x: &SVector<f64, NX>, dx: &SVector<f64, NX>) -> bool {
-    x.iter()
-        .zip(dx.iter())
-        .all(|(a, d)| d.abs() <= 64.0 * f64::EPSILON * a.abs())
-}
+/// How far above the tolerance the residual of a stagnated attempt may be for its best
+/// iterate to count as converged ([`accept_stagnated`]).
+const ROUND_OFF_SLACK: f64 = 1e3;
 
 /// How a Newton attempt globalises its steps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -269,21 +259,26 @@ fn newton<
     inv: &SVector<f64, NX>,
     (opts, mode): (&NewtonOptions, Mode),
     bufs: &mut [Linearization<NX, ND, S::Extra>; 2],
-) -> Result<(SVector<f64, NX>, usize, u32, f64), Failure> {
-    let fail = |iterations, residual, error| Failure {
-        iterations,
-        residual,
-        error,
-    };
+) -> Result<(SVector<f64, NX>, usize, u32, f64), Failure<NX>> {
     let mut x = *start;
+    let mut best = (x, f64::INFINITY);
+    let fail = |iterations, best: (SVector<f64, NX>, f64), error| Failure {
+        iterations,
+        residual: best.1,
+        error,
+        best: best.0,
+    };
     sys.solve_lead(&mut x, d, hist)
-        .map_err(|e| fail(0, f64::INFINITY, Some(e)))?;
+        .map_err(|e| fail(0, best, Some(e)))?;
     let mut cur = 0usize;
     sys.linearize_into(&x, d, hist, &mut bufs[0])
-        .map_err(|e| fail(0, f64::INFINITY, Some(e)))?;
+        .map_err(|e| fail(0, best, Some(e)))?;
     let mut r = scaled_norm(&bufs[0].residual, inv);
     let mut last_error = None;
     for it in 0..=opts.max_iterations {
+        if r < best.1 {
+            best = (x, r);
+        }
         if r <= opts.tolerance {
             return Ok((x, cur, it, r));
         }
@@ -295,11 +290,8 @@ fn newton<
         let step = BlockLu::<NX, NM, NL>::new(&lin.jacobian, inv)
             .and_then(|lu| lu.solve(&(-lin.residual)));
         let Some(dx) = step else {
-            return Err(fail(it, r, None));
+            return Err(fail(it, best, None));
         };
-        if r <= ROUND_OFF_SLACK * opts.tolerance && at_round_off(&x, &dx) {
-            return Ok((x, cur, it, r));
-        }
         // Backtracking line search on the scaled residual (damped), or the full step
         // shortened only to stay admissible (undamped, see `solve`).
         let next = 1 - cur;
@@ -323,13 +315,13 @@ fn newton<
             lambda *= 0.5;
         }
         let Some((xt, rt)) = accepted else {
-            return Err(fail(it + 1, r, last_error));
+            return Err(fail(it + 1, best, last_error));
         };
         x = xt;
         cur = next;
         r = rt;
     }
-    Err(fail(opts.max_iterations, r, last_error))
+    Err(fail(opts.max_iterations, best, last_error))
 }
 
 /// The finish of the module docs: one factorisation of `J(X1)` gives the tangent and the
@@ -362,6 +354,35 @@ fn finish<
     })
 }
 
+/// The best iterate `stuck = (X, ‖D·R‖)` of the failed attempts at `d` as a converged
+/// point, if its residual is within [`ROUND_OFF_SLACK`] of the tolerance; its
+/// linearization is left in `bufs[0]`. Both attempts stagnating that close to the
+/// tolerance is the residual's round-off floor, which lies above the tolerance where
+/// the residual's terms are far larger than the row scales (a shear force of 1e5 force
+/// scales at a deformation past the bearing's diameter; unknowns that vanish while
+/// terms do not, in a bearing pulled straight apart). Without this, an iterate that met
+/// the tolerance once by chance would leave a record from which no step converges, not
+/// even the re-solve of its own input (`docs/reliability.md` §3).
+fn accept_stagnated<
+    S: LocalSystem<NX, NM, NL, ND>,
+    const NX: usize,
+    const NM: usize,
+    const NL: usize,
+    const ND: usize,
+>(
+    sys: &S,
+    stuck: &(SVector<f64, NX>, f64),
+    d: &SVector<f64, ND>,
+    hist: &S::History,
+    opts: &NewtonOptions,
+    bufs: &mut [Linearization<NX, ND, S::Extra>; 2],
+) -> Option<(SVector<f64, NX>, usize, u32, f64)> {
+    let (x, r) = *stuck;
+    (r <= ROUND_OFF_SLACK * opts.tolerance).then_some(())?;
+    sys.linearize_into(&x, d, hist, &mut bufs[0]).ok()?;
+    Some((x, 0, 0, r))
+}
+
 /// Solves `R(X; d) = 0` for the trial deformation `d`, first by Newton from `start`
 /// (normally the predictor from the committed state), then, if that fails, by
 /// sub-stepping from the committed unknowns `x0` at the committed deformation `d0`, with
@@ -387,11 +408,16 @@ pub fn solve<
     let mut best = f64::INFINITY;
     let mut error = None;
     let mut bufs = [Linearization::default(), Linearization::default()];
-    let mut note = |f: Failure, total: &mut u32| {
+    // Counts a failed attempt; keeps the best iterate of the attempts at one target.
+    let mut note = |f: Failure<NX>, total: &mut u32, stuck: &mut (SVector<f64, NX>, f64)| {
         *total += f.iterations;
         best = best.min(f.residual);
         error = error.or(f.error);
+        if f.residual < stuck.1 {
+            *stuck = (f.best, f.residual);
+        }
     };
+    let mut stuck = (SVector::zeros(), f64::INFINITY);
     for mode in [Mode::Damped, Mode::Undamped] {
         match newton(sys, start, d, hist, &inv, (opts, mode), &mut bufs) {
             Ok((x, cur, it, r)) => {
@@ -399,8 +425,13 @@ pub fn solve<
                     return Ok(sol);
                 }
             }
-            Err(f) => note(f, &mut total),
+            Err(f) => note(f, &mut total, &mut stuck),
         }
+    }
+    if let Some(sol) = accept_stagnated(sys, &stuck, d, hist, opts, &mut bufs)
+        .and_then(|(x, cur, _, r)| finish(sys, &x, &bufs[cur], &inv, (total, r, 1)))
+    {
+        return Ok(sol);
     }
     let mut m = 2u32;
     let mut last_m = 1;
@@ -412,15 +443,18 @@ pub fn solve<
             let t = f64::from(i) / f64::from(m);
             let di = d0 + (d - d0) * t;
             let mut solved = None;
+            let mut stuck = (SVector::zeros(), f64::INFINITY);
             for mode in [Mode::Damped, Mode::Undamped] {
                 match newton(sys, &x, &di, hist, &inv, (opts, mode), &mut bufs) {
                     Ok(ok) => {
                         solved = Some(ok);
                         break;
                     }
-                    Err(f) => note(f, &mut total),
+                    Err(f) => note(f, &mut total, &mut stuck),
                 }
             }
+            let solved =
+                solved.or_else(|| accept_stagnated(sys, &stuck, &di, hist, opts, &mut bufs));
             let Some((xi, cur, it, r)) = solved else {
                 break;
             };
