@@ -387,7 +387,7 @@ typedef struct lrb_geometry3d {
 #define LRB_ERR_TRIAL_FAILED 11
 
 // A finite input deformation is outside the model's documented range (lateral
-// `|u| <= 2 (Do + H)` per component, shortening `-2 H <= w <= Tr + min(|u|, H)`; the message names
+// `|u| <= 2 (Do + H)` per component, shortening `-2 H <= w <= Tr + |u|`; the message names
 // the input and the range). Not recoverable: no step size cures it.
 #define LRB_ERR_OUT_OF_RANGE 12
 
@@ -763,7 +763,7 @@ lrb_status lrb_element3d_state_init(const struct lrb_params *p, double *state, s
 // `dt`, `dt_scale` or `state0` entry), `LRB_ERR_UNKNOWN_ENUM` (`tangent_kind`),
 // `LRB_ERR_INVALID_ARGUMENT` (`dt < 0`, `dt_scale <= 0`, misaligned pointer),
 // `LRB_ERR_INVALID_STATE` (`state0`), `LRB_ERR_OUT_OF_RANGE` (a deformation outside the
-// model's range, `|u| <= 2 (Do + H)`, `-2 H <= w <= Tr + min(|u|, H)`; not recoverable), and the step
+// model's range, `|u| <= 2 (Do + H)`, `-2 H <= w <= Tr + |u|`; not recoverable), and the step
 // failure `LRB_ERR_NO_CONVERGENCE` (recoverable).
 //
 // # Safety

@@ -32,7 +32,7 @@ fn main() {
         true,
         "lrb_capi_test_cpp",
     );
-    // The reliability reproducers (issue 11), one C file per group.
+    // The reliability reproducers (`docs/reliability.md`), one C file per group.
     println!("cargo:rerun-if-changed=c/repro/repro.h");
     let repro: Vec<String> = ["params", "inputs", "messages", "element", "tension"]
         .iter()

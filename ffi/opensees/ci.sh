@@ -31,16 +31,7 @@ OLDEST=$(layouts_value OLDEST) || fail "cannot read OLDEST from lead_rubber_open
 VENV="${LRB_OPENSEES_VENV:-$ROOT/.venv}"
 VENV_OLDEST="${LRB_OPENSEES_VENV_OLDEST:-$ROOT/.venv-opensees/$OLDEST}"
 
-step "system packages"
-system_packages
-
-step "Rust artifacts (liblrb.so, lrb)"
-rust_artifacts
-
-step "build the lead-rubber-opensees wheel"
-WHEELS=$(mktemp -d)
-trap 'rm -rf "$WHEELS"' EXIT
-WHEEL=$(build_wheel "$WHEELS")
+prepare_artifacts
 
 for release in "$NEWEST" "$OLDEST"; do
     venv="$VENV"

@@ -90,3 +90,16 @@ run_pytest() {
     shift
     LRB_REPO_ROOT="$ROOT" "$venv/bin/python" -m pytest -p no:cacheprovider -q "$ROOT/ffi/opensees/tests" "$@"
 }
+
+# What every run needs before its virtualenvs: the system packages, the Rust artifacts and
+# the wheel, built into WHEELS (a temporary directory removed on exit); sets WHEEL.
+prepare_artifacts() {
+    step "system packages"
+    system_packages
+    step "Rust artifacts (liblrb.so, lrb)"
+    rust_artifacts
+    step "build the lead-rubber-opensees wheel"
+    WHEELS=$(mktemp -d)
+    trap 'rm -rf "$WHEELS"' EXIT
+    WHEEL=$(build_wheel "$WHEELS")
+}

@@ -24,14 +24,7 @@ start=$(date +%s)
 mapfile -t RELEASES < <(layouts_value RELEASES)
 ((${#RELEASES[@]})) || fail "no release in lead_rubber_opensees/_layouts.py"
 
-step "system packages"
-system_packages
-step "Rust artifacts (liblrb.so, lrb)"
-rust_artifacts
-step "build the lead-rubber-opensees wheel"
-WHEELS=$(mktemp -d)
-trap 'rm -rf "$WHEELS"' EXIT
-WHEEL=$(build_wheel "$WHEELS")
+prepare_artifacts
 
 results=()
 failed=0

@@ -590,7 +590,7 @@ unsafe fn initial_call<K: Kinematics>(
 /// `dt`, `dt_scale` or `state0` entry), `LRB_ERR_UNKNOWN_ENUM` (`tangent_kind`),
 /// `LRB_ERR_INVALID_ARGUMENT` (`dt < 0`, `dt_scale <= 0`, misaligned pointer),
 /// `LRB_ERR_INVALID_STATE` (`state0`), `LRB_ERR_OUT_OF_RANGE` (a deformation outside the
-/// model's range, `|u| <= 2 (Do + H)`, `-2 H <= w <= Tr + min(|u|, H)`; not recoverable), and the step
+/// model's range, `|u| <= 2 (Do + H)`, `-2 H <= w <= Tr + |u|`; not recoverable), and the step
 /// failure `LRB_ERR_NO_CONVERGENCE` (recoverable).
 ///
 /// # Safety

@@ -195,7 +195,7 @@ mod tests {
                 value: 1e154,
                 min: -1170.0,
                 max: 60.0,
-                basis: "-2 H <= w <= Tr + min(|u|, H)",
+                basis: "-2 H <= w <= Tr + |u|",
             },
         ] {
             assert_eq!(

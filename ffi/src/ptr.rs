@@ -30,12 +30,7 @@ impl<T> Out<T> {
     /// dropped or written (the C caller's contract for the argument).
     #[inline(always)]
     pub unsafe fn new(p: *mut T, arg: &str) -> Result<Self, Error> {
-        if p.is_null() {
-            return Err(Error::null(arg));
-        }
-        if !p.is_aligned() {
-            return Err(Error::invalid(arg, "is not suitably aligned"));
-        }
+        check_pointer(p.cast_const(), arg)?;
         Ok(Out { ptr: p })
     }
 
@@ -81,12 +76,7 @@ impl OutSlice {
     /// dropped or written.
     #[inline(always)]
     pub unsafe fn new(p: *mut f64, len: usize, arg: &str) -> Result<Self, Error> {
-        if p.is_null() {
-            return Err(Error::null(arg));
-        }
-        if !p.is_aligned() {
-            return Err(Error::invalid(arg, "is not suitably aligned"));
-        }
+        check_pointer(p.cast_const(), arg)?;
         Ok(OutSlice { ptr: p, len })
     }
 
@@ -106,12 +96,7 @@ impl OutSlice {
 /// If `p` is not NULL it must be valid for reading `out.len()` doubles.
 #[inline(always)]
 pub(crate) unsafe fn read_into(p: *const f64, out: &mut [f64], arg: &str) -> Result<(), Error> {
-    if p.is_null() {
-        return Err(Error::null(arg));
-    }
-    if !p.is_aligned() {
-        return Err(Error::invalid(arg, "is not suitably aligned"));
-    }
+    check_pointer(p, arg)?;
     // SAFETY: non-NULL, aligned, valid for `out.len()` reads (caller contract); `out` is
     // Rust memory, so the ranges do not overlap.
     unsafe { std::ptr::copy_nonoverlapping(p, out.as_mut_ptr(), out.len()) };
@@ -129,15 +114,7 @@ pub(crate) unsafe fn with_slice<R>(
     arg: &str,
     f: impl FnOnce(&[f64]) -> R,
 ) -> Result<R, Error> {
-    if p.is_null() {
-        return Err(Error::null(arg));
-    }
-    if !p.is_aligned() {
-        return Err(Error::invalid(arg, "is not suitably aligned"));
-    }
-    if len > MAX_DOUBLES {
-        return Err(Error::length(arg, len, MAX_DOUBLES));
-    }
+    check_buffer(p, len, arg)?;
     // SAFETY: non-NULL, aligned, `len` readable doubles (caller contract) within
     // `isize::MAX` bytes; the borrow ends with `f`, and nothing writes the buffer meanwhile.
     let v = unsafe { std::slice::from_raw_parts(p, len) };
@@ -146,6 +123,30 @@ pub(crate) unsafe fn with_slice<R>(
 
 /// The largest number of doubles a slice may have (`isize::MAX` bytes).
 const MAX_DOUBLES: usize = isize::MAX as usize / 8;
+
+/// What a pointer from the host must be before it is read or written: not NULL,
+/// aligned for its type.
+#[inline(always)]
+fn check_pointer<T>(p: *const T, arg: &str) -> Result<(), Error> {
+    if p.is_null() {
+        return Err(Error::null(arg));
+    }
+    if !p.is_aligned() {
+        return Err(Error::invalid(arg, "is not suitably aligned"));
+    }
+    Ok(())
+}
+
+/// What a buffer of `len` doubles at `p` must be before a slice is made of it: a
+/// valid pointer ([`check_pointer`]) at most [`MAX_DOUBLES`] long.
+#[inline(always)]
+fn check_buffer(p: *const f64, len: usize, arg: &str) -> Result<(), Error> {
+    check_pointer(p, arg)?;
+    if len > MAX_DOUBLES {
+        return Err(Error::length(arg, len, MAX_DOUBLES));
+    }
+    Ok(())
+}
 
 /// Runs `f` on the `len` doubles at `p`, borrowed mutably for the duration of `f` only.
 ///
@@ -159,15 +160,7 @@ pub(crate) unsafe fn with_slice_mut<R>(
     arg: &str,
     f: impl FnOnce(&mut [f64]) -> R,
 ) -> Result<R, Error> {
-    if p.is_null() {
-        return Err(Error::null(arg));
-    }
-    if !p.is_aligned() {
-        return Err(Error::invalid(arg, "is not suitably aligned"));
-    }
-    if len > MAX_DOUBLES {
-        return Err(Error::length(arg, len, MAX_DOUBLES));
-    }
+    check_buffer(p.cast_const(), len, arg)?;
     // SAFETY: non-NULL, aligned, `len` readable and writable doubles (caller contract)
     // within `isize::MAX` bytes; the borrow ends with `f`, and nothing else accesses the
     // buffer meanwhile (caller contract).
@@ -191,12 +184,7 @@ pub(crate) unsafe fn with_pair<R>(
     f: impl FnOnce(&[f64], &mut [f64]) -> R,
 ) -> Result<R, Error> {
     for (p, arg) in [(state0, "state0"), (state1.cast_const(), "state1")] {
-        if p.is_null() {
-            return Err(Error::null(arg));
-        }
-        if !p.is_aligned() {
-            return Err(Error::invalid(arg, "is not suitably aligned"));
-        }
+        check_pointer(p, arg)?;
     }
     if len > MAX_DOUBLES {
         return Err(Error::length("state_len", len, MAX_DOUBLES));
@@ -254,12 +242,7 @@ pub(crate) unsafe fn write_prefix(
 /// If `p` is not NULL it must be valid for reading one `T`.
 #[inline(always)]
 pub(crate) unsafe fn read<T: Copy>(p: *const T, arg: &str) -> Result<T, Error> {
-    if p.is_null() {
-        return Err(Error::null(arg));
-    }
-    if !p.is_aligned() {
-        return Err(Error::invalid(arg, "is not suitably aligned"));
-    }
+    check_pointer(p, arg)?;
     // SAFETY: non-NULL, aligned, valid for reads (caller contract); `T: Copy`.
     Ok(unsafe { p.read() })
 }

@@ -47,7 +47,7 @@ pub const LRB_ERR_INVALID_STATE: lrb_status = 10;
 /// a successful trial first.
 pub const LRB_ERR_TRIAL_FAILED: lrb_status = 11;
 /// A finite input deformation is outside the model's documented range (lateral
-/// `|u| <= 2 (Do + H)` per component, shortening `-2 H <= w <= Tr + min(|u|, H)`; the message names
+/// `|u| <= 2 (Do + H)` per component, shortening `-2 H <= w <= Tr + |u|`; the message names
 /// the input and the range). Not recoverable: no step size cures it.
 pub const LRB_ERR_OUT_OF_RANGE: lrb_status = 12;
 /// Recoverable: the local Newton iteration did not converge (even with line search and

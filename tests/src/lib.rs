@@ -53,7 +53,7 @@ pub fn element_len_3d(p: &BearingParams) -> usize {
 /// Length of the C side's message buffer.
 pub const LOG_LEN: usize = 16384;
 
-/// A reproducer of `c/repro/` (issue 11): writes its checks into the log, returns the
+/// A reproducer of `c/repro/` (`docs/reliability.md`): writes its checks into the log, returns the
 /// number that failed.
 pub type Repro = unsafe extern "C" fn(log: *mut c_char, log_len: usize) -> i32;
 

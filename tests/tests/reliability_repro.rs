@@ -1,5 +1,5 @@
-//! The reliability reproducers of issue 11 (`c/repro/`, ported from
-//! `shared/repro/reliability/` to ABI 0.2), one test each: every one behaves as its
+//! The reliability reproducers (`c/repro/`: the external fuzzing campaign's C programs,
+//! ported to ABI 0.2), one test each: every one behaves as its
 //! opening comment says is expected. Each C function logs its checks; the log is printed.
 
 use std::ffi::{CString, c_char};

@@ -1,5 +1,5 @@
 //! No `expect`, `unwrap`, `panic!`, `unreachable!`, `todo!` or `unimplemented!` in the
-//! non-test code of the core and the C ABI (issue 11, `docs/reliability.md` §1): every
+//! non-test code of the core and the C ABI (`docs/reliability.md` §1): every
 //! failure reachable from input is a typed error. The test modules (from the first
 //! `#[cfg(test)]` of a file on) are not scanned; the deliberate panics of the test-only
 //! `lrb_debug_panic`/`lrb_element_debug_panic` and a compile-time `panic!` in a `const`

@@ -1,5 +1,5 @@
-//! The domain of validity and the fixed-point property (issue 11,
-//! `docs/reliability.md` §1–3) through the Rust API.
+//! The domain of validity and the fixed-point property (`docs/reliability.md`
+//! §1–3) through the Rust API.
 
 use lead_rubber::kernel::FIXED_POINT_TOLERANCE;
 use lead_rubber::tools::rng::SplitMix64;
@@ -78,7 +78,7 @@ fn deformations_outside_the_range_fail_with_a_non_recoverable_out_of_range() {
     assert_eq!((r.lateral, r.w_min), (538.0, -234.0));
     assert_eq!(
         (r.w_max(0.0), r.w_max(-50.0), r.w_max(300.0)),
-        (60.0, 110.0, 177.0)
+        (60.0, 110.0, 360.0)
     );
     let s0 = initial_step::<Bearing2d>(&p).unwrap().state;
     for (u, w, field) in [
@@ -197,6 +197,7 @@ fn a_solution_shortening_the_rubber_past_its_thickness_is_out_of_range() {
         TangentKind::Consistent,
     )
     .unwrap_err();
+    println!("{e}");
     assert!(
         matches!(
             e,

@@ -1,5 +1,5 @@
 //! Output that cannot be written is a failure, and every usage error names its flag
-//! (issue 11, D7 and D10).
+//! (`docs/reliability.md` §4).
 
 use std::process::{Command, Stdio};
 

@@ -113,12 +113,11 @@ def test_an_uplifted_bearing_reports_tension_and_cavitation_in_limit_states():
 
 def test_a_failed_state_determination_fails_the_step_and_step_cutting_recovers_up_to_the_range():
     """A trial the element refuses (the top plate imposed 30 m sideways and 300 mm down at
-    once, far outside the model's range |u| <= 2 (Do + H) = 538 mm,
-    -2 H <= w <= Tr + min(|u|, H); docs/reliability.md section 2): `update` fails (our
-    message is kept), the step
-    fails, the domain and the element stay at the committed state, and the usual OpenSees
-    loop "analyze; on failure halve the step" advances in smaller steps up to the edge of
-    the range, where every further step is refused naming it."""
+    once, far outside the model's range |u| <= 2 (Do + H) = 538 mm, -2 H <= w <= Tr + |u|;
+    docs/reliability.md section 2): `update` fails (our message is kept), the step fails,
+    the domain and the element stay at the committed state, and the usual OpenSees loop
+    "analyze; on failure halve the step" advances in smaller steps up to the edge of the
+    range, where every further step is refused naming it."""
     ops.model("basic", "-ndm", 2, "-ndf", 3)
     ops.node(1, 0.0, 0.0)
     ops.node(2, 0.0, 117.0)

@@ -1,4 +1,4 @@
-//! The in-project fuzz driver (issue 11; `docs/reliability.md` §5): seeded and
+//! The in-project fuzz driver (`docs/reliability.md` §5): seeded and
 //! deterministic, over the C ABI and the Rust API. Case `k` of seed `s` draws everything
 //! from its own generator, so `lrb-fuzz --seed s --case k` replays it alone.
 //!
@@ -581,10 +581,10 @@ fn sizes(c: &mut Case, p: &Params, v: &[f64]) -> (f64, f64, f64) {
     (v[0], info.height, info.rubber_thickness)
 }
 
-/// The largest shortening at lateral deformation `u`, `Tr + min(|u|, H)`
+/// The largest shortening at lateral deformation `u`, `Tr + |u|`
 /// (`docs/reliability.md` §2).
-fn w_max(u: f64, h: f64, tr: f64) -> f64 {
-    tr + u.abs().min(h)
+fn w_max(u: f64, tr: f64) -> f64 {
+    tr + u.abs()
 }
 
 /// A hostile value: NaN, ±inf, huge, subnormal, -0.
@@ -612,13 +612,13 @@ fn draw_deformation(c: &mut Case, u0: f64, w0: f64, (d_o, h, tr): (f64, f64, f64
         ],
         13..=15 => {
             let u = c.uniform(-range, range);
-            [u, c.uniform(-2.0 * h, w_max(u, h, tr))]
+            [u, c.uniform(-2.0 * h, w_max(u, tr))]
         }
         16 => {
             let e = 1.0 + c.uniform(-1e-9, 1e-9);
             [
                 range * e * if c.chance(0.5) { 1.0 } else { -1.0 },
-                w_max(range, h, tr) * e,
+                w_max(range, tr) * e,
             ]
         }
         17 => [u0, -2.0 * h * (1.0 + c.uniform(-1e-9, 1e-9))],
@@ -634,7 +634,7 @@ fn draw_deformation(c: &mut Case, u0: f64, w0: f64, (d_o, h, tr): (f64, f64, f64
 /// Whether a deformation is inside the documented range (`docs/reliability.md` §2).
 fn in_range(d: &[f64; 2], (d_o, h, tr): (f64, f64, f64)) -> bool {
     let range = 2.0 * (d_o + h);
-    d[0].abs() <= range && d[1] >= -2.0 * h && d[1] <= w_max(d[0], h, tr)
+    d[0].abs() <= range && d[1] >= -2.0 * h && d[1] <= w_max(d[0], tr)
 }
 
 /// One basic kernel call with every check: `state0` untouched, nothing written on

@@ -451,11 +451,11 @@ fn solve_checked<G: Geometry>(
 
 /// The range of the input deformations the model is defined on
 /// (`docs/reliability.md` §2): each lateral component `|u| <= 2 (Do + H)`, the
-/// shortening `-2 H <= w <= Tr + min(|u|, H)`: pulled apart by twice the bearing's
-/// height; shortened by the rubber's whole thickness plus what the column's tilt can
-/// shorten it (at most `H`, and at most how far the tilt moves it sideways, `|u|` the
-/// magnitude of the lateral deformation). Outside it a state determination fails with
-/// the non-recoverable [`StepError::OutOfRange`].
+/// shortening `-2 H <= w <= Tr + |u|`: pulled apart by twice the bearing's height;
+/// shortened by the rubber's whole thickness plus what the column's tilt can shorten it,
+/// bounded by how far it moves sideways (`|u|` the magnitude of the lateral
+/// deformation). Outside it a state determination fails with the non-recoverable
+/// [`StepError::OutOfRange`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DeformationRange {
     /// Largest `|u|` of each lateral component.
@@ -464,8 +464,6 @@ pub struct DeformationRange {
     pub w_min: f64,
     /// Rubber thickness `Tr`: the largest `w` at `u = 0`.
     pub rubber_thickness: f64,
-    /// Height `H`: the most the tilt adds to the largest `w`.
-    pub height: f64,
 }
 
 impl DeformationRange {
@@ -476,13 +474,12 @@ impl DeformationRange {
             lateral: 2.0 * (d.geometry.outer_diameter + d.height),
             w_min: -2.0 * d.height,
             rubber_thickness: d.rubber_thickness,
-            height: d.height,
         }
     }
 
-    /// The largest `w` at lateral deformation magnitude `u`, `Tr + min(|u|, H)`.
+    /// The largest `w` at lateral deformation magnitude `u`, `Tr + |u|`.
     pub fn w_max(&self, u: f64) -> f64 {
-        self.rubber_thickness + u.abs().min(self.height)
+        self.rubber_thickness + u.abs()
     }
 
     /// `Err(OutOfRange)` for the first deformation outside the range; the last of
@@ -500,7 +497,7 @@ impl DeformationRange {
         }
         let u = lateral.iter().map(|v| v * v).sum::<f64>().sqrt();
         let field = names.get(lateral.len()).copied().unwrap_or("w");
-        let basis = "-2 H <= w <= Tr + min(|u|, H)";
+        let basis = "-2 H <= w <= Tr + |u|";
         within(field, *w, self.w_min, self.w_max(u), basis)
     }
 }
