@@ -33,6 +33,9 @@ one_run() { # record scale
   if ! "$lrb" building --model docs/examples/building-3d.toml --record "$rec" --scale "$scale" \
       --out "$dir" --no-plots >"$dir.log" 2>&1; then
     status="failed: $(tail -1 "$dir.log" | tr ',' ';')"
+  elif head -1 "$dir/summary.txt" | grep -q '^stopped at t = '; then
+    # a bearing left the model's range: the run ends there (docs/validation.md §5)
+    status="$(head -1 "$dir/summary.txt" | sed 's/ (bearing .*//; s/: / /' | tr ',' ';')"
   fi
   local s="$dir/summary.txt"
   if [ ! -f "$s" ]; then

@@ -123,6 +123,20 @@ fn failure(e: lrb_solver::SolverError, dir: &Path) -> String {
     msg
 }
 
+/// The end of a run whose bearing left the model's range (`docs/reliability.md` §2): no
+/// analysis can go on, so the run ends there like a stop at a limit state (exit code 0,
+/// the results up to the last step inside the range, the summary's first line saying
+/// which bearing, when and why; the reproducer in `DIR/failure.json`). `None` for any
+/// other failure.
+fn left_the_range(e: &lrb_solver::SolverError, dir: &Path) -> Option<String> {
+    let b = e.bearing_failure().filter(|b| b.out_of_range)?;
+    let message = failure(e.clone(), dir);
+    Some(format!(
+        "stopped at t = {:.3} s: bearing {} left the model's range ({message})\n",
+        b.time, b.bearing
+    ))
+}
+
 /// Runs `lrb building`.
 pub fn run(args: &BuildingArgs, progress: Progress) -> CliResult<()> {
     let mut model = Model::from_file(&args.model).map_err(solver_err)?;
@@ -187,7 +201,13 @@ pub fn run(args: &BuildingArgs, progress: Progress) -> CliResult<()> {
         let out = lrb_solver::run_until(&mut model, &motions, &opts, &mut report, &mut observer)
             .map_err(|e| failure(e, &args.out))?;
         let r = match out.end {
-            RunEnd::Failed(e) => return Err(failure(e, &args.out)),
+            RunEnd::Failed(e) => match left_the_range(&e, &args.out) {
+                Some(why) => {
+                    stopped = Some(why);
+                    out.results
+                }
+                None => return Err(failure(e, &args.out)),
+            },
             RunEnd::Completed => out.results,
             RunEnd::Stopped => {
                 if let Some((l, label)) = limit_reached(&out.results, stop) {

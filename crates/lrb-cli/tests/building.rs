@@ -286,3 +286,49 @@ fn building_stop_at_limit_ends_at_the_first_shear_rupture_with_exit_zero() {
     );
     assert_eq!(first_exceedance(&summary, "tensile_rupture"), None);
 }
+
+/// FF19 at three times its recorded intensity: past shear rupture the building runs away
+/// and corner bearing B13 reaches 2.34 m of shear in one direction, the model's lateral
+/// range `2 (Do + H)` (docs/reliability.md §2). The run cuts the step down to the edge of
+/// the range, then ends there cleanly (exit code 0), with the results up to the last step
+/// inside it, the summary saying which bearing left the range and when, and the
+/// reproducer written.
+#[test]
+fn building_run_ends_cleanly_where_a_bearing_leaves_the_models_range() {
+    let out = temp("ff19-x3");
+    let model = examples("building-3d.toml");
+    let o = lrb(&[
+        "building",
+        "-q",
+        "--model",
+        &model,
+        "--record",
+        "FF19",
+        "--scale",
+        "3",
+        "--duration",
+        "43",
+        "--no-plots",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap_or_default();
+    let reproducer = out.join("failure.json").exists();
+    let _ = std::fs::remove_dir_all(&out);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let first = summary.lines().next().unwrap_or_default();
+    assert!(
+        first.starts_with("stopped at t = 41.9")
+            && first.contains("bearing B13 left the model's range")
+            && first.contains("|u| <= 2 (Do + H)"),
+        "{first}"
+    );
+    assert!(reproducer);
+    assert!(summary.contains("41.96 s analysed"), "{summary}");
+    assert!(first_exceedance(&summary, "shear_rupture").is_some_and(|t| t < 41.0));
+}

@@ -18,7 +18,7 @@
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
-use lead_rubber::ElementError;
+use lead_rubber::{ElementError, StepError};
 
 use crate::bearing::BearingExt;
 use crate::error::{BearingFailure, SolverError};
@@ -310,12 +310,20 @@ enum Fail {
 }
 
 impl Fail {
+    /// Whether a shorter step may succeed: also for a trial outside a bearing's range,
+    /// which a global Newton iterate of a long step can overshoot into although the
+    /// solution of a shorter one stays inside.
     fn recoverable(&self) -> bool {
         match self {
-            Fail::Element { error, .. } => error.is_recoverable(),
+            Fail::Element { error, .. } => error.is_recoverable() || out_of_range(error),
             Fail::NoConvergence { .. } | Fail::Linear(_) => true,
         }
     }
+}
+
+/// Whether a bearing's error is a deformation outside the model's range.
+fn out_of_range(e: &ElementError) -> bool {
+    matches!(e, ElementError::Step(StepError::OutOfRange { .. }))
 }
 
 /// Matrix–vector product of triplets, accumulated: `out += c·T·x`.
@@ -738,6 +746,7 @@ impl<'m> Solver<'m> {
     }
 
     fn failure(&self, phase: Phase, t: f64, dt: f64, f: Fail) -> SolverError {
+        let beyond = matches!(&f, Fail::Element { error, .. } if out_of_range(error));
         let (bi, ue, cause) = match f {
             Fail::Element { bearing, error, ue } => (bearing, ue, error.to_string()),
             other => {
@@ -802,6 +811,7 @@ impl<'m> Solver<'m> {
             shortening,
             axial_force: b.element.axial_force(),
             past_critical: b.element.past_critical(),
+            out_of_range: beyond,
             cause,
             reproducer,
         }))

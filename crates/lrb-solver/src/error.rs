@@ -22,6 +22,9 @@ pub struct BearingFailure {
     pub axial_force: f64,
     /// Whether the last converged trial was past the critical point.
     pub past_critical: bool,
+    /// Whether the bearing left the model's range (`OutOfRange` at the smallest step):
+    /// no analysis can go on, and a collapse study reads it as the bearing's collapse.
+    pub out_of_range: bool,
     /// What went wrong: the element's error or the global iteration's.
     pub cause: String,
     /// Reproducer (not part of the message): JSON with the element's committed state,

@@ -17,8 +17,9 @@
 //!   consistent to ~1e-10 relative, for one factorisation and one evaluation less per
 //!   state determination. (At 1e-8 the offset became visible, ~2e-6, in the
 //!   finite-difference check of the smallest coupling entries; 1e-10 keeps it ~1e-8.)
-//!   If both attempts below stagnate within 1e3 of the tolerance, their best iterate is
-//!   taken as converged: the residual's round-off floor ([`accept_stagnated`]).
+//!   If both attempts below stagnate within 1e3 of the tolerance or of the residual's
+//!   estimated round-off, their best iterate is taken as converged: the residual's
+//!   round-off floor ([`accept_stagnated`]).
 //!   An iterate whose Newton correction is at round-off ([`at_round_off`]) also counts as
 //!   converged, up to 1e4 times the tolerance: the residual's round-off floor can lie
 //!   above the tolerance for a bearing at an extreme deformation.
@@ -225,8 +226,9 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> BlockLu<'a, NX, NM, 
     }
 }
 
-/// How far above the tolerance the residual of a stagnated attempt may be for its best
-/// iterate to count as converged ([`accept_stagnated`]).
+/// How far above the tolerance, or above the estimate of its own round-off, the residual
+/// of a stagnated attempt may be for its best iterate to count as converged
+/// ([`accept_stagnated`]).
 const ROUND_OFF_SLACK: f64 = 1e3;
 
 /// How a Newton attempt globalises its steps.
@@ -355,7 +357,8 @@ fn finish<
 }
 
 /// The best iterate `stuck = (X, ‖D·R‖)` of the failed attempts at `d` as a converged
-/// point, if its residual is within [`ROUND_OFF_SLACK`] of the tolerance; its
+/// point, if its residual is within [`ROUND_OFF_SLACK`] of the tolerance or of the
+/// residual's round-off there ([`round_off_floor`]); its
 /// linearization is left in `bufs[0]`. Both attempts stagnating that close to the
 /// tolerance is the residual's round-off floor, which lies above the tolerance where
 /// the residual's terms are far larger than the row scales (a shear force of 1e5 force
@@ -378,9 +381,24 @@ fn accept_stagnated<
     bufs: &mut [Linearization<NX, ND, S::Extra>; 2],
 ) -> Option<(SVector<f64, NX>, usize, u32, f64)> {
     let (x, r) = *stuck;
-    (r <= ROUND_OFF_SLACK * opts.tolerance).then_some(())?;
+    if !r.is_finite() {
+        return None;
+    }
     sys.linearize_into(&x, d, hist, &mut bufs[0]).ok()?;
-    Some((x, 0, 0, r))
+    let floor = round_off_floor(&bufs[0], &x, d, &sys.row_scales());
+    (r <= ROUND_OFF_SLACK * opts.tolerance.max(floor)).then_some((x, 0, 0, r))
+}
+
+/// An estimate of the scaled residual's round-off at `x`: machine epsilon times the
+/// scaled magnitude of the residual's terms, `‖D·(|J|·|X| + |∂R/∂d|·|d|)‖₂`.
+fn round_off_floor<const NX: usize, const ND: usize, E>(
+    lin: &Linearization<NX, ND, E>,
+    x: &SVector<f64, NX>,
+    d: &SVector<f64, ND>,
+    scales: &SVector<f64, NX>,
+) -> f64 {
+    let terms = lin.jacobian.abs() * x.abs() + lin.drive_jacobian.abs() * d.abs();
+    f64::EPSILON * terms.component_div(scales).norm()
 }
 
 /// Solves `R(X; d) = 0` for the trial deformation `d`, first by Newton from `start`
