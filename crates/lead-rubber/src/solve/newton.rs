@@ -20,9 +20,6 @@
 //!   If both attempts below stagnate within 1e3 of the tolerance or of the residual's
 //!   estimated round-off, their best iterate is taken as converged: the residual's
 //!   round-off floor ([`accept_stagnated`]).
-//!   An iterate whose Newton correction is at round-off ([`at_round_off`]) also counts as
-//!   converged, up to 1e4 times the tolerance: the residual's round-off floor can lie
-//!   above the tolerance for a bearing at an extreme deformation.
 //! * If the damped Newton fails, an undamped one (full steps, shortened only to stay
 //!   admissible) is tried from the same start: the section's many kinks can make the
 //!   residual along a Newton direction a valley that the line search crawls through,
