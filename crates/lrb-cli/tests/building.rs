@@ -211,9 +211,15 @@ fn first_exceedance(summary: &str, name: &str) -> Option<f64> {
         .and_then(|t| t.parse().ok())
 }
 
-/// `lrb building` on the 3-D sample building, FF01 × 4 for its first 10.5 s; returns
-/// (exit status, summary.txt).
-fn ff01_times_four(name: &str, extra: &[&str]) -> (Output, String) {
+/// `lrb building` on the 3-D sample building under `record` × `scale` for its first
+/// `duration` s; returns (exit status, summary.txt, whether `failure.json` was written).
+fn sample_building(
+    name: &str,
+    record: &str,
+    scale: &str,
+    duration: &str,
+    extra: &[&str],
+) -> (Output, String, bool) {
     let out = temp(name);
     let model = examples("building-3d.toml");
     let mut args = vec![
@@ -222,11 +228,11 @@ fn ff01_times_four(name: &str, extra: &[&str]) -> (Output, String) {
         "--model",
         &model,
         "--record",
-        "FF01",
+        record,
         "--scale",
-        "4",
+        scale,
         "--duration",
-        "10.5",
+        duration,
         "--no-plots",
         "--out",
         out.to_str().unwrap(),
@@ -234,7 +240,14 @@ fn ff01_times_four(name: &str, extra: &[&str]) -> (Output, String) {
     args.extend_from_slice(extra);
     let o = lrb(&args);
     let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap_or_default();
+    let reproducer = out.join("failure.json").exists();
     let _ = std::fs::remove_dir_all(&out);
+    (o, summary, reproducer)
+}
+
+/// FF01 × 4 for its first 10.5 s; returns (exit status, summary.txt).
+fn ff01_times_four(name: &str, extra: &[&str]) -> (Output, String) {
+    let (o, summary, _) = sample_building(name, "FF01", "4", "10.5", extra);
     (o, summary)
 }
 
@@ -295,26 +308,7 @@ fn building_stop_at_limit_ends_at_the_first_shear_rupture_with_exit_zero() {
 /// reproducer written.
 #[test]
 fn building_run_ends_cleanly_where_a_bearing_leaves_the_models_range() {
-    let out = temp("ff19-x3");
-    let model = examples("building-3d.toml");
-    let o = lrb(&[
-        "building",
-        "-q",
-        "--model",
-        &model,
-        "--record",
-        "FF19",
-        "--scale",
-        "3",
-        "--duration",
-        "43",
-        "--no-plots",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap_or_default();
-    let reproducer = out.join("failure.json").exists();
-    let _ = std::fs::remove_dir_all(&out);
+    let (o, summary, reproducer) = sample_building("ff19-x3", "FF19", "3", "43", &[]);
     assert_eq!(
         o.status.code(),
         Some(0),
