@@ -87,17 +87,19 @@
 // `F` (kN), `s` (mm), `theta` (rad), `v` (mm), `eps0` (1), `F_L` (kN), `z` (mm); their
 // sensitivities to the deformation, row by row (`dF/du`, `dF/dw`, `ds/du`, ...,
 // `dz/dw`), i.e. the consistent tangent at this state, the predictor of the next trial;
-// and `eps_max_peak`, the largest entry of the history block that follows. The whole
-// record is longer: `lrb_state_len` gives its length for a parameter set.
-#define LRB_STATE_FIXED_LEN 24
+// the lead core's temperature rise `T_rise` (degrees C above its initial temperature)
+// and heating time `t_heat` (s), both 0 without heating; and `eps_max_peak`, the
+// largest entry of the history block that follows. The whole record is longer:
+// `lrb_state_len` gives its length for a parameter set.
+#define LRB_STATE_FIXED_LEN 26
 
 // Number of doubles in the fixed part of a 3-D bearing record: the deformation
 // `(u_y, u_z, w)`, the 12 converged unknowns
 // `(F_y, F_z, s_y, s_z, phi_y, phi_z, v, eps0, F_L_y, F_L_z, z_y, z_z)`, their
-// sensitivities to the deformation (12x3, row by row) and `eps_max_peak`. The history
-// block follows; `lrb_state3d_len` gives the whole length. Names and units:
-// `lrb_state3d_variable`.
-#define LRB_STATE3D_FIXED_LEN 52
+// sensitivities to the deformation (12x3, row by row), `T_rise`, `t_heat` and
+// `eps_max_peak`. The history block follows; `lrb_state3d_len` gives the whole length.
+// Names and units: `lrb_state3d_variable`.
+#define LRB_STATE3D_FIXED_LEN 54
 
 // Number of basic trial inputs: `(u, w)` = lateral deformation and vertical
 // shortening, compression positive (mm).
@@ -742,9 +744,9 @@ lrb_status lrb_element3d_state_init(const struct lrb_params *p, double *state, s
 // `state1`, the forces `force[3]` = `(F, P, M)` (kN, kN, kN mm) and, unless
 // `tangent_kind` is `LRB_TANGENT_NONE`, the tangent `tangent[6]`, 3x2 column-major:
 // `tangent[i + 3*j] = d force_i / d deformation_j`, i.e.
-// `{dF/du, dP/du, dM/du, dF/dw, dP/dw, dM/dw}` (kN/mm, kN). `dt` (s) is not used by this
-// rate-independent model but must be finite and >= 0. `report` is in/out (see
-// `lrb_step_report`).
+// `{dF/du, dP/du, dM/du, dF/dw, dP/dw, dM/dw}` (kN/mm, kN). `dt` (s) is the step's time
+// increment from `state0`, finite and >= 0: a heated lead core conducts heat over it,
+// 0 is a step without time (adiabatic). `report` is in/out (see `lrb_step_report`).
 //
 // `state0` and `state1` hold `state_len` doubles each, the 2-D bearing record of these
 // parameters (`lrb_state_len`; its length depends on the parameters), and must not
@@ -994,9 +996,9 @@ lrb_status lrb_element_state_variable(struct lrb_element *e,
 
 // Solves a trial from the committed state: `input` has `len` = `lrb_element_input_len`
 // entries (basic: `(u, w)` in mm; 2-D and 3-D: global nodal displacements in mm and
-// rad). The
-// consistent tangent is always formed. `dt` (s) is unused by the model but must be
-// finite and >= 0. `report` may be NULL; if given it is in/out as for `lrb_integrate`.
+// rad). The consistent tangent is always formed. `dt` (s) is the step's time increment
+// from the committed state, finite and >= 0: a heated lead core conducts heat over it,
+// 0 is a step without time (adiabatic). `report` may be NULL; if given it is in/out as for `lrb_integrate`.
 // On failure (of the state determination, or an argument refused: a wrong `len`, `dt`,
 // `report`, a NULL `input`) the previous trial and the
 // committed state are kept, the code is stored as the sticky status

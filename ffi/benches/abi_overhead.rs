@@ -43,7 +43,7 @@ fn workload(params: &Arc<BearingParams>, path: &[(f64, f64)]) -> Vec<(State2d, I
     let mut s = initial_step::<Bearing2d>(params).unwrap().state;
     path.iter()
         .map(|&(u, w)| {
-            let input = Input2d { u, w };
+            let input = Input2d::new(u, w);
             let next = integrate(params, &s, &input, TangentKind::Consistent)
                 .unwrap()
                 .state;
@@ -167,7 +167,7 @@ fn main() {
     let mut rust_handle = || {
         let mut el = BasicElement2d::new(params.clone()).unwrap();
         for &(u, w) in &path {
-            el.set_trial_basic(&Input2d { u, w }).unwrap();
+            el.set_trial_basic(&Input2d::new(u, w)).unwrap();
             black_box(el.forces());
             black_box(el.basic_tangent());
             el.commit().unwrap();

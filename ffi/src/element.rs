@@ -318,9 +318,9 @@ pub unsafe extern "C" fn lrb_element_state_variable(
 
 /// Solves a trial from the committed state: `input` has `len` = `lrb_element_input_len`
 /// entries (basic: `(u, w)` in mm; 2-D and 3-D: global nodal displacements in mm and
-/// rad). The
-/// consistent tangent is always formed. `dt` (s) is unused by the model but must be
-/// finite and >= 0. `report` may be NULL; if given it is in/out as for `lrb_integrate`.
+/// rad). The consistent tangent is always formed. `dt` (s) is the step's time increment
+/// from the committed state, finite and >= 0: a heated lead core conducts heat over it,
+/// 0 is a step without time (adiabatic). `report` may be NULL; if given it is in/out as for `lrb_integrate`.
 /// On failure (of the state determination, or an argument refused: a wrong `len`, `dt`,
 /// `report`, a NULL `input`) the previous trial and the
 /// committed state are kept, the code is stored as the sticky status
@@ -365,6 +365,7 @@ unsafe fn set_trial(
             Some(unsafe { report_arg(report, "report") }?)
         };
         check_dt(dt)?;
+        el.inner.set_time_increment(dt);
         // SAFETY: caller contract of this function (`input` readable for `len` doubles).
         let outcome =
             unsafe { ptr::with_slice(input, len, "input", |v| el.inner.set_trial(v).copied()) }?;

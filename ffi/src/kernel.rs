@@ -143,8 +143,9 @@ pub(crate) fn tangent_kind(kind: lrb_tangent_kind) -> Result<TangentKind, Error>
     }
 }
 
-/// `dt` is not used by this rate-independent model but is part of the ABI: it must be
-/// finite and >= 0.
+/// `dt`, the step's time increment from the committed state (s), must be finite and at
+/// least 0: a heated lead core conducts heat over it (`docs/theory.md` §13); 0 is a step
+/// without time (adiabatic).
 #[inline(always)]
 pub(crate) fn check_dt(dt: f64) -> Result<(), Error> {
     if !dt.is_finite() {
@@ -337,7 +338,7 @@ impl Records {
         kin: &K,
         p: &lead_rubber::BearingParams,
         len: usize,
-        input: &K::Input,
+        input: (&K::Input, f64),
         kind: TangentKind,
     ) -> Result<Result<lead_rubber::ElementOutcome<K>, StepError>, Error> {
         let opts = NewtonOptions::default();
@@ -403,6 +404,7 @@ struct Raw {
 /// The validated arguments of one kernel call.
 struct Call<K: Kinematics> {
     input: K::Input,
+    dt: f64,
     kind: TangentKind,
     force: OutSlice,
     tangent: Option<OutSlice>,
@@ -436,6 +438,7 @@ unsafe fn call_args<K: Kinematics>(names: &Names, raw: Raw) -> Result<Call<K>, E
     check_finite(d.values(), names.input, K::INPUT_NAMES)?;
     Ok(Call {
         input: d,
+        dt: raw.dt,
         kind,
         force,
         tangent,
@@ -459,7 +462,8 @@ unsafe fn run<K: Kinematics>(
     call: Call<K>,
 ) -> Result<(), Error> {
     // SAFETY: forwarded contract.
-    let result = unsafe { records.integrate(kin, &p.params, len, &call.input, call.kind) }?;
+    let result =
+        unsafe { records.integrate(kin, &p.params, len, (&call.input, call.dt), call.kind) }?;
     match result {
         Ok(out) => {
             call.force.write(out.force.values());
@@ -569,9 +573,9 @@ unsafe fn initial_call<K: Kinematics>(
 /// `state1`, the forces `force[3]` = `(F, P, M)` (kN, kN, kN mm) and, unless
 /// `tangent_kind` is `LRB_TANGENT_NONE`, the tangent `tangent[6]`, 3x2 column-major:
 /// `tangent[i + 3*j] = d force_i / d deformation_j`, i.e.
-/// `{dF/du, dP/du, dM/du, dF/dw, dP/dw, dM/dw}` (kN/mm, kN). `dt` (s) is not used by this
-/// rate-independent model but must be finite and >= 0. `report` is in/out (see
-/// `lrb_step_report`).
+/// `{dF/du, dP/du, dM/du, dF/dw, dP/dw, dM/dw}` (kN/mm, kN). `dt` (s) is the step's time
+/// increment from `state0`, finite and >= 0: a heated lead core conducts heat over it,
+/// 0 is a step without time (adiabatic). `report` is in/out (see `lrb_step_report`).
 ///
 /// `state0` and `state1` hold `state_len` doubles each, the 2-D bearing record of these
 /// parameters (`lrb_state_len`; its length depends on the parameters), and must not

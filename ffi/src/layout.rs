@@ -28,16 +28,18 @@ use crate::status::{Error, LRB_ERR_UNKNOWN_NAME, guard, lrb_status};
 /// `F` (kN), `s` (mm), `theta` (rad), `v` (mm), `eps0` (1), `F_L` (kN), `z` (mm); their
 /// sensitivities to the deformation, row by row (`dF/du`, `dF/dw`, `ds/du`, ...,
 /// `dz/dw`), i.e. the consistent tangent at this state, the predictor of the next trial;
-/// and `eps_max_peak`, the largest entry of the history block that follows. The whole
-/// record is longer: `lrb_state_len` gives its length for a parameter set.
-pub const LRB_STATE_FIXED_LEN: usize = 24;
+/// the lead core's temperature rise `T_rise` (degrees C above its initial temperature)
+/// and heating time `t_heat` (s), both 0 without heating; and `eps_max_peak`, the
+/// largest entry of the history block that follows. The whole record is longer:
+/// `lrb_state_len` gives its length for a parameter set.
+pub const LRB_STATE_FIXED_LEN: usize = 26;
 /// Number of doubles in the fixed part of a 3-D bearing record: the deformation
 /// `(u_y, u_z, w)`, the 12 converged unknowns
 /// `(F_y, F_z, s_y, s_z, phi_y, phi_z, v, eps0, F_L_y, F_L_z, z_y, z_z)`, their
-/// sensitivities to the deformation (12x3, row by row) and `eps_max_peak`. The history
-/// block follows; `lrb_state3d_len` gives the whole length. Names and units:
-/// `lrb_state3d_variable`.
-pub const LRB_STATE3D_FIXED_LEN: usize = 52;
+/// sensitivities to the deformation (12x3, row by row), `T_rise`, `t_heat` and
+/// `eps_max_peak`. The history block follows; `lrb_state3d_len` gives the whole length.
+/// Names and units: `lrb_state3d_variable`.
+pub const LRB_STATE3D_FIXED_LEN: usize = 54;
 
 // The header's macros must follow the core layout; the crate does not compile otherwise.
 const _: () = assert!(LRB_STATE_FIXED_LEN == Bearing2d::FIXED_LEN);
@@ -185,6 +187,14 @@ fn base(name: &str) -> Option<(&'static str, &'static str)> {
         ),
         "F_L" => ("kN", "lead-core force"),
         "z" => ("mm", "Bouc-Wen hysteretic variable"),
+        "T_rise" => (
+            "C",
+            "lead-core temperature rise above its initial temperature (0 without heating)",
+        ),
+        "t_heat" => (
+            "s",
+            "lead-core heating time: time since its first lateral motion (0 without heating)",
+        ),
         "eps_max_peak" => (
             "1",
             "largest entry of the eps_max block: the largest tensile strain any fibre has \

@@ -159,6 +159,7 @@ pub(crate) fn from_values(v: &[f64]) -> Result<BearingParams, Error> {
             exponent: v[15],
             beta: v[16],
             gamma: v[17],
+            heating: None,
         })
     } else {
         None

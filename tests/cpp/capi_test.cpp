@@ -21,7 +21,7 @@ static_assert(std::is_same<lrb_tangent_kind, std::int32_t>::value, "enum inputs 
 static_assert(sizeof(lrb_step_report) == 32, "lrb_step_report layout is frozen");
 static_assert(offsetof(lrb_step_report, dt_scale) == 0, "dt_scale is the first field");
 static_assert(offsetof(lrb_step_report, limits) == 28, "limits is the last field");
-static_assert(LRB_STATE_FIXED_LEN == 24 && LRB_STATE3D_FIXED_LEN == 52,
+static_assert(LRB_STATE_FIXED_LEN == 26 && LRB_STATE3D_FIXED_LEN == 54,
               "the fixed parts of the records");
 static_assert(LRB_TANGENT_CONSISTENT == 4 && LRB_TANGENT_ELASTIC == 1 && LRB_TANGENT_NONE == 0,
               "MGIS numbering");

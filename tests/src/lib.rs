@@ -267,7 +267,7 @@ pub fn reference_basic(params: &Arc<BearingParams>, u: &[f64], w: &[f64]) -> Bas
     };
     for (&u, &w) in u.iter().zip(w) {
         let step = el
-            .set_trial_basic(&Input2d { u, w })
+            .set_trial_basic(&Input2d::new(u, w))
             .expect("reference trial")
             .clone();
         el.commit().expect("commit");

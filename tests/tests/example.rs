@@ -87,7 +87,7 @@ fn rust_analysis(params: &Arc<BearingParams>, weight: f64) -> (Vec<(f64, u32)>, 
     let c = 2.0 * 0.02 * m * omega;
     let tol = 1e-8 * weight;
     let step = |s0: &State2d, u: f64, w: f64| {
-        let st = integrate(params, s0, &Input2d { u, w }, TangentKind::Consistent).unwrap();
+        let st = integrate(params, s0, &Input2d::new(u, w), TangentKind::Consistent).unwrap();
         let k = st.tangent.unwrap().k;
         (st, [k[(0, 0)], k[(1, 0)], k[(0, 1)], k[(1, 1)]])
     };

@@ -39,7 +39,7 @@ fn protocol(
         if let Some(rec) = record.as_deref_mut() {
             // The converged trial's input is the last one the driver solved.
             let s = &el.trial().state;
-            let input = Input2d { u: s.u(), w: s.w() };
+            let input = Input2d::new(s.u(), s.w());
             rec.push((el.committed().clone(), input));
         }
         el.commit().unwrap();

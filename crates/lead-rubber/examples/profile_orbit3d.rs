@@ -20,7 +20,7 @@ fn main() {
             let tau = std::f64::consts::TAU;
             let u = [r * (4.0 * tau * t).sin(), 0.6 * r * (8.0 * tau * t).sin()];
             let step =
-                integrate(&p, &s, &Input3d { u, w: 1.0 }, TangentKind::Consistent).expect("step");
+                integrate(&p, &s, &Input3d::new(u, 1.0), TangentKind::Consistent).expect("step");
             s = step.state;
             calls += 1;
         }

@@ -31,7 +31,7 @@
 //!
 //! let params = Arc::new(BearingParams::preset("thesis-lrb")?);
 //! let mut bearing = BasicElement2d::new(params)?;
-//! let step = bearing.set_trial_basic(&Input2d { u: 25.0, w: 1.0 })?; // mm
+//! let step = bearing.set_trial_basic(&Input2d::new(25.0, 1.0))?; // mm
 //! let (f, p) = (step.forces.shear, step.forces.axial); // kN
 //! let k = bearing.basic_tangent().k; // [[dF/du, dF/dw], [dP/du, dP/dw]], kN/mm
 //! assert!(f > 0.0 && p > 0.0 && k[(1, 1)] > 0.0);

@@ -16,7 +16,7 @@ fn virgin(p: &BearingParams) -> State2d {
 }
 
 fn uw(u: f64, w: f64) -> Input2d {
-    Input2d { u, w }
+    Input2d::new(u, w)
 }
 
 fn nodal<T: Into<Vector6>>(ug: T) -> Vector6 {

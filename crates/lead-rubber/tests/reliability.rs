@@ -88,7 +88,7 @@ fn deformations_outside_the_range_fail_with_a_non_recoverable_out_of_range() {
         (-50.0, 110.1, "w"),
         (0.0, -234.1, "w"),
     ] {
-        let e = integrate(&p, &s0, &Input2d { u, w }, TangentKind::Consistent).unwrap_err();
+        let e = integrate(&p, &s0, &Input2d::new(u, w), TangentKind::Consistent).unwrap_err();
         assert!(
             matches!(e, StepError::OutOfRange { field: f, .. } if f == field),
             "{e}"
@@ -108,15 +108,15 @@ fn walk(p: &BearingParams, seed: u64, steps: usize) -> (usize, f64) {
     let (mut checked, mut worst) = (0, 0.0f64);
     for _ in 0..steps {
         let input = if rng.unit() < 0.7 {
-            Input2d {
-                u: (s0.u() + rng.uniform(-0.1, 0.1) * h).clamp(-r.lateral, r.lateral),
-                w: s0.w() + rng.uniform(-0.003, 0.003) * h,
-            }
+            Input2d::new(
+                (s0.u() + rng.uniform(-0.1, 0.1) * h).clamp(-r.lateral, r.lateral),
+                s0.w() + rng.uniform(-0.003, 0.003) * h,
+            )
         } else {
-            Input2d {
-                u: rng.uniform(-r.lateral, r.lateral),
-                w: rng.uniform(r.w_min, r.w_max(0.0)),
-            }
+            Input2d::new(
+                rng.uniform(-r.lateral, r.lateral),
+                rng.uniform(r.w_min, r.w_max(0.0)),
+            )
         };
         let input = Input2d {
             w: input.w.clamp(r.w_min, r.w_max(input.u)),
@@ -159,7 +159,7 @@ fn fixed_point_case(name: &str) -> (BearingParams, State<Bearing2d>, Input2d) {
         .split(',')
         .map(|x| x.trim().parse().unwrap())
         .collect();
-    let input = Input2d { u: v[0], w: v[1] };
+    let input = Input2d::new(v[0], v[1]);
     (p, State::from_flat(&v).unwrap(), input)
 }
 
@@ -183,20 +183,9 @@ fn a_solution_shortening_the_rubber_past_its_thickness_is_out_of_range() {
     // such successes, eps0 = -5.4 at a tilt of 1.5 rad, that did not re-solve).
     let p = thesis();
     let s0 = initial_step::<Bearing2d>(&p).unwrap().state;
-    let ok = integrate(
-        &p,
-        &s0,
-        &Input2d { u: 10.0, w: 59.0 },
-        TangentKind::Consistent,
-    );
+    let ok = integrate(&p, &s0, &Input2d::new(10.0, 59.0), TangentKind::Consistent);
     assert!(ok.unwrap().state.unknowns()[4] > -1.0);
-    let e = integrate(
-        &p,
-        &s0,
-        &Input2d { u: 10.0, w: 61.0 },
-        TangentKind::Consistent,
-    )
-    .unwrap_err();
+    let e = integrate(&p, &s0, &Input2d::new(10.0, 61.0), TangentKind::Consistent).unwrap_err();
     println!("{e}");
     assert!(
         matches!(

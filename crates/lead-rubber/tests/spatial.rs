@@ -54,14 +54,11 @@ fn spatial_bearing_reduces_to_planar_along_any_azimuth() {
             let (mut s2, mut s3) = (virgin2(&p), virgin3(&p));
             let mut worst = 0.0f64;
             for &(u, w) in &history() {
-                let a = integrate(&p, &s2, &Input2d { u, w }, TangentKind::Consistent).unwrap();
+                let a = integrate(&p, &s2, &Input2d::new(u, w), TangentKind::Consistent).unwrap();
                 let b = integrate(
                     &p,
                     &s3,
-                    &Input3d {
-                        u: [u * e[0], u * e[1]],
-                        w,
-                    },
+                    &Input3d::new([u * e[0], u * e[1]], w),
                     TangentKind::Consistent,
                 )
                 .unwrap();
@@ -117,7 +114,7 @@ fn run(p: &BearingParams, path: &[[f64; 2]], w: f64) -> Vec<lead_rubber::Step3d>
     let mut s = virgin3(p);
     path.iter()
         .map(|u| {
-            let step = integrate(p, &s, &Input3d { u: *u, w }, TangentKind::Consistent).unwrap();
+            let step = integrate(p, &s, &Input3d::new(*u, w), TangentKind::Consistent).unwrap();
             s = step.state.clone();
             step
         })
@@ -250,10 +247,7 @@ fn spatial_checkpoint_round_trips_bit_exactly() {
     let json: State3d = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
     for r in [flat, json] {
         assert_eq!(r.as_flat(), s.as_flat());
-        let next = Input3d {
-            u: [10.0, -40.0],
-            w: 25.0,
-        };
+        let next = Input3d::new([10.0, -40.0], 25.0);
         assert_eq!(
             integrate(&p, &r, &next, TangentKind::Consistent).unwrap(),
             integrate(&p, &s, &next, TangentKind::Consistent).unwrap()
@@ -266,10 +260,7 @@ fn spatial_checkpoint_round_trips_bit_exactly() {
         integrate(
             &p,
             &s,
-            &Input3d {
-                u: [f64::NAN, 0.0],
-                w: 0.0
-            },
+            &Input3d::new([f64::NAN, 0.0], 0.0),
             TangentKind::None
         )
         .is_err()
@@ -457,12 +448,12 @@ fn elastic_tangent_has_the_virgin_bearings_end_moment_rows_in_2d_and_3d() {
         let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-6 * a.abs().max(scale);
         // 2-D: rows (F, P, M), columns (u, w).
         let s2 = virgin2(&p);
-        let t2 = integrate(&p, &s2, &Input2d { u: 0.0, w: 0.0 }, TangentKind::Elastic)
+        let t2 = integrate(&p, &s2, &Input2d::new(0.0, 0.0), TangentKind::Elastic)
             .unwrap()
             .tangent
             .unwrap();
         let m2 = |u: f64, w: f64| {
-            integrate(&p, &s2, &Input2d { u, w }, TangentKind::None)
+            integrate(&p, &s2, &Input2d::new(u, w), TangentKind::None)
                 .unwrap()
                 .forces
                 .moment
@@ -482,10 +473,7 @@ fn elastic_tangent_has_the_virgin_bearings_end_moment_rows_in_2d_and_3d() {
         }
         // 3-D: rows (M_y, M_z), columns (u_y, u_z, w).
         let s3 = virgin3(&p);
-        let zero = Input3d {
-            u: [0.0; 2],
-            w: 0.0,
-        };
+        let zero = Input3d::new([0.0; 2], 0.0);
         let t3 = integrate(&p, &s3, &zero, TangentKind::Elastic)
             .unwrap()
             .tangent
@@ -494,10 +482,7 @@ fn elastic_tangent_has_the_virgin_bearings_end_moment_rows_in_2d_and_3d() {
             integrate(
                 &p,
                 &s3,
-                &Input3d {
-                    u: [d[0], d[1]],
-                    w: d[2],
-                },
+                &Input3d::new([d[0], d[1]], d[2]),
                 TangentKind::None,
             )
             .unwrap()

@@ -57,7 +57,7 @@ fn run2d(units: &UnitSystem) -> Vec<Step2d> {
     let mut state = initial_step::<Bearing2d>(&p).unwrap().state;
     let mut out = Vec::new();
     for (u, w) in path() {
-        let input = Input2d { u: u * l, w: w * l };
+        let input = Input2d::new(u * l, w * l);
         let step = integrate(&p, &state, &input, TangentKind::Consistent).unwrap();
         state = step.state.clone();
         out.push(step);
@@ -72,10 +72,7 @@ fn run3d(units: &UnitSystem) -> Vec<Step3d> {
     let mut out = Vec::new();
     for (u, w) in path() {
         // the shear along a diagonal, so both components and the grid's fibres work
-        let input = Input3d {
-            u: [0.8 * u * l, 0.6 * u * l],
-            w: w * l,
-        };
+        let input = Input3d::new([0.8 * u * l, 0.6 * u * l], w * l);
         let step = integrate(&p, &state, &input, TangentKind::Consistent).unwrap();
         state = step.state.clone();
         out.push(step);

@@ -1,7 +1,10 @@
 //! Reading a deformation history CSV for `lrb run`: a header row naming the columns,
 //! then one row per step. Needs `u` and `w` (prescribed shortening, mm) or `P`
-//! (prescribed axial compression, kN). Other columns are ignored (and not parsed); blank
-//! lines and lines starting with `#` are skipped. Errors name the file, line and column.
+//! (prescribed axial compression, kN), and optionally `t` (time, s, non-decreasing: each
+//! row's step then takes the time since the row before, which a heated lead core
+//! conducts heat over; without it the steps take no time). Other columns are ignored
+//! (and not parsed); blank lines and lines starting with `#` are skipped. Errors name the
+//! file, line and column.
 
 use std::path::Path;
 
@@ -29,6 +32,11 @@ pub struct HistoryRow {
     pub u: f64,
     /// The prescribed `w` (mm) or `P` (kN), according to [`History::control`].
     pub axial: f64,
+    /// The step's time increment (s): the `t` column's increase from the row before
+    /// (from `t = 0` for the first row), 0 without a `t` column.
+    pub dt: f64,
+    /// The row's time (s; 0 without a `t` column).
+    pub t: f64,
 }
 
 /// A parsed history.
@@ -117,7 +125,8 @@ pub fn parse(text: &str, name: &str, prefer: Option<AxialControl>) -> CliResult<
         }
     };
     let axial_name = header[ia];
-    let mut rows = Vec::new();
+    let it = find("t");
+    let mut rows: Vec<HistoryRow> = Vec::new();
     for (line, l) in lines {
         let c = cells(l);
         let value = |i: usize, col: &str| -> CliResult<f64> {
@@ -136,10 +145,24 @@ pub fn parse(text: &str, name: &str, prefer: Option<AxialControl>) -> CliResult<
                 )),
             }
         };
+        let t = match it {
+            Some(i) => value(i, "t")?,
+            None => 0.0,
+        };
+        let t0 = rows.last().map_or(0.0, |r| r.t);
+        if t < t0 || (rows.is_empty() && t < 0.0) {
+            return Err(format!(
+                "{name} line {line}, column {} (`t`): {t} is before the row before ({t0}); \
+                 time must start at 0 or later and not decrease",
+                it.map_or(0, |i| i + 1)
+            ));
+        }
         rows.push(HistoryRow {
             line,
             u: value(iu, "u")?,
             axial: value(ia, axial_name)?,
+            dt: t - t0,
+            t,
         });
     }
     if rows.is_empty() {

@@ -22,7 +22,8 @@ pub struct RunArgs {
     #[command(flatten)]
     pub params: ParamsSource,
     /// History CSV: a header row, then rows with `u` (mm) and `w` (shortening, mm) or
-    /// `P` (axial compression, kN); other columns are ignored, `#` lines skipped.
+    /// `P` (axial compression, kN), optionally `t` (s: the steps' time, for a heated
+    /// lead core's conduction); other columns are ignored, `#` lines skipped.
     #[arg(long, value_name = "FILE.csv")]
     pub history: PathBuf,
     /// Output CSV (default: standard output).
@@ -32,6 +33,10 @@ pub struct RunArgs {
     #[arg(long, value_enum, value_name = "w|P")]
     pub axial: Option<AxialControl>,
 }
+
+/// Columns `lrb run` appends to the shared row: the row's time `t` (s, 0 without a `t`
+/// column) and the lead core's temperature `T_L` (°C; empty without heating).
+const THERMAL_COLUMNS: [&str; 2] = ["t", "T_L"];
 
 /// Histories at least this long report progress on stderr.
 const PROGRESS_ROWS: usize = 20_000;
@@ -58,7 +63,8 @@ fn drive(
     label: &str,
     progress: Progress,
 ) -> Result<(), Stop> {
-    writeln!(out, "{}", output::header())?;
+    writeln!(out, "{},{}", output::header(), THERMAL_COLUMNS.join(","))?;
+    let heating = params.heating().map(|h| h.initial_temperature);
     let mut el = BasicElement2d::new(params).map_err(|e| Stop::Step(0, e.to_string()))?;
     let ctl = OuterControl::default();
     let n = hist.rows.len();
@@ -67,19 +73,25 @@ fn drive(
         progress.say(format!("run {label}: {n} history rows"));
     }
     for (i, row) in hist.rows.iter().enumerate() {
+        el.set_time_increment(row.dt);
         let solved = match hist.control {
             AxialControl::Shortening => el
-                .set_trial_basic(&Input2d {
-                    u: row.u,
-                    w: row.axial,
-                })
+                .set_trial_basic(&Input2d::new(row.u, row.axial).with_dt(row.dt))
                 .map(|s| (s.report.iterations, 0)),
             AxialControl::Force => trial_at_axial_load(&mut el, row.u, row.axial, &ctl)
                 .map(|(outer, local)| (local, outer)),
         };
         let (local, outer) = solved.map_err(|e| Stop::Step(i, e.to_string()))?;
         el.commit().map_err(|e| Stop::Step(i, e.to_string()))?;
-        writeln!(out, "{}", output::row(el.trial(), local, outer))?;
+        let s = &el.trial().state;
+        let temperature = heating.map_or(f64::NAN, |t0| t0 + s.lead_temperature_rise());
+        writeln!(
+            out,
+            "{},{},{}",
+            output::row(el.trial(), local, outer),
+            output::num(row.t),
+            output::num(temperature)
+        )?;
         if long && (i + 1) % (n / 10).max(1) == 0 {
             progress.say(format!("run {label}: {}/{n} rows", i + 1));
         }

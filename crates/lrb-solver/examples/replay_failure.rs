@@ -45,8 +45,7 @@ fn main() -> Result<(), String> {
         let (uu, ww) = (u0 + f * (u - u0), w0 + f * (w - w0));
         println!(
             "trial {f:.2} of the way, u = {uu}, w = {ww}: {:?}",
-            el.set_trial_basic(&Input2d { u: uu, w: ww })
-                .map(|s| s.forces)
+            el.set_trial_basic(&Input2d::new(uu, ww)).map(|s| s.forces)
         );
     }
     Ok(())

@@ -479,6 +479,19 @@ impl<'m> Solver<'m> {
         }
     }
 
+    /// The physical time increment of the bearings' trials: the step's `dt` during the
+    /// earthquake, none during gravity (its load factor is not time; a heated lead core,
+    /// `docs/theory.md` §13, does not move then anyway).
+    fn set_time_increment(&mut self, phase: Phase, dt: f64) {
+        let dt = match phase {
+            Phase::Gravity => 0.0,
+            Phase::Earthquake => dt,
+        };
+        for b in &mut self.model.bearings {
+            b.element.set_time_increment(dt);
+        }
+    }
+
     /// Sets every bearing's trial from `qt`.
     fn trial(&mut self) -> Result<(), Fail> {
         let start = Instant::now();
@@ -631,6 +644,7 @@ impl<'m> Solver<'m> {
     /// converged trial in the bearings and `qt` (uncommitted).
     fn attempt(&mut self, phase: Phase, t: f64, dt: f64) -> Result<StepStats, Fail> {
         self.qt.clone_from(&self.q);
+        self.set_time_increment(phase, dt);
         let mut residuals = Vec::new();
         let mut iterations = 0;
         let mut max_floor = 0.0f64;

@@ -245,6 +245,8 @@ impl BearingElement for LinearBearing {
             &LINEAR_NAMES_3D
         }
     }
+    /// A linear spring has no rate or heating: time does not enter it.
+    fn set_time_increment(&mut self, _dt: f64) {}
     fn set_trial(&mut self, ug: &[f64]) -> Result<&StepReport, ElementError> {
         if ug.len() != self.ndof {
             return Err(ElementError::Length {

@@ -721,7 +721,7 @@ fn basic_step(
 /// The Rust kernel on the same record and input: the same outcome, the same bits.
 fn compare_rust(c: &mut Case, rp: &BearingParams, s0: &[f64], d: [f64; 2], rc: i32, s1: &[f64]) {
     let mut r1 = vec![0.0; s0.len()];
-    let input = Input2d { u: d[0], w: d[1] };
+    let input = Input2d::new(d[0], d[1]);
     let opts = NewtonOptions::default();
     let Some(out) = c.rust("integrate_into", || {
         integrate_into::<Bearing2d>(rp, s0, &input, TangentKind::Consistent, &opts, &mut r1)

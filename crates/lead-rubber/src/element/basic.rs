@@ -43,8 +43,8 @@ impl Kinematics for Basic<Bearing2d> {
     const INPUT_NAMES: &'static [&'static str] = Bearing2d::INPUT_NAMES;
     const STORED_INPUT_NAMES: &'static [&'static str] = &[];
 
-    fn basic_input(&self, d: &Self::Input) -> ((), <Bearing2d as Geometry>::Input) {
-        ((), Bearing2d::input_from(d.as_slice()))
+    fn basic_input(&self, d: &Self::Input, dt: f64) -> ((), <Bearing2d as Geometry>::Input) {
+        ((), Bearing2d::input_from(d.as_slice(), dt))
     }
     fn input_of_state<S: AsRef<[f64]>>(state: &State<Bearing2d, S>) -> Option<Self::Input> {
         Some(SVector::from_column_slice(state.deformation()))
@@ -88,8 +88,8 @@ impl Kinematics for Basic<Bearing3d> {
     const INPUT_NAMES: &'static [&'static str] = Bearing3d::INPUT_NAMES;
     const STORED_INPUT_NAMES: &'static [&'static str] = &[];
 
-    fn basic_input(&self, d: &Self::Input) -> ((), <Bearing3d as Geometry>::Input) {
-        ((), Bearing3d::input_from(d.as_slice()))
+    fn basic_input(&self, d: &Self::Input, dt: f64) -> ((), <Bearing3d as Geometry>::Input) {
+        ((), Bearing3d::input_from(d.as_slice(), dt))
     }
     fn input_of_state<S: AsRef<[f64]>>(state: &State<Bearing3d, S>) -> Option<Self::Input> {
         Some(SVector::from_column_slice(state.deformation()))
@@ -141,9 +141,11 @@ where
         Self::restarted(params, Basic(PhantomData), state, &input)
     }
 
-    /// Solves the trial deformation `input` from the committed state (see
+    /// Solves the trial deformation `input` from the committed state over the input's
+    /// time increment, which becomes the element's ([`Element::set_time_increment`]; see
     /// [`Element::set_trial_input`]).
     pub fn set_trial_basic(&mut self, input: &G::Input) -> Result<&Step<G>, StepError> {
+        self.set_time_increment(G::time_increment(input));
         let d = G::deformation_of(input);
         self.set_trial_input(&<Basic<G> as Kinematics>::Input::from_values(d.as_ref()))
     }

@@ -266,10 +266,10 @@ impl Kinematics for Kinematics2d {
     const INPUT_NAMES: &'static [&'static str] = &NODAL_NAMES;
     const STORED_INPUT_NAMES: &'static [&'static str] = &NODAL_NAMES;
 
-    fn basic_input(&self, ug: &Vector6) -> (Vector6, Input2d) {
+    fn basic_input(&self, ug: &Vector6, dt: f64) -> (Vector6, Input2d) {
         let ul = self.local_of(ug);
         let b = self.basic_of(&ul);
-        (ul, Input2d { u: b[1], w: -b[0] })
+        (ul, Input2d::new(b[1], -b[0]).with_dt(dt))
     }
     fn input_of_state<S: AsRef<[f64]>>(_: &State<Bearing2d, S>) -> Option<Vector6> {
         None

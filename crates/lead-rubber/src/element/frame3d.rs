@@ -339,16 +339,10 @@ impl Kinematics for Kinematics3d {
     const INPUT_NAMES: &'static [&'static str] = &NODAL_NAMES;
     const STORED_INPUT_NAMES: &'static [&'static str] = &NODAL_NAMES;
 
-    fn basic_input(&self, ug: &Vector12) -> (Vector12, Input3d) {
+    fn basic_input(&self, ug: &Vector12, dt: f64) -> (Vector12, Input3d) {
         let ul = self.local_of(ug);
         let b = self.basic_of(&ul);
-        (
-            ul,
-            Input3d {
-                u: [b[1], b[2]],
-                w: -b[0],
-            },
-        )
+        (ul, Input3d::new([b[1], b[2]], -b[0]).with_dt(dt))
     }
     fn input_of_state<S: AsRef<[f64]>>(_: &State<Bearing3d, S>) -> Option<Vector12> {
         None

@@ -87,10 +87,12 @@ pub trait Kinematics: Copy + Debug + PartialEq + Send + Sync + 'static {
     /// end rotations and the chord of the force vector; none for basic elements).
     const STORED_INPUT_NAMES: &'static [&'static str];
 
-    /// The basic input of a host input, with what the force needs of it.
+    /// The basic input of a host input over a step of time increment `dt`, with what the
+    /// force needs of it.
     fn basic_input(
         &self,
         input: &Self::Input,
+        dt: f64,
     ) -> (Self::Local, <Self::Geometry as Geometry>::Input);
     /// The host input that reproduces a bearing record, where the record determines it
     /// (basic elements); `None` for two-node elements, whose records store it.
@@ -213,12 +215,12 @@ pub fn integrate_element<K: Kinematics>(
     kin: &K,
     p: &BearingParams,
     state0: &State<K::Geometry>,
-    input: &K::Input,
+    (input, dt): (&K::Input, f64),
     kind: TangentKind,
     opts: &NewtonOptions,
 ) -> Result<ElementStep<K>, StepError> {
     check_nodal_range::<K>(p, input)?;
-    let (local, basic) = kin.basic_input(input);
+    let (local, basic) = kin.basic_input(input, dt);
     let step = kernel::integrate_with(p, state0, &basic, basic_kind(kind), opts)?;
     let (force, stiffness) = host_response(kin, p, &local, &step.outcome(), kind)?;
     Ok(ElementStep {
@@ -281,7 +283,7 @@ pub fn integrate_element_into<K: Kinematics>(
     kin: &K,
     p: &BearingParams,
     state0: &[f64],
-    input: &K::Input,
+    (input, dt): (&K::Input, f64),
     kind: TangentKind,
     opts: &NewtonOptions,
     state1: &mut [f64],
@@ -289,7 +291,7 @@ pub fn integrate_element_into<K: Kinematics>(
     let n = element_record_split::<K>(p, state0.len())?;
     element_record_split::<K>(p, state1.len())?;
     check_nodal_range::<K>(p, input)?;
-    let (local, basic) = kin.basic_input(input);
+    let (local, basic) = kin.basic_input(input, dt);
     let out = kernel::integrate_into(
         p,
         &state0[..n],
@@ -307,13 +309,13 @@ pub fn integrate_element_in_place<K: Kinematics>(
     kin: &K,
     p: &BearingParams,
     state: &mut [f64],
-    input: &K::Input,
+    (input, dt): (&K::Input, f64),
     kind: TangentKind,
     opts: &NewtonOptions,
 ) -> Result<ElementOutcome<K>, StepError> {
     let n = element_record_split::<K>(p, state.len())?;
     check_nodal_range::<K>(p, input)?;
-    let (local, basic) = kin.basic_input(input);
+    let (local, basic) = kin.basic_input(input, dt);
     // The host response is computed before the record is written, so a failure leaves
     // the buffer as it was.
     let (head, stored) = state.split_at_mut(n);
@@ -362,7 +364,7 @@ fn element_record_split<K: Kinematics>(p: &BearingParams, len: usize) -> Result<
 fn virgin<K: Kinematics>(kin: &K, p: &BearingParams) -> Result<Snapshot<K>, StepError> {
     let step = kernel::initial_step::<K::Geometry>(p)?;
     let input = K::Input::zeros();
-    let (local, _) = kin.basic_input(&input);
+    let (local, _) = kin.basic_input(&input, 0.0);
     Snapshot::of(kin, step, input, local)
 }
 
@@ -432,12 +434,12 @@ impl<K: Kinematics> Snapshot<K> {
         kin: &K,
         p: &BearingParams,
         state0: &State<K::Geometry>,
-        input: &K::Input,
+        (input, dt): (&K::Input, f64),
         opts: &NewtonOptions,
         work: &mut Scratch,
     ) -> Result<(), StepError> {
         check_nodal_range::<K>(p, input)?;
-        let (local, basic) = kin.basic_input(input);
+        let (local, basic) = kin.basic_input(input, dt);
         let out = kernel::integrate_reusing(
             p,
             state0,
@@ -481,6 +483,7 @@ pub struct Element<K: Kinematics> {
     spare: Snapshot<K>,
     work: Scratch,
     status: Option<ElementError>,
+    dt: f64,
 }
 
 impl<K: Kinematics> Element<K> {
@@ -498,6 +501,7 @@ impl<K: Kinematics> Element<K> {
             work: Scratch::default(),
             start,
             status: None,
+            dt: 0.0,
         })
     }
 
@@ -523,7 +527,7 @@ impl<K: Kinematics> Element<K> {
         input: &K::Input,
     ) -> Result<(), ElementError> {
         state.check()?;
-        let (local, basic) = self.kin.basic_input(input);
+        let (local, basic) = self.kin.basic_input(input, 0.0);
         if !same_deformation::<K::Geometry>(&basic, &state) {
             return Err(ElementError::Record(format!(
                 "its deformation {:?} is not that of its input {:?}",
@@ -531,7 +535,7 @@ impl<K: Kinematics> Element<K> {
                 input.values()
             )));
         }
-        let basic = <K::Geometry as Geometry>::input_from(state.deformation());
+        let basic = <K::Geometry as Geometry>::input_from(state.deformation(), 0.0);
         let step = kernel::integrate_with(
             &self.params,
             &state,
@@ -545,6 +549,18 @@ impl<K: Kinematics> Element<K> {
         self.trial.clone_from(&self.committed);
         self.status = None;
         Ok(())
+    }
+
+    /// Sets the time increment (s, `>= 0`) of the trials from the committed state, kept
+    /// until it is set again: the physical time a step takes, which a heated lead core
+    /// conducts heat over (`docs/theory.md` §13). 0 (the default): steps without time.
+    pub fn set_time_increment(&mut self, dt: f64) {
+        self.dt = dt;
+    }
+
+    /// The time increment of the trials ([`Element::set_time_increment`]).
+    pub fn time_increment(&self) -> f64 {
+        self.dt
     }
 
     /// Replaces the local solver options (tolerances, sub-steps).
@@ -570,7 +586,7 @@ impl<K: Kinematics> Element<K> {
             &self.kin,
             &self.params,
             &self.committed.step.state,
-            input,
+            (input, self.dt),
             &self.options,
             &mut self.work,
         );
@@ -708,6 +724,9 @@ pub trait BearingElement: Debug + Send {
     /// previous trial are kept and the error is sticky until a successful trial or a
     /// revert.
     fn set_trial(&mut self, input: &[f64]) -> Result<&StepReport, ElementError>;
+    /// Sets the time increment (s) of the trials from the committed state
+    /// ([`Element::set_time_increment`]); a negative or non-finite one fails the trials.
+    fn set_time_increment(&mut self, dt: f64);
     /// Resisting force of the current trial.
     fn resisting_force(&self) -> &[f64];
     /// Consistent tangent of the current trial.
@@ -778,6 +797,9 @@ impl<K: Kinematics> BearingElement for Element<K> {
     }
     fn input_names(&self) -> &'static [&'static str] {
         K::INPUT_NAMES
+    }
+    fn set_time_increment(&mut self, dt: f64) {
+        Element::set_time_increment(self, dt);
     }
     fn set_trial(&mut self, input: &[f64]) -> Result<&StepReport, ElementError> {
         if let Err(e) = check_len("input", input.len(), K::Input::LEN, K::KIND) {

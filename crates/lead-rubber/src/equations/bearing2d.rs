@@ -25,9 +25,11 @@ use std::cell::Cell;
 
 use nalgebra::{SMatrix, SVector, Vector2};
 
-use super::{AxialShortening, SpringHistory, compressive_part};
+use super::{AxialShortening, HeatedStep, SpringHistory, ThermalHistory, compressive_part};
 use crate::error::StepError;
 use crate::params::BearingParams;
+use crate::physics::heating::{Heating, step_heat};
+use crate::physics::lead_core::{LeadCore, LeadResidual};
 use crate::physics::section::SectionResponse;
 use crate::solve::{Linearization as GenericLinearization, LocalSystem};
 
@@ -72,6 +74,8 @@ pub struct History<'h> {
     pub z0: f64,
     /// The springs' largest tensile strains.
     pub springs: SpringHistory<'h>,
+    /// The lead core's committed temperature and the step's time increment.
+    pub thermal: ThermalHistory,
 }
 
 /// Model data of a 2-D linearization: the section response and the Bouc–Wen branch
@@ -140,7 +144,10 @@ impl<'h> LocalSystem<NX, 5, 2, 2> for Equations2d<'h> {
     fn solve_lead(&self, x: &mut Unknowns, d: &Drive, hist: &History<'_>) -> Result<(), StepError> {
         let u = d[0];
         if let Some(lead) = self.params.lead() {
-            let z = lead.solve(hist.z0, u - hist.u0);
+            let z = match self.params.heating() {
+                Some(h) => solve_heated(lead, h, u, hist),
+                None => lead.solve(hist.z0, u - hist.u0),
+            };
             x[idx::Z] = z;
             x[idx::FL] = lead.force(u, z);
         } else {
@@ -295,7 +302,10 @@ fn lead_rows(
             j[(5, idx::FL)] = 1.0;
             j[(5, idx::Z)] = -(1.0 - lead.alpha) * lead.stiffness;
             rd[(5, 0)] = -lead.alpha * lead.stiffness;
-            let g = lead.residual(z, hist.z0, u - hist.u0);
+            let g = match p.heating() {
+                Some(h) => heated_residual(lead, h, z, u, hist).0,
+                None => lead.residual(z, hist.z0, u - hist.u0),
+            };
             r[6] = g.r;
             j[(6, idx::Z)] = g.dr_dz;
             rd[(6, 0)] = g.dr_du;
@@ -312,6 +322,64 @@ fn lead_rows(
             0
         }
     }
+}
+
+/// The heat the lead core dissipates over the step to `(u, z)` and the end of the heated
+/// step (`docs/theory.md` §13.2), with `∂q/∂z`, `∂q/∂u`.
+pub fn heated_step(
+    lead: &LeadCore,
+    h: &Heating,
+    z: f64,
+    u: f64,
+    hist: &History<'_>,
+) -> (HeatedStep, f64, f64) {
+    let du = u - hist.u0;
+    let c = (1.0 - lead.alpha) * lead.stiffness;
+    let (q, dq_dz, dq_du) = step_heat(c, hist.z0, z, du);
+    (HeatedStep::of(h, &hist.thermal, q, du != 0.0), dq_dz, dq_du)
+}
+
+/// R7 of a heated core (`docs/theory.md` §13.2): the backward-Euler step with the yield
+/// displacement at the step's end temperature, `uy = uy0·φ(rise1(z, u))`, and its total
+/// partials through the temperature.
+fn heated_residual(
+    lead: &LeadCore,
+    h: &Heating,
+    z: f64,
+    u: f64,
+    hist: &History<'_>,
+) -> (LeadResidual, HeatedStep) {
+    let (step, dq_dz, dq_du) = heated_step(lead, h, z, u, hist);
+    let core = LeadCore {
+        yield_displacement: lead.yield_displacement * step.factor,
+        ..*lead
+    };
+    let mut g = core.residual(z, hist.z0, u - hist.u0);
+    let through_q = g.dr_duy * lead.yield_displacement * step.dfactor_dq;
+    g.dr_dz += through_q * dq_dz;
+    g.dr_du += through_q * dq_du;
+    (g, step)
+}
+
+/// The heated core's step: the unheated step at the committed strength, then Newton on
+/// the heated R7 (the temperature changes little over a step). Leaves what it reached to
+/// the bearing's Newton if it does not converge.
+fn solve_heated(lead: &LeadCore, h: &Heating, u: f64, hist: &History<'_>) -> f64 {
+    let du = u - hist.u0;
+    let committed = LeadCore {
+        yield_displacement: lead.yield_displacement * h.strength_factor(hist.thermal.rise0).0,
+        ..*lead
+    };
+    let mut z = committed.solve(hist.z0, du);
+    let tol = 4.0 * f64::EPSILON * lead.yield_displacement.max(hist.z0.abs());
+    for _ in 0..20 {
+        let g = heated_residual(lead, h, z, u, hist).0;
+        if g.r.abs() <= tol || g.dr_dz == 0.0 {
+            break;
+        }
+        z -= g.r / g.dr_dz;
+    }
+    z
 }
 
 #[cfg(test)]
@@ -362,6 +430,11 @@ mod tests {
                         u0,
                         z0,
                         springs: SpringHistory::new(&eps_max, peak),
+                        thermal: ThermalHistory {
+                            rise0: 40.0,
+                            t0: 3.0,
+                            dt: 0.02,
+                        },
                     };
                     let skipped = crate::equations::test_support::assert_jacobians_match_fd(
                         &label,

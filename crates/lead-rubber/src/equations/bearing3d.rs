@@ -24,9 +24,11 @@
 
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2, Vector3};
 
-use super::{AxialShortening, SpringHistory, compressive_part};
+use super::{AxialShortening, HeatedStep, SpringHistory, ThermalHistory, compressive_part};
 use crate::error::StepError;
 use crate::params::BearingParams;
+use crate::physics::heating::{Heating, step_heat};
+use crate::physics::lead_core::{BiaxialResidual, LeadCore};
 use crate::physics::section::SectionResponse;
 use crate::solve::{Linearization as GenericLinearization, LocalSystem};
 
@@ -69,6 +71,8 @@ pub struct History<'h> {
     pub z0: Vector2<f64>,
     /// The fibres' largest tensile strains.
     pub springs: SpringHistory<'h>,
+    /// The lead core's committed temperature and the step's time increment.
+    pub thermal: ThermalHistory,
 }
 
 /// Model data of a 3-D linearization.
@@ -360,7 +364,10 @@ fn lead_rows(
     match p.lead() {
         Some(lead) => {
             let r6 = fl - lead.force_biaxial(u, &z);
-            let g7 = lead.residual_biaxial(&z, &hist.z0, &(u - hist.u0));
+            let g7 = match p.heating() {
+                Some(h) => heated_residual(lead, h, &z, u, hist).0,
+                None => lead.residual_biaxial(&z, &hist.z0, &(u - hist.u0)),
+            };
             put(j, 8, idx::FL, &eye);
             put(
                 j,
@@ -396,6 +403,88 @@ fn lead_rows(
     }
 }
 
+/// The heat the biaxial core dissipates over the step to `(u, z)` (the sum of both
+/// components' `c·z̄·(Δu − Δz)`) and the end of the heated step (`docs/theory.md`
+/// §13.2), with the gradients `∂q/∂z`, `∂q/∂u`.
+pub fn heated_step(
+    lead: &LeadCore,
+    h: &Heating,
+    z: &Vector2<f64>,
+    u: &Vector2<f64>,
+    hist: &History<'_>,
+) -> (HeatedStep, Vector2<f64>, Vector2<f64>) {
+    let du = u - hist.u0;
+    let c = (1.0 - lead.alpha) * lead.stiffness;
+    let (mut q, mut dq_dz, mut dq_du) = (0.0, Vector2::zeros(), Vector2::zeros());
+    for a in 0..2 {
+        let (qa, dz, du_) = step_heat(c, hist.z0[a], z[a], du[a]);
+        q += qa;
+        dq_dz[a] = dz;
+        dq_du[a] = du_;
+    }
+    let moved = du[0] != 0.0 || du[1] != 0.0;
+    (HeatedStep::of(h, &hist.thermal, q, moved), dq_dz, dq_du)
+}
+
+/// R7 of a heated biaxial core: the backward-Euler step with `uy = uy0·φ(rise1(z, u))`
+/// and its total partials through the temperature (`docs/theory.md` §13.2).
+fn heated_residual(
+    lead: &LeadCore,
+    h: &Heating,
+    z: &Vector2<f64>,
+    u: &Vector2<f64>,
+    hist: &History<'_>,
+) -> (BiaxialResidual, HeatedStep) {
+    let (step, dq_dz, dq_du) = heated_step(lead, h, z, u, hist);
+    let core = LeadCore {
+        yield_displacement: lead.yield_displacement * step.factor,
+        ..*lead
+    };
+    let mut g = core.residual_biaxial(z, &hist.z0, &(u - hist.u0));
+    let through_q = g.dr_duy * (lead.yield_displacement * step.dfactor_dq);
+    g.dr_dz += through_q * dq_dz.transpose();
+    g.dr_du += through_q * dq_du.transpose();
+    (g, step)
+}
+
+/// The lead step: the biaxial backward-Euler step (at the committed strength of a heated
+/// core), then, heated, Newton on the heated R7 (left to the bearing's Newton if it
+/// does not converge).
+fn solve_lead_step(
+    lead: &LeadCore,
+    heating: Option<&Heating>,
+    u: &Vector2<f64>,
+    hist: &History<'_>,
+) -> Result<Vector2<f64>, StepError> {
+    let committed = match heating {
+        Some(h) => LeadCore {
+            yield_displacement: lead.yield_displacement * h.strength_factor(hist.thermal.rise0).0,
+            ..*lead
+        },
+        None => *lead,
+    };
+    let mut z = committed
+        .solve_biaxial(&hist.z0, &(u - hist.u0))
+        .map_err(|f| StepError::LeadCoreNoConvergence {
+            iterations: f.iterations,
+            residual: f.residual,
+        })?;
+    if let Some(h) = heating {
+        let tol = 8.0 * f64::EPSILON * lead.yield_displacement.max(hist.z0.norm());
+        for _ in 0..20 {
+            let g = heated_residual(lead, h, &z, u, hist).0;
+            let Some(inv) = g.dr_dz.try_inverse() else {
+                break;
+            };
+            if g.r.norm() <= tol {
+                break;
+            }
+            z -= inv * g.r;
+        }
+    }
+    Ok(z)
+}
+
 /// The 3-D bearing as a [`LocalSystem`].
 #[derive(Debug, Clone, Copy)]
 pub struct Equations3d<'a>(pub &'a BearingParams);
@@ -422,12 +511,7 @@ impl<'h> LocalSystem<NX, 8, 4, 3> for Equations3d<'h> {
         let u = Vector2::new(d[0], d[1]);
         let (z, fl) = match self.0.lead() {
             Some(lead) => {
-                let z = lead.solve_biaxial(&hist.z0, &(u - hist.u0)).map_err(|f| {
-                    StepError::LeadCoreNoConvergence {
-                        iterations: f.iterations,
-                        residual: f.residual,
-                    }
-                })?;
+                let z = solve_lead_step(lead, self.0.heating(), &u, hist)?;
                 (z, lead.force_biaxial(&u, &z))
             }
             None => (Vector2::zeros(), Vector2::zeros()),
@@ -528,6 +612,11 @@ mod tests {
                         u0: Vector2::new(hv[0], hv[1]),
                         z0: Vector2::new(hv[2], hv[3]),
                         springs: SpringHistory::new(&eps_max, peak),
+                        thermal: ThermalHistory {
+                            rise0: 40.0,
+                            t0: 3.0,
+                            dt: 0.02,
+                        },
                     };
                     let skipped = crate::equations::test_support::assert_jacobians_match_fd(
                         &label,

@@ -13,6 +13,50 @@ pub mod bearing3d;
 
 pub use crate::physics::section::SpringHistory;
 
+use crate::physics::heating::{Heating, heating_time};
+
+/// The committed thermal state of a lead core and the step's time increment
+/// (`docs/theory.md` §13): all zero for a core without heating.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ThermalHistory {
+    /// Committed temperature rise above the initial temperature (°C).
+    pub rise0: f64,
+    /// Committed heating time (s).
+    pub t0: f64,
+    /// The step's time increment (s; 0: adiabatic).
+    pub dt: f64,
+}
+
+/// The end of a heated step (`docs/theory.md` §13.2) for the step's heat `q`: the rise,
+/// the heating time, the strength factor `φ` and `dφ/dq`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeatedStep {
+    /// Temperature rise at the end of the step (°C).
+    pub rise: f64,
+    /// Heating time at the end of the step (s).
+    pub time: f64,
+    /// Strength factor `φ(rise)`.
+    pub factor: f64,
+    /// `dφ/dq` through the rise.
+    pub dfactor_dq: f64,
+}
+
+impl HeatedStep {
+    /// The step from `th` with heat `q`; `moved`: the lateral deformation changed.
+    #[inline]
+    pub fn of(h: &Heating, th: &ThermalHistory, q: f64, moved: bool) -> Self {
+        let time = heating_time(th.t0, th.rise0, th.dt, moved);
+        let s = h.step(th.rise0, q, th.dt, time);
+        let (factor, dfactor) = h.strength_factor(s.rise);
+        HeatedStep {
+            rise: s.rise,
+            time,
+            factor,
+            dfactor_dq: dfactor * s.drise_dq,
+        }
+    }
+}
+
 /// The rubber's axial shortening `v_p` at centroidal strain `ε0` and axial force `P`
 /// (`docs/theory.md` §4), with its total partials through `P(ε0, φ)`. Springs with memory
 /// (the default law): the springs' own extension `−Tr·ε0`, their law being the bearing's
@@ -100,7 +144,14 @@ pub(crate) mod test_support {
             spec.rubber.tension_post_yield_ratio = 0.002;
             spec.rubber.tension_damage = 0.5;
             out.push((name.to_string(), p));
-            out.push((format!("{name} kumar"), BearingParams::new(spec).unwrap()));
+            out.push((
+                format!("{name} kumar"),
+                BearingParams::new(spec.clone()).unwrap(),
+            ));
+            if let Some(lead) = spec.lead.as_mut() {
+                lead.heating = Some(Default::default());
+                out.push((format!("{name} heated"), BearingParams::new(spec).unwrap()));
+            }
         }
         out
     }

@@ -10,10 +10,12 @@ use super::limits::TrialMeasures;
 use super::{
     Geometry, Outcome, Quantity, Regime, Scratch, State, Step, StepReport, TangentKind,
     axial_regime, check_finite_tangent, report_of, sign, solve_trial, spring_history,
-    virgin_linearization, virgin_state, write_record,
+    thermal_history, virgin_linearization, virgin_state, write_record,
 };
-use crate::equations::SpringHistory;
-use crate::equations::bearing2d::{Drive, DriveJacobian, Equations2d, Extra2d, History, NX, idx};
+use crate::equations::bearing2d::{
+    Drive, DriveJacobian, Equations2d, Extra2d, History, NX, heated_step, idx,
+};
+use crate::equations::{SpringHistory, ThermalHistory};
 use crate::error::StepError;
 use crate::params::BearingParams;
 use crate::solve::{LocalSolution, NewtonOptions};
@@ -25,7 +27,7 @@ pub struct Bearing2d;
 /// Names of the fixed part of the record, in order: the deformation, the converged local
 /// unknowns, the sensitivities `dX/dd` row by row (`d(X_i)/du`, `d(X_i)/dw`), and the
 /// largest entry of the springs' memory.
-const NAMES: [&str; 24] = [
+const NAMES: [&str; 26] = [
     "u",
     "w",
     "F",
@@ -49,16 +51,34 @@ const NAMES: [&str; 24] = [
     "dF_L/dw",
     "dz/du",
     "dz/dw",
+    "T_rise",
+    "t_heat",
     "eps_max_peak",
 ];
 
-/// Trial deformations of the 2-D bearing.
+/// Trial deformations of the 2-D bearing and the step's time increment.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Input2d {
     /// Lateral deformation `u` (mm).
     pub u: f64,
     /// Vertical shortening `w` (mm, compression positive).
     pub w: f64,
+    /// Time increment of the step from the committed state (s, `>= 0`; 0: a step
+    /// without time, adiabatic for a heated lead core, `docs/theory.md` §13).
+    #[serde(default)]
+    pub dt: f64,
+}
+
+impl Input2d {
+    /// The deformations `(u, w)` of a step without time (`dt = 0`).
+    pub const fn new(u: f64, w: f64) -> Self {
+        Input2d { u, w, dt: 0.0 }
+    }
+
+    /// The same deformations over the time increment `dt` (s).
+    pub const fn with_dt(self, dt: f64) -> Self {
+        Input2d { dt, ..self }
+    }
 }
 
 /// Forces of the 2-D basic system.
@@ -143,6 +163,7 @@ impl<S: AsRef<[f64]>> State<Bearing2d, S> {
 pub struct Solution2d {
     d: Drive,
     local: LocalSolution<NX, 2, Extra2d>,
+    thermal: (f64, f64),
     peak0: f64,
 }
 
@@ -185,8 +206,12 @@ impl Geometry for Bearing2d {
         [input.u, input.w]
     }
 
-    fn input_from(d: &[f64]) -> Input2d {
-        Input2d { u: d[0], w: d[1] }
+    fn input_from(d: &[f64], dt: f64) -> Input2d {
+        Input2d::new(d[0], d[1]).with_dt(dt)
+    }
+
+    fn time_increment(input: &Input2d) -> f64 {
+        input.dt
     }
 
     fn solve(
@@ -202,8 +227,16 @@ impl Geometry for Bearing2d {
             u0: state0.u(),
             z0: state0.z(),
             springs: spring_history(p, state0, scratch),
+            thermal: thermal_history(state0, input),
         };
         let sol = solve_trial(&Equations2d::new(p), state0, &d, &hist, opts)?;
+        let thermal = match (p.lead(), p.heating()) {
+            (Some(lead), Some(h)) => {
+                let step = heated_step(lead, h, sol.x[idx::Z], input.u, &hist).0;
+                (step.rise, step.time)
+            }
+            _ => (0.0, 0.0),
+        };
         let full = Tangent2d::of(&sol.sensitivities, &sol.extra);
         let tangent = match kind {
             TangentKind::None => None,
@@ -249,6 +282,7 @@ impl Geometry for Bearing2d {
             Solution2d {
                 d,
                 local: sol,
+                thermal,
                 peak0: state0.peak(),
             },
         ))
@@ -261,8 +295,8 @@ impl Geometry for Bearing2d {
             &sol.d,
             x,
             &sol.local.sensitivities,
-            x[idx::E0],
-            &Vector2::new(x[idx::THETA], 0.0),
+            (x[idx::E0], &Vector2::new(x[idx::THETA], 0.0)),
+            sol.thermal,
             sol.peak0,
             state1,
         );
@@ -273,6 +307,7 @@ impl Geometry for Bearing2d {
             u0: 0.0,
             z0: 0.0,
             springs: SpringHistory::VIRGIN,
+            thermal: ThermalHistory::default(),
         };
         let (lin, dx) = virgin_linearization(&Equations2d::new(p), &hist)?;
         Ok(Step {

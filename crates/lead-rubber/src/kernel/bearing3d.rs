@@ -2,8 +2,8 @@
 //! semantics as the 2-D one: inputs `(u_y, u_z, w)`, forces `(F_y, F_z, P, M_y, M_z)`,
 //! the tangent, and the record: the fixed part — the deformation, the 12 unknowns
 //! `(F, s, φ, v, ε0, F_L, z)` (vectors as `y, z` pairs), their sensitivities (12×3, row by
-//! row) and `eps_max_peak` (52 values) — then the fibres' memory `eps_max[k]` (one per
-//! grid cell of the section).
+//! row), the lead core's thermal state `T_rise, t_heat` and `eps_max_peak` (54 values) —
+//! then the fibres' memory `eps_max[k]` (one per grid cell of the section).
 
 use nalgebra::{Matrix2, Matrix3, SMatrix, Vector2};
 use serde::{Deserialize, Serialize};
@@ -12,10 +12,12 @@ use super::limits::TrialMeasures;
 use super::{
     Geometry, Outcome, Quantity, Regime, Scratch, State, Step, StepReport, TangentKind,
     axial_regime, check_finite_tangent, report_of, sign, solve_trial, spring_history,
-    virgin_linearization, virgin_state, write_record,
+    thermal_history, virgin_linearization, virgin_state, write_record,
 };
-use crate::equations::SpringHistory;
-use crate::equations::bearing3d::{Drive, DriveJacobian, Equations3d, Extra3d, History, NX, idx};
+use crate::equations::bearing3d::{
+    Drive, DriveJacobian, Equations3d, Extra3d, History, NX, heated_step, idx,
+};
+use crate::equations::{SpringHistory, ThermalHistory};
 use crate::error::StepError;
 use crate::params::BearingParams;
 use crate::solve::{LocalSolution, NewtonOptions};
@@ -25,7 +27,7 @@ use crate::solve::{LocalSolution, NewtonOptions};
 pub struct Bearing3d;
 
 /// Names of the fixed part of the record (module docs).
-const NAMES: [&str; 52] = [
+const NAMES: [&str; 54] = [
     "u_y",
     "u_z",
     "w",
@@ -77,16 +79,34 @@ const NAMES: [&str; 52] = [
     "dz_z/du_y",
     "dz_z/du_z",
     "dz_z/dw",
+    "T_rise",
+    "t_heat",
     "eps_max_peak",
 ];
 
-/// Trial deformations of the 3-D bearing.
+/// Trial deformations of the 3-D bearing and the step's time increment.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Input3d {
     /// Lateral deformation `(u_y, u_z)` (mm).
     pub u: [f64; 2],
     /// Vertical shortening `w` (mm, compression positive).
     pub w: f64,
+    /// Time increment of the step from the committed state (s, `>= 0`; 0: a step
+    /// without time, adiabatic for a heated lead core, `docs/theory.md` §13).
+    #[serde(default)]
+    pub dt: f64,
+}
+
+impl Input3d {
+    /// The deformations `(u_y, u_z, w)` of a step without time (`dt = 0`).
+    pub const fn new(u: [f64; 2], w: f64) -> Self {
+        Input3d { u, w, dt: 0.0 }
+    }
+
+    /// The same deformations over the time increment `dt` (s).
+    pub const fn with_dt(self, dt: f64) -> Self {
+        Input3d { dt, ..self }
+    }
 }
 
 /// Forces of the 3-D basic system.
@@ -181,6 +201,7 @@ impl<S: AsRef<[f64]>> State<Bearing3d, S> {
 pub struct Solution3d {
     d: Drive,
     local: LocalSolution<NX, 3, Extra3d>,
+    thermal: (f64, f64),
     peak0: f64,
 }
 
@@ -222,11 +243,12 @@ impl Geometry for Bearing3d {
         [input.u[0], input.u[1], input.w]
     }
 
-    fn input_from(d: &[f64]) -> Input3d {
-        Input3d {
-            u: [d[0], d[1]],
-            w: d[2],
-        }
+    fn input_from(d: &[f64], dt: f64) -> Input3d {
+        Input3d::new([d[0], d[1]], d[2]).with_dt(dt)
+    }
+
+    fn time_increment(input: &Input3d) -> f64 {
+        input.dt
     }
 
     fn solve(
@@ -243,8 +265,17 @@ impl Geometry for Bearing3d {
             u0,
             z0: Vector2::from(state0.z()),
             springs: spring_history(p, state0, scratch),
+            thermal: thermal_history(state0, input),
         };
         let sol = solve_trial(&Equations3d(p), state0, &d, &hist, opts)?;
+        let thermal = match (p.lead(), p.heating()) {
+            (Some(lead), Some(h)) => {
+                let z1 = Vector2::new(sol.x[idx::Z], sol.x[idx::Z + 1]);
+                let step = heated_step(lead, h, &z1, &Vector2::from(input.u), &hist).0;
+                (step.rise, step.time)
+            }
+            _ => (0.0, 0.0),
+        };
         let full = Tangent3d::of(&sol.sensitivities, &sol.extra);
         let tangent = match kind {
             TangentKind::None => None,
@@ -297,6 +328,7 @@ impl Geometry for Bearing3d {
             Solution3d {
                 d,
                 local: sol,
+                thermal,
                 peak0: state0.peak(),
             },
         ))
@@ -309,8 +341,8 @@ impl Geometry for Bearing3d {
             &sol.d,
             x,
             &sol.local.sensitivities,
-            x[idx::E0],
-            &Vector2::new(x[idx::PHI], x[idx::PHI + 1]),
+            (x[idx::E0], &Vector2::new(x[idx::PHI], x[idx::PHI + 1])),
+            sol.thermal,
             sol.peak0,
             state1,
         );
@@ -321,6 +353,7 @@ impl Geometry for Bearing3d {
             u0: Vector2::zeros(),
             z0: Vector2::zeros(),
             springs: SpringHistory::VIRGIN,
+            thermal: ThermalHistory::default(),
         };
         let (lin, dx) = virgin_linearization(&Equations3d(p), &hist)?;
         Ok(Step {

@@ -25,6 +25,7 @@ use std::fmt::Debug;
 use nalgebra::{SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
+use crate::equations::ThermalHistory;
 use crate::error::{StepError, first_non_finite};
 use crate::params::BearingParams;
 use crate::physics::section::{Cavitated, SpringHistory};
@@ -54,7 +55,7 @@ pub trait Geometry: Copy + Debug + PartialEq + Send + Sync + 'static {
     const ND: usize;
     /// Number of local unknowns.
     const NX: usize;
-    /// Length of the fixed part of the record, `ND + NX·(1 + ND) + 1`; the history block
+    /// Length of the fixed part of the record, `ND + NX·(1 + ND) + 3`; the history block
     /// follows ([`Geometry::history_len`]).
     const FIXED_LEN: usize;
     /// Whether the springs' memory is kept on the 3-D fibres (grid cells) rather than the
@@ -64,7 +65,7 @@ pub trait Geometry: Copy + Debug + PartialEq + Send + Sync + 'static {
     const STATE_NAMES: &'static [&'static str];
     /// Names of the deformations (`u, w` or `u_y, u_z, w`).
     const INPUT_NAMES: &'static [&'static str];
-    /// Trial deformations.
+    /// Trial deformations and the step's time increment.
     type Input: Copy + Debug + PartialEq + Send + Sync;
     /// The deformations of an input as values (`[f64; ND]`).
     type Deformation: Copy + Debug + AsRef<[f64]>;
@@ -91,8 +92,10 @@ pub trait Geometry: Copy + Debug + PartialEq + Send + Sync + 'static {
     fn admissible(unknowns: &[f64]) -> Result<(), StepError>;
     /// The deformations of an input, `(u, w)` or `(u_y, u_z, w)`.
     fn deformation_of(input: &Self::Input) -> Self::Deformation;
-    /// The input of deformation values (`ND` of them).
-    fn input_from(d: &[f64]) -> Self::Input;
+    /// The input of deformation values (`ND` of them) and a time increment.
+    fn input_from(d: &[f64], dt: f64) -> Self::Input;
+    /// The step's time increment of an input (s).
+    fn time_increment(input: &Self::Input) -> f64;
     /// Solves the trial `input` (finite) from the committed `state0` (checked).
     fn solve(
         p: &BearingParams,
@@ -446,7 +449,26 @@ fn solve_checked<G: Geometry>(
         });
     }
     DeformationRange::of(p).check(G::INPUT_NAMES, d.as_ref())?;
+    check_time_increment(G::time_increment(input))?;
     G::solve(p, state0, input, kind, opts, scratch)
+}
+
+/// A step's time increment is finite and `>= 0` (`0`: a step without time, adiabatic
+/// for a heated core, `docs/theory.md` §13).
+fn check_time_increment(dt: f64) -> Result<(), StepError> {
+    if !dt.is_finite() {
+        return Err(StepError::NonFinite {
+            field: "dt",
+            value: dt,
+        });
+    }
+    within(
+        "dt",
+        dt,
+        0.0,
+        f64::INFINITY,
+        "a step's time increment is >= 0",
+    )
 }
 
 /// The range of the input deformations the model is defined on
@@ -617,6 +639,18 @@ pub fn initial_step<G: Geometry>(p: &BearingParams) -> Result<Step<G>, StepError
     G::initial_step(p)
 }
 
+/// The lead core's committed thermal state of `state0` and the step's time increment.
+pub(crate) fn thermal_history<G: Geometry>(
+    state0: &State<G, &[f64]>,
+    input: &G::Input,
+) -> ThermalHistory {
+    ThermalHistory {
+        rise0: state0.lead_temperature_rise(),
+        t0: state0.heating_time(),
+        dt: G::time_increment(input),
+    }
+}
+
 /// The springs' committed memory of `state0`, with its unloading lines from `scratch`.
 pub(crate) fn spring_history<'a, G: Geometry>(
     p: &BearingParams,
@@ -686,15 +720,15 @@ fn check_compression(field: &'static str, eps0: f64) -> Result<(), StepError> {
 
 /// Writes a solved trial into a record whose history block holds the committed one:
 /// the fibres' memory first (`ε_max ← max(ε_max, ε)` for fibres past cavitation; skipped
-/// when no fibre can be), then the fixed part.
+/// when no fibre can be), then the fixed part with the thermal state `(rise, time)`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn write_record<G: Geometry, const NX: usize, const ND: usize>(
     p: &BearingParams,
     d: &SVector<f64, ND>,
     x: &SVector<f64, NX>,
     dx_dd: &SMatrix<f64, NX, ND>,
-    eps0: f64,
-    phi: &Vector2<f64>,
+    (eps0, phi): (f64, &Vector2<f64>),
+    thermal: (f64, f64),
     peak0: f64,
     state1: &mut [f64],
 ) {
@@ -704,7 +738,7 @@ pub(crate) fn write_record<G: Geometry, const NX: usize, const ND: usize>(
     } else {
         peak0
     };
-    State::<G, &mut [f64]>::view_mut(state1).set_fixed(d, x, dx_dd, peak);
+    State::<G, &mut [f64]>::view_mut(state1).set_fixed(d, x, dx_dd, thermal, peak);
 }
 
 /// The virgin point `X = 0, d = 0` (an exact solution of the bearing equations), its
@@ -741,6 +775,7 @@ pub(crate) fn virgin_state<G: Geometry, const NX: usize, const ND: usize>(
         &SVector::zeros(),
         &SVector::zeros(),
         dx,
+        (0.0, 0.0),
         0.0,
     );
     state

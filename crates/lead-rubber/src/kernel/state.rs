@@ -1,7 +1,9 @@
 //! The state record of one bearing, the same design for both geometries
 //! (`docs/theory.md` §7): a flat array of `f64` in a documented order — the deformation
 //! the record was solved for, the converged local unknowns, their sensitivities to the
-//! deformation row by row, the largest tensile strain any spring has reached — followed
+//! deformation row by row, the lead core's temperature rise and heating time
+//! (`docs/theory.md` §13; zero without heating), the largest tensile strain any spring
+//! has reached — followed
 //! by the **history block**, the largest tensile strain `ε_max` of every material fibre of
 //! the section (the springs in 2-D, the grid cells in 3-D; its length depends on the
 //! parameters). Every entry is named ([`Geometry::STATE_NAMES`], then `eps_max[k]`). It
@@ -234,6 +236,11 @@ impl<G: Geometry, S: AsRef<[f64]>> State<G, S> {
                 "state.eps_max entries are strains reached in tension: none may be negative",
             ));
         }
+        if self.heating_time() < 0.0 {
+            return Err(StepError::InvalidState(
+                "state.t_heat is a time since the lead core first moved: it may not be negative",
+            ));
+        }
         if history_peak(self.history()) != self.peak() {
             return Err(StepError::InvalidState(
                 "state.eps_max_peak is not the largest entry of the eps_max block",
@@ -283,7 +290,21 @@ impl<G: Geometry, S: AsRef<[f64]>> State<G, S> {
     /// The sensitivities `dX/dd`, row by row (`NX` rows of `ND`).
     #[inline]
     pub fn sensitivities(&self) -> &[f64] {
-        &self.as_flat()[G::ND + G::NX..G::FIXED_LEN - 1]
+        &self.as_flat()[G::ND + G::NX..G::ND + G::NX * (1 + G::ND)]
+    }
+
+    /// The lead core's temperature rise above its initial temperature (°C; 0 without
+    /// heating, `docs/theory.md` §13).
+    #[inline]
+    pub fn lead_temperature_rise(&self) -> f64 {
+        self.as_flat()[G::FIXED_LEN - 3]
+    }
+
+    /// The lead core's heating time (s): the time since its first lateral motion
+    /// (`docs/theory.md` §13).
+    #[inline]
+    pub fn heating_time(&self) -> f64 {
+        self.as_flat()[G::FIXED_LEN - 2]
     }
 
     /// The largest tensile strain any fibre has reached (0 if none was in tension).
@@ -331,16 +352,18 @@ impl<G: Geometry, S: AsRef<[f64]>> State<G, S> {
 
 impl<G: Geometry, S: AsRef<[f64]> + AsMut<[f64]>> State<G, S> {
     /// Writes the fixed part of the record: the solution `x` at `d`, its sensitivities
-    /// `dx_dd`, and the peak of the history block (which the caller has written).
+    /// `dx_dd`, the lead core's thermal state `(rise, heating time)` and the peak of the
+    /// history block (which the caller has written).
     #[inline]
     pub(crate) fn set_fixed<const NX: usize, const ND: usize>(
         &mut self,
         d: &SVector<f64, ND>,
         x: &SVector<f64, NX>,
         dx_dd: &SMatrix<f64, NX, ND>,
+        thermal: (f64, f64),
         peak: f64,
     ) {
-        const { assert!(G::ND == ND && G::NX == NX && G::FIXED_LEN == ND + NX * (1 + ND) + 1) };
+        const { assert!(G::ND == ND && G::NX == NX && G::FIXED_LEN == ND + NX * (1 + ND) + 3) };
         let v = self.data.as_mut();
         let (head, rest) = v.split_at_mut(ND + NX);
         head[..ND].copy_from_slice(d.as_slice());
@@ -350,7 +373,9 @@ impl<G: Geometry, S: AsRef<[f64]> + AsMut<[f64]>> State<G, S> {
                 *v = dx_dd[(i, j)];
             }
         }
-        rest[NX * ND] = peak;
+        rest[NX * ND] = thermal.0;
+        rest[NX * ND + 1] = thermal.1;
+        rest[NX * ND + 2] = peak;
     }
 }
 

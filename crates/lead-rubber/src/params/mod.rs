@@ -19,17 +19,18 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::ParamError;
 use crate::physics::geometry::Geometry;
+use crate::physics::heating::{Conduction, Heating};
 use crate::physics::lead_core::LeadCore;
 use crate::physics::section::Section;
 use crate::physics::shear_spring::ShearSpring;
 use crate::physics::tension::TensionLaw;
 
 pub use spec::{
-    BearingSpec, GeometrySpec, LeadSpec, LimitsSpec, RubberSpec, SectionSpec, ShapeFactor,
-    TensionEnvelope, thesis_elastomeric_spec, thesis_lrb_spec,
+    BearingSpec, GeometrySpec, HeatingSpec, LeadSpec, LimitsSpec, RubberSpec, SectionSpec,
+    ShapeFactor, TensionEnvelope, thesis_elastomeric_spec, thesis_lrb_spec,
 };
 pub use units::{
-    COUNT_FIELDS, Dimension, FIELD_DIMENSIONS, UNIT_SYSTEMS, UnitSystem, field_dimension,
+    COUNT_FIELDS, Dimension, FIELD_DIMENSIONS, SI_FIELDS, UNIT_SYSTEMS, UnitSystem, field_dimension,
 };
 
 /// Kumar et al.'s `kc` of the post-cavitation envelope, per metre (converted to the
@@ -86,6 +87,7 @@ pub struct BearingParams {
     section: Section,
     shear: ShearSpring,
     lead: Option<LeadCore>,
+    heating: Option<Heating>,
 }
 
 impl From<BearingParams> for BearingSpec {
@@ -182,6 +184,11 @@ impl BearingParams {
             beta: l.beta,
             gamma: l.gamma,
         });
+        let heating = spec
+            .lead
+            .as_ref()
+            .and_then(|l| l.heating.as_ref())
+            .map(|h| heating_of(h, &geometry, &units));
         let kh = ks0 * height;
         let critical_load = 0.5 * (-kh + (kh * kh + 4.0 * ks0 * k_theta).sqrt());
         let derived = Derived {
@@ -207,6 +214,7 @@ impl BearingParams {
             section,
             shear,
             lead,
+            heating,
         }
     }
 
@@ -294,6 +302,11 @@ impl BearingParams {
         self.lead.as_ref()
     }
 
+    /// The lead core's heating, if it is on.
+    pub fn heating(&self) -> Option<&Heating> {
+        self.heating.as_ref()
+    }
+
     /// A copy with other values, revalidated (for parameter studies and tests).
     pub fn with_spec(&self, f: impl FnOnce(&mut BearingSpec)) -> Result<Self, ParamError> {
         let mut spec = self.spec.clone();
@@ -314,6 +327,31 @@ impl BearingParams {
     /// Length scale of the residual: the total rubber thickness `Tr`.
     pub fn length_scale(&self) -> f64 {
         self.derived.rubber_thickness
+    }
+}
+
+/// The heating constants of a core (`docs/theory.md` §13) in the model's units: the SI
+/// constants of the file with the core's geometry converted to metres (the core's
+/// diameter is `Di`, its height the bearing's `H`, the steel in it `(N−1)·ts`).
+fn heating_of(h: &HeatingSpec, g: &Geometry, units: &UnitSystem) -> Heating {
+    let radius = 0.5 * g.inner_diameter * units.length_m;
+    let height = g.height() * units.length_m;
+    let shims = f64::from(g.layers.saturating_sub(1)) * g.shim_thickness * units.length_m;
+    let rho_c = h.lead_density * h.lead_specific_heat;
+    // J/°C, then in model energy (force·length) per °C.
+    let capacity_j = rho_c * PI * radius * radius * height;
+    Heating {
+        heat_capacity: capacity_j / (units.force_n * units.length_m),
+        initial_temperature: h.initial_temperature,
+        decay: h.strength_decay,
+        cutoff_temperature: h.cutoff_temperature,
+        melting_temperature: h.melting_temperature,
+        floor: h.molten_strength,
+        conduction: h.conduction.then(|| Conduction {
+            rate: h.steel_conductivity / (radius * rho_c * height),
+            diffusivity: h.steel_diffusivity / (radius * radius),
+            shim: 1.274 * shims / radius,
+        }),
     }
 }
 

@@ -206,6 +206,96 @@ pub struct LeadSpec {
     /// `γ` (multiplies `|u̇|·z·|z|^(n−1)`).
     #[serde(default = "default_gamma")]
     pub gamma: f64,
+    /// Lead-core heating (`docs/theory.md` §13); absent: the lead keeps its strength.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heating: Option<HeatingSpec>,
+}
+
+/// Lead-core heating as written in a parameter file. The constants are physical
+/// constants **in SI units whatever the file's `units`** (their defaults are those of
+/// Kalpakidis & Constantinou 2009); the library converts them into the model's units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeatingSpec {
+    /// Initial (and ambient) temperature of the bearing, °C.
+    #[serde(default = "default_initial_temperature")]
+    pub initial_temperature: f64,
+    /// Strength decay `E2` of `σ_L = σ_L0·exp(−E2·ΔT)`, 1/°C.
+    #[serde(default = "default_strength_decay")]
+    pub strength_decay: f64,
+    /// End of the exponential strength law, °C (LeadRubberX2: 250).
+    #[serde(default = "default_cutoff_temperature")]
+    pub cutoff_temperature: f64,
+    /// Melting point of lead, °C: the strength is down to `molten_strength` there.
+    #[serde(default = "default_melting_temperature")]
+    pub melting_temperature: f64,
+    /// Strength factor of molten lead (a floor that keeps the core's law defined).
+    #[serde(default = "default_molten_strength")]
+    pub molten_strength: f64,
+    /// Density of lead `ρ_L`, kg/m³.
+    #[serde(default = "default_lead_density")]
+    pub lead_density: f64,
+    /// Specific heat of lead `c_L`, J/(kg·°C).
+    #[serde(default = "default_lead_specific_heat")]
+    pub lead_specific_heat: f64,
+    /// Thermal conductivity of steel `k_s`, W/(m·°C).
+    #[serde(default = "default_steel_conductivity")]
+    pub steel_conductivity: f64,
+    /// Thermal diffusivity of steel `α_s`, m²/s.
+    #[serde(default = "default_steel_diffusivity")]
+    pub steel_diffusivity: f64,
+    /// Heat conduction into the shims and end plates (needs the step's time increment);
+    /// `false`: an adiabatic core.
+    #[serde(default = "default_true")]
+    pub conduction: bool,
+}
+
+impl Default for HeatingSpec {
+    fn default() -> Self {
+        HeatingSpec {
+            initial_temperature: default_initial_temperature(),
+            strength_decay: default_strength_decay(),
+            cutoff_temperature: default_cutoff_temperature(),
+            melting_temperature: default_melting_temperature(),
+            molten_strength: default_molten_strength(),
+            lead_density: default_lead_density(),
+            lead_specific_heat: default_lead_specific_heat(),
+            steel_conductivity: default_steel_conductivity(),
+            steel_diffusivity: default_steel_diffusivity(),
+            conduction: true,
+        }
+    }
+}
+
+fn default_initial_temperature() -> f64 {
+    20.0
+}
+fn default_strength_decay() -> f64 {
+    0.0069
+}
+fn default_cutoff_temperature() -> f64 {
+    250.0
+}
+fn default_melting_temperature() -> f64 {
+    327.0
+}
+fn default_molten_strength() -> f64 {
+    0.01
+}
+fn default_lead_density() -> f64 {
+    11_200.0
+}
+fn default_lead_specific_heat() -> f64 {
+    130.0
+}
+fn default_steel_conductivity() -> f64 {
+    50.0
+}
+fn default_steel_diffusivity() -> f64 {
+    1.41e-5
+}
+fn default_true() -> bool {
+    true
 }
 
 fn default_exponent() -> f64 {
@@ -296,6 +386,7 @@ pub fn thesis_lrb_spec() -> BearingSpec {
         exponent: 2.0,
         beta: 0.1,
         gamma: 0.9,
+        heating: None,
     });
     s
 }

@@ -99,6 +99,21 @@ pub const FIELD_DIMENSIONS: &[(&str, Dimension)] = &[
 /// The integer fields of the schema (counts: never converted).
 pub const COUNT_FIELDS: &[&str] = &["geometry.rubber_layers", "section.springs"];
 
+/// The physical constants of the schema that are written in SI (or °C) whatever the
+/// file's `units` (the lead-core heating, `docs/theory.md` §13): never converted by
+/// [`BearingSpec::to_units`]; the library converts what it derives from them.
+pub const SI_FIELDS: &[&str] = &[
+    "lead.heating.initial_temperature",
+    "lead.heating.strength_decay",
+    "lead.heating.cutoff_temperature",
+    "lead.heating.melting_temperature",
+    "lead.heating.molten_strength",
+    "lead.heating.lead_density",
+    "lead.heating.lead_specific_heat",
+    "lead.heating.steel_conductivity",
+    "lead.heating.steel_diffusivity",
+];
+
 /// The dimension of the schema field `path` (`None`: not a numeric field).
 pub fn field_dimension(path: &str) -> Option<Dimension> {
     FIELD_DIMENSIONS
@@ -251,6 +266,7 @@ mod tests {
         s.rubber.cavitation_stress = Some(3.5e-3);
         s.rubber.cavitation_hardening = Some(0.02);
         s.limits.displacement_capacity = Some(150.0);
+        s.lead.as_mut().unwrap().heating = Some(Default::default());
         s
     }
 
@@ -260,7 +276,9 @@ mod tests {
         numeric_leaves(&serde_json::to_value(full_spec()).unwrap(), "", &mut leaves);
         for path in &leaves {
             assert!(
-                field_dimension(path).is_some() || COUNT_FIELDS.contains(&path.as_str()),
+                field_dimension(path).is_some()
+                    || COUNT_FIELDS.contains(&path.as_str())
+                    || SI_FIELDS.contains(&path.as_str()),
                 "schema field {path} has no dimension in FIELD_DIMENSIONS"
             );
         }
@@ -271,7 +289,10 @@ mod tests {
             visited, table,
             "numeric_fields_mut visits the table's fields in order"
         );
-        assert_eq!(leaves.len(), table.len() + COUNT_FIELDS.len());
+        assert_eq!(
+            leaves.len(),
+            table.len() + COUNT_FIELDS.len() + SI_FIELDS.len()
+        );
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //! derived quantity finite and positive ([`derived_violations`]).
 
 use super::Derived;
-use super::spec::{BearingSpec, LeadSpec, LimitsSpec, ShapeFactor};
+use super::spec::{BearingSpec, HeatingSpec, LeadSpec, LimitsSpec, ShapeFactor};
 use super::units::{UNIT_SYSTEMS, UnitSystem};
 use crate::error::{ParamViolation, num};
 
@@ -50,6 +50,9 @@ pub(crate) fn violations(spec: &BearingSpec) -> Vec<ParamViolation> {
     section(&mut c, spec);
     if let Some(l) = &spec.lead {
         lead(&mut c, l);
+        if let Some(h) = &l.heating {
+            heating(&mut c, h, spec.geometry.inner_diameter);
+        }
     }
     limits(&mut c, &spec.limits);
     if c.out.is_empty() {
@@ -427,5 +430,87 @@ fn lead(c: &mut Checker, l: &LeadSpec) {
                 ),
             );
         }
+    }
+}
+
+/// The heating constants (SI, `docs/theory.md` §13): physical ranges, and a lead core to
+/// heat (`geometry.inner_diameter` is its diameter).
+fn heating(c: &mut Checker, h: &HeatingSpec, core_diameter: f64) {
+    if core_diameter.is_finite() && core_diameter <= 0.0 {
+        c.fail(
+            "lead.heating",
+            "on",
+            "needs a lead core: geometry.inner_diameter (the core's diameter) must be > 0",
+        );
+    }
+    let t0 = h.initial_temperature;
+    c.num(
+        "lead.heating.initial_temperature",
+        t0,
+        (-100.0..200.0).contains(&t0),
+        "must be in -100..200 (degrees C)",
+    );
+    c.num(
+        "lead.heating.strength_decay",
+        h.strength_decay,
+        (0.0..=0.1).contains(&h.strength_decay),
+        "must be in 0..=0.1 (1/degree C; Kalpakidis: 0.0069)",
+    );
+    let (tc, tm) = (h.cutoff_temperature, h.melting_temperature);
+    if c.num(
+        "lead.heating.cutoff_temperature",
+        tc,
+        tc > t0,
+        "must be above lead.heating.initial_temperature",
+    ) {
+        c.num(
+            "lead.heating.melting_temperature",
+            tm,
+            tm > tc && tm <= 1000.0,
+            "must be above lead.heating.cutoff_temperature and at most 1000",
+        );
+    }
+    c.num(
+        "lead.heating.molten_strength",
+        h.molten_strength,
+        h.molten_strength >= 1e-4 && h.molten_strength <= (-h.strength_decay * (tc - t0)).exp(),
+        "must be at least 1e-4 and at most the strength factor at the cut-off",
+    );
+    for (field, v, lo, hi, unit) in [
+        (
+            "lead.heating.lead_density",
+            h.lead_density,
+            1.0,
+            1e5,
+            "kg/m3",
+        ),
+        (
+            "lead.heating.lead_specific_heat",
+            h.lead_specific_heat,
+            1.0,
+            1e5,
+            "J/(kg C)",
+        ),
+        (
+            "lead.heating.steel_conductivity",
+            h.steel_conductivity,
+            0.0,
+            1e4,
+            "W/(m C)",
+        ),
+        (
+            "lead.heating.steel_diffusivity",
+            h.steel_diffusivity,
+            1e-9,
+            1e-2,
+            "m2/s",
+        ),
+    ] {
+        c.num(
+            field,
+            v,
+            v >= lo && v <= hi && (lo == 0.0 || v > 0.0),
+            &format!("must be in {lo}..={hi} ({unit}, SI whatever the file's units)"),
+        );
     }
 }

@@ -45,6 +45,8 @@ pub struct LeadResidual {
     pub dr_dz: f64,
     /// `∂g/∂u = −[1 − |z/uy|^n·ψ]` on the current branch.
     pub dr_du: f64,
+    /// `∂g/∂uy = −Δu·ψ·n·|z/uy|^n/uy` (the heated core's strength enters through `uy`).
+    pub dr_duy: f64,
     /// `sgn(z·Δu)`: +1 loading, −1 unloading, 0 at `z = 0` or `Δu = 0`.
     pub branch: i8,
 }
@@ -101,6 +103,7 @@ impl LeadCore {
             r: z - z0 - du * f,
             dr_dz: 1.0 + du * psi * da_dz,
             dr_du: -f,
+            dr_duy: -du * psi * self.exponent * a / self.yield_displacement,
             branch: branch as i8,
         }
     }
@@ -149,6 +152,8 @@ pub struct BiaxialResidual {
     pub dr_dz: Matrix2<f64>,
     /// `∂G/∂u` (= `∂G/∂Δu`).
     pub dr_du: Matrix2<f64>,
+    /// `∂G/∂uy = −z·n·a·q·ψ/uy`.
+    pub dr_duy: Vector2<f64>,
     /// `sgn(z·Δu)`.
     pub branch: i8,
 }
@@ -190,6 +195,7 @@ impl LeadCore {
                 r: z - z0 - du,
                 dr_dz: eye,
                 dr_du: -eye,
+                dr_duy: Vector2::zeros(),
                 branch: 0,
             };
         }
@@ -209,6 +215,7 @@ impl LeadCore {
             r,
             dr_dz,
             dr_du,
+            dr_duy: z * (-n * a * q * psi / uy),
             branch: branch as i8,
         }
     }

@@ -1,9 +1,10 @@
 //! The physical pieces of a bearing, each as a bearing engineer names it: the laminated
 //! [`geometry`], the vertical-spring [`section`] (moment–rotation and cavitation) with the
-//! springs' [`tension`] law, the nonlinear [`shear_spring`] of the rubber and the Bouc–Wen [`lead_core`]
-//! (`docs/theory.md` §1–3). Nothing here knows about unknowns, solvers or elements.
+//! springs' [`tension`] law, the nonlinear [`shear_spring`] of the rubber, the Bouc–Wen [`lead_core`]
+//! and its [`heating`] (`docs/theory.md` §1–3, §13). Nothing here knows about unknowns, solvers or elements.
 
 pub mod geometry;
+pub mod heating;
 pub mod lead_core;
 pub mod section;
 pub mod shear_spring;

@@ -73,7 +73,7 @@ pub fn trial_at_axial_load(
     let mut local = 0;
     let mut best = f64::INFINITY;
     for it in 1..=ctl.max_iterations {
-        let step = el.set_trial_basic(&Input2d { u, w })?;
+        let step = el.set_trial_basic(&Input2d::new(u, w).with_dt(el.time_increment()))?;
         local += step.report.iterations;
         let r = step.forces.axial - p_target;
         best = best.min(r.abs() / scale);
@@ -124,7 +124,9 @@ pub fn run_displacements(
     let mut el = BasicElement2d::new(params.clone())?;
     let mut out = Vec::with_capacity(path.len());
     for &(u, w) in path {
-        let step = el.set_trial_basic(&Input2d { u, w })?.clone();
+        let step = el
+            .set_trial_basic(&Input2d::new(u, w).with_dt(el.time_increment()))?
+            .clone();
         el.commit()?;
         out.push(Record {
             local_iterations: step.report.iterations,

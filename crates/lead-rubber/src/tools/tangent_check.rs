@@ -126,7 +126,8 @@ pub fn check_tangent_2d(
         Vector2::new(input.u, input.w),
         rel_step,
         |d| {
-            let s = integrate(p, state0, &Input2d { u: d[0], w: d[1] }, TangentKind::None)?;
+            let trial = Input2d::new(d[0], d[1]).with_dt(input.dt);
+            let s = integrate(p, state0, &trial, TangentKind::None)?;
             Ok((
                 Vector2::new(s.forces.shear, s.forces.axial),
                 s.report.regime,
@@ -151,10 +152,7 @@ pub fn check_tangent_3d(
         Vector3::new(input.u[0], input.u[1], input.w),
         rel_step,
         |d| {
-            let trial = Input3d {
-                u: [d[0], d[1]],
-                w: d[2],
-            };
+            let trial = Input3d::new([d[0], d[1]], d[2]).with_dt(input.dt);
             let s = integrate(p, state0, &trial, TangentKind::None)?;
             let f = s.forces;
             Ok((
@@ -163,6 +161,12 @@ pub fn check_tangent_3d(
             ))
         },
     )
+}
+
+/// The time increment of the random states' steps: 0.02 s for a heated lead core (so
+/// its conduction is in the checked tangent), 0 otherwise (the states as before).
+fn step_time(p: &BearingParams) -> f64 {
+    if p.heating().is_some() { 0.02 } else { 0.0 }
 }
 
 /// What the random states covered.
@@ -377,7 +381,8 @@ pub fn check_random_states_2d(
         if let Some(pull) = random_pull(p, &mut rng) {
             let u = el.committed().u();
             for w in pull_path(p, el.committed().w(), pull) {
-                if el.set_trial_basic(&Input2d { u, w }).is_err() || el.commit().is_err() {
+                let input = Input2d::new(u, w).with_dt(step_time(p));
+                if el.set_trial_basic(&input).is_err() || el.commit().is_err() {
                     ok = false;
                     break;
                 }
@@ -392,10 +397,7 @@ pub fn check_random_states_2d(
         }
         let du = rng.uniform(-1.0, 1.0) * 0.1 * d.rubber_thickness;
         let dw = rng.uniform(-1.0, 1.0) * 1e-3 * d.rubber_thickness;
-        let input = Input2d {
-            u: s0.u() + du,
-            w: s0.w() + dw,
-        };
+        let input = Input2d::new(s0.u() + du, s0.w() + dw).with_dt(step_time(p));
         let Ok(check) = check_tangent_2d(p, &s0, &input, DEFAULT_RELATIVE_STEP) else {
             continue;
         };
@@ -445,7 +447,12 @@ pub fn check_random_states_3d(
         let mut reversed = false;
         let step_to = |s: &mut State3d, u: [f64; 2]| -> bool {
             let w = cp * load + s.geometric_shortening();
-            match integrate(p, s, &Input3d { u, w }, TangentKind::Consistent) {
+            match integrate(
+                p,
+                s,
+                &Input3d::new(u, w).with_dt(step_time(p)),
+                TangentKind::Consistent,
+            ) {
                 Ok(step) => {
                     *s = step.state;
                     true
@@ -496,7 +503,12 @@ pub fn check_random_states_3d(
         if ok && let Some(pull) = random_pull(p, &mut rng) {
             let u = s.u();
             for w in pull_path(p, s.w(), pull) {
-                match integrate(p, &s, &Input3d { u, w }, TangentKind::Consistent) {
+                match integrate(
+                    p,
+                    &s,
+                    &Input3d::new(u, w).with_dt(step_time(p)),
+                    TangentKind::Consistent,
+                ) {
                     Ok(step) => s = step.state,
                     Err(_) => {
                         ok = false;
@@ -516,10 +528,8 @@ pub fn check_random_states_3d(
             rng.uniform(-1.0, 1.0) * scale,
         ];
         let dw = rng.uniform(-1.0, 1.0) * 1e-3 * d.rubber_thickness;
-        let input = Input3d {
-            u: [s.u()[0] + du[0], s.u()[1] + du[1]],
-            w: s.w() + dw,
-        };
+        let input =
+            Input3d::new([s.u()[0] + du[0], s.u()[1] + du[1]], s.w() + dw).with_dt(step_time(p));
         let Ok(check) = check_tangent_3d(p, &s, &input, DEFAULT_RELATIVE_STEP) else {
             continue;
         };

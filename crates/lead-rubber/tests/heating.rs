@@ -1,0 +1,237 @@
+//! Lead-core heating (`docs/theory.md` §13): the energy balance of the heated core, the
+//! adiabatic step without time, conduction and cooling, the strength loss, and the
+//! consistent tangent with the temperature in it (finite differences on random states).
+
+use std::sync::Arc;
+
+use lead_rubber::params::HeatingSpec;
+use lead_rubber::tangent_check::{check_random_states_2d, check_random_states_3d};
+use lead_rubber::{
+    BearingParams, Input2d, Input3d, State2d, State3d, TangentKind, initial_step, integrate,
+};
+
+/// The thesis LRB with heating on (conduction as given).
+fn heated(conduction: bool) -> BearingParams {
+    BearingParams::preset("thesis-lrb")
+        .unwrap()
+        .with_spec(|s| {
+            s.lead.as_mut().unwrap().heating = Some(HeatingSpec {
+                conduction,
+                ..HeatingSpec::default()
+            })
+        })
+        .unwrap()
+}
+
+/// `ρ_L c_L V_L` of the thesis LRB's core from the SI constants, in kN·mm/°C (= J/°C):
+/// core diameter 30 mm, height H = 117 mm.
+fn heat_capacity_kn_mm() -> f64 {
+    let h = HeatingSpec::default();
+    let (a, height) = (0.015, 0.117);
+    h.lead_density * h.lead_specific_heat * std::f64::consts::PI * a * a * height
+}
+
+/// A random cyclic history of lateral deformations at a constant shortening (seeded).
+fn random_history(n: usize, seed: u64, amplitude: f64) -> Vec<[f64; 2]> {
+    let mut x = seed;
+    let mut next = || {
+        x = x
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut out = Vec::with_capacity(n);
+    let (mut u, mut v) = (0.0f64, 0.0f64);
+    for i in 0..n {
+        let t = i as f64 / 40.0;
+        u = 0.9 * u + 0.1 * amplitude * (t.sin() + 0.5 * next());
+        v = 0.9 * v + 0.1 * amplitude * ((0.7 * t).cos() - 1.0 + 0.5 * next());
+        out.push([u, v]);
+    }
+    out
+}
+
+/// The lead's hysteretic energy balance in 2-D: with conduction off, `C_v·ΔT` equals
+/// the work of the lead force minus the energy its springs store at the end,
+/// `Σ ½(F_L0 + F_L1)·Δu − ½αk·u² − ½(1−α)k·z²` (trapezoidal work: the heat source is the
+/// dissipated energy exactly, `docs/theory.md` §13.2), to round-off.
+#[test]
+fn heat_of_the_2d_core_equals_the_energy_it_dissipates_to_round_off() {
+    let p = heated(false);
+    let lead = *p.lead().unwrap();
+    let w = 0.3;
+    let mut s: State2d = initial_step(&p).unwrap().state;
+    let mut work = 0.0;
+    let (mut u0, mut f0) = (0.0, 0.0);
+    for (i, [u, _]) in random_history(2000, 7, 60.0).into_iter().enumerate() {
+        let step = integrate(
+            &p,
+            &s,
+            &Input2d::new(u, w).with_dt(0.01 * (i % 3) as f64),
+            TangentKind::None,
+        )
+        .unwrap();
+        s = step.state;
+        let f1 = s.lead_force();
+        work += 0.5 * (f0 + f1) * (u - u0);
+        (u0, f0) = (u, f1);
+    }
+    let (k, a) = (lead.stiffness, lead.alpha);
+    let stored = 0.5 * a * k * u0 * u0 + 0.5 * (1.0 - a) * k * s.z() * s.z();
+    let heat = heat_capacity_kn_mm() * s.lead_temperature_rise();
+    let err = (heat - (work - stored)).abs() / heat;
+    println!(
+        "2-D: heat {heat:.6} kN mm, rise {:.3} C, relative error {err:.2e}",
+        s.lead_temperature_rise()
+    );
+    assert!(
+        s.lead_temperature_rise() > 20.0,
+        "{}",
+        s.lead_temperature_rise()
+    );
+    // Measured 0 (2-D) and 9.2e-16 (3-D): round-off of the sums, margin ~100.
+    assert!(err < 1e-13, "relative error {err:e}");
+}
+
+/// The same balance for the biaxial core under a random orbit (work and stored energy as
+/// dot products).
+#[test]
+fn heat_of_the_3d_core_equals_the_energy_it_dissipates_to_round_off() {
+    let p = heated(false);
+    let lead = *p.lead().unwrap();
+    let mut s: State3d = initial_step(&p).unwrap().state;
+    let mut work = 0.0;
+    let (mut u0, mut f0) = ([0.0; 2], [0.0; 2]);
+    for u in random_history(2000, 11, 60.0) {
+        let step = integrate(
+            &p,
+            &s,
+            &Input3d::new(u, 0.3).with_dt(0.01),
+            TangentKind::None,
+        )
+        .unwrap();
+        s = step.state;
+        let f1 = [s.get("F_L_y").unwrap(), s.get("F_L_z").unwrap()];
+        for c in 0..2 {
+            work += 0.5 * (f0[c] + f1[c]) * (u[c] - u0[c]);
+        }
+        (u0, f0) = (u, f1);
+    }
+    let (k, a) = (lead.stiffness, lead.alpha);
+    let z = [s.get("z_y").unwrap(), s.get("z_z").unwrap()];
+    let stored: f64 = (0..2)
+        .map(|c| 0.5 * a * k * u0[c] * u0[c] + 0.5 * (1.0 - a) * k * z[c] * z[c])
+        .sum();
+    let heat = heat_capacity_kn_mm() * s.lead_temperature_rise();
+    let err = (heat - (work - stored)).abs() / heat;
+    println!(
+        "3-D: heat {heat:.6} kN mm, rise {:.3} C, relative error {err:.2e}",
+        s.lead_temperature_rise()
+    );
+    assert!(
+        s.lead_temperature_rise() > 20.0,
+        "{}",
+        s.lead_temperature_rise()
+    );
+    // Measured 0 (2-D) and 9.2e-16 (3-D): round-off of the sums, margin ~100.
+    assert!(err < 1e-13, "relative error {err:e}");
+}
+
+/// Cycles at ±40 mm with `dt` per step: returns the committed states after each step.
+fn cycles(p: &BearingParams, n: usize, dt: f64) -> Vec<State2d> {
+    let mut s: State2d = initial_step(p).unwrap().state;
+    let mut out = Vec::new();
+    for i in 1..=n * 80 {
+        let u = 40.0 * (std::f64::consts::TAU * i as f64 / 80.0).sin();
+        s = integrate(p, &s, &Input2d::new(u, 0.3).with_dt(dt), TangentKind::None)
+            .unwrap()
+            .state;
+        out.push(s.clone());
+    }
+    out
+}
+
+/// A step without time (`dt = 0`) is adiabatic: with conduction on it heats exactly as
+/// a core without conduction; with time the core heats less, and it cools at rest.
+#[test]
+fn a_step_without_time_is_adiabatic_and_conduction_cools_the_core() {
+    let (on, off) = (heated(true), heated(false));
+    let a = cycles(&on, 3, 0.0);
+    let b = cycles(&off, 3, 0.0);
+    assert_eq!(a.last().unwrap().as_flat(), b.last().unwrap().as_flat());
+    let c = cycles(&on, 3, 0.05);
+    let (adiabatic, conducted) = (
+        a.last().unwrap().lead_temperature_rise(),
+        c.last().unwrap().lead_temperature_rise(),
+    );
+    println!("3 cycles: adiabatic {adiabatic:.3} C, with conduction {conducted:.3} C");
+    assert!(conducted < adiabatic && conducted > 0.0);
+    assert!((c.last().unwrap().heating_time() - 3.0 * 80.0 * 0.05).abs() < 1e-9);
+    // At rest for 60 s: the core cools, monotonically.
+    let mut s = c.last().unwrap().clone();
+    let u = s.u();
+    let mut last = s.lead_temperature_rise();
+    for _ in 0..60 {
+        s = integrate(
+            &on,
+            &s,
+            &Input2d::new(u, 0.3).with_dt(1.0),
+            TangentKind::None,
+        )
+        .unwrap()
+        .state;
+        assert!(s.lead_temperature_rise() < last);
+        last = s.lead_temperature_rise();
+    }
+    assert!(last < 0.8 * conducted, "{last} vs {conducted}");
+}
+
+/// The strength falls with the temperature: the peak force of each cycle is below the
+/// last one, and the unheated core's peaks stay put after the first cycle.
+#[test]
+fn the_peak_force_falls_cycle_after_cycle_as_the_core_heats() {
+    let peaks = |p: &BearingParams| -> Vec<f64> {
+        cycles(p, 5, 0.0)
+            .chunks(80)
+            .map(|c| c.iter().map(|s| s.shear_force()).fold(f64::MIN, f64::max))
+            .collect()
+    };
+    let hot = peaks(&heated(false));
+    let cold = peaks(&BearingParams::preset("thesis-lrb").unwrap());
+    println!("peaks heated {hot:?}\npeaks cold {cold:?}");
+    for w in hot.windows(2) {
+        assert!(w[1] < w[0], "{hot:?}");
+    }
+    for w in cold[1..].windows(2) {
+        assert!((w[1] - w[0]).abs() < 1e-3 * w[0], "{cold:?}");
+    }
+}
+
+/// The consistent tangent with the temperature in it, against central differences on
+/// 2000+ random states per geometry (steps of 0.02 s: conduction on).
+#[test]
+fn the_tangent_of_a_heated_core_matches_finite_differences() {
+    let p = Arc::new(heated(true));
+    let r = check_random_states_2d(&p, 2400, 5).unwrap();
+    println!(
+        "2-D heated: checked {}, skipped {}, worst {:.3e}",
+        r.checked, r.skipped_near_kink, r.worst
+    );
+    assert!(
+        r.checked >= 2000 && r.worst < 1e-6,
+        "{}: {}",
+        r.checked,
+        r.worst
+    );
+    let r = check_random_states_3d(&p, 2200, 5).unwrap();
+    println!(
+        "3-D heated: checked {}, skipped {}, worst {:.3e}",
+        r.checked, r.skipped_near_kink, r.worst
+    );
+    assert!(
+        r.checked >= 2000 && r.worst < 1e-6,
+        "{}: {}",
+        r.checked,
+        r.worst
+    );
+}
