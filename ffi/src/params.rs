@@ -160,6 +160,7 @@ pub(crate) fn from_values(v: &[f64]) -> Result<BearingParams, Error> {
             beta: v[16],
             gamma: v[17],
             heating: None,
+            axial_load: None,
         })
     } else {
         None

@@ -235,3 +235,86 @@ fn the_tangent_of_a_heated_core_matches_finite_differences() {
         r.worst
     );
 }
+
+/// The thesis LRB heated and with the axial-load-dependent strength, `P0` = 60 kN.
+fn heated_axial() -> BearingParams {
+    heated(true)
+        .with_spec(|s| {
+            s.lead.as_mut().unwrap().axial_load = Some(lead_rubber::params::AxialLoadSpec {
+                reference_load: 60.0,
+                floor: 0.01,
+            })
+        })
+        .unwrap()
+}
+
+/// With the axial-load-dependent strength on, the lead rows depend on `ε0` and the tilt
+/// (through `P`): the tangent, from the whole Jacobian, against central differences on
+/// 2000+ random states per geometry, heated.
+#[test]
+fn the_tangent_with_an_axial_load_dependent_heated_core_matches_finite_differences() {
+    let p = Arc::new(heated_axial());
+    let r = check_random_states_2d(&p, 2400, 9).unwrap();
+    println!(
+        "2-D heated, P-dependent: checked {}, skipped {}, worst {:.3e}",
+        r.checked, r.skipped_near_kink, r.worst
+    );
+    assert!(
+        r.checked >= 2000 && r.worst < 1e-6,
+        "{}: {}",
+        r.checked,
+        r.worst
+    );
+    let r = check_random_states_3d(&p, 2200, 9).unwrap();
+    println!(
+        "3-D heated, P-dependent: checked {}, skipped {}, worst {:.3e}",
+        r.checked, r.skipped_near_kink, r.worst
+    );
+    assert!(
+        r.checked >= 2000 && r.worst < 1e-6,
+        "{}: {}",
+        r.checked,
+        r.worst
+    );
+}
+
+/// The lead's strength follows `1 − exp(−P/P0)`: yielded at a held axial load `P`, the
+/// Bouc–Wen variable saturates at `uy·π(P)` (`β + γ = 1`), and in tension at the floor.
+#[test]
+fn the_axial_load_dependent_core_saturates_at_its_strength_for_the_axial_load() {
+    use lead_rubber::BasicElement2d;
+    use lead_rubber::drivers::{AxialControl, trial_at_axial_load};
+    let p = Arc::new(
+        BearingParams::preset("thesis-lrb")
+            .unwrap()
+            .with_spec(|s| {
+                s.lead.as_mut().unwrap().axial_load = Some(lead_rubber::params::AxialLoadSpec {
+                    reference_load: 60.0,
+                    floor: 0.01,
+                })
+            })
+            .unwrap(),
+    );
+    let uy = p.lead().unwrap().yield_displacement;
+    let saturated = |load: f64| {
+        let mut el = BasicElement2d::new(p.clone()).unwrap();
+        for i in 0..=150 {
+            trial_at_axial_load(&mut el, i as f64, load, &AxialControl::default()).unwrap();
+            el.commit().unwrap();
+        }
+        el.committed().z() / uy
+    };
+    for load in [20.0, 60.0, 200.0, -10.0] {
+        let expect = (1.0 - (-load / 60.0f64).exp()).max(0.01);
+        let got = saturated(load);
+        println!(
+            "P = {load}: z/uy {got:.6}, 1 - exp(-P/P0) floored {expect:.6}, rel {:.1e}",
+            got / expect - 1.0
+        );
+        // Measured: within 2e-6 (the saturation is approached exponentially).
+        assert!(
+            (got / expect - 1.0).abs() < 1e-5,
+            "P = {load}: {got} vs {expect}"
+        );
+    }
+}

@@ -8,7 +8,8 @@
  * concrete host element (TwoNodeLink), the vtable sizes, then -- only when the slots agree
  * -- the data layout of Vector, Matrix, ID, Element and ElementResponse on probe objects.
  * It also discovers the OPS_Stream output slot that Print uses, and checks the liblrb ABI
- * version and the interpreter's domain. lrbos_add_element refuses until a guard with
+ * version, the interpreter's domain and the slot of Domain::getCurrentTime (which the
+ * element calls by symbol for the step's time increment). lrbos_add_element refuses until a guard with
  * shift 0 has passed with no mismatch.
  */
 #include "shim_internal.h"
@@ -16,6 +17,7 @@
 #include <dlfcn.h>
 #include <link.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <new>
@@ -536,6 +538,54 @@ void check_domain(Report &r) {
              "the interpreter's domain is a plain Domain");
 }
 
+/* Domain::getCurrentTime() const, the time update() passes on as the step's dt: called by
+   its symbol (a non-virtual declaration), so the call is the one a virtual call would make
+   only if the host's Domain vtable -- and the interpreter's domain's own table -- hold that
+   very function in its slot (LRBOS_HOST_DOMAIN_SLOT_CURRENT_TIME, 43 in layout v1).
+   Checked here by symbol name, as the Element slots are; and our declaration must bind to
+   that symbol (a wrong qualifier would name another function). */
+void check_domain_time(Report &r) {
+    const char *sym = "_ZNK6Domain14getCurrentTimeEv";
+    const long slot = LRBOS_HOST_DOMAIN_SLOT_CURRENT_TIME;
+    void *fn = host_sym(sym);
+    void *const *vt = static_cast<void *const *>(host_sym("_ZTV6Domain"));
+    if (fn == NULL || vt == NULL) {
+        r.bad(format("host symbol %s or vtable _ZTV6Domain not found", sym));
+        return;
+    }
+    size_t words = symbol_size("_ZTV6Domain") / sizeof(void *);
+    if (words < (size_t)(2 + slot + 1)) {
+        r.bad(format("host's Domain vtable has %zu words, slot %ld needs %ld", words, slot,
+                     2 + slot + 1));
+        return;
+    }
+    r.expect(vt[2 + slot] == fn,
+             format("Domain slot %ld (getCurrentTime, our declaration) = %s", slot,
+                    name_at(vt[2 + slot]).c_str()));
+    Domain *d = ops_getdomain_();
+    if (d != NULL) {
+        void *const *own = *reinterpret_cast<void *const *const *>(d);
+        r.expect(own[slot] == fn,
+                 format("the interpreter's domain: slot %ld = %s (its getCurrentTime is "
+                        "Domain's)",
+                        slot, name_at(own[slot]).c_str()));
+    }
+    double (Domain::*ours)() const = &Domain::getCurrentTime;
+    struct {
+        void *ptr;
+        ptrdiff_t adj;
+    } rep;
+    static_assert(sizeof ours == sizeof rep, "Itanium pointer-to-member layout");
+    memcpy(&rep, &ours, sizeof rep);
+    r.expect(rep.ptr == fn && rep.adj == 0,
+             format("our Domain::getCurrentTime binds to %s", name_at(rep.ptr).c_str()));
+    if (d != NULL) {
+        double t = d->getCurrentTime();
+        r.expect(std::isfinite(t),
+                 format("the interpreter's domain time is finite (%g)", t));
+    }
+}
+
 } // namespace
 
 int run_abi_guard(bool verbose, int shift, std::string *report) {
@@ -560,6 +610,7 @@ int run_abi_guard(bool verbose, int shift, std::string *report) {
     check_data_layout(r, vtables_ok);
     discover_stream_slot(r);
     check_domain(r);
+    check_domain_time(r);
 
     g_guard_passed = shift == 0 && r.mismatches == 0;
     *report = format("lead-rubber OpenSees ABI guard (layout %d): %d checks, %d mismatches\n",

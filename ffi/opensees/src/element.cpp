@@ -198,7 +198,7 @@ LeadRubberElement::LeadRubberElement(int tag, int ndm, int nodeI, int nodeJ, lrb
     : Element(tag, kClassTag), lrb_(lrb), ndm_(ndm), ndf_(ndm == 2 ? 3 : 6),
       ndof_(2 * (ndm == 2 ? 3 : 6)), mass_(mass), doRayleigh_(doRayleigh), connected_(2),
       K_(NULL), K0_(NULL), M_(NULL), C0_(NULL), R_(NULL), RI_(NULL), load_(NULL),
-      bearing_(bearing) {
+      bearing_(bearing), committedTime_(0.0) {
     theNodes_[0] = theNodes_[1] = NULL;
     connected_.data[0] = nodeI;
     connected_.data[1] = nodeJ;
@@ -258,10 +258,25 @@ void LeadRubberElement::setDomain(Domain *domain) {
         }
     }
     this->DomainComponent::setDomain(domain);
+    /* An element added part-way through an analysis starts its clock at the domain's
+       time of that moment. */
+    committedTime_ = domainTime();
 }
 
 /* ------------------------------------------------------------------ state -- */
 
+double LeadRubberElement::domainTime() const {
+    const double t = theDomain != NULL ? theDomain->getCurrentTime() : 0.0;
+    return std::isfinite(t) ? t : 0.0;
+}
+
+/* The step's time increment (s) for liblrb's lead-core heating: the domain time now minus
+   the domain time of the last commit. Every trial of a step (Newton iterations, a step
+   cut and retried after revertToLastCommit) measures from the same committed time. If the
+   time went backwards (loadConst -time 0.0 or setTime to an earlier time after gravity,
+   reset, a static integrator whose pseudo-time is a falling load factor), dt is 0, an
+   adiabatic step, and the next commit makes the current time the new reference
+   (docs/opensees.md, "Time and lead-core heating"). */
 int LeadRubberElement::update() {
     if (theNodes_[0] == NULL || theNodes_[1] == NULL) {
         return -1;
@@ -276,11 +291,15 @@ int LeadRubberElement::update() {
         ug[i] = d1.theData[i];
         ug[ndf_ + i] = d2.theData[i];
     }
+    double dt = domainTime() - committedTime_;
+    if (!(dt >= 0.0) || !std::isfinite(dt)) {
+        dt = 0.0;
+    }
     g_state_determinations++;
     lrb_status rc;
     {
         ScopeTimer timer;
-        rc = lrb_element_set_trial(lrb_, ug, (size_t)ndof_, 0.0, NULL);
+        rc = lrb_element_set_trial(lrb_, ug, (size_t)ndof_, dt, NULL);
     }
     if (rc != LRB_OK) {
         /* The handle keeps the previous trial and the committed state; OpenSees sees
@@ -297,6 +316,9 @@ int LeadRubberElement::commitState() {
         fail(format("commitState: %s", lrb_message().c_str()));
         return -1;
     }
+    /* The reference of the next step's dt (Domain::commit commits its elements at the
+       step's time, before it records that time as its own committed time). */
+    committedTime_ = domainTime();
     /* The host's part: keeps the committed stiffness for Rayleigh beta_Kc. */
     return this->Element::commitState();
 }
@@ -309,6 +331,8 @@ int LeadRubberElement::revertToStart() {
     if (lrb_element_revert_to_start(lrb_) != LRB_OK) {
         return -1;
     }
+    /* Domain::revertToStart (ops.reset) reverts its elements, then sets its time to 0. */
+    committedTime_ = 0.0;
     return this->Element::revertToStart();
 }
 

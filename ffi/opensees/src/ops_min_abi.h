@@ -128,6 +128,12 @@ class Domain {
     Node *getNode(int tag);
     Element *getElement(int tag);
     bool addElement(Element *element);
+    /* The domain's (pseudo-)time: the analysis time of a transient analysis, the load
+       factor lambda of a static one. Virtual in the host, slot 43 of Domain's vtable in
+       layout v1 (LRBOS_HOST_DOMAIN_SLOT_CURRENT_TIME); called here by its exported symbol
+       _ZNK6Domain14getCurrentTimeEv like the other Domain methods, and the guard checks
+       that the interpreter's domain has exactly that function in that slot. */
+    double getCurrentTime() const;
 
   private:
     Domain();
@@ -270,6 +276,11 @@ class Element : public DomainComponent {
 #define LRBOS_HOST_SIZEOF_ELEMENT 104
 #define LRBOS_HOST_SIZEOF_ELEMENT_RESPONSE 80
 #define LRBOS_HOST_OFFSET_MOVABLE 16
+/* Slot of Domain::getCurrentTime() const in the host's Domain vtable (slot 0 = the first
+   virtual function: the two destructor entries are 0 and 1, then Domain's virtuals in
+   declaration order, the overloads of addSP_Constraint and removeSP_Constraint each in
+   their own place). The shim calls the function by symbol; the guard checks the slot. */
+#define LRBOS_HOST_DOMAIN_SLOT_CURRENT_TIME 43
 /* The `flag` printModel('-JSON') passes to Print: the element then writes one JSON object
    (the Domain writes the separators between elements). Any other flag: plain text. */
 #define LRBOS_HOST_PRINT_JSON 25000

@@ -203,6 +203,8 @@ class LeadRubberElement : public Element {
     void fail(const std::string &msg);
     std::string printText();
     std::string printJson();
+    /* The domain's current (pseudo-)time, 0 without a domain. */
+    double domainTime() const;
 
 
     lrb_element *lrb_; /* first member: 8-aligned, right after the host's 104 bytes */
@@ -216,6 +218,9 @@ class LeadRubberElement : public Element {
     std::vector<double> out_; /* responses; sized by setResponse (records are long) */
     std::string lastError_;
     BearingDescription bearing_;
+    /* The domain time of the last commit (of setDomain, 0 after revertToStart): the
+       reference of the step's time increment dt that update() passes to liblrb. */
+    double committedTime_;
 };
 
 /* Every element made by this library, alive (the destructor removes it). */

@@ -25,7 +25,9 @@ use std::cell::Cell;
 
 use nalgebra::{SMatrix, SVector, Vector2};
 
-use super::{AxialShortening, HeatedStep, SpringHistory, ThermalHistory, compressive_part};
+use super::{
+    AxialShortening, HeatedStep, SpringHistory, ThermalHistory, axial_factor, compressive_part,
+};
 use crate::error::StepError;
 use crate::params::BearingParams;
 use crate::physics::heating::{Heating, step_heat};
@@ -86,6 +88,9 @@ pub struct Extra2d {
     pub section: SectionResponse,
     /// Bouc–Wen branch `sgn(z·Δu)` (0 without lead).
     pub lead_branch: i8,
+    /// The pieces of the lead's strength law (kinks between them): `4·heating piece +
+    /// axial piece` (axial 1: floored), 0 for a core of constant strength.
+    pub lead_strength: i8,
 }
 
 impl Extra2d {
@@ -143,10 +148,19 @@ impl<'h> LocalSystem<NX, 5, 2, 2> for Equations2d<'h> {
     /// Sets `z` and `F_L` to the exact backward-Euler lead step for `u`.
     fn solve_lead(&self, x: &mut Unknowns, d: &Drive, hist: &History<'_>) -> Result<(), StepError> {
         let u = d[0];
-        if let Some(lead) = self.params.lead() {
-            let z = match self.params.heating() {
-                Some(h) => solve_heated(lead, h, u, hist),
-                None => lead.solve(hist.z0, u - hist.u0),
+        let p = self.params;
+        if let Some(lead) = p.lead() {
+            let z = if p.heating().is_none() && p.lead_axial().is_none() {
+                lead.solve(hist.z0, u - hist.u0)
+            } else {
+                // The axial factor at the start's own `(ε0, θ)`.
+                let pi = p.lead_axial().map_or(1.0, |a| {
+                    let sec = p
+                        .section()
+                        .respond_2d(x[idx::E0], x[idx::THETA], &hist.springs);
+                    a.factor(-sec.n).0
+                });
+                solve_scaled(lead, p.heating(), pi, u, hist)
             };
             x[idx::Z] = z;
             x[idx::FL] = lead.force(u, z);
@@ -155,6 +169,10 @@ impl<'h> LocalSystem<NX, 5, 2, 2> for Equations2d<'h> {
             x[idx::FL] = 0.0;
         }
         Ok(())
+    }
+
+    fn coupled(&self) -> bool {
+        self.params.lead_axial().is_some()
     }
 
     fn admissible(&self, x: &Unknowns) -> bool {
@@ -274,24 +292,28 @@ fn linearize_with(
     j[(4, idx::E0)] = vp_e;
     rd[(4, 1)] = -1.0;
 
-    let lead_branch = lead_rows(p, x, u, hist, out);
+    let (lead_branch, lead_strength) = lead_rows(p, x, u, hist, (pp, pp_e, pp_th), out);
     out.extra = Extra2d {
         section: sec,
         lead_branch,
+        lead_strength,
     };
     Ok(())
 }
 
-/// R6–R7 (4.6b, 4.7), or the identity rows `F_L = 0`, `z = 0` without a lead core.
-/// Returns the Bouc–Wen branch.
+/// R6–R7 (4.6b, 4.7), or the identity rows `F_L = 0`, `z = 0` without a lead core;
+/// `axial = (P, ∂P/∂ε0, ∂P/∂θ)` for an axial-load-dependent core (§14), whose R7 then
+/// depends on `ε0` and `θ`. Returns the Bouc–Wen branch and the strength law's pieces
+/// ([`Extra2d::lead_strength`]).
 #[inline]
 fn lead_rows(
     p: &BearingParams,
     x: &Unknowns,
     u: f64,
     hist: &History<'_>,
+    axial: (f64, f64, f64),
     out: &mut Linearization,
-) -> i8 {
+) -> (i8, i8) {
     let (fl, z) = (x[idx::FL], x[idx::Z]);
     let r = &mut out.residual;
     let j = &mut out.jacobian;
@@ -302,14 +324,19 @@ fn lead_rows(
             j[(5, idx::FL)] = 1.0;
             j[(5, idx::Z)] = -(1.0 - lead.alpha) * lead.stiffness;
             rd[(5, 0)] = -lead.alpha * lead.stiffness;
-            let g = match p.heating() {
-                Some(h) => heated_residual(lead, h, z, u, hist).0,
-                None => lead.residual(z, hist.z0, u - hist.u0),
+            let (g, piece) = if p.heating().is_none() && p.lead_axial().is_none() {
+                (lead.residual(z, hist.z0, u - hist.u0), 0)
+            } else {
+                let (pi, dpi, floored) = axial_factor(p, axial.0);
+                let (g, dr_dpi, heat_piece) = scaled_residual(lead, p.heating(), pi, z, u, hist);
+                j[(6, idx::E0)] = dr_dpi * dpi * axial.1;
+                j[(6, idx::THETA)] = dr_dpi * dpi * axial.2;
+                (g, 4 * heat_piece + floored)
             };
             r[6] = g.r;
             j[(6, idx::Z)] = g.dr_dz;
             rd[(6, 0)] = g.dr_du;
-            g.branch
+            (g.branch, piece)
         }
         None => {
             r[5] = fl;
@@ -319,7 +346,7 @@ fn lead_rows(
             r[6] = z;
             j[(6, idx::Z)] = 1.0;
             rd[(6, 0)] = 0.0;
-            0
+            (0, 0)
         }
     }
 }
@@ -339,41 +366,58 @@ pub fn heated_step(
     (HeatedStep::of(h, &hist.thermal, q, du != 0.0), dq_dz, dq_du)
 }
 
-/// R7 of a heated core (`docs/theory.md` §13.2): the backward-Euler step with the yield
-/// displacement at the step's end temperature, `uy = uy0·φ(rise1(z, u))`, and its total
-/// partials through the temperature.
-fn heated_residual(
+/// R7 of a core whose strength is scaled by its temperature and its axial load
+/// (`docs/theory.md` §13.2, §14): the backward-Euler step with
+/// `uy = uy0·φ(rise1(z, u))·π`, with its total partials in `z` and `u` (through the
+/// temperature) and `∂R7/∂π`.
+fn scaled_residual(
     lead: &LeadCore,
-    h: &Heating,
+    heating: Option<&Heating>,
+    pi: f64,
     z: f64,
     u: f64,
     hist: &History<'_>,
-) -> (LeadResidual, HeatedStep) {
-    let (step, dq_dz, dq_du) = heated_step(lead, h, z, u, hist);
+) -> (LeadResidual, f64, i8) {
+    let uy0 = lead.yield_displacement;
+    let heat = heating.map(|h| heated_step(lead, h, z, u, hist));
+    let factor = heat.map_or(1.0, |(step, _, _)| step.factor);
     let core = LeadCore {
-        yield_displacement: lead.yield_displacement * step.factor,
+        yield_displacement: uy0 * factor * pi,
         ..*lead
     };
     let mut g = core.residual(z, hist.z0, u - hist.u0);
-    let through_q = g.dr_duy * lead.yield_displacement * step.dfactor_dq;
-    g.dr_dz += through_q * dq_dz;
-    g.dr_du += through_q * dq_du;
-    (g, step)
+    if let Some((step, dq_dz, dq_du)) = heat {
+        let through_q = g.dr_duy * uy0 * pi * step.dfactor_dq;
+        g.dr_dz += through_q * dq_dz;
+        g.dr_du += through_q * dq_du;
+    }
+    let dr_dpi = g.dr_duy * uy0 * factor;
+    (g, dr_dpi, heat.map_or(0, |(step, _, _)| step.piece))
 }
 
-/// The heated core's step: the unheated step at the committed strength, then Newton on
-/// the heated R7 (the temperature changes little over a step). Leaves what it reached to
-/// the bearing's Newton if it does not converge.
-fn solve_heated(lead: &LeadCore, h: &Heating, u: f64, hist: &History<'_>) -> f64 {
+/// The scaled core's step at a fixed `π`: the plain step at the committed strength, then
+/// Newton on the scaled R7 (the temperature changes little over a step). Leaves what it
+/// reached to the bearing's Newton if it does not converge.
+fn solve_scaled(
+    lead: &LeadCore,
+    heating: Option<&Heating>,
+    pi: f64,
+    u: f64,
+    hist: &History<'_>,
+) -> f64 {
     let du = u - hist.u0;
-    let committed = LeadCore {
-        yield_displacement: lead.yield_displacement * h.strength_factor(hist.thermal.rise0).0,
+    let committed = heating.map_or(1.0, |h| h.strength_factor(hist.thermal.rise0).0);
+    let start = LeadCore {
+        yield_displacement: lead.yield_displacement * committed * pi,
         ..*lead
     };
-    let mut z = committed.solve(hist.z0, du);
+    let mut z = start.solve(hist.z0, du);
+    if heating.is_none() {
+        return z;
+    }
     let tol = 4.0 * f64::EPSILON * lead.yield_displacement.max(hist.z0.abs());
     for _ in 0..20 {
-        let g = heated_residual(lead, h, z, u, hist).0;
+        let g = scaled_residual(lead, heating, pi, z, u, hist).0;
         if g.r.abs() <= tol || g.dr_dz == 0.0 {
             break;
         }

@@ -24,7 +24,9 @@
 
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2, Vector3};
 
-use super::{AxialShortening, HeatedStep, SpringHistory, ThermalHistory, compressive_part};
+use super::{
+    AxialShortening, HeatedStep, SpringHistory, ThermalHistory, axial_factor, compressive_part,
+};
 use crate::error::StepError;
 use crate::params::BearingParams;
 use crate::physics::heating::{Heating, step_heat};
@@ -82,6 +84,9 @@ pub struct Extra3d {
     pub section: SectionResponse,
     /// Bouc–Wen branch `sgn(z·Δu)`.
     pub lead_branch: i8,
+    /// The pieces of the lead's strength law (kinks between them): `4·heating piece +
+    /// axial piece` (axial 1: floored), 0 for a core of constant strength.
+    pub lead_strength: i8,
 }
 
 impl Extra3d {
@@ -225,10 +230,11 @@ pub fn linearize_into(
     shear_rows(p, x, &u, &at, out);
     moment_rows(x, &u, &at, out);
     compatibility_rows(x, d, &u, &at, out);
-    let lead_branch = lead_rows(p, x, &u, hist, out);
+    let (lead_branch, lead_strength) = lead_rows(p, x, &u, hist, &at.axial, out);
     out.extra = Extra3d {
         section: at.sec,
         lead_branch,
+        lead_strength,
     };
     Ok(())
 }
@@ -347,15 +353,18 @@ fn compatibility_rows(
     out.drive_jacobian[(7, 2)] = -1.0;
 }
 
-/// R6–R7: the biaxial lead core, or the identity rows without one. Returns the Bouc–Wen
-/// branch.
+/// R6–R7: the biaxial lead core, or the identity rows without one; `axial = (P, ∂P/∂ε0,
+/// ∂P/∂φ)` for an axial-load-dependent core (§14), whose R7 then depends on `ε0`, `φ`.
+/// Returns the Bouc–Wen branch and the strength law's pieces
+/// ([`Extra3d::lead_strength`]).
 fn lead_rows(
     p: &BearingParams,
     x: &Unknowns,
     u: &Vector2<f64>,
     hist: &History<'_>,
+    axial: &(f64, f64, Vector2<f64>),
     out: &mut Linearization,
-) -> i8 {
+) -> (i8, i8) {
     let eye = Matrix2::identity();
     let (fl, z) = (v2(x, idx::FL), v2(x, idx::Z));
     let r = &mut out.residual;
@@ -364,9 +373,19 @@ fn lead_rows(
     match p.lead() {
         Some(lead) => {
             let r6 = fl - lead.force_biaxial(u, &z);
-            let g7 = match p.heating() {
-                Some(h) => heated_residual(lead, h, &z, u, hist).0,
-                None => lead.residual_biaxial(&z, &hist.z0, &(u - hist.u0)),
+            let (g7, piece) = if p.heating().is_none() && p.lead_axial().is_none() {
+                (lead.residual_biaxial(&z, &hist.z0, &(u - hist.u0)), 0)
+            } else {
+                let (pi, dpi, floored) = axial_factor(p, axial.0);
+                let (g, dr_dpi, heat_piece) = scaled_residual(lead, p.heating(), pi, &z, u, hist);
+                let through_p = dr_dpi * dpi;
+                for a in 0..2 {
+                    j[(10 + a, idx::E0)] = through_p[a] * axial.1;
+                    for b in 0..2 {
+                        j[(10 + a, idx::PHI + b)] = through_p[a] * axial.2[b];
+                    }
+                }
+                (g, 4 * heat_piece + floored)
             };
             put(j, 8, idx::FL, &eye);
             put(
@@ -384,7 +403,7 @@ fn lead_rows(
                     rd[(10 + a, b)] = g7.dr_du[(a, b)];
                 }
             }
-            g7.branch
+            (g7.branch, piece)
         }
         None => {
             for a in 0..2 {
@@ -398,7 +417,7 @@ fn lead_rows(
             put(j, 8, idx::FL, &eye);
             put(j, 8, idx::Z, &Matrix2::zeros());
             put(j, 10, idx::Z, &eye);
-            0
+            (0, 0)
         }
     }
 }
@@ -426,53 +445,59 @@ pub fn heated_step(
     (HeatedStep::of(h, &hist.thermal, q, moved), dq_dz, dq_du)
 }
 
-/// R7 of a heated biaxial core: the backward-Euler step with `uy = uy0·φ(rise1(z, u))`
-/// and its total partials through the temperature (`docs/theory.md` §13.2).
-fn heated_residual(
+/// R7 of a biaxial core whose strength is scaled by its temperature and axial load:
+/// the backward-Euler step with `uy = uy0·φ(rise1(z, u))·π`, its total partials in `z`
+/// and `u` (through the temperature) and `∂R7/∂π` (`docs/theory.md` §13.2, §14).
+fn scaled_residual(
     lead: &LeadCore,
-    h: &Heating,
+    heating: Option<&Heating>,
+    pi: f64,
     z: &Vector2<f64>,
     u: &Vector2<f64>,
     hist: &History<'_>,
-) -> (BiaxialResidual, HeatedStep) {
-    let (step, dq_dz, dq_du) = heated_step(lead, h, z, u, hist);
+) -> (BiaxialResidual, Vector2<f64>, i8) {
+    let uy0 = lead.yield_displacement;
+    let heat = heating.map(|h| heated_step(lead, h, z, u, hist));
+    let factor = heat.map_or(1.0, |(step, _, _)| step.factor);
     let core = LeadCore {
-        yield_displacement: lead.yield_displacement * step.factor,
+        yield_displacement: uy0 * factor * pi,
         ..*lead
     };
     let mut g = core.residual_biaxial(z, &hist.z0, &(u - hist.u0));
-    let through_q = g.dr_duy * (lead.yield_displacement * step.dfactor_dq);
-    g.dr_dz += through_q * dq_dz.transpose();
-    g.dr_du += through_q * dq_du.transpose();
-    (g, step)
+    if let Some((step, dq_dz, dq_du)) = heat {
+        let through_q = g.dr_duy * (uy0 * pi * step.dfactor_dq);
+        g.dr_dz += through_q * dq_dz.transpose();
+        g.dr_du += through_q * dq_du.transpose();
+    }
+    let dr_dpi = g.dr_duy * (uy0 * factor);
+    (g, dr_dpi, heat.map_or(0, |(step, _, _)| step.piece))
 }
 
-/// The lead step: the biaxial backward-Euler step (at the committed strength of a heated
-/// core), then, heated, Newton on the heated R7 (left to the bearing's Newton if it
-/// does not converge).
+/// The lead step at a fixed axial factor `π`: the biaxial backward-Euler step at the
+/// committed strength, then, heated, Newton on the scaled R7 (left to the bearing's
+/// Newton if it does not converge).
 fn solve_lead_step(
     lead: &LeadCore,
     heating: Option<&Heating>,
+    pi: f64,
     u: &Vector2<f64>,
     hist: &History<'_>,
 ) -> Result<Vector2<f64>, StepError> {
-    let committed = match heating {
-        Some(h) => LeadCore {
-            yield_displacement: lead.yield_displacement * h.strength_factor(hist.thermal.rise0).0,
-            ..*lead
-        },
-        None => *lead,
+    let committed = heating.map_or(1.0, |h| h.strength_factor(hist.thermal.rise0).0);
+    let start = LeadCore {
+        yield_displacement: lead.yield_displacement * committed * pi,
+        ..*lead
     };
-    let mut z = committed
-        .solve_biaxial(&hist.z0, &(u - hist.u0))
-        .map_err(|f| StepError::LeadCoreNoConvergence {
+    let mut z = start.solve_biaxial(&hist.z0, &(u - hist.u0)).map_err(|f| {
+        StepError::LeadCoreNoConvergence {
             iterations: f.iterations,
             residual: f.residual,
-        })?;
-    if let Some(h) = heating {
+        }
+    })?;
+    if heating.is_some() {
         let tol = 8.0 * f64::EPSILON * lead.yield_displacement.max(hist.z0.norm());
         for _ in 0..20 {
-            let g = heated_residual(lead, h, &z, u, hist).0;
+            let g = scaled_residual(lead, heating, pi, &z, u, hist).0;
             let Some(inv) = g.dr_dz.try_inverse() else {
                 break;
             };
@@ -511,7 +536,15 @@ impl<'h> LocalSystem<NX, 8, 4, 3> for Equations3d<'h> {
         let u = Vector2::new(d[0], d[1]);
         let (z, fl) = match self.0.lead() {
             Some(lead) => {
-                let z = solve_lead_step(lead, self.0.heating(), &u, hist)?;
+                let p = self.0;
+                // The axial factor at the start's own `(ε0, φ)`.
+                let pi = p.lead_axial().map_or(1.0, |a| {
+                    let sec = p
+                        .section()
+                        .respond_3d(x[idx::E0], &v2(x, idx::PHI), &hist.springs);
+                    a.factor(-sec.n).0
+                });
+                let z = solve_lead_step(lead, p.heating(), pi, &u, hist)?;
                 (z, lead.force_biaxial(&u, &z))
             }
             None => (Vector2::zeros(), Vector2::zeros()),
@@ -521,6 +554,10 @@ impl<'h> LocalSystem<NX, 8, 4, 3> for Equations3d<'h> {
             x[idx::FL + a] = fl[a];
         }
         Ok(())
+    }
+
+    fn coupled(&self) -> bool {
+        self.0.lead_axial().is_some()
     }
 
     fn admissible(&self, x: &Unknowns) -> bool {

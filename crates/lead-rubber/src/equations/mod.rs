@@ -27,6 +27,20 @@ pub struct ThermalHistory {
     pub dt: f64,
 }
 
+/// The axial-load factor `π(P)` of a core's strength (`docs/theory.md` §14), `dπ/dP`,
+/// and 1 where the factor is floored (a kink); `(1, 0, 0)` for a core independent of
+/// `P`.
+#[inline]
+pub(crate) fn axial_factor(p: &crate::params::BearingParams, axial: f64) -> (f64, f64, i8) {
+    match p.lead_axial() {
+        Some(a) => {
+            let (f, df) = a.factor(axial);
+            (f, df, i8::from(df == 0.0))
+        }
+        None => (1.0, 0.0, 0),
+    }
+}
+
 /// The end of a heated step (`docs/theory.md` §13.2) for the step's heat `q`: the rise,
 /// the heating time, the strength factor `φ` and `dφ/dq`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,6 +53,8 @@ pub struct HeatedStep {
     pub factor: f64,
     /// `dφ/dq` through the rise.
     pub dfactor_dq: f64,
+    /// The piece of the strength law (`Heating::strength_piece`).
+    pub piece: i8,
 }
 
 impl HeatedStep {
@@ -53,6 +69,7 @@ impl HeatedStep {
             time,
             factor,
             dfactor_dq: dfactor * s.drise_dq,
+            piece: h.strength_piece(s.rise),
         }
     }
 }
@@ -150,7 +167,19 @@ pub(crate) mod test_support {
             ));
             if let Some(lead) = spec.lead.as_mut() {
                 lead.heating = Some(Default::default());
-                out.push((format!("{name} heated"), BearingParams::new(spec).unwrap()));
+                out.push((
+                    format!("{name} heated"),
+                    BearingParams::new(spec.clone()).unwrap(),
+                ));
+                let lead = spec.lead.as_mut().unwrap();
+                lead.axial_load = Some(crate::params::AxialLoadSpec {
+                    reference_load: 60.0,
+                    floor: 0.01,
+                });
+                out.push((
+                    format!("{name} heated, P-dependent"),
+                    BearingParams::new(spec).unwrap(),
+                ));
             }
         }
         out

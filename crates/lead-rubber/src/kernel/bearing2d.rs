@@ -255,6 +255,7 @@ impl Geometry for Bearing2d {
             fibre_pattern: sec.pattern,
             tension: axial_regime(p, axial),
             lead_branch: sol.extra.lead_branch,
+            lead_strength: sol.extra.lead_strength,
             u_sign: sign(input.u),
             increment_sign: sign(input.u - state0.u()),
         };

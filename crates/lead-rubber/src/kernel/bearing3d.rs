@@ -301,6 +301,7 @@ impl Geometry for Bearing3d {
             fibre_pattern: sec.pattern,
             tension: axial_regime(p, axial),
             lead_branch: sol.extra.lead_branch,
+            lead_strength: sol.extra.lead_strength,
             u_sign: sign(u.norm()),
             increment_sign: sign(du.dot(&u)),
         };

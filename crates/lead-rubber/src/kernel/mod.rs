@@ -166,6 +166,9 @@ pub struct Regime {
     pub tension: i8,
     /// Bouc–Wen branch `sgn(z·Δu)`.
     pub lead_branch: i8,
+    /// The pieces of the lead's strength law (temperature, axial load; 0 for a core of
+    /// constant strength).
+    pub lead_strength: i8,
     /// `sgn(u)` (2-D) or `sgn(|u|)` (3-D): the shear spring uses `|u|`.
     pub u_sign: i8,
     /// `sgn(Δu)` (2-D) or `sgn(Δu·u)` (3-D).

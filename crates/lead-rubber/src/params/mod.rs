@@ -20,14 +20,14 @@ use serde::{Deserialize, Serialize};
 use crate::error::ParamError;
 use crate::physics::geometry::Geometry;
 use crate::physics::heating::{Conduction, Heating};
-use crate::physics::lead_core::LeadCore;
+use crate::physics::lead_core::{AxialStrength, LeadCore};
 use crate::physics::section::Section;
 use crate::physics::shear_spring::ShearSpring;
 use crate::physics::tension::TensionLaw;
 
 pub use spec::{
-    BearingSpec, GeometrySpec, HeatingSpec, LeadSpec, LimitsSpec, RubberSpec, SectionSpec,
-    ShapeFactor, TensionEnvelope, thesis_elastomeric_spec, thesis_lrb_spec,
+    AxialLoadSpec, BearingSpec, GeometrySpec, HeatingSpec, LeadSpec, LimitsSpec, RubberSpec,
+    SectionSpec, ShapeFactor, TensionEnvelope, thesis_elastomeric_spec, thesis_lrb_spec,
 };
 pub use units::{
     COUNT_FIELDS, Dimension, FIELD_DIMENSIONS, SI_FIELDS, UNIT_SYSTEMS, UnitSystem, field_dimension,
@@ -88,6 +88,7 @@ pub struct BearingParams {
     shear: ShearSpring,
     lead: Option<LeadCore>,
     heating: Option<Heating>,
+    lead_axial: Option<AxialStrength>,
 }
 
 impl From<BearingParams> for BearingSpec {
@@ -189,6 +190,14 @@ impl BearingParams {
             .as_ref()
             .and_then(|l| l.heating.as_ref())
             .map(|h| heating_of(h, &geometry, &units));
+        let lead_axial = spec
+            .lead
+            .as_ref()
+            .and_then(|l| l.axial_load.as_ref())
+            .map(|a| AxialStrength {
+                reference_load: a.reference_load,
+                floor: a.floor,
+            });
         let kh = ks0 * height;
         let critical_load = 0.5 * (-kh + (kh * kh + 4.0 * ks0 * k_theta).sqrt());
         let derived = Derived {
@@ -215,6 +224,7 @@ impl BearingParams {
             shear,
             lead,
             heating,
+            lead_axial,
         }
     }
 
@@ -305,6 +315,11 @@ impl BearingParams {
     /// The lead core's heating, if it is on.
     pub fn heating(&self) -> Option<&Heating> {
         self.heating.as_ref()
+    }
+
+    /// The lead core's axial-load dependence, if it is on (`docs/theory.md` §14).
+    pub fn lead_axial(&self) -> Option<&AxialStrength> {
+        self.lead_axial.as_ref()
     }
 
     /// A copy with other values, revalidated (for parameter studies and tests).

@@ -209,6 +209,25 @@ pub struct LeadSpec {
     /// Lead-core heating (`docs/theory.md` §13); absent: the lead keeps its strength.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub heating: Option<HeatingSpec>,
+    /// Axial-load-dependent strength (`docs/theory.md` §14); absent: independent of `P`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axial_load: Option<AxialLoadSpec>,
+}
+
+/// Axial-load-dependent lead strength (Ryan, Kelly & Chopra 2005): the characteristic
+/// strength times `max(1 − exp(−P/P0), floor)`, `P` the bearing's own axial compression.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxialLoadSpec {
+    /// `P0` (kN): the compression at which the strength is `1 − 1/e` of nominal.
+    pub reference_load: f64,
+    /// Floor of the factor (tension, small compression), `0 < floor <= 1`.
+    #[serde(default = "default_axial_floor")]
+    pub floor: f64,
+}
+
+fn default_axial_floor() -> f64 {
+    0.01
 }
 
 /// Lead-core heating as written in a parameter file. The constants are physical
@@ -387,6 +406,7 @@ pub fn thesis_lrb_spec() -> BearingSpec {
         beta: 0.1,
         gamma: 0.9,
         heating: None,
+        axial_load: None,
     });
     s
 }

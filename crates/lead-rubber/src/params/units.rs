@@ -60,6 +60,8 @@ impl Dimension {
     pub const STIFFNESS: Dimension = Dimension::new(1, -1);
     /// A constant per length (Kumar's `kc`).
     pub const PER_LENGTH: Dimension = Dimension::new(0, -1);
+    /// A force (loads).
+    pub const FORCE: Dimension = Dimension::new(1, 0);
 
     /// `force^f · length^l`.
     pub const fn new(force: i32, length: i32) -> Dimension {
@@ -91,6 +93,8 @@ pub const FIELD_DIMENSIONS: &[(&str, Dimension)] = &[
     ("lead.exponent", Dimension::NONE),
     ("lead.beta", Dimension::NONE),
     ("lead.gamma", Dimension::NONE),
+    ("lead.axial_load.reference_load", Dimension::FORCE),
+    ("lead.axial_load.floor", Dimension::NONE),
     ("limits.rupture_shear_strain", Dimension::NONE),
     ("limits.displacement_capacity", Dimension::LENGTH),
     ("limits.tensile_rupture_strain", Dimension::NONE),
@@ -194,6 +198,10 @@ fn numeric_fields_mut(spec: &mut BearingSpec) -> Vec<(&'static str, &mut f64)> {
         out.push(("lead.exponent", &mut l.exponent));
         out.push(("lead.beta", &mut l.beta));
         out.push(("lead.gamma", &mut l.gamma));
+        if let Some(a) = &mut l.axial_load {
+            out.push(("lead.axial_load.reference_load", &mut a.reference_load));
+            out.push(("lead.axial_load.floor", &mut a.floor));
+        }
     }
     let l = &mut spec.limits;
     out.push(("limits.rupture_shear_strain", &mut l.rupture_shear_strain));
@@ -267,6 +275,10 @@ mod tests {
         s.rubber.cavitation_hardening = Some(0.02);
         s.limits.displacement_capacity = Some(150.0);
         s.lead.as_mut().unwrap().heating = Some(Default::default());
+        s.lead.as_mut().unwrap().axial_load = Some(crate::params::AxialLoadSpec {
+            reference_load: 100.0,
+            floor: 0.01,
+        });
         s
     }
 

@@ -53,6 +53,20 @@ pub(crate) fn violations(spec: &BearingSpec) -> Vec<ParamViolation> {
         if let Some(h) = &l.heating {
             heating(&mut c, h, spec.geometry.inner_diameter);
         }
+        if let Some(a) = &l.axial_load {
+            c.num(
+                "lead.axial_load.reference_load",
+                a.reference_load,
+                a.reference_load > 0.0,
+                "must be > 0 (a compression)",
+            );
+            c.num(
+                "lead.axial_load.floor",
+                a.floor,
+                a.floor >= 1e-4 && a.floor <= 1.0,
+                "must be in 1e-4..=1",
+            );
+        }
     }
     limits(&mut c, &spec.limits);
     if c.out.is_empty() {

@@ -96,6 +96,20 @@ impl Heating {
         }
     }
 
+    /// Which piece of the strength law a rise is on: 0 exponential, 1 linear toward the
+    /// melting point, 2 molten (the floor). Kinks lie between the pieces.
+    #[inline]
+    pub fn strength_piece(&self, rise: f64) -> i8 {
+        let t = self.initial_temperature + rise;
+        if t <= self.cutoff_temperature {
+            0
+        } else if t < self.melting_temperature {
+            1
+        } else {
+            2
+        }
+    }
+
     /// The strength factor `φ` at a rise above `T0` and `dφ/d rise` (module docs).
     #[inline]
     pub fn strength_factor(&self, rise: f64) -> (f64, f64) {

@@ -35,6 +35,32 @@ pub struct LeadCore {
     pub gamma: f64,
 }
 
+/// Axial-load-dependent strength of a lead core (Ryan, Kelly & Chopra 2005,
+/// `docs/theory.md` §14): the characteristic strength scales with
+/// `π(P) = max(1 − exp(−P/P0), floor)`, `P` the bearing's axial compression (tension:
+/// the floor, which keeps the Bouc–Wen law defined).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxialStrength {
+    /// `P0`: the compression at which `1 − 1/e` of the nominal strength is reached.
+    pub reference_load: f64,
+    /// The factor's floor (tension and small compression).
+    pub floor: f64,
+}
+
+impl AxialStrength {
+    /// `π(P)` and `dπ/dP`.
+    #[inline]
+    pub fn factor(&self, p: f64) -> (f64, f64) {
+        let e = (-p / self.reference_load).exp();
+        let f = 1.0 - e;
+        if f > self.floor {
+            (f, e / self.reference_load)
+        } else {
+            (self.floor, 0.0)
+        }
+    }
+}
+
 /// Residual `g` of the backward-Euler step (row R7 of the bearing system) and its partials.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LeadResidual {
@@ -336,6 +362,21 @@ mod tests {
                 let fu = (l.residual(z, z0, du + h).r - l.residual(z, z0, du - h).r) / (2.0 * h);
                 assert!((fz - g.dr_dz).abs() < 1e-7, "n={n} dz {fz} vs {}", g.dr_dz);
                 assert!((fu - g.dr_du).abs() < 1e-7, "n={n} du {fu} vs {}", g.dr_du);
+                let at = |uy: f64| {
+                    LeadCore {
+                        yield_displacement: uy,
+                        ..l
+                    }
+                    .residual(z, z0, du)
+                    .r
+                };
+                let uy = l.yield_displacement;
+                let fy = (at(uy + h) - at(uy - h)) / (2.0 * h);
+                assert!(
+                    (fy - g.dr_duy).abs() < 1e-7,
+                    "n={n} duy {fy} vs {}",
+                    g.dr_duy
+                );
             }
         }
     }
@@ -380,6 +421,17 @@ mod tests {
                 assert!((fz - g.dr_dz.column(c)).norm() < 1e-7, "n={n}");
                 assert!((fu - g.dr_du.column(c)).norm() < 1e-7, "n={n}");
             }
+            let at = |uy: f64| {
+                LeadCore {
+                    yield_displacement: uy,
+                    ..l
+                }
+                .residual_biaxial(&z, &z0, &du)
+                .r
+            };
+            let uy = l.yield_displacement;
+            let fy = (at(uy + h) - at(uy - h)) / (2.0 * h);
+            assert!((fy - g.dr_duy).norm() < 1e-7, "n={n} duy");
         }
     }
 
@@ -430,5 +482,25 @@ mod tests {
     #[test]
     fn characteristic_strength_of_the_thesis_core() {
         assert!((thesis().characteristic_strength() - 4.95).abs() < 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod axial_tests {
+    use super::AxialStrength;
+
+    #[test]
+    fn the_axial_factor_saturates_its_slope_matches_differences_and_tension_is_floored() {
+        let a = AxialStrength {
+            reference_load: 100.0,
+            floor: 0.01,
+        };
+        assert!((a.factor(1e4).0 - 1.0).abs() < 1e-15);
+        assert_eq!(a.factor(-50.0), (0.01, 0.0));
+        for p in [5.0, 60.0, 250.0] {
+            let (_, d) = a.factor(p);
+            let fd = (a.factor(p + 1e-5).0 - a.factor(p - 1e-5).0) / 2e-5;
+            assert!((fd - d).abs() < 1e-9, "{p}: {fd} vs {d}");
+        }
     }
 }

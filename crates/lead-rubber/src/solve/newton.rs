@@ -86,8 +86,9 @@ impl<const NX: usize, const ND: usize, E: Default> Default for Linearization<NX,
 }
 
 /// A bearing's local equations: `NX = NM + NL` unknowns, the first `NM` mechanical, the
-/// last `NL` the lead core's, driven by `ND` deformations. The Jacobian must be block
-/// upper triangular: the lead rows do not depend on the mechanical unknowns.
+/// last `NL` the lead core's, driven by `ND` deformations. Unless the system is
+/// [`LocalSystem::coupled`], the Jacobian must be block upper triangular: the lead rows
+/// do not depend on the mechanical unknowns.
 pub trait LocalSystem<const NX: usize, const NM: usize, const NL: usize, const ND: usize> {
     /// Model data carried with a linearization.
     type Extra: Copy + Default;
@@ -112,6 +113,12 @@ pub trait LocalSystem<const NX: usize, const NM: usize, const NL: usize, const N
     ) -> Result<(), StepError>;
     /// Whether an iterate is admissible (finite, tilt below π/2, …).
     fn admissible(&self, x: &SVector<f64, NX>) -> bool;
+    /// Whether the lead rows depend on the mechanical unknowns (an axial-load-dependent
+    /// core, `docs/theory.md` §14): then the Jacobian is factorised whole, and
+    /// [`LocalSystem::solve_lead`] only starts the lead block.
+    fn coupled(&self) -> bool {
+        false
+    }
     /// Carries the model data to first order through the final correction `dx`.
     fn correct_extra(&self, extra: &mut Self::Extra, dx: &SVector<f64, NX>);
 }
@@ -223,6 +230,39 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> BlockLu<'a, NX, NM, 
     }
 }
 
+/// The factorisation of a bearing Jacobian: by blocks ([`BlockLu`]) when it is block
+/// upper triangular, whole (LU with partial pivoting of `diag(inv)·J`) when the system
+/// is coupled.
+enum Factor<'a, const NX: usize, const NM: usize, const NL: usize> {
+    Blocks(BlockLu<'a, NX, NM, NL>),
+    Whole(Lu<NX>, &'a SVector<f64, NX>),
+}
+
+impl<'a, const NX: usize, const NM: usize, const NL: usize> Factor<'a, NX, NM, NL> {
+    /// Factorises `j`; `None` if it is singular.
+    #[inline(always)]
+    fn new(coupled: bool, j: &'a SMatrix<f64, NX, NX>, inv: &'a SVector<f64, NX>) -> Option<Self> {
+        if !coupled {
+            return BlockLu::new(j, inv).map(Factor::Blocks);
+        }
+        let scaled = SMatrix::<f64, NX, NX>::from_fn(|r, c| j[(r, c)] * inv[r]);
+        Lu::new(&scaled).map(|lu| Factor::Whole(lu, inv))
+    }
+
+    /// Solves `J·X = B`; `None` if the result is not finite.
+    #[inline(always)]
+    fn solve<const M: usize>(&self, b: &SMatrix<f64, NX, M>) -> Option<SMatrix<f64, NX, M>> {
+        match self {
+            Factor::Blocks(lu) => lu.solve(b),
+            Factor::Whole(lu, inv) => {
+                let scaled = SMatrix::<f64, NX, M>::from_fn(|r, c| b[(r, c)] * inv[r]);
+                let x = lu.solve(&scaled);
+                x.iter().all(|v| v.is_finite()).then_some(x)
+            }
+        }
+    }
+}
+
 /// How far above the tolerance, or above the estimate of its own round-off, the residual
 /// of a stagnated attempt may be for its best iterate to count as converged
 /// ([`accept_stagnated`]).
@@ -286,7 +326,7 @@ fn newton<
         }
         // Row-equilibrated Newton step: (D J) Δx = −D R.
         let lin = &bufs[cur];
-        let step = BlockLu::<NX, NM, NL>::new(&lin.jacobian, inv)
+        let step = Factor::<NX, NM, NL>::new(sys.coupled(), &lin.jacobian, inv)
             .and_then(|lu| lu.solve(&(-lin.residual)));
         let Some(dx) = step else {
             return Err(fail(it, best, None));
@@ -338,7 +378,7 @@ fn finish<
     inv: &SVector<f64, NX>,
     counts: (u32, f64, u32),
 ) -> Option<LocalSolution<NX, ND, S::Extra>> {
-    let lu = BlockLu::<NX, NM, NL>::new(&lin.jacobian, inv)?;
+    let lu = Factor::<NX, NM, NL>::new(sys.coupled(), &lin.jacobian, inv)?;
     let dx = lu.solve(&(-lin.residual))?;
     let sensitivities = lu.solve(&(-lin.drive_jacobian))?;
     let mut extra = lin.extra;
@@ -522,5 +562,5 @@ pub fn condense<
     lin: &Linearization<NX, ND, S::Extra>,
 ) -> Option<SMatrix<f64, NX, ND>> {
     let inv = sys.row_scales().map(|s| 1.0 / s);
-    BlockLu::<NX, NM, NL>::new(&lin.jacobian, &inv)?.solve(&(-lin.drive_jacobian))
+    Factor::<NX, NM, NL>::new(sys.coupled(), &lin.jacobian, &inv)?.solve(&(-lin.drive_jacobian))
 }

@@ -52,6 +52,32 @@ pub type TangentCheck3d = Check<3, 3>;
 /// round-off small is the better choice).
 pub const DEFAULT_RELATIVE_STEP: f64 = 1e-4;
 
+/// Floor of the comparison per row: 0.1 % of the bearing's shear stiffness, or of the
+/// row's largest entry if that is larger (a force's finite differences carry round-off
+/// of order ε·|force|/h, so entries far below the row's own scale cannot be resolved).
+fn row_floors<const NF: usize, const ND: usize>(
+    p: &BearingParams,
+    analytic: &SMatrix<f64, NF, ND>,
+) -> SVector<f64, NF> {
+    let base = 1e-3 * p.derived().shear_stiffness;
+    SVector::from_fn(|i, _| {
+        let row_max = (0..ND).fold(0.0f64, |m, j| m.max(analytic[(i, j)].abs()));
+        base.max(1e-3 * row_max)
+    })
+}
+
+/// `|a − b| / max(|a|, |b|, floor of the row)` entry by entry.
+fn relative_difference<const NF: usize, const ND: usize>(
+    a: &SMatrix<f64, NF, ND>,
+    b: &SMatrix<f64, NF, ND>,
+    floors: &SVector<f64, NF>,
+) -> SMatrix<f64, NF, ND> {
+    SMatrix::from_fn(|i, j| {
+        let (x, y) = (a[(i, j)], b[(i, j)]);
+        (x - y).abs() / x.abs().max(y.abs()).max(floors[i])
+    })
+}
+
 /// The finite-difference core shared by the 2-D and 3-D checks: `eval` solves the
 /// trial at a deformation (always from the same committed state) and returns the forces
 /// and the regime.
@@ -80,22 +106,24 @@ fn compare<const NF: usize, const ND: usize>(
         }
         Ok(fd)
     };
-    let coarse = central(h)?;
-    let fine = central(0.5 * h)?;
-    let fd = (fine * 4.0 - coarse) / 3.0;
-    // Floor of the comparison per row: 0.1 % of the bearing's shear stiffness, or of the
-    // row's largest entry if that is larger (a force's finite differences carry round-off
-    // of order ε·|force|/h, so entries far below the row's own scale cannot be resolved).
-    let base = 1e-3 * p.derived().shear_stiffness;
-    let mut rel = SMatrix::<f64, NF, ND>::zeros();
-    for i in 0..NF {
-        let row_max = (0..ND).fold(0.0f64, |m, j| m.max(analytic[(i, j)].abs()));
-        let floor = base.max(1e-3 * row_max);
-        for j in 0..ND {
-            let (a, b) = (analytic[(i, j)], fd[(i, j)]);
-            rel[(i, j)] = (a - b).abs() / a.abs().max(b.abs()).max(floor);
+    // Where the response curves on a scale near `h` (a lead core whose strength changes
+    // by tens of percent per kN of axial load near `P = 0`, `docs/theory.md` §14), the
+    // two stencils disagree: the step is halved (up to 6 times) until they agree to 1e-4
+    // of each entry (floored as in the comparison below), and the last pair is
+    // extrapolated. Elsewhere they agree at once and nothing changes.
+    let floors = row_floors(p, &analytic);
+    let (mut step, mut coarse) = (h, central(h)?);
+    let mut fine = central(0.5 * step)?;
+    for _ in 0..6 {
+        if relative_difference(&fine, &coarse, &floors).max() <= 1e-4 {
+            break;
         }
+        step *= 0.5;
+        coarse = fine;
+        fine = central(0.5 * step)?;
     }
+    let fd = (fine * 4.0 - coarse) / 3.0;
+    let rel = relative_difference(&analytic, &fd, &floors);
     Ok(Check {
         analytic,
         finite_difference: fd,
