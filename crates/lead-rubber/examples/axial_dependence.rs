@@ -1,7 +1,7 @@
 //! The thesis LRB's critical points with the axial-load-dependent lead strength
 //! (`docs/theory.md` §14) for several `P0`, against the lead of constant strength:
 //! `cargo run --release -p lead-rubber --example axial_dependence` (the table of
-//! `docs/validation.md` §7).
+//! `docs/validation.md` §8).
 
 use std::sync::Arc;
 

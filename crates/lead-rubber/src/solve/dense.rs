@@ -1,4 +1,4 @@
-//! Small dense LU factorisation with partial pivoting for the local systems (up to 16×16), on the
+//! Small dense LU factorisation with partial pivoting for the local systems (7×7), on the
 //! stack and fully unrolled by the compiler. Written out because the generic
 //! `nalgebra::LU` spends most of its time in views and copies at this size (the local
 //! solve is the hot path of every state determination); the matrices stay
@@ -34,11 +34,11 @@ impl<const N: usize> Lu<N> {
         Self::from_rows(rows)
     }
 
-    /// Factorises the matrix given row by row (`N ≤ 16`). The elimination steps are
+    /// Factorises the matrix given row by row (`N ≤ 8`). The elimination steps are
     /// spelled out with constant indices so the compiler unrolls them completely.
     #[inline(always)]
     pub fn from_rows(mut rows: [[f64; N]; N]) -> Option<Self> {
-        const { assert!(N <= 16, "dense::Lu is for small systems") };
+        const { assert!(N <= 8, "dense::Lu is for small systems") };
         let mut perm = [0usize; N];
         for (i, p) in perm.iter_mut().enumerate() {
             *p = i;
@@ -51,7 +51,7 @@ impl<const N: usize> Lu<N> {
                 }
             )*};
         }
-        steps!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
+        steps!(0 1 2 3 4 5 6 7);
         Some(Lu {
             rows,
             perm,
@@ -85,8 +85,8 @@ impl<const N: usize> Lu<N> {
                 }
             )*};
         }
-        forward!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
-        backward!(15 14 13 12 11 10 9 8 7 6 5 4 3 2 1 0);
+        forward!(0 1 2 3 4 5 6 7);
+        backward!(7 6 5 4 3 2 1 0);
         *b = y;
     }
 

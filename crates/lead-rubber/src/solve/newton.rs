@@ -235,7 +235,10 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> BlockLu<'a, NX, NM, 
 /// is coupled.
 enum Factor<'a, const NX: usize, const NM: usize, const NL: usize> {
     Blocks(BlockLu<'a, NX, NM, NL>),
-    Whole(Lu<NX>, &'a SVector<f64, NX>),
+    Whole(
+        nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+        &'a SVector<f64, NX>,
+    ),
 }
 
 impl<'a, const NX: usize, const NM: usize, const NL: usize> Factor<'a, NX, NM, NL> {
@@ -245,8 +248,9 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> Factor<'a, NX, NM, N
         if !coupled {
             return BlockLu::new(j, inv).map(Factor::Blocks);
         }
-        let scaled = SMatrix::<f64, NX, NX>::from_fn(|r, c| j[(r, c)] * inv[r]);
-        Lu::new(&scaled).map(|lu| Factor::Whole(lu, inv))
+        let scaled = nalgebra::DMatrix::from_fn(NX, NX, |r, c| j[(r, c)] * inv[r]);
+        let lu = scaled.lu();
+        lu.is_invertible().then_some(Factor::Whole(lu, inv))
     }
 
     /// Solves `J·X = B`; `None` if the result is not finite.
@@ -255,8 +259,9 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> Factor<'a, NX, NM, N
         match self {
             Factor::Blocks(lu) => lu.solve(b),
             Factor::Whole(lu, inv) => {
-                let scaled = SMatrix::<f64, NX, M>::from_fn(|r, c| b[(r, c)] * inv[r]);
-                let x = lu.solve(&scaled);
+                let scaled = nalgebra::DMatrix::from_fn(NX, M, |r, c| b[(r, c)] * inv[r]);
+                let x = lu.solve(&scaled)?;
+                let x = SMatrix::<f64, NX, M>::from_fn(|r, c| x[(r, c)]);
                 x.iter().all(|v| v.is_finite()).then_some(x)
             }
         }
@@ -290,6 +295,7 @@ fn newton<
     const NM: usize,
     const NL: usize,
     const ND: usize,
+    const WHOLE: bool,
 >(
     sys: &S,
     start: &SVector<f64, NX>,
@@ -326,7 +332,7 @@ fn newton<
         }
         // Row-equilibrated Newton step: (D J) Δx = −D R.
         let lin = &bufs[cur];
-        let step = Factor::<NX, NM, NL>::new(sys.coupled(), &lin.jacobian, inv)
+        let step = Factor::<NX, NM, NL>::new(WHOLE, &lin.jacobian, inv)
             .and_then(|lu| lu.solve(&(-lin.residual)));
         let Some(dx) = step else {
             return Err(fail(it, best, None));
@@ -371,6 +377,7 @@ fn finish<
     const NM: usize,
     const NL: usize,
     const ND: usize,
+    const WHOLE: bool,
 >(
     sys: &S,
     x1: &SVector<f64, NX>,
@@ -378,7 +385,7 @@ fn finish<
     inv: &SVector<f64, NX>,
     counts: (u32, f64, u32),
 ) -> Option<LocalSolution<NX, ND, S::Extra>> {
-    let lu = Factor::<NX, NM, NL>::new(sys.coupled(), &lin.jacobian, inv)?;
+    let lu = Factor::<NX, NM, NL>::new(WHOLE, &lin.jacobian, inv)?;
     let dx = lu.solve(&(-lin.residual))?;
     let sensitivities = lu.solve(&(-lin.drive_jacobian))?;
     let mut extra = lin.extra;
@@ -458,6 +465,33 @@ pub fn solve<
     hist: &S::History,
     opts: &NewtonOptions,
 ) -> Result<LocalSolution<NX, ND, S::Extra>, StepError> {
+    // Two monomorphisations: the block-triangular one (the hot path) carries no code of
+    // the whole factorisation.
+    if sys.coupled() {
+        solve_with::<S, NX, NM, NL, ND, true>(sys, start, x0, d0, d, hist, opts)
+    } else {
+        solve_with::<S, NX, NM, NL, ND, false>(sys, start, x0, d0, d, hist, opts)
+    }
+}
+
+/// [`solve`] with the factorisation fixed at compile time (`WHOLE`: coupled).
+#[allow(clippy::too_many_arguments)]
+fn solve_with<
+    S: LocalSystem<NX, NM, NL, ND>,
+    const NX: usize,
+    const NM: usize,
+    const NL: usize,
+    const ND: usize,
+    const WHOLE: bool,
+>(
+    sys: &S,
+    start: &SVector<f64, NX>,
+    x0: &SVector<f64, NX>,
+    d0: &SVector<f64, ND>,
+    d: &SVector<f64, ND>,
+    hist: &S::History,
+    opts: &NewtonOptions,
+) -> Result<LocalSolution<NX, ND, S::Extra>, StepError> {
     let inv = sys.row_scales().map(|s| 1.0 / s);
     let mut total = 0u32;
     let mut best = f64::INFINITY;
@@ -474,17 +508,26 @@ pub fn solve<
     };
     let mut stuck = (SVector::zeros(), f64::INFINITY);
     for mode in [Mode::Damped, Mode::Undamped] {
-        match newton(sys, start, d, hist, &inv, (opts, mode), &mut bufs) {
+        match newton::<S, NX, NM, NL, ND, WHOLE>(sys, start, d, hist, &inv, (opts, mode), &mut bufs)
+        {
             Ok((x, cur, it, r)) => {
-                if let Some(sol) = finish(sys, &x, &bufs[cur], &inv, (total + it, r, 1)) {
+                if let Some(sol) = finish::<S, NX, NM, NL, ND, WHOLE>(
+                    sys,
+                    &x,
+                    &bufs[cur],
+                    &inv,
+                    (total + it, r, 1),
+                ) {
                     return Ok(sol);
                 }
             }
             Err(f) => note(f, &mut total, &mut stuck),
         }
     }
-    if let Some(sol) = accept_stagnated(sys, &stuck, d, hist, opts, &mut bufs)
-        .and_then(|(x, cur, _, r)| finish(sys, &x, &bufs[cur], &inv, (total, r, 1)))
+    if let Some(sol) =
+        accept_stagnated(sys, &stuck, d, hist, opts, &mut bufs).and_then(|(x, cur, _, r)| {
+            finish::<S, NX, NM, NL, ND, WHOLE>(sys, &x, &bufs[cur], &inv, (total, r, 1))
+        })
     {
         return Ok(sol);
     }
@@ -500,7 +543,15 @@ pub fn solve<
             let mut solved = None;
             let mut stuck = (SVector::zeros(), f64::INFINITY);
             for mode in [Mode::Damped, Mode::Undamped] {
-                match newton(sys, &x, &di, hist, &inv, (opts, mode), &mut bufs) {
+                match newton::<S, NX, NM, NL, ND, WHOLE>(
+                    sys,
+                    &x,
+                    &di,
+                    hist,
+                    &inv,
+                    (opts, mode),
+                    &mut bufs,
+                ) {
                     Ok(ok) => {
                         solved = Some(ok);
                         break;
@@ -519,9 +570,9 @@ pub fn solve<
                 done = Some((cur, r));
             }
         }
-        if let Some(sol) =
-            done.and_then(|(cur, r)| finish(sys, &x, &bufs[cur], &inv, (total, r, m)))
-        {
+        if let Some(sol) = done.and_then(|(cur, r)| {
+            finish::<S, NX, NM, NL, ND, WHOLE>(sys, &x, &bufs[cur], &inv, (total, r, m))
+        }) {
             return Ok(sol);
         }
         m *= 2;
@@ -562,5 +613,10 @@ pub fn condense<
     lin: &Linearization<NX, ND, S::Extra>,
 ) -> Option<SMatrix<f64, NX, ND>> {
     let inv = sys.row_scales().map(|s| 1.0 / s);
-    Factor::<NX, NM, NL>::new(sys.coupled(), &lin.jacobian, &inv)?.solve(&(-lin.drive_jacobian))
+    let rhs = -lin.drive_jacobian;
+    if sys.coupled() {
+        Factor::<NX, NM, NL>::new(true, &lin.jacobian, &inv)?.solve(&rhs)
+    } else {
+        Factor::<NX, NM, NL>::new(false, &lin.jacobian, &inv)?.solve(&rhs)
+    }
 }
