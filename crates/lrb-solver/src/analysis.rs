@@ -125,6 +125,11 @@ pub struct BearingHistory {
     pub limits: Vec<u32>,
     /// The largest tensile strain its springs have reached (0 while none is in tension).
     pub peak_tensile_strain: Vec<f64>,
+    /// The lead core's temperature rise (°C above its initial temperature; 0 without
+    /// heating).
+    pub lead_temperature_rise: Vec<f64>,
+    /// The lead's strength factor from heating, `φ(T)` (1 without heating).
+    pub lead_heating_factor: Vec<f64>,
 }
 
 /// The state after gravity.
@@ -980,8 +985,10 @@ impl Recorder {
             h.axial.push(b.element.axial_force());
             h.past_critical.push(b.element.past_critical());
             h.limits.push(b.element.limits().0);
-            h.peak_tensile_strain
-                .push(b.element.report().peak_tensile_strain);
+            let report = b.element.report();
+            h.peak_tensile_strain.push(report.peak_tensile_strain);
+            h.lead_temperature_rise.push(report.lead_temperature_rise);
+            h.lead_heating_factor.push(report.lead_heating_factor);
         }
         self.res.base_shear.push(shear);
     }

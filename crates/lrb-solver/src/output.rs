@@ -7,7 +7,7 @@ use std::path::Path;
 
 use lead_rubber::LimitState;
 
-use crate::analysis::{RATIO_FLOOR, Results};
+use crate::analysis::{BearingHistory, RATIO_FLOOR, Results};
 use crate::error::SolverError;
 use crate::ground_motion::G_MM_S2;
 
@@ -220,6 +220,70 @@ impl Results {
             "-",
             if e > 0.0 { label(bi) } else { String::new() },
         );
+        self.lead_peaks(peaks);
+    }
+
+    /// Heated lead cores (only when some core heated): the largest temperature rise and
+    /// the smallest strength factor, with their bearing and time.
+    fn lead_peaks(&self, peaks: &mut Peaks<'_>) {
+        let Some((bi, i, rise)) = self.lead_extreme(|b| &b.lead_temperature_rise, 1.0) else {
+            return;
+        };
+        peaks.push(
+            "bearing lead-core temperature rise".into(),
+            (i, rise),
+            "C",
+            self.bearings[bi].label.clone(),
+        );
+        if let Some((bi, i, f)) = self.lead_extreme(|b| &b.lead_heating_factor, -1.0) {
+            peaks.push(
+                "bearing lead strength left after heating".into(),
+                (i, f),
+                "-",
+                self.bearings[bi].label.clone(),
+            );
+        }
+    }
+
+    /// `(bearing, step, value)` of the largest `sign·value` of a lead history, if some
+    /// core heated (a rise above 0).
+    fn lead_extreme(
+        &self,
+        of: impl Fn(&BearingHistory) -> &Vec<f64>,
+        sign: f64,
+    ) -> Option<(usize, usize, f64)> {
+        let heated = self
+            .bearings
+            .iter()
+            .any(|b| b.lead_temperature_rise.iter().any(|&r| r > 0.0));
+        if !heated {
+            return None;
+        }
+        self.bearings
+            .iter()
+            .enumerate()
+            .flat_map(|(bi, b)| of(b).iter().enumerate().map(move |(i, &v)| (bi, i, v)))
+            .fold(None, |best: Option<(usize, usize, f64)>, c| match best {
+                Some(b) if sign * b.2 >= sign * c.2 => Some(b),
+                _ => Some(c),
+            })
+    }
+
+    /// Per bearing with a heated core: the peak temperature rise and the smallest
+    /// strength factor over the run.
+    pub fn lead_heating_by_bearing(&self) -> Vec<(String, f64, f64)> {
+        self.bearings
+            .iter()
+            .filter(|b| b.lead_temperature_rise.iter().any(|&r| r > 0.0))
+            .map(|b| {
+                let rise = b
+                    .lead_temperature_rise
+                    .iter()
+                    .fold(0.0f64, |m, &v| m.max(v));
+                let left = b.lead_heating_factor.iter().fold(1.0f64, |m, &v| m.min(v));
+                (b.label.clone(), rise, left)
+            })
+            .collect()
     }
 
     /// Scans every bearing and step (first occurrence wins ties).
@@ -535,6 +599,16 @@ pub fn summary_text(r: &Results) -> String {
             p.time,
             p.location
         );
+    }
+    let heated = r.lead_heating_by_bearing();
+    if !heated.is_empty() {
+        let _ = writeln!(
+            s,
+            "lead cores (peak temperature rise, strength left after heating):"
+        );
+        for (label, rise, left) in heated {
+            let _ = writeln!(s, "  {label:<22} {rise:>8.2} C  x{left:.3}");
+        }
     }
     let limits = limit_state_summary(r);
     if limits.is_empty() {

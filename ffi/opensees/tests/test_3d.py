@@ -5,15 +5,20 @@ the end."""
 from __future__ import annotations
 
 import math
+import re
 
 import openseespy.opensees as ops
 import pytest
 
 import lead_rubber_opensees as lro
-from helpers import (FULL_SCALE, Lrb, analysis_static, bearing_2d, cyclic_path, push,
+from helpers import (FULL_SCALE, REPO, Lrb, analysis_static, bearing_2d, cyclic_path, push,
                      read_ground_motion, rel_diff)
 
 H = 117.0
+# The fixed part of a 3-D bearing record (include/lrb.h), read from the header the shim is
+# built against: the eps_max block follows it.
+STATE3D_FIXED_LEN = int(re.search(r"#define LRB_STATE3D_FIXED_LEN (\d+)",
+                                  (REPO / "include" / "lrb.h").read_text()).group(1))
 
 
 def bearing_3d(p_axial: float, azimuth_deg: float, load_steps: int = 10) -> None:
@@ -64,7 +69,7 @@ def test_3d_element_along_an_azimuth_reproduces_the_2d_element(azimuth):
     assert ops.eleType(1) == "LeadRubberMechanistic3d"
     lrb = Lrb()
     record = lrb.record_len("thesis-lrb", "element3d_state_len")
-    cells = lrb.record_len("thesis-lrb", "state3d_len") - 52  # LRB_STATE3D_FIXED_LEN
+    cells = lrb.record_len("thesis-lrb", "state3d_len") - STATE3D_FIXED_LEN
     lengths = {"globalForce": 12, "basicForce": 6, "basicDeformation": 6, "localForce": 12,
                "tangent": 144, "committedState": record, "state": record, "z": 2, "theta": 2,
                "P": 1, "F": 2, "lateralStiffness": 4, "eps0": 1, "eps_max_peak": 1,

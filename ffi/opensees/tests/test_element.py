@@ -299,8 +299,8 @@ def schema_reading(values) -> dict:
 def run_cycle(preset: str, element=None) -> list[list[float]]:
     """The thesis test: P = 178 kN, then one cycle to +/-60 mm (100 % shear strain, past
     the lead's 12.5 mm yield) at 2 mm steps. Per step: the element's global force (6), its
-    tangent (36), its record (50: the 44-value bearing record, then the nodal
-    displacements) and node 2's displacements (3)."""
+    tangent (36), its record (the bearing record, then the 6 nodal displacements;
+    lrb_element2d_state_len) and node 2's displacements (3)."""
     bearing_2d(preset, 178.0, element=element)
     path = cyclic_path([60.0], 1, 2.0)
     rows = push(path, record=lambda: (ops.eleForce(1) + ops.eleResponse(1, "tangent")
@@ -326,7 +326,7 @@ def test_an_element_from_flat_values_is_bit_identical_to_the_schema_reading_of_t
     """No conversion is involved: the Python floats reach lrb_params_from_values as the
     same doubles, which build the parameter set the schema builds from the same fields.
     So forces, tangents, state records and the equilibrium displacements are equal to the
-    bit at every step (120 steps x 95 numbers), and Print says the same. (That set is
+    bit at every step (120 steps x (6 + 36 + record + 3) numbers), and Print says the same. (That set is
     not the preset itself: the flat array has no entry for the tension law, which takes
     the schema's default, while the presets keep the thesis's plateau without damage;
     this cycle cavitates springs on the tension side, so it tells them apart, see the
@@ -337,7 +337,8 @@ def test_an_element_from_flat_values_is_bit_identical_to_the_schema_reading_of_t
     a, b = bits(reference), bits(flat)
     differing = sum(x != y for x, y in zip(a, b))
     print(f"{preset}: {len(a)} numbers compared, {differing} differ")
-    assert len(a) == len(b) == 120 * 95
+    record = Lrb().record_len(preset, "element2d_state_len")
+    assert len(a) == len(b) == 120 * (6 + 36 + record + 3)
     assert a == b
     assert element_block(print_text(), 1) == ref_print
 

@@ -96,11 +96,18 @@ def bearing(params: Path) -> tuple[float, int, int]:
 
 # ------------------------------------------------------------------ lrb run --
 
-def lrb_run_history(tmp_path: Path, params: Path, tag: str) -> list[dict[str, float]]:
-    """`lrb run` on the first ROWS rows of history.csv (its t column gives each row's dt)."""
+def lrb_run_history(tmp_path: Path, params: Path, tag: str,
+                    imposed: list[dict[str, float]] | None = None) -> list[dict[str, float]]:
+    """`lrb run` on the first ROWS rows of history.csv (its t column gives each row's
+    dt), with the u of rows 1, 2, ... replaced by the element's u of the OpenSees steps
+    `imposed` when given: the Path series interpolates u at the accumulated domain time,
+    a few 1e-10 mm off the file's, which the comparison should not see."""
     if not LRB_BIN.is_file():
         raise RuntimeError(f"{LRB_BIN} is missing: cargo build --release -p lrb-cli")
     comments, rows = history_rows()
+    if imposed is not None:
+        assert len(imposed) == len(rows) - 1
+        rows = rows[:1] + [[r[0], repr(o["u"]), r[2]] for r, o in zip(rows[1:], imposed)]
     hist = tmp_path / f"history-{tag}.csv"
     hist.write_text("".join(comments) + "t,u,P\n" + "".join(",".join(r) + "\n" for r in rows))
     out = tmp_path / f"out-{tag}.csv"
@@ -115,13 +122,18 @@ def lrb_run_history(tmp_path: Path, params: Path, tag: str) -> list[dict[str, fl
 
 # --------------------------------------------------------------- OpenSees --
 
-def run_opensees(params: Path, backwards: bool = False) -> list[dict[str, float]]:
+def run_opensees(params: Path, backwards: bool = False,
+                 gravity: bool = True) -> list[dict[str, float]]:
     """The history in OpenSees: node 1 fixed, node 2 at (0, H) with its rotation fixed; P
     as a nodal load in 10 load-control steps, `loadConst`, then one LoadControl step of
     0.01 per history row with the lateral displacement imposed by `sp` through a Path
     series of the history's (t, u). The domain time runs with t (from 0, `loadConst -time
-    0.0`), or `backwards` from T0 = 100 s down to T0 - t. Returns per step the domain time,
-    (u, w, F, P) in the element's basic system and T_rise, t_heat of its record."""
+    0.0`), or `backwards` from the gravity stage's end T0 = 1 s down to T0 - t (to
+    -18.99 s: a static analysis's pseudo-time). Returns per step the domain time,
+    (u, w, F, P) in the element's basic system and T_rise, t_heat of its record.
+    Without `gravity`, P is constant from the start (applied in the first step, with the
+    lateral history one row ahead, so that the first step moves) and the analysis starts
+    at the time the element was added, 0."""
     _, rows = history_rows()
     t = [float(r[0]) for r in rows]
     u = [float(r[1]) for r in rows]
@@ -141,15 +153,19 @@ def run_opensees(params: Path, backwards: bool = False) -> list[dict[str, float]
     ops.test("NormDispIncr", TOL, 50, 0)
     ops.algorithm("Newton")
     # Axial load P (the gravity stage: domain time 0 -> 1, no lateral motion).
-    ops.timeSeries("Linear", 1)
+    ops.timeSeries("Linear" if gravity else "Constant", 1)
     ops.pattern("Plain", 1, 1)
     ops.load(2, 0.0, -p_axial, 0.0)
-    ops.integrator("LoadControl", 1.0 / GRAVITY_STEPS)
-    ops.analysis("Static")
-    assert ops.analyze(GRAVITY_STEPS) == 0
+    t0 = 1.0 if backwards else 0.0
+    if gravity:
+        ops.integrator("LoadControl", 1.0 / GRAVITY_STEPS)
+        ops.analysis("Static")
+        assert ops.analyze(GRAVITY_STEPS) == 0
+        ops.loadConst("-time", t0)
+    else:
+        assert not backwards
+        u = u[1:] + u[-1:]
     # Lateral history: the element's basic u is global -x of node 2 (local y = global -x).
-    t0 = 100.0 if backwards else 0.0
-    ops.loadConst("-time", t0)
     if backwards:
         times = [t0 - ti for ti in reversed(t)]
         values = list(reversed(u))
@@ -194,11 +210,18 @@ def test_a_heated_bearing_in_opensees_gets_the_domain_time_step_and_matches_lrb_
     # The domain time is the history's t (LoadControl steps of 0.01 from loadConst -time 0).
     assert max(abs(o["time"] - ti) for o, ti in zip(ours, t[1:])) < 1e-9
     # The imposed u: the Path series at the accumulated domain time (t to ~1e-14 s).
-    assert max(abs(o["u"] - r["u"]) for o, r in zip(ours, ref)) < 1e-9
+    assert max(abs(o["u"] - r["u"]) for o, r in zip(ours, ref)) < 1e-8
     worst = worst_differences(ours, ref, 20.0)
-    print(f"heated: worst relative differences {worst}; T_rise at {t[-1]} s: "
+    print(f"heated, the file's rows: worst relative differences {worst}; T_rise at {t[-1]} s: "
           f"{ours[-1]['T_rise']:.6f} C, lrb run {ref[-1]['T_L'] - 20.0:.6f} C")
     assert max(worst.values()) < BOUND, worst
+    # The same with the reference taking the imposed u exactly (rows' t and P unchanged):
+    # what is left is the element's own round-off.
+    ref = lrb_run_history(tmp_path, PARAMS, "heated-imposed", ours)[1:]
+    assert all(o["u"] == r["u"] for o, r in zip(ours, ref))
+    worst = worst_differences(ours, ref, 20.0)
+    print(f"heated, the imposed u: worst relative differences {worst}")
+    assert max(worst.values()) < 1e-10, worst
     # The lead heats up, and its strength (the force at the peaks) drops.
     assert ours[-1]["T_rise"] > 20.0
     peaks = [max(abs(o["F"]) for o in ours[i:i + 300]) for i in (0, len(ours) - 300)]
@@ -213,15 +236,15 @@ def test_a_heated_bearing_in_opensees_gets_the_domain_time_step_and_matches_lrb_
 
 
 def test_a_domain_time_that_does_not_advance_gives_the_adiabatic_answer(tmp_path):
-    """Domain time running backwards in every step (100 s down to 80 s): dt = 0 in every
+    """Domain time running backwards in every step (1 s down to -18.99 s): dt = 0 in every
     step, the core is adiabatic (`lrb run` with `conduction = false`, whose dt only runs a
     clock that an adiabatic core does not use) and its heating clock stays at 0; it ends
     hotter than the conducting core of the same history."""
     ours = run_opensees(PARAMS, backwards=True)
     _, rows = history_rows()
     t = [float(r[0]) for r in rows]
-    assert max(abs(o["time"] - (100.0 - ti)) for o, ti in zip(ours, t[1:])) < 1e-9
-    ref = lrb_run_history(tmp_path, adiabatic_params(tmp_path), "adiabatic")[1:]
+    assert max(abs(o["time"] - (1.0 - ti)) for o, ti in zip(ours, t[1:])) < 1e-9
+    ref = lrb_run_history(tmp_path, adiabatic_params(tmp_path), "adiabatic", ours)[1:]
     worst = worst_differences(ours, ref, 20.0)
     print(f"time backwards vs adiabatic lrb run: worst relative differences {worst}")
     assert max(worst.values()) < BOUND, worst
@@ -233,20 +256,22 @@ def test_a_domain_time_that_does_not_advance_gives_the_adiabatic_answer(tmp_path
 def test_reset_restarts_the_element_clock_at_time_zero(tmp_path):
     """ops.reset (revertToStart: the domain time goes back to 0) and the same history
     again give the first run's temperatures: the element measures dt from 0 again, not
-    from the time of its last commit before the reset."""
+    from the time of its last commit before the reset (19.99 s), which would make the
+    first step after the reset (it moves the bearing) adiabatic."""
     n = 400
-    first = run_opensees(PARAMS)[:n]
+    first = run_opensees(PARAMS, gravity=False)[:n]
+    assert first[0]["T_rise"] > 0.0 and first[0]["t_heat"] == STEP
     ops.reset()
     assert ops.getTime() == 0.0
     assert ops.eleResponse(1, "state")[bearing(PARAMS)[1]] == 0.0
     # The patterns stay: P (constant since loadConst) and the Path of the lateral history.
     again = []
-    h, i_rise, i_heat = bearing(PARAMS)
+    _, i_rise, i_heat = bearing(PARAMS)
     for k in range(n):
         assert ops.analyze(1) == 0
         state = ops.eleResponse(1, "state")
         again.append((ops.getTime(), state[i_rise], state[i_heat]))
     for o, (time, rise, heat) in zip(first, again):
         assert time == o["time"]
-        assert rel_diff(rise, o["T_rise"], FLOOR_C) < BOUND
-        assert heat == pytest.approx(o["t_heat"], abs=1e-12)
+        assert heat == pytest.approx(o["t_heat"], abs=1e-12)  # 0 in the first step if not
+        assert rel_diff(rise, o["T_rise"], FLOOR_C) < 1e-12
