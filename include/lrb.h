@@ -56,7 +56,7 @@
 #define LRB_VERSION_MAJOR 0
 
 // Minor version of the library.
-#define LRB_VERSION_MINOR 2
+#define LRB_VERSION_MINOR 3
 
 // Patch version of the library.
 #define LRB_VERSION_PATCH 0
@@ -423,7 +423,7 @@ extern "C" {
 // should do so before calling anything else).
 uint32_t lrb_abi_version(void);
 
-// The library version as a static NUL-terminated string, e.g. `"0.2.0"`. Never free it.
+// The library version as a static NUL-terminated string, e.g. `"0.3.0"`. Never free it.
 const char *lrb_version(void);
 
 // TEST ONLY: panics inside the panic boundary, to show that a panic is caught rather

@@ -62,7 +62,7 @@ pub use status::{
 /// Major version of the library (the `version` of the workspace `Cargo.toml`).
 pub const LRB_VERSION_MAJOR: u32 = 0;
 /// Minor version of the library.
-pub const LRB_VERSION_MINOR: u32 = 2;
+pub const LRB_VERSION_MINOR: u32 = 3;
 /// Patch version of the library.
 pub const LRB_VERSION_PATCH: u32 = 0;
 /// ABI version `(MAJOR << 16) | MINOR`, as returned by `lrb_abi_version()`. Before 1.0,
@@ -103,7 +103,7 @@ pub extern "C" fn lrb_abi_version() -> u32 {
     status::guard_value("lrb_abi_version", LRB_ABI_VERSION, || LRB_ABI_VERSION)
 }
 
-/// The library version as a static NUL-terminated string, e.g. `"0.2.0"`. Never free it.
+/// The library version as a static NUL-terminated string, e.g. `"0.3.0"`. Never free it.
 #[unsafe(no_mangle)]
 pub extern "C" fn lrb_version() -> *const c_char {
     status::guard_value("lrb_version", VERSION.as_ptr(), || VERSION.as_ptr())

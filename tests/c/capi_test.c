@@ -134,7 +134,7 @@ int ctest_version(char *buf, size_t len) {
     check(&l, lrb_abi_version() == LRB_ABI_VERSION, "lrb_abi_version() == LRB_ABI_VERSION");
     check(&l, LRB_ABI_VERSION == (((uint32_t)LRB_VERSION_MAJOR << 16) | LRB_VERSION_MINOR),
           "LRB_ABI_VERSION is (MAJOR << 16) | MINOR");
-    check(&l, LRB_VERSION_MAJOR == 0 && LRB_VERSION_MINOR == 2, "this is ABI 0.2");
+    check(&l, LRB_VERSION_MAJOR == 0 && LRB_VERSION_MINOR == 3, "this is ABI 0.3");
     snprintf(want, sizeof want, "%d.%d.%d", LRB_VERSION_MAJOR, LRB_VERSION_MINOR,
              LRB_VERSION_PATCH);
     check(&l, strcmp(lrb_version(), want) == 0, "lrb_version() matches the macros");

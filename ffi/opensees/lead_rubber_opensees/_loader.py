@@ -11,7 +11,7 @@ Order (docs/opensees.md, "How it is loaded"):
 3. ``ctypes.CDLL`` of the shim built for that layout (``liblrb_opensees.<layout>.so``),
    whose ``DT_NEEDED opensees.so`` resolves through its run path
    ``$ORIGIN/../openseespylinux`` to the file openseespy already loaded (so one copy), and
-   whose ``DT_NEEDED liblrb.so.0.2`` sits next to it; the shim must report the layout id it
+   whose ``DT_NEEDED liblrb.so.0.3`` sits next to it; the shim must report the layout id it
    was compiled with;
 4. host path: the shim reports the file that defines the interpreter's domain; it must be
    ``openseespylinux.opensees.__file__`` (a second copy of OpenSees would be a second,
