@@ -114,7 +114,8 @@ pub trait LocalSystem<const NX: usize, const NM: usize, const NL: usize, const N
     /// Whether an iterate is admissible (finite, tilt below π/2, …).
     fn admissible(&self, x: &SVector<f64, NX>) -> bool;
     /// Whether the lead rows depend on the mechanical unknowns (an axial-load-dependent
-    /// core, `docs/theory.md` §14): then the Jacobian is factorised whole, and
+    /// core, `docs/theory.md` §14): then the Jacobian is factorised by the Schur
+    /// complement of the mechanical block ([`SchurLu`]), and
     /// [`LocalSystem::solve_lead`] only starts the lead block.
     fn coupled(&self) -> bool {
         false
@@ -175,23 +176,11 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> BlockLu<'a, NX, NM, 
             (NM..NX).all(|r| (0..NM).all(|c| j[(r, c)] == 0.0)),
             "bearing Jacobian lost its block-triangular structure"
         );
-        let mut lead = [[0.0; NL]; NL];
-        for (r, row) in lead.iter_mut().enumerate() {
-            for (c, v) in row.iter_mut().enumerate() {
-                *v = j[(NM + r, NM + c)] * inv[NM + r];
-            }
-        }
-        let mut mech = [[0.0; NM]; NM];
-        for (r, row) in mech.iter_mut().enumerate() {
-            for (c, v) in row.iter_mut().enumerate() {
-                *v = j[(r, c)] * inv[r];
-            }
-        }
         Some(BlockLu {
             j,
             inv,
-            lead: Lu::from_rows(lead)?,
-            mech: Lu::from_rows(mech)?,
+            lead: Lu::from_rows(scaled_block(j, inv, NM, NM))?,
+            mech: Lu::from_rows(scaled_block(j, inv, 0, 0))?,
         })
     }
 
@@ -230,27 +219,117 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> BlockLu<'a, NX, NM, 
     }
 }
 
+/// The `R×C` block of `diag(inv)·j` at row `r0`, column `c0`, row by row.
+#[inline(always)]
+fn scaled_block<const NX: usize, const R: usize, const C: usize>(
+    j: &SMatrix<f64, NX, NX>,
+    inv: &SVector<f64, NX>,
+    r0: usize,
+    c0: usize,
+) -> [[f64; C]; R] {
+    let mut out = [[0.0; C]; R];
+    for (r, row) in out.iter_mut().enumerate() {
+        for (c, v) in row.iter_mut().enumerate() {
+            *v = j[(r0 + r, c0 + c)] * inv[r0 + r];
+        }
+    }
+    out
+}
+
+/// Factorisation of a coupled `J = [[A, B], [C, D]]` (the lead rows depend on the
+/// mechanical unknowns, `docs/theory.md` §14) by the Schur complement of the mechanical
+/// block: `A` by LU, then `S = D − C·A⁻¹·B` (`NL×NL`) by LU, both of the
+/// row-equilibrated `diag(inv)·J`, on the stack. `A` is the block [`BlockLu`] also
+/// needs regular; pivoting stays within the blocks.
+pub(crate) struct SchurLu<'a, const NX: usize, const NM: usize, const NL: usize> {
+    j: &'a SMatrix<f64, NX, NX>,
+    inv: &'a SVector<f64, NX>,
+    mech: Lu<NM>,
+    /// `A⁻¹·B`, column by column (the row scaling cancels in it).
+    a_inv_b: [[f64; NM]; NL],
+    schur: Lu<NL>,
+}
+
+impl<'a, const NX: usize, const NM: usize, const NL: usize> SchurLu<'a, NX, NM, NL> {
+    /// Factorises `j`; `None` if `A` or `S` is singular.
+    #[inline(always)]
+    pub(crate) fn new(j: &'a SMatrix<f64, NX, NX>, inv: &'a SVector<f64, NX>) -> Option<Self> {
+        const { assert!(NM + NL == NX) };
+        let mech = Lu::from_rows(scaled_block(j, inv, 0, 0))?;
+        let mut a_inv_b = [[0.0; NM]; NL];
+        for (k, col) in a_inv_b.iter_mut().enumerate() {
+            for (r, v) in col.iter_mut().enumerate() {
+                *v = j[(r, NM + k)] * inv[r];
+            }
+            mech.solve_in_place(col);
+        }
+        let mut schur = [[0.0; NL]; NL];
+        for (r, row) in schur.iter_mut().enumerate() {
+            let i = NM + r;
+            for (c, v) in row.iter_mut().enumerate() {
+                let ca: f64 = (0..NM).map(|k| j[(i, k)] * a_inv_b[c][k]).sum();
+                *v = (j[(i, NM + c)] - ca) * inv[i];
+            }
+        }
+        Some(SchurLu {
+            j,
+            inv,
+            mech,
+            a_inv_b,
+            schur: Lu::from_rows(schur)?,
+        })
+    }
+
+    /// Solves `J·X = B`: `y = A⁻¹·b₁`, `S·x₂ = b₂ − C·y`, `x₁ = y − A⁻¹B·x₂`; `None`
+    /// if the result is not finite.
+    #[inline(always)]
+    pub(crate) fn solve<const M: usize>(
+        &self,
+        b: &SMatrix<f64, NX, M>,
+    ) -> Option<SMatrix<f64, NX, M>> {
+        let (j, inv) = (self.j, self.inv);
+        let mut x = SMatrix::<f64, NX, M>::zeros();
+        for c in 0..M {
+            let mut y = [0.0; NM];
+            for (r, v) in y.iter_mut().enumerate() {
+                *v = b[(r, c)] * inv[r];
+            }
+            self.mech.solve_in_place(&mut y);
+            let mut xl = [0.0; NL];
+            for (r, v) in xl.iter_mut().enumerate() {
+                let i = NM + r;
+                let cy: f64 = (0..NM).map(|k| j[(i, k)] * y[k]).sum();
+                *v = (b[(i, c)] - cy) * inv[i];
+            }
+            self.schur.solve_in_place(&mut xl);
+            for (r, yr) in y.iter().enumerate() {
+                let bx: f64 = (0..NL).map(|k| self.a_inv_b[k][r] * xl[k]).sum();
+                x[(r, c)] = yr - bx;
+            }
+            for (k, v) in xl.iter().enumerate() {
+                x[(NM + k, c)] = *v;
+            }
+        }
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    }
+}
+
 /// The factorisation of a bearing Jacobian: by blocks ([`BlockLu`]) when it is block
-/// upper triangular, whole (LU with partial pivoting of `diag(inv)·J`) when the system
-/// is coupled.
+/// upper triangular, by the Schur complement ([`SchurLu`]) when the system is coupled.
 enum Factor<'a, const NX: usize, const NM: usize, const NL: usize> {
     Blocks(BlockLu<'a, NX, NM, NL>),
-    Whole(
-        nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
-        &'a SVector<f64, NX>,
-    ),
+    Coupled(SchurLu<'a, NX, NM, NL>),
 }
 
 impl<'a, const NX: usize, const NM: usize, const NL: usize> Factor<'a, NX, NM, NL> {
     /// Factorises `j`; `None` if it is singular.
     #[inline(always)]
     fn new(coupled: bool, j: &'a SMatrix<f64, NX, NX>, inv: &'a SVector<f64, NX>) -> Option<Self> {
-        if !coupled {
-            return BlockLu::new(j, inv).map(Factor::Blocks);
+        if coupled {
+            SchurLu::new(j, inv).map(Factor::Coupled)
+        } else {
+            BlockLu::new(j, inv).map(Factor::Blocks)
         }
-        let scaled = nalgebra::DMatrix::from_fn(NX, NX, |r, c| j[(r, c)] * inv[r]);
-        let lu = scaled.lu();
-        lu.is_invertible().then_some(Factor::Whole(lu, inv))
     }
 
     /// Solves `J·X = B`; `None` if the result is not finite.
@@ -258,12 +337,7 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> Factor<'a, NX, NM, N
     fn solve<const M: usize>(&self, b: &SMatrix<f64, NX, M>) -> Option<SMatrix<f64, NX, M>> {
         match self {
             Factor::Blocks(lu) => lu.solve(b),
-            Factor::Whole(lu, inv) => {
-                let scaled = nalgebra::DMatrix::from_fn(NX, M, |r, c| b[(r, c)] * inv[r]);
-                let x = lu.solve(&scaled)?;
-                let x = SMatrix::<f64, NX, M>::from_fn(|r, c| x[(r, c)]);
-                x.iter().all(|v| v.is_finite()).then_some(x)
-            }
+            Factor::Coupled(lu) => lu.solve(b),
         }
     }
 }
@@ -295,7 +369,7 @@ fn newton<
     const NM: usize,
     const NL: usize,
     const ND: usize,
-    const WHOLE: bool,
+    const COUPLED: bool,
 >(
     sys: &S,
     start: &SVector<f64, NX>,
@@ -332,7 +406,7 @@ fn newton<
         }
         // Row-equilibrated Newton step: (D J) Δx = −D R.
         let lin = &bufs[cur];
-        let step = Factor::<NX, NM, NL>::new(WHOLE, &lin.jacobian, inv)
+        let step = Factor::<NX, NM, NL>::new(COUPLED, &lin.jacobian, inv)
             .and_then(|lu| lu.solve(&(-lin.residual)));
         let Some(dx) = step else {
             return Err(fail(it, best, None));
@@ -377,7 +451,7 @@ fn finish<
     const NM: usize,
     const NL: usize,
     const ND: usize,
-    const WHOLE: bool,
+    const COUPLED: bool,
 >(
     sys: &S,
     x1: &SVector<f64, NX>,
@@ -385,7 +459,7 @@ fn finish<
     inv: &SVector<f64, NX>,
     counts: (u32, f64, u32),
 ) -> Option<LocalSolution<NX, ND, S::Extra>> {
-    let lu = Factor::<NX, NM, NL>::new(WHOLE, &lin.jacobian, inv)?;
+    let lu = Factor::<NX, NM, NL>::new(COUPLED, &lin.jacobian, inv)?;
     let dx = lu.solve(&(-lin.residual))?;
     let sensitivities = lu.solve(&(-lin.drive_jacobian))?;
     let mut extra = lin.extra;
@@ -466,7 +540,7 @@ pub fn solve<
     opts: &NewtonOptions,
 ) -> Result<LocalSolution<NX, ND, S::Extra>, StepError> {
     // Two monomorphisations: the block-triangular one (the hot path) carries no code of
-    // the whole factorisation.
+    // the coupled factorisation.
     if sys.coupled() {
         solve_with::<S, NX, NM, NL, ND, true>(sys, start, x0, d0, d, hist, opts)
     } else {
@@ -474,7 +548,7 @@ pub fn solve<
     }
 }
 
-/// [`solve`] with the factorisation fixed at compile time (`WHOLE`: coupled).
+/// [`solve`] with the factorisation fixed at compile time (`COUPLED`: the Schur complement).
 #[allow(clippy::too_many_arguments)]
 fn solve_with<
     S: LocalSystem<NX, NM, NL, ND>,
@@ -482,7 +556,7 @@ fn solve_with<
     const NM: usize,
     const NL: usize,
     const ND: usize,
-    const WHOLE: bool,
+    const COUPLED: bool,
 >(
     sys: &S,
     start: &SVector<f64, NX>,
@@ -508,10 +582,17 @@ fn solve_with<
     };
     let mut stuck = (SVector::zeros(), f64::INFINITY);
     for mode in [Mode::Damped, Mode::Undamped] {
-        match newton::<S, NX, NM, NL, ND, WHOLE>(sys, start, d, hist, &inv, (opts, mode), &mut bufs)
-        {
+        match newton::<S, NX, NM, NL, ND, COUPLED>(
+            sys,
+            start,
+            d,
+            hist,
+            &inv,
+            (opts, mode),
+            &mut bufs,
+        ) {
             Ok((x, cur, it, r)) => {
-                if let Some(sol) = finish::<S, NX, NM, NL, ND, WHOLE>(
+                if let Some(sol) = finish::<S, NX, NM, NL, ND, COUPLED>(
                     sys,
                     &x,
                     &bufs[cur],
@@ -526,7 +607,7 @@ fn solve_with<
     }
     if let Some(sol) =
         accept_stagnated(sys, &stuck, d, hist, opts, &mut bufs).and_then(|(x, cur, _, r)| {
-            finish::<S, NX, NM, NL, ND, WHOLE>(sys, &x, &bufs[cur], &inv, (total, r, 1))
+            finish::<S, NX, NM, NL, ND, COUPLED>(sys, &x, &bufs[cur], &inv, (total, r, 1))
         })
     {
         return Ok(sol);
@@ -543,7 +624,7 @@ fn solve_with<
             let mut solved = None;
             let mut stuck = (SVector::zeros(), f64::INFINITY);
             for mode in [Mode::Damped, Mode::Undamped] {
-                match newton::<S, NX, NM, NL, ND, WHOLE>(
+                match newton::<S, NX, NM, NL, ND, COUPLED>(
                     sys,
                     &x,
                     &di,
@@ -571,7 +652,7 @@ fn solve_with<
             }
         }
         if let Some(sol) = done.and_then(|(cur, r)| {
-            finish::<S, NX, NM, NL, ND, WHOLE>(sys, &x, &bufs[cur], &inv, (total, r, m))
+            finish::<S, NX, NM, NL, ND, COUPLED>(sys, &x, &bufs[cur], &inv, (total, r, m))
         }) {
             return Ok(sol);
         }
