@@ -537,7 +537,8 @@ lrb_status lrb_params_from_values(const double *values, size_t len, struct lrb_p
 lrb_status lrb_params_to_values(const struct lrb_params *p, double *values, size_t len);
 
 // A new parameter handle: `p` converted into the unit system named by the NUL-terminated
-// `units` (`"kN-mm-s"`, `"N-m-s"` or `"kip-in-s"`), for a host model in those units.
+// `units` (`"kN-mm-s"`, `"N-m-s"`, `"kip-in-s"` or an explicit set FORCE-LENGTH-s such
+// as `"N-mm-s"`), for a host model in those units.
 // Every dimensional parameter is multiplied by the factor of its dimension (lengths,
 // stresses and moduli, stiffnesses, constants per length; ratios, exponents, strains and
 // counts are unchanged; the table is in docs/ffi.md); absent fields keep their defaults,
@@ -556,7 +557,8 @@ lrb_status lrb_params_to_units(const struct lrb_params *p,
                                struct lrb_params **out);
 
 // Writes to `*units` the unit system `p` is written in, a static NUL-terminated label
-// (`"kN-mm-s"`, `"N-m-s"` or `"kip-in-s"`; the presets and flat arrays are `kN-mm-s`).
+// `FORCE-LENGTH-s` (e.g. `"kN-mm-s"`, `"N-m-s"`, `"kip-in-s"`, `"N-mm-s"`; the presets
+// and flat arrays are `kN-mm-s`).
 //
 // # Safety
 // `p` must be a live parameter handle; `units` valid for writing one pointer.

@@ -2,13 +2,14 @@
 //! doubles (for UMAT/UEL-style `PROPS` hosts). All go through the core validation
 //! (`BearingParams::new`), which names every violated limit.
 
-use std::ffi::{CStr, c_char};
+use std::ffi::{CString, c_char};
 use std::sync::{Arc, OnceLock};
 
 use lead_rubber::BearingParams;
+use lead_rubber::params::units::{FORCE_UNITS, LENGTH_UNITS};
 use lead_rubber::params::{
     BearingSpec, GeometrySpec, LeadSpec, LimitsSpec, RubberSpec, SectionSpec, ShapeFactor,
-    UNIT_SYSTEMS, UnitSystem,
+    UnitSystem,
 };
 
 use crate::layout::{RECORDS, Variable};
@@ -410,12 +411,9 @@ pub unsafe extern "C" fn lrb_params_to_values(
     })
 }
 
-/// The unit systems of `lrb_params_to_units` and `lrb_params_units`, NUL-terminated, in
-/// the order of the core's `UNIT_SYSTEMS`.
-const UNIT_LABELS: [&CStr; 3] = [c"kN-mm-s", c"N-m-s", c"kip-in-s"];
-
 /// A new parameter handle: `p` converted into the unit system named by the NUL-terminated
-/// `units` (`"kN-mm-s"`, `"N-m-s"` or `"kip-in-s"`), for a host model in those units.
+/// `units` (`"kN-mm-s"`, `"N-m-s"`, `"kip-in-s"` or an explicit set FORCE-LENGTH-s such
+/// as `"N-mm-s"`), for a host model in those units.
 /// Every dimensional parameter is multiplied by the factor of its dimension (lengths,
 /// stresses and moduli, stiffnesses, constants per length; ratios, exponents, strains and
 /// counts are unchanged; the table is in docs/ffi.md); absent fields keep their defaults,
@@ -454,8 +452,27 @@ pub unsafe extern "C" fn lrb_params_to_units(
     })
 }
 
+/// Every unit system's label `FORCE-LENGTH-s`, NUL-terminated, built once: the 25 pairs
+/// of the core's `FORCE_UNITS` and `LENGTH_UNITS`, so `lrb_params_units` hands out
+/// static strings.
+fn unit_labels() -> &'static [CString] {
+    static LABELS: OnceLock<Vec<CString>> = OnceLock::new();
+    LABELS.get_or_init(|| {
+        FORCE_UNITS
+            .iter()
+            .flat_map(|f| {
+                LENGTH_UNITS
+                    .iter()
+                    .map(move |l| format!("{}-{}-s", f.0, l.0))
+            })
+            .filter_map(|label| CString::new(label).ok())
+            .collect()
+    })
+}
+
 /// Writes to `*units` the unit system `p` is written in, a static NUL-terminated label
-/// (`"kN-mm-s"`, `"N-m-s"` or `"kip-in-s"`; the presets and flat arrays are `kN-mm-s`).
+/// `FORCE-LENGTH-s` (e.g. `"kN-mm-s"`, `"N-m-s"`, `"kip-in-s"`, `"N-mm-s"`; the presets
+/// and flat arrays are `kN-mm-s`).
 ///
 /// # Safety
 /// `p` must be a live parameter handle; `units` valid for writing one pointer.
@@ -470,12 +487,12 @@ pub unsafe extern "C" fn lrb_params_units(
         // SAFETY: caller contract of this function.
         let out = unsafe { Out::new(units, "units") }?;
         let label = &p.params.spec().units;
-        // A validated parameter set holds one of the known labels.
-        let i = UNIT_SYSTEMS
+        // A validated parameter set holds one of the labels.
+        let known = unit_labels()
             .iter()
-            .position(|u| u.label == label)
-            .unwrap_or(0);
-        out.write(UNIT_LABELS[i].as_ptr());
+            .find(|l| l.as_bytes() == label.as_bytes())
+            .ok_or_else(|| Error::invalid("p", format!("unknown unit system {label}")))?;
+        out.write(known.as_ptr());
         Ok(())
     })
 }
@@ -548,6 +565,8 @@ pub unsafe extern "C" fn lrb_params_free(p: *mut lrb_params) {
 
 #[cfg(test)]
 mod tests {
+    use std::ffi::CStr;
+
     use super::*;
 
     #[test]
@@ -585,14 +604,6 @@ mod tests {
     }
 
     #[test]
-    fn unit_labels_are_the_core_systems_in_order() {
-        for (c, u) in UNIT_LABELS.iter().zip(UNIT_SYSTEMS) {
-            assert_eq!(c.to_str().unwrap(), u.label);
-        }
-        assert_eq!(UNIT_LABELS.len(), UNIT_SYSTEMS.len());
-    }
-
-    #[test]
     fn to_units_converts_and_names_an_unknown_system() {
         let p = lrb_params::new(BearingParams::preset("thesis-lrb").unwrap());
         let mut q: *mut lrb_params = std::ptr::null_mut();
@@ -607,10 +618,21 @@ mod tests {
         // SAFETY: live handle, valid out pointer.
         let rc = unsafe { lrb_params_units(q, &mut label) };
         assert_eq!(rc, crate::status::LRB_OK);
-        // SAFETY: a static NUL-terminated label.
-        assert_eq!(unsafe { CStr::from_ptr(label) }, c"N-m-s");
         // SAFETY: `q` from lrb_params_to_units, freed once.
         unsafe { lrb_params_free(q) };
+        // SAFETY: a static NUL-terminated label: it outlives the handle.
+        assert_eq!(unsafe { CStr::from_ptr(label) }, c"N-m-s");
+        // An explicit set converts and reports its label, static as well.
+        // SAFETY: live handle, NUL-terminated name, valid out pointer.
+        let rc = unsafe { lrb_params_to_units(&p, c"N-mm-s".as_ptr(), &mut q) };
+        assert_eq!(rc, crate::status::LRB_OK);
+        // SAFETY: live handle, valid out pointer.
+        let rc = unsafe { lrb_params_units(q, &mut label) };
+        // SAFETY: `q` from lrb_params_to_units, freed once.
+        unsafe { lrb_params_free(q) };
+        assert_eq!(rc, crate::status::LRB_OK);
+        // SAFETY: a static NUL-terminated label.
+        assert_eq!(unsafe { CStr::from_ptr(label) }, c"N-mm-s");
         let mut r: *mut lrb_params = std::ptr::null_mut();
         // SAFETY: as above.
         let rc = unsafe { lrb_params_to_units(&p, c"furlong".as_ptr(), &mut r) };

@@ -207,33 +207,30 @@ fn the_peak_force_falls_cycle_after_cycle_as_the_core_heats() {
     }
 }
 
+/// Checks the consistent tangent of `p` against central differences on 2000+ random
+/// states per geometry (the requirement 1e-6; measured worst values in the callers).
+fn assert_tangent_matches_fd(p: &Arc<BearingParams>, label: &str, seed: u64) {
+    let r2 = check_random_states_2d(p, 2400, seed).unwrap();
+    let r3 = check_random_states_3d(p, 2900, seed).unwrap();
+    let summary = [
+        ("2-D", r2.checked, r2.skipped_near_kink, r2.worst),
+        ("3-D", r3.checked, r3.skipped_near_kink, r3.worst),
+    ];
+    for (dim, checked, skipped, worst) in summary {
+        println!("{dim} {label}: checked {checked}, skipped {skipped}, worst {worst:.3e}");
+        assert!(
+            checked >= 2000 && worst < 1e-6,
+            "{dim} {label}: {checked}, {worst}"
+        );
+    }
+}
+
 /// The consistent tangent with the temperature in it, against central differences on
-/// 2000+ random states per geometry (steps of 0.02 s: conduction on).
+/// 2000+ random states per geometry (steps of 0.02 s: conduction on). Measured worst:
+/// 3.3e-8 (2-D), 4.8e-8 (3-D).
 #[test]
 fn the_tangent_of_a_heated_core_matches_finite_differences() {
-    let p = Arc::new(heated(true));
-    let r = check_random_states_2d(&p, 2400, 5).unwrap();
-    println!(
-        "2-D heated: checked {}, skipped {}, worst {:.3e}",
-        r.checked, r.skipped_near_kink, r.worst
-    );
-    assert!(
-        r.checked >= 2000 && r.worst < 1e-6,
-        "{}: {}",
-        r.checked,
-        r.worst
-    );
-    let r = check_random_states_3d(&p, 2200, 5).unwrap();
-    println!(
-        "3-D heated: checked {}, skipped {}, worst {:.3e}",
-        r.checked, r.skipped_near_kink, r.worst
-    );
-    assert!(
-        r.checked >= 2000 && r.worst < 1e-6,
-        "{}: {}",
-        r.checked,
-        r.worst
-    );
+    assert_tangent_matches_fd(&Arc::new(heated(true)), "heated", 5);
 }
 
 /// The thesis LRB heated and with the axial-load-dependent strength, `P0` = 60 kN.
@@ -249,33 +246,11 @@ fn heated_axial() -> BearingParams {
 }
 
 /// With the axial-load-dependent strength on, the lead rows depend on `ε0` and the tilt
-/// (through `P`): the tangent, from the whole Jacobian, against central differences on
-/// 2000+ random states per geometry, heated.
+/// (through `P`): the tangent, from the coupled Jacobian, against central differences on
+/// 2000+ random states per geometry, heated. Measured worst: 1.0e-7 (2-D), 6.2e-8 (3-D).
 #[test]
 fn the_tangent_with_an_axial_load_dependent_heated_core_matches_finite_differences() {
-    let p = Arc::new(heated_axial());
-    let r = check_random_states_2d(&p, 2400, 9).unwrap();
-    println!(
-        "2-D heated, P-dependent: checked {}, skipped {}, worst {:.3e}",
-        r.checked, r.skipped_near_kink, r.worst
-    );
-    assert!(
-        r.checked >= 2000 && r.worst < 1e-6,
-        "{}: {}",
-        r.checked,
-        r.worst
-    );
-    let r = check_random_states_3d(&p, 2200, 9).unwrap();
-    println!(
-        "3-D heated, P-dependent: checked {}, skipped {}, worst {:.3e}",
-        r.checked, r.skipped_near_kink, r.worst
-    );
-    assert!(
-        r.checked >= 2000 && r.worst < 1e-6,
-        "{}: {}",
-        r.checked,
-        r.worst
-    );
+    assert_tangent_matches_fd(&Arc::new(heated_axial()), "heated, P-dependent", 9);
 }
 
 /// The lead's strength follows `1 − exp(−P/P0)`: yielded at a held axial load `P`, the
@@ -317,4 +292,81 @@ fn the_axial_load_dependent_core_saturates_at_its_strength_for_the_axial_load() 
             "P = {load}: {got} vs {expect}"
         );
     }
+}
+
+/// The thermal constants are SI and the library converts them (`docs/theory.md` §13): the
+/// heated core of a kN-mm-s set converted into N-m-s, kip-in-s and the explicit N-mm-s
+/// heats to the same temperature, step for step, and gives the converted shear force.
+/// Measured worst relative differences 1.3e-15 (temperature) and 5.8e-16 (shear); the
+/// requirement is 1e-12.
+#[test]
+fn a_heated_core_heats_the_same_in_every_unit_system() {
+    use lead_rubber::params::{Dimension, UNIT_SYSTEMS, UnitSystem};
+    let reference = heated(true);
+    let run = |p: &BearingParams, l: f64| -> Vec<(f64, f64)> {
+        let mut s: State2d = initial_step(p).unwrap().state;
+        (1..=240)
+            .map(|i| {
+                let u = 40.0 * l * (std::f64::consts::TAU * i as f64 / 80.0).sin();
+                let input = Input2d::new(u, 0.3 * l).with_dt(0.05);
+                let step = integrate(p, &s, &input, TangentKind::None).unwrap();
+                s = step.state;
+                (s.lead_temperature_rise(), step.forces.shear)
+            })
+            .collect()
+    };
+    let base = run(&reference, 1.0);
+    assert!(
+        base.last().unwrap().0 > 1.0,
+        "the core heats: {:?}",
+        base.last()
+    );
+    let explicit = UnitSystem::parse("N-mm-s").unwrap();
+    for to in UNIT_SYSTEMS[1..].iter().chain([&explicit]) {
+        let spec = reference.spec().to_units(to).unwrap();
+        let p = BearingParams::new(spec).unwrap();
+        let l = UNIT_SYSTEMS[0].factor_to(to, Dimension::LENGTH);
+        let f = UNIT_SYSTEMS[0].factor_to(to, Dimension::new(1, 0));
+        let fmax = base.iter().map(|b| b.1.abs()).fold(0.0, f64::max);
+        let (mut dt_worst, mut f_worst) = (0.0_f64, 0.0_f64);
+        for (a, b) in base.iter().zip(run(&p, l)) {
+            dt_worst = dt_worst.max((a.0 - b.0).abs() / a.0.abs().max(1e-3));
+            f_worst = f_worst.max((a.1 * f - b.1).abs() / (fmax * f));
+        }
+        println!(
+            "{}: temperature {dt_worst:.1e}, shear {f_worst:.1e}",
+            to.label()
+        );
+        assert!(dt_worst < 1e-12 && f_worst < 1e-12, "{}", to.label());
+    }
+}
+
+/// The Kalpakidis et al. (2010) bearing of `docs/validation.md` §7 (508 mm, 139.7 mm
+/// core, SI thermal constants, elastic–plastic lead `α = 0`): the same finite-difference
+/// check, heated, and heated with the axial-load-dependent strength (`P0` = 360 kN, a
+/// quarter of its test load). Its springs take the presets' memoryless tension law, so the
+/// 3-D section stays in closed form (the law with memory is checked in
+/// `tests/tangent.rs`; here it would make the check 40 times slower, not different).
+/// Measured worst: 1.2e-8 / 1.5e-8 heated, 2.3e-8 / 3.3e-8 P-dependent (2-D / 3-D).
+#[test]
+fn the_tangent_of_the_kalpakidis_bearing_matches_finite_differences() {
+    let text = include_str!("../../../docs/examples/kalpakidis-2010-lrb.toml");
+    let p = BearingParams::from_toml_str(text)
+        .unwrap()
+        .with_spec(|s| {
+            s.rubber.tension_envelope = lead_rubber::params::TensionEnvelope::Plateau;
+            s.rubber.tension_damage = 0.0;
+        })
+        .unwrap();
+    assert!(p.spec().lead.as_ref().unwrap().heating.is_some());
+    assert_tangent_matches_fd(&Arc::new(p.clone()), "Kalpakidis, heated", 11);
+    let axial = p
+        .with_spec(|s| {
+            s.lead.as_mut().unwrap().axial_load = Some(lead_rubber::params::AxialLoadSpec {
+                reference_load: 360.0,
+                floor: 0.01,
+            })
+        })
+        .unwrap();
+    assert_tangent_matches_fd(&Arc::new(axial), "Kalpakidis, heated, P-dependent", 13);
 }

@@ -111,9 +111,13 @@ impl Pairs {
         ];
         println!(
             "{}: forces {:.1e}, moment {:.1e}, tangent {:.1e}, moment row {:.1e}",
-            to.label, errs[0], errs[1], errs[2], errs[3]
+            to.label(),
+            errs[0],
+            errs[1],
+            errs[2],
+            errs[3]
         );
-        assert!(errs.iter().all(|&e| e < TOL), "{}: {errs:?}", to.label);
+        assert!(errs.iter().all(|&e| e < TOL), "{}: {errs:?}", to.label());
     }
 }
 

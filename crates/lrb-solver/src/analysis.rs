@@ -985,10 +985,11 @@ impl Recorder {
             h.axial.push(b.element.axial_force());
             h.past_critical.push(b.element.past_critical());
             h.limits.push(b.element.limits().0);
-            let report = b.element.report();
-            h.peak_tensile_strain.push(report.peak_tensile_strain);
-            h.lead_temperature_rise.push(report.lead_temperature_rise);
-            h.lead_heating_factor.push(report.lead_heating_factor);
+            h.peak_tensile_strain
+                .push(b.element.report().peak_tensile_strain);
+            h.lead_temperature_rise
+                .push(b.element.lead_temperature_rise());
+            h.lead_heating_factor.push(b.element.lead_heating_factor());
         }
         self.res.base_shear.push(shear);
     }

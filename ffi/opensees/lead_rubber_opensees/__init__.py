@@ -76,7 +76,9 @@ PRESETS = ("thesis-lrb", "thesis-elastomeric")
 """Built-in parameter sets (the thesis specimens, 152 mm, kN-mm)."""
 
 UNITS = ("kN-mm-s", "N-m-s", "kip-in-s")
-"""Unit systems of a model (``units=``) and of a parameter file (its ``units`` field)."""
+"""The named unit systems of a model (``units=``) and of a parameter file (its ``units``
+field); any other FORCE-LENGTH-s of N, kN, MN, lbf, kip and mm, cm, m, in, ft (e.g.
+``"N-mm-s"``) is accepted as an explicit set."""
 
 RESPONSES = (
     "globalForce", "force", "basicForce", "basicDeformation", "localForce", "tangent",
@@ -202,9 +204,9 @@ def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None 
       radian, kN mm/rad in kN-mm-s);
       default the parameters' ``k_theta`` and ``G0 J / Tr``.
     * ``units``: the model's unit system, one of :data:`UNITS` (``"N-m-s"``,
-      ``"kip-in-s"``, ``"kN-mm-s"``). The parameters are in their own units (presets and
-      flat values kN-mm-s, a mapping or file its ``units`` field) and are converted into
-      it, every field by its dimension; ``mass``, ``rot_stiffness``, ``tor_stiffness``
+      ``"kip-in-s"``, ``"kN-mm-s"``) or an explicit set such as ``"N-mm-s"``. The
+      parameters are in their own units (presets and flat values kN-mm-s, a mapping or
+      file its ``units`` field) and are converted into it, every field by its dimension; ``mass``, ``rot_stiffness``, ``tor_stiffness``
       and every response are in the model's units. Default: the parameters' own units.
 
     Raises :class:`ModelError`, :class:`ParameterError` or :class:`GeometryError` with the
@@ -246,7 +248,8 @@ def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None 
     s.mass = float(mass)
     s.do_rayleigh = 1 if do_rayleigh else 0
     if units is not None and not isinstance(units, str):
-        raise ParameterError(f"units must be one of {UNITS}, got {units!r}")
+        raise ParameterError(f"units must be a unit system FORCE-LENGTH-s (e.g. "
+                             f"{', '.join(UNITS)}), got {units!r}")
     s.units = units.encode() if units else None
     lib.add_element(s)
     del keep

@@ -18,7 +18,8 @@
  *     -doRayleigh            the domain's Rayleigh damping applies to the element
  *     -rotStiffness $k       elastic bending spring (kN mm/rad; default the parameters')
  *     -torStiffness $k       elastic torsion spring (3-D; default G0 J / Tr)
- *     -units NAME            the model's unit system, kN-mm-s | N-m-s | kip-in-s: the
+ *     -units NAME            the model's unit system, kN-mm-s | N-m-s | kip-in-s or an
+ *                            explicit FORCE-LENGTH-s (e.g. N-mm-s): the
  *                            parameters (in their own units: presets and flat values
  *                            kN-mm-s, files their `units`) are converted into it; default
  *                            the parameters' own units
@@ -81,7 +82,7 @@ bool ends_with(const std::string &s, const char *suffix) {
 const char *kUsage =
     "element LeadRubber $tag $iNode $jNode (-preset NAME | -file PATH.toml|.json | $v1 ... "
     "$v18) <-orient ...> <-shearDist $sDratio> <-mass $m> <-doRayleigh> <-rotStiffness $k> "
-    "<-torStiffness $k> <-units kN-mm-s|N-m-s|kip-in-s>";
+    "<-torStiffness $k> <-units kN-mm-s|N-m-s|kip-in-s|FORCE-LENGTH-s>";
 
 } // namespace
 
@@ -212,7 +213,7 @@ int parse_element_args(int argc, const char *const *argv, ParsedElement *out,
             }
         } else if (opt == "-units") {
             if (i + 1 >= argc || is_option(argv[i + 1])) {
-                *err = "-units needs a unit system (kN-mm-s, N-m-s or kip-in-s)";
+                *err = "-units needs a unit system (kN-mm-s, N-m-s, kip-in-s or FORCE-LENGTH-s)";
                 return LRBOS_ERR_PARAMS;
             }
             out->units = argv[++i];

@@ -62,7 +62,8 @@ typedef struct lrbos_element_spec {
     double tor_stiffness;  /* < 0: G0 J / Tr (3-D) */
     double mass;           /* total, lumped half on each node's translations */
     int do_rayleigh;       /* Rayleigh damping of the domain applies to the element */
-    const char *units;     /* the host model's unit system ("kN-mm-s", "N-m-s", "kip-in-s"):
+    const char *units;     /* the host model's unit system ("kN-mm-s", "N-m-s", "kip-in-s",
+                              or an explicit FORCE-LENGTH-s such as "N-mm-s"):
                               the parameters are converted into it; NULL or "": the
                               parameters' own units */
 } lrbos_element_spec;

@@ -188,16 +188,16 @@ def test_the_tcl_syntax_takes_units(tmp_path):
 
 
 @pytest.mark.parametrize("call", [
-    lambda: lro.lead_rubber_element(1, 1, 2, preset="thesis-lrb", units="lbf-ft-s"),
+    lambda: lro.lead_rubber_element(1, 1, 2, preset="thesis-lrb", units="lbf-yd-s"),
     lambda: lro.library().add_element_args(["1", "1", "2", "-preset", "thesis-lrb", "-units",
-                                            "lbf-ft-s"]),
+                                            "lbf-yd-s"]),
 ])
 def test_an_unknown_unit_system_is_a_parameter_error_naming_the_field(call):
     ops.model("basic", "-ndm", 2, "-ndf", 3)
     ops.node(1, 0.0, 0.0)
     ops.node(2, 0.0, 117.0)
-    with pytest.raises(lro.ParameterError, match=r"units = lbf-ft-s: must be one of "
-                                                 r"kN-mm-s, N-m-s, kip-in-s"):
+    with pytest.raises(lro.ParameterError, match=r"units = lbf-yd-s: must be FORCE-LENGTH-s "
+                                                 r"with FORCE one of N, kN, MN, lbf, kip"):
         call()
     assert ops.getEleTags() == []
 
@@ -206,7 +206,7 @@ def test_units_must_be_a_name_and_minus_units_needs_one():
     ops.model("basic", "-ndm", 2, "-ndf", 3)
     ops.node(1, 0.0, 0.0)
     ops.node(2, 0.0, 117.0)
-    with pytest.raises(lro.ParameterError, match="units must be one of"):
+    with pytest.raises(lro.ParameterError, match="units must be a unit system"):
         lro.lead_rubber_element(1, 1, 2, preset="thesis-lrb", units=1000)
     with pytest.raises(lro.ParameterError, match="-units needs a unit system"):
         lro.library().add_element_args(["1", "1", "2", "-preset", "thesis-lrb", "-units"])

@@ -745,6 +745,16 @@ pub trait BearingElement: Debug + Send {
     fn report(&self) -> &StepReport;
     /// Axial force `P` of the current trial (compression positive).
     fn axial_force(&self) -> f64;
+    /// The lead core's temperature rise at the current trial (°C above its initial
+    /// temperature, the record's `T_rise`; 0 without heating, `docs/theory.md` §13).
+    fn lead_temperature_rise(&self) -> f64 {
+        0.0
+    }
+    /// The lead's strength factor from heating at the current trial, `φ(T)` (1 without
+    /// heating).
+    fn lead_heating_factor(&self) -> f64 {
+        1.0
+    }
     /// Length of the element's record (checkpoint): the bearing record, whose length
     /// depends on the parameters (the springs' memory), then the stored input.
     fn record_len(&self) -> usize;
@@ -845,6 +855,15 @@ impl<K: Kinematics> BearingElement for Element<K> {
     }
     fn axial_force(&self) -> f64 {
         K::Geometry::axial_force(&self.trial.step.forces)
+    }
+    fn lead_temperature_rise(&self) -> f64 {
+        self.trial.step.state.lead_temperature_rise()
+    }
+    fn lead_heating_factor(&self) -> f64 {
+        let rise = self.lead_temperature_rise();
+        self.params
+            .heating()
+            .map_or(1.0, |h| h.strength_factor(rise).0)
     }
     fn record_len(&self) -> usize {
         self.state_len() + K::STORED_INPUT_NAMES.len()

@@ -276,7 +276,7 @@ impl Geometry for Bearing2d {
                 moment: 0.5 * sec.m.x,
             },
             tangent,
-            report: report_of(p, &sol, regime, &trial, thermal.0),
+            report: report_of(p, &sol, regime, &trial),
         };
         Ok((
             out,
@@ -317,7 +317,6 @@ impl Geometry for Bearing2d {
             tangent: Some(Tangent2d::of(&dx, &lin.extra)),
             report: StepReport {
                 substeps: 1,
-                lead_heating_factor: 1.0,
                 ..StepReport::default()
             },
         })

@@ -322,7 +322,7 @@ impl Geometry for Bearing3d {
                 moment: [0.5 * sec.m.x, 0.5 * sec.m.y],
             },
             tangent,
-            report: report_of(p, &sol, regime, &trial, thermal.0),
+            report: report_of(p, &sol, regime, &trial),
         };
         Ok((
             out,
@@ -363,7 +363,6 @@ impl Geometry for Bearing3d {
             tangent: Some(Tangent3d::of(&dx, &lin.extra)),
             report: StepReport {
                 substeps: 1,
-                lead_heating_factor: 1.0,
                 ..StepReport::default()
             },
         })

@@ -194,11 +194,6 @@ pub struct StepReport {
     /// The largest tensile strain of the springs, over the committed history and this
     /// trial (0 while none is in tension; judged against the tensile rupture strain).
     pub peak_tensile_strain: f64,
-    /// The lead core's temperature rise at this trial (°C above its initial temperature;
-    /// 0 without heating, `docs/theory.md` §13).
-    pub lead_temperature_rise: f64,
-    /// The lead's strength factor from heating at this trial, `φ(T)` (1 without heating).
-    pub lead_heating_factor: f64,
 }
 
 /// What one state determination returns besides the trial record: forces, tangent and
@@ -795,11 +790,8 @@ pub(crate) fn report_of<const NX: usize, const ND: usize, E>(
     sol: &LocalSolution<NX, ND, E>,
     regime: Regime,
     trial: &limits::TrialMeasures,
-    rise: f64,
 ) -> StepReport {
     StepReport {
-        lead_temperature_rise: rise,
-        lead_heating_factor: p.heating().map_or(1.0, |h| h.strength_factor(rise).0),
         iterations: sol.iterations,
         substeps: sol.substeps,
         residual: sol.residual,

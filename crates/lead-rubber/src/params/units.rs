@@ -8,35 +8,64 @@
 use super::spec::{BearingSpec, ShapeFactor};
 use crate::error::{ParamError, ParamViolation};
 
-/// A consistent unit system of a parameter file (time is the second in all of them).
+/// A consistent unit system of a parameter file, `FORCE-LENGTH-s` (time is the second in
+/// all of them): one of [`UNIT_SYSTEMS`] or any other pair of [`FORCE_UNITS`] and
+/// [`LENGTH_UNITS`] (an explicit set such as `N-mm-s` or `kN-m-s`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UnitSystem {
-    /// Its label, e.g. `kN-mm-s`.
-    pub label: &'static str,
+    /// Its force unit, e.g. `kN`.
+    pub force: &'static str,
+    /// Its length unit, e.g. `mm`.
+    pub length: &'static str,
     /// One model length unit in metres.
     pub length_m: f64,
     /// One model force unit in newtons.
     pub force_n: f64,
 }
 
-/// The unit systems a parameter file may declare.
+/// The force units of a unit system, in newtons.
+pub const FORCE_UNITS: [(&str, f64); 5] = [
+    ("N", 1.0),
+    ("kN", 1e3),
+    ("MN", 1e6),
+    ("lbf", 4.448_221_615_260_5),
+    ("kip", 4_448.221_615_260_5),
+];
+
+/// The length units of a unit system, in metres.
+pub const LENGTH_UNITS: [(&str, f64); 5] = [
+    ("mm", 1e-3),
+    ("cm", 1e-2),
+    ("m", 1.0),
+    ("in", 0.0254),
+    ("ft", 0.3048),
+];
+
+/// The named unit systems (any other `FORCE-LENGTH-s` pair is accepted too).
 pub const UNIT_SYSTEMS: [UnitSystem; 3] = [
     UnitSystem {
-        label: "kN-mm-s",
+        force: "kN",
+        length: "mm",
         length_m: 1e-3,
         force_n: 1e3,
     },
     UnitSystem {
-        label: "N-m-s",
+        force: "N",
+        length: "m",
         length_m: 1.0,
         force_n: 1.0,
     },
     UnitSystem {
-        label: "kip-in-s",
+        force: "kip",
+        length: "in",
         length_m: 0.0254,
         force_n: 4_448.221_615_260_5,
     },
 ];
+
+/// What a unit label must look like (messages).
+pub const UNIT_LABEL_RULE: &str = "must be FORCE-LENGTH-s with FORCE one of N, kN, MN, lbf, \
+     kip and LENGTH one of mm, cm, m, in, ft (e.g. kN-mm-s, N-m-s, kip-in-s)";
 
 /// The physical dimension of a quantity as powers of force and length (every unit system
 /// here uses seconds, so time needs no exponent yet; a temperature or time dimension is
@@ -127,19 +156,35 @@ pub fn field_dimension(path: &str) -> Option<Dimension> {
 }
 
 impl UnitSystem {
-    /// The system labelled `label`.
+    /// Its label, `FORCE-LENGTH-s` (e.g. `kN-mm-s`).
+    pub fn label(&self) -> String {
+        format!("{}-{}-s", self.force, self.length)
+    }
+
+    /// The system labelled `label` (`FORCE-LENGTH-s`).
     pub fn parse(label: &str) -> Option<UnitSystem> {
-        UNIT_SYSTEMS.iter().copied().find(|u| u.label == label)
+        let mut parts = label.split('-');
+        let (f, l, t) = (parts.next()?, parts.next()?, parts.next()?);
+        if t != "s" || parts.next().is_some() {
+            return None;
+        }
+        let (force, force_n) = FORCE_UNITS.iter().copied().find(|u| u.0 == f)?;
+        let (length, length_m) = LENGTH_UNITS.iter().copied().find(|u| u.0 == l)?;
+        Some(UnitSystem {
+            force,
+            length,
+            length_m,
+            force_n,
+        })
     }
 
     /// The system labelled `label`, or a typed error naming `field` (the argument or
-    /// schema field the label came from) and the known labels.
+    /// schema field the label came from) and the rule of the labels.
     pub fn named(field: &str, label: &str) -> Result<UnitSystem, ParamError> {
         UnitSystem::parse(label).ok_or_else(|| {
-            let known: Vec<&str> = UNIT_SYSTEMS.iter().map(|u| u.label).collect();
             ParamError::Invalid(vec![ParamViolation {
                 field: field.to_string(),
-                limit: format!("must be one of {}", known.join(", ")),
+                limit: UNIT_LABEL_RULE.to_string(),
                 value: label.to_string(),
             }])
         })
@@ -224,7 +269,7 @@ impl BearingSpec {
     pub fn to_units(&self, to: &UnitSystem) -> Result<BearingSpec, ParamError> {
         let from = UnitSystem::named("units", &self.units)?;
         let mut out = self.clone();
-        out.units = to.label.to_string();
+        out.units = to.label();
         for (path, value) in numeric_fields_mut(&mut out) {
             // Every numeric field declares one (tested); a field without is refused by
             // name rather than converted wrongly.
@@ -246,6 +291,23 @@ impl BearingSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An explicit set converts like the named ones: `N-mm-s` is the SI force with the
+    /// millimetre, and a spec written in it converts to `kN-mm-s` by the force factor only.
+    #[test]
+    fn an_explicit_unit_set_parses_and_converts() {
+        let u = UnitSystem::parse("N-mm-s").unwrap();
+        assert_eq!((u.force_n, u.length_m), (1.0, 1e-3));
+        assert_eq!(u.label(), "N-mm-s");
+        assert_eq!(u.factor_to(&UNIT_SYSTEMS[0], Dimension::FORCE), 1e-3);
+        assert_eq!(u.factor_to(&UNIT_SYSTEMS[0], Dimension::LENGTH), 1.0);
+        for bad in ["N-mm", "N-mm-min", "kg-mm-s", "N-yd-s", "N-mm-s-s", ""] {
+            assert!(UnitSystem::parse(bad).is_none(), "{bad}");
+        }
+        for named in UNIT_SYSTEMS {
+            assert_eq!(UnitSystem::parse(&named.label()), Some(named));
+        }
+    }
     use crate::params::{BearingParams, TensionEnvelope, thesis_lrb_spec};
 
     /// Numeric leaves of a JSON value by dotted path.
@@ -327,7 +389,7 @@ mod tests {
             for via in UNIT_SYSTEMS {
                 let back = s.to_units(&via).unwrap().to_units(&to).unwrap();
                 let direct = s.to_units(&to).unwrap();
-                assert_eq!(back.units, to.label);
+                assert_eq!(back.units, to.label());
                 let mut a = back.clone();
                 let mut b = direct.clone();
                 for ((name, x), (_, y)) in numeric_fields_mut(&mut a)
@@ -386,13 +448,14 @@ mod tests {
 
     #[test]
     fn an_unknown_unit_system_is_a_typed_error_naming_the_field() {
-        let e = UnitSystem::named("units", "lbf-ft-s").unwrap_err();
+        let e = UnitSystem::named("units", "lbf-yd-s").unwrap_err();
         let ParamError::Invalid(v) = &e else {
             panic!("{e}")
         };
         assert_eq!(v[0].field, "units");
-        assert_eq!(v[0].value, "lbf-ft-s");
+        assert_eq!(v[0].value, "lbf-yd-s");
         assert!(e.to_string().contains("kN-mm-s, N-m-s, kip-in-s"), "{e}");
+        assert!(e.to_string().contains("FORCE-LENGTH-s"), "{e}");
         let mut s = thesis_lrb_spec();
         s.units = "cm".into();
         assert!(

@@ -6,7 +6,7 @@
 
 use super::Derived;
 use super::spec::{BearingSpec, HeatingSpec, LeadSpec, LimitsSpec, ShapeFactor};
-use super::units::{UNIT_SYSTEMS, UnitSystem};
+use super::units::{UNIT_LABEL_RULE, UnitSystem};
 use crate::error::{ParamViolation, num};
 
 /// Collects the violations of one parameter set.
@@ -257,12 +257,7 @@ pub(crate) fn derived_violations(d: &Derived, cavitation_capacity: f64) -> Vec<P
 
 fn units(c: &mut Checker, spec: &BearingSpec) {
     if UnitSystem::parse(&spec.units).is_none() {
-        let known: Vec<&str> = UNIT_SYSTEMS.iter().map(|u| u.label).collect();
-        c.fail(
-            "units",
-            &spec.units,
-            format!("must be one of {}", known.join(", ")),
-        );
+        c.fail("units", &spec.units, UNIT_LABEL_RULE);
     }
 }
 
