@@ -458,14 +458,18 @@ pub unsafe extern "C" fn lrb_params_to_units(
 fn unit_labels() -> &'static [CString] {
     static LABELS: OnceLock<Vec<CString>> = OnceLock::new();
     LABELS.get_or_init(|| {
-        FORCE_UNITS
-            .iter()
-            .flat_map(|f| {
-                LENGTH_UNITS
-                    .iter()
-                    .map(move |l| format!("{}-{}-s", f.0, l.0))
-            })
-            .filter_map(|label| CString::new(label).ok())
+        let systems = FORCE_UNITS.iter().flat_map(|&(force, force_n)| {
+            LENGTH_UNITS
+                .iter()
+                .map(move |&(length, length_m)| UnitSystem {
+                    force,
+                    length,
+                    length_m,
+                    force_n,
+                })
+        });
+        systems
+            .filter_map(|u| CString::new(u.label()).ok())
             .collect()
     })
 }

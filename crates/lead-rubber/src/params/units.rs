@@ -292,6 +292,8 @@ impl BearingSpec {
 mod tests {
     use super::*;
 
+    use crate::params::{BearingParams, TensionEnvelope, thesis_lrb_spec};
+
     /// An explicit set converts like the named ones: `N-mm-s` is the SI force with the
     /// millimetre, and a spec written in it converts to `kN-mm-s` by the force factor only.
     #[test]
@@ -308,7 +310,6 @@ mod tests {
             assert_eq!(UnitSystem::parse(&named.label()), Some(named));
         }
     }
-    use crate::params::{BearingParams, TensionEnvelope, thesis_lrb_spec};
 
     /// Numeric leaves of a JSON value by dotted path.
     fn numeric_leaves(v: &serde_json::Value, prefix: &str, out: &mut Vec<String>) {
