@@ -206,8 +206,9 @@ def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None 
     * ``units``: the model's unit system, one of :data:`UNITS` (``"N-m-s"``,
       ``"kip-in-s"``, ``"kN-mm-s"``) or an explicit set such as ``"N-mm-s"``. The
       parameters are in their own units (presets and flat values kN-mm-s, a mapping or
-      file its ``units`` field) and are converted into it, every field by its dimension; ``mass``, ``rot_stiffness``, ``tor_stiffness``
-      and every response are in the model's units. Default: the parameters' own units.
+      file its ``units`` field) and are converted into it, every field by its dimension;
+      ``mass``, ``rot_stiffness``, ``tor_stiffness`` and every response are in the model's
+      units. Default: the parameters' own units.
 
     Raises :class:`ModelError`, :class:`ParameterError` or :class:`GeometryError` with the
     library's message; the element is not added then. Returns ``tag``.
