@@ -51,6 +51,17 @@ fn random_history(n: usize, seed: u64, amplitude: f64) -> Vec<[f64; 2]> {
     out
 }
 
+/// `ρ_L c_L V_L·ΔT` equals the dissipated energy to round-off (measured 0 in 2-D and
+/// 9.2e-16 in 3-D: round-off of the sums; the requirement 1e-13, margin ~100), and the
+/// core heated enough for that to mean something.
+fn assert_heat_balances(label: &str, rise: f64, dissipated: f64) {
+    let heat = heat_capacity_kn_mm() * rise;
+    let err = (heat - dissipated).abs() / heat;
+    println!("{label}: heat {heat:.6} kN mm, rise {rise:.3} C, relative error {err:.2e}");
+    assert!(rise > 20.0, "{label}: {rise}");
+    assert!(err < 1e-13, "{label}: relative error {err:e}");
+}
+
 /// The lead's hysteretic energy balance in 2-D: with conduction off, `C_v·ΔT` equals
 /// the work of the lead force minus the energy its springs store at the end,
 /// `Σ ½(F_L0 + F_L1)·Δu − ½αk·u² − ½(1−α)k·z²` (trapezoidal work: the heat source is the
@@ -78,19 +89,7 @@ fn heat_of_the_2d_core_equals_the_energy_it_dissipates_to_round_off() {
     }
     let (k, a) = (lead.stiffness, lead.alpha);
     let stored = 0.5 * a * k * u0 * u0 + 0.5 * (1.0 - a) * k * s.z() * s.z();
-    let heat = heat_capacity_kn_mm() * s.lead_temperature_rise();
-    let err = (heat - (work - stored)).abs() / heat;
-    println!(
-        "2-D: heat {heat:.6} kN mm, rise {:.3} C, relative error {err:.2e}",
-        s.lead_temperature_rise()
-    );
-    assert!(
-        s.lead_temperature_rise() > 20.0,
-        "{}",
-        s.lead_temperature_rise()
-    );
-    // Measured 0 (2-D) and 9.2e-16 (3-D): round-off of the sums, margin ~100.
-    assert!(err < 1e-13, "relative error {err:e}");
+    assert_heat_balances("2-D", s.lead_temperature_rise(), work - stored);
 }
 
 /// The same balance for the biaxial core under a random orbit (work and stored energy as
@@ -122,19 +121,7 @@ fn heat_of_the_3d_core_equals_the_energy_it_dissipates_to_round_off() {
     let stored: f64 = (0..2)
         .map(|c| 0.5 * a * k * u0[c] * u0[c] + 0.5 * (1.0 - a) * k * z[c] * z[c])
         .sum();
-    let heat = heat_capacity_kn_mm() * s.lead_temperature_rise();
-    let err = (heat - (work - stored)).abs() / heat;
-    println!(
-        "3-D: heat {heat:.6} kN mm, rise {:.3} C, relative error {err:.2e}",
-        s.lead_temperature_rise()
-    );
-    assert!(
-        s.lead_temperature_rise() > 20.0,
-        "{}",
-        s.lead_temperature_rise()
-    );
-    // Measured 0 (2-D) and 9.2e-16 (3-D): round-off of the sums, margin ~100.
-    assert!(err < 1e-13, "relative error {err:e}");
+    assert_heat_balances("3-D", s.lead_temperature_rise(), work - stored);
 }
 
 /// Cycles at ±40 mm with `dt` per step: returns the committed states after each step.

@@ -194,10 +194,7 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> BlockLu<'a, NX, NM, 
         let (j, inv) = (self.j, self.inv);
         let mut x = SMatrix::<f64, NX, M>::zeros();
         for c in 0..M {
-            let mut xl = [0.0; NL];
-            for (r, v) in xl.iter_mut().enumerate() {
-                *v = b[(NM + r, c)] * inv[NM + r];
-            }
+            let mut xl = scaled_segment::<NX, M, NL>(b, inv, NM, c);
             self.lead.solve_in_place(&mut xl);
             let mut rhs = [0.0; NM];
             for (r, v) in rhs.iter_mut().enumerate() {
@@ -208,12 +205,7 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> BlockLu<'a, NX, NM, 
                 *v = s * inv[r];
             }
             self.mech.solve_in_place(&mut rhs);
-            for (r, v) in rhs.iter().enumerate() {
-                x[(r, c)] = *v;
-            }
-            for (k, v) in xl.iter().enumerate() {
-                x[(NM + k, c)] = *v;
-            }
+            put_column(&mut x, c, &rhs, &xl);
         }
         x.iter().all(|v| v.is_finite()).then_some(x)
     }
@@ -234,6 +226,34 @@ fn scaled_block<const NX: usize, const R: usize, const C: usize>(
         }
     }
     out
+}
+
+/// Rows `r0..r0 + N` of column `c` of `diag(inv)·b`.
+#[inline(always)]
+fn scaled_segment<const NX: usize, const M: usize, const N: usize>(
+    b: &SMatrix<f64, NX, M>,
+    inv: &SVector<f64, NX>,
+    r0: usize,
+    c: usize,
+) -> [f64; N] {
+    let mut out = [0.0; N];
+    for (r, v) in out.iter_mut().enumerate() {
+        *v = b[(r0 + r, c)] * inv[r0 + r];
+    }
+    out
+}
+
+/// Writes column `c` of `x`: the mechanical unknowns `xm`, then the lead's `xl`.
+#[inline(always)]
+fn put_column<const NX: usize, const M: usize, const NM: usize, const NL: usize>(
+    x: &mut SMatrix<f64, NX, M>,
+    c: usize,
+    xm: &[f64; NM],
+    xl: &[f64; NL],
+) {
+    for (r, v) in xm.iter().chain(xl).enumerate() {
+        x[(r, c)] = *v;
+    }
 }
 
 /// Factorisation of a coupled `J = [[A, B], [C, D]]` (the lead rows depend on the
@@ -290,10 +310,7 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> SchurLu<'a, NX, NM, 
         let (j, inv) = (self.j, self.inv);
         let mut x = SMatrix::<f64, NX, M>::zeros();
         for c in 0..M {
-            let mut y = [0.0; NM];
-            for (r, v) in y.iter_mut().enumerate() {
-                *v = b[(r, c)] * inv[r];
-            }
+            let mut y = scaled_segment::<NX, M, NM>(b, inv, 0, c);
             self.mech.solve_in_place(&mut y);
             let mut xl = [0.0; NL];
             for (r, v) in xl.iter_mut().enumerate() {
@@ -302,13 +319,10 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> SchurLu<'a, NX, NM, 
                 *v = (b[(i, c)] - cy) * inv[i];
             }
             self.schur.solve_in_place(&mut xl);
-            for (r, yr) in y.iter().enumerate() {
-                let bx: f64 = (0..NL).map(|k| self.a_inv_b[k][r] * xl[k]).sum();
-                x[(r, c)] = yr - bx;
+            for (r, yr) in y.iter_mut().enumerate() {
+                *yr -= (0..NL).map(|k| self.a_inv_b[k][r] * xl[k]).sum::<f64>();
             }
-            for (k, v) in xl.iter().enumerate() {
-                x[(NM + k, c)] = *v;
-            }
+            put_column(&mut x, c, &y, &xl);
         }
         x.iter().all(|v| v.is_finite()).then_some(x)
     }
