@@ -22,9 +22,7 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-peak() { # the value of a summary peak line: the word two before "at t ="
-  awk -v pat="$1" '$0 ~ pat {for (i = 3; i < NF; i++) if ($i == "at" && $(i + 1) == "t") print $(i - 2)}' "$2"
-}
+. scripts/summary-peak.sh
 
 summary() { # model record scale -> "end,u,rise,left,mean,max"
   local model=$1 rec=$2 scale=$3 dir="$work/$(basename "$1" .toml)-$2-x$3"

@@ -23,9 +23,7 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-peak() { # the value of a line of the summary's peaks: the word two before "at t ="
-  awk -v pat="$1" '$0 ~ pat {for (i = 3; i < NF; i++) if ($i == "at" && $(i + 1) == "t") print $(i - 2)}' "$2"
-}
+. scripts/summary-peak.sh
 
 one_run() { # record scale
   local rec=$1 scale=$2 dir="$work/$1-x$2"
