@@ -19,7 +19,6 @@ mod bearing3d;
 mod limits;
 mod state;
 
-use std::cell::Cell;
 use std::fmt::Debug;
 
 use nalgebra::{SMatrix, SVector, Vector2};
@@ -303,9 +302,11 @@ pub fn integrate_reusing<G: Geometry, S: AsRef<[f64]>>(
     Ok(out)
 }
 
-/// The kernel on host buffers, without allocating: reads the committed record `state0`
-/// (checked), solves the trial and, on success only, writes the trial record into
-/// `state1` (the same length, [`Geometry::state_len`]).
+/// The kernel on host buffers: reads the committed record `state0` (checked), solves the
+/// trial and, on success only, writes the trial record into `state1` (the same length,
+/// [`Geometry::state_len`]). Pure: nothing survives the call (a fresh [`Scratch`], which
+/// allocates only for a record with cavitated fibres; a host that wants the cache keeps
+/// one per bearing with [`integrate_reusing`]).
 pub fn integrate_into<G: Geometry>(
     p: &BearingParams,
     state0: &[f64],
@@ -316,7 +317,7 @@ pub fn integrate_into<G: Geometry>(
 ) -> Result<Outcome<G>, StepError> {
     expect_len::<G>(p, state1.len())?;
     let state0 = checked_view::<G>(p, state0)?;
-    let (out, sol) = with_thread_scratch(|s| solve_checked(p, &state0, input, kind, opts, s))?;
+    let (out, sol) = solve_checked(p, &state0, input, kind, opts, &mut Scratch::default())?;
     state1[G::FIXED_LEN..].copy_from_slice(state0.history());
     G::record(p, &sol, state1);
     Ok(out)
@@ -333,7 +334,7 @@ pub fn integrate_in_place<G: Geometry>(
 ) -> Result<Outcome<G>, StepError> {
     let (out, sol) = {
         let state0 = checked_view::<G>(p, state)?;
-        with_thread_scratch(|s| solve_checked(p, &state0, input, kind, opts, s))?
+        solve_checked(p, &state0, input, kind, opts, &mut Scratch::default())?
     };
     G::record(p, &sol, state);
     Ok(out)
@@ -572,7 +573,7 @@ impl Scratch {
         if peak <= law.eps_c || !law.has_memory() {
             return SpringHistory::new(eps_max, peak);
         }
-        if self.eps_max.as_slice() != eps_max {
+        if !same_bits(&self.eps_max, eps_max) {
             self.refresh(law, eps_max);
         }
         SpringHistory {
@@ -586,7 +587,10 @@ impl Scratch {
     }
 
     /// Brings the cavitated fibres and their lines up to date with `eps_max`, recomputing
-    /// only the lines whose memory changed.
+    /// only the lines whose memory changed. Afterwards the cache mirrors `eps_max` bit
+    /// for bit (every entry, cavitated or not), so the fast path of
+    /// [`Scratch::springs`] is taken only for exactly this memory: the result never
+    /// depends on which records the scratch saw before.
     fn refresh(&mut self, law: &crate::physics::tension::TensionLaw, eps_max: &[f64]) {
         if self.eps_max.len() != eps_max.len() {
             self.eps_max.clear();
@@ -602,36 +606,27 @@ impl Scratch {
             .zip(eps_max)
             .enumerate()
         {
-            if em <= law.eps_c {
-                continue;
-            }
+            let cavitated = em > law.eps_c;
             if cached.to_bits() != em.to_bits() {
                 *cached = em;
-                *line = law.unloading_line(em);
+                *line = if cavitated {
+                    law.unloading_line(em)
+                } else {
+                    UnloadingLine::UNUSED
+                };
             }
-            // Fibre counts are far below u32::MAX (the section is validated).
-            self.cavitated.push(k as u32);
+            if cavitated {
+                // Fibre counts are far below u32::MAX (the section is validated).
+                self.cavitated.push(k as u32);
+            }
         }
     }
 }
 
-/// Runs `f` with this thread's [`Scratch`] (the stateless raw-buffer kernel, which has no
-/// caller-owned one). Taken out of the cell for the call, so a nested state
-/// determination gets a fresh one.
-fn with_thread_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
-    thread_local! {
-        static SCRATCH: Cell<Scratch> = const {
-            Cell::new(Scratch {
-                eps_max: Vec::new(),
-                lines: Vec::new(),
-                cavitated: Vec::new(),
-            })
-        };
-    }
-    let mut s = SCRATCH.take();
-    let r = f(&mut s);
-    SCRATCH.set(s);
-    r
+/// Whether two slices hold the same values bit for bit (`-0.0` and `0.0` differ, a NaN
+/// equals itself): the cache key of [`Scratch`].
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 /// The virgin state of a bearing, solved exactly (undeformed, unloaded, every unknown
