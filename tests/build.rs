@@ -34,9 +34,11 @@ fn main() {
     );
     // The reliability reproducers (`docs/reliability.md`), one C file per group.
     println!("cargo:rerun-if-changed=c/repro/repro.h");
-    let repro: Vec<String> = ["params", "inputs", "messages", "element", "tension"]
-        .iter()
-        .map(|f| format!("c/repro/{f}.c"))
-        .collect();
+    let repro: Vec<String> = [
+        "params", "inputs", "messages", "element", "tension", "purity",
+    ]
+    .iter()
+    .map(|f| format!("c/repro/{f}.c"))
+    .collect();
     strict(&repro, "c99", false, "lrb_repro_c");
 }

@@ -58,6 +58,12 @@ pub const LOG_LEN: usize = 16384;
 pub type Repro = unsafe extern "C" fn(log: *mut c_char, log_len: usize) -> i32;
 
 unsafe extern "C" {
+    /// `c/repro/purity.c`: `kernel_history_dependence.c` (the kernel after unrelated calls).
+    pub fn repro_kernel_history_dependence(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/purity.c`: `resolve_force_differs.c` (the basic kernel after unrelated calls).
+    pub fn repro_resolve_force_differs(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/purity.c`: `restart_hidden_state.c` (an import resets the element).
+    pub fn repro_restart_hidden_state(log: *mut c_char, log_len: usize) -> i32;
     /// `c/repro/params.c`: `params_panic.c` (values that panicked).
     pub fn repro_params_panic(log: *mut c_char, log_len: usize) -> i32;
     /// `c/repro/params.c`: `params_negative_derived.c` (unusable derived quantities).

@@ -105,3 +105,18 @@ fn record_97742_path_succeeds_re_solves_to_itself_and_steps_on() {
 fn record_28974_path_succeeds_re_solves_to_itself_and_steps_on() {
     record("record_28974.txt");
 }
+
+#[test]
+fn the_two_node_kernel_repeats_a_call_bit_for_bit_after_unrelated_and_corrupted_calls() {
+    assert_passes(repro_kernel_history_dependence);
+}
+
+#[test]
+fn the_basic_kernel_repeats_a_call_bit_for_bit_after_a_corrupted_record() {
+    assert_passes(repro_resolve_force_differs);
+}
+
+#[test]
+fn an_element_after_three_imports_gives_a_fresh_elements_trial_bit_for_bit() {
+    assert_passes(repro_restart_hidden_state);
+}
