@@ -25,6 +25,7 @@ use std::ptr::{null, null_mut};
 use std::time::{Duration, Instant};
 
 use lead_rubber::kernel::FIXED_POINT_TOLERANCE;
+use lead_rubber::params::{Dimension, UnitSystem};
 use lead_rubber::tools::rng::SplitMix64;
 use lead_rubber::{
     Bearing2d, BearingParams, Input2d, NewtonOptions, TangentKind, integrate_into, state_deviation,
@@ -59,7 +60,22 @@ pub enum Finding {
     /// A status that the contract excludes (e.g. OK for a NULL argument, a recoverable
     /// code for an out-of-range input).
     WrongStatus,
+    /// A kernel call repeated after unrelated calls (other records, a corrupted record,
+    /// another parameter set, failing calls) that does not give the first call's status
+    /// and bits: the kernel is not pure.
+    Impure,
+    /// An element that imported a committed record does not give, bit for bit, the
+    /// trial of a fresh element given the same import (or the kernel's from that record).
+    ImportNotReset,
+    /// The same bearing in kN-mm-s, N-m-s and kip-in-s gives another status, or forces
+    /// that differ by more than [`UNITS_TOLERANCE`] of the force scale.
+    UnitsDiffer,
 }
+
+/// Relative agreement of the forces of one bearing in three unit systems
+/// ([`Finding::UnitsDiffer`]), relative to the larger of the force and the bearing's
+/// force scale `G0·Ab/Tr·H`.
+pub const UNITS_TOLERANCE: f64 = 1e-9;
 
 /// Counters of a run.
 #[derive(Debug, Default, Clone)]
@@ -78,6 +94,19 @@ pub struct Tally {
     pub resolves: u64,
     /// Largest state deviation of a re-solve.
     pub max_deviation: f64,
+    /// Kernel calls repeated after unrelated calls and compared bit for bit.
+    pub replays: u64,
+    /// Element imports compared with a fresh element's and with the kernel.
+    pub imports: u64,
+    /// Steps compared across the three unit systems, the largest relative force
+    /// difference among them, and the steps not compared because an input lay within
+    /// 1e-12 of the deformation range's edge (where rounding of the unit conversion may
+    /// move it across).
+    pub unit_steps: u64,
+    /// See `unit_steps`.
+    pub unit_max_deviation: f64,
+    /// See `unit_steps`.
+    pub unit_edge_skipped: u64,
     /// Returned status codes (all calls).
     pub status: BTreeMap<i32, u64>,
     /// Findings by kind.
@@ -116,6 +145,16 @@ impl Tally {
             self.resolves,
             self.max_deviation,
             FIXED_POINT_TOLERANCE
+        );
+        s += &format!(
+            "replayed calls {}, imports checked {}; unit-system steps {} (largest force \
+             difference {:.3e}, tolerance {:.0e}; {} at the range edge not compared)\n",
+            self.replays,
+            self.imports,
+            self.unit_steps,
+            self.unit_max_deviation,
+            UNITS_TOLERANCE,
+            self.unit_edge_skipped
         );
         s += "status codes:";
         for (code, n) in &self.status {
@@ -645,9 +684,9 @@ fn basic_step(
     c: &mut Case,
     p: &Params,
     rp: Option<&BearingParams>,
-    s0: &[f64],
-    d: [f64; 2],
+    (s0, d): (&[f64], [f64; 2]),
     size: (f64, f64, f64),
+    log: &mut Vec<Call>,
 ) -> Option<Vec<f64>> {
     let n = s0.len();
     let before = bits(s0);
@@ -674,6 +713,13 @@ fn basic_step(
         )
     };
     c.status("lrb_integrate", rc);
+    log.push(Call {
+        s0: s0.to_vec(),
+        d,
+        kind,
+        rc,
+        out: outcome_bits(rc, kind, &s1, &f, &k),
+    });
     if bits(s0) != before {
         c.find(Finding::CommittedChanged, format!("lrb_integrate at {d:?}"));
     }
@@ -825,15 +871,193 @@ fn basic_walk(c: &mut Case, p: &Params, rp: Option<&BearingParams>, v: &[f64], s
     c.status("lrb_state_init", unsafe {
         lrb_state_init(p.0, s0.as_mut_ptr(), n)
     });
+    let mut log = Vec::with_capacity(steps);
     for _ in 0..steps {
         let d = draw_deformation(c, s0[0], s0[1], size);
-        if let Some(s1) = basic_step(c, p, rp, &s0, d, size)
+        if let Some(s1) = basic_step(c, p, rp, (&s0, d), size, &mut log)
             && c.chance(0.6)
         {
             s0 = s1;
         }
     }
+    replay(c, p, &log);
+    import_matches_kernel(c, p, &log);
     hostile_abi(c, p, &s0);
+}
+
+// ------------------------------------------------- purity, imports, unit systems --
+
+/// One logged basic kernel call: its arguments, status and the bits of its outputs.
+struct Call {
+    s0: Vec<f64>,
+    d: [f64; 2],
+    kind: i32,
+    rc: i32,
+    out: Vec<u64>,
+}
+
+/// The bits of a call's outputs (record, forces and, unless `kind` asks for none, the
+/// tangent; nothing on failure).
+fn outcome_bits(rc: i32, kind: i32, s1: &[f64], f: &[f64], k: &[f64]) -> Vec<u64> {
+    if rc != LRB_OK {
+        return Vec::new();
+    }
+    let k = if kind == LRB_TANGENT_NONE { &[] } else { k };
+    s1.iter().chain(f).chain(k).map(|x| x.to_bits()).collect()
+}
+
+/// The basic kernel on `(s0, d)` with tangent `kind`: status and output bits.
+fn kernel_call(c: &mut Case, p: &Params, s0: &[f64], d: [f64; 2], kind: i32) -> (i32, Vec<u64>) {
+    let n = s0.len();
+    let (mut s1, mut f, mut k) = (vec![0.0; n], [0.0; 3], [0.0; 6]);
+    let mut r = new_report();
+    // SAFETY: buffers of the documented lengths; `p` a live handle.
+    let rc = unsafe {
+        lrb_integrate(
+            p.0,
+            s0.as_ptr(),
+            s1.as_mut_ptr(),
+            n,
+            d.as_ptr(),
+            0.0,
+            kind,
+            f.as_mut_ptr(),
+            k.as_mut_ptr(),
+            &mut r,
+        )
+    };
+    c.status("lrb_integrate (replay)", rc);
+    (rc, outcome_bits(rc, kind, &s1, &f, &k))
+}
+
+/// `s0` with one entry altered as a fuzzer would (a memory entry zeroed or scaled, or
+/// any entry scaled): a corrupted record, accepted or not.
+fn corrupt(c: &mut Case, s0: &[f64]) -> Vec<f64> {
+    let mut bad = s0.to_vec();
+    let memory: Vec<usize> = (LRB_STATE_FIXED_LEN..s0.len())
+        .filter(|&i| s0[i] > 0.0)
+        .collect();
+    if !memory.is_empty() && c.chance(0.7) {
+        let i = memory[c.below(memory.len() as u64) as usize];
+        bad[i] = if c.chance(0.5) {
+            0.0
+        } else {
+            bad[i] * c.uniform(0.0, 2.0)
+        };
+    } else {
+        let i = c.below(s0.len() as u64) as usize;
+        bad[i] = bad[i] * c.log_uniform(-3.0, 3.0) + c.uniform(-1.0, 1.0);
+    }
+    bad
+}
+
+/// Interleaved-call purity: logged calls repeated in a random order, each after
+/// unrelated calls (another logged record, a corrupted copy of its own record, the same
+/// record under the thesis preset, a failing NaN input), give the first call's status
+/// and bits ([`Finding::Impure`]).
+fn replay(c: &mut Case, p: &Params, log: &[Call]) {
+    if log.is_empty() {
+        return;
+    }
+    let other = {
+        let mut q = null_mut();
+        // SAFETY: a NUL-terminated name and a writable out pointer.
+        let rc = unsafe { lrb_params_preset(c"thesis-lrb".as_ptr(), &mut q) };
+        (c.status("lrb_params_preset", rc) == LRB_OK).then_some(Params(q))
+    };
+    for _ in 0..6.min(log.len()) {
+        let call = &log[c.below(log.len() as u64) as usize];
+        let unrelated = &log[c.below(log.len() as u64) as usize];
+        kernel_call(c, p, &unrelated.s0, unrelated.d, LRB_TANGENT_CONSISTENT);
+        let bad = corrupt(c, &call.s0);
+        kernel_call(c, p, &bad, call.d, LRB_TANGENT_CONSISTENT);
+        if let Some(q) = &other
+            && state_len(c, q) == call.s0.len()
+        {
+            kernel_call(c, q, &call.s0, call.d, LRB_TANGENT_CONSISTENT);
+        }
+        kernel_call(c, p, &call.s0, [f64::NAN, call.d[1]], call.kind);
+        let (rc, out) = kernel_call(c, p, &call.s0, call.d, call.kind);
+        c.t.replays += 1;
+        if rc != call.rc || out != call.out {
+            c.find(
+                Finding::Impure,
+                format!(
+                    "at {:?}: first {}, repeated {} ({} of {} output entries differ)",
+                    call.d,
+                    name(call.rc),
+                    name(rc),
+                    out.iter().zip(&call.out).filter(|(a, b)| a != b).count(),
+                    call.out.len()
+                ),
+            );
+        }
+    }
+}
+
+/// A basic element's trial after importing a record: element A first imports an
+/// unrelated logged record (or a corrupted one) and takes its trial, then imports the
+/// record; a fresh element B imports it too. Both trials must give, bit for bit, the
+/// kernel's forces from that record ([`Finding::ImportNotReset`]).
+fn import_matches_kernel(c: &mut Case, p: &Params, log: &[Call]) {
+    let ok: Vec<&Call> = log.iter().filter(|x| x.rc == LRB_OK).collect();
+    if ok.is_empty() {
+        return;
+    }
+    let call = ok[c.below(ok.len() as u64) as usize];
+    let before = &log[c.below(log.len() as u64) as usize];
+    let n = call.s0.len();
+    let forces = |c: &mut Case, e: *mut lrb_element, s: &[f64], d: [f64; 2]| -> Option<Vec<u64>> {
+        // SAFETY: a live element; `s` has `n` doubles, `d` two.
+        let imported = unsafe { lrb_element_set_committed_state(e, s.as_ptr(), n) };
+        if c.status("lrb_element_set_committed_state", imported) != LRB_OK {
+            return None;
+        }
+        // SAFETY: as above; no report.
+        let rc = unsafe { lrb_element_set_trial(e, d.as_ptr(), 2, 0.0, null_mut()) };
+        if c.status("lrb_element_set_trial", rc) != LRB_OK {
+            return Some(Vec::new());
+        }
+        let mut f = [0.0; 3];
+        // SAFETY: a live element; `f` has 3 doubles.
+        c.status("lrb_element_resisting_force", unsafe {
+            lrb_element_resisting_force(e, f.as_mut_ptr(), 3)
+        });
+        Some(bits(&f))
+    };
+    let (mut a, mut b) = (null_mut(), null_mut());
+    // SAFETY: a live handle and writable out pointers.
+    let made = unsafe { (lrb_element_new(p.0, &mut a), lrb_element_new(p.0, &mut b)) };
+    if c.status("lrb_element_new", made.0) == LRB_OK
+        && c.status("lrb_element_new", made.1) == LRB_OK
+    {
+        let first = if c.chance(0.5) {
+            corrupt(c, &before.s0)
+        } else {
+            before.s0.clone()
+        };
+        forces(c, a, &first, before.d);
+        let fa = forces(c, a, &call.s0, call.d);
+        let fb = forces(c, b, &call.s0, call.d);
+        let (_, out) = kernel_call(c, p, &call.s0, call.d, LRB_TANGENT_CONSISTENT);
+        let kernel = out.get(n..n + 3).map(<[u64]>::to_vec);
+        c.t.imports += 1;
+        if fa != fb
+            || fb
+                .as_ref()
+                .is_some_and(|f| !f.is_empty() && Some(f) != kernel.as_ref())
+        {
+            c.find(
+                Finding::ImportNotReset,
+                format!("basic element at {:?}: after another import {fa:?}, fresh {fb:?}, kernel {kernel:?}", call.d),
+            );
+        }
+    }
+    // SAFETY: elements from `lrb_element_new` (or NULL), freed once.
+    unsafe {
+        lrb_element_free(a);
+        lrb_element_free(b);
+    }
 }
 
 /// Hostile arguments of the basic kernel: NULL, wrong length, overlap, misaligned; each
@@ -1136,6 +1360,7 @@ fn handle3d_walk(c: &mut Case, p: &Params, v: &[f64], steps: usize) {
             ug = [0.0; 12];
         }
     }
+    import_resets_handle(c, p, &g, e, &ug);
     let (_, mut s) = committed(e);
     let i = c.below(n as u64) as usize;
     s[i] = if c.chance(0.5) {
@@ -1155,6 +1380,211 @@ fn handle3d_walk(c: &mut Case, p: &Params, v: &[f64], steps: usize) {
     }
     // SAFETY: a live element, freed once.
     unsafe { lrb_element_free(e) };
+}
+
+/// The walked 3-D handle `e` re-imports its own committed record, a fresh handle imports
+/// it too, and both take the same trial near `ug`: the same status and force bits
+/// ([`Finding::ImportNotReset`]).
+fn import_resets_handle(
+    c: &mut Case,
+    p: &Params,
+    g: &lrb_geometry3d,
+    e: *mut lrb_element,
+    ug: &[f64; 12],
+) {
+    // SAFETY: a live element.
+    let n = unsafe { lrb_element_state_len(e) };
+    let mut s = vec![0.0; n];
+    // SAFETY: a live element, `s` has `n` doubles.
+    if c.status("lrb_element_committed_state", unsafe {
+        lrb_element_committed_state(e, s.as_mut_ptr(), n)
+    }) != LRB_OK
+    {
+        return;
+    }
+    let mut trial = *ug;
+    for x in trial.iter_mut().take(9).skip(6) {
+        *x = if x.is_finite() {
+            *x * c.uniform(0.9, 1.1)
+        } else {
+            0.0
+        };
+    }
+    let mut fresh = null_mut();
+    // SAFETY: a live handle, a readable geometry, a writable out pointer.
+    if c.status("lrb_element_new_3d", unsafe {
+        lrb_element_new_3d(p.0, g, &mut fresh)
+    }) != LRB_OK
+    {
+        return;
+    }
+    let run = |c: &mut Case, el: *mut lrb_element| -> (i32, i32, Vec<u64>) {
+        // SAFETY: a live element; `s` has `n` doubles, `trial` 12; no report.
+        let imported = unsafe { lrb_element_set_committed_state(el, s.as_ptr(), n) };
+        c.status("lrb_element_set_committed_state", imported);
+        // SAFETY: as above.
+        let rc = unsafe { lrb_element_set_trial(el, trial.as_ptr(), 12, 0.0, null_mut()) };
+        c.status("lrb_element_set_trial", rc);
+        let mut f = [0.0; 12];
+        if rc == LRB_OK {
+            // SAFETY: a live element, `f` has 12 doubles.
+            c.status("lrb_element_resisting_force", unsafe {
+                lrb_element_resisting_force(el, f.as_mut_ptr(), 12)
+            });
+        }
+        (imported, rc, bits(&f))
+    };
+    let walked = run(c, e);
+    let new = run(c, fresh);
+    c.t.imports += 1;
+    if walked != new {
+        c.find(
+            Finding::ImportNotReset,
+            format!(
+                "3-D handle at {trial:?}: walked element import {} trial {}, fresh import {} trial {}",
+                name(walked.0),
+                name(walked.1),
+                name(new.0),
+                name(new.1)
+            ),
+        );
+    }
+    // SAFETY: an element from `lrb_element_new_3d`, freed once.
+    unsafe { lrb_element_free(fresh) };
+}
+
+/// The unit systems of the unit-equivalence walk, the first the one of the case's text.
+const UNIT_SYSTEMS: [&std::ffi::CStr; 3] = [c"kN-mm-s", c"N-m-s", c"kip-in-s"];
+
+/// `(length, force)` factors from kN-mm-s to the unit system `label`.
+fn unit_factors(label: &std::ffi::CStr) -> (f64, f64) {
+    let from = UnitSystem::parse("kN-mm-s").expect("a known unit system");
+    let to = UnitSystem::parse(label.to_str().expect("ASCII")).expect("a known unit system");
+    (
+        from.factor_to(&to, Dimension::LENGTH),
+        from.factor_to(&to, Dimension::FORCE),
+    )
+}
+
+/// The case's bearing (its TOML text, with a heated lead core half the time) in
+/// kN-mm-s, converted by `lrb_params_to_units` to N-m-s and kip-in-s: a walk of the
+/// basic kernel with physical time in all three gives the same statuses and the same
+/// forces to [`UNITS_TOLERANCE`] ([`Finding::UnitsDiffer`]).
+fn units_walk(c: &mut Case, text: &str, v: &[f64], steps: usize) {
+    let mut text = text.to_string();
+    if v.len() == 18 && v[12] != 0.0 && c.chance(0.5) {
+        text += &format!(
+            "[lead.heating]\nstrength_decay = {}\nsteel_conductivity = {}\nsteel_diffusivity = {}\n",
+            c.uniform(0.005, 0.015),
+            c.uniform(20.0, 60.0),
+            c.uniform(1e-5, 3e-5)
+        );
+    }
+    let Some(base) = params_from_toml(c, text.as_bytes()) else {
+        return;
+    };
+    let mut sets = vec![];
+    for label in UNIT_SYSTEMS {
+        let mut q = null_mut();
+        // SAFETY: a live handle, a NUL-terminated label, a writable out pointer.
+        let rc = unsafe { lrb_params_to_units(base.0, label.as_ptr(), &mut q) };
+        if c.status("lrb_params_to_units", rc) != LRB_OK {
+            c.find(
+                Finding::UnitsDiffer,
+                format!("to_units({label:?}) gave {}", name(rc)),
+            );
+            return;
+        }
+        sets.push((Params(q), unit_factors(label)));
+    }
+    let info = bearing_info(c, &base);
+    let (d_o, h, tr) = (v[0], info.height, info.rubber_thickness);
+    let scale = (info.shear_stiffness * h).max(f64::MIN_POSITIVE);
+    let n = state_len(c, &base);
+    let mut states: Vec<Vec<f64>> = sets
+        .iter()
+        .map(|(q, _)| {
+            let mut s0 = vec![0.0; n];
+            // SAFETY: `s0` has `n` doubles; `q` a live handle.
+            c.status("lrb_state_init", unsafe {
+                lrb_state_init(q.0, s0.as_mut_ptr(), n)
+            });
+            s0
+        })
+        .collect();
+    for _ in 0..steps {
+        let (u0, w0) = (states[0][0], states[0][1]);
+        let d = [
+            u0 + c.uniform(-0.3, 0.3) * h,
+            w0 + c.uniform(-0.01, 0.003) * h,
+        ];
+        let dt = if c.chance(0.8) {
+            c.uniform(0.0, 0.05)
+        } else {
+            0.0
+        };
+        let edge = 2.0 * (d_o + h);
+        let near =
+            |x: f64, bound: f64| (x.abs() - bound.abs()).abs() <= 1e-12 * bound.abs().max(1.0);
+        if near(d[0], edge) || near(d[1], w_max(d[0], tr)) || near(d[1], 2.0 * h) {
+            c.t.unit_edge_skipped += 1;
+            continue;
+        }
+        let mut results = vec![];
+        for ((q, (lf, ff)), s0) in sets.iter().zip(&states) {
+            let (mut s1, mut f, mut k) = (vec![0.0; n], [0.0; 3], [0.0; 6]);
+            let di = [d[0] * lf, d[1] * lf];
+            let mut r = new_report();
+            // SAFETY: buffers of the documented lengths; `q` a live handle.
+            let rc = unsafe {
+                lrb_integrate(
+                    q.0,
+                    s0.as_ptr(),
+                    s1.as_mut_ptr(),
+                    n,
+                    di.as_ptr(),
+                    dt,
+                    LRB_TANGENT_CONSISTENT,
+                    f.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    &mut r,
+                )
+            };
+            c.status("lrb_integrate (units)", rc);
+            // Forces back in kN and kN·mm.
+            let back = [f[0] / ff, f[1] / ff, f[2] / (ff * lf)];
+            results.push((rc, back, s1));
+        }
+        c.t.unit_steps += 1;
+        let (rc0, f0, _) = results[0].clone();
+        let mut worst = 0.0f64;
+        for (rc, f, _) in &results[1..] {
+            if *rc != rc0 {
+                worst = f64::INFINITY;
+            } else if rc0 == LRB_OK {
+                for (j, (a, b)) in f.iter().zip(&f0).enumerate() {
+                    let fs = if j == 2 { scale * h } else { scale };
+                    worst = worst.max((a - b).abs() / b.abs().max(fs));
+                }
+            }
+        }
+        if worst.is_finite() {
+            c.t.unit_max_deviation = c.t.unit_max_deviation.max(worst);
+        }
+        if worst.is_nan() || worst > UNITS_TOLERANCE {
+            let statuses: Vec<String> = results.iter().map(|r| name(r.0)).collect();
+            c.find(
+                Finding::UnitsDiffer,
+                format!("at {d:?} (kN-mm), dt {dt}: statuses {statuses:?}, largest force difference {worst:.3e}"),
+            );
+            return;
+        }
+        if rc0 == LRB_OK && c.chance(0.7) {
+            for (s0, (_, _, s1)) in states.iter_mut().zip(results) {
+                *s0 = s1;
+            }
+        }
+    }
 }
 
 /// One case: draw parameters, build them every way, and exercise what was accepted.
@@ -1181,6 +1611,9 @@ fn run_case(c: &mut Case) {
         }
         if c.chance(0.15) {
             hostile_texts(c, &text);
+        }
+        if p.is_some() && c.chance(0.3) {
+            units_walk(c, &text, &v, 10);
         }
         r
     } else {

@@ -91,14 +91,56 @@ fn within(c: &mut Checker, field: &str, what: &str, v: f64, lo: f64, hi: f64) {
     }
 }
 
-/// The domain of validity (`docs/reliability.md` §1): magnitudes and ratios within
-/// bounds generous for any real bearing in any consistent unit set. Run only when every
-/// per-field limit holds (all values finite, positive where required).
+/// `lo <= v·si <= hi` for a magnitude `v` whose SI value is `v·si` (bounds in SI, so the
+/// same bearing is accepted or refused in every unit system), else a violation naming
+/// the bound in SI.
+fn within_si(
+    c: &mut Checker,
+    field: &str,
+    (what, unit): (&str, &str),
+    v: f64,
+    si: f64,
+    (lo, hi): (f64, f64),
+) {
+    let x = v * si;
+    if !(x >= lo && x <= hi) {
+        c.fail(
+            field,
+            num(v),
+            format!(
+                "{what} = {} {unit} must be in [{}, {}] {unit} (SI whatever the file's units; \
+                 domain of validity, docs/reliability.md §1)",
+                num(x),
+                num(lo),
+                num(hi)
+            ),
+        );
+    }
+}
+
+/// The domain of validity (`docs/reliability.md` §1): magnitudes (in SI) and ratios
+/// within bounds generous for any real bearing. Run only when every per-field limit
+/// holds (all values finite, positive where required, the units known).
 fn domain(c: &mut Checker, spec: &BearingSpec) {
     let g = &spec.geometry;
     let r = &spec.rubber;
+    // Known: `units` is a per-field limit, checked before.
+    let Some(units) = UnitSystem::parse(&spec.units) else {
+        return;
+    };
     let (d_o, t_r) = (g.outer_diameter, g.rubber_layer_thickness);
-    within(c, "geometry.outer_diameter", "Do", d_o, 1e-6, 1e9);
+    let (metre, pascal) = (
+        units.length_m,
+        units.force_n / (units.length_m * units.length_m),
+    );
+    within_si(
+        c,
+        "geometry.outer_diameter",
+        ("Do", "m"),
+        d_o,
+        metre,
+        (1e-9, 1e9),
+    );
     let ratio = "geometry.inner_diameter / geometry.outer_diameter";
     within(
         c,
@@ -137,7 +179,14 @@ fn domain(c: &mut Checker, spec: &BearingSpec) {
         100.0,
     );
     let g0 = r.shear_modulus;
-    within(c, "rubber.shear_modulus", "G0", g0, 1e-9, 1e9);
+    within_si(
+        c,
+        "rubber.shear_modulus",
+        ("G0", "Pa"),
+        g0,
+        pascal,
+        (1e-9, 1e18),
+    );
     // The shape factor, given or from its rule (a rule on a very thin layer gives an S
     // of thousands, whose axial stiffness the local solve cannot resolve).
     let (d_i, area) = (
