@@ -6,9 +6,10 @@ use std::sync::Arc;
 use lead_rubber::drivers::{AxialControl, cyclic_path, run_displacements, trial_at_axial_load};
 use lead_rubber::element::Vector6;
 use lead_rubber::{
-    BasicElement2d, Bearing2d, BearingElement, BearingParams, Element2d, Element2dConfig,
-    ElementError, Input2d, LimitState, NewtonOptions, ParamError, Response, State2d, StepError,
-    TangentKind, initial_step, integrate, integrate_with,
+    BasicElement2d, BasicElement3d, Bearing2d, BearingElement, BearingParams, Element2d,
+    Element2dConfig, Element3d, Element3dConfig, ElementError, Input2d, Input3d, LimitState,
+    NewtonOptions, ParamError, Response, State2d, StepError, TangentKind, initial_step, integrate,
+    integrate_with,
 };
 
 fn virgin(p: &BearingParams) -> State2d {
@@ -675,3 +676,115 @@ fn with_line(text: &str, table: &str, key: &str, value: &str) -> String {
         text.replacen(&header, &format!("{header}\n{line}"), 1)
     }
 }
+
+/// On the cavitation plateau (every spring at `σc`) `P` depends on neither `u` nor `w`:
+/// the tangent's `P` row is zero and `dF/du|_P = K_uu − K_uw·K_wu/K_ww` would be `0/0`.
+/// Holding `P` needs no vertical motion there, so the lateral stiffness is `K_uu`
+/// (`docs/theory.md` §6), finite, in 2-D and 3-D (the 2×2 `K_ss`), and the basic step's
+/// `past_critical` flag agrees with its sign; off the plateau it is the condensation.
+#[test]
+fn lateral_stiffness_on_the_cavitation_plateau_is_the_shear_stiffness_at_fixed_w() {
+    let p = preset("thesis-lrb");
+    for u in [0.0, 5.0, 50.0] {
+        let mut el = BasicElement2d::new(p.clone()).unwrap();
+        let step = el.set_trial_basic(&uw(u, -100.0)).unwrap();
+        let past_critical = step.report.past_critical;
+        let k = el.basic_tangent().k;
+        assert_eq!((k[(1, 0)], k[(1, 1)]), (0.0, 0.0), "u = {u}: P row {k}");
+        let lat = response(&el, Response::LateralStiffness);
+        assert_eq!(lat, vec![k[(0, 0)]], "u = {u}");
+        assert!(lat[0].is_finite() && lat[0] > 0.0, "u = {u}: {lat:?}");
+        assert_eq!(past_critical, lat[0] < 0.0);
+        assert!(!el.trial().report.limits.contains(LimitState::PastCritical));
+
+        let mut e3 = BasicElement3d::new(p.clone()).unwrap();
+        e3.set_trial_basic(&Input3d::new([u, 0.5 * u], -100.0))
+            .unwrap();
+        let k3 = e3.basic_tangent().k;
+        assert_eq!(
+            (k3[(2, 0)], k3[(2, 1)], k3[(2, 2)]),
+            (0.0, 0.0, 0.0),
+            "{k3}"
+        );
+        let lat3 = response(&e3, Response::LateralStiffness);
+        let kss = [k3[(0, 0)], k3[(1, 0)], k3[(0, 1)], k3[(1, 1)]];
+        assert_eq!(lat3, kss.to_vec(), "u = {u}");
+    }
+    // Off the plateau (partial cavitation) the same response is the condensation.
+    let mut el = BasicElement2d::new(p.clone()).unwrap();
+    el.set_trial_basic(&uw(50.0, -1.0)).unwrap();
+    let k = el.basic_tangent().k;
+    assert_ne!(k[(1, 1)], 0.0);
+    let lat = response(&el, Response::LateralStiffness);
+    assert_eq!(lat, vec![k[(0, 0)] - k[(0, 1)] * k[(1, 0)] / k[(1, 1)]]);
+}
+
+/// Every response of every element kind is finite on and off the plateau, at the
+/// virgin state and under compression (a response never hands out NaN with success).
+#[test]
+fn every_response_of_every_kind_is_finite_on_and_off_the_cavitation_plateau() {
+    let p = preset("thesis-lrb");
+    let h = p.derived().height;
+    type Driven = (Box<dyn BearingElement>, Vec<Vec<f64>>);
+    let mut kinds: Vec<Driven> = Vec::new();
+    let basic = |u: f64, w: f64| vec![u, w];
+    kinds.push((
+        Box::new(BasicElement2d::new(p.clone()).unwrap()),
+        vec![
+            basic(0.0, -100.0),
+            basic(30.0, -100.0),
+            basic(30.0, 2.0),
+            basic(0.0, 0.0),
+        ],
+    ));
+    kinds.push((
+        Box::new(BasicElement3d::new(p.clone()).unwrap()),
+        vec![
+            vec![0.0, 0.0, -100.0],
+            vec![30.0, 10.0, -100.0],
+            vec![30.0, 10.0, 2.0],
+        ],
+    ));
+    let ug2 = |u: f64, w: f64| vec![0.0, 0.0, 0.0, -w, u, 0.0];
+    kinds.push((
+        Box::new(element(&p, h, 0.0, 0.5)),
+        vec![ug2(0.0, -100.0), ug2(30.0, -100.0), ug2(30.0, 2.0)],
+    ));
+    let ug3 = |u: f64, w: f64| {
+        let mut v = vec![0.0; 12];
+        v[7] = u;
+        v[8] = -w;
+        v
+    };
+    let e3 = Element3d::new(
+        p.clone(),
+        [0.0; 3],
+        [0.0, 0.0, h],
+        Element3dConfig::default(),
+    );
+    kinds.push((
+        Box::new(e3.unwrap()),
+        vec![ug3(0.0, -100.0), ug3(30.0, -100.0), ug3(30.0, 2.0)],
+    ));
+    for (mut el, inputs) in kinds {
+        for input in inputs {
+            el.set_trial(&input).unwrap();
+            for &(name, r) in Response::NAMES {
+                let mut out = Vec::new();
+                match el.response(r, &mut out) {
+                    Ok(()) => assert!(
+                        out.iter().all(|v| v.is_finite()),
+                        "{} {input:?}: {name} = {out:?}",
+                        el.kind()
+                    ),
+                    Err(e) => assert!(
+                        matches!(e, ElementError::ResponseUnavailable { .. }),
+                        "{} {input:?}: {name}: {e}",
+                        el.kind()
+                    ),
+                }
+            }
+        }
+    }
+}
+

@@ -2,7 +2,7 @@
 //! for every kind; vector quantities have two values (`y`, `z`) in 3-D.
 
 use super::{Element, Kinematics, Values};
-use crate::error::ElementError;
+use crate::error::{ElementError, StepError, first_non_finite};
 use crate::kernel::{Geometry, Quantity};
 
 /// A response of an element's current trial.
@@ -155,6 +155,15 @@ pub(super) fn write<K: Kinematics>(
                 rep.residual,
             ]);
         }
+    }
+    // Never a NaN or an infinity with success: a value without a finite definition (the
+    // lateral stiffness where `P` is held by no lateral motion) is a typed error.
+    if let Some((_, value)) = first_non_finite(out) {
+        out.clear();
+        return Err(ElementError::Step(StepError::NonFinite {
+            field: r.name(),
+            value,
+        }));
     }
     Ok(())
 }

@@ -103,10 +103,19 @@ pub struct Tangent2d {
 }
 
 impl Tangent2d {
-    /// Lateral stiffness at constant axial force, `dF/du|_P = K_uu − K_uw·K_wu/K_ww`; it
-    /// changes sign at the critical point (`docs/theory.md` §6).
+    /// Lateral stiffness at constant axial force, `dF/du|_P = K_uu − K_uw·K_wu/K_ww`: the
+    /// slope of `F` along the path `dw/du = −K_wu/K_ww` that holds `P`; it changes sign at
+    /// the critical point (`docs/theory.md` §6). Where `P` does not depend on `u`
+    /// (`K_wu = 0`, e.g. the cavitation plateau, where the whole `P` row is zero) holding
+    /// `P` needs no vertical motion, so the path is `dw = 0` and the value `K_uu`, not
+    /// `0/0`. Non-finite only where `P` is held by no lateral motion (`K_ww = 0`,
+    /// `K_wu ≠ 0`): no such slope exists, and the response refuses it.
     pub fn lateral_stiffness_at_constant_axial_load(&self) -> f64 {
-        self.k[(0, 0)] - self.k[(0, 1)] * self.k[(1, 0)] / self.k[(1, 1)]
+        let k = &self.k;
+        if k[(1, 0)] == 0.0 {
+            return k[(0, 0)];
+        }
+        k[(0, 0)] - k[(0, 1)] * k[(1, 0)] / k[(1, 1)]
     }
 
     /// The element tangent from the sensitivities `dX/dd`: the shear row, the axial row

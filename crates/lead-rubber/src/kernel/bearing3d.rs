@@ -132,9 +132,15 @@ pub struct Tangent3d {
 }
 
 impl Tangent3d {
-    /// Lateral stiffness at constant axial force, `K_ss − K_sw·K_ws/K_ww` (2×2).
+    /// Lateral stiffness at constant axial force, `K_ss − K_sw·K_ws/K_ww` (2×2), as
+    /// [`super::Tangent2d::lateral_stiffness_at_constant_axial_load`]: where `P` does not depend
+    /// on the lateral deformation (`K_ws = 0`, e.g. the cavitation plateau) it is `K_ss`,
+    /// the path that holds `P` being `dw = 0`.
     pub fn lateral_stiffness_at_constant_axial_load(&self) -> Matrix2<f64> {
         let k = &self.k;
+        if k[(2, 0)] == 0.0 && k[(2, 1)] == 0.0 {
+            return k.fixed_view::<2, 2>(0, 0).into_owned();
+        }
         Matrix2::from_fn(|i, j| k[(i, j)] - k[(i, 2)] * k[(2, j)] / k[(2, 2)])
     }
 
