@@ -788,3 +788,46 @@ fn every_response_of_every_kind_is_finite_on_and_off_the_cavitation_plateau() {
     }
 }
 
+/// An imported two-node record holds only what a committed state can: a stored nodal
+/// displacement beyond the range every trial is held to (translations within 1e9
+/// bearing sizes, rotations within ±π/2) is refused as an invalid record naming the
+/// entry (a rotation of −f64::MAX was accepted and gave non-finite nodal forces), and the
+/// element is unchanged.
+#[test]
+fn imported_nodal_entries_beyond_the_models_range_are_refused_naming_the_entry() {
+    let p = preset("thesis-lrb");
+    let h = p.derived().height;
+    let e2 = element(&p, h, 0.3, 0.5);
+    let e3 = Element3d::new(
+        p.clone(),
+        [0.0; 3],
+        [0.0, 0.0, h],
+        Element3dConfig::default(),
+    );
+    let mut kinds: Vec<Box<dyn BearingElement>> = vec![Box::new(e2), Box::new(e3.unwrap())];
+    for el in &mut kinds {
+        let mut input = vec![0.0; el.input_len()];
+        input[el.input_len() / 2] = 1.0;
+        el.set_trial(&input).unwrap();
+        el.commit().unwrap();
+        let good = el.committed_record();
+        let force = el.resisting_force().to_vec();
+        let stored = el.record_len() - el.input_len();
+        for i in stored..el.record_len() {
+            let name = el.record_name(i).unwrap();
+            for bad in [-f64::MAX, 1e300] {
+                let mut rec = good.clone();
+                rec[i] = bad;
+                let e = el.restart(&rec).unwrap_err();
+                assert!(matches!(e, ElementError::Record(_)), "{name}: {e}");
+                assert!(e.to_string().contains(&format!("{name} = ")), "{name}: {e}");
+                assert_eq!(bits(&el.committed_record()), bits(&good), "{name}");
+                assert_eq!(el.resisting_force(), &force[..], "{name}");
+            }
+        }
+        // The record as exported imports as it is, with finite forces.
+        el.restart(&good).unwrap();
+        assert_eq!(bits(&el.committed_record()), bits(&good));
+        assert!(el.resisting_force().iter().all(|f| f.is_finite()));
+    }
+}

@@ -194,18 +194,36 @@ fn host_response<K: Kinematics>(
     out: &Outcome<K::Geometry>,
     kind: TangentKind,
 ) -> Result<(K::Force, Option<K::Stiffness>), StepError> {
-    match (kind, &out.tangent) {
+    let (force, stiffness) = match (kind, &out.tangent) {
         (TangentKind::Consistent, Some(t)) => {
             let (f, k) = kin.force_and_stiffness(local, &out.forces, t);
-            Ok((f, Some(k)))
+            (f, Some(k))
         }
-        (TangentKind::Consistent, None) => Err(NO_TANGENT),
-        (TangentKind::Elastic, _) => Ok((
+        (TangentKind::Consistent, None) => return Err(NO_TANGENT),
+        (TangentKind::Elastic, _) => (
             kin.force(local, &out.forces),
             Some(initial_stiffness(kin, p)?),
-        )),
-        (TangentKind::None, _) => Ok((kin.force(local, &out.forces), None)),
+        ),
+        (TangentKind::None, _) => (kin.force(local, &out.forces), None),
+    };
+    check_host_finite::<K>(&force, stiffness.as_ref())?;
+    Ok((force, stiffness))
+}
+
+/// The host force and stiffness are finite: a success never hands out a NaN or an
+/// infinity. The nodal range ([`check_nodal_range`]) keeps the kinematics' products
+/// inside `f64`; this is the net under it.
+fn check_host_finite<K: Kinematics>(
+    force: &K::Force,
+    stiffness: Option<&K::Stiffness>,
+) -> Result<(), StepError> {
+    let stiffness = stiffness.map_or(&[][..], |k| k.values());
+    for (field, values) in [("force", force.values()), ("stiffness", stiffness)] {
+        if let Some((_, value)) = first_non_finite(values) {
+            return Err(StepError::NonFinite { field, value });
+        }
     }
+    Ok(())
 }
 
 /// The stateless element pipeline: host input → basic input → kernel from `state0` →
@@ -319,8 +337,11 @@ pub fn integrate_element_in_place<K: Kinematics>(
     // The host response is computed before the record is written, so a failure leaves
     // the buffer as it was.
     let (head, stored) = state.split_at_mut(n);
-    let out = kernel::integrate_in_place(p, head, &basic, basic_kind(kind), opts)?;
-    finish_element(kin, p, &local, out, input, kind, stored)
+    let (out, (force, stiffness)) =
+        kernel::integrate_in_place_then(p, head, &basic, basic_kind(kind), opts, |out| {
+            host_response(kin, p, &local, out, kind)
+        })?;
+    Ok(store_input(out, force, stiffness, input, stored))
 }
 
 /// The host response of a solved trial, and the stored input written after the bearing
@@ -335,14 +356,25 @@ fn finish_element<K: Kinematics>(
     stored: &mut [f64],
 ) -> Result<ElementOutcome<K>, StepError> {
     let (force, stiffness) = host_response(kin, p, local, &out, kind)?;
+    Ok(store_input(out, force, stiffness, input, stored))
+}
+
+/// The element outcome, with the stored input written after the bearing record.
+fn store_input<K: Kinematics>(
+    out: Outcome<K::Geometry>,
+    force: K::Force,
+    stiffness: Option<K::Stiffness>,
+    input: &K::Input,
+    stored: &mut [f64],
+) -> ElementOutcome<K> {
     if !stored.is_empty() {
         stored.copy_from_slice(input.values());
     }
-    Ok(ElementOutcome {
+    ElementOutcome {
         basic: out,
         force,
         stiffness,
-    })
+    }
 }
 
 /// The length of the bearing record inside an element record of length `len`, or the
@@ -417,6 +449,7 @@ impl<K: Kinematics> Snapshot<K> {
     ) -> Result<Self, StepError> {
         let tangent = step.tangent.ok_or(NO_TANGENT)?;
         let (force, stiffness) = kin.force_and_stiffness(&local, &step.forces, &tangent);
+        check_host_finite::<K>(&force, Some(&stiffness))?;
         Ok(Snapshot {
             step,
             tangent,
@@ -451,6 +484,7 @@ impl<K: Kinematics> Snapshot<K> {
         )?;
         let tangent = out.tangent.ok_or(NO_TANGENT)?;
         let (force, stiffness) = kin.force_and_stiffness(&local, &out.forces, &tangent);
+        check_host_finite::<K>(&force, Some(&stiffness))?;
         self.step.forces = out.forces;
         self.step.tangent = out.tangent;
         self.step.report = out.report;
@@ -527,6 +561,10 @@ impl<K: Kinematics> Element<K> {
         input: &K::Input,
     ) -> Result<(), ElementError> {
         state.check()?;
+        // Only what a committed state can hold: stored nodal displacements inside the
+        // range every trial is held to (an entry beyond it, e.g. a rotation of −1e308,
+        // gave non-finite nodal forces), named.
+        check_nodal_range::<K>(&self.params, input).map_err(invalid_record)?;
         let (local, basic) = self.kin.basic_input(input, 0.0);
         if !same_deformation::<K::Geometry>(&basic, &state) {
             return Err(ElementError::Record(format!(
@@ -542,7 +580,11 @@ impl<K: Kinematics> Element<K> {
             &basic,
             TangentKind::Consistent,
             &self.options,
-        )?;
+        )
+        .map_err(|e| match e {
+            StepError::OutOfRange { .. } => invalid_record(e),
+            e => ElementError::Step(e),
+        })?;
         // Keep the record exactly as given (the zero-increment re-solve may polish it).
         let step = Step { state, ..step };
         self.committed = Snapshot::of(&self.kin, step, *input, local)?;
@@ -692,6 +734,12 @@ impl<K: Kinematics> Element<K> {
     fn state_len(&self) -> usize {
         K::Geometry::state_len(&self.params)
     }
+}
+
+/// A record refused because no committed state holds it (an entry outside the model's
+/// range), naming the entry.
+fn invalid_record(e: StepError) -> ElementError {
+    ElementError::Record(e.to_string())
 }
 
 /// The basic deformation computed from a host input equals the record's, to round-off

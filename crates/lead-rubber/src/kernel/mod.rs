@@ -332,12 +332,26 @@ pub fn integrate_in_place<G: Geometry>(
     kind: TangentKind,
     opts: &NewtonOptions,
 ) -> Result<Outcome<G>, StepError> {
+    integrate_in_place_then(p, state, input, kind, opts, |_| Ok(())).map(|(out, ())| out)
+}
+
+/// [`integrate_in_place`] with `accept` run on the outcome before the record is written
+/// (the element's host response): if it fails, `state` is untouched too.
+pub(crate) fn integrate_in_place_then<G: Geometry, T>(
+    p: &BearingParams,
+    state: &mut [f64],
+    input: &G::Input,
+    kind: TangentKind,
+    opts: &NewtonOptions,
+    accept: impl FnOnce(&Outcome<G>) -> Result<T, StepError>,
+) -> Result<(Outcome<G>, T), StepError> {
     let (out, sol) = {
         let state0 = checked_view::<G>(p, state)?;
         solve_checked(p, &state0, input, kind, opts, &mut Scratch::default())?
     };
+    let accepted = accept(&out)?;
     G::record(p, &sol, state);
-    Ok(out)
+    Ok((out, accepted))
 }
 
 /// Tolerance of the fixed-point property (`docs/reliability.md` §3): a record returned
