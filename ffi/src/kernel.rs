@@ -21,7 +21,10 @@ use crate::frame3d::{self, lrb_geometry3d};
 use crate::layout::{Record, length_error, record_fault};
 use crate::params::lrb_params;
 use crate::ptr::{self, Out, OutSlice, f64_range, ranges_overlap};
-use crate::status::{Error, LRB_ERR_OVERLAP, LRB_ERR_UNKNOWN_ENUM, guard, lrb_status};
+use crate::status::{
+    Error, LRB_ERR_NO_CONVERGENCE, LRB_ERR_OVERLAP, LRB_ERR_UNKNOWN_ENUM, guard, lrb_status,
+    step_code,
+};
 
 /// Which tangent a state determination returns (`int32_t`; MGIS numbering, so 2 and 3
 /// are unused). Any other value is rejected with `LRB_ERR_UNKNOWN_ENUM`.
@@ -215,15 +218,23 @@ pub(crate) fn report_ok(r: &lead_rubber::StepReport, dt_in: f64) -> lrb_step_rep
     }
 }
 
+/// The report of a failed state determination: `dt_scale` is keyed on the status code,
+/// as documented (`min(in, 0.25)` for every `LRB_ERR_NO_CONVERGENCE`, the local Newton's
+/// and the 3-D biaxial lead-core step's alike; `min(in, 0.5)` for the fatal errors).
 pub(crate) fn report_err(e: &StepError, dt_in: f64) -> lrb_step_report {
-    let (iterations, substeps, residual, cut) = match *e {
+    let cut = if step_code(e) == LRB_ERR_NO_CONVERGENCE {
+        0.25
+    } else {
+        0.5
+    };
+    let (iterations, substeps, residual) = match *e {
         StepError::NoConvergence {
             iterations,
             substeps,
             residual,
             ..
-        } => (iterations, substeps, residual, 0.25),
-        _ => (0, 0, 0.0, 0.5),
+        } => (iterations, substeps, residual),
+        _ => (0, 0, 0.0),
     };
     lrb_step_report {
         dt_scale: dt_in.min(cut),

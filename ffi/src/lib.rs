@@ -161,10 +161,10 @@ mod tests {
         assert!(lrb_status_is_recoverable(21));
     }
 
-    #[test]
-    fn step_error_codes_agree_with_the_core_classification() {
+    /// One step error of every kind.
+    fn every_step_error() -> [lead_rubber::StepError; 7] {
         use lead_rubber::StepError;
-        for e in [
+        [
             StepError::LeadCoreNoConvergence {
                 iterations: 3,
                 residual: 1.0,
@@ -187,7 +187,7 @@ mod tests {
             StepError::RecordLength {
                 geometry: "2-D",
                 len: 3,
-                expected: 44,
+                expected: 46,
             },
             StepError::InvalidState("x"),
             StepError::OutOfRange {
@@ -197,12 +197,35 @@ mod tests {
                 max: 60.0,
                 basis: "-2 H <= w <= Tr + |u|",
             },
-        ] {
+        ]
+    }
+
+    #[test]
+    fn step_error_codes_agree_with_the_core_classification() {
+        for e in every_step_error() {
             assert_eq!(
                 lrb_status_is_recoverable(status::step_code(&e)),
                 e.is_recoverable(),
                 "{e:?}"
             );
+        }
+    }
+
+    /// `dt_scale` after a failure is the documented one of its status: `min(in, 0.25)`
+    /// for every `LRB_ERR_NO_CONVERGENCE` (the biaxial lead-core step's too, which gave
+    /// 0.5), `min(in, 0.5)` for every other code.
+    #[test]
+    fn failure_dt_scale_is_the_documented_one_of_its_status() {
+        for e in every_step_error() {
+            let code = status::step_code(&e);
+            let cut = if code == LRB_ERR_NO_CONVERGENCE {
+                0.25
+            } else {
+                0.5
+            };
+            assert_eq!(kernel::report_err(&e, 1.0).dt_scale, cut, "{e:?}");
+            assert_eq!(kernel::report_err(&e, 0.1).dt_scale, 0.1, "{e:?}");
+            assert_eq!(kernel::report_err(&e, 8.0).dt_scale, cut, "{e:?}");
         }
     }
 }
