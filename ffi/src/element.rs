@@ -725,14 +725,14 @@ fn response_of(id: i32) -> Result<Response, Error> {
 pub unsafe extern "C" fn lrb_response_id(name: *const c_char) -> i32 {
     guard_value("lrb_response_id", -1, || {
         // SAFETY: caller contract of this function.
-        let name = match unsafe { ptr::c_str(name, "name") } {
+        let name = match unsafe { ptr::name(name, "name") } {
             Ok(n) => n,
             Err(e) => {
                 crate::status::set_last_error(format!("lrb_response_id: {}", e.msg));
                 return -1;
             }
         };
-        let id = Response::from_name(name)
+        let id = Response::from_name(&name)
             .and_then(|r| RESPONSE_IDS.iter().find(|(_, x)| *x == r).map(|(i, _)| *i));
         id.unwrap_or_else(|| {
             crate::status::set_last_error(format!(

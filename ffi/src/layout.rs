@@ -389,10 +389,10 @@ unsafe fn offset_of(
     // SAFETY: caller contract of this function.
     let out = unsafe { Out::new(offset, "offset") }?;
     // SAFETY: caller contract of this function.
-    let name = unsafe { ptr::c_str(name, "name") }?;
+    let name = unsafe { ptr::name(name, "name") }?;
     let i = rec
-        .index(&p.params, name)
-        .ok_or_else(|| unknown_name(name, rec.len(&p.params)))?;
+        .index(&p.params, &name)
+        .ok_or_else(|| unknown_name(&name, rec.len(&p.params)))?;
     out.write(i);
     Ok(())
 }

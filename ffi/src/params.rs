@@ -295,7 +295,8 @@ pub unsafe extern "C" fn lrb_params_from_json(
 
 /// A built-in parameter set by NUL-terminated name: `"thesis-lrb"` (Lalwani 2017 Table
 /// 4-1 lead-rubber bearing) or `"thesis-elastomeric"` (Table 3-1 elastomeric bearing).
-/// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_UNKNOWN_NAME`.
+/// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_UNKNOWN_NAME` (also for a name that is not
+/// UTF-8).
 ///
 /// # Safety
 /// `name` must be a NUL-terminated string; `out` must be valid for writing one pointer.
@@ -308,8 +309,8 @@ pub unsafe extern "C" fn lrb_params_preset(
         // SAFETY: caller contract of this function.
         let out = unsafe { Out::new(out, "out") }?;
         // SAFETY: caller contract of this function.
-        let name = unsafe { ptr::c_str(name, "name") }?;
-        let p = BearingParams::preset(name).map_err(|e| Error::params(&e))?;
+        let name = unsafe { ptr::name(name, "name") }?;
+        let p = BearingParams::preset(&name).map_err(|e| Error::params(&e))?;
         hand_out(out, p);
         Ok(())
     })
@@ -421,8 +422,8 @@ pub unsafe extern "C" fn lrb_params_to_values(
 /// from it takes deformations and gives forces in `units`; `lrb_params_to_values` and
 /// `lrb_params_info` of it are in `units` too. Converting into the units `p` is already
 /// in gives an equal copy.
-/// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_INVALID_PARAMS` (an unknown name; the message
-/// names the argument `units` and the known systems).
+/// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_INVALID_PARAMS` (an unknown name, also one
+/// that is not UTF-8; the message names the argument `units` and the known systems).
 ///
 /// # Safety
 /// `p` must be a live parameter handle; `units` a NUL-terminated string; `out` valid for
@@ -439,8 +440,8 @@ pub unsafe extern "C" fn lrb_params_to_units(
         // SAFETY: caller contract of this function.
         let p = unsafe { ptr::handle(p, "p") }?;
         // SAFETY: caller contract of this function.
-        let units = unsafe { ptr::c_str(units, "units") }?;
-        let to = UnitSystem::named("units", units).map_err(|e| Error::params(&e))?;
+        let units = unsafe { ptr::name(units, "units") }?;
+        let to = UnitSystem::named("units", &units).map_err(|e| Error::params(&e))?;
         let spec = p
             .params
             .spec()
@@ -651,6 +652,29 @@ mod tests {
             msg.contains("units = furlong") && msg.contains("N-m-s"),
             "{msg}"
         );
+    }
+
+    /// A name with bytes that are not UTF-8 is an unknown name, with the lookup's own
+    /// documented status (it was `LRB_ERR_PARSE`, which neither function lists).
+    #[test]
+    fn names_that_are_not_utf8_get_the_documented_unknown_name_status() {
+        let p = lrb_params::new(BearingParams::preset("thesis-lrb").unwrap());
+        let mut q: *mut lrb_params = std::ptr::null_mut();
+        let units = c"\xff-mm-s";
+        // SAFETY: live handle, NUL-terminated name, valid out pointer.
+        let rc = unsafe { lrb_params_to_units(&p, units.as_ptr(), &mut q) };
+        assert_eq!(rc, LRB_ERR_INVALID_PARAMS);
+        assert!(q.is_null());
+        let mut buf = [0 as c_char; 512];
+        // SAFETY: `buf` has 512 writable bytes.
+        unsafe { crate::status::lrb_last_error_message(buf.as_mut_ptr(), buf.len()) };
+        // SAFETY: NUL-terminated by lrb_last_error_message.
+        let msg = unsafe { CStr::from_ptr(buf.as_ptr()) }.to_string_lossy();
+        assert!(msg.contains("units = ") && msg.contains("kN-mm-s"), "{msg}");
+        // SAFETY: NUL-terminated name, valid out pointer.
+        let rc = unsafe { lrb_params_preset(c"thesis-\xff".as_ptr(), &mut q) };
+        assert_eq!(rc, crate::status::LRB_ERR_UNKNOWN_NAME);
+        assert!(q.is_null());
     }
 
     #[test]

@@ -12,6 +12,7 @@
 //! the parameter text, which the caller owns for the duration of the call), so host
 //! buffers that alias each other cannot cause undefined behaviour in Rust.
 
+use std::borrow::Cow;
 use std::ffi::{CStr, c_char};
 
 use crate::status::{Error, LRB_ERR_PARSE};
@@ -311,22 +312,18 @@ pub(crate) unsafe fn text<'a>(p: *const c_char, len: usize, arg: &str) -> Result
     })
 }
 
-/// Borrows a NUL-terminated UTF-8 string.
+/// Borrows a NUL-terminated name to look up (preset, unit system, response, record
+/// entry). Bytes that are not UTF-8 become U+FFFD: no name has them, so such a name is an
+/// unknown one and gets the lookup's own documented status, not a parse error.
 ///
 /// # Safety
 /// If `p` is not NULL it must point to a NUL-terminated string, unchanged during the call.
-pub(crate) unsafe fn c_str<'a>(p: *const c_char, arg: &str) -> Result<&'a str, Error> {
+pub(crate) unsafe fn name<'a>(p: *const c_char, arg: &str) -> Result<Cow<'a, str>, Error> {
     if p.is_null() {
         return Err(Error::null(arg));
     }
     // SAFETY: non-NULL and NUL-terminated (caller contract).
-    let s = unsafe { CStr::from_ptr(p) };
-    s.to_str().map_err(|e| {
-        Error::new(
-            LRB_ERR_PARSE,
-            format!("argument `{arg}` is not valid UTF-8: {e}"),
-        )
-    })
+    Ok(unsafe { CStr::from_ptr(p) }.to_string_lossy())
 }
 
 /// Whether `[a, a + na)` and `[b, b + nb)` (byte addresses) intersect.
