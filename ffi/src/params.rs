@@ -27,6 +27,11 @@ pub struct lrb_params {
     /// and owned here: the strings `lrb_state_variable` & co. hand out live as long as
     /// the handle.
     pub(crate) tables: [OnceLock<Box<[Variable]>>; RECORDS],
+    /// The flat array it was made from (`lrb_params_from_values`, padded with `+0.0` to
+    /// 18 entries), which `lrb_params_to_values` gives back bit for bit: the parameter set
+    /// cannot carry what it normalises (`-0.0` read as 0, entries 13 to 17 without a lead
+    /// core).
+    pub(crate) values: Option<[f64; LRB_PARAM_VALUES_LEN]>,
 }
 
 impl lrb_params {
@@ -34,7 +39,13 @@ impl lrb_params {
         lrb_params {
             params: Arc::new(params),
             tables: [const { OnceLock::new() }; RECORDS],
+            values: None,
         }
+    }
+
+    /// Its flat array: the one it was made from, else that of its parameter set.
+    pub(crate) fn flat_values(&self) -> [f64; LRB_PARAM_VALUES_LEN] {
+        self.values.unwrap_or_else(|| to_values(&self.params))
     }
 }
 
@@ -366,33 +377,41 @@ pub unsafe extern "C" fn lrb_params_from_values(
     guard("lrb_params_from_values", || {
         // SAFETY: caller contract of this function.
         let out = unsafe { Out::new(out, "out") }?;
-        let p = match len {
+        let mut flat = [0.0; LRB_PARAM_VALUES_LEN];
+        match len {
             LRB_PARAM_VALUES_LEN => {
                 // SAFETY: caller contract of this function.
-                from_values(&unsafe {
-                    ptr::read_array::<LRB_PARAM_VALUES_LEN>(values, len, "values")
-                }?)?
+                flat = unsafe { ptr::read_array::<LRB_PARAM_VALUES_LEN>(values, len, "values") }?;
             }
             LRB_PARAM_VALUES_LEN_NO_LEAD => {
                 // SAFETY: caller contract of this function.
-                from_values(&unsafe {
+                let v = unsafe {
                     ptr::read_array::<LRB_PARAM_VALUES_LEN_NO_LEAD>(values, len, "values")
-                }?)?
+                }?;
+                flat[..LRB_PARAM_VALUES_LEN_NO_LEAD].copy_from_slice(&v);
             }
             _ if values.is_null() => return Err(Error::null("values")),
             _ => return Err(length_error(len)),
+        }
+        let p = from_values(&flat[..len])?;
+        let handle = lrb_params {
+            values: Some(flat),
+            ..lrb_params::new(p)
         };
-        hand_out(out, p);
+        out.write(Box::into_raw(Box::new(handle)));
         Ok(())
     })
 }
 
 /// Writes the flat array of `p` (the order of `lrb_params_from_values`) into `values`,
-/// which must have exactly `LRB_PARAM_VALUES_LEN` (18) entries; without a lead core,
-/// entries 12 to 17 are 0. The array round-trips bit-exactly through
-/// `lrb_params_from_values` (the same 18 values come back); the parameter set does only
-/// when its tension-law and limit-state fields are the defaults, which the array cannot
-/// carry (see `lrb_params_from_values`).
+/// which must have exactly `LRB_PARAM_VALUES_LEN` (18) entries. A handle made by
+/// `lrb_params_from_values` gives back the array it was made from, bit for bit, for every
+/// accepted array (`-0.0` and whatever entries 13 to 17 held without a lead core
+/// included; a 12-entry array comes back followed by six `+0.0`). Any other handle gives
+/// the array of its parameter set: absent optional fields and, without a lead core,
+/// entries 12 to 17 are `+0.0`; that array round-trips bit-exactly too. The parameter set
+/// round-trips only when its tension-law and limit-state fields are the defaults, which
+/// the array cannot carry (see `lrb_params_from_values`).
 ///
 /// # Safety
 /// `p` must be a live parameter handle; `values` must be valid for writing `len` doubles.
@@ -407,7 +426,7 @@ pub unsafe extern "C" fn lrb_params_to_values(
         let p = unsafe { ptr::handle(p, "p") }?;
         // SAFETY: caller contract of this function.
         let out = unsafe { Out::<[f64; LRB_PARAM_VALUES_LEN]>::array(values, len, "values") }?;
-        out.write(to_values(&p.params));
+        out.write(p.flat_values());
         Ok(())
     })
 }
@@ -652,6 +671,57 @@ mod tests {
             msg.contains("units = furlong") && msg.contains("N-m-s"),
             "{msg}"
         );
+    }
+
+    /// The flat array through the C functions (from, then to).
+    fn through_handle(v: &[f64]) -> Result<[f64; LRB_PARAM_VALUES_LEN], lrb_status> {
+        let mut p: *mut lrb_params = std::ptr::null_mut();
+        // SAFETY: `v` readable for its length, valid out pointer.
+        let rc = unsafe { lrb_params_from_values(v.as_ptr(), v.len(), &mut p) };
+        if rc != crate::status::LRB_OK {
+            return Err(rc);
+        }
+        let mut w = [1.0; LRB_PARAM_VALUES_LEN];
+        // SAFETY: `p` just handed out, `w` writable for 18 doubles.
+        let rc = unsafe { lrb_params_to_values(p, w.as_mut_ptr(), w.len()) };
+        // SAFETY: `p` freed once.
+        unsafe { lrb_params_free(p) };
+        assert_eq!(rc, crate::status::LRB_OK);
+        Ok(w)
+    }
+
+    fn bits(v: &[f64]) -> Vec<u64> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+
+    /// Every accepted array comes back bit for bit: `-0.0` wherever it is accepted (it
+    /// was read as 0 and came back `+0.0` in entries 7, 9 and 12), whatever entries 13 to
+    /// 17 hold without a lead core (NaN included), a 12-entry array followed by `+0.0`.
+    #[test]
+    fn every_accepted_flat_array_round_trips_bit_for_bit() {
+        let lrb = to_values(&BearingParams::preset("thesis-lrb").unwrap());
+        let mut accepted = 0;
+        for i in 0..LRB_PARAM_VALUES_LEN {
+            let mut v = lrb;
+            v[i] = -0.0;
+            if let Ok(w) = through_handle(&v) {
+                assert_eq!(bits(&w), bits(&v), "-0.0 at {i}");
+                accepted += 1;
+            }
+        }
+        // Entries 1, 7, 8, 9, 10 and 12 accept a zero.
+        assert!(accepted >= 6, "{accepted}");
+        let mut v = lrb;
+        v[12] = -0.0;
+        v[13..].copy_from_slice(&[f64::NAN, -0.0, 1e300, -7.0, f64::INFINITY]);
+        assert_eq!(bits(&through_handle(&v).unwrap()), bits(&v));
+        let short = &v[..LRB_PARAM_VALUES_LEN_NO_LEAD];
+        let w = through_handle(short).unwrap();
+        assert_eq!(bits(&w[..LRB_PARAM_VALUES_LEN_NO_LEAD]), bits(short));
+        assert_eq!(bits(&w[LRB_PARAM_VALUES_LEN_NO_LEAD..]), bits(&[0.0; 6]));
+        // A handle made otherwise gives its parameter set's array.
+        let p = lrb_params::new(BearingParams::preset("thesis-lrb").unwrap());
+        assert_eq!(bits(&p.flat_values()), bits(&lrb));
     }
 
     /// A name with bytes that are not UTF-8 is an unknown name, with the lookup's own
