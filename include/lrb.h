@@ -476,7 +476,8 @@ lrb_status lrb_params_from_json(const char *text, size_t len, struct lrb_params 
 
 // A built-in parameter set by NUL-terminated name: `"thesis-lrb"` (Lalwani 2017 Table
 // 4-1 lead-rubber bearing) or `"thesis-elastomeric"` (Table 3-1 elastomeric bearing).
-// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_UNKNOWN_NAME`.
+// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_UNKNOWN_NAME` (also for a name that is not
+// UTF-8).
 //
 // # Safety
 // `name` must be a NUL-terminated string; `out` must be valid for writing one pointer.
@@ -526,11 +527,14 @@ lrb_status lrb_params_preset(const char *name, struct lrb_params **out);
 lrb_status lrb_params_from_values(const double *values, size_t len, struct lrb_params **out);
 
 // Writes the flat array of `p` (the order of `lrb_params_from_values`) into `values`,
-// which must have exactly `LRB_PARAM_VALUES_LEN` (18) entries; without a lead core,
-// entries 12 to 17 are 0. The array round-trips bit-exactly through
-// `lrb_params_from_values` (the same 18 values come back); the parameter set does only
-// when its tension-law and limit-state fields are the defaults, which the array cannot
-// carry (see `lrb_params_from_values`).
+// which must have exactly `LRB_PARAM_VALUES_LEN` (18) entries. A handle made by
+// `lrb_params_from_values` gives back the array it was made from, bit for bit, for every
+// accepted array (`-0.0` and whatever entries 13 to 17 held without a lead core
+// included; a 12-entry array comes back followed by six `+0.0`). Any other handle gives
+// the array of its parameter set: absent optional fields and, without a lead core,
+// entries 12 to 17 are `+0.0`; that array round-trips bit-exactly too. The parameter set
+// round-trips only when its tension-law and limit-state fields are the defaults, which
+// the array cannot carry (see `lrb_params_from_values`).
 //
 // # Safety
 // `p` must be a live parameter handle; `values` must be valid for writing `len` doubles.
@@ -546,8 +550,8 @@ lrb_status lrb_params_to_values(const struct lrb_params *p, double *values, size
 // from it takes deformations and gives forces in `units`; `lrb_params_to_values` and
 // `lrb_params_info` of it are in `units` too. Converting into the units `p` is already
 // in gives an equal copy.
-// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_INVALID_PARAMS` (an unknown name; the message
-// names the argument `units` and the known systems).
+// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_INVALID_PARAMS` (an unknown name, also one
+// that is not UTF-8; the message names the argument `units` and the known systems).
 //
 // # Safety
 // `p` must be a live parameter handle; `units` a NUL-terminated string; `out` valid for
@@ -580,13 +584,14 @@ lrb_status lrb_params_info(const struct lrb_params *p, struct lrb_bearing_info *
 void lrb_params_free(struct lrb_params *p);
 
 // Number of doubles of one 2-D bearing record for parameters `p` into `*len`:
-// `LRB_STATE_FIXED_LEN` (24) plus one `eps_max[k]` per vertical spring of a set
-// (`section.springs`). This is the `state_len` of `lrb_integrate` and the length of a
+// `LRB_STATE_FIXED_LEN` plus one `eps_max[k]` per vertical spring of a set
+// (`section.springs`; 46 for the thesis presets). This is the `state_len` of `lrb_integrate` and the length of a
 // basic handle's record (`lrb_element_state_len`). Errors: `LRB_ERR_NULL_ARGUMENT`.
 //
 // # Safety
 // `p` must be a live parameter handle; `len` valid for one write.
-lrb_status lrb_state_len(const struct lrb_params *p, size_t *len);
+lrb_status lrb_state_len(const struct lrb_params *p,
+                         size_t *len);
 
 // Describes entry `index` (0 to `lrb_state_len - 1`) of the 2-D bearing record of
 // parameters `p`: its name (as used by `lrb_state_offset`, e.g. `"z"`, `"deps0/dw"`,
@@ -627,8 +632,8 @@ lrb_status lrb_state_offset(const struct lrb_params *p, const char *name, size_t
 lrb_status lrb_state_init(const struct lrb_params *p, double *state, size_t len);
 
 // Number of doubles of one 3-D bearing record for parameters `p` into `*len`:
-// `LRB_STATE3D_FIXED_LEN` (52) plus one `eps_max[k]` per cell of the section's grid
-// inside the annulus (a few hundred for 20 springs).
+// `LRB_STATE3D_FIXED_LEN` plus one `eps_max[k]` per cell of the section's grid
+// inside the annulus (394 for the thesis presets).
 //
 // # Safety
 // `p` must be a live parameter handle; `len` valid for one write.
@@ -974,7 +979,7 @@ size_t lrb_element_force_len(const struct lrb_element *e);
 // two-node elements by the committed global nodal displacements (6 or 12), which fix
 // the end rotations and the chord of the force vector after a restart; so it is
 // `lrb_state_len`, `lrb_element2d_state_len` or `lrb_element3d_state_len` of the
-// element's parameters (44, 50 or 404 for the thesis presets). Entries are named by
+// element's parameters (46, 52 or 406 for the thesis presets). Entries are named by
 // `lrb_element_state_variable`. 0 if `e` is NULL.
 //
 // # Safety
@@ -1077,10 +1082,13 @@ lrb_status lrb_element_status(const struct lrb_element *e);
 lrb_status lrb_element_committed_state(struct lrb_element *e, double *state, size_t len);
 
 // Imports a committed record (restart) as `lrb_element_committed_state` wrote it
-// (`len` = `lrb_element_state_len`): validates it (finite, tilt in range, and for a
-// two-node element that the bearing record's deformation is that of the stored nodal
-// displacements, and that `eps_max_peak` is the largest `eps_max[k]`;
-// `LRB_ERR_INVALID_STATE` otherwise), re-solves forces and tangent at
+// (`len` = `lrb_element_state_len`): validates it (every entry finite,
+// `LRB_ERR_NON_FINITE` otherwise; the tilt in range, `eps_max_peak` the largest
+// `eps_max[k]`, the deformation inside the model's range and, for a two-node element,
+// the stored nodal displacements inside the range every trial is held to (translations
+// within 1e9 max(Do, H), rotations within +-pi/2) and the bearing record's deformation
+// that of them; `LRB_ERR_INVALID_STATE` otherwise; the message names the entry),
+// re-solves forces and tangent at
 // the committed deformation with the element's own kinematics, and makes it both the
 // committed state and the current trial. Later trials are bit-identical to those of an
 // uninterrupted run. Clears the sticky status and the poisoning. On error the element is
@@ -1116,7 +1124,11 @@ lrb_status lrb_element_response_len(struct lrb_element *e, int32_t id, size_t *l
 // Writes response `id` of the current trial into `buf` (`len` doubles, at least
 // `lrb_element_response_len`) and its length to `*written`. Errors:
 // `LRB_ERR_UNKNOWN_ENUM` (id), `LRB_ERR_INVALID_ARGUMENT` (not available for this kind),
-// `LRB_ERR_BAD_LENGTH` (buffer too small; the message gives the size needed).
+// `LRB_ERR_BAD_LENGTH` (buffer too small; the message gives the size needed),
+// `LRB_ERR_NON_FINITE` (no finite value: `lateralStiffness` where `P` is held by no
+// lateral motion, `dP/dw = 0` with `dP/du != 0`). Every value written is finite. On the
+// cavitation plateau, where `P` depends on neither deformation, `lateralStiffness` is
+// `dF/du` at fixed `w` (`docs/theory.md` §6).
 //
 // # Safety
 // `e` a live element; `buf` writable for `len` doubles; `written` writable.

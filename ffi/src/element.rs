@@ -282,7 +282,7 @@ pub unsafe extern "C" fn lrb_element_force_len(e: *const lrb_element) -> usize {
 /// two-node elements by the committed global nodal displacements (6 or 12), which fix
 /// the end rotations and the chord of the force vector after a restart; so it is
 /// `lrb_state_len`, `lrb_element2d_state_len` or `lrb_element3d_state_len` of the
-/// element's parameters (44, 50 or 404 for the thesis presets). Entries are named by
+/// element's parameters (46, 52 or 406 for the thesis presets). Entries are named by
 /// `lrb_element_state_variable`. 0 if `e` is NULL.
 ///
 /// # Safety
@@ -562,10 +562,13 @@ pub unsafe extern "C" fn lrb_element_committed_state(
 }
 
 /// Imports a committed record (restart) as `lrb_element_committed_state` wrote it
-/// (`len` = `lrb_element_state_len`): validates it (finite, tilt in range, and for a
-/// two-node element that the bearing record's deformation is that of the stored nodal
-/// displacements, and that `eps_max_peak` is the largest `eps_max[k]`;
-/// `LRB_ERR_INVALID_STATE` otherwise), re-solves forces and tangent at
+/// (`len` = `lrb_element_state_len`): validates it (every entry finite,
+/// `LRB_ERR_NON_FINITE` otherwise; the tilt in range, `eps_max_peak` the largest
+/// `eps_max[k]`, the deformation inside the model's range and, for a two-node element,
+/// the stored nodal displacements inside the range every trial is held to (translations
+/// within 1e9 max(Do, H), rotations within +-pi/2) and the bearing record's deformation
+/// that of them; `LRB_ERR_INVALID_STATE` otherwise; the message names the entry),
+/// re-solves forces and tangent at
 /// the committed deformation with the element's own kinematics, and makes it both the
 /// committed state and the current trial. Later trials are bit-identical to those of an
 /// uninterrupted run. Clears the sticky status and the poisoning. On error the element is
@@ -773,7 +776,11 @@ pub unsafe extern "C" fn lrb_element_response_len(
 /// Writes response `id` of the current trial into `buf` (`len` doubles, at least
 /// `lrb_element_response_len`) and its length to `*written`. Errors:
 /// `LRB_ERR_UNKNOWN_ENUM` (id), `LRB_ERR_INVALID_ARGUMENT` (not available for this kind),
-/// `LRB_ERR_BAD_LENGTH` (buffer too small; the message gives the size needed).
+/// `LRB_ERR_BAD_LENGTH` (buffer too small; the message gives the size needed),
+/// `LRB_ERR_NON_FINITE` (no finite value: `lateralStiffness` where `P` is held by no
+/// lateral motion, `dP/dw = 0` with `dP/du != 0`). Every value written is finite. On the
+/// cavitation plateau, where `P` depends on neither deformation, `lateralStiffness` is
+/// `dF/du` at fixed `w` (`docs/theory.md` §6).
 ///
 /// # Safety
 /// `e` a live element; `buf` writable for `len` doubles; `written` writable.

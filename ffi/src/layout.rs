@@ -437,8 +437,8 @@ pub(crate) fn length_error(rec: Record, arg: &str, len: usize, want: usize) -> E
 }
 
 /// Number of doubles of one 2-D bearing record for parameters `p` into `*len`:
-/// `LRB_STATE_FIXED_LEN` (24) plus one `eps_max[k]` per vertical spring of a set
-/// (`section.springs`). This is the `state_len` of `lrb_integrate` and the length of a
+/// `LRB_STATE_FIXED_LEN` plus one `eps_max[k]` per vertical spring of a set
+/// (`section.springs`; 46 for the thesis presets). This is the `state_len` of `lrb_integrate` and the length of a
 /// basic handle's record (`lrb_element_state_len`). Errors: `LRB_ERR_NULL_ARGUMENT`.
 ///
 /// # Safety
@@ -518,8 +518,8 @@ pub unsafe extern "C" fn lrb_state_init(
 }
 
 /// Number of doubles of one 3-D bearing record for parameters `p` into `*len`:
-/// `LRB_STATE3D_FIXED_LEN` (52) plus one `eps_max[k]` per cell of the section's grid
-/// inside the annulus (a few hundred for 20 springs).
+/// `LRB_STATE3D_FIXED_LEN` plus one `eps_max[k]` per cell of the section's grid
+/// inside the annulus (394 for the thesis presets).
 ///
 /// # Safety
 /// `p` must be a live parameter handle; `len` valid for one write.

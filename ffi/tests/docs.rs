@@ -136,3 +136,66 @@ fn response_table_lists_every_name_the_library_accepts_and_nothing_else() {
         assert!(id >= 0, "`{name}` is documented but not accepted");
     }
 }
+
+/// The record lengths of a thesis preset: the four record kinds, the two fixed parts and
+/// the two history blocks (springs of a set, grid cells).
+fn thesis_lengths() -> [usize; 8] {
+    let mut p = std::ptr::null_mut();
+    // SAFETY: NUL-terminated name, valid out-pointer.
+    let rc = unsafe { lrb::lrb_params_preset(c"thesis-lrb".as_ptr(), &mut p) };
+    assert_eq!(rc, lrb::LRB_OK);
+    let mut n = [0usize; 4];
+    // SAFETY: live params, valid out-pointers.
+    unsafe {
+        assert_eq!(lrb::lrb_state_len(p, &mut n[0]), lrb::LRB_OK);
+        assert_eq!(lrb::lrb_element2d_state_len(p, &mut n[1]), lrb::LRB_OK);
+        assert_eq!(lrb::lrb_state3d_len(p, &mut n[2]), lrb::LRB_OK);
+        assert_eq!(lrb::lrb_element3d_state_len(p, &mut n[3]), lrb::LRB_OK);
+        lrb::lrb_params_free(p);
+    }
+    let (f2, f3) = (lrb::LRB_STATE_FIXED_LEN, lrb::LRB_STATE3D_FIXED_LEN);
+    [n[0], n[1], n[2], n[3], f2, f3, n[0] - f2, n[2] - f3]
+}
+
+/// Every record length quoted for the thesis presets in `docs/ffi.md`, `docs/opensees.md`
+/// and `include/lrb.h` is the library's (they once kept the 0.2 lengths 44/50/392/404):
+/// each number above 12 (the nodal DOF counts) of a line that quotes a length for the
+/// thesis presets is one of them, and the quoted lengths are all there.
+#[test]
+fn record_lengths_quoted_for_the_thesis_presets_are_the_librarys() {
+    let [basic, two_d, three_d, el3d, ..] = thesis_lengths();
+    let known = thesis_lengths();
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let ffi = doc();
+    for file in ["docs/ffi.md", "docs/opensees.md", "include/lrb.h"] {
+        let text = std::fs::read_to_string(root.join(file)).expect(file);
+        for line in text
+            .lines()
+            .filter(|l| l.contains("for the thesis presets"))
+        {
+            let numbers = line
+                .split(|c: char| !c.is_ascii_digit() && c != '.')
+                .filter(|w| !w.is_empty() && !w.contains('.'))
+                .filter_map(|w| w.parse::<usize>().ok())
+                .filter(|&n| n > 12);
+            for n in numbers {
+                assert!(
+                    known.contains(&n),
+                    "{file}: {n} is no record length: {line}"
+                );
+            }
+        }
+    }
+    for quoted in [
+        format!("so {basic} doubles"),
+        format!("{three_d}\n  doubles in all"),
+        format!("{el3d} doubles for the thesis presets"),
+        format!("({basic} basic, {two_d} 2-D, {el3d} 3-D for the thesis presets)"),
+        format!("expected {basic} (the record length"),
+    ] {
+        assert!(ffi.contains(&quoted), "docs/ffi.md lacks {quoted:?}");
+    }
+    let header = std::fs::read_to_string(root.join("include/lrb.h")).unwrap();
+    let quoted = format!("({basic}, {two_d} or {el3d} for the thesis presets)");
+    assert!(header.contains(&quoted), "lrb.h lacks {quoted:?}");
+}
