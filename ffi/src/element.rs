@@ -780,7 +780,7 @@ pub unsafe extern "C" fn lrb_element_response_len(
 /// `LRB_ERR_NON_FINITE` (no finite value: `lateralStiffness` where `P` is held by no
 /// lateral motion, `dP/dw = 0` with `dP/du != 0`). Every value written is finite. On the
 /// cavitation plateau, where `P` depends on neither deformation, `lateralStiffness` is
-/// `dF/du` at fixed `w` (`docs/theory.md` §6).
+/// `dF/du` at fixed `w` (`docs/theory.md` section 6).
 ///
 /// # Safety
 /// `e` a live element; `buf` writable for `len` doubles; `written` writable.
