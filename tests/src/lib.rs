@@ -84,6 +84,18 @@ unsafe extern "C" {
     pub fn repro_tension_code(log: *mut c_char, log_len: usize) -> i32;
     /// `c/repro/tension.c`: `resolve_grid.c`.
     pub fn repro_resolve_grid(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/abi.c`: `lateral_stiffness_nan.c`.
+    pub fn repro_lateral_stiffness_nan(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/abi.c`: `import_nonfinite_force.c`.
+    pub fn repro_import_nonfinite_force(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/abi.c`: `dt_scale_biaxial_no_convergence.c`.
+    pub fn repro_dt_scale_biaxial(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/abi.c`: `to_units_non_utf8.c`.
+    pub fn repro_to_units_non_utf8(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/abi.c`: `from_values_negative_zero.c`.
+    pub fn repro_from_values_negative_zero(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/abi.c`: `record_lengths_doc.c`.
+    pub fn repro_record_lengths_doc(log: *mut c_char, log_len: usize) -> i32;
     /// `c/repro/tension.c`: a `record_*.txt` file (NUL-terminated path).
     pub fn repro_record(path: *const c_char, log: *mut c_char, log_len: usize) -> i32;
 

@@ -85,6 +85,36 @@ fn every_grid_point_solved_from_the_virgin_state_re_solves_to_itself() {
     assert_passes(repro_resolve_grid);
 }
 
+#[test]
+fn lateral_stiffness_on_the_cavitation_plateau_is_finite_with_ok() {
+    assert_passes(repro_lateral_stiffness_nan);
+}
+
+#[test]
+fn an_imported_rotation_of_minus_dbl_max_is_refused_naming_the_entry() {
+    assert_passes(repro_import_nonfinite_force);
+}
+
+#[test]
+fn the_biaxial_lead_core_no_convergence_gives_dt_scale_a_quarter() {
+    assert_passes(repro_dt_scale_biaxial);
+}
+
+#[test]
+fn a_name_that_is_not_utf8_gets_the_documented_unknown_name_status() {
+    assert_passes(repro_to_units_non_utf8);
+}
+
+#[test]
+fn every_accepted_flat_array_with_negative_zeros_round_trips_bit_for_bit() {
+    assert_passes(repro_from_values_negative_zero);
+}
+
+#[test]
+fn record_lengths_are_the_fixed_parts_plus_the_history_blocks() {
+    assert_passes(repro_record_lengths_doc);
+}
+
 fn record(name: &str) {
     let path = format!("{}/data/repro/{name}", env!("CARGO_MANIFEST_DIR"));
     let path = CString::new(path).unwrap();
