@@ -389,10 +389,10 @@ unsafe fn offset_of(
     // SAFETY: caller contract of this function.
     let out = unsafe { Out::new(offset, "offset") }?;
     // SAFETY: caller contract of this function.
-    let name = unsafe { ptr::c_str(name, "name") }?;
+    let name = unsafe { ptr::name(name, "name") }?;
     let i = rec
-        .index(&p.params, name)
-        .ok_or_else(|| unknown_name(name, rec.len(&p.params)))?;
+        .index(&p.params, &name)
+        .ok_or_else(|| unknown_name(&name, rec.len(&p.params)))?;
     out.write(i);
     Ok(())
 }
@@ -437,8 +437,8 @@ pub(crate) fn length_error(rec: Record, arg: &str, len: usize, want: usize) -> E
 }
 
 /// Number of doubles of one 2-D bearing record for parameters `p` into `*len`:
-/// `LRB_STATE_FIXED_LEN` (24) plus one `eps_max[k]` per vertical spring of a set
-/// (`section.springs`). This is the `state_len` of `lrb_integrate` and the length of a
+/// `LRB_STATE_FIXED_LEN` plus one `eps_max[k]` per vertical spring of a set
+/// (`section.springs`; 46 for the thesis presets). This is the `state_len` of `lrb_integrate` and the length of a
 /// basic handle's record (`lrb_element_state_len`). Errors: `LRB_ERR_NULL_ARGUMENT`.
 ///
 /// # Safety
@@ -518,8 +518,8 @@ pub unsafe extern "C" fn lrb_state_init(
 }
 
 /// Number of doubles of one 3-D bearing record for parameters `p` into `*len`:
-/// `LRB_STATE3D_FIXED_LEN` (52) plus one `eps_max[k]` per cell of the section's grid
-/// inside the annulus (a few hundred for 20 springs).
+/// `LRB_STATE3D_FIXED_LEN` plus one `eps_max[k]` per cell of the section's grid
+/// inside the annulus (394 for the thesis presets).
 ///
 /// # Safety
 /// `p` must be a live parameter handle; `len` valid for one write.
