@@ -79,7 +79,7 @@ pub enum StepError {
     /// The local Newton iteration did not converge, even with line search and sub-stepping.
     #[error(
         "local Newton did not converge after {iterations} iterations and {substeps} sub-steps \
-         (scaled residual {residual:.3e}) at u = {} mm, w = {} mm",
+         (scaled residual {residual:.3e}) at u = {}, w = {} (the parameter set's length unit)",
         num(*.u),
         num(*.w)
     )]
@@ -98,7 +98,7 @@ pub enum StepError {
     /// The biaxial Bouc–Wen step of the lead core (3-D bearing) did not converge.
     #[error(
         "the biaxial lead-core step did not converge after {iterations} iterations \
-         (residual {residual:.3e} mm)"
+         (residual {residual:.3e} in the parameter set's length unit)"
     )]
     LeadCoreNoConvergence {
         /// Newton iterations of the lead-core step.

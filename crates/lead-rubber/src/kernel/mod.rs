@@ -181,7 +181,10 @@ pub struct StepReport {
     pub iterations: u32,
     /// Sub-steps used (1 = none).
     pub substeps: u32,
-    /// Final scaled residual.
+    /// Final scaled residual: at most the tolerance (1e-10) when Newton converged, the
+    /// residual before the final correction; above it when the state was accepted at the
+    /// residual's round-off floor, then the residual of the returned state itself
+    /// (`docs/theory.md` §5).
     pub residual: f64,
     /// Active regime (for kink detection).
     pub regime: Regime,
@@ -342,13 +345,11 @@ pub fn integrate_in_place<G: Geometry>(
 
 /// Tolerance of the fixed-point property (`docs/reliability.md` §3): a record returned
 /// with success, re-solved at its own input, gives a record whose state is within this
-/// [`state_deviation`] of it. Measured: up to 1.4e-3 (20-minute fuzz runs, 3 to 4 million
-/// re-solves each) in tension past cavitation, where the local Jacobian is
-/// ill-conditioned (the worst cases inspected: a bearing pulled straight up onto the
-/// plateau, whose unknowns the scaled residual 1e-10 fixes only to ~1e-10 times the
-/// condition number), below 1e-10 elsewhere; the tolerance has a margin of 7 over the
-/// worst measured.
-pub const FIXED_POINT_TOLERANCE: f64 = 1e-2;
+/// [`state_deviation`] of it. Measured with the stagnation rule of `docs/theory.md` §5:
+/// at most 4.94e-4 over 507 958 re-solves of a 300 s fuzz (seed 11), in tension past
+/// cavitation where the local Jacobian is ill-conditioned, below 1e-10 elsewhere; the
+/// tolerance is four times that (the earlier rule reached 1.42e-3 in 20-minute runs).
+pub const FIXED_POINT_TOLERANCE: f64 = 2e-3;
 
 /// The fixed-point check of a successful state determination (`docs/reliability.md`
 /// §3): solves `input` again from the record `state1` that solving it returned, and gives

@@ -17,9 +17,10 @@
 //!   consistent to ~1e-10 relative, for one factorisation and one evaluation less per
 //!   state determination. (At 1e-8 the offset became visible, ~2e-6, in the
 //!   finite-difference check of the smallest coupling entries; 1e-10 keeps it ~1e-8.)
-//!   If both attempts below stagnate within 1e3 of the tolerance or of the residual's
-//!   estimated round-off, their best iterate is taken as converged: the residual's
-//!   round-off floor ([`accept_stagnated`]).
+//!   If both attempts below stagnate within [`ROUND_OFF_SLACK`] times the residual's
+//!   estimated round-off ([`at_round_off_floor`]), the final correction of their best
+//!   iterate is evaluated and the better of the two points is returned with its own
+//!   tangent and residual ([`finish_stagnated`]).
 //! * If the damped Newton fails, an undamped one (full steps, shortened only to stay
 //!   admissible) is tried from the same start: the section's many kinks can make the
 //!   residual along a Newton direction a valley that the line search crawls through,
@@ -135,8 +136,12 @@ pub struct LocalSolution<const NX: usize, const ND: usize, E> {
     pub extra: E,
     /// Newton iterations spent, over all attempts.
     pub iterations: u32,
-    /// Scaled residual at the last checked iterate (before the final correction, which
-    /// squares it): an upper bound of the returned solution's residual.
+    /// Scaled residual `‖D·R‖₂`. Converged below the tolerance (`residual ≤
+    /// tolerance`): the residual at `X1`, *before* the final correction, which is not
+    /// evaluated (that would cost a linearization per state determination); the correction
+    /// squares it up to round-off. Accepted at the round-off floor (`residual >
+    /// tolerance`, a free flag for the fuzzer): the residual of the returned `x` itself,
+    /// evaluated (`docs/theory.md` §5).
     pub residual: f64,
     /// Sub-steps used by the successful attempt (1 = none).
     pub substeps: u32,
@@ -356,10 +361,14 @@ impl<'a, const NX: usize, const NM: usize, const NL: usize> Factor<'a, NX, NM, N
     }
 }
 
-/// How far above the tolerance, or above the estimate of its own round-off, the residual
-/// of a stagnated attempt may be for its best iterate to count as converged
-/// ([`accept_stagnated`]).
-const ROUND_OFF_SLACK: f64 = 1e3;
+/// How far above the estimate of its own round-off ([`round_off_floor`]) the residual of
+/// a stagnated attempt may be for its best point to count as converged
+/// ([`at_round_off_floor`], `docs/theory.md` §5). Measured over 988 stagnated
+/// acceptances of a 120 s fuzz (seed 11): the returned residual is at most 12.9 times the
+/// estimate (median 0.08, 99th percentile 0.81); 32 is that worst case with a margin of
+/// 2.5, where the previous rule allowed 1e3 times the larger of the tolerance and the
+/// estimate.
+const ROUND_OFF_SLACK: f64 = 32.0;
 
 /// How a Newton attempt globalises its steps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -488,17 +497,52 @@ fn finish<
     })
 }
 
-/// The best iterate `stuck = (X, ‖D·R‖)` of the failed attempts at `d` as a converged
-/// point, if its residual is within [`ROUND_OFF_SLACK`] of the tolerance or of the
-/// residual's round-off there ([`round_off_floor`]); its
-/// linearization is left in `bufs[0]`. Both attempts stagnating that close to the
-/// tolerance is the residual's round-off floor, which lies above the tolerance where
-/// the residual's terms are far larger than the row scales (a shear force of 1e5 force
-/// scales at a deformation past the bearing's diameter; unknowns that vanish while
-/// terms do not, in a bearing pulled straight apart). Without this, an iterate that met
-/// the tolerance once by chance would leave a record from which no step converges, not
-/// even the re-solve of its own input (`docs/reliability.md` §3).
-fn accept_stagnated<
+/// Whether the best iterate `stuck = (X, ‖D·R‖)` of the failed attempts at `d` lies at
+/// the residual's round-off floor: `‖D·R‖ ≤ max(tolerance, ROUND_OFF_SLACK·floor)`
+/// ([`round_off_floor`], `docs/theory.md` §5). Its linearization is left in `bufs[0]`.
+/// Both attempts stagnating there means no iterate of this evaluation can do better
+/// (the floor lies above the tolerance where the residual's terms are far larger than
+/// the row scales: a shear force of 1e5 force scales at a deformation past the
+/// bearing's diameter; unknowns that vanish while terms do not, in a bearing pulled
+/// straight apart). Without this, an iterate that met the tolerance once by chance would
+/// leave a record from which no step converges, not even the re-solve of its own input
+/// (`docs/reliability.md` §3).
+fn at_round_off_floor<
+    S: LocalSystem<NX, NM, NL, ND>,
+    const NX: usize,
+    const NM: usize,
+    const NL: usize,
+    const ND: usize,
+>(
+    sys: &S,
+    stuck: &(SVector<f64, NX>, f64),
+    d: &SVector<f64, ND>,
+    hist: &S::History,
+    opts: &NewtonOptions,
+    bufs: &mut [Linearization<NX, ND, S::Extra>; 2],
+) -> bool {
+    let (x, r) = *stuck;
+    r.is_finite()
+        && sys.linearize_into(&x, d, hist, &mut bufs[0]).is_ok()
+        && r <= floor_limit(&bufs[0], &x, d, &sys.row_scales(), opts)
+}
+
+/// The acceptance limit of a stagnated iterate at `x`: the tolerance or
+/// [`ROUND_OFF_SLACK`] times the round-off estimate there, whichever is larger.
+fn floor_limit<const NX: usize, const ND: usize, E>(
+    lin: &Linearization<NX, ND, E>,
+    x: &SVector<f64, NX>,
+    d: &SVector<f64, ND>,
+    scales: &SVector<f64, NX>,
+    opts: &NewtonOptions,
+) -> f64 {
+    opts.tolerance
+        .max(ROUND_OFF_SLACK * round_off_floor(lin, x, d, scales))
+}
+
+/// An intermediate sub-step's stagnated iterate as the start of the next sub-step (only a
+/// start: every history is the committed one, so it never enters the answer).
+fn stagnated_start<
     S: LocalSystem<NX, NM, NL, ND>,
     const NX: usize,
     const NM: usize,
@@ -512,13 +556,60 @@ fn accept_stagnated<
     opts: &NewtonOptions,
     bufs: &mut [Linearization<NX, ND, S::Extra>; 2],
 ) -> Option<(SVector<f64, NX>, usize, u32, f64)> {
-    let (x, r) = *stuck;
-    if !r.is_finite() {
+    at_round_off_floor(sys, stuck, d, hist, opts, bufs).then_some((stuck.0, 0, 0, stuck.1))
+}
+
+/// The finish of a stagnated attempt (`docs/theory.md` §5): if its best iterate `X1` is
+/// at the round-off floor ([`at_round_off_floor`]), the final correction `X2 = X1 −
+/// J⁻¹·R` is evaluated (one linearization, on this rare path only) and the better of `X1`
+/// and `X2` is returned, with the condensation *at that point* as its tangent, its own
+/// model data and its own scaled residual, provided that residual is still within
+/// [`floor_limit`] there. The linearization at `X1` is in `bufs[0]`.
+#[allow(clippy::too_many_arguments)]
+fn finish_stagnated<
+    S: LocalSystem<NX, NM, NL, ND>,
+    const NX: usize,
+    const NM: usize,
+    const NL: usize,
+    const ND: usize,
+    const COUPLED: bool,
+>(
+    sys: &S,
+    stuck: &(SVector<f64, NX>, f64),
+    d: &SVector<f64, ND>,
+    hist: &S::History,
+    inv: &SVector<f64, NX>,
+    opts: &NewtonOptions,
+    bufs: &mut [Linearization<NX, ND, S::Extra>; 2],
+    counts: (u32, u32),
+) -> Option<LocalSolution<NX, ND, S::Extra>> {
+    if !at_round_off_floor(sys, stuck, d, hist, opts, bufs) {
         return None;
     }
-    sys.linearize_into(&x, d, hist, &mut bufs[0]).ok()?;
-    let floor = round_off_floor(&bufs[0], &x, d, &sys.row_scales());
-    (r <= ROUND_OFF_SLACK * opts.tolerance.max(floor)).then_some((x, 0, 0, r))
+    let (x1, r1) = *stuck;
+    let [lin1, lin2] = bufs;
+    let lu1 = Factor::<NX, NM, NL>::new(COUPLED, &lin1.jacobian, inv)?;
+    let x2 = x1 + lu1.solve(&(-lin1.residual))?;
+    let r2 = if sys.admissible(&x2) && sys.linearize_into(&x2, d, hist, lin2).is_ok() {
+        scaled_norm(&lin2.residual, inv)
+    } else {
+        f64::INFINITY
+    };
+    let scales = sys.row_scales();
+    let (x, lin, r, sensitivities) = if r2 < r1 {
+        let lu2 = Factor::<NX, NM, NL>::new(COUPLED, &lin2.jacobian, inv)?;
+        (x2, &*lin2, r2, lu2.solve(&(-lin2.drive_jacobian))?)
+    } else {
+        (x1, &*lin1, r1, lu1.solve(&(-lin1.drive_jacobian))?)
+    };
+    (r <= floor_limit(lin, &x, d, &scales, opts)).then_some(LocalSolution {
+        x,
+        sensitivities,
+        extra: lin.extra,
+        iterations: counts.0,
+        residual: r,
+        substeps: counts.1,
+    })
 }
 
 /// An estimate of the scaled residual's round-off at `x`: machine epsilon times the
@@ -619,11 +710,16 @@ fn solve_with<
             Err(f) => note(f, &mut total, &mut stuck),
         }
     }
-    if let Some(sol) =
-        accept_stagnated(sys, &stuck, d, hist, opts, &mut bufs).and_then(|(x, cur, _, r)| {
-            finish::<S, NX, NM, NL, ND, COUPLED>(sys, &x, &bufs[cur], &inv, (total, r, 1))
-        })
-    {
+    if let Some(sol) = finish_stagnated::<S, NX, NM, NL, ND, COUPLED>(
+        sys,
+        &stuck,
+        d,
+        hist,
+        &inv,
+        opts,
+        &mut bufs,
+        (total, 1),
+    ) {
         return Ok(sol);
     }
     let mut m = 2u32;
@@ -654,8 +750,23 @@ fn solve_with<
                     Err(f) => note(f, &mut total, &mut stuck),
                 }
             }
+            if solved.is_none() && i == m {
+                if let Some(sol) = finish_stagnated::<S, NX, NM, NL, ND, COUPLED>(
+                    sys,
+                    &stuck,
+                    &di,
+                    hist,
+                    &inv,
+                    opts,
+                    &mut bufs,
+                    (total, m),
+                ) {
+                    return Ok(sol);
+                }
+                break;
+            }
             let solved =
-                solved.or_else(|| accept_stagnated(sys, &stuck, &di, hist, opts, &mut bufs));
+                solved.or_else(|| stagnated_start(sys, &stuck, &di, hist, opts, &mut bufs));
             let Some((xi, cur, it, r)) = solved else {
                 break;
             };
@@ -713,5 +824,96 @@ pub fn condense<
         Factor::<NX, NM, NL>::new(true, &lin.jacobian, &inv)?.solve(&rhs)
     } else {
         Factor::<NX, NM, NL>::new(false, &lin.jacobian, &inv)?.solve(&rhs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One mechanical unknown `m` with `R = big·(m − 1) + noise·h(m)`, `h ∈ [0.5, 1]` a
+    /// hash of `m`'s bits (an evaluation error that no iterate escapes), or, `rootless`,
+    /// `R = (m − 1)² + noise` (no root: a residual stagnating far above its round-off),
+    /// and a lead row `R = l` that the lead solve meets exactly. Row scales 1, so the
+    /// round-off estimate at `m ≈ 1` is `ε·big`, or `ε·2|m − 1|` without a root.
+    struct Noisy {
+        big: f64,
+        noise: f64,
+        rootless: bool,
+    }
+
+    impl LocalSystem<2, 1, 1, 1> for Noisy {
+        type Extra = ();
+        type History = ();
+        fn row_scales(&self) -> SVector<f64, 2> {
+            SVector::from([1.0, 1.0])
+        }
+        fn linearize_into(
+            &self,
+            x: &SVector<f64, 2>,
+            _d: &SVector<f64, 1>,
+            _hist: &(),
+            out: &mut Linearization<2, 1, ()>,
+        ) -> Result<(), StepError> {
+            let hash = x[0].to_bits().wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 11;
+            let h = 0.5 + 0.5 * (hash as f64) / ((1u64 << 53) as f64);
+            let (r, j) = if self.rootless {
+                ((x[0] - 1.0).powi(2) + self.noise, 2.0 * (x[0] - 1.0))
+            } else {
+                (self.big * (x[0] - 1.0) + self.noise * h, self.big)
+            };
+            out.residual = SVector::from([r, x[1]]);
+            out.jacobian = SMatrix::from([[j, 0.0], [0.0, 1.0]]);
+            out.drive_jacobian = SMatrix::zeros();
+            Ok(())
+        }
+        fn solve_lead(
+            &self,
+            x: &mut SVector<f64, 2>,
+            _d: &SVector<f64, 1>,
+            _hist: &(),
+        ) -> Result<(), StepError> {
+            x[1] = 0.0;
+            Ok(())
+        }
+        fn admissible(&self, x: &SVector<f64, 2>) -> bool {
+            x.iter().all(|v| v.is_finite())
+        }
+        fn correct_extra(&self, _extra: &mut (), _dx: &SVector<f64, 2>) {}
+    }
+
+    fn solve_noisy(sys: &Noisy) -> Result<LocalSolution<2, 1, ()>, StepError> {
+        let (x0, d) = (SVector::from([0.5, 0.0]), SVector::from([0.0]));
+        solve(sys, &x0, &x0, &d, &d, &(), &NewtonOptions::default())
+    }
+
+    #[test]
+    fn a_stagnated_residual_far_above_its_round_off_estimate_is_not_accepted() {
+        // r ≥ 1e-9: above the tolerance and far above the estimate (the former rule
+        // accepted anything up to 1e3 times the tolerance).
+        let sys = Noisy {
+            big: 1.0,
+            noise: 1e-9,
+            rootless: true,
+        };
+        let e = solve_noisy(&sys).unwrap_err();
+        assert!(matches!(e, StepError::NoConvergence { .. }), "{e:?}");
+    }
+
+    #[test]
+    fn a_state_accepted_at_the_round_off_floor_reports_its_own_residual() {
+        // The estimate is ε·1e8 ≈ 2.2e-8; the residual 5e-9..1e-8 is within 32 of it.
+        let sys = Noisy {
+            big: 1e8,
+            noise: 1e-8,
+            rootless: false,
+        };
+        let sol = solve_noisy(&sys).unwrap();
+        let mut lin = Linearization::default();
+        sys.linearize_into(&sol.x, &SVector::from([0.0]), &(), &mut lin)
+            .unwrap();
+        let r = lin.residual.norm();
+        assert!(r > NewtonOptions::default().tolerance, "{r:e}");
+        assert_eq!(sol.residual, r);
     }
 }
