@@ -16,7 +16,7 @@
 #include <string.h>
 
 /* Tolerance of the fixed-point check, as FIXED_POINT_TOLERANCE of the Rust kernel. */
-#define REPRO_FIXED_POINT_TOL 1e-2
+#define REPRO_FIXED_POINT_TOL 2e-3
 
 typedef struct {
     char *buf;
