@@ -307,9 +307,9 @@ pub fn integrate_reusing<G: Geometry, S: AsRef<[f64]>>(
 
 /// The kernel on host buffers: reads the committed record `state0` (checked), solves the
 /// trial and, on success only, writes the trial record into `state1` (the same length,
-/// [`Geometry::state_len`]). Pure: nothing survives the call (a fresh [`Scratch`], which
-/// allocates only for a record with cavitated fibres; a host that wants the cache keeps
-/// one per bearing with [`integrate_reusing`]).
+/// [`Geometry::state_len`]). Pure and allocation-free: nothing survives the call (no
+/// cache of the springs' unloading lines; a host that wants it keeps one [`Scratch`] per
+/// bearing with [`integrate_reusing`], which gives the same bits).
 pub fn integrate_into<G: Geometry>(
     p: &BearingParams,
     state0: &[f64],
@@ -320,7 +320,7 @@ pub fn integrate_into<G: Geometry>(
 ) -> Result<Outcome<G>, StepError> {
     expect_len::<G>(p, state1.len())?;
     let state0 = checked_view::<G>(p, state0)?;
-    let (out, sol) = solve_checked(p, &state0, input, kind, opts, &mut Scratch::default())?;
+    let (out, sol) = solve_checked(p, &state0, input, kind, opts, &mut Scratch::uncached())?;
     state1[G::FIXED_LEN..].copy_from_slice(state0.history());
     G::record(p, &sol, state1);
     Ok(out)
@@ -350,7 +350,7 @@ pub(crate) fn integrate_in_place_then<G: Geometry, T>(
 ) -> Result<(Outcome<G>, T), StepError> {
     let (out, sol) = {
         let state0 = checked_view::<G>(p, state)?;
-        solve_checked(p, &state0, input, kind, opts, &mut Scratch::default())?
+        solve_checked(p, &state0, input, kind, opts, &mut Scratch::uncached())?
     };
     let accepted = accept(&out)?;
     G::record(p, &sol, state);
@@ -573,9 +573,23 @@ pub struct Scratch {
     eps_max: Vec<f64>,
     lines: Vec<UnloadingLine>,
     cavitated: Vec<u32>,
+    /// No cache at all: the section computes each cavitated fibre's line where it needs
+    /// it (the same operations, so the same bits). The raw-buffer kernel's, which keeps
+    /// nothing between calls and allocates nothing.
+    uncached: bool,
 }
 
 impl Scratch {
+    /// A scratch that caches nothing and never allocates (the raw-buffer kernel's).
+    const fn uncached() -> Self {
+        Scratch {
+            eps_max: Vec::new(),
+            lines: Vec::new(),
+            cavitated: Vec::new(),
+            uncached: true,
+        }
+    }
+
     /// The springs' memory of `state0` with its cavitated fibres and their unloading
     /// lines, brought up to date.
     fn springs<'a, G: Geometry>(
@@ -585,7 +599,7 @@ impl Scratch {
     ) -> SpringHistory<'a> {
         let law = p.section().law();
         let (eps_max, peak) = (state0.history_slice(), state0.peak());
-        if peak <= law.eps_c || !law.has_memory() {
+        if self.uncached || peak <= law.eps_c || !law.has_memory() {
             return SpringHistory::new(eps_max, peak);
         }
         if !same_bits(&self.eps_max, eps_max) {

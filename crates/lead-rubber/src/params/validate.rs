@@ -185,7 +185,7 @@ fn domain(c: &mut Checker, spec: &BearingSpec) {
         ("G0", "Pa"),
         g0,
         pascal,
-        (1e-9, 1e18),
+        (1.0, 1e18),
     );
     // The shape factor, given or from its rule (a rule on a very thin layer gives an S
     // of thousands, whose axial stiffness the local solve cannot resolve).
