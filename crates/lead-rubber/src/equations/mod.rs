@@ -75,13 +75,12 @@ impl HeatedStep {
 }
 
 /// The rubber's axial shortening `v_p` at centroidal strain `ε0` and axial force `P`
-/// (`docs/theory.md` §4), with its total partials through `P(ε0, φ)`. Springs with memory
-/// (the default law): the springs' own extension `−Tr·ε0`, their law being the bearing's
-/// axial law (cavitation, its opening and its memory act in compression too). The
-/// thesis's memoryless springs: `v_p = (1 − χ)·c_p·P + χ·(−Tr·ε0)`,
-/// `χ = smoothstep(−P/(Ab·σc))`: the thesis's `c_p·P` in compression, the springs'
-/// extension from a tension equal to their cavitation capacity on, `C¹` between. The two
-/// agree wherever no spring has cavitated.
+/// (`docs/theory.md` §4), with its total partials through `P(ε0, φ)`, the same for every
+/// tension law: `v_p = (1 − χ)·c_p·P + χ·(−Tr·ε0)`, `χ = smoothstep(−P/(Ab·σc))` — the
+/// thesis's `c_p·P` in compression, the springs' own extension from a tension equal to
+/// their virgin cavitation capacity on, `C¹` between. The two agree wherever no spring is
+/// past its linear limit; a damaged spring back below it is elastic with the virgin `Ec`,
+/// so the memory enters `v_p` only through springs that are open.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct AxialShortening {
     /// `v_p`.
@@ -99,14 +98,6 @@ impl AxialShortening {
         let der = p.derived();
         let (cp, tr) = (der.axial_flexibility, der.rubber_thickness);
         let thesis = cp * pp;
-        if p.section().law().has_memory() {
-            // Springs with memory: their law is the bearing's axial law throughout.
-            return AxialShortening {
-                v: -tr * e0,
-                d_e: -tr,
-                d_p: 0.0,
-            };
-        }
         if pp >= 0.0 {
             return AxialShortening {
                 v: thesis,

@@ -90,18 +90,18 @@ pub struct RubberSpec {
     /// Linear post-cavitation tail `a_t ≥ 0`, a ratio to `Ec` (thesis: 0).
     #[serde(default)]
     pub tension_post_yield_ratio: f64,
-    /// Post-cavitation envelope: `"kumar"` (the hardening envelope of Constantinou et al.
-    /// 2007 / Kumar et al. 2015, the default) or `"plateau"` (flat at the cavitation
-    /// stress, as in the thesis).
+    /// Post-cavitation envelope: `"plateau"` (flat at the cavitation stress: the thesis's
+    /// law, the default, the one `docs/validation.md` §1 validates) or `"kumar"` (the
+    /// hardening envelope of Constantinou et al. 2007 / Kumar et al. 2015).
     #[serde(default)]
     pub tension_envelope: TensionEnvelope,
     /// Kumar's `kc` (1/length, in the model's length unit) of the envelope
     /// `σc·[1 + (1 − e^{−kc·Tr·(ε−εc)})/(kc·Tr)]`; absent = 10 per metre, converted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cavitation_hardening: Option<f64>,
-    /// Largest loss of cavitation strength `φ_max` in `[0, 1)` (0: no memory, the thesis's
-    /// nonlinear-elastic springs; default 0.5, Kumar et al. 2015).
-    #[serde(default = "default_damage")]
+    /// Largest loss of cavitation strength `φ_max` in `[0, 1)` (default 0: no memory, the
+    /// thesis's nonlinear-elastic springs; Kumar et al. 2015 use 0.5).
+    #[serde(default)]
     pub tension_damage: f64,
     /// Damage rate `a > 0` of `φ = φ_max·[1 − e^{−a(ε_max−εc)/εc}]` (default 1).
     #[serde(default = "default_damage_rate")]
@@ -112,10 +112,6 @@ fn default_softening() -> f64 {
     0.25
 }
 
-fn default_damage() -> f64 {
-    0.5
-}
-
 fn default_damage_rate() -> f64 {
     1.0
 }
@@ -124,11 +120,12 @@ fn default_damage_rate() -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TensionEnvelope {
-    /// Kumar et al. (2015): hardening with decaying slope to `σc·(1 + 1/(kc·Tr))`.
+    /// Flat at the cavitation stress (the thesis, the default; a linear tail `a_t` may be
+    /// added).
     #[default]
-    Kumar,
-    /// Flat at the cavitation stress (the thesis; a linear tail `a_t` may be added).
     Plateau,
+    /// Kumar et al. (2015): hardening with decaying slope to `σc·(1 + 1/(kc·Tr))`.
+    Kumar,
 }
 
 /// Limit states of the bearing, reported when first exceeded (`docs/theory.md` §12).

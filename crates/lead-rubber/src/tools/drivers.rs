@@ -176,19 +176,29 @@ pub struct CriticalPoint {
 /// `u_cr = u_i + Δ·k_i/(k_i − k_{i+1})` and `F_cr = F_i + k_i·(u_cr − u_i)/2` (the
 /// integral of the interpolated tangent): not snapped to the grid.
 pub fn critical_point(records: &[Record]) -> Option<CriticalPoint> {
-    records.windows(2).find_map(|w| {
-        let (a, b) = (&w[0], &w[1]);
-        let (ka, kb) = (a.lateral_stiffness(), b.lateral_stiffness());
-        if ka > 0.0 && kb <= 0.0 {
-            let (ua, ub) = (a.step.state.u(), b.step.state.u());
+    critical_point_of(
+        records
+            .iter()
+            .map(|r| (r.step.state.u(), r.step.forces.shear, r.lateral_stiffness())),
+    )
+}
+
+/// [`critical_point`] of a curve given as `(u, F, dF/du|_P)` points, `u` increasing (e.g.
+/// read back from the `u`, `F`, `dF_du_P` columns of `lrb run`).
+pub fn critical_point_of(
+    points: impl IntoIterator<Item = (f64, f64, f64)>,
+) -> Option<CriticalPoint> {
+    let mut prev: Option<(f64, f64, f64)> = None;
+    points.into_iter().find_map(|b| {
+        let a = prev.replace(b)?;
+        let ((ua, fa, ka), (ub, _, kb)) = (a, b);
+        (ka > 0.0 && kb <= 0.0).then(|| {
             let xi = (ub - ua) * ka / (ka - kb);
-            Some(CriticalPoint {
+            CriticalPoint {
                 u: ua + xi,
-                force: a.step.forces.shear + 0.5 * ka * xi,
-            })
-        } else {
-            None
-        }
+                force: fa + 0.5 * ka * xi,
+            }
+        })
     })
 }
 
