@@ -588,8 +588,9 @@ def load_toml(path: Path) -> dict:
 
 
 def kumar_law(params: dict, tail: float = 0.0) -> dict:
-    """`params` with the default tension law of the schema written out: Kumar envelope,
-    kc 10/m (absent: converted by the library), damage 0.5, rate 1, tail `tail`."""
+    """`params` with the Kumar tension law written out (opt-in; the schema's default is
+    the thesis plateau): Kumar envelope, kc 10/m (absent: converted by the library),
+    damage 0.5, rate 1, tail `tail`."""
     out = json.loads(json.dumps(params))
     r = out["rubber"]
     r["tension_envelope"] = "kumar"
@@ -608,12 +609,12 @@ def tension_specimens():
     lrb900.pop("name", None)
     return [
         ("thesis-lrb", Specimen("thesis-lrb"), [
-            ("ours, Kumar + damage (default law)", dict(params=kumar_law(thesis))),
+            ("ours, Kumar + damage", dict(params=kumar_law(thesis))),
             ("ours, thesis plateau (preset)", dict(preset="thesis-lrb")),
         ]),
         ("LRB900", Specimen("LRB900", lrb900), [
-            ("ours, Kumar + damage (default law)", dict(params=kumar_law(lrb900))),
-            ("ours, file law (Kumar + damage, tail 0.02)", dict(params=lrb900)),
+            ("ours, Kumar + damage", dict(params=kumar_law(lrb900))),
+            ("ours, file law (plateau, tail 0.02)", dict(params=lrb900)),
         ]),
     ]
 
@@ -844,7 +845,7 @@ def tension_markdown(results, uc):
     add("### Tension protocol: pull, unload, pull again, compression\n")
     add(f"Pull to {a:g}·uc0, back to the resting position, pull to {b:g}·uc0, back, push to "
         f"−{c:g}·uc0 ({STEPS_PER_UC} steps per uc0; uc0 = Fc/Kv0, Fc = 3·G0·Ab). Ours: 2-D, and "
-        "3-D with the default law; LeadRubberX/ElastomericX: 3-D, kc = 10/m = 0.01/mm, "
+        "3-D with the Kumar law; LeadRubberX/ElastomericX: 3-D, kc = 10/m = 0.01/mm, "
         "PhiM = 0.5, ac = 1, "
         "tags 1 1 1 1.\n")
     for label, (fc, uc0, s) in uc.items():
