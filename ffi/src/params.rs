@@ -353,14 +353,12 @@ pub unsafe extern "C" fn lrb_params_preset(
 /// 17 lead.gamma (thesis 0.9)
 ///
 /// The fields of the TOML schema that have no entry here take the schema's defaults:
-/// the tension law `rubber.tension_envelope = "kumar"`, `rubber.cavitation_hardening`
-/// absent (10 per metre, i.e. 0.01 1/mm), `rubber.tension_damage = 0.5`,
-/// `rubber.tension_damage_rate = 1`, and the limit states
-/// `limits.rupture_shear_strain = 4`, no `limits.displacement_capacity`,
-/// `limits.tensile_rupture_strain = 1`, with `units = "kN-mm-s"`. (The thesis presets
-/// are not such a set: their springs stay flat at the cavitation stress without damage,
-/// so a flat array reproduces them only as long as no spring cavitates. Use TOML or JSON
-/// text to set these fields.)
+/// the tension law `rubber.tension_envelope = "plateau"` (the thesis presets' law),
+/// `rubber.cavitation_hardening` absent (10 per metre, used by the opt-in `"kumar"`
+/// envelope), `rubber.tension_damage = 0`, `rubber.tension_damage_rate = 1`, and the
+/// limit states `limits.rupture_shear_strain = 4`, no `limits.displacement_capacity`,
+/// `limits.tensile_rupture_strain = 1`, with `units = "kN-mm-s"`. (So a flat array of a
+/// thesis preset's values is that preset. Use TOML or JSON text to set these fields.)
 ///
 /// Errors: `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_BAD_LENGTH`, `LRB_ERR_NON_FINITE` (names the
 /// index), `LRB_ERR_INVALID_PARAMS` (names index and field of every violation).

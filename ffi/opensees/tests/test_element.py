@@ -343,13 +343,11 @@ def test_an_element_from_flat_values_is_bit_identical_to_the_schema_reading_of_t
     assert element_block(print_text(), 1) == ref_print
 
 
-def test_flat_values_differ_from_their_preset_only_where_springs_cavitate():
-    """Up to the first step where a spring cavitates, the flat values' element is the
-    preset to round-off; from there the schema's default (kumar) envelope with damage and
-    the preset's plateau part. (Round-off, not the bit: the two laws write the rubber's
-    axial shortening differently, as the springs' extension -Tr eps0 for a law with
-    memory and c_p P for the preset's, equal while no spring has cavitated, theory.md §4;
-    measured 4.8e-16 relative before the first cavitation, 1.8e-3 after.)"""
+def test_flat_values_of_a_preset_give_that_preset_bit_for_bit_through_cavitation():
+    """The flat values take the schema's default tension law, the thesis plateau without
+    damage, which is the presets' law (theory.md §4): a cycle that cavitates springs gives
+    the preset's forces and limit states bit for bit before and after the first
+    cavitation."""
     def cycle(element=None):
         bearing_2d("thesis-lrb", 178.0, element=element)
         path = cyclic_path([60.0], 1, 2.0)
@@ -359,15 +357,8 @@ def test_flat_values_differ_from_their_preset_only_where_springs_cavitate():
     flat = cycle(FlatValues(FLAT["thesis-lrb"]))
     cavitated = [i for i, row in enumerate(preset) if int(row[-1]) & 2]
     assert cavitated, "the cycle cavitates springs"
-    first = cavitated[0]
-    print(f"first cavitation at step {first} of {len(preset)}")
-
-    def worst(a, b):
-        return max(abs(x - y) / max(abs(x), 1e-3)
-                   for ra, rb in zip(a, b) for x, y in zip(ra[:-1], rb[:-1]))
-
-    assert worst(preset[:first], flat[:first]) < 1e-13
-    assert worst(preset[first:], flat[first:]) > 1e-4
+    print(f"first cavitation at step {cavitated[0]} of {len(preset)}")
+    assert bits(preset) == bits(flat)
 
 
 def test_flat_values_with_the_shape_factor_as_a_number_match_the_rule_to_1e_12():
