@@ -75,12 +75,15 @@ impl HeatedStep {
 }
 
 /// The rubber's axial shortening `v_p` at centroidal strain `ε0` and axial force `P`
-/// (`docs/theory.md` §4), with its total partials through `P(ε0, φ)`, the same for every
-/// tension law: `v_p = (1 − χ)·c_p·P + χ·(−Tr·ε0)`, `χ = smoothstep(−P/(Ab·σc))` — the
-/// thesis's `c_p·P` in compression, the springs' own extension from a tension equal to
-/// their virgin cavitation capacity on, `C¹` between. The two agree wherever no spring is
-/// past its linear limit; a damaged spring back below it is elastic with the virgin `Ec`,
-/// so the memory enters `v_p` only through springs that are open.
+/// (`docs/theory.md` §4), with its total partials through `P(ε0, φ)`: the thesis's
+/// `c_p·P` in compression past the springs' cavitation capacity `Ab·σc` and the springs'
+/// own extension `−Tr·ε0` in tension, for every tension law, joined `C¹` by a smoothstep
+/// `χ` — over the tension side, `χ = smoothstep(−P/(Ab·σc))`, for the memoryless springs
+/// (the thesis presets: a spring is elastic until the section's tension reaches its
+/// capacity), over the compression side, `1 − χ = smoothstep(P/(Ab·σc))`, for springs
+/// with memory (a damaged spring reloads along its unloading line below the virgin
+/// capacity, so in tension only its own extension is its law). The two agree wherever no
+/// spring has cavitated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct AxialShortening {
     /// `v_p`.
@@ -97,8 +100,17 @@ impl AxialShortening {
     pub(crate) fn of(p: &crate::params::BearingParams, e0: f64, pp: f64, pp_e: f64) -> Self {
         let der = p.derived();
         let (cp, tr) = (der.axial_flexibility, der.rubber_thickness);
+        let capacity = p.section().cavitation_capacity();
+        // The springs' weight χ = smoothstep(t): over the tension side [−capacity, 0]
+        // for memoryless springs, the compression side [0, capacity] for springs with
+        // memory; dt/dP = −1/capacity either way.
+        let t = if p.section().law().has_memory() {
+            1.0 - pp / capacity
+        } else {
+            -pp / capacity
+        };
         let thesis = cp * pp;
-        if pp >= 0.0 {
+        if t <= 0.0 {
             return AxialShortening {
                 v: thesis,
                 d_e: cp * pp_e,
@@ -106,8 +118,6 @@ impl AxialShortening {
             };
         }
         let springs = -tr * e0;
-        let capacity = p.section().cavitation_capacity();
-        let t = -pp / capacity;
         if t >= 1.0 {
             return AxialShortening {
                 v: springs,

@@ -159,9 +159,10 @@ pub struct Regime {
     /// Which fibres are on which branch (a hash; see
     /// [`crate::physics::section::SectionResponse::pattern`]).
     pub fibre_pattern: u64,
-    /// Axial regime: 0 compression (`P ≥ 0`), 1 tension below the springs' cavitation
-    /// capacity, 2 beyond it (the pieces of `P⁺` and of the axial shortening,
-    /// `docs/theory.md` §4).
+    /// Axial regime: the pieces of `P⁺` and of the axial shortening (`docs/theory.md`
+    /// §4; see `axial_regime`): 0 `c_p·P` alone (compression), 1 tension, 2 tension
+    /// beyond the springs' cavitation capacity (memoryless springs), 3 compression below
+    /// the capacity (springs with memory).
     pub tension: i8,
     /// Bouc–Wen branch `sgn(z·Δu)`.
     pub lead_branch: i8,
@@ -826,11 +827,25 @@ pub(crate) fn report_of<const NX: usize, const ND: usize, E>(
     }
 }
 
-/// The axial regime of [`Regime::tension`].
+/// The axial regime of [`Regime::tension`]: the pieces of `P⁺` (a kink at `P = 0`) and
+/// of the axial shortening's blend (`equations::AxialShortening`, `docs/theory.md` §4),
+/// which joins at `P = −Ab·σc` and `0` for memoryless springs and at `0` and `+Ab·σc`
+/// for springs with memory: 0 for the thesis's `c_p·P` alone, 1 for tension, 2 for
+/// tension beyond the capacity (memoryless), 3 for the compression side of the blend
+/// (memory).
 pub(crate) fn axial_regime(p: &BearingParams, axial: f64) -> i8 {
-    if axial >= 0.0 {
+    let capacity = p.section().cavitation_capacity();
+    if p.section().law().has_memory() {
+        if axial >= capacity {
+            0
+        } else if axial >= 0.0 {
+            3
+        } else {
+            1
+        }
+    } else if axial >= 0.0 {
         0
-    } else if axial > -p.section().cavitation_capacity() {
+    } else if axial > -capacity {
         1
     } else {
         2
