@@ -31,97 +31,108 @@ fn heat_capacity_kn_mm() -> f64 {
     h.lead_density * h.lead_specific_heat * std::f64::consts::PI * a * a * height
 }
 
-/// A random cyclic history of lateral deformations at a constant shortening (seeded).
-fn random_history(n: usize, seed: u64, amplitude: f64) -> Vec<[f64; 2]> {
-    let mut x = seed;
-    let mut next = || {
-        x = x
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
-    let mut out = Vec::with_capacity(n);
-    let (mut u, mut v) = (0.0f64, 0.0f64);
-    for i in 0..n {
-        let t = i as f64 / 40.0;
-        u = 0.9 * u + 0.1 * amplitude * (t.sin() + 0.5 * next());
-        v = 0.9 * v + 0.1 * amplitude * ((0.7 * t).cos() - 1.0 + 0.5 * next());
-        out.push([u, v]);
-    }
-    out
-}
-
-/// `ρ_L c_L V_L·ΔT` equals the dissipated energy to round-off (measured 0 in 2-D and
-/// 9.2e-16 in 3-D: round-off of the sums; the requirement 1e-13, margin ~100), and the
-/// core heated enough for that to mean something.
-fn assert_heat_balances(label: &str, rise: f64, dissipated: f64) {
-    let heat = heat_capacity_kn_mm() * rise;
-    let err = (heat - dissipated).abs() / heat;
-    println!("{label}: heat {heat:.6} kN mm, rise {rise:.3} C, relative error {err:.2e}");
-    assert!(rise > 20.0, "{label}: {rise}");
-    assert!(err < 1e-13, "{label}: relative error {err:e}");
-}
-
-/// The lead's hysteretic energy balance in 2-D: with conduction off, `C_v·ΔT` equals
-/// the work of the lead force minus the energy its springs store at the end,
-/// `Σ ½(F_L0 + F_L1)·Δu − ½αk·u² − ½(1−α)k·z²` (trapezoidal work: the heat source is the
-/// dissipated energy exactly, `docs/theory.md` §13.2), to round-off.
-#[test]
-fn heat_of_the_2d_core_equals_the_energy_it_dissipates_to_round_off() {
+/// Heat put into the core and the area of the lead's force–displacement loops: `cycles`
+/// closed orbits at `n` steps each through `path(θ)` (conduction off, `w` = 0.3 mm). The
+/// heat is `ρ_L c_L V_L·ΔT` read from the state; the area is the work of the lead force
+/// `∫F_L·du` by the trapezoid rule over the steps, minus the energy its springs store at
+/// the end, `½αk|u|² + ½(1−α)k|z|²` (`u` and `z` back near the origin, so it is small).
+fn heat_and_loop_area<const D: usize>(
+    n: usize,
+    cycles: usize,
+    path: impl Fn(f64) -> [f64; D],
+    mut step: impl FnMut([f64; D]) -> ([f64; D], [f64; D], f64),
+) -> (f64, f64) {
     let p = heated(false);
     let lead = *p.lead().unwrap();
-    let w = 0.3;
-    let mut s: State2d = initial_step(&p).unwrap().state;
-    let mut work = 0.0;
-    let (mut u0, mut f0) = (0.0, 0.0);
-    for (i, [u, _]) in random_history(2000, 7, 60.0).into_iter().enumerate() {
-        let step = integrate(
-            &p,
-            &s,
-            &Input2d::new(u, w).with_dt(0.01 * (i % 3) as f64),
-            TangentKind::None,
-        )
-        .unwrap();
-        s = step.state;
-        let f1 = s.lead_force();
-        work += 0.5 * (f0 + f1) * (u - u0);
+    let (k, a) = (lead.stiffness, lead.alpha);
+    let (mut u0, mut f0, mut work) = ([0.0; D], [0.0; D], 0.0);
+    let (mut z, mut rise) = ([0.0; D], 0.0);
+    for i in 1..=n * cycles {
+        let u = path(std::f64::consts::TAU * i as f64 / n as f64);
+        let f1;
+        (f1, z, rise) = step(u);
+        work += (0..D)
+            .map(|c| 0.5 * (f0[c] + f1[c]) * (u[c] - u0[c]))
+            .sum::<f64>();
         (u0, f0) = (u, f1);
     }
-    let (k, a) = (lead.stiffness, lead.alpha);
-    let stored = 0.5 * a * k * u0 * u0 + 0.5 * (1.0 - a) * k * s.z() * s.z();
-    assert_heat_balances("2-D", s.lead_temperature_rise(), work - stored);
-}
-
-/// The same balance for the biaxial core under a random orbit (work and stored energy as
-/// dot products).
-#[test]
-fn heat_of_the_3d_core_equals_the_energy_it_dissipates_to_round_off() {
-    let p = heated(false);
-    let lead = *p.lead().unwrap();
-    let mut s: State3d = initial_step(&p).unwrap().state;
-    let mut work = 0.0;
-    let (mut u0, mut f0) = ([0.0; 2], [0.0; 2]);
-    for u in random_history(2000, 11, 60.0) {
-        let step = integrate(
-            &p,
-            &s,
-            &Input3d::new(u, 0.3).with_dt(0.01),
-            TangentKind::None,
-        )
-        .unwrap();
-        s = step.state;
-        let f1 = [s.get("F_L_y").unwrap(), s.get("F_L_z").unwrap()];
-        for c in 0..2 {
-            work += 0.5 * (f0[c] + f1[c]) * (u[c] - u0[c]);
-        }
-        (u0, f0) = (u, f1);
-    }
-    let (k, a) = (lead.stiffness, lead.alpha);
-    let z = [s.get("z_y").unwrap(), s.get("z_z").unwrap()];
-    let stored: f64 = (0..2)
+    let stored: f64 = (0..D)
         .map(|c| 0.5 * a * k * u0[c] * u0[c] + 0.5 * (1.0 - a) * k * z[c] * z[c])
         .sum();
-    assert_heat_balances("3-D", s.lead_temperature_rise(), work - stored);
+    (heat_capacity_kn_mm() * rise, work - stored)
+}
+
+/// 2-D: the lead force, `z` and the temperature rise after each step along `path`.
+fn loops_2d(n: usize, cycles: usize, path: impl Fn(f64) -> [f64; 1]) -> (f64, f64) {
+    let p = heated(false);
+    let mut s: State2d = initial_step(&p).unwrap().state;
+    heat_and_loop_area(n, cycles, path, |[u]| {
+        s = integrate(&p, &s, &Input2d::new(u, 0.3), TangentKind::None)
+            .unwrap()
+            .state;
+        ([s.lead_force()], [s.z()], s.lead_temperature_rise())
+    })
+}
+
+/// 3-D: as [`loops_2d`] for the biaxial core.
+fn loops_3d(n: usize, cycles: usize, path: impl Fn(f64) -> [f64; 2]) -> (f64, f64) {
+    let p = heated(false);
+    let mut s: State3d = initial_step(&p).unwrap().state;
+    heat_and_loop_area(n, cycles, path, |u| {
+        s = integrate(&p, &s, &Input3d::new(u, 0.3), TangentKind::None)
+            .unwrap()
+            .state;
+        let get = |name| s.get(name).unwrap();
+        (
+            [get("F_L_y"), get("F_L_z")],
+            [get("z_y"), get("z_z")],
+            s.lead_temperature_rise(),
+        )
+    })
+}
+
+/// The heat put into the core by a run at coarse steps equals the area of the lead's
+/// loops integrated independently, by the trapezoid rule over the outputs of a run at 32
+/// times finer steps (`docs/theory.md` §13.2), to the accuracy of the steps: the lead
+/// core's step is backward Euler, first order, so the heat's error halves with the step,
+/// and its `z` lags the exact one by at most about a step, which moves each branch of a
+/// loop of half-width `A` (height `2F`) by at most `Δu`: a relative error of at most
+/// `Δu/A`.
+fn assert_heat_is_the_loop_area(label: &str, loops: impl Fn(usize) -> (f64, f64), a: f64) {
+    let du = a * std::f64::consts::TAU / 128.0;
+    let (_, area) = loops(32 * 128);
+    let err = |n: usize| (loops(n).0 - area).abs() / area;
+    let (e1, e2) = (err(128), err(256));
+    let bound = du / a;
+    println!(
+        "{label}: loop area {area:.4} kN mm ({:.2} C), heat error at 128 steps per cycle {e1:.3e}, at 256 {e2:.3e} (bound {bound:.3e})",
+        area / heat_capacity_kn_mm()
+    );
+    assert!(area / heat_capacity_kn_mm() > 20.0, "{label}: {area}");
+    assert!(
+        e1 <= bound,
+        "{label}: relative error {e1:e} above {bound:e}"
+    );
+    assert!(
+        (1.6..=2.5).contains(&(e1 / e2)),
+        "{label}: not first order: {e1:e} then {e2:e}"
+    );
+}
+
+/// 2-D: four cycles at ±60 mm.
+#[test]
+fn heat_of_the_2d_core_is_the_area_of_its_loops_integrated_at_finer_steps() {
+    let amplitude = 60.0;
+    let loops = |n| loops_2d(n, 4, |t: f64| [amplitude * t.sin()]);
+    assert_heat_is_the_loop_area("2-D", loops, amplitude);
+}
+
+/// 3-D: four circular orbits of radius 40 mm through the origin (the biaxial dissipation).
+#[test]
+fn heat_of_the_3d_core_is_the_area_of_its_loops_integrated_at_finer_steps() {
+    let r = 40.0;
+    let loops = |n| loops_3d(n, 4, |t: f64| [r * t.sin(), r * (1.0 - t.cos())]);
+    assert_heat_is_the_loop_area("3-D", loops, r);
 }
 
 /// Cycles at ±40 mm with `dt` per step: returns the committed states after each step.
@@ -195,10 +206,14 @@ fn the_peak_force_falls_cycle_after_cycle_as_the_core_heats() {
 }
 
 /// Checks the consistent tangent of `p` against central differences on 2000+ random
-/// states per geometry (the requirement 1e-6; measured worst values in the callers).
+/// states per geometry (the requirement 1e-6; measured worst values in the callers), no
+/// sample failing to solve.
 fn assert_tangent_matches_fd(p: &Arc<BearingParams>, label: &str, seed: u64) {
     let r2 = check_random_states_2d(p, 2400, seed).unwrap();
     let r3 = check_random_states_3d(p, 2900, seed).unwrap();
+    for (dim, dropped) in [("2-D", r2.dropped), ("3-D", r3.dropped)] {
+        assert_eq!(dropped.failures(), 0, "{dim} {label}: {dropped:?}");
+    }
     let summary = [
         ("2-D", r2.checked, r2.skipped_near_kink, r2.worst),
         ("3-D", r3.checked, r3.skipped_near_kink, r3.worst),

@@ -4,8 +4,8 @@
 use lead_rubber::kernel::FIXED_POINT_TOLERANCE;
 use lead_rubber::tools::rng::SplitMix64;
 use lead_rubber::{
-    Bearing2d, BearingParams, DeformationRange, Input2d, ParamError, State, StepError, TangentKind,
-    initial_step, integrate, resolve_deviation,
+    Bearing2d, Bearing3d, BearingParams, DeformationRange, Input2d, Input3d, ParamError, State,
+    StepError, TangentKind, initial_step, integrate, resolve_deviation,
 };
 
 fn thesis() -> BearingParams {
@@ -96,6 +96,35 @@ fn deformations_outside_the_range_fail_with_a_non_recoverable_out_of_range() {
         assert!(!e.is_recoverable());
         assert!(e.to_string().len() < 120, "{e}");
     }
+}
+
+/// The spatial bearing's lateral range is a circle, `|u| <= 2 (Do + H)`: along any
+/// azimuth the same magnitude is accepted or refused alike, and a refusal names `|u|`
+/// and the limit (a bound on each component accepted 1.06 times the range on the
+/// diagonal).
+#[test]
+fn the_spatial_lateral_range_is_the_same_magnitude_along_every_azimuth() {
+    let p = thesis();
+    let r = DeformationRange::of(&p);
+    let names = ["u_y", "u_z", "w"];
+    let s0 = initial_step::<Bearing3d>(&p).unwrap().state;
+    for i in 0..72 {
+        let a = std::f64::consts::TAU * (i as f64 + 0.3) / 72.0;
+        for (m, inside) in [(1.0 - 1e-12, true), (1.0 + 1e-12, false)] {
+            let u = [m * r.lateral * a.cos(), m * r.lateral * a.sin()];
+            let checked = r.check(&names, &[u[0], u[1], 0.0]);
+            assert_eq!(checked.is_ok(), inside, "azimuth {a}: {checked:?}");
+        }
+        let u = [1.001 * r.lateral * a.cos(), 1.001 * r.lateral * a.sin()];
+        let e = integrate(&p, &s0, &Input3d::new(u, 0.0), TangentKind::None).unwrap_err();
+        assert!(
+            matches!(e, StepError::OutOfRange { field: "|u|", max, .. } if max == r.lateral),
+            "azimuth {a}: {e}"
+        );
+        assert!(e.to_string().contains("|u| <= 2 (Do + H)"), "{e}");
+    }
+    let diagonal = 0.75 * r.lateral;
+    assert!(r.check(&names, &[diagonal, diagonal, 0.0]).is_err());
 }
 
 /// A random walk over the range: 70 % small steps, 30 % jumps anywhere in it,

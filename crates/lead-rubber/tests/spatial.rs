@@ -215,6 +215,7 @@ fn spatial_tangent_matches_finite_differences_on_random_bidirectional_states() {
     for (name, samples) in [("thesis-lrb", 1000), ("thesis-elastomeric", 400)] {
         let p = preset(name);
         let r = check_random_states_3d(&p, samples, 99).unwrap();
+        assert_eq!(r.dropped.failures(), 0, "{:?}", r.dropped);
         println!(
             "{name}: checked {}, skipped near a kink {}, worst {:.3e}, {:?}",
             r.checked, r.skipped_near_kink, r.worst, r.coverage
@@ -524,6 +525,7 @@ fn spatial_tangent_matches_finite_differences_with_cavitated_and_damaged_springs
         .unwrap();
     let p = Arc::new(p);
     let r = check_random_states_3d(&p, 3600, 5).unwrap();
+    assert_eq!(r.dropped.failures(), 0, "{:?}", r.dropped);
     println!(
         "thesis-lrb 3-D with memory: checked {}, skipped {}, worst {:.3e}, {:?}",
         r.checked, r.skipped_near_kink, r.worst, r.coverage

@@ -9,6 +9,7 @@ use lead_rubber::tangent_check::check_random_states_2d;
 fn run(preset: &str, lead: bool) {
     let p = Arc::new(BearingParams::preset(preset).unwrap());
     let r = check_random_states_2d(&p, 1000, 20261212).unwrap();
+    assert_eq!(r.dropped.failures(), 0, "{:?}", r.dropped);
     let c = r.coverage;
     println!(
         "{preset}: checked {}, skipped near a kink {}, worst relative error {:.3e}\n  coverage {c:?}",
@@ -61,6 +62,7 @@ fn full_scale_lrb_tangent_matches_finite_differences() {
         .unwrap();
     let p = Arc::new(p);
     let r = check_random_states_2d(&p, 300, 7).unwrap();
+    assert_eq!(r.dropped.failures(), 0, "{:?}", r.dropped);
     println!(
         "full scale: checked {}, skipped {}, worst {:.3e}, {:?}",
         r.checked, r.skipped_near_kink, r.worst, r.coverage
@@ -89,6 +91,7 @@ fn other_bouc_wen_shapes_have_consistent_tangents() {
             })
             .unwrap();
         let r = check_random_states_2d(&Arc::new(p), 200, 3).unwrap();
+        assert_eq!(r.dropped.failures(), 0, "{:?}", r.dropped);
         println!(
             "n = {n}, beta = {beta}, gamma = {gamma}: checked {}, skipped {}, worst {:.3e}",
             r.checked, r.skipped_near_kink, r.worst
@@ -116,6 +119,7 @@ fn tangent_matches_finite_differences_with_cavitated_and_damaged_springs() {
             .unwrap();
         let p = Arc::new(p);
         let r = check_random_states_2d(&p, 2400, 11).unwrap();
+        assert_eq!(r.dropped.failures(), 0, "{:?}", r.dropped);
         println!(
             "{name} 2-D with memory: checked {}, skipped {}, worst {:.3e}, {:?}",
             r.checked, r.skipped_near_kink, r.worst, r.coverage

@@ -6,7 +6,9 @@
 use std::fmt::Write as _;
 
 use clap::Args;
-use lead_rubber::tangent_check::{Coverage, check_random_states_2d, check_random_states_3d};
+use lead_rubber::tangent_check::{
+    Coverage, Dropped, check_random_states_2d, check_random_states_3d,
+};
 
 use crate::params_source::ParamsSource;
 use crate::{CliResult, Progress, print_stdout};
@@ -17,7 +19,8 @@ pub struct CheckTangentArgs {
     /// Bearing parameters.
     #[command(flatten)]
     pub params: ParamsSource,
-    /// Random states to draw (checked plus skipped near kinks).
+    /// Random states to draw (checked, skipped near kinks or dropped: a sample that fails
+    /// to solve inside the model's range is a failure, exit code 1).
     #[arg(long, allow_negative_numbers = true, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
     pub samples: u64,
     /// Seed of the random states (same seed, same states).
@@ -68,12 +71,31 @@ fn coverage_line(c: &Coverage, side: &str) -> String {
     )
 }
 
+/// The dropped samples by reason, and the first failure.
+fn dropped_line(d: &Dropped) -> String {
+    let mut line = format!(
+        "dropped: {} ({} failures: no convergence {}, lead core {}, other {}; not failures: out of range {}, tilted past {} rad {})",
+        d.total(),
+        d.failures(),
+        d.no_convergence,
+        d.lead_core,
+        d.other,
+        d.out_of_range,
+        lead_rubber::tangent_check::MAX_TILT,
+        d.tilted
+    );
+    if let Some((stage, e)) = &d.first_failure {
+        let _ = write!(line, "\nfirst failure ({stage}): {e}");
+    }
+    line
+}
+
 /// Runs `lrb check-tangent`.
 pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
     let (params, label) = args.params.load()?;
     let samples = usize::try_from(args.samples).map_err(|_| "--samples is too large")?;
     let mut out = String::new();
-    let (worst, checked, skipped) = if args.spatial {
+    let (worst, checked, skipped, failures) = if args.spatial {
         let r = check_random_states_3d(&params, samples, args.seed).map_err(|e| e.to_string())?;
         let _ = writeln!(
             out,
@@ -81,6 +103,7 @@ pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
             r.worst, args.max_error, r.checked, r.skipped_near_kink, args.seed
         );
         let _ = writeln!(out, "{}", coverage_line(&r.coverage, "u_y"));
+        let _ = writeln!(out, "{}", dropped_line(&r.dropped));
         if let Some((s0, input, check)) = &r.worst_case {
             let _ = writeln!(
                 out,
@@ -99,7 +122,12 @@ pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
                 matrix(&check.finite_difference)
             );
         }
-        (r.worst, r.checked, r.skipped_near_kink)
+        (
+            r.worst,
+            r.checked,
+            r.skipped_near_kink,
+            r.dropped.failures(),
+        )
     } else {
         let r = check_random_states_2d(&params, samples, args.seed).map_err(|e| e.to_string())?;
         let _ = writeln!(
@@ -108,6 +136,7 @@ pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
             r.worst, args.max_error, r.checked, r.skipped_near_kink, args.seed
         );
         let _ = writeln!(out, "{}", coverage_line(&r.coverage, "u"));
+        let _ = writeln!(out, "{}", dropped_line(&r.dropped));
         if let Some((s0, input, check)) = &r.worst_case {
             let _ = writeln!(
                 out,
@@ -126,12 +155,22 @@ pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
                 matrix(&check.finite_difference)
             );
         }
-        (r.worst, r.checked, r.skipped_near_kink)
+        (
+            r.worst,
+            r.checked,
+            r.skipped_near_kink,
+            r.dropped.failures(),
+        )
     };
     print_stdout(&out)?;
     if checked == 0 {
         return Err(format!(
             "no state could be checked ({samples} drawn, {skipped} near kinks)"
+        ));
+    }
+    if failures > 0 {
+        return Err(format!(
+            "{failures} of {samples} samples failed to solve (see `dropped:`)"
         ));
     }
     if worst.is_nan() || worst > args.max_error {

@@ -470,6 +470,7 @@ fn check_tangent_passes_and_fails_on_its_threshold() {
         s.contains("skipped near kinks") && s.contains("coverage:"),
         "{s}"
     );
+    assert!(s.contains("\ndropped: 0 (0 failures"), "{s}");
 
     let out = lrb(&[
         "check-tangent",
@@ -530,6 +531,7 @@ fn check_tangent_of_the_spatial_bearing() {
     assert_success(&out, "check-tangent --spatial");
     let s = text(&out.stdout);
     assert!(s.contains("(spatial)") && s.contains("coverage:"), "{s}");
+    assert!(s.contains("\ndropped: 0 (0 failures"), "{s}");
     let worst: f64 = s
         .split("worst relative error ")
         .nth(1)

@@ -476,15 +476,15 @@ fn check_time_increment(dt: f64) -> Result<(), StepError> {
 }
 
 /// The range of the input deformations the model is defined on
-/// (`docs/reliability.md` §2): each lateral component `|u| <= 2 (Do + H)`, the
-/// shortening `-2 H <= w <= Tr + |u|`: pulled apart by twice the bearing's height;
+/// (`docs/reliability.md` §2): the magnitude of the lateral deformation
+/// `|u| <= 2 (Do + H)` (a circle for the spatial bearing, the same along every azimuth),
+/// the shortening `-2 H <= w <= Tr + |u|`: pulled apart by twice the bearing's height;
 /// shortened by the rubber's whole thickness plus what the column's tilt can shorten it,
-/// bounded by how far it moves sideways (`|u|` the magnitude of the lateral
-/// deformation). Outside it a state determination fails with the non-recoverable
-/// [`StepError::OutOfRange`].
+/// bounded by how far it moves sideways. Outside it a state determination fails with the
+/// non-recoverable [`StepError::OutOfRange`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DeformationRange {
-    /// Largest `|u|` of each lateral component.
+    /// Largest magnitude `|u|` of the lateral deformation.
     pub lateral: f64,
     /// Smallest `w` (tension).
     pub w_min: f64,
@@ -509,19 +509,23 @@ impl DeformationRange {
     }
 
     /// `Err(OutOfRange)` for the first deformation outside the range; the last of
-    /// `names`/`values` is the shortening `w`, the others lateral components.
+    /// `names`/`values` is the shortening `w`, the others lateral components. One lateral
+    /// component is reported by its name and signed value, two by `|u|` and the
+    /// magnitude.
     pub fn check(&self, names: &[&'static str], values: &[f64]) -> Result<(), StepError> {
         let (w, lateral) = values.split_last().unwrap_or((&0.0, &[]));
-        for (&field, &value) in names.iter().zip(lateral) {
-            within(
-                field,
-                value,
+        let u = lateral.iter().fold(0.0f64, |m, v| m.hypot(*v));
+        let basis = "|u| <= 2 (Do + H)";
+        match lateral {
+            [one] => within(
+                names.first().copied().unwrap_or("u"),
+                *one,
                 -self.lateral,
                 self.lateral,
-                "|u| <= 2 (Do + H)",
-            )?;
+                basis,
+            )?,
+            _ => within("|u|", u, 0.0, self.lateral, basis)?,
         }
-        let u = lateral.iter().map(|v| v * v).sum::<f64>().sqrt();
         let field = names.get(lateral.len()).copied().unwrap_or("w");
         let basis = "-2 H <= w <= Tr + |u|";
         within(field, *w, self.w_min, self.w_max(u), basis)

@@ -57,7 +57,8 @@ impl Default for AxialControl {
 
 /// Solves the trial at lateral deformation `u` with the axial force held at `p_target`
 /// (Newton on `w` with the element's `K_ww`); leaves the converged trial in `el`
-/// (uncommitted). Returns the outer and total local iteration counts.
+/// (uncommitted). Returns the outer and total local iteration counts; where the load
+/// cannot be held, an error [`load_not_held`] recognises.
 pub fn trial_at_axial_load(
     el: &mut BasicElement2d,
     u: f64,
@@ -82,6 +83,9 @@ pub fn trial_at_axial_load(
         }
         let kww = el.basic_tangent().k[(1, 1)];
         w -= r / kww;
+        if !(kww > 0.0 && w.is_finite()) {
+            break;
+        }
     }
     Err(StepError::NoConvergence {
         iterations: local,
@@ -90,6 +94,15 @@ pub fn trial_at_axial_load(
         u,
         w,
     })
+}
+
+/// Whether `e`, an error of [`trial_at_axial_load`], says that the load could not be
+/// held at that `u`: the outer iteration on `w` found no equilibrium (no iterate with
+/// `K_ww > 0`, or none within its iterations; reported as `NoConvergence` with 0
+/// sub-steps, which the local solve never reports) — where a bearing under that load
+/// would collapse — rather than a failed local solve.
+pub fn load_not_held(e: &StepError) -> bool {
+    matches!(e, StepError::NoConvergence { substeps: 0, .. })
 }
 
 /// Drives a fresh element at constant axial load `p` along the lateral path `us`

@@ -13,7 +13,7 @@ use std::sync::Arc;
 
 use nalgebra::{SMatrix, SVector, Vector2, Vector3};
 
-use super::drivers::{AxialControl, trial_at_axial_load};
+use super::drivers::{AxialControl, load_not_held, trial_at_axial_load};
 use super::rng::SplitMix64;
 use crate::element::BasicElement2d;
 use crate::error::{ElementError, StepError};
@@ -224,13 +224,60 @@ pub struct Coverage {
     pub deep_tension: usize,
 }
 
-/// Summary of [`check_random_states_2d`] and [`check_random_states_3d`].
+/// Samples drawn but not compared, by reason. A sample whose driven path or check fails
+/// is a failure of the model unless a deformation left its range.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Dropped {
+    /// A deformation of the path or of the stencil is outside the model's range
+    /// ([`StepError::OutOfRange`], `docs/reliability.md` §2): not a failure.
+    pub out_of_range: usize,
+    /// The committed state is tilted more than [`MAX_TILT`]: not compared, not a failure.
+    pub tilted: usize,
+    /// A local solve did not converge ([`StepError::NoConvergence`]): a failure.
+    pub no_convergence: usize,
+    /// The biaxial lead-core step did not converge: a failure.
+    pub lead_core: usize,
+    /// Any other error: a failure.
+    pub other: usize,
+    /// The first failure: where (`path` or `check`) and the error.
+    pub first_failure: Option<(&'static str, StepError)>,
+}
+
+impl Dropped {
+    /// Dropped samples that are failures (all but out of range and tilted).
+    pub fn failures(&self) -> usize {
+        self.no_convergence + self.lead_core + self.other
+    }
+
+    /// All dropped samples.
+    pub fn total(&self) -> usize {
+        self.out_of_range + self.tilted + self.failures()
+    }
+
+    /// Books one sample dropped at `stage` because of `e`.
+    fn book(&mut self, stage: &'static str, e: StepError) {
+        match e {
+            StepError::OutOfRange { .. } => self.out_of_range += 1,
+            StepError::NoConvergence { .. } => self.no_convergence += 1,
+            StepError::LeadCoreNoConvergence { .. } => self.lead_core += 1,
+            _ => self.other += 1,
+        }
+        if !matches!(e, StepError::OutOfRange { .. }) && self.first_failure.is_none() {
+            self.first_failure = Some((stage, e));
+        }
+    }
+}
+
+/// Summary of [`check_random_states_2d`] and [`check_random_states_3d`]: every drawn
+/// sample is checked, skipped near a kink or dropped.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RandomCheck<S, I, C> {
     /// States whose stencil was smooth and that were compared.
     pub checked: usize,
     /// States skipped because the stencil crossed a kink.
     pub skipped_near_kink: usize,
+    /// Samples whose path or check did not give a comparison, by reason.
+    pub dropped: Dropped,
     /// Worst relative error over the checked states.
     pub worst: f64,
     /// The state, trial and check of the worst case.
@@ -251,11 +298,17 @@ impl<S, I, C> RandomCheck<S, I, C> {
         RandomCheck {
             checked: 0,
             skipped_near_kink: 0,
+            dropped: Dropped::default(),
             worst: 0.0,
             worst_case: None,
             coverage: Coverage::default(),
             capacity: p.section().cavitation_capacity(),
         }
+    }
+
+    /// Samples drawn so far.
+    pub fn drawn(&self) -> usize {
+        self.checked + self.skipped_near_kink + self.dropped.total()
     }
 
     /// Books one checked state: coverage (lead branch, side, axial sign, past critical)
@@ -310,7 +363,7 @@ impl<S, I, C> RandomCheck<S, I, C> {
 
 /// Committed states tilted more than this (rad) are not used: the column would have
 /// rolled over long before (the thesis's curves stay below 0.3 rad).
-const MAX_TILT: f64 = 0.6;
+pub const MAX_TILT: f64 = 0.6;
 
 /// A random pull by displacement after the lateral legs, one sample in three: the plates
 /// are pulled apart by 1 to 30 times the cavitation strain over `Tr` and let back part
@@ -351,12 +404,76 @@ fn random_load(p: &BearingParams, rng: &mut SplitMix64) -> f64 {
     }
 }
 
+/// The commit of a converged trial failed: an internal error.
+const NO_COMMIT: StepError = StepError::InvalidState("internal: a converged trial did not commit");
+
+/// `el.commit()` after a successful trial, its error as the trial's [`StepError`].
+fn commit(el: &mut BasicElement2d) -> Result<(), StepError> {
+    el.commit().map_err(|e| match e {
+        ElementError::TrialFailed(e) => match *e {
+            ElementError::Step(e) => e,
+            _ => NO_COMMIT,
+        },
+        ElementError::Step(e) => e,
+        _ => NO_COMMIT,
+    })
+}
+
+/// Drives `el` (fresh) at a random axial load through one or two random lateral
+/// excursions, then one sample in three pulls the plates apart ([`random_pull`]), and
+/// commits. A leg ends early where the load cannot be held (the bearing would collapse
+/// under it there). Returns the committed state and whether the path reversed; the first failed
+/// step's error otherwise.
+fn drive_2d(el: &mut BasicElement2d, rng: &mut SplitMix64) -> Result<(State2d, bool), StepError> {
+    let p = el.params().clone();
+    let p = p.as_ref();
+    let u_range = 1.2 * p.derived().geometry.outer_diameter;
+    let ctl = AxialControl::default();
+    let load = random_load(p, rng);
+    trial_at_axial_load(el, 0.0, load, &ctl)?;
+    commit(el)?;
+    let legs = 1 + rng.below(2) as usize;
+    let mut reversed = false;
+    let mut last_dir = 0.0f64;
+    for _ in 0..legs {
+        let target = rng.uniform(-u_range, u_range) * rng.unit().sqrt();
+        let from = el.committed().u();
+        let n = ((target - from).abs() / 2.0).ceil().max(1.0) as usize;
+        for i in 1..=n {
+            let u = from + (target - from) * i as f64 / n as f64;
+            match trial_at_axial_load(el, u, load, &ctl) {
+                Ok(_) => commit(el)?,
+                // The load cannot be held here: the leg ends at the last state.
+                Err(e) if load_not_held(&e) || matches!(e, StepError::OutOfRange { .. }) => {
+                    el.revert_to_last_commit();
+                    break;
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        let dir = (target - from).signum();
+        if last_dir != 0.0 && dir != last_dir {
+            reversed = true;
+        }
+        last_dir = dir;
+    }
+    if let Some(pull) = random_pull(p, rng) {
+        let u = el.committed().u();
+        for w in pull_path(p, el.committed().w(), pull) {
+            el.set_trial_basic(&Input2d::new(u, w).with_dt(step_time(p)))?;
+            commit(el)?;
+        }
+    }
+    Ok((el.committed().clone(), reversed))
+}
+
 /// Random committed states and trials (seeded, reproducible): each sample drives a fresh
 /// element at a random axial load (tension to 80 % of the two-spring critical load)
 /// through one or two random lateral excursions (so the lead has a loading history, often
 /// with a reversal), one sample in three then pulls the plates apart by displacement
 /// ([`random_pull`]: cavitation, damage, unloading, deep tension), commits, then checks a
-/// random trial increment `(Δu, Δw)` from there.
+/// random trial increment `(Δu, Δw)` from there. Every one of the `samples` is checked,
+/// skipped near a kink or dropped with its reason ([`Dropped`]).
 pub fn check_random_states_2d(
     params: &Arc<BearingParams>,
     samples: usize,
@@ -365,69 +482,29 @@ pub fn check_random_states_2d(
     let p = params.as_ref();
     let mut rng = SplitMix64::new(seed);
     let d = p.derived();
-    let u_range = 1.2 * d.geometry.outer_diameter;
     let mut out = RandomCheck::new(p);
-    let ctl = AxialControl::default();
-    let mut attempts = 0usize;
-    while out.checked + out.skipped_near_kink < samples {
-        attempts += 1;
-        if attempts > 20 * samples.max(1) {
-            break;
-        }
-        let load = random_load(p, &mut rng);
+    while out.drawn() < samples {
         let mut el = BasicElement2d::new(params.clone())?;
-        if trial_at_axial_load(&mut el, 0.0, load, &ctl).is_err() || el.commit().is_err() {
-            continue;
-        }
-        let legs = 1 + rng.below(2) as usize;
-        let mut reversed = false;
-        let mut last_dir = 0.0f64;
-        let mut ok = true;
-        for _ in 0..legs {
-            let target = rng.uniform(-u_range, u_range) * rng.unit().sqrt();
-            let from = el.committed().u();
-            let n = ((target - from).abs() / 2.0).ceil().max(1.0) as usize;
-            for i in 1..=n {
-                let u = from + (target - from) * i as f64 / n as f64;
-                if trial_at_axial_load(&mut el, u, load, &ctl).is_err() || el.commit().is_err() {
-                    ok = false;
-                    break;
-                }
-            }
-            let dir = (target - from).signum();
-            if last_dir != 0.0 && dir != last_dir {
-                reversed = true;
-            }
-            last_dir = dir;
-            if !ok {
-                break;
-            }
-        }
-        if !ok {
-            continue;
-        }
-        if let Some(pull) = random_pull(p, &mut rng) {
-            let u = el.committed().u();
-            for w in pull_path(p, el.committed().w(), pull) {
-                let input = Input2d::new(u, w).with_dt(step_time(p));
-                if el.set_trial_basic(&input).is_err() || el.commit().is_err() {
-                    ok = false;
-                    break;
-                }
-            }
-            if !ok {
+        let (s0, reversed) = match drive_2d(&mut el, &mut rng) {
+            Ok(v) => v,
+            Err(e) => {
+                out.dropped.book("path", e);
                 continue;
             }
-        }
-        let s0 = el.committed().clone();
+        };
         if s0.rotation().abs() > MAX_TILT {
+            out.dropped.tilted += 1;
             continue;
         }
         let du = rng.uniform(-1.0, 1.0) * 0.1 * d.rubber_thickness;
         let dw = rng.uniform(-1.0, 1.0) * 1e-3 * d.rubber_thickness;
         let input = Input2d::new(s0.u() + du, s0.w() + dw).with_dt(step_time(p));
-        let Ok(check) = check_tangent_2d(p, &s0, &input, DEFAULT_RELATIVE_STEP) else {
-            continue;
+        let check = match check_tangent_2d(p, &s0, &input, DEFAULT_RELATIVE_STEP) {
+            Ok(c) => c,
+            Err(e) => {
+                out.dropped.book("check", e);
+                continue;
+            }
         };
         if !check.smooth {
             out.skipped_near_kink += 1;
@@ -447,11 +524,105 @@ pub fn check_random_states_2d(
     Ok(out)
 }
 
-/// Random bidirectional states for the 3-D tangent (seeded): a fresh bearing at a
-/// random axial load (held approximately by setting `w = c_p·P + v` from the last step)
-/// is driven through one to three legs — straight to a random point of the plane or along
-/// an arc about the origin, so the lead's `z` is not parallel to the motion — committed,
-/// then a random trial increment `(Δu_y, Δu_z, Δw)` is checked.
+/// Drives a fresh spatial bearing at a random axial load, held by an outer Newton
+/// iteration on `w` with the bearing's own `K_ww` at every step (as the planar driver
+/// [`trial_at_axial_load`] does), through one to three legs — straight to a random point
+/// of the plane or along an arc about the origin — then one sample in three pulls the
+/// plates apart ([`random_pull`]). A leg ends early where the load cannot be held (the
+/// bearing would collapse under it there). Returns the committed state and whether the
+/// path reversed; the first failed step's error otherwise.
+///
+/// An approximate hold (`w = c_p·P + v` from the last step, not iterated) let the column
+/// roll over past the critical point: on thesis-lrb a third of the samples walked to
+/// tilts of 1.05–1.54 rad and shortenings of 1.4–1.9 `Tr` at 130–180 mm of shear, states
+/// no bearing under that load reaches (the planar driver, which holds the load, never
+/// passes 0.6 rad there), where the local solve then failed.
+fn drive_3d(p: &BearingParams, rng: &mut SplitMix64) -> Result<(State3d, bool), StepError> {
+    let d = p.derived();
+    let u_range = 1.2 * d.geometry.outer_diameter;
+    let cp = d.axial_flexibility;
+    let load = random_load(p, rng);
+    let mut s = initial_step::<Bearing3d>(p)?.state;
+    let mut reversed = false;
+    let ctl = AxialControl::default();
+    let scale = load.abs() + p.force_scale();
+    // `w`: prescribed, or `None` to hold the load (predictor `c_p·P + v`). `Ok(false)`:
+    // the load cannot be held at `u` (no `w` found with `K_ww > 0` inside the model's
+    // range): the bearing would collapse there, the leg ends at the last state.
+    let step_to = |s: &mut State3d, u: [f64; 2], w: Option<f64>| -> Result<bool, StepError> {
+        let held = w.is_none();
+        let mut w = w.unwrap_or_else(|| cp * load + s.geometric_shortening());
+        for _ in 0..ctl.max_iterations {
+            let input = Input3d::new(u, w).with_dt(step_time(p));
+            let step = match integrate(p, s, &input, TangentKind::Consistent) {
+                Err(StepError::OutOfRange { .. }) if held => return Ok(false),
+                r => r?,
+            };
+            let r = step.forces.axial - load;
+            if !held || r.abs() <= ctl.tolerance * scale {
+                *s = step.state;
+                return Ok(true);
+            }
+            let kww = step.tangent.ok_or(NO_TANGENT)?.k[(2, 2)];
+            if kww <= 0.0 {
+                return Ok(false);
+            }
+            w -= r / kww;
+        }
+        Ok(false)
+    };
+    if !step_to(&mut s, [0.0, 0.0], None)? {
+        return Err(StepError::InvalidState(
+            "the axial load cannot be held at u = 0",
+        ));
+    }
+    let legs = 1 + rng.below(3) as usize;
+    for _ in 0..legs {
+        let from = s.u();
+        if rng.unit() < 0.5 {
+            let r = u_range * rng.unit().sqrt();
+            let a = rng.uniform(-std::f64::consts::PI, std::f64::consts::PI);
+            let to = [r * a.cos(), r * a.sin()];
+            let len = ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2)).sqrt();
+            reversed |= to[0] * from[0] + to[1] * from[1] < 0.0;
+            let n = (len / 2.0).ceil().max(1.0) as usize;
+            for i in 1..=n {
+                let t = i as f64 / n as f64;
+                let u = [
+                    from[0] + t * (to[0] - from[0]),
+                    from[1] + t * (to[1] - from[1]),
+                ];
+                if !step_to(&mut s, u, None)? {
+                    break;
+                }
+            }
+        } else {
+            let r = (from[0] * from[0] + from[1] * from[1]).sqrt();
+            let a0 = from[1].atan2(from[0]);
+            let sweep = rng.uniform(-3.0, 3.0);
+            let n = ((r * sweep.abs()) / 2.0).ceil().max(1.0) as usize;
+            reversed = true;
+            for i in 1..=n {
+                let a = a0 + sweep * i as f64 / n as f64;
+                if !step_to(&mut s, [r * a.cos(), r * a.sin()], None)? {
+                    break;
+                }
+            }
+        }
+    }
+    if let Some(pull) = random_pull(p, rng) {
+        let u = s.u();
+        for w in pull_path(p, s.w(), pull) {
+            step_to(&mut s, u, Some(w))?;
+        }
+    }
+    Ok((s, reversed))
+}
+
+/// Random bidirectional states for the 3-D tangent (seeded): a bearing driven by
+/// [`drive_3d`] (so the lead's `z` is not parallel to the motion), committed, then a
+/// random trial increment `(Δu_y, Δu_z, Δw)` is checked. Every one of the `samples` is
+/// checked, skipped near a kink or dropped with its reason ([`Dropped`]).
 pub fn check_random_states_3d(
     params: &Arc<BearingParams>,
     samples: usize,
@@ -460,94 +631,18 @@ pub fn check_random_states_3d(
     let p = params.as_ref();
     let mut rng = SplitMix64::new(seed);
     let d = p.derived();
-    let u_range = 1.2 * d.geometry.outer_diameter;
-    let cp = d.axial_flexibility;
     let mut out = RandomCheck::new(p);
-    let mut attempts = 0usize;
-    while out.checked + out.skipped_near_kink < samples {
-        attempts += 1;
-        if attempts > 20 * samples.max(1) {
-            break;
-        }
-        let load = random_load(p, &mut rng);
-        let mut s = initial_step::<Bearing3d>(p)?.state;
-        let mut ok = true;
-        let mut reversed = false;
-        let step_to = |s: &mut State3d, u: [f64; 2]| -> bool {
-            let w = cp * load + s.geometric_shortening();
-            match integrate(
-                p,
-                s,
-                &Input3d::new(u, w).with_dt(step_time(p)),
-                TangentKind::Consistent,
-            ) {
-                Ok(step) => {
-                    *s = step.state;
-                    true
-                }
-                Err(_) => false,
+    while out.drawn() < samples {
+        let (s, reversed) = match drive_3d(p, &mut rng) {
+            Ok(v) => v,
+            Err(e) => {
+                out.dropped.book("path", e);
+                continue;
             }
         };
-        ok &= step_to(&mut s, [0.0, 0.0]);
-        let legs = 1 + rng.below(3) as usize;
-        for _ in 0..legs {
-            if !ok {
-                break;
-            }
-            let from = s.u();
-            if rng.unit() < 0.5 {
-                let r = u_range * rng.unit().sqrt();
-                let a = rng.uniform(-std::f64::consts::PI, std::f64::consts::PI);
-                let to = [r * a.cos(), r * a.sin()];
-                let len = ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2)).sqrt();
-                reversed |= to[0] * from[0] + to[1] * from[1] < 0.0;
-                let n = (len / 2.0).ceil().max(1.0) as usize;
-                for i in 1..=n {
-                    let t = i as f64 / n as f64;
-                    let u = [
-                        from[0] + t * (to[0] - from[0]),
-                        from[1] + t * (to[1] - from[1]),
-                    ];
-                    ok &= step_to(&mut s, u);
-                    if !ok {
-                        break;
-                    }
-                }
-            } else {
-                let r = (from[0] * from[0] + from[1] * from[1]).sqrt();
-                let a0 = from[1].atan2(from[0]);
-                let sweep = rng.uniform(-3.0, 3.0);
-                let n = ((r * sweep.abs()) / 2.0).ceil().max(1.0) as usize;
-                reversed = true;
-                for i in 1..=n {
-                    let a = a0 + sweep * i as f64 / n as f64;
-                    ok &= step_to(&mut s, [r * a.cos(), r * a.sin()]);
-                    if !ok {
-                        break;
-                    }
-                }
-            }
-        }
-        if ok && let Some(pull) = random_pull(p, &mut rng) {
-            let u = s.u();
-            for w in pull_path(p, s.w(), pull) {
-                match integrate(
-                    p,
-                    &s,
-                    &Input3d::new(u, w).with_dt(step_time(p)),
-                    TangentKind::Consistent,
-                ) {
-                    Ok(step) => s = step.state,
-                    Err(_) => {
-                        ok = false;
-                        break;
-                    }
-                }
-            }
-        }
         let [py, pz] = s.rotation();
-        let phi = py.hypot(pz);
-        if !ok || phi > MAX_TILT {
+        if py.hypot(pz) > MAX_TILT {
+            out.dropped.tilted += 1;
             continue;
         }
         let scale = 0.1 * d.rubber_thickness;
@@ -558,8 +653,12 @@ pub fn check_random_states_3d(
         let dw = rng.uniform(-1.0, 1.0) * 1e-3 * d.rubber_thickness;
         let input =
             Input3d::new([s.u()[0] + du[0], s.u()[1] + du[1]], s.w() + dw).with_dt(step_time(p));
-        let Ok(check) = check_tangent_3d(p, &s, &input, DEFAULT_RELATIVE_STEP) else {
-            continue;
+        let check = match check_tangent_3d(p, &s, &input, DEFAULT_RELATIVE_STEP) {
+            Ok(c) => c,
+            Err(e) => {
+                out.dropped.book("check", e);
+                continue;
+            }
         };
         if !check.smooth {
             out.skipped_near_kink += 1;
@@ -578,4 +677,37 @@ pub fn check_random_states_3d(
         );
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sample out of the model's range is dropped without failing; a failed local solve
+    /// is a failure, and the first one is kept.
+    #[test]
+    fn dropped_samples_count_failures_but_not_out_of_range() {
+        let mut d = Dropped::default();
+        let range = StepError::OutOfRange {
+            field: "w",
+            value: 1.0,
+            min: 0.0,
+            max: 0.5,
+            basis: "",
+        };
+        let failed = StepError::NoConvergence {
+            iterations: 9,
+            substeps: 64,
+            residual: 1.0,
+            u: 1.0,
+            w: 1.0,
+        };
+        d.book("path", range);
+        assert_eq!((d.total(), d.failures(), d.first_failure), (1, 0, None));
+        d.book("check", failed);
+        d.book("path", NO_TANGENT);
+        assert_eq!((d.total(), d.failures()), (3, 2));
+        assert_eq!((d.no_convergence, d.other), (1, 1));
+        assert_eq!(d.first_failure, Some(("check", failed)));
+    }
 }
