@@ -8,12 +8,14 @@
 //!   highest level. A record whose lowest non-surviving run failed to converge is, by
 //!   default, right-censored at `a` (the failure says nothing about collapse);
 //!   [`NoConvergence::Exclude`] drops it, [`NoConvergence::Collapse`] counts it as
-//!   collapsed there. The summary always says which.
+//!   collapsed there. A record whose lowest non-surviving run was truncated (a bearing
+//!   left the model's range, far past its shear rupture, `docs/ida.md`) counts, by
+//!   default, as collapsed there ([`Policy::truncated`]). The summary always says which.
 //! * **Per-level statistics**: at each level, over the records that survived it, the
 //!   median and the 16 % and 84 % fractiles (linear between order statistics, Hyndman &
 //!   Fan type 7) of each EDP. A record at or above its lowest non-surviving run counts
-//!   with that run's status (collapsed or no convergence: the first failure governs, a
-//!   survival above it is ignored); below it, it counts with its run at the level or —
+//!   with that run's status (collapsed, no convergence or truncated: the first failure
+//!   governs, a survival above it is ignored); below it, it counts with its run at the level or —
 //!   for hunt-and-fill levels — with the EDPs interpolated linearly between the two
 //!   surviving runs around the level (not counted outside them).
 
@@ -34,6 +36,46 @@ pub enum NoConvergence {
     Exclude,
     /// Counted as collapsed at the failed level.
     Collapse,
+}
+
+/// How the records whose lowest non-surviving run did not meet a criterion enter the
+/// fit: failed to converge, or truncated where a bearing left the model's range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Policy {
+    /// Runs that failed to converge (default: right-censored).
+    pub no_convergence: NoConvergence,
+    /// Truncated runs (default: collapsed; a bearing beyond `2 (Do + H)` of shear, rolled
+    /// over or pulled apart by twice its height is past its rupture, `docs/ida.md`).
+    pub truncated: NoConvergence,
+}
+
+impl Default for Policy {
+    fn default() -> Self {
+        Policy {
+            no_convergence: NoConvergence::Censor,
+            truncated: NoConvergence::Collapse,
+        }
+    }
+}
+
+impl NoConvergence {
+    /// What enters the fit for a record that survived to `a` and failed this way at `b`.
+    fn observation(self, a: f64, b: f64) -> Option<Observation> {
+        match self {
+            NoConvergence::Censor => (a > 0.0).then_some(Observation::RightCensored(a)),
+            NoConvergence::Exclude => None,
+            NoConvergence::Collapse => Some(Observation::Interval(a, b)),
+        }
+    }
+
+    /// As the summary says it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            NoConvergence::Censor => "right-censored at their highest survived level",
+            NoConvergence::Exclude => "left out of the fit",
+            NoConvergence::Collapse => "counted as collapsed",
+        }
+    }
 }
 
 /// One record's collapse outcome.
@@ -71,7 +113,7 @@ fn first_failure<'a>(runs: &[&'a RunRow]) -> Option<&'a RunRow> {
 }
 
 /// Every record's outcome (see the module docs).
-pub fn record_outcomes(rows: &[RunRow], policy: NoConvergence) -> Vec<RecordOutcome> {
+pub fn record_outcomes(rows: &[RunRow], policy: Policy) -> Vec<RecordOutcome> {
     by_record(rows)
         .into_iter()
         .map(|(record, runs)| {
@@ -84,13 +126,10 @@ pub fn record_outcomes(rows: &[RunRow], policy: NoConvergence) -> Vec<RecordOutc
                 .fold(0.0, f64::max);
             let observation = match first.map(|f| (f.status, f.im)) {
                 None => Some(Observation::RightCensored(survived_to)),
-                Some((Status::NoConvergence, b)) => match policy {
-                    NoConvergence::Censor => {
-                        (survived_to > 0.0).then_some(Observation::RightCensored(survived_to))
-                    }
-                    NoConvergence::Exclude => None,
-                    NoConvergence::Collapse => Some(Observation::Interval(survived_to, b)),
-                },
+                Some((Status::NoConvergence, b)) => {
+                    policy.no_convergence.observation(survived_to, b)
+                }
+                Some((Status::Truncated, b)) => policy.truncated.observation(survived_to, b),
                 Some((_, b)) => Some(Observation::Interval(survived_to, b)),
             };
             RecordOutcome {
@@ -137,6 +176,8 @@ pub struct LevelStats {
     pub collapsed: usize,
     /// Records whose lowest failure at or below it did not converge.
     pub no_convergence: usize,
+    /// Records whose lowest failure at or below it was truncated.
+    pub truncated: usize,
     /// Per EDP of [`EDPS`]: median, 16 %, 84 % over the survivors.
     pub edp: [[f64; 3]; 5],
 }
@@ -170,11 +211,12 @@ pub fn level_stats(rows: &[RunRow], levels: &[f64]) -> Vec<LevelStats> {
         .iter()
         .map(|&x| {
             let mut edps: Vec<[f64; 5]> = Vec::new();
-            let (mut collapsed, mut nc) = (0, 0);
+            let (mut collapsed, mut nc, mut truncated) = (0, 0, 0);
             for (_, runs) in &groups {
                 match at_level(runs, x) {
                     Some(Ok(e)) => edps.push(e),
                     Some(Err(Status::NoConvergence)) => nc += 1,
+                    Some(Err(Status::Truncated)) => truncated += 1,
                     Some(Err(_)) => collapsed += 1,
                     None => {}
                 }
@@ -189,6 +231,7 @@ pub fn level_stats(rows: &[RunRow], levels: &[f64]) -> Vec<LevelStats> {
                 survived: edps.len(),
                 collapsed,
                 no_convergence: nc,
+                truncated,
                 edp,
             }
         })
@@ -312,7 +355,7 @@ pub fn collapse_csv(outcomes: &[RecordOutcome]) -> String {
 
 /// Per level: counts and the EDP fractiles.
 pub fn stats_csv(stats: &[LevelStats]) -> String {
-    let mut s = String::from("level,survived,collapsed,no_convergence");
+    let mut s = String::from("level,survived,collapsed,no_convergence,truncated");
     for (name, _) in EDPS {
         let _ = write!(s, ",{name}_median,{name}_p16,{name}_p84");
     }
@@ -320,11 +363,12 @@ pub fn stats_csv(stats: &[LevelStats]) -> String {
     for l in stats {
         let _ = write!(
             s,
-            "{},{},{},{}",
+            "{},{},{},{},{}",
             num(l.level),
             l.survived,
             l.collapsed,
-            l.no_convergence
+            l.no_convergence,
+            l.truncated
         );
         for e in &l.edp {
             let _ = write!(s, ",{},{},{}", num(e[0]), num(e[1]), num(e[2]));
@@ -347,4 +391,69 @@ pub fn fragility_csv(fit: &Fit, top: f64) -> String {
         let _ = writeln!(s, "{},{}", num(x), num(p));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::edp::Peaks;
+
+    fn row(record: &str, im: f64, status: Status) -> RunRow {
+        RunRow {
+            record: record.into(),
+            components: "x".into(),
+            seq: 0,
+            im,
+            scale: im,
+            status,
+            ended_by: None,
+            end_time: 1.0,
+            message: None,
+            peaks: Peaks::default(),
+            steps: 1,
+            iterations: 1,
+            cut_steps: 0,
+            state_determinations: 1,
+            state_determination_time: 0.0,
+            wall_time: 0.0,
+            model_sha256: String::new(),
+            program_version: String::new(),
+            limits: Vec::new(),
+        }
+    }
+
+    /// A record truncated at 0.3 after surviving 0.2 counts as collapsed in (0.2, 0.3] by
+    /// default, and as each policy says otherwise; a no-convergence record keeps its own
+    /// policy; the per-level counts keep them apart.
+    #[test]
+    fn truncated_runs_enter_the_fit_as_their_policy_says() {
+        let rows = [
+            row("A", 0.2, Status::Survived),
+            row("A", 0.3, Status::Truncated),
+            row("B", 0.2, Status::Survived),
+            row("B", 0.3, Status::NoConvergence),
+        ];
+        let fit = |truncated| {
+            let policy = Policy {
+                truncated,
+                ..Policy::default()
+            };
+            record_outcomes(&rows, policy)
+                .into_iter()
+                .map(|o| o.observation)
+                .collect::<Vec<_>>()
+        };
+        let censored = Some(Observation::RightCensored(0.2));
+        assert_eq!(
+            fit(Policy::default().truncated),
+            [Some(Observation::Interval(0.2, 0.3)), censored]
+        );
+        assert_eq!(fit(NoConvergence::Censor), [censored, censored]);
+        assert_eq!(fit(NoConvergence::Exclude), [None, censored]);
+        let at = level_stats(&rows, &[0.3]);
+        assert_eq!(
+            (at[0].collapsed, at[0].no_convergence, at[0].truncated),
+            (0, 1, 1)
+        );
+    }
 }

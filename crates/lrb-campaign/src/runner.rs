@@ -483,12 +483,16 @@ fn row_of(
     monitor: &LimitMonitor,
 ) -> RunRow {
     let r = &out.results;
-    let failure = match &out.end {
-        RunEnd::Failed(e) => Some(e.to_string()),
-        _ => None,
+    let (failure, left_the_range) = match &out.end {
+        RunEnd::Failed(e) => (
+            Some(e.to_string()),
+            e.bearing_failure().is_some_and(|b| b.out_of_range),
+        ),
+        _ => (None, false),
     };
     let (status, ended_by) = match (monitor.first(), &failure) {
         (Some(e), _) => (Status::Collapsed, Some(e.criterion.id().to_string())),
+        (None, Some(_)) if left_the_range => (Status::Truncated, None),
         (None, Some(_)) => (Status::NoConvergence, None),
         (None, None) => (Status::Survived, None),
     };

@@ -25,7 +25,7 @@ use crate::schedule::Schedule;
 use crate::shard::Shard;
 
 /// Version of the tables below.
-pub const SCHEMA: u32 = 1;
+pub const SCHEMA: u32 = 2;
 
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,6 +37,10 @@ pub enum Status {
     /// The analysis failed numerically (a bearing or the global Newton iteration, even
     /// after step cuts) before any criterion was met.
     NoConvergence,
+    /// The run ended, before any criterion was met, where a bearing left the model's
+    /// range (`docs/reliability.md` §2: sheared past `2 (Do + H)`, rolled over or pulled
+    /// apart, long past its rupture): the results up to there are kept.
+    Truncated,
 }
 
 impl Status {
@@ -46,6 +50,7 @@ impl Status {
             Status::Survived => "survived",
             Status::Collapsed => "collapsed",
             Status::NoConvergence => "no-convergence",
+            Status::Truncated => "truncated",
         }
     }
 
@@ -54,6 +59,7 @@ impl Status {
             "survived" => Ok(Status::Survived),
             "collapsed" => Ok(Status::Collapsed),
             "no-convergence" => Ok(Status::NoConvergence),
+            "truncated" => Ok(Status::Truncated),
             _ => Err(CampaignError::Store(format!("unknown run status `{s}`"))),
         }
     }
@@ -91,7 +97,8 @@ pub struct RunRow {
     pub ended_by: Option<String>,
     /// Time analysed (s): the record's end, the stop, or the failure.
     pub end_time: f64,
-    /// The solver's message (no-convergence runs, or a failure after a collapse).
+    /// The solver's message (no-convergence and truncated runs, or a failure after a
+    /// collapse).
     pub message: Option<String>,
     /// Peak EDPs up to `end_time`.
     pub peaks: Peaks,
@@ -175,7 +182,7 @@ CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE runs (
   record TEXT NOT NULL, components TEXT NOT NULL, seq INTEGER NOT NULL,
   im REAL NOT NULL, scale REAL NOT NULL,
-  status TEXT NOT NULL CHECK (status IN ('survived', 'collapsed', 'no-convergence')),
+  status TEXT NOT NULL CHECK (status IN ('survived', 'collapsed', 'no-convergence', 'truncated')),
   ended_by TEXT, end_time_s REAL NOT NULL, message TEXT,
   peak_isolator_displacement_mm REAL NOT NULL, peak_base_displacement_mm REAL NOT NULL,
   peak_storey_drift_ratio REAL NOT NULL, peak_base_shear_kN REAL NOT NULL,
@@ -558,4 +565,23 @@ fn same_campaign(old: &Meta, new: &Meta, path: &Path) -> Result<(), CampaignErro
         return mismatch("", s(old.shard), s(new.shard));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every status reads back as itself, and the table accepts each.
+    #[test]
+    fn every_status_round_trips_through_its_stored_name() {
+        for s in [
+            Status::Survived,
+            Status::Collapsed,
+            Status::NoConvergence,
+            Status::Truncated,
+        ] {
+            assert_eq!(Status::parse(s.as_str()), Ok(s));
+            assert!(TABLES.contains(&format!("'{}'", s.as_str())), "{s:?}");
+        }
+    }
 }

@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-use crate::report::{NoConvergence, fragility, level_stats, record_outcomes, stat_levels};
+use crate::report::{Policy, fragility, level_stats, record_outcomes, stat_levels};
 use crate::schedule::Schedule;
 use crate::store::{Meta, RunRow, Status};
 
@@ -39,7 +39,7 @@ fn run_counts(rows: &[RunRow]) -> String {
     }
     let by: Vec<String> = by.iter().map(|(k, v)| format!("{k}: {v}")).collect();
     format!(
-        "{} runs: {} survived, {} collapsed ({}), {} no convergence",
+        "{} runs: {} survived, {} collapsed ({}), {} no convergence, {} truncated",
         rows.len(),
         count(Status::Survived),
         count(Status::Collapsed),
@@ -48,7 +48,8 @@ fn run_counts(rows: &[RunRow]) -> String {
         } else {
             by.join(", ")
         },
-        count(Status::NoConvergence)
+        count(Status::NoConvergence),
+        count(Status::Truncated)
     )
 }
 
@@ -67,25 +68,27 @@ fn cost_text(rows: &[RunRow]) -> String {
     )
 }
 
-fn fragility_text(s: &mut String, rows: &[RunRow], policy: NoConvergence) {
+fn fragility_text(s: &mut String, rows: &[RunRow], policy: Policy) {
     let outcomes = record_outcomes(rows, policy);
-    let n = |f: &dyn Fn(&crate::report::RecordOutcome) -> bool| {
-        outcomes.iter().filter(|o| f(o)).count()
+    let n = |st: Option<Status>| {
+        outcomes
+            .iter()
+            .filter(|o| o.first_failure.as_ref().map(|f| f.1) == st)
+            .count()
     };
-    let collapsed = n(&|o| matches!(o.first_failure, Some((_, Status::Collapsed, _))));
-    let nc = n(&|o| matches!(o.first_failure, Some((_, Status::NoConvergence, _))));
-    let censored = n(&|o| o.first_failure.is_none());
+    let collapsed = n(Some(Status::Collapsed));
+    let nc = n(Some(Status::NoConvergence));
+    let truncated = n(Some(Status::Truncated));
+    let censored = n(None);
     let _ = writeln!(
         s,
         "collapse: {} records: {collapsed} collapsed (interval-censored between the highest \
          survived and the lowest collapsed level), {censored} never collapsed (right-censored at \
-         their highest level), {nc} first failed to converge ({})",
+         their highest level), {nc} first failed to converge ({}), {truncated} first truncated \
+         where a bearing left the model's range ({})",
         outcomes.len(),
-        match policy {
-            NoConvergence::Censor => "right-censored at their highest survived level",
-            NoConvergence::Exclude => "left out of the fit",
-            NoConvergence::Collapse => "counted as collapsed",
-        }
+        policy.no_convergence.describe(),
+        policy.truncated.describe()
     );
     match fragility(&outcomes) {
         Ok(f) => {
@@ -111,11 +114,12 @@ fn levels_text(s: &mut String, meta: &Meta, rows: &[RunRow]) {
     let stats = level_stats(rows, &stat_levels(meta, rows));
     let _ = writeln!(
         s,
-        "per level: survivors' median [16%, 84%]\n  {:>9} {:>4} {:>4} {:>4}  {:<26} {:<32} {:<26}",
+        "per level: survivors' median [16%, 84%]\n  {:>9} {:>4} {:>4} {:>4} {:>4}  {:<26} {:<32} {:<26}",
         "level",
         "surv",
         "coll",
         "nc",
+        "trun",
         "isolator displacement mm",
         "storey drift ratio",
         "base shear kN"
@@ -131,11 +135,12 @@ fn levels_text(s: &mut String, meta: &Meta, rows: &[RunRow]) {
         };
         let _ = writeln!(
             s,
-            "  {:>9.4} {:>4} {:>4} {:>4}  {:<26} {:<32} {:<26}",
+            "  {:>9.4} {:>4} {:>4} {:>4} {:>4}  {:<26} {:<32} {:<26}",
             l.level,
             l.survived,
             l.collapsed,
             l.no_convergence,
+            l.truncated,
             f(0, 1),
             f(1, 5),
             f(2, 0)
@@ -143,15 +148,13 @@ fn levels_text(s: &mut String, meta: &Meta, rows: &[RunRow]) {
     }
 }
 
-fn failures_text(s: &mut String, rows: &[RunRow]) {
-    let nc: Vec<&RunRow> = rows
-        .iter()
-        .filter(|r| r.status == Status::NoConvergence)
-        .collect();
+/// The runs of `status`, with their messages (the first 12).
+fn failures_text(s: &mut String, rows: &[RunRow], status: Status) {
+    let nc: Vec<&RunRow> = rows.iter().filter(|r| r.status == status).collect();
     if nc.is_empty() {
         return;
     }
-    let _ = writeln!(s, "no-convergence runs ({}):", nc.len());
+    let _ = writeln!(s, "{} runs ({}):", status.as_str(), nc.len());
     for r in nc.iter().take(12) {
         let msg = r.message.as_deref().unwrap_or("");
         let short: String = msg.chars().take(150).collect();
@@ -169,7 +172,7 @@ fn failures_text(s: &mut String, rows: &[RunRow]) {
 }
 
 /// The summary (see `docs/ida.md` for what each line means).
-pub fn summary_text(meta: &Meta, rows: &[RunRow], policy: NoConvergence) -> String {
+pub fn summary_text(meta: &Meta, rows: &[RunRow], policy: Policy) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -200,7 +203,8 @@ pub fn summary_text(meta: &Meta, rows: &[RunRow], policy: NoConvergence) -> Stri
     let _ = writeln!(s, "schedule: {}", schedule_text(&meta.schedule));
     let _ = writeln!(
         s,
-        "collapse criteria: {}; a numerical failure is counted as no convergence, not collapse",
+        "collapse criteria: {}; a numerical failure is counted as no convergence, a bearing \
+         leaving the model's range as truncated",
         if meta.criteria.is_empty() {
             "none (add a [collapse] table to the model)".into()
         } else {
@@ -211,6 +215,7 @@ pub fn summary_text(meta: &Meta, rows: &[RunRow], policy: NoConvergence) -> Stri
     let _ = writeln!(s, "{}", cost_text(rows));
     fragility_text(&mut s, rows, policy);
     levels_text(&mut s, meta, rows);
-    failures_text(&mut s, rows);
+    failures_text(&mut s, rows, Status::NoConvergence);
+    failures_text(&mut s, rows, Status::Truncated);
     s
 }

@@ -124,15 +124,16 @@ fn failure(e: lrb_solver::SolverError, dir: &Path) -> String {
 }
 
 /// The end of a run whose bearing left the model's range (`docs/reliability.md` §2): no
-/// analysis can go on, so the run ends there like a stop at a limit state (exit code 0,
-/// the results up to the last step inside the range, the summary's first line saying
-/// which bearing, when and why; the reproducer in `DIR/failure.json`). `None` for any
+/// analysis can go on, so the run ends there, truncated, like a stop at a limit state
+/// (exit code 0, the results up to the last step inside the range, the summary's first
+/// line saying that the run is truncated, which bearing, when and why; the reproducer in
+/// `DIR/failure.json`; `lrb ida` stores such a run as `truncated`). `None` for any
 /// other failure.
 fn left_the_range(e: &lrb_solver::SolverError, dir: &Path) -> Option<String> {
     let b = e.bearing_failure().filter(|b| b.out_of_range)?;
     let message = failure(e.clone(), dir);
     Some(format!(
-        "stopped at t = {:.3} s: bearing {} left the model's range ({message})\n",
+        "stopped at t = {:.3} s, run truncated: bearing {} left the model's range ({message})\n",
         b.time, b.bearing
     ))
 }

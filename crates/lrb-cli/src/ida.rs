@@ -12,8 +12,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use lrb_campaign::im::PeriodSource;
 use lrb_campaign::merge::merge;
 use lrb_campaign::report::{
-    NoConvergence, collapse_csv, fragility, fragility_csv, level_stats, record_outcomes, runs_csv,
-    stat_levels, stats_csv,
+    NoConvergence, Policy, collapse_csv, fragility, fragility_csv, level_stats, record_outcomes,
+    runs_csv, stat_levels, stats_csv,
 };
 use lrb_campaign::runner::{Campaign, Event, ImChoice, Setup, execute};
 use lrb_campaign::schedule::{HuntFill, Schedule};
@@ -34,7 +34,8 @@ pub enum ImArg {
     P695,
 }
 
-/// How a record whose first failure is a numerical one enters the fragility fit.
+/// How a record whose first failure met no criterion (no convergence, truncated) enters
+/// the fragility fit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
 pub enum NoConvergenceArg {
     /// Right-censored at its highest survived level below the failure.
@@ -52,6 +53,27 @@ impl From<NoConvergenceArg> for NoConvergence {
             NoConvergenceArg::Censor => NoConvergence::Censor,
             NoConvergenceArg::Exclude => NoConvergence::Exclude,
             NoConvergenceArg::Collapse => NoConvergence::Collapse,
+        }
+    }
+}
+
+/// How the fit counts records whose first failure met no criterion.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct PolicyArgs {
+    /// How a record whose first failure did not converge enters the fragility fit.
+    #[arg(long, value_enum, default_value = "censor")]
+    pub no_convergence: NoConvergenceArg,
+    /// How a record whose first failure was truncated (a bearing left the model's range,
+    /// far past its shear rupture: `docs/ida.md`) enters the fragility fit.
+    #[arg(long, value_enum, default_value = "collapse")]
+    pub truncated: NoConvergenceArg,
+}
+
+impl From<PolicyArgs> for Policy {
+    fn from(a: PolicyArgs) -> Self {
+        Policy {
+            no_convergence: a.no_convergence.into(),
+            truncated: a.truncated.into(),
         }
     }
 }
@@ -152,9 +174,9 @@ pub struct IdaRunArgs {
     /// discarded.
     #[arg(long)]
     pub force_model_change: bool,
-    /// How a record whose first failure did not converge enters the fragility fit.
-    #[arg(long, value_enum, default_value = "censor")]
-    pub no_convergence: NoConvergenceArg,
+    /// How records whose first failure met no criterion enter the fragility fit.
+    #[command(flatten)]
+    pub policy: PolicyArgs,
     /// Skip the SVG figures.
     #[arg(long)]
     pub no_plots: bool,
@@ -169,9 +191,9 @@ pub struct ReportArgs {
     /// Output directory.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// How a record whose first failure did not converge enters the fragility fit.
-    #[arg(long, value_enum, default_value = "censor")]
-    pub no_convergence: NoConvergenceArg,
+    /// How records whose first failure met no criterion enter the fragility fit.
+    #[command(flatten)]
+    pub policy: PolicyArgs,
     /// Skip the SVG figures.
     #[arg(long)]
     pub no_plots: bool,
@@ -324,7 +346,7 @@ fn run_campaign(a: &IdaRunArgs, progress: Progress) -> CliResult<()> {
         done.skipped,
         db.display()
     ));
-    write_report(&store, out, a.no_convergence.into(), !a.no_plots, progress)
+    write_report(&store, out, a.policy.into(), !a.no_plots, progress)
 }
 
 /// Prints what the campaign is (the intensity measure and how its period was found).
@@ -354,7 +376,7 @@ fn describe(c: &Campaign, progress: Progress) {
 struct Display {
     progress: Progress,
     bar: Option<ProgressBar>,
-    counts: [usize; 3],
+    counts: [usize; 4],
     n: usize,
     total: usize,
 }
@@ -376,7 +398,7 @@ impl Display {
         Display {
             progress,
             bar,
-            counts: [0; 3],
+            counts: [0; 4],
             n: 0,
             total: 0,
         }
@@ -409,9 +431,10 @@ impl Display {
             Status::Survived => 0,
             Status::Collapsed => 1,
             Status::NoConvergence => 2,
+            Status::Truncated => 3,
         }] += 1;
-        let [s, c, nc] = self.counts;
-        let msg = format!("survived {s}, collapsed {c}, no convergence {nc}");
+        let [s, c, nc, t] = self.counts;
+        let msg = format!("survived {s}, collapsed {c}, no convergence {nc}, truncated {t}");
         match &self.bar {
             Some(b) => {
                 b.set_message(msg);
@@ -448,7 +471,7 @@ fn io_err(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
 fn write_report(
     store: &Store,
     out: &Path,
-    policy: NoConvergence,
+    policy: Policy,
     plots: bool,
     progress: Progress,
 ) -> CliResult<()> {
@@ -476,7 +499,7 @@ fn write_report(
 }
 
 /// The text outputs `(file name, content)`, the summary first.
-fn tables(meta: &Meta, rows: &[RunRow], policy: NoConvergence) -> Vec<(String, String)> {
+fn tables(meta: &Meta, rows: &[RunRow], policy: Policy) -> Vec<(String, String)> {
     let outcomes = record_outcomes(rows, policy);
     let stats = level_stats(rows, &stat_levels(meta, rows));
     let mut files = vec![
@@ -494,13 +517,7 @@ fn tables(meta: &Meta, rows: &[RunRow], policy: NoConvergence) -> Vec<(String, S
 
 fn report_command(a: &ReportArgs, progress: Progress) -> CliResult<()> {
     let store = Store::open(&a.db).map_err(|e| e.to_string())?;
-    write_report(
-        &store,
-        &a.out,
-        a.no_convergence.into(),
-        !a.no_plots,
-        progress,
-    )
+    write_report(&store, &a.out, a.policy.into(), !a.no_plots, progress)
 }
 
 fn export_command(a: &ExportArgs) -> CliResult<()> {

@@ -3,7 +3,7 @@
 //! the collapse fragility (fitted lognormal and the records' collapse intensities).
 
 use lrb_campaign::fragility::normal_cdf;
-use lrb_campaign::report::{NoConvergence, fragility, record_outcomes};
+use lrb_campaign::report::{Policy, fragility, record_outcomes};
 use lrb_campaign::store::{Meta, RunRow, Status};
 use plotters::chart::SeriesLabelPosition;
 
@@ -30,6 +30,7 @@ fn ida_panel(meta: &Meta, rows: &[RunRow], x_label: &str, edp: &dyn Fn(&RunRow) 
     let mut series = Vec::new();
     let mut collapsed = Vec::new();
     let mut failed = Vec::new();
+    let mut truncated = Vec::new();
     for (i, runs) in records(rows).iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
         // The curve: survived runs up to the first non-surviving one, which ends it.
@@ -40,6 +41,7 @@ fn ida_panel(meta: &Meta, rows: &[RunRow], x_label: &str, edp: &dyn Fn(&RunRow) 
                 Status::Survived => continue,
                 Status::Collapsed => collapsed.push((edp(r), r.im, color)),
                 Status::NoConvergence => failed.push((edp(r), r.im, color)),
+                Status::Truncated => truncated.push((edp(r), r.im, color)),
             }
             break;
         }
@@ -65,6 +67,11 @@ fn ida_panel(meta: &Meta, rows: &[RunRow], x_label: &str, edp: &dyn Fn(&RunRow) 
                 marker: Marker::Triangle,
                 points: failed,
             },
+            Markers {
+                label: "truncated (left the model's range)".into(),
+                marker: Marker::Circle,
+                points: truncated,
+            },
         ],
         legend: SeriesLabelPosition::LowerRight,
     }
@@ -72,7 +79,7 @@ fn ida_panel(meta: &Meta, rows: &[RunRow], x_label: &str, edp: &dyn Fn(&RunRow) 
 
 /// The fragility panel: fitted CDF and the fraction of records collapsed at or below
 /// each record's collapse level.
-fn fragility_panel(meta: &Meta, rows: &[RunRow], policy: NoConvergence) -> Panel {
+fn fragility_panel(meta: &Meta, rows: &[RunRow], policy: Policy) -> Panel {
     let outcomes = record_outcomes(rows, policy);
     let mut levels: Vec<f64> = outcomes
         .iter()
@@ -125,11 +132,7 @@ fn fragility_panel(meta: &Meta, rows: &[RunRow], policy: NoConvergence) -> Panel
 }
 
 /// `(file name, SVG)` of the figures.
-pub fn figures(
-    meta: &Meta,
-    rows: &[RunRow],
-    policy: NoConvergence,
-) -> CliResult<Vec<(String, String)>> {
+pub fn figures(meta: &Meta, rows: &[RunRow], policy: Policy) -> CliResult<Vec<(String, String)>> {
     let title = format!("{}: {}", meta.model_name, meta.im.label());
     let curves = [
         ida_panel(meta, rows, "peak isolator displacement [mm]", &|r| {

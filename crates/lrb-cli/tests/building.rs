@@ -211,6 +211,17 @@ fn first_exceedance(summary: &str, name: &str) -> Option<f64> {
         .and_then(|t| t.parse().ok())
 }
 
+/// Every limit state a summary lists with its first exceedance time, in the order listed.
+fn listed_exceedances(summary: &str) -> Vec<(String, f64)> {
+    summary
+        .lines()
+        .filter_map(|l| {
+            let name = l.split_whitespace().next()?;
+            first_exceedance(l, name).map(|t| (name.to_string(), t))
+        })
+        .collect()
+}
+
 /// `lrb building` on the 3-D sample building under `record` × `scale` for its first
 /// `duration` s; returns (exit status, summary.txt, whether `failure.json` was written).
 fn sample_building(
@@ -265,6 +276,13 @@ fn building_3d_at_four_times_ff01_runs_through_uplift_and_reports_limit_states()
     let tensile = first_exceedance(&summary, "tensile_rupture").expect("tensile rupture");
     assert!(cavitation < tension && tension < tensile, "{summary}");
     assert!(rupture < 10.5 && tensile < 10.5, "{summary}");
+    // Listed in the order first reached: the listed times do not decrease.
+    let listed = listed_exceedances(&summary);
+    assert!(listed.len() >= 4, "{listed:?}");
+    assert!(
+        listed.windows(2).all(|w| w[0].1 <= w[1].1),
+        "not in the order first reached: {listed:?}"
+    );
     assert!(
         summary.contains("bearing rubber shear strain |u|/Tr")
             && summary.contains("bearing peak tensile strain of the springs"),
@@ -301,11 +319,11 @@ fn building_stop_at_limit_ends_at_the_first_shear_rupture_with_exit_zero() {
 }
 
 /// FF19 at three times its recorded intensity: past shear rupture the building runs away
-/// and corner bearing B13 reaches 2.34 m of shear in one direction, the model's lateral
-/// range `2 (Do + H)` (docs/reliability.md §2). The run cuts the step down to the edge of
+/// and corner bearing B4 reaches 2.34 m of resultant shear, the model's lateral range
+/// `|u| <= 2 (Do + H)` (docs/reliability.md §2). The run cuts the step down to the edge of
 /// the range, then ends there cleanly (exit code 0), with the results up to the last step
-/// inside it, the summary saying which bearing left the range and when, and the
-/// reproducer written.
+/// inside it, the summary saying that the run is truncated, which bearing left the range
+/// and when, and the reproducer written.
 #[test]
 fn building_run_ends_cleanly_where_a_bearing_leaves_the_models_range() {
     let (o, summary, reproducer) = sample_building("ff19-x3", "FF19", "3", "43", &[]);
@@ -317,12 +335,12 @@ fn building_run_ends_cleanly_where_a_bearing_leaves_the_models_range() {
     );
     let first = summary.lines().next().unwrap_or_default();
     assert!(
-        first.starts_with("stopped at t = 41.9")
-            && first.contains("bearing B13 left the model's range")
+        first.starts_with("stopped at t = 41.2")
+            && first.contains("run truncated: bearing B4 left the model's range")
             && first.contains("|u| <= 2 (Do + H)"),
         "{first}"
     );
     assert!(reproducer);
-    assert!(summary.contains("41.96 s analysed"), "{summary}");
+    assert!(summary.contains("41.20 s analysed"), "{summary}");
     assert!(first_exceedance(&summary, "shear_rupture").is_some_and(|t| t < 41.0));
 }
