@@ -115,9 +115,9 @@ fn small_displacement_stiffness_matches_two_spring_model() {
                     "{preset} lead={} P={load}: K {k:.6} two-spring {expected:.6} ({rel:.1e})",
                     k_lead > 0.0
                 );
-                // Measured agreement: 3.5e-16 at worst (round-off: at u = 0 the local
+                // Measured agreement: 8.5e-16 at worst (round-off: at u = 0 the local
                 // equations are linear in the lateral perturbation); 1e-13 leaves a
-                // margin of about 300 for other platforms' round-off.
+                // margin of about 100 for other platforms' round-off.
                 worst = worst.max(rel);
                 assert!(
                     rel < 1e-13,

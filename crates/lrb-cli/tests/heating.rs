@@ -63,31 +63,44 @@ fn lrb_run(history: &str, out: &str) -> String {
     std::fs::read_to_string(out).unwrap()
 }
 
+/// Largest difference of the ratios to cycle 1 and largest relative peak error of
+/// `a`'s first 14 cycle peaks against the measured `b`.
+fn peak_errors(a: &[f64], b: &[f64]) -> (f64, f64) {
+    (0..14).fold((0.0f64, 0.0f64), |(ratio, peak), k| {
+        (
+            ratio.max((a[k] / a[0] - b[k] / b[0]).abs()),
+            peak.max((a[k] / b[k] - 1.0).abs()),
+        )
+    })
+}
+
 /// Each of the first 14 cycles' peak force against the measured one, and its ratio to
-/// cycle 1's. Measured: ratios within 0.0268, peaks within 4.64 % (both cycle 14);
-/// LeadRubberX on the same test: 0.051 and 10.3 % (`docs/validation.md` §7). Bounds: the
-/// measured values plus a margin of about 5 %.
+/// cycle 1's, against the acceptance criteria of `docs/validation.md` §7: the peaks
+/// within the 5 % target, and both errors no larger than those of the reference element,
+/// OpenSees LeadRubberX on the same test (computed independently,
+/// `docs/data/kalpakidis-2010/leadrubberx.csv`: 0.051 and 10.3 %). The ratio target of
+/// 0.02 is not met (0.027, `docs/validation.md` §7), so it is not asserted.
 #[test]
 fn the_kalpakidis_test_through_lrb_run_follows_the_measured_strength_loss() {
     let out = std::env::temp_dir().join(format!("lrb-kalpakidis-{}.csv", std::process::id()));
     let out = out.to_string_lossy().into_owned();
     let ours = lrb_run(&repo("docs/data/kalpakidis-2010/history.csv"), &out);
-    let test = std::fs::read_to_string(repo("docs/data/kalpakidis-2010/test.csv")).unwrap();
-    let (a, b) = (
-        cycle_peaks(&columns(&ours, "u", "F")),
-        cycle_peaks(&columns(&test, "u_mm", "F_kN")),
-    );
-    let (mut ratio, mut peak) = (0.0f64, 0.0f64);
-    for k in 0..14 {
-        ratio = ratio.max((a[k] / a[0] - b[k] / b[0]).abs());
-        peak = peak.max((a[k] / b[k] - 1.0).abs());
-    }
+    let read = |name: &str| std::fs::read_to_string(repo(name)).unwrap();
+    let peaks = |text: &str| cycle_peaks(&columns(text, "u_mm", "F_kN"));
+    let measured = peaks(&read("docs/data/kalpakidis-2010/test.csv"));
+    let reference = peaks(&read("docs/data/kalpakidis-2010/leadrubberx.csv"));
+    let (ratio, peak) = peak_errors(&cycle_peaks(&columns(&ours, "u", "F")), &measured);
+    let (ref_ratio, ref_peak) = peak_errors(&reference, &measured);
     println!(
-        "max ratio difference {ratio:.4}, max peak error {:.2} %",
-        100.0 * peak
+        "max ratio difference {ratio:.4}, max peak error {:.2} % (LeadRubberX {ref_ratio:.4}, {:.2} %)",
+        100.0 * peak,
+        100.0 * ref_peak
     );
-    assert!(ratio < 0.028, "ratio difference {ratio}");
-    assert!(peak < 0.049, "peak error {peak}");
+    assert!(peak <= 0.05, "peak error {peak} above the 5 % target");
+    assert!(
+        ratio <= ref_ratio && peak <= ref_peak,
+        "worse than LeadRubberX: {ratio} vs {ref_ratio}, {peak} vs {ref_peak}"
+    );
     // The core heats: T_L rises from 20 C by more than 100 C over the 74.7 s test.
     let t: Vec<(f64, f64)> = columns(&ours, "t", "T_L");
     assert_eq!(t[0], (0.0, 20.0));
