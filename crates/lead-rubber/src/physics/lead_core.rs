@@ -247,8 +247,12 @@ impl LeadCore {
     }
 
     /// Solves the biaxial backward-Euler step: Newton with backtracking on `|G|` from the
-    /// explicit Euler predictor. Fails (not seen for bounded parameters) with what
-    /// happened: the iterations spent and the residual norm reached.
+    /// explicit Euler predictor, and, if that fails, from the elastic trial `z0 + Δu`
+    /// returned radially to the saturation circle `|z| = uy·(β + γ)^(−1/n)` (a stiff step,
+    /// `|Δu| ≫ uy`, where the explicit predictor overshoots the circle by far: a weak
+    /// core whose strength an axial load or heating has lowered). The same equation from
+    /// another start: any root is the step's. Fails with what happened on the first
+    /// start: the iterations spent and the residual norm reached.
     pub fn solve_biaxial(
         &self,
         z0: &Vector2<f64>,
@@ -257,10 +261,32 @@ impl LeadCore {
         if du[0] == 0.0 && du[1] == 0.0 {
             return Ok(*z0);
         }
+        // Explicit Euler predictor: z0 − G(z0) evaluated with the step from z0.
+        let predictor = z0 - self.residual_biaxial(z0, z0, du).r;
+        self.newton_biaxial(predictor, z0, du).or_else(|first| {
+            let trial = z0 + du;
+            let psi = self.beta + self.gamma;
+            let cap = if psi > 0.0 {
+                self.yield_displacement * psi.powf(-1.0 / self.exponent)
+            } else {
+                f64::INFINITY
+            };
+            let m = trial.norm();
+            let start = if m > cap { trial * (cap / m) } else { trial };
+            self.newton_biaxial(start, z0, du).map_err(|_| first)
+        })
+    }
+
+    /// Newton with backtracking on `|G|` for the biaxial step from `start`.
+    fn newton_biaxial(
+        &self,
+        start: Vector2<f64>,
+        z0: &Vector2<f64>,
+        du: &Vector2<f64>,
+    ) -> Result<Vector2<f64>, BiaxialFailure> {
         let scale = self.yield_displacement.max(z0.norm());
         let tol = 8.0 * f64::EPSILON * scale;
-        // Explicit Euler predictor: z0 − G(z0) evaluated with the step from z0.
-        let mut z = z0 - self.residual_biaxial(z0, z0, du).r;
+        let mut z = start;
         let mut g = self.residual_biaxial(&z, z0, du);
         let fail = |iterations, residual: f64| BiaxialFailure {
             iterations,
@@ -319,6 +345,38 @@ mod tests {
             beta: 0.1,
             gamma: 0.9,
         }
+    }
+
+    /// Thesis cores weakened to between 100 % and 0.3 % of their strength (an
+    /// axial-load-dependent core of a bearing pulled apart, a hot core), random
+    /// committed `z` and steps of up to 10 mm in any direction: every step converges to
+    /// its root, and some of them (stiff ones, where the explicit predictor overshoots the
+    /// saturation circle) only from the radial-return start.
+    #[test]
+    fn a_stiff_biaxial_step_of_a_weakened_core_converges_from_the_radial_return_start() {
+        let mut failed_from_predictor = 0;
+        let mut r = crate::tools::rng::SplitMix64::new(5);
+        for _ in 0..2000 {
+            let uy = 12.5 * 10f64.powf(r.uniform(-2.5, 0.0));
+            let core = LeadCore {
+                yield_displacement: uy,
+                ..thesis()
+            };
+            let a = r.uniform(0.0, 6.3);
+            let z0 = Vector2::new(a.cos(), a.sin()) * (r.uniform(0.0, 1.2) * 12.5);
+            let du = Vector2::new(r.uniform(-1.0, 1.0), r.uniform(-1.0, 1.0)) * 10.0;
+            let predictor = z0 - core.residual_biaxial(&z0, &z0, &du).r;
+            failed_from_predictor += usize::from(core.newton_biaxial(predictor, &z0, &du).is_err());
+            let z = core.solve_biaxial(&z0, &du).expect("the step converges");
+            let res = core.residual_biaxial(&z, &z0, &du).r.norm();
+            let scale = uy.max(z0.norm());
+            assert!(res <= 1e3 * 8.0 * f64::EPSILON * scale, "residual {res:e}");
+        }
+        println!("{failed_from_predictor} of 2000 steps failed from the explicit predictor");
+        assert!(
+            failed_from_predictor > 0,
+            "the case does not need the fallback"
+        );
     }
 
     #[test]
