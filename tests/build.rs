@@ -35,7 +35,7 @@ fn main() {
     // The reliability reproducers (`docs/reliability.md`), one C file per group.
     println!("cargo:rerun-if-changed=c/repro/repro.h");
     let repro: Vec<String> = [
-        "params", "inputs", "messages", "element", "tension", "purity", "abi",
+        "params", "inputs", "messages", "element", "tension", "purity", "abi", "solver",
     ]
     .iter()
     .map(|f| format!("c/repro/{f}.c"))

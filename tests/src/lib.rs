@@ -90,6 +90,9 @@ unsafe extern "C" {
     pub fn repro_tension_code(log: *mut c_char, log_len: usize) -> i32;
     /// `c/repro/tension.c`: `resolve_grid.c`.
     pub fn repro_resolve_grid(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/solver.c`: `units_equivalence_convergence.c` (one bearing, three unit
+    /// systems).
+    pub fn repro_units_equivalence_convergence(log: *mut c_char, log_len: usize) -> i32;
     /// `c/repro/abi.c`: `lateral_stiffness_nan.c`.
     pub fn repro_lateral_stiffness_nan(log: *mut c_char, log_len: usize) -> i32;
     /// `c/repro/abi.c`: `import_nonfinite_force.c`.

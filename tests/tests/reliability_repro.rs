@@ -150,3 +150,8 @@ fn the_basic_kernel_repeats_a_call_bit_for_bit_after_a_corrupted_record() {
 fn an_element_after_three_imports_gives_a_fresh_elements_trial_bit_for_bit() {
     assert_passes(repro_restart_hidden_state);
 }
+
+#[test]
+fn a_heated_bearing_converges_in_every_unit_system() {
+    assert_passes(repro_units_equivalence_convergence);
+}

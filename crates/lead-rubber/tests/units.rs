@@ -180,3 +180,102 @@ fn a_converted_3d_bearing_gives_the_converted_forces_and_tangent() {
         pairs.assert_converted(to);
     }
 }
+
+/// A slender heated bearing rolled over (tilt 1.35 rad, springs stretched to 37 %)
+/// whose fourth step unloads from `u` = 0.36 m to 0.158 m: the fibres that set their
+/// memory in the step before sit exactly at it at the committed point, where the
+/// unloading line's slope is taken in every unit system (`docs/theory.md` §5). It once
+/// converged in kN-mm-s only, the branch picked by the rounding of the fibre strains.
+const HEATED_SLENDER: &str = r#"
+name = "heated slender"
+units = "N-m-s"
+
+[geometry]
+outer_diameter = 0.09889340768273433
+inner_diameter = 0.038133799164434538
+rubber_layer_thickness = 0.0055784451137836696
+rubber_layers = 46
+shim_thickness = 0.0045906848149266924
+
+[rubber]
+shear_modulus = 1207202.5440074059
+shape_factor = 3.6241964453433257
+shear_softening = 0.32075232485977945
+tension_post_yield_ratio = 0.0
+tension_envelope = "plateau"
+
+[section]
+springs = 26
+
+[lead]
+stiffness = 15272942.96708988
+alpha = 0.0091798963757255599
+yield_displacement = 0.015187859834680633
+exponent = 2.5145599540992638
+beta = 0.15170862896828602
+gamma = 0.76655636518655701
+
+[lead.heating]
+strength_decay = 0.012034237888996758
+steel_conductivity = 29.463792576799374
+steel_diffusivity = 2.7523220317569697e-05
+cutoff_temperature = 209.83533019367135
+molten_strength = 0.006819759926821491
+
+[limits]
+displacement_capacity = 1.0102529611473936
+"#;
+
+/// The walk of [`HEATED_SLENDER`] in `units`: `(u, w)` in m, `dt` = 0.033 s.
+fn heated_walk(units: &UnitSystem) -> Vec<Result<Step2d, lead_rubber::StepError>> {
+    const WALK: [(f64, f64); 4] = [
+        (0.0, 0.000762194538566711),
+        (0.2902629092808588, 0.00011464529547914779),
+        (0.36086063565645077, 0.0003140547087262924),
+        (0.1583662272802175, 0.00010964719115774911),
+    ];
+    let spec = BearingParams::from_toml_str(HEATED_SLENDER).unwrap();
+    let p = BearingParams::new(spec.spec().to_units(units).unwrap()).unwrap();
+    let l = UNIT_SYSTEMS[1].factor_to(units, Dimension::LENGTH);
+    let mut state = initial_step::<Bearing2d>(&p).unwrap().state;
+    let mut out = Vec::new();
+    for (u, w) in WALK {
+        let input = Input2d::new(u * l, w * l).with_dt(0.03342422570016669);
+        let step = integrate(&p, &state, &input, TangentKind::Consistent);
+        if let Ok(s) = &step {
+            state = s.state.clone();
+        }
+        out.push(step);
+    }
+    out
+}
+
+#[test]
+fn a_rolled_over_heated_bearing_converges_alike_in_every_unit_system() {
+    let reference = heated_walk(&UNIT_SYSTEMS[1]);
+    for (k, s) in reference.iter().enumerate() {
+        assert!(s.is_ok(), "N-m-s step {k}: {:?}", s.as_ref().err());
+    }
+    for to in [&UNIT_SYSTEMS[0], &UNIT_SYSTEMS[2]] {
+        let walk = heated_walk(to);
+        let factor = |d| UNIT_SYSTEMS[1].factor_to(to, d);
+        let (force, moment) = (factor(Dimension::new(1, 0)), factor(Dimension::new(1, 1)));
+        for (k, (a, b)) in reference.iter().zip(&walk).enumerate() {
+            let a = a.as_ref().unwrap();
+            let b = b
+                .as_ref()
+                .unwrap_or_else(|e| panic!("{} step {k}: {e}", to.label()));
+            let (fa, fb) = (&a.forces, &b.forces);
+            let fs = fa.shear.abs().max(fa.axial.abs());
+            let forces = [(fa.shear, fb.shear, fs), (fa.axial, fb.axial, fs)];
+            let moments = [(fa.moment, fb.moment, fa.moment.abs())];
+            let err = worst(&forces, force).max(worst(&moments, moment));
+            println!("{} step {k}: {err:.1e}", to.label());
+            assert!(
+                err < 1e-9,
+                "{} step {k}: relative difference {err:e}",
+                to.label()
+            );
+        }
+    }
+}

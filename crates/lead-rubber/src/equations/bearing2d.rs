@@ -176,7 +176,7 @@ impl<'h> LocalSystem<NX, 5, 2, 2> for Equations2d<'h> {
     }
 
     fn admissible(&self, x: &Unknowns) -> bool {
-        x[idx::THETA].abs() < 0.49 * std::f64::consts::PI && x.iter().all(|v| v.is_finite())
+        x[idx::THETA].abs() < crate::kernel::TILT_LIMIT && x.iter().all(|v| v.is_finite())
     }
 
     fn correct_extra(&self, extra: &mut Extra2d, dx: &Unknowns) {

@@ -561,7 +561,7 @@ impl<'h> LocalSystem<NX, 8, 4, 3> for Equations3d<'h> {
     }
 
     fn admissible(&self, x: &Unknowns) -> bool {
-        v2(x, idx::PHI).norm() < 0.49 * std::f64::consts::PI && x.iter().all(|v| v.is_finite())
+        v2(x, idx::PHI).norm() < crate::kernel::TILT_LIMIT && x.iter().all(|v| v.is_finite())
     }
 
     fn correct_extra(&self, extra: &mut Extra3d, dx: &Unknowns) {

@@ -205,8 +205,10 @@ impl Geometry for Bearing2d {
     }
 
     fn admissible(x: &[f64]) -> Result<(), StepError> {
-        if x[idx::THETA].abs() >= std::f64::consts::FRAC_PI_2 {
-            return Err(StepError::InvalidState("state.theta outside (-pi/2, pi/2)"));
+        if x[idx::THETA].abs() >= super::TILT_LIMIT {
+            return Err(StepError::InvalidState(
+                "state.theta outside the model's range (-0.49 pi, 0.49 pi)",
+            ));
         }
         Ok(())
     }

@@ -239,8 +239,12 @@ impl Geometry for Bearing3d {
     }
 
     fn admissible(x: &[f64]) -> Result<(), StepError> {
-        if x[idx::PHI].hypot(x[idx::PHI + 1]) >= std::f64::consts::FRAC_PI_2 {
-            return Err(StepError::InvalidState("state |phi| outside [0, pi/2)"));
+        // |φ| as the local Newton computes it, so that every solution passes.
+        let (py, pz) = (x[idx::PHI], x[idx::PHI + 1]);
+        if (py * py + pz * pz).sqrt() >= super::TILT_LIMIT {
+            return Err(StepError::InvalidState(
+                "state |phi| outside the model's range [0, 0.49 pi)",
+            ));
         }
         Ok(())
     }

@@ -87,7 +87,8 @@ pub trait Geometry: Copy + Debug + PartialEq + Send + Sync + 'static {
     }
     /// `(offset, length)` of a named quantity among the unknowns.
     fn quantity(q: Quantity) -> (usize, usize);
-    /// Range checks of finite unknowns (tilt below π/2).
+    /// Range checks of the finite unknowns of a record: the tilt below [`TILT_LIMIT`]
+    /// (`Err(InvalidState)` beyond, a record no success can have left).
     fn admissible(unknowns: &[f64]) -> Result<(), StepError>;
     /// The deformations of an input, `(u, w)` or `(u_y, u_z, w)`.
     fn deformation_of(input: &Self::Input) -> Self::Deformation;
@@ -712,10 +713,39 @@ where
             value,
         });
     }
-    G::admissible(sol.x.as_slice())?;
+    let (t, nt) = G::quantity(Quantity::Tilt);
+    check_tilt(G::STATE_NAMES[ND + t], sol.x.as_slice()[t..t + nt].iter())?;
     let e0 = G::quantity(Quantity::CentroidalStrain).0;
     check_compression(G::STATE_NAMES[ND + e0], sol.x[e0])?;
     Ok(sol)
+}
+
+/// The largest column tilt of the model's range, `|θ|` (2-D) or `|φ|` (3-D) below
+/// 0.49π (`docs/reliability.md` §2, `docs/theory.md` §5). Towards π/2 the shear spring
+/// lies flat: `F cos θ` leaves the shear equilibrium and the shear force is no longer
+/// determined. The local Newton's iterates stay below it (`LocalSystem::admissible`), a
+/// record beyond it is invalid ([`Geometry::admissible`]) and a solution beyond it (a
+/// final correction across it) is out of range ([`check_tilt`]): no success leaves a
+/// record from which no iterate is admissible.
+pub const TILT_LIMIT: f64 = 0.49 * std::f64::consts::PI;
+
+/// A solution whose tilt magnitude (of the components `tilt`) reaches [`TILT_LIMIT`]
+/// lies outside the model's range, whatever the step: `Err(OutOfRange)` on `field`.
+fn check_tilt<'a>(
+    field: &'static str,
+    tilt: impl Iterator<Item = &'a f64>,
+) -> Result<(), StepError> {
+    let value = tilt.map(|t| t * t).sum::<f64>().sqrt();
+    if value < TILT_LIMIT {
+        return Ok(());
+    }
+    Err(StepError::OutOfRange {
+        field,
+        value,
+        min: -TILT_LIMIT,
+        max: TILT_LIMIT,
+        basis: "|tilt| < 0.49 pi: the shear spring is not lying flat",
+    })
 }
 
 /// The rubber cannot shorten by more than its own thickness: a solution with a centroidal

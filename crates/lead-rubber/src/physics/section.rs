@@ -443,11 +443,11 @@ impl Section {
                 (ec * eps, ec, Branch::Elastic)
             } else {
                 match lines {
-                    Some(l) if em > law.eps_c && eps < em && eps > l[j].eps_cn => {
+                    Some(l) if em > law.eps_c && eps <= em && eps > l[j].eps_cn => {
                         let (s, e) = l[j].at(eps);
                         (s, e, Branch::Damaged)
                     }
-                    Some(_) if em > law.eps_c && eps < em => (ec * eps, ec, Branch::Elastic),
+                    Some(_) if em > law.eps_c && eps <= em => (ec * eps, ec, Branch::Elastic),
                     _ => law.stress(eps, em),
                 }
             };
@@ -498,7 +498,10 @@ impl Section {
         let mut fibre = |k: usize, em: f64, line: Option<&UnloadingLine>| {
             let f = &fibres[k];
             let eps = eps0 - (px * f.r.x + py * f.r.y);
-            if eps >= em || eps <= floor {
+            // A fibre exactly at its memory (the committed point of a step that loaded
+            // it) takes the unloading line's slope: one side of the kink for every unit
+            // system, not the side the rounding of its strain happens to fall on.
+            if eps > em || eps <= floor {
                 return; // on the envelope, or elastic: the virgin law again
             }
             let line = line.copied().unwrap_or_else(|| law.unloading_line(em));
@@ -538,11 +541,14 @@ impl Section {
         phi: &Vector2<f64>,
         eps_max: &mut [f64],
     ) -> f64 {
-        let ls = self.spring_length;
+        // The strain as the responses compute it, so that a fibre that set its memory
+        // is exactly at it at the committed point.
+        let inv_ls = 1.0 / self.spring_length;
+        let (px, py) = (phi.x * inv_ls, phi.y * inv_ls);
         let eps_c = self.law.eps_c;
         let mut peak = 0.0f64;
         for (f, em) in self.fibres(three_d).iter().zip(eps_max.iter_mut()) {
-            let eps = eps0 - phi.dot(&f.r) / ls;
+            let eps = eps0 - (px * f.r.x + py * f.r.y);
             if eps > eps_c && eps > *em {
                 *em = eps;
             }

@@ -112,7 +112,8 @@ pub trait LocalSystem<const NX: usize, const NM: usize, const NL: usize, const N
         d: &SVector<f64, ND>,
         hist: &Self::History,
     ) -> Result<(), StepError>;
-    /// Whether an iterate is admissible (finite, tilt below π/2, …).
+    /// Whether an iterate is admissible (finite, tilt below `kernel::TILT_LIMIT`,
+    /// …).
     fn admissible(&self, x: &SVector<f64, NX>) -> bool;
     /// Whether the lead rows depend on the mechanical unknowns (an axial-load-dependent
     /// core, `docs/theory.md` §14): then the Jacobian is factorised by the Schur
