@@ -613,10 +613,10 @@ mod tests {
         let (r, l) = (&p.spec().rubber, &p.spec().limits);
         assert_eq!(
             r.tension_envelope,
-            lead_rubber::params::TensionEnvelope::Kumar
+            lead_rubber::params::TensionEnvelope::Plateau
         );
         assert_eq!(r.cavitation_hardening, None);
-        assert_eq!((r.tension_damage, r.tension_damage_rate), (0.5, 1.0));
+        assert_eq!((r.tension_damage, r.tension_damage_rate), (0.0, 1.0));
         assert_eq!(l.rupture_shear_strain, 4.0);
         assert_eq!(l.displacement_capacity, None);
         assert_eq!(l.tensile_rupture_strain, 1.0);

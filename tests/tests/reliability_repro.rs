@@ -96,7 +96,7 @@ fn an_imported_rotation_of_minus_dbl_max_is_refused_naming_the_entry() {
 }
 
 #[test]
-fn the_biaxial_lead_core_no_convergence_gives_dt_scale_a_quarter() {
+fn the_biaxial_lead_core_step_that_did_not_converge_succeeds_in_the_handle_and_the_kernel() {
     assert_passes(repro_dt_scale_biaxial);
 }
 
@@ -152,6 +152,11 @@ fn an_element_after_three_imports_gives_a_fresh_elements_trial_bit_for_bit() {
 }
 
 #[test]
-fn a_heated_bearing_converges_in_every_unit_system() {
+fn a_heated_bearing_has_the_same_status_at_every_step_in_every_unit_system() {
     assert_passes(repro_units_equivalence_convergence);
+}
+
+#[test]
+fn a_step_whose_equilibrium_lies_past_the_tilt_limit_fails_non_recoverably_at_every_cut() {
+    assert_passes(repro_no_recovery_with_smaller_steps);
 }

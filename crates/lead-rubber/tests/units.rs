@@ -203,6 +203,7 @@ shape_factor = 3.6241964453433257
 shear_softening = 0.32075232485977945
 tension_post_yield_ratio = 0.0
 tension_envelope = "plateau"
+tension_damage = 0.5
 
 [section]
 springs = 26
@@ -250,21 +251,36 @@ fn heated_walk(units: &UnitSystem) -> Vec<Result<Step2d, lead_rubber::StepError>
     out
 }
 
+/// The same status at every step in every unit system, and where a step succeeds the
+/// same forces to 1e-9 relative (the reproducer's N-m-s walk once failed where kN-mm-s
+/// converged: a fibre exactly at its memory took a branch by round-off).
 #[test]
-fn a_rolled_over_heated_bearing_converges_alike_in_every_unit_system() {
+fn a_rolled_over_heated_bearing_gives_the_same_status_and_forces_in_every_unit_system() {
     let reference = heated_walk(&UNIT_SYSTEMS[1]);
-    for (k, s) in reference.iter().enumerate() {
-        assert!(s.is_ok(), "N-m-s step {k}: {:?}", s.as_ref().err());
-    }
+    let converged = reference.iter().filter(|s| s.is_ok()).count();
+    assert!(
+        converged >= 3,
+        "only {converged} of 4 steps converge in N-m-s"
+    );
     for to in [&UNIT_SYSTEMS[0], &UNIT_SYSTEMS[2]] {
         let walk = heated_walk(to);
         let factor = |d| UNIT_SYSTEMS[1].factor_to(to, d);
         let (force, moment) = (factor(Dimension::new(1, 0)), factor(Dimension::new(1, 1)));
         for (k, (a, b)) in reference.iter().zip(&walk).enumerate() {
-            let a = a.as_ref().unwrap();
-            let b = b
-                .as_ref()
-                .unwrap_or_else(|e| panic!("{} step {k}: {e}", to.label()));
+            let (a, b) = match (a, b) {
+                (Ok(a), Ok(b)) => (a, b),
+                (Err(x), Err(y)) => {
+                    let same = std::mem::discriminant(x) == std::mem::discriminant(y);
+                    assert!(same, "{} step {k}: {x} vs {y}", to.label());
+                    continue;
+                }
+                _ => panic!(
+                    "{} step {k}: {:?} vs {:?}",
+                    to.label(),
+                    a.as_ref().err(),
+                    b.as_ref().err()
+                ),
+            };
             let (fa, fb) = (&a.forces, &b.forces);
             let fs = fa.shear.abs().max(fa.axial.abs());
             let forces = [(fa.shear, fb.shear, fs), (fa.axial, fb.axial, fs)];

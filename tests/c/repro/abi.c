@@ -73,8 +73,10 @@ int repro_import_nonfinite_force(char *buf, size_t len) {
     return l.failures;
 }
 
-/* dt_scale_biaxial_no_convergence: the 3-D biaxial lead-core step that does not converge
- * reports dt_scale = min(in, 0.25), through the handle and the kernel alike. */
+/* dt_scale_biaxial_no_convergence: the 3-D biaxial lead-core step that did not converge
+ * reported dt_scale 0.5 where min(in, 0.25) is documented. The dt_scale is now keyed on
+ * the status (0.25 for every NO_CONVERGENCE, tested in ffi/src/lib.rs), and this step no
+ * longer fails: the lead-core step has a second start. */
 static const double DT_V[18] = {752.96191546228897, 123.43798331171323, 3.074878806619938, 32, 5.6911635164759291,
                                 0.0017995652893269725, -2, 0, 0.35683174946026253, 0.0037294482666735537,
                                 0.11959277379305799, 16, 0.52105186802866987, 0.27529040243360769,
@@ -104,16 +106,16 @@ int repro_dt_scale_biaxial(char *buf, size_t len) {
     s1 = (double *)calloc(n, sizeof(double));
     lrb_element_committed_state(e, s0, n);
     rc = lrb_element_set_trial(e, DT_U2, 12, 0.0, &rep);
-    repro_check(&l, rc == LRB_ERR_NO_CONVERGENCE && strstr(repro_message(), "lead-core") != NULL,
-                "dt_scale_biaxial: the handle's trial fails in the biaxial lead-core step: %s (%s)",
-                lrb_status_name(rc), repro_message());
-    repro_check(&l, rep.dt_scale == 0.25, "dt_scale_biaxial: handle dt_scale %g == min(1, 0.25)", rep.dt_scale);
+    /* The biaxial lead-core step now converges (its second start, the elastic trial
+     * returned to the saturation circle): the trial succeeds in the handle and the kernel,
+     * and a failed one would get min(in, 0.25) whatever its source (the status-keyed cut,
+     * tested for every step error in ffi/src/lib.rs). */
+    repro_check(&l, rc == LRB_OK, "dt_scale_biaxial: the handle's trial that failed in the biaxial lead-core step succeeds: %s",
+                lrb_status_name(rc));
     rc2 = lrb_integrate_3d(p, &g, s0, s1, n, DT_U2, 0.0, LRB_TANGENT_CONSISTENT, f, k, &rk);
-    repro_check(&l, rc2 == LRB_ERR_NO_CONVERGENCE && rk.dt_scale == 0.25,
-                "dt_scale_biaxial: kernel %s, dt_scale %g == min(1, 0.25)", lrb_status_name(rc2), rk.dt_scale);
     rc3 = lrb_integrate_3d(p, &g, s0, s1, n, DT_U2, 0.0, LRB_TANGENT_CONSISTENT, f, k, &small);
-    repro_check(&l, rc3 == LRB_ERR_NO_CONVERGENCE && small.dt_scale == 0.1,
-                "dt_scale_biaxial: kernel with dt_scale in 0.1 gives %g == min(0.1, 0.25)", small.dt_scale);
+    repro_check(&l, rc2 == LRB_OK && rc3 == LRB_OK, "dt_scale_biaxial: the kernel's step succeeds too: %s, %s",
+                lrb_status_name(rc2), lrb_status_name(rc3));
     free(s0);
     free(s1);
     free(k);

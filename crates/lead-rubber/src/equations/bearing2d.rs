@@ -179,6 +179,14 @@ impl<'h> LocalSystem<NX, 5, 2, 2> for Equations2d<'h> {
         x[idx::THETA].abs() < crate::kernel::TILT_LIMIT && x.iter().all(|v| v.is_finite())
     }
 
+    fn outside_range(&self, x: &Unknowns) -> Option<StepError> {
+        super::shortened_past_thickness("eps0", x[idx::E0])
+    }
+
+    fn at_range_edge(&self, x: &Unknowns) -> Option<StepError> {
+        super::tilt_at_edge("theta", x[idx::THETA].abs())
+    }
+
     fn correct_extra(&self, extra: &mut Extra2d, dx: &Unknowns) {
         let s = &mut extra.section;
         let (de, dth) = (dx[idx::E0], dx[idx::THETA]);

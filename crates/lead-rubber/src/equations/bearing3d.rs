@@ -564,6 +564,14 @@ impl<'h> LocalSystem<NX, 8, 4, 3> for Equations3d<'h> {
         v2(x, idx::PHI).norm() < crate::kernel::TILT_LIMIT && x.iter().all(|v| v.is_finite())
     }
 
+    fn outside_range(&self, x: &Unknowns) -> Option<StepError> {
+        super::shortened_past_thickness("eps0", x[idx::E0])
+    }
+
+    fn at_range_edge(&self, x: &Unknowns) -> Option<StepError> {
+        super::tilt_at_edge("|phi|", v2(x, idx::PHI).norm())
+    }
+
     fn correct_extra(&self, extra: &mut Extra3d, dx: &Unknowns) {
         let (dphi, de) = (v2(dx, idx::PHI), dx[idx::E0]);
         let s = &mut extra.section;

@@ -13,6 +13,7 @@ pub mod bearing3d;
 
 pub use crate::physics::section::SpringHistory;
 
+use crate::error::StepError;
 use crate::physics::heating::{Heating, heating_time};
 
 /// The committed thermal state of a lead core and the step's time increment
@@ -72,6 +73,36 @@ impl HeatedStep {
             piece: h.strength_piece(s.rise),
         }
     }
+}
+
+/// How close to `kernel::TILT_LIMIT` (rad) the best iterate of a failed solve counts as
+/// at the range's edge ([`tilt_at_edge`]).
+const TILT_EDGE: f64 = 1e-3;
+
+/// `Some(OutOfRange)` on `field` for a tilt magnitude within [`TILT_EDGE`] of the range's
+/// limit: the `LocalSystem::at_range_edge` of both geometries (`docs/reliability.md` §2).
+pub(crate) fn tilt_at_edge(field: &'static str, tilt: f64) -> Option<StepError> {
+    let limit = crate::kernel::TILT_LIMIT;
+    (tilt.is_finite() && tilt >= limit - TILT_EDGE).then_some(StepError::OutOfRange {
+        field,
+        value: tilt,
+        min: -limit,
+        max: limit,
+        basis: "|tilt| < 0.49 pi: the equilibrium of the step lies past it (the column rolls over)",
+    })
+}
+
+/// `Some(OutOfRange)` on `field` for a centroidal strain `ε0 < −1`: the rubber shortened
+/// by more than its own thickness (`v = −Tr·ε0`), a root outside the model's range
+/// (`docs/reliability.md` §2), whatever the step.
+pub(crate) fn shortened_past_thickness(field: &'static str, eps0: f64) -> Option<StepError> {
+    (eps0 < -1.0).then_some(StepError::OutOfRange {
+        field,
+        value: eps0,
+        min: -1.0,
+        max: f64::INFINITY,
+        basis: "eps0 >= -1: the rubber shortened by at most its thickness",
+    })
 }
 
 /// The rubber's axial shortening `v_p` at centroidal strain `ε0` and axial force `P`

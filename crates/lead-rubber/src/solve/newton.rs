@@ -115,6 +115,19 @@ pub trait LocalSystem<const NX: usize, const NM: usize, const NL: usize, const N
     /// Whether an iterate is admissible (finite, tilt below `kernel::TILT_LIMIT`,
     /// …).
     fn admissible(&self, x: &SVector<f64, NX>) -> bool;
+    /// `Some(OutOfRange)` if `x` lies at the edge of the model's range (the tilt within
+    /// a small margin of its limit): the best iterate of a solve that failed there says
+    /// the equilibrium lies past the range, which no cut of the step brings back.
+    fn at_range_edge(&self, _x: &SVector<f64, NX>) -> Option<StepError> {
+        None
+    }
+    /// `Some(OutOfRange)` if a root `x` lies outside the model's range (the rubber
+    /// shortened past its thickness): the attempt that found it failed, and the solve
+    /// goes on from other starts (a smaller sub-step may reach the physical root); only
+    /// if none converges is this the solve's error.
+    fn outside_range(&self, _x: &SVector<f64, NX>) -> Option<StepError> {
+        None
+    }
     /// Whether the lead rows depend on the mechanical unknowns (an axial-load-dependent
     /// core, `docs/theory.md` §14): then the Jacobian is factorised by the Schur
     /// complement of the mechanical block ([`SchurLu`]), and
@@ -423,7 +436,10 @@ fn newton<
             best = (x, r);
         }
         if r <= opts.tolerance {
-            return Ok((x, cur, it, r));
+            return match sys.outside_range(&x) {
+                None => Ok((x, cur, it, r)),
+                Some(e) => Err(fail(it, best, Some(e))),
+            };
         }
         if it == opts.max_iterations || !r.is_finite() {
             break;
@@ -678,9 +694,17 @@ fn solve_with<
     let mut error = None;
     let mut bufs = [Linearization::default(), Linearization::default()];
     // Counts a failed attempt; keeps the best iterate of the attempts at one target.
+    let mut closest = (SVector::zeros(), f64::INFINITY);
+    let mut outside = None;
     let mut note = |f: Failure<NX>, total: &mut u32, stuck: &mut (SVector<f64, NX>, f64)| {
         *total += f.iterations;
         best = best.min(f.residual);
+        if f.residual < closest.1 {
+            closest = (f.best, f.residual);
+        }
+        if let Some(e @ StepError::OutOfRange { .. }) = f.error {
+            outside = outside.or(Some(e));
+        }
         error = error.or(f.error);
         if f.residual < stuck.1 {
             *stuck = (f.best, f.residual);
@@ -783,6 +807,12 @@ fn solve_with<
             return Ok(sol);
         }
         m *= 2;
+    }
+    // Every attempt failed, one at a root outside the range, or with its best iterate
+    // at the range's edge: the equilibrium lies past it (the rubber shortened past its
+    // thickness, the column rolling over), which is not recoverable.
+    if let Some(e) = outside.or_else(|| sys.at_range_edge(&closest.0)) {
+        return Err(e);
     }
     // A section without axial equilibrium (or a lead step without solution) anywhere
     // near the target is the real cause.
