@@ -100,7 +100,7 @@ impl Extra3d {
     pub fn kink(&self, p: &BearingParams) -> ((i32, i32), i8) {
         (
             self.section.regime,
-            crate::kernel::axial_regime(p, self.axial_force()),
+            super::axial_regime(p, self.axial_force()),
         )
     }
 }

@@ -127,6 +127,19 @@ impl AxialShortening {
     }
 }
 
+/// The axial regime of a point (`docs/theory.md` §4): 0 compression (`P ≥ 0`), 1 tension
+/// below the springs' cavitation capacity, 2 beyond it — the pieces of `P⁺` and of
+/// [`AxialShortening`] (the kernel's `Regime::tension`).
+pub(crate) fn axial_regime(p: &crate::params::BearingParams, axial: f64) -> i8 {
+    if axial >= 0.0 {
+        0
+    } else if axial > -p.section().cavitation_capacity() {
+        1
+    } else {
+        2
+    }
+}
+
 /// The axial force that loads the shear spring through the column's tilt: `P⁺ = max(P, 0)`
 /// with `dP⁺/dP` (`docs/theory.md` §4: in tension the rigid column is not pulled
 /// sideways by `P`; the tension still enters the moment equilibrium).

@@ -9,13 +9,13 @@ use serde::{Deserialize, Serialize};
 use super::limits::TrialMeasures;
 use super::{
     Geometry, Outcome, Quantity, Regime, Scratch, State, Step, StepReport, TangentKind,
-    axial_regime, check_finite_tangent, report_of, sign, solve_trial, spring_history,
-    thermal_history, virgin_linearization, virgin_state, write_record,
+    check_finite_tangent, report_of, sign, solve_trial, spring_history, thermal_history,
+    virgin_linearization, virgin_state, write_record,
 };
 use crate::equations::bearing2d::{
     Drive, DriveJacobian, Equations2d, Extra2d, History, NX, heated_step, idx,
 };
-use crate::equations::{SpringHistory, ThermalHistory};
+use crate::equations::{SpringHistory, ThermalHistory, axial_regime};
 use crate::error::StepError;
 use crate::params::BearingParams;
 use crate::solve::{LocalSolution, NewtonOptions};

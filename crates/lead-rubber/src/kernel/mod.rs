@@ -826,17 +826,6 @@ pub(crate) fn report_of<const NX: usize, const ND: usize, E>(
     }
 }
 
-/// The axial regime of [`Regime::tension`].
-pub(crate) fn axial_regime(p: &BearingParams, axial: f64) -> i8 {
-    if axial >= 0.0 {
-        0
-    } else if axial > -p.section().cavitation_capacity() {
-        1
-    } else {
-        2
-    }
-}
-
 /// `sgn` as the regime's `i8`.
 #[inline]
 pub(crate) fn sign(x: f64) -> i8 {
