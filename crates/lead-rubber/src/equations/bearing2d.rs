@@ -19,20 +19,16 @@
 //! ```
 //! with `P⁺ = max(P, 0)` (§4: tension does not load the shear spring through the tilt).
 //! Without a lead core R6 = F_L and R7 = z. The section `N`, `M2` carries the springs'
-//! committed memory ([`SpringHistory`]).
+//! committed memory ([`SpringHistory`](super::SpringHistory)).
 
 use std::cell::Cell;
 
 use nalgebra::{SMatrix, SVector, Vector2};
 
-use super::{
-    AxialShortening, HeatedStep, SpringHistory, ThermalHistory, axial_factor, compressive_part,
-};
+use super::lead::{scaled_residual, solve_step};
+use super::{AxialShortening, axial_factor, compressive_part};
 use crate::error::StepError;
 use crate::params::BearingParams;
-use crate::physics::heating::{Heating, step_heat};
-use crate::physics::lead_core::{LeadCore, LeadResidual};
-use crate::physics::section::SectionResponse;
 use crate::solve::{Linearization as GenericLinearization, LocalSystem};
 
 /// Number of local unknowns.
@@ -68,46 +64,10 @@ pub mod idx {
 
 /// Committed history of the 2-D bearing: the lead core's `u0`, `z0` and the springs'
 /// memory.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct History<'h> {
-    /// Committed lateral deformation.
-    pub u0: f64,
-    /// Committed Bouc–Wen variable.
-    pub z0: f64,
-    /// The springs' largest tensile strains.
-    pub springs: SpringHistory<'h>,
-    /// The lead core's committed temperature and the step's time increment.
-    pub thermal: ThermalHistory,
-}
+pub type History<'h> = super::History<'h, f64>;
 
-/// Model data of a 2-D linearization: the section response and the Bouc–Wen branch
-/// (used by the outputs and to recognise kinks).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Extra2d {
-    /// `N`, `M2` and their partials at `(ε0, θ)`.
-    pub section: SectionResponse,
-    /// Bouc–Wen branch `sgn(z·Δu)` (0 without lead).
-    pub lead_branch: i8,
-    /// The pieces of the lead's strength law (kinks between them): `4·heating piece +
-    /// axial piece` (axial 1: floored), 0 for a core of constant strength.
-    pub lead_strength: i8,
-}
-
-impl Extra2d {
-    /// The axial force `P = −N` (compression positive).
-    pub fn axial_force(&self) -> f64 {
-        -self.section.n
-    }
-
-    /// The smooth piece of the equations this point is on: the section's regime and the
-    /// axial regime (the `P⁺` of R1, the pieces of `v_p`).
-    pub fn kink(&self, p: &BearingParams) -> ((i32, i32), i8) {
-        (
-            self.section.regime,
-            super::axial_regime(p, self.axial_force()),
-        )
-    }
-}
+/// Model data of a 2-D linearization (the section response, the Bouc–Wen branch).
+pub type Extra2d = super::Extra;
 
 /// The 2-D bearing of `docs/theory.md` §4 as a [`LocalSystem`], with the cache of one
 /// solve.
@@ -150,18 +110,14 @@ impl<'h> LocalSystem<NX, 5, 2, 2> for Equations2d<'h> {
         let u = d[0];
         let p = self.params;
         if let Some(lead) = p.lead() {
-            let z = if p.heating().is_none() && p.lead_axial().is_none() {
-                lead.solve(hist.z0, u - hist.u0)
-            } else {
-                // The axial factor at the start's own `(ε0, θ)`.
-                let pi = p.lead_axial().map_or(1.0, |a| {
-                    let sec = p
-                        .section()
-                        .respond_2d(x[idx::E0], x[idx::THETA], &hist.springs);
-                    a.factor(-sec.n).0
-                });
-                solve_scaled(lead, p.heating(), pi, u, hist)
-            };
+            // The axial factor at the start's own `(ε0, θ)`.
+            let pi = p.lead_axial().map_or(1.0, |a| {
+                let sec = p
+                    .section()
+                    .respond_2d(x[idx::E0], x[idx::THETA], &hist.springs);
+                a.factor(-sec.n).0
+            });
+            let z = solve_step(lead, p.heating(), pi, u, hist)?;
             x[idx::Z] = z;
             x[idx::FL] = lead.force(u, z);
         } else {
@@ -351,85 +307,11 @@ fn lead_rows(
     }
 }
 
-/// The heat the lead core dissipates over the step to `(u, z)` and the end of the heated
-/// step (`docs/theory.md` §13.2), with `∂q/∂z`, `∂q/∂u`.
-pub fn heated_step(
-    lead: &LeadCore,
-    h: &Heating,
-    z: f64,
-    u: f64,
-    hist: &History<'_>,
-) -> (HeatedStep, f64, f64) {
-    let du = u - hist.u0;
-    let c = (1.0 - lead.alpha) * lead.stiffness;
-    let (q, dq_dz, dq_du) = step_heat(c, hist.z0, z, du);
-    (HeatedStep::of(h, &hist.thermal, q, du != 0.0), dq_dz, dq_du)
-}
-
-/// R7 of a core whose strength is scaled by its temperature and its axial load
-/// (`docs/theory.md` §13.2, §14): the backward-Euler step with
-/// `uy = uy0·φ(rise1(z, u))·π`, with its total partials in `z` and `u` (through the
-/// temperature) and `∂R7/∂π`.
-fn scaled_residual(
-    lead: &LeadCore,
-    heating: Option<&Heating>,
-    pi: f64,
-    z: f64,
-    u: f64,
-    hist: &History<'_>,
-) -> (LeadResidual, f64, i8) {
-    let uy0 = lead.yield_displacement;
-    let heat = heating.map(|h| heated_step(lead, h, z, u, hist));
-    let factor = heat.map_or(1.0, |(step, _, _)| step.factor);
-    let core = LeadCore {
-        yield_displacement: uy0 * factor * pi,
-        ..*lead
-    };
-    let mut g = core.residual(z, hist.z0, u - hist.u0);
-    if let Some((step, dq_dz, dq_du)) = heat {
-        let through_q = g.dr_duy * uy0 * pi * step.dfactor_dq;
-        g.dr_dz += through_q * dq_dz;
-        g.dr_du += through_q * dq_du;
-    }
-    let dr_dpi = g.dr_duy * uy0 * factor;
-    (g, dr_dpi, heat.map_or(0, |(step, _, _)| step.piece))
-}
-
-/// The scaled core's step at a fixed `π`: the plain step at the committed strength, then
-/// Newton on the scaled R7 (the temperature changes little over a step). Leaves what it
-/// reached to the bearing's Newton if it does not converge.
-fn solve_scaled(
-    lead: &LeadCore,
-    heating: Option<&Heating>,
-    pi: f64,
-    u: f64,
-    hist: &History<'_>,
-) -> f64 {
-    let du = u - hist.u0;
-    let committed = heating.map_or(1.0, |h| h.strength_factor(hist.thermal.rise0).0);
-    let start = LeadCore {
-        yield_displacement: lead.yield_displacement * committed * pi,
-        ..*lead
-    };
-    let mut z = start.solve(hist.z0, du);
-    if heating.is_none() {
-        return z;
-    }
-    let tol = 4.0 * f64::EPSILON * lead.yield_displacement.max(hist.z0.abs());
-    for _ in 0..20 {
-        let g = scaled_residual(lead, heating, pi, z, u, hist).0;
-        if g.r.abs() <= tol || g.dr_dz == 0.0 {
-            break;
-        }
-        z -= g.r / g.dr_dz;
-    }
-    z
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::equations::test_support::{parameter_sets, spring_histories};
+    use crate::equations::{SpringHistory, ThermalHistory};
 
     /// Every entry of `∂R/∂X` and `∂R/∂d` against central differences of `R`, at points
     /// that are not solutions (the Jacobian must be right everywhere, not only at R = 0):

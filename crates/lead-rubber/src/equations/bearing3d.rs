@@ -24,13 +24,10 @@
 
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2, Vector3};
 
-use super::{
-    AxialShortening, HeatedStep, SpringHistory, ThermalHistory, axial_factor, compressive_part,
-};
+use super::lead::{scaled_residual, solve_step};
+use super::{AxialShortening, axial_factor, compressive_part};
 use crate::error::StepError;
 use crate::params::BearingParams;
-use crate::physics::heating::{Heating, step_heat};
-use crate::physics::lead_core::{BiaxialResidual, LeadCore};
 use crate::physics::section::SectionResponse;
 use crate::solve::{Linearization as GenericLinearization, LocalSystem};
 
@@ -65,45 +62,11 @@ pub mod idx {
 
 /// Committed history of the 3-D bearing: the biaxial lead core's `u0`, `z0` and the
 /// springs' memory (one entry per grid fibre).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct History<'h> {
-    /// Committed lateral deformation.
-    pub u0: Vector2<f64>,
-    /// Committed Bouc–Wen vector.
-    pub z0: Vector2<f64>,
-    /// The fibres' largest tensile strains.
-    pub springs: SpringHistory<'h>,
-    /// The lead core's committed temperature and the step's time increment.
-    pub thermal: ThermalHistory,
-}
+pub type History<'h> = super::History<'h, Vector2<f64>>;
 
-/// Model data of a 3-D linearization.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Extra3d {
-    /// `N`, the moment vector `M` of both spring sets and their partials at `(ε0, φ)`.
-    pub section: SectionResponse,
-    /// Bouc–Wen branch `sgn(z·Δu)`.
-    pub lead_branch: i8,
-    /// The pieces of the lead's strength law (kinks between them): `4·heating piece +
-    /// axial piece` (axial 1: floored), 0 for a core of constant strength.
-    pub lead_strength: i8,
-}
-
-impl Extra3d {
-    /// The axial force `P = −N` (compression positive).
-    pub fn axial_force(&self) -> f64 {
-        -self.section.n
-    }
-
-    /// The smooth piece of the equations this point is on (the section's regime, the
-    /// axial regime).
-    pub fn kink(&self, p: &BearingParams) -> ((i32, i32), i8) {
-        (
-            self.section.regime,
-            super::axial_regime(p, self.axial_force()),
-        )
-    }
-}
+/// Model data of a 3-D linearization (the section response with the moment vector, the
+/// Bouc–Wen branch).
+pub type Extra3d = super::Extra;
 
 /// `(S1, S3, C2, C4)`: `sin ρ/ρ`, `S1'/ρ`, `(1−cos ρ)/ρ²`, `C2'/ρ`. Below `ρ = 0.2` by
 /// their Taylor series (terms to ρ¹⁴, truncation < 1e-17; the closed forms of `S3` and
@@ -377,7 +340,7 @@ fn lead_rows(
                 (lead.residual_biaxial(&z, &hist.z0, &(u - hist.u0)), 0)
             } else {
                 let (pi, dpi, floored) = axial_factor(p, axial.0);
-                let (g, dr_dpi, heat_piece) = scaled_residual(lead, p.heating(), pi, &z, u, hist);
+                let (g, dr_dpi, heat_piece) = scaled_residual(lead, p.heating(), pi, z, *u, hist);
                 let through_p = dr_dpi * dpi;
                 for a in 0..2 {
                     j[(10 + a, idx::E0)] = through_p[a] * axial.1;
@@ -422,94 +385,6 @@ fn lead_rows(
     }
 }
 
-/// The heat the biaxial core dissipates over the step to `(u, z)` (the sum of both
-/// components' `c·z̄·(Δu − Δz)`) and the end of the heated step (`docs/theory.md`
-/// §13.2), with the gradients `∂q/∂z`, `∂q/∂u`.
-pub fn heated_step(
-    lead: &LeadCore,
-    h: &Heating,
-    z: &Vector2<f64>,
-    u: &Vector2<f64>,
-    hist: &History<'_>,
-) -> (HeatedStep, Vector2<f64>, Vector2<f64>) {
-    let du = u - hist.u0;
-    let c = (1.0 - lead.alpha) * lead.stiffness;
-    let (mut q, mut dq_dz, mut dq_du) = (0.0, Vector2::zeros(), Vector2::zeros());
-    for a in 0..2 {
-        let (qa, dz, du_) = step_heat(c, hist.z0[a], z[a], du[a]);
-        q += qa;
-        dq_dz[a] = dz;
-        dq_du[a] = du_;
-    }
-    let moved = du[0] != 0.0 || du[1] != 0.0;
-    (HeatedStep::of(h, &hist.thermal, q, moved), dq_dz, dq_du)
-}
-
-/// R7 of a biaxial core whose strength is scaled by its temperature and axial load:
-/// the backward-Euler step with `uy = uy0·φ(rise1(z, u))·π`, its total partials in `z`
-/// and `u` (through the temperature) and `∂R7/∂π` (`docs/theory.md` §13.2, §14).
-fn scaled_residual(
-    lead: &LeadCore,
-    heating: Option<&Heating>,
-    pi: f64,
-    z: &Vector2<f64>,
-    u: &Vector2<f64>,
-    hist: &History<'_>,
-) -> (BiaxialResidual, Vector2<f64>, i8) {
-    let uy0 = lead.yield_displacement;
-    let heat = heating.map(|h| heated_step(lead, h, z, u, hist));
-    let factor = heat.map_or(1.0, |(step, _, _)| step.factor);
-    let core = LeadCore {
-        yield_displacement: uy0 * factor * pi,
-        ..*lead
-    };
-    let mut g = core.residual_biaxial(z, &hist.z0, &(u - hist.u0));
-    if let Some((step, dq_dz, dq_du)) = heat {
-        let through_q = g.dr_duy * (uy0 * pi * step.dfactor_dq);
-        g.dr_dz += through_q * dq_dz.transpose();
-        g.dr_du += through_q * dq_du.transpose();
-    }
-    let dr_dpi = g.dr_duy * (uy0 * factor);
-    (g, dr_dpi, heat.map_or(0, |(step, _, _)| step.piece))
-}
-
-/// The lead step at a fixed axial factor `π`: the biaxial backward-Euler step at the
-/// committed strength, then, heated, Newton on the scaled R7 (left to the bearing's
-/// Newton if it does not converge).
-fn solve_lead_step(
-    lead: &LeadCore,
-    heating: Option<&Heating>,
-    pi: f64,
-    u: &Vector2<f64>,
-    hist: &History<'_>,
-) -> Result<Vector2<f64>, StepError> {
-    let committed = heating.map_or(1.0, |h| h.strength_factor(hist.thermal.rise0).0);
-    let start = LeadCore {
-        yield_displacement: lead.yield_displacement * committed * pi,
-        ..*lead
-    };
-    let mut z = start.solve_biaxial(&hist.z0, &(u - hist.u0)).map_err(|f| {
-        StepError::LeadCoreNoConvergence {
-            iterations: f.iterations,
-            residual: f.residual,
-        }
-    })?;
-    if heating.is_some() {
-        let tol = 8.0 * f64::EPSILON * lead.yield_displacement.max(hist.z0.norm());
-        for _ in 0..20 {
-            let g = scaled_residual(lead, heating, pi, &z, u, hist).0;
-            let Some(inv) = g.dr_dz.try_inverse() else {
-                break;
-            };
-            if g.r.norm() <= tol {
-                break;
-            }
-            z -= inv * g.r;
-        }
-    }
-    Ok(z)
-}
-
 /// The 3-D bearing as a [`LocalSystem`].
 #[derive(Debug, Clone, Copy)]
 pub struct Equations3d<'a>(pub &'a BearingParams);
@@ -544,7 +419,7 @@ impl<'h> LocalSystem<NX, 8, 4, 3> for Equations3d<'h> {
                         .respond_3d(x[idx::E0], &v2(x, idx::PHI), &hist.springs);
                     a.factor(-sec.n).0
                 });
-                let z = solve_lead_step(lead, p.heating(), pi, &u, hist)?;
+                let z = solve_step(lead, p.heating(), pi, u, hist)?;
                 (z, lead.force_biaxial(&u, &z))
             }
             None => (Vector2::zeros(), Vector2::zeros()),
@@ -576,6 +451,7 @@ impl<'h> LocalSystem<NX, 8, 4, 3> for Equations3d<'h> {
 mod tests {
     use super::*;
     use crate::equations::test_support::{parameter_sets, spring_histories};
+    use crate::equations::{SpringHistory, ThermalHistory};
 
     #[test]
     fn tilt_functions_are_continuous_at_the_series_switch() {

@@ -10,10 +10,53 @@
 
 pub mod bearing2d;
 pub mod bearing3d;
+pub(crate) mod lead;
 
 pub use crate::physics::section::SpringHistory;
 
+use crate::params::BearingParams;
 use crate::physics::heating::{Heating, heating_time};
+use crate::physics::section::SectionResponse;
+
+/// Committed history of a bearing: the lead core's `u0`, `z0` (`L`: `f64` in 2-D,
+/// `Vector2<f64>` in 3-D), the springs' memory and the core's thermal state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct History<'h, L> {
+    /// Committed lateral deformation.
+    pub u0: L,
+    /// Committed Bouc–Wen variable.
+    pub z0: L,
+    /// The springs' (2-D) or fibres' (3-D) largest tensile strains.
+    pub springs: SpringHistory<'h>,
+    /// The lead core's committed temperature and the step's time increment.
+    pub thermal: ThermalHistory,
+}
+
+/// Model data of a linearization, the same for both geometries: the section response
+/// and the lead core's branch (used by the outputs and to recognise kinks).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Extra {
+    /// `N`, the moment(s) and their partials at `(ε0, tilt)`.
+    pub section: SectionResponse,
+    /// Bouc–Wen branch `sgn(z·Δu)` (0 without lead).
+    pub lead_branch: i8,
+    /// The pieces of the lead's strength law (kinks between them): `4·heating piece +
+    /// axial piece` (axial 1: floored), 0 for a core of constant strength.
+    pub lead_strength: i8,
+}
+
+impl Extra {
+    /// The axial force `P = −N` (compression positive).
+    pub fn axial_force(&self) -> f64 {
+        -self.section.n
+    }
+
+    /// The smooth piece of the equations this point is on: the section's regime and the
+    /// axial regime (the `P⁺` of R1, the pieces of `v_p`).
+    pub fn kink(&self, p: &BearingParams) -> ((i32, i32), i8) {
+        (self.section.regime, axial_regime(p, self.axial_force()))
+    }
+}
 
 /// The committed thermal state of a lead core and the step's time increment
 /// (`docs/theory.md` §13): all zero for a core without heating.
@@ -31,7 +74,7 @@ pub struct ThermalHistory {
 /// and 1 where the factor is floored (a kink); `(1, 0, 0)` for a core independent of
 /// `P`.
 #[inline]
-pub(crate) fn axial_factor(p: &crate::params::BearingParams, axial: f64) -> (f64, f64, i8) {
+pub(crate) fn axial_factor(p: &BearingParams, axial: f64) -> (f64, f64, i8) {
     match p.lead_axial() {
         Some(a) => {
             let (f, df) = a.factor(axial);
@@ -94,7 +137,7 @@ pub(crate) struct AxialShortening {
 impl AxialShortening {
     /// `v_p` at `ε0` with `P` and `∂P/∂ε0`.
     #[inline]
-    pub(crate) fn of(p: &crate::params::BearingParams, e0: f64, pp: f64, pp_e: f64) -> Self {
+    pub(crate) fn of(p: &BearingParams, e0: f64, pp: f64, pp_e: f64) -> Self {
         let der = p.derived();
         let (cp, tr) = (der.axial_flexibility, der.rubber_thickness);
         let thesis = cp * pp;
@@ -130,7 +173,7 @@ impl AxialShortening {
 /// The axial regime of a point (`docs/theory.md` §4): 0 compression (`P ≥ 0`), 1 tension
 /// below the springs' cavitation capacity, 2 beyond it — the pieces of `P⁺` and of
 /// [`AxialShortening`] (the kernel's `Regime::tension`).
-pub(crate) fn axial_regime(p: &crate::params::BearingParams, axial: f64) -> i8 {
+pub(crate) fn axial_regime(p: &BearingParams, axial: f64) -> i8 {
     if axial >= 0.0 {
         0
     } else if axial > -p.section().cavitation_capacity() {

@@ -12,9 +12,8 @@ use super::{
     check_finite_tangent, report_of, sign, solve_trial, spring_history, thermal_history,
     virgin_linearization, virgin_state, write_record,
 };
-use crate::equations::bearing2d::{
-    Drive, DriveJacobian, Equations2d, Extra2d, History, NX, heated_step, idx,
-};
+use crate::equations::bearing2d::{Drive, DriveJacobian, Equations2d, Extra2d, History, NX, idx};
+use crate::equations::lead::heated_step;
 use crate::equations::{SpringHistory, ThermalHistory, axial_regime};
 use crate::error::StepError;
 use crate::params::BearingParams;

@@ -14,9 +14,8 @@ use super::{
     check_finite_tangent, report_of, sign, solve_trial, spring_history, thermal_history,
     virgin_linearization, virgin_state, write_record,
 };
-use crate::equations::bearing3d::{
-    Drive, DriveJacobian, Equations3d, Extra3d, History, NX, heated_step, idx,
-};
+use crate::equations::bearing3d::{Drive, DriveJacobian, Equations3d, Extra3d, History, NX, idx};
+use crate::equations::lead::heated_step;
 use crate::equations::{SpringHistory, ThermalHistory, axial_regime};
 use crate::error::StepError;
 use crate::params::BearingParams;
@@ -277,7 +276,7 @@ impl Geometry for Bearing3d {
         let thermal = match (p.lead(), p.heating()) {
             (Some(lead), Some(h)) => {
                 let z1 = Vector2::new(sol.x[idx::Z], sol.x[idx::Z + 1]);
-                let step = heated_step(lead, h, &z1, &Vector2::from(input.u), &hist).0;
+                let step = heated_step(lead, h, z1, Vector2::from(input.u), &hist).0;
                 (step.rise, step.time)
             }
             _ => (0.0, 0.0),

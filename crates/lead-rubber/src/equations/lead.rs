@@ -1,0 +1,229 @@
+//! The lead core's step whose strength is scaled by its temperature and its axial load
+//! (`docs/theory.md` §13.2, §14), written once for both geometries: generic over the
+//! core's deformation space ([`LeadSpace`]: one component in 2-D, two in 3-D).
+
+use std::ops::{Mul, Sub};
+
+use nalgebra::Vector2;
+
+use super::{HeatedStep, History};
+use crate::error::StepError;
+use crate::physics::heating::{self, Heating};
+use crate::physics::lead_core::{BiaxialResidual, LeadCore, LeadResidual};
+
+/// The lateral deformation space of a geometry (`u`, `z`, the tilt): `f64` in 2-D,
+/// `Vector2<f64>` in 3-D, with the lead core's backward-Euler step in it.
+pub(crate) trait LeadSpace: Copy + Sub<Output = Self> + Mul<f64, Output = Self> {
+    /// The residual of the backward-Euler step and its partials.
+    type Residual: Copy;
+    /// `|x|`: the magnitude (absolute value in 2-D, Euclidean norm in 3-D).
+    fn magnitude(self) -> f64;
+    /// Whether a lateral increment moves the core (a component is non-zero).
+    fn moved(self) -> bool;
+    /// The step's heat summed over the components (`heating::step_heat` each, with the
+    /// coefficient `c`) and its gradients in `z1` and `du`.
+    fn step_heat(c: f64, z0: Self, z1: Self, du: Self) -> (f64, Self, Self);
+    /// The plain backward-Euler step of `core` from `z0` over `du`.
+    fn plain_step(core: &LeadCore, z0: Self, du: Self) -> Result<Self, StepError>;
+    /// The residual of the step from `z0` over `du` at `z`.
+    fn residual(core: &LeadCore, z: Self, z0: Self, du: Self) -> Self::Residual;
+    /// `∂R/∂uy` of a residual.
+    fn dr_duy(g: &Self::Residual) -> Self;
+    /// Adds `a·bᵀ` to `∂R/∂z` and `a·cᵀ` to `∂R/∂u` (the partials through the heat).
+    fn add_partials(g: &mut Self::Residual, a: Self, dz: Self, du: Self);
+    /// `|R|`.
+    fn residual_norm(g: &Self::Residual) -> f64;
+    /// The Newton correction `(∂R/∂z)⁻¹·R`, `None` where `∂R/∂z` is singular.
+    fn newton_step(g: &Self::Residual) -> Option<Self>;
+}
+
+impl LeadSpace for f64 {
+    type Residual = LeadResidual;
+
+    fn magnitude(self) -> f64 {
+        self.abs()
+    }
+
+    fn moved(self) -> bool {
+        self != 0.0
+    }
+
+    fn step_heat(c: f64, z0: f64, z1: f64, du: f64) -> (f64, f64, f64) {
+        heating::step_heat(c, z0, z1, du)
+    }
+
+    fn plain_step(core: &LeadCore, z0: f64, du: f64) -> Result<f64, StepError> {
+        Ok(core.solve(z0, du))
+    }
+
+    fn residual(core: &LeadCore, z: f64, z0: f64, du: f64) -> LeadResidual {
+        core.residual(z, z0, du)
+    }
+
+    fn dr_duy(g: &LeadResidual) -> f64 {
+        g.dr_duy
+    }
+
+    fn add_partials(g: &mut LeadResidual, a: f64, dz: f64, du: f64) {
+        g.dr_dz += a * dz;
+        g.dr_du += a * du;
+    }
+
+    fn residual_norm(g: &LeadResidual) -> f64 {
+        g.r.abs()
+    }
+
+    fn newton_step(g: &LeadResidual) -> Option<f64> {
+        (g.dr_dz != 0.0).then(|| g.r / g.dr_dz)
+    }
+}
+
+impl LeadSpace for Vector2<f64> {
+    type Residual = BiaxialResidual;
+
+    fn magnitude(self) -> f64 {
+        Vector2::norm(&self)
+    }
+
+    fn moved(self) -> bool {
+        self[0] != 0.0 || self[1] != 0.0
+    }
+
+    fn step_heat(
+        c: f64,
+        z0: Vector2<f64>,
+        z1: Vector2<f64>,
+        du: Vector2<f64>,
+    ) -> (f64, Vector2<f64>, Vector2<f64>) {
+        let (mut q, mut dq_dz, mut dq_du) = (0.0, Vector2::zeros(), Vector2::zeros());
+        for a in 0..2 {
+            let (qa, dz, du_) = heating::step_heat(c, z0[a], z1[a], du[a]);
+            q += qa;
+            dq_dz[a] = dz;
+            dq_du[a] = du_;
+        }
+        (q, dq_dz, dq_du)
+    }
+
+    fn plain_step(
+        core: &LeadCore,
+        z0: Vector2<f64>,
+        du: Vector2<f64>,
+    ) -> Result<Vector2<f64>, StepError> {
+        core.solve_biaxial(&z0, &du)
+            .map_err(|f| StepError::LeadCoreNoConvergence {
+                iterations: f.iterations,
+                residual: f.residual,
+            })
+    }
+
+    fn residual(
+        core: &LeadCore,
+        z: Vector2<f64>,
+        z0: Vector2<f64>,
+        du: Vector2<f64>,
+    ) -> BiaxialResidual {
+        core.residual_biaxial(&z, &z0, &du)
+    }
+
+    fn dr_duy(g: &BiaxialResidual) -> Vector2<f64> {
+        g.dr_duy
+    }
+
+    fn add_partials(g: &mut BiaxialResidual, a: Vector2<f64>, dz: Vector2<f64>, du: Vector2<f64>) {
+        g.dr_dz += a * dz.transpose();
+        g.dr_du += a * du.transpose();
+    }
+
+    fn residual_norm(g: &BiaxialResidual) -> f64 {
+        g.r.norm()
+    }
+
+    fn newton_step(g: &BiaxialResidual) -> Option<Vector2<f64>> {
+        g.dr_dz.try_inverse().map(|inv| inv * g.r)
+    }
+}
+
+/// The heat the core dissipates over the step to `(u, z)` (summed over the components)
+/// and the end of the heated step (`docs/theory.md` §13.2), with `∂q/∂z`, `∂q/∂u`.
+pub(crate) fn heated_step<L: LeadSpace>(
+    lead: &LeadCore,
+    h: &Heating,
+    z: L,
+    u: L,
+    hist: &History<'_, L>,
+) -> (HeatedStep, L, L) {
+    let du = u - hist.u0;
+    let c = (1.0 - lead.alpha) * lead.stiffness;
+    let (q, dq_dz, dq_du) = L::step_heat(c, hist.z0, z, du);
+    (
+        HeatedStep::of(h, &hist.thermal, q, du.moved()),
+        dq_dz,
+        dq_du,
+    )
+}
+
+/// R7 of a core whose strength is scaled by its temperature and its axial load
+/// (`docs/theory.md` §13.2, §14): the backward-Euler step with `uy = uy0·φ(rise1(z,
+/// u))·π`, with its total partials in `z` and `u` (through the temperature), `∂R7/∂π`
+/// and the heating law's piece.
+pub(crate) fn scaled_residual<L: LeadSpace>(
+    lead: &LeadCore,
+    heating: Option<&Heating>,
+    pi: f64,
+    z: L,
+    u: L,
+    hist: &History<'_, L>,
+) -> (L::Residual, L, i8) {
+    let uy0 = lead.yield_displacement;
+    let heat = heating.map(|h| heated_step(lead, h, z, u, hist));
+    let factor = heat.map_or(1.0, |(step, _, _)| step.factor);
+    let core = LeadCore {
+        yield_displacement: uy0 * factor * pi,
+        ..*lead
+    };
+    let mut g = L::residual(&core, z, hist.z0, u - hist.u0);
+    if let Some((step, dq_dz, dq_du)) = heat {
+        let through_q = L::dr_duy(&g) * (uy0 * pi * step.dfactor_dq);
+        L::add_partials(&mut g, through_q, dq_dz, dq_du);
+    }
+    let dr_dpi = L::dr_duy(&g) * (uy0 * factor);
+    (g, dr_dpi, heat.map_or(0, |(step, _, _)| step.piece))
+}
+
+/// Newton iterations of the heated step beyond the plain one.
+const HEATED_ITERATIONS: usize = 20;
+
+/// The core's step to `u` at a fixed axial factor `π`: the plain backward-Euler step at
+/// the committed strength, then, heated, Newton on the scaled R7 to `8ε·max(uy, |z0|)`
+/// (the temperature changes little over a step). What it reached is left to the
+/// bearing's Newton if it does not converge or `∂R7/∂z` is singular.
+pub(crate) fn solve_step<L: LeadSpace>(
+    lead: &LeadCore,
+    heating: Option<&Heating>,
+    pi: f64,
+    u: L,
+    hist: &History<'_, L>,
+) -> Result<L, StepError> {
+    let committed = heating.map_or(1.0, |h| h.strength_factor(hist.thermal.rise0).0);
+    let start = LeadCore {
+        yield_displacement: lead.yield_displacement * committed * pi,
+        ..*lead
+    };
+    let mut z = L::plain_step(&start, hist.z0, u - hist.u0)?;
+    if heating.is_none() {
+        return Ok(z);
+    }
+    let tol = 8.0 * f64::EPSILON * lead.yield_displacement.max(hist.z0.magnitude());
+    for _ in 0..HEATED_ITERATIONS {
+        let g = scaled_residual(lead, heating, pi, z, u, hist).0;
+        if L::residual_norm(&g) <= tol {
+            break;
+        }
+        match L::newton_step(&g) {
+            Some(dz) => z = z - dz,
+            None => break,
+        }
+    }
+    Ok(z)
+}
