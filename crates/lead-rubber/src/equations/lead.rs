@@ -16,6 +16,10 @@ use crate::physics::lead_core::{BiaxialResidual, LeadCore, LeadResidual};
 pub(crate) trait LeadSpace: Copy + Sub<Output = Self> + Mul<f64, Output = Self> {
     /// The residual of the backward-Euler step and its partials.
     type Residual: Copy;
+    /// The value from the first one (2-D) or two (3-D) entries of `values`.
+    fn read(values: &[f64]) -> Self;
+    /// As a vector of the plane (`(x, 0)` in 2-D).
+    fn planar(self) -> Vector2<f64>;
     /// `|x|`: the magnitude (absolute value in 2-D, Euclidean norm in 3-D).
     fn magnitude(self) -> f64;
     /// Whether a lateral increment moves the core (a component is non-zero).
@@ -39,6 +43,14 @@ pub(crate) trait LeadSpace: Copy + Sub<Output = Self> + Mul<f64, Output = Self> 
 
 impl LeadSpace for f64 {
     type Residual = LeadResidual;
+
+    fn read(values: &[f64]) -> f64 {
+        values[0]
+    }
+
+    fn planar(self) -> Vector2<f64> {
+        Vector2::new(self, 0.0)
+    }
 
     fn magnitude(self) -> f64 {
         self.abs()
@@ -80,6 +92,14 @@ impl LeadSpace for f64 {
 
 impl LeadSpace for Vector2<f64> {
     type Residual = BiaxialResidual;
+
+    fn read(values: &[f64]) -> Vector2<f64> {
+        Vector2::new(values[0], values[1])
+    }
+
+    fn planar(self) -> Vector2<f64> {
+        self
+    }
 
     fn magnitude(self) -> f64 {
         Vector2::norm(&self)

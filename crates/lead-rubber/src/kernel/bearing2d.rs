@@ -3,20 +3,19 @@
 //! F_L, z`, the sensitivities `dX/dd` row by row and `eps_max_peak` (24 values), then the
 //! springs' memory `eps_max[k]` (one per spring).
 
-use nalgebra::{Matrix2, RowVector2, Vector2};
+use nalgebra::{Matrix2, RowVector2};
 use serde::{Deserialize, Serialize};
 
-use super::limits::TrialMeasures;
 use super::{
-    Geometry, Outcome, Quantity, Regime, Scratch, State, Step, StepReport, TangentKind,
-    check_finite_tangent, report_of, sign, solve_trial, spring_history, thermal_history,
-    virgin_linearization, virgin_state, write_record,
+    Geometry, Outcome, Quantity, Scratch, Solution, State, Step, TangentKind, Trial,
+    initial_step_of, record_trial, sign, solve_geometry, solve_trial, virgin_linearization,
 };
-use crate::equations::bearing2d::{Drive, DriveJacobian, Equations2d, Extra2d, History, NX, idx};
-use crate::equations::lead::heated_step;
-use crate::equations::{SpringHistory, ThermalHistory, axial_regime};
+use crate::equations::bearing2d::{
+    Drive, DriveJacobian, Equations2d, Extra2d, History, Linearization, NX, idx,
+};
 use crate::error::StepError;
 use crate::params::BearingParams;
+use crate::physics::section::SectionResponse;
 use crate::solve::{LocalSolution, NewtonOptions};
 
 /// The 2-D bearing (marker type of [`Geometry`]).
@@ -166,15 +165,6 @@ impl<S: AsRef<[f64]>> State<Bearing2d, S> {
     }
 }
 
-/// A converged 2-D trial before it is written into a record.
-#[derive(Debug, Clone, Copy)]
-pub struct Solution2d {
-    d: Drive,
-    local: LocalSolution<NX, 2, Extra2d>,
-    thermal: (f64, f64),
-    peak0: f64,
-}
-
 impl Geometry for Bearing2d {
     const NAME: &'static str = "2-D";
     const ND: usize = 2;
@@ -188,7 +178,7 @@ impl Geometry for Bearing2d {
     type Forces = Forces2d;
     type Tangent = Tangent2d;
     type Lateral = [f64; 1];
-    type Solution = Solution2d;
+    type Solution = Solution<NX, 2>;
 
     fn quantity(q: Quantity) -> (usize, usize) {
         let i = match q {
@@ -229,105 +219,16 @@ impl Geometry for Bearing2d {
         kind: TangentKind,
         opts: &NewtonOptions,
         scratch: &mut Scratch,
-    ) -> Result<(Outcome<Self>, Solution2d), StepError> {
-        let d = Drive::new(input.u, input.w);
-        let hist = History {
-            u0: state0.u(),
-            z0: state0.z(),
-            springs: spring_history(p, state0, scratch),
-            thermal: thermal_history(state0, input),
-        };
-        let sol = solve_trial(&Equations2d::new(p), state0, &d, &hist, opts)?;
-        let thermal = match (p.lead(), p.heating()) {
-            (Some(lead), Some(h)) => {
-                let step = heated_step(lead, h, sol.x[idx::Z], input.u, &hist).0;
-                (step.rise, step.time)
-            }
-            _ => (0.0, 0.0),
-        };
-        let full = Tangent2d::of(&sol.sensitivities, &sol.extra);
-        let tangent = match kind {
-            TangentKind::None => None,
-            TangentKind::Elastic => Self::initial_step(p)?.tangent,
-            TangentKind::Consistent => Some(full),
-        };
-        if let Some(t) = &tangent {
-            check_finite_tangent(t.k.as_slice())?;
-            check_finite_tangent(t.moment.as_slice())?;
-        }
-        let sec = &sol.extra.section;
-        let axial = sol.extra.axial_force();
-        let regime = Regime {
-            yielded_springs: sec.regime.0,
-            damaged_fibres: sec.regime.1,
-            fibre_pattern: sec.pattern,
-            tension: axial_regime(p, axial),
-            lead_branch: sol.extra.lead_branch,
-            lead_strength: sol.extra.lead_strength,
-            u_sign: sign(input.u),
-            increment_sign: sign(input.u - state0.u()),
-        };
-        let past_critical = matches!(kind, TangentKind::Consistent)
-            && full.lateral_stiffness_at_constant_axial_load() < 0.0;
-        let (e0, th) = (sol.x[idx::E0], sol.x[idx::THETA]);
-        let trial = TrialMeasures {
-            lateral: input.u.abs(),
-            axial,
-            cavitated: sec.regime.0 != 0,
-            past_critical,
-            peak_strain: state0.peak().max(p.section().outer_strain(e0, th)),
-        };
-        let out = Outcome {
-            forces: Forces2d {
-                shear: sol.x[idx::F],
-                axial,
-                moment: 0.5 * sec.m.x,
-            },
-            tangent,
-            report: report_of(p, &sol, regime, &trial),
-        };
-        Ok((
-            out,
-            Solution2d {
-                d,
-                local: sol,
-                thermal,
-                peak0: state0.peak(),
-            },
-        ))
+    ) -> Result<(Outcome<Self>, Solution<NX, 2>), StepError> {
+        solve_geometry(p, state0, input, kind, opts, scratch)
     }
 
-    fn record(p: &BearingParams, sol: &Solution2d, state1: &mut [f64]) {
-        let x = &sol.local.x;
-        write_record::<Self, NX, 2>(
-            p,
-            &sol.d,
-            x,
-            &sol.local.sensitivities,
-            (x[idx::E0], &Vector2::new(x[idx::THETA], 0.0)),
-            sol.thermal,
-            sol.peak0,
-            state1,
-        );
+    fn record(p: &BearingParams, sol: &Solution<NX, 2>, state1: &mut [f64]) {
+        record_trial::<Self, NX, 2>(p, sol, state1);
     }
 
     fn initial_step(p: &BearingParams) -> Result<Step<Self>, StepError> {
-        let hist = History {
-            u0: 0.0,
-            z0: 0.0,
-            springs: SpringHistory::VIRGIN,
-            thermal: ThermalHistory::default(),
-        };
-        let (lin, dx) = virgin_linearization(&Equations2d::new(p), &hist)?;
-        Ok(Step {
-            state: virgin_state::<Self, NX, 2>(p, &dx),
-            forces: Forces2d::default(),
-            tangent: Some(Tangent2d::of(&dx, &lin.extra)),
-            report: StepReport {
-                substeps: 1,
-                ..StepReport::default()
-            },
-        })
+        initial_step_of::<Self, NX, 2>(p)
     }
 
     fn lateral_stiffness(t: &Tangent2d) -> [f64; 1] {
@@ -336,5 +237,53 @@ impl Geometry for Bearing2d {
 
     fn axial_force(f: &Forces2d) -> f64 {
         f.axial
+    }
+}
+
+/// The 2-D parts of a state determination ([`solve_geometry`]).
+impl Trial<NX, 2> for Bearing2d {
+    type Plane = f64;
+
+    fn solve_local(
+        p: &BearingParams,
+        state0: &State<Self, &[f64]>,
+        d: &Drive,
+        hist: &History<'_>,
+        opts: &NewtonOptions,
+    ) -> Result<LocalSolution<NX, 2, Extra2d>, StepError> {
+        solve_trial(&Equations2d::new(p), state0, d, hist, opts)
+    }
+
+    fn virgin(
+        p: &BearingParams,
+        hist: &History<'_>,
+    ) -> Result<(Linearization, DriveJacobian), StepError> {
+        virgin_linearization(&Equations2d::new(p), hist)
+    }
+
+    fn tangent(dx: &DriveJacobian, e: &Extra2d) -> Tangent2d {
+        Tangent2d::of(dx, e)
+    }
+
+    fn tangent_entries(t: &Tangent2d) -> [&[f64]; 2] {
+        [t.k.as_slice(), t.moment.as_slice()]
+    }
+
+    fn past_critical(t: &Tangent2d, _u: f64) -> bool {
+        t.lateral_stiffness_at_constant_axial_load() < 0.0
+    }
+
+    /// `sgn(u)`, `sgn(Δu)`.
+    fn signs(u: f64, u0: f64) -> (i8, i8) {
+        (sign(u), sign(u - u0))
+    }
+
+    /// `F`, `P = −N` and the end moment `M2/2`.
+    fn forces(x: &nalgebra::SVector<f64, NX>, sec: &SectionResponse) -> Forces2d {
+        Forces2d {
+            shear: x[idx::F],
+            axial: -sec.n,
+            moment: 0.5 * sec.m.x,
+        }
     }
 }

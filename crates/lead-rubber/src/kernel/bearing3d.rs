@@ -8,17 +8,16 @@
 use nalgebra::{Matrix2, Matrix3, SMatrix, Vector2};
 use serde::{Deserialize, Serialize};
 
-use super::limits::TrialMeasures;
 use super::{
-    Geometry, Outcome, Quantity, Regime, Scratch, State, Step, StepReport, TangentKind,
-    check_finite_tangent, report_of, sign, solve_trial, spring_history, thermal_history,
-    virgin_linearization, virgin_state, write_record,
+    Geometry, Outcome, Quantity, Scratch, Solution, State, Step, TangentKind, Trial,
+    initial_step_of, record_trial, sign, solve_geometry, solve_trial, virgin_linearization,
 };
-use crate::equations::bearing3d::{Drive, DriveJacobian, Equations3d, Extra3d, History, NX, idx};
-use crate::equations::lead::heated_step;
-use crate::equations::{SpringHistory, ThermalHistory, axial_regime};
+use crate::equations::bearing3d::{
+    Drive, DriveJacobian, Equations3d, Extra3d, History, Linearization, NX, idx,
+};
 use crate::error::StepError;
 use crate::params::BearingParams;
+use crate::physics::section::SectionResponse;
 use crate::solve::{LocalSolution, NewtonOptions};
 
 /// The 3-D bearing (marker type of [`Geometry`]).
@@ -201,15 +200,6 @@ impl<S: AsRef<[f64]>> State<Bearing3d, S> {
     }
 }
 
-/// A converged 3-D trial before it is written into a record.
-#[derive(Debug, Clone, Copy)]
-pub struct Solution3d {
-    d: Drive,
-    local: LocalSolution<NX, 3, Extra3d>,
-    thermal: (f64, f64),
-    peak0: f64,
-}
-
 impl Geometry for Bearing3d {
     const NAME: &'static str = "3-D";
     const ND: usize = 3;
@@ -223,7 +213,7 @@ impl Geometry for Bearing3d {
     type Forces = Forces3d;
     type Tangent = Tangent3d;
     type Lateral = [f64; 4];
-    type Solution = Solution3d;
+    type Solution = Solution<NX, 3>;
 
     fn quantity(q: Quantity) -> (usize, usize) {
         match q {
@@ -263,114 +253,16 @@ impl Geometry for Bearing3d {
         kind: TangentKind,
         opts: &NewtonOptions,
         scratch: &mut Scratch,
-    ) -> Result<(Outcome<Self>, Solution3d), StepError> {
-        let d = Drive::new(input.u[0], input.u[1], input.w);
-        let u0 = Vector2::from(state0.u());
-        let hist = History {
-            u0,
-            z0: Vector2::from(state0.z()),
-            springs: spring_history(p, state0, scratch),
-            thermal: thermal_history(state0, input),
-        };
-        let sol = solve_trial(&Equations3d(p), state0, &d, &hist, opts)?;
-        let thermal = match (p.lead(), p.heating()) {
-            (Some(lead), Some(h)) => {
-                let z1 = Vector2::new(sol.x[idx::Z], sol.x[idx::Z + 1]);
-                let step = heated_step(lead, h, z1, Vector2::from(input.u), &hist).0;
-                (step.rise, step.time)
-            }
-            _ => (0.0, 0.0),
-        };
-        let full = Tangent3d::of(&sol.sensitivities, &sol.extra);
-        let tangent = match kind {
-            TangentKind::None => None,
-            TangentKind::Elastic => Self::initial_step(p)?.tangent,
-            TangentKind::Consistent => Some(full),
-        };
-        check_finite_tangent(full.k.as_slice())?;
-        if let Some(t) = &tangent {
-            check_finite_tangent(t.k.as_slice())?;
-            check_finite_tangent(t.moment.as_slice())?;
-        }
-        let u = Vector2::from(input.u);
-        let du = u - u0;
-        let past_critical = matches!(kind, TangentKind::Consistent) && u.norm() > 0.0 && {
-            let e = u / u.norm();
-            e.dot(&(full.lateral_stiffness_at_constant_axial_load() * e)) < 0.0
-        };
-        let sec = &sol.extra.section;
-        let axial = sol.extra.axial_force();
-        let regime = Regime {
-            yielded_springs: sec.regime.0,
-            damaged_fibres: sec.regime.1,
-            fibre_pattern: sec.pattern,
-            tension: axial_regime(p, axial),
-            lead_branch: sol.extra.lead_branch,
-            lead_strength: sol.extra.lead_strength,
-            u_sign: sign(u.norm()),
-            increment_sign: sign(du.dot(&u)),
-        };
-        let rho = Vector2::new(sol.x[idx::PHI], sol.x[idx::PHI + 1]).norm();
-        let trial = TrialMeasures {
-            lateral: u.norm(),
-            axial,
-            cavitated: sec.regime.0 != 0,
-            past_critical,
-            peak_strain: state0
-                .peak()
-                .max(p.section().outer_strain(sol.x[idx::E0], rho).max(0.0)),
-        };
-        let out = Outcome {
-            forces: Forces3d {
-                shear: [sol.x[idx::F], sol.x[idx::F + 1]],
-                axial,
-                moment: [0.5 * sec.m.x, 0.5 * sec.m.y],
-            },
-            tangent,
-            report: report_of(p, &sol, regime, &trial),
-        };
-        Ok((
-            out,
-            Solution3d {
-                d,
-                local: sol,
-                thermal,
-                peak0: state0.peak(),
-            },
-        ))
+    ) -> Result<(Outcome<Self>, Solution<NX, 3>), StepError> {
+        solve_geometry(p, state0, input, kind, opts, scratch)
     }
 
-    fn record(p: &BearingParams, sol: &Solution3d, state1: &mut [f64]) {
-        let x = &sol.local.x;
-        write_record::<Self, NX, 3>(
-            p,
-            &sol.d,
-            x,
-            &sol.local.sensitivities,
-            (x[idx::E0], &Vector2::new(x[idx::PHI], x[idx::PHI + 1])),
-            sol.thermal,
-            sol.peak0,
-            state1,
-        );
+    fn record(p: &BearingParams, sol: &Solution<NX, 3>, state1: &mut [f64]) {
+        record_trial::<Self, NX, 3>(p, sol, state1);
     }
 
     fn initial_step(p: &BearingParams) -> Result<Step<Self>, StepError> {
-        let hist = History {
-            u0: Vector2::zeros(),
-            z0: Vector2::zeros(),
-            springs: SpringHistory::VIRGIN,
-            thermal: ThermalHistory::default(),
-        };
-        let (lin, dx) = virgin_linearization(&Equations3d(p), &hist)?;
-        Ok(Step {
-            state: virgin_state::<Self, NX, 3>(p, &dx),
-            forces: Forces3d::default(),
-            tangent: Some(Tangent3d::of(&dx, &lin.extra)),
-            report: StepReport {
-                substeps: 1,
-                ..StepReport::default()
-            },
-        })
+        initial_step_of::<Self, NX, 3>(p)
     }
 
     fn lateral_stiffness(t: &Tangent3d) -> [f64; 4] {
@@ -380,5 +272,57 @@ impl Geometry for Bearing3d {
 
     fn axial_force(f: &Forces3d) -> f64 {
         f.axial
+    }
+}
+
+/// The 3-D parts of a state determination ([`solve_geometry`]).
+impl Trial<NX, 3> for Bearing3d {
+    type Plane = Vector2<f64>;
+
+    fn solve_local(
+        p: &BearingParams,
+        state0: &State<Self, &[f64]>,
+        d: &Drive,
+        hist: &History<'_>,
+        opts: &NewtonOptions,
+    ) -> Result<LocalSolution<NX, 3, Extra3d>, StepError> {
+        solve_trial(&Equations3d(p), state0, d, hist, opts)
+    }
+
+    fn virgin(
+        p: &BearingParams,
+        hist: &History<'_>,
+    ) -> Result<(Linearization, DriveJacobian), StepError> {
+        virgin_linearization(&Equations3d(p), hist)
+    }
+
+    fn tangent(dx: &DriveJacobian, e: &Extra3d) -> Tangent3d {
+        Tangent3d::of(dx, e)
+    }
+
+    fn tangent_entries(t: &Tangent3d) -> [&[f64]; 2] {
+        [t.k.as_slice(), t.moment.as_slice()]
+    }
+
+    /// Along the displacement: `ê·K·ê < 0`, `ê = u/|u|` (never at `u = 0`).
+    fn past_critical(t: &Tangent3d, u: Vector2<f64>) -> bool {
+        u.norm() > 0.0 && {
+            let e = u / u.norm();
+            e.dot(&(t.lateral_stiffness_at_constant_axial_load() * e)) < 0.0
+        }
+    }
+
+    /// `sgn(|u|)`, `sgn(Δu·u)`.
+    fn signs(u: Vector2<f64>, u0: Vector2<f64>) -> (i8, i8) {
+        (sign(u.norm()), sign((u - u0).dot(&u)))
+    }
+
+    /// `F`, `P = −N` and the end moment vector `M/2`.
+    fn forces(x: &nalgebra::SVector<f64, NX>, sec: &SectionResponse) -> Forces3d {
+        Forces3d {
+            shear: [x[idx::F], x[idx::F + 1]],
+            axial: -sec.n,
+            moment: [0.5 * sec.m.x, 0.5 * sec.m.y],
+        }
     }
 }

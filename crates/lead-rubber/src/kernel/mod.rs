@@ -11,8 +11,11 @@
 //! The geometries are the 2-D bearing ([`Bearing2d`]: inputs `(u, w)`) and the 3-D
 //! bearing ([`Bearing3d`]: inputs `(u_y, u_z, w)`); each implements [`Geometry`], which
 //! fixes its record layout, input, force and tangent types. What every state
-//! determination does — predictor, local solve, record, finiteness checks — is written
-//! once here ([`solve_trial`], [`virgin_linearization`]).
+//! determination does — history, predictor, local solve, thermal state, tangent,
+//! finiteness checks, regime, limit measures, record, the virgin state — is written once
+//! here ([`solve_geometry`], [`record_trial`], [`initial_step_of`]); each geometry gives
+//! only what differs (its equations, forces, tangent and lateral measures: the private
+//! `Trial` trait).
 
 mod bearing2d;
 mod bearing3d;
@@ -21,13 +24,14 @@ mod state;
 
 use std::fmt::Debug;
 
-use nalgebra::{SMatrix, SVector, Vector2};
+use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
-use crate::equations::ThermalHistory;
+use crate::equations::lead::{LeadSpace, heated_step};
+use crate::equations::{Extra, History, ThermalHistory, axial_regime};
 use crate::error::{StepError, first_non_finite};
 use crate::params::BearingParams;
-use crate::physics::section::{Cavitated, SpringHistory};
+use crate::physics::section::{Cavitated, SectionResponse, SpringHistory};
 use crate::physics::tension::UnloadingLine;
 use crate::solve::{Linearization, LocalSolution, LocalSystem, NewtonOptions};
 
@@ -732,6 +736,160 @@ where
     Ok(sol)
 }
 
+/// The parts of a state determination that differ between the geometries (forces,
+/// tangent, lateral measures); the sequence itself is written once, [`solve_geometry`].
+pub(crate) trait Trial<const NX: usize, const ND: usize>:
+    Geometry<Solution = Solution<NX, ND>, Forces: Default>
+{
+    /// The lateral space (`u`, `z`, the tilt): `f64` in 2-D, `Vector2<f64>` in 3-D.
+    type Plane: LeadSpace;
+    /// The local solve of the geometry's equations ([`solve_trial`]).
+    fn solve_local(
+        p: &BearingParams,
+        state0: &State<Self, &[f64]>,
+        d: &SVector<f64, ND>,
+        hist: &History<'_, Self::Plane>,
+        opts: &NewtonOptions,
+    ) -> Result<LocalSolution<NX, ND, Extra>, StepError>;
+    /// The geometry's equations at the virgin point ([`virgin_linearization`]).
+    fn virgin(
+        p: &BearingParams,
+        hist: &History<'_, Self::Plane>,
+    ) -> Result<(Linearization<NX, ND, Extra>, SMatrix<f64, NX, ND>), StepError>;
+    /// The tangent of the basic forces from the sensitivities `dX/dd`.
+    fn tangent(dx: &SMatrix<f64, NX, ND>, e: &Extra) -> Self::Tangent;
+    /// The entries of a tangent, for the finiteness check.
+    fn tangent_entries(t: &Self::Tangent) -> [&[f64]; 2];
+    /// Whether the lateral stiffness at constant axial load is negative (along `u` in
+    /// 3-D): past the critical point (`docs/theory.md` §6).
+    fn past_critical(t: &Self::Tangent, u: Self::Plane) -> bool;
+    /// `(u_sign, increment_sign)` of [`Regime`] at `u` from `u0`.
+    fn signs(u: Self::Plane, u0: Self::Plane) -> (i8, i8);
+    /// The basic forces of the unknowns `x` with the section response at them.
+    fn forces(x: &SVector<f64, NX>, sec: &SectionResponse) -> Self::Forces;
+}
+
+/// A converged trial before it is written into a record.
+#[derive(Debug, Clone, Copy)]
+pub struct Solution<const NX: usize, const ND: usize> {
+    d: SVector<f64, ND>,
+    local: LocalSolution<NX, ND, Extra>,
+    thermal: (f64, f64),
+    peak0: f64,
+}
+
+/// A geometry's state determination (`Geometry::solve`, `docs/theory.md` §7): the
+/// committed history, the local solve, the lead core's thermal state, the tangent by
+/// kind (checked finite), the regime, the trial's limit measures and the outcome.
+pub(crate) fn solve_geometry<G: Trial<NX, ND>, const NX: usize, const ND: usize>(
+    p: &BearingParams,
+    state0: &State<G, &[f64]>,
+    input: &G::Input,
+    kind: TangentKind,
+    opts: &NewtonOptions,
+    scratch: &mut Scratch,
+) -> Result<(Outcome<G>, Solution<NX, ND>), StepError> {
+    let d = SVector::<f64, ND>::from_column_slice(G::deformation_of(input).as_ref());
+    let u = G::Plane::read(d.as_slice());
+    let hist = History {
+        u0: G::Plane::read(state0.deformation()),
+        z0: G::Plane::read(unknown::<G>(state0.unknowns(), Quantity::Z)),
+        springs: spring_history(p, state0, scratch),
+        thermal: thermal_history(state0, input),
+    };
+    let sol = G::solve_local(p, state0, &d, &hist, opts)?;
+    let z = G::Plane::read(unknown::<G>(sol.x.as_slice(), Quantity::Z));
+    let thermal = thermal_end(p, z, u, &hist);
+    let full = G::tangent(&sol.sensitivities, &sol.extra);
+    let tangent = match kind {
+        TangentKind::None => None,
+        TangentKind::Elastic => G::initial_step(p)?.tangent,
+        TangentKind::Consistent => Some(full),
+    };
+    if let Some(t) = &tangent {
+        G::tangent_entries(t)
+            .into_iter()
+            .try_for_each(check_finite_tangent)?;
+    }
+    let past_critical = matches!(kind, TangentKind::Consistent) && G::past_critical(&full, u);
+    let peak0 = state0.peak();
+    let trial = trial_measures::<G, NX, ND>(p, peak0, &sol, u, past_critical);
+    let regime = regime_of::<G, NX, ND>(p, &sol.extra, u, hist.u0);
+    let out = Outcome {
+        forces: G::forces(&sol.x, &sol.extra.section),
+        tangent,
+        report: report_of(p, &sol, regime, &trial),
+    };
+    Ok((
+        out,
+        Solution {
+            d,
+            local: sol,
+            thermal,
+            peak0,
+        },
+    ))
+}
+
+/// The entries of quantity `q` among the unknowns `x` (from its offset on).
+fn unknown<G: Geometry>(x: &[f64], q: Quantity) -> &[f64] {
+    &x[G::quantity(q).0..]
+}
+
+/// The lead core's thermal state `(rise, heating time)` at the end of the step to
+/// `(u, z)` (`docs/theory.md` §13.2); zero for a core without heating.
+fn thermal_end<L: LeadSpace>(p: &BearingParams, z: L, u: L, hist: &History<'_, L>) -> (f64, f64) {
+    match (p.lead(), p.heating()) {
+        (Some(lead), Some(h)) => {
+            let step = heated_step(lead, h, z, u, hist).0;
+            (step.rise, step.time)
+        }
+        _ => (0.0, 0.0),
+    }
+}
+
+/// The smooth piece a converged trial at `u` from `u0` is on.
+fn regime_of<G: Trial<NX, ND>, const NX: usize, const ND: usize>(
+    p: &BearingParams,
+    e: &Extra,
+    u: G::Plane,
+    u0: G::Plane,
+) -> Regime {
+    let (u_sign, increment_sign) = G::signs(u, u0);
+    Regime {
+        yielded_springs: e.section.regime.0,
+        damaged_fibres: e.section.regime.1,
+        fibre_pattern: e.section.pattern,
+        tension: axial_regime(p, e.axial_force()),
+        lead_branch: e.lead_branch,
+        lead_strength: e.lead_strength,
+        u_sign,
+        increment_sign,
+    }
+}
+
+/// What the limit states of a converged trial at `u` are judged on (`docs/theory.md`
+/// §12): `|u|`, `P`, cavitation, the critical point and the largest tensile strain of the
+/// springs over the committed `peak0` and the outermost spring now (floored at 0).
+fn trial_measures<G: Trial<NX, ND>, const NX: usize, const ND: usize>(
+    p: &BearingParams,
+    peak0: f64,
+    sol: &LocalSolution<NX, ND, Extra>,
+    u: G::Plane,
+    past_critical: bool,
+) -> limits::TrialMeasures {
+    let x = sol.x.as_slice();
+    let e0 = x[G::quantity(Quantity::CentroidalStrain).0];
+    let tilt = G::Plane::read(unknown::<G>(x, Quantity::Tilt)).magnitude();
+    limits::TrialMeasures {
+        lateral: u.magnitude(),
+        axial: sol.extra.axial_force(),
+        cavitated: sol.extra.section.regime.0 != 0,
+        past_critical,
+        peak_strain: peak0.max(p.section().outer_strain(e0, tilt).max(0.0)),
+    }
+}
+
 /// The rubber cannot shorten by more than its own thickness: a solution with a centroidal
 /// strain `ε0 < −1` (`v = −Tr·ε0`, `docs/theory.md` §4) lies outside the model's range
 /// (`docs/reliability.md` §2), whatever the step.
@@ -745,27 +903,26 @@ fn check_compression(field: &'static str, eps0: f64) -> Result<(), StepError> {
     )
 }
 
-/// Writes a solved trial into a record whose history block holds the committed one:
-/// the fibres' memory first (`ε_max ← max(ε_max, ε)` for fibres past cavitation; skipped
-/// when no fibre can be), then the fixed part with the thermal state `(rise, time)`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn write_record<G: Geometry, const NX: usize, const ND: usize>(
+/// Writes a solved trial into a record whose history block holds the committed one
+/// ([`Geometry::record`]): the fibres' memory first (`ε_max ← max(ε_max, ε)` for fibres
+/// past cavitation; skipped when no fibre can be), then the fixed part with the thermal
+/// state `(rise, time)`.
+pub(crate) fn record_trial<G: Trial<NX, ND>, const NX: usize, const ND: usize>(
     p: &BearingParams,
-    d: &SVector<f64, ND>,
-    x: &SVector<f64, NX>,
-    dx_dd: &SMatrix<f64, NX, ND>,
-    (eps0, phi): (f64, &Vector2<f64>),
-    thermal: (f64, f64),
-    peak0: f64,
+    sol: &Solution<NX, ND>,
     state1: &mut [f64],
 ) {
+    let x = &sol.local.x;
+    let eps0 = x[G::quantity(Quantity::CentroidalStrain).0];
+    let phi = G::Plane::read(unknown::<G>(x.as_slice(), Quantity::Tilt)).planar();
     let section = p.section();
     let peak = if section.peak_strain_bound(eps0, phi.norm()) > section.law().eps_c {
-        section.update_history(G::THREE_D, eps0, phi, &mut state1[G::FIXED_LEN..])
+        section.update_history(G::THREE_D, eps0, &phi, &mut state1[G::FIXED_LEN..])
     } else {
-        peak0
+        sol.peak0
     };
-    State::<G, &mut [f64]>::view_mut(state1).set_fixed(d, x, dx_dd, thermal, peak);
+    let sens = &sol.local.sensitivities;
+    State::<G, &mut [f64]>::view_mut(state1).set_fixed(&sol.d, x, sens, sol.thermal, peak);
 }
 
 /// The virgin point `X = 0, d = 0` (an exact solution of the bearing equations), its
@@ -791,21 +948,37 @@ where
     Ok((lin, dx))
 }
 
-/// The virgin record of parameter set `p`: zero deformation and unknowns, sensitivities
-/// `dx`, an empty memory.
-pub(crate) fn virgin_state<G: Geometry, const NX: usize, const ND: usize>(
+/// The virgin state of a geometry (`Geometry::initial_step`): the record of zero
+/// deformation and unknowns with the sensitivities `dX/dd` of the virgin point, an empty
+/// memory, zero forces and the initial tangent.
+pub(crate) fn initial_step_of<G: Trial<NX, ND>, const NX: usize, const ND: usize>(
     p: &BearingParams,
-    dx: &SMatrix<f64, NX, ND>,
-) -> State<G> {
+) -> Result<Step<G>, StepError> {
+    let zero = G::Plane::read(&[0.0; 2]);
+    let hist = History {
+        u0: zero,
+        z0: zero,
+        springs: SpringHistory::VIRGIN,
+        thermal: ThermalHistory::default(),
+    };
+    let (lin, dx) = G::virgin(p, &hist)?;
     let mut state = State::zeroed(p);
     State::<G, &mut [f64]>::view_mut(state.as_flat_mut()).set_fixed(
         &SVector::zeros(),
         &SVector::zeros(),
-        dx,
+        &dx,
         (0.0, 0.0),
         0.0,
     );
-    state
+    Ok(Step {
+        state,
+        forces: G::Forces::default(),
+        tangent: Some(G::tangent(&dx, &lin.extra)),
+        report: StepReport {
+            substeps: 1,
+            ..StepReport::default()
+        },
+    })
 }
 
 /// A report from a converged local solve.
