@@ -247,3 +247,56 @@ pub(crate) fn solve_step<L: LeadSpace>(
     }
     Ok(z)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::equations::{SpringHistory, ThermalHistory};
+    use crate::params::BearingParams;
+
+    fn heated() -> BearingParams {
+        let mut spec = BearingParams::preset("thesis-lrb").unwrap().spec().clone();
+        spec.lead.as_mut().unwrap().heating = Some(Default::default());
+        BearingParams::new(spec).unwrap()
+    }
+
+    fn history<L>(u0: L, z0: L) -> History<'static, L> {
+        History {
+            u0,
+            z0,
+            springs: SpringHistory::VIRGIN,
+            thermal: ThermalHistory {
+                rise0: 40.0,
+                t0: 3.0,
+                dt: 0.02,
+            },
+        }
+    }
+
+    /// The heated step meets its tolerance `8ε·max(uy, |z0|)` in both spaces, and the
+    /// biaxial step along an axis is the uniaxial one (to 1e-12 of `uy`; the two residuals
+    /// are different formulas of the same law).
+    #[test]
+    fn heated_step_converges_and_along_an_axis_is_the_uniaxial_one() {
+        let p = heated();
+        let (lead, h) = (p.lead().unwrap(), p.heating());
+        let uy = lead.yield_displacement;
+        for (u0, z0, u) in [
+            (0.0, 0.0, 3.0),
+            (40.0, 8.0, 45.0),
+            (40.0, 8.0, 30.0),
+            (-85.0, -10.0, -90.0),
+        ] {
+            let z1 = solve_step(lead, h, 0.8, u, &history(u0, z0)).unwrap();
+            let hist2 = history(Vector2::new(u0, 0.0), Vector2::new(z0, 0.0));
+            let z2 = solve_step(lead, h, 0.8, Vector2::new(u, 0.0), &hist2).unwrap();
+            let tol = 8.0 * f64::EPSILON * uy.max(z0.abs());
+            let g1 = scaled_residual(lead, h, 0.8, z1, u, &history(u0, z0)).0;
+            let g2 = scaled_residual(lead, h, 0.8, z2, Vector2::new(u, 0.0), &hist2).0;
+            assert!(f64::residual_norm(&g1) <= tol, "2-D residual {}", g1.r);
+            assert!(Vector2::residual_norm(&g2) <= tol, "3-D residual {}", g2.r);
+            assert!((z2.x - z1).abs() <= 1e-12 * uy, "{} vs {z1}", z2.x);
+            assert_eq!(z2.y, 0.0);
+        }
+    }
+}
