@@ -10,11 +10,54 @@
 
 pub mod bearing2d;
 pub mod bearing3d;
+pub(crate) mod lead;
 
 pub use crate::physics::section::SpringHistory;
 
 use crate::error::StepError;
+use crate::params::BearingParams;
 use crate::physics::heating::{Heating, heating_time};
+use crate::physics::section::SectionResponse;
+
+/// Committed history of a bearing: the lead core's `u0`, `z0` (`L`: `f64` in 2-D,
+/// `Vector2<f64>` in 3-D), the springs' memory and the core's thermal state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct History<'h, L> {
+    /// Committed lateral deformation.
+    pub u0: L,
+    /// Committed Bouc–Wen variable.
+    pub z0: L,
+    /// The springs' (2-D) or fibres' (3-D) largest tensile strains.
+    pub springs: SpringHistory<'h>,
+    /// The lead core's committed temperature and the step's time increment.
+    pub thermal: ThermalHistory,
+}
+
+/// Model data of a linearization, the same for both geometries: the section response
+/// and the lead core's branch (used by the outputs and to recognise kinks).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Extra {
+    /// `N`, the moment(s) and their partials at `(ε0, tilt)`.
+    pub section: SectionResponse,
+    /// Bouc–Wen branch `sgn(z·Δu)` (0 without lead).
+    pub lead_branch: i8,
+    /// The pieces of the lead's strength law (kinks between them): `4·heating piece +
+    /// axial piece` (axial 1: floored), 0 for a core of constant strength.
+    pub lead_strength: i8,
+}
+
+impl Extra {
+    /// The axial force `P = −N` (compression positive).
+    pub fn axial_force(&self) -> f64 {
+        -self.section.n
+    }
+
+    /// The smooth piece of the equations this point is on: the section's regime and the
+    /// axial regime (the `P⁺` of R1, the pieces of `v_p`).
+    pub fn kink(&self, p: &BearingParams) -> ((i32, i32), i8) {
+        (self.section.regime, axial_regime(p, self.axial_force()))
+    }
+}
 
 /// The committed thermal state of a lead core and the step's time increment
 /// (`docs/theory.md` §13): all zero for a core without heating.
@@ -32,7 +75,7 @@ pub struct ThermalHistory {
 /// and 1 where the factor is floored (a kink); `(1, 0, 0)` for a core independent of
 /// `P`.
 #[inline]
-pub(crate) fn axial_factor(p: &crate::params::BearingParams, axial: f64) -> (f64, f64, i8) {
+pub(crate) fn axial_factor(p: &BearingParams, axial: f64) -> (f64, f64, i8) {
     match p.lead_axial() {
         Some(a) => {
             let (f, df) = a.factor(axial);
@@ -75,14 +118,23 @@ impl HeatedStep {
     }
 }
 
-/// How close to `kernel::TILT_LIMIT` (rad) the best iterate of a failed solve counts as
+/// The largest column tilt of the model's range, `|θ|` (2-D) or `|φ|` (3-D) below
+/// 0.49π (`docs/reliability.md` §2, `docs/theory.md` §5). Towards π/2 the shear spring
+/// lies flat: `F cos θ` leaves the shear equilibrium and the shear force is no longer
+/// determined. The local Newton's iterates stay below it (`LocalSystem::admissible`), a
+/// record beyond it is invalid (`kernel::Geometry::admissible`) and a solution beyond it (a
+/// final correction across it) is out of range (`kernel::check_tilt`): no success leaves a
+/// record from which no iterate is admissible.
+pub const TILT_LIMIT: f64 = 0.49 * std::f64::consts::PI;
+
+/// How close to [`TILT_LIMIT`] (rad) the best iterate of a failed solve counts as
 /// at the range's edge ([`tilt_at_edge`]).
 const TILT_EDGE: f64 = 1e-3;
 
 /// `Some(OutOfRange)` on `field` for a tilt magnitude within [`TILT_EDGE`] of the range's
 /// limit: the `LocalSystem::at_range_edge` of both geometries (`docs/reliability.md` §2).
 pub(crate) fn tilt_at_edge(field: &'static str, tilt: f64) -> Option<StepError> {
-    let limit = crate::kernel::TILT_LIMIT;
+    let limit = TILT_LIMIT;
     (tilt.is_finite() && tilt >= limit - TILT_EDGE).then_some(StepError::OutOfRange {
         field,
         value: tilt,
@@ -128,7 +180,7 @@ pub(crate) struct AxialShortening {
 impl AxialShortening {
     /// `v_p` at `ε0` with `P` and `∂P/∂ε0`.
     #[inline]
-    pub(crate) fn of(p: &crate::params::BearingParams, e0: f64, pp: f64, pp_e: f64) -> Self {
+    pub(crate) fn of(p: &BearingParams, e0: f64, pp: f64, pp_e: f64) -> Self {
         let der = p.derived();
         let (cp, tr) = (der.axial_flexibility, der.rubber_thickness);
         let capacity = p.section().cavitation_capacity();
@@ -165,6 +217,30 @@ impl AxialShortening {
             d_e: d_p * pp_e - chi * tr,
             d_p,
         }
+    }
+}
+
+/// The axial regime of a point (the kernel's `Regime::tension`): the pieces of `P⁺` (a
+/// kink at `P = 0`) and of the [`AxialShortening`] blend (`docs/theory.md` §4), which
+/// joins at `P = −Ab·σc` and `0` for memoryless springs and at `0` and `+Ab·σc` for
+/// springs with memory: 0 for the thesis's `c_p·P` alone, 1 for tension, 2 for tension
+/// beyond the capacity (memoryless), 3 for the compression side of the blend (memory).
+pub(crate) fn axial_regime(p: &BearingParams, axial: f64) -> i8 {
+    let capacity = p.section().cavitation_capacity();
+    if p.section().law().has_memory() {
+        if axial >= capacity {
+            0
+        } else if axial >= 0.0 {
+            3
+        } else {
+            1
+        }
+    } else if axial >= 0.0 {
+        0
+    } else if axial > -capacity {
+        1
+    } else {
+        2
     }
 }
 
