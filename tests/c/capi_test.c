@@ -75,18 +75,6 @@ static int same(const double *a, const double *b, size_t n) {
     return memcmp(a, b, n * sizeof(double)) == 0;
 }
 
-/* Equal to round-off: |a - b| <= 1e-12 max(|a|, |b|) + 1e-14 entry by entry. */
-static int near(const double *a, const double *b, size_t n) {
-    size_t i;
-    for (i = 0; i < n; i++) {
-        double m = fabs(a[i]) > fabs(b[i]) ? fabs(a[i]) : fabs(b[i]);
-        if (!(fabs(a[i] - b[i]) <= 1e-12 * m + 1e-14)) {
-            return 0;
-        }
-    }
-    return 1;
-}
-
 static lrb_params *preset(const char *name) {
     lrb_params *p = NULL;
     if (lrb_params_preset(name, &p) != LRB_OK) {
@@ -974,11 +962,10 @@ int ctest_params(const char *toml, const char *json, char *buf, size_t len) {
             check(&l, same(f, ref_force, 3) && same(s1, ref_state, n),
                   "same forces and state as the preset in compression");
         } else {
-            /* the default tension law has memory: its axial shortening is the springs'
-               extension -Tr eps0, the preset's c_p P, equal while nothing cavitates
-               (docs/theory.md section 4), so to round-off */
-            check(&l, near(f, ref_force, 3) && near(s1, ref_state, n),
-                  "flat values: the preset's forces and state in compression to round-off");
+            /* the flat values take the schema's default tension law, the presets' (plateau,
+               no damage: docs/theory.md section 4): the preset's bits */
+            check(&l, same(f, ref_force, 3) && same(s1, ref_state, n),
+                  "flat values: the preset's forces and state in compression, bit for bit");
         }
         /* 3 mm of uplift: every spring cavitates. */
         expect(&l, virgin_trial(ps[k], 0.0, -3.0, f, s1, n, &rep), LRB_OK, NULL,
@@ -988,11 +975,8 @@ int ctest_params(const char *toml, const char *json, char *buf, size_t len) {
         } else if (k < 3) {
             check(&l, same(f, ref_tension, 3), "TOML and JSON: the preset's tension law");
         } else {
-            say(&l, "     tension: preset P = %.6g kN, flat values P = %.6g kN\n",
-                ref_tension[1], f[1]);
-            check(&l, f[1] < ref_tension[1],
-                  "flat values: the default (kumar) envelope hardens past the preset's "
-                  "plateau");
+            check(&l, same(f, ref_tension, 3),
+                  "flat values: the preset's tension law (the schema's default), bit for bit");
         }
     }
     free(ref_state);

@@ -341,6 +341,13 @@ fn building_run_ends_cleanly_where_a_bearing_leaves_the_models_range() {
         "{first}"
     );
     assert!(reproducer);
-    assert!(summary.contains("41.20 s analysed"), "{summary}");
+    // The results reach the stop: the record is analysed up to the stop time.
+    let stop: f64 = first["stopped at t = ".len()..]
+        .split(' ')
+        .next()
+        .and_then(|t| t.parse().ok())
+        .unwrap_or(f64::NAN);
+    let analysed = format!("{stop:.2} s analysed");
+    assert!(summary.contains(&analysed), "{analysed}: {summary}");
     assert!(first_exceedance(&summary, "shear_rupture").is_some_and(|t| t < 41.0));
 }
