@@ -107,6 +107,12 @@ pub struct Tally {
     pub unit_max_deviation: f64,
     /// See `unit_steps`.
     pub unit_edge_skipped: u64,
+    /// Basic-kernel successes accepted at the residual's round-off floor (a reported
+    /// residual above the tolerance, `docs/theory.md` §5: then the returned state's own)
+    /// and the largest such residual.
+    pub floor_acceptances: u64,
+    /// See `floor_acceptances`.
+    pub floor_max_residual: f64,
     /// Returned status codes (all calls).
     pub status: BTreeMap<i32, u64>,
     /// Findings by kind.
@@ -155,6 +161,10 @@ impl Tally {
             self.unit_max_deviation,
             UNITS_TOLERANCE,
             self.unit_edge_skipped
+        );
+        s += &format!(
+            "accepted at the round-off floor: {} (largest returned residual {:.3e})\n",
+            self.floor_acceptances, self.floor_max_residual
         );
         s += "status codes:";
         for (code, n) in &self.status {
@@ -751,6 +761,10 @@ fn basic_step(
         return None;
     }
     c.t.successes += 1;
+    if r.residual > NewtonOptions::default().tolerance {
+        c.t.floor_acceptances += 1;
+        c.t.floor_max_residual = c.t.floor_max_residual.max(r.residual);
+    }
     let k_used: &[f64] = if kind == LRB_TANGENT_NONE { &[] } else { &k };
     if !(finite(&s1) && finite(&f) && finite(k_used) && r.residual.is_finite()) {
         c.find(
