@@ -380,7 +380,7 @@ typedef struct lrb_geometry3d {
 // Unknown name (preset, state variable).
 #define LRB_ERR_UNKNOWN_NAME 9
 
-// A state record is inconsistent (e.g. tilt outside (-pi/2, pi/2), or `eps_max_peak`
+// A state record is inconsistent (e.g. tilt of 0.49 pi or more, or `eps_max_peak`
 // not the largest entry of the `eps_max` block).
 #define LRB_ERR_INVALID_STATE 10
 

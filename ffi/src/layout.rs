@@ -178,8 +178,8 @@ fn base(name: &str) -> Option<(&'static str, &'static str)> {
         ),
         "F" => ("kN", "shear force"),
         "s" => ("mm", "shear-spring deformation"),
-        "theta" => ("rad", "column tilt theta, in (-pi/2, pi/2)"),
-        "phi" => ("rad", "column tilt vector phi, |phi| < pi/2"),
+        "theta" => ("rad", "column tilt theta, |theta| < 0.49 pi"),
+        "phi" => ("rad", "column tilt vector phi, |phi| < 0.49 pi"),
         "v" => ("mm", "geometric shortening"),
         "eps0" => (
             "1",

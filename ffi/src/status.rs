@@ -40,7 +40,7 @@ pub const LRB_ERR_PARSE: lrb_status = 7;
 pub const LRB_ERR_INVALID_PARAMS: lrb_status = 8;
 /// Unknown name (preset, state variable).
 pub const LRB_ERR_UNKNOWN_NAME: lrb_status = 9;
-/// A state record is inconsistent (e.g. tilt outside (-pi/2, pi/2), or `eps_max_peak`
+/// A state record is inconsistent (e.g. tilt of 0.49 pi or more, or `eps_max_peak`
 /// not the largest entry of the `eps_max` block).
 pub const LRB_ERR_INVALID_STATE: lrb_status = 10;
 /// `lrb_element_commit` refused: the last `lrb_element_set_trial` failed. Revert or set
