@@ -181,17 +181,37 @@ impl AxialShortening {
     /// `v_p` at `ε0` with `P` and `∂P/∂ε0`.
     #[inline]
     pub(crate) fn of(p: &BearingParams, e0: f64, pp: f64, pp_e: f64) -> Self {
+        let cp = p.derived().axial_flexibility;
+        if p.section().law().has_memory() {
+            return Self::with_memory(p, e0, pp, pp_e);
+        }
+        if pp >= 0.0 {
+            return AxialShortening {
+                v: cp * pp,
+                d_e: cp * pp_e,
+                d_p: cp,
+            };
+        }
+        Self::blend(p, e0, pp, pp_e, -pp / p.section().cavitation_capacity())
+    }
+
+    /// [`AxialShortening::of`] for springs with memory: the blend over the compression
+    /// side (out of line: the presets' hot path keeps its size).
+    #[inline(never)]
+    fn with_memory(p: &BearingParams, e0: f64, pp: f64, pp_e: f64) -> Self {
+        Self::blend(
+            p,
+            e0,
+            pp,
+            pp_e,
+            1.0 - pp / p.section().cavitation_capacity(),
+        )
+    }
+
+    /// `(1 − χ)·c_p·P + χ·(−Tr·ε0)` with `χ = smoothstep(t)`, `dt/dP = −1/(Ab·σc)`.
+    fn blend(p: &BearingParams, e0: f64, pp: f64, pp_e: f64, t: f64) -> Self {
         let der = p.derived();
         let (cp, tr) = (der.axial_flexibility, der.rubber_thickness);
-        let capacity = p.section().cavitation_capacity();
-        // The springs' weight χ = smoothstep(t): over the tension side [−capacity, 0]
-        // for memoryless springs, the compression side [0, capacity] for springs with
-        // memory; dt/dP = −1/capacity either way.
-        let t = if p.section().law().has_memory() {
-            1.0 - pp / capacity
-        } else {
-            -pp / capacity
-        };
         let thesis = cp * pp;
         if t <= 0.0 {
             return AxialShortening {
@@ -208,6 +228,7 @@ impl AxialShortening {
                 d_p: 0.0,
             };
         }
+        let capacity = p.section().cavitation_capacity();
         // χ = 3t² − 2t³, dχ/dP = −6t(1 − t)/capacity.
         let chi = t * t * (3.0 - 2.0 * t);
         let dchi = -6.0 * t * (1.0 - t) / capacity;
@@ -226,8 +247,12 @@ impl AxialShortening {
 /// springs with memory: 0 for the thesis's `c_p·P` alone, 1 for tension, 2 for tension
 /// beyond the capacity (memoryless), 3 for the compression side of the blend (memory).
 pub(crate) fn axial_regime(p: &BearingParams, axial: f64) -> i8 {
+    let memory = p.section().law().has_memory();
+    if axial >= 0.0 && !memory {
+        return 0;
+    }
     let capacity = p.section().cavitation_capacity();
-    if p.section().law().has_memory() {
+    if memory {
         if axial >= capacity {
             0
         } else if axial >= 0.0 {
