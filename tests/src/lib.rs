@@ -60,6 +60,8 @@ pub type Repro = unsafe extern "C" fn(log: *mut c_char, log_len: usize) -> i32;
 unsafe extern "C" {
     /// `c/repro/solver.c`: `no_recovery_with_smaller_steps.c` (a step no cut rescues).
     pub fn repro_no_recovery_with_smaller_steps(log: *mut c_char, log_len: usize) -> i32;
+    /// `c/repro/solver.c`: `extreme_params_first_step.c` (an extreme set's first step).
+    pub fn repro_extreme_params_first_step(log: *mut c_char, log_len: usize) -> i32;
     /// `c/repro/purity.c`: `kernel_history_dependence.c` (the kernel after unrelated calls).
     pub fn repro_kernel_history_dependence(log: *mut c_char, log_len: usize) -> i32;
     /// `c/repro/purity.c`: `resolve_force_differs.c` (the basic kernel after unrelated calls).

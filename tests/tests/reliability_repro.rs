@@ -160,3 +160,8 @@ fn a_heated_bearing_has_the_same_status_at_every_step_in_every_unit_system() {
 fn a_step_whose_equilibrium_lies_past_the_tilt_limit_fails_non_recoverably_at_every_cut() {
     assert_passes(repro_no_recovery_with_smaller_steps);
 }
+
+#[test]
+fn an_extreme_parameter_sets_first_step_is_reached_by_halving_and_no_cut_is_fatal() {
+    assert_passes(repro_extreme_params_first_step);
+}

@@ -1,7 +1,7 @@
 /*
- * Solver reproducers of the ABI 0.3 campaign: units_equivalence_convergence.c and
- * no_recovery_with_smaller_steps.c. units: the same heated bearing converged in kN-mm-s
- * only: at the committed point the springs that set their memory sat on the envelope or
+ * Solver reproducers of the ABI 0.3 campaign: units_equivalence_convergence.c,
+ * no_recovery_with_smaller_steps.c, extreme_params_first_step.c. units: the same heated
+ * bearing converged in kN-mm-s only: at the committed point the springs that set their memory sat on the envelope or
  * on the unloading line by the rounding of their strains. Expected (and checked): every
  * trial has the same status in N-m-s, kN-mm-s and kip-in-s.
  */
@@ -130,6 +130,49 @@ int repro_no_recovery_with_smaller_steps(char *buf, size_t len) {
     repro_check(&l, n == sizeof NRS_S0 / sizeof NRS_S0[0] && (ok > 0 || recoverable == 0),
                 "no_recovery_with_smaller_steps: of the step and its 12 cuts, %d succeed and %d fail "
                 "recoverably (a recoverable failure only where a cut succeeds)", ok, recoverable);
+    lrb_params_free(p);
+    return l.failures;
+}
+
+/* extreme_params_first_step: an accepted set (lead.alpha = 1 - 1e-16, a slender bearing,
+ * H/Do 4.5) could not take its first step from the virgin record, and cuts of 1/8 to 1/32
+ * gave the non-recoverable LRB_ERR_OUT_OF_RANGE on eps0 (a spurious root shortening the
+ * rubber past its thickness under a small tension) while 1/64 converged. A root past the
+ * thickness now fails its attempt, and is the step's error only when the shortening asked
+ * for exceeds the rubber's thickness. Expected (and checked): a host that halves the step
+ * while the status is recoverable reaches a success, and no cut fails non-recoverably. */
+static const double EPF_V[18] = {70.382328123604026, 30.513586120533567, 9.2470974689374277, 24, 4.0327138897061658, 0.00047518893448661442, -2, 0,
+    0.26296259289530072, 0.002352047514236383, 0.38773264843668964, 20, 9.8702416829238899, 0.99999999999999989, 4.7182889789641909,
+    1.3261533647772423, -0.14169886887016461, 0.8291401629488736};
+
+int repro_extreme_params_first_step(char *buf, size_t len) {
+    repro_log l = repro_open(buf, len);
+    lrb_params *p = NULL;
+    size_t n = 0;
+    int e, first_ok = -1, fatal = 0;
+    double s0[64], s1[64], f[3], k[6], d[2] = {-263.51459569747635, -1.1406087805129839};
+    if (lrb_params_from_values(EPF_V, 18, &p) != LRB_OK) {
+        repro_check(&l, 0, "extreme_params_first_step: the parameter set is accepted");
+        return l.failures;
+    }
+    lrb_state_len(p, &n);
+    lrb_state_init(p, s0, n);
+    for (e = 0; e <= 12; e++) {
+        double x[2];
+        lrb_status rc;
+        lrb_step_report r;
+        r.dt_scale = 1;
+        x[0] = ldexp(d[0], -e);
+        x[1] = ldexp(d[1], -e);
+        rc = lrb_integrate(p, s0, s1, n, x, 0.0, LRB_TANGENT_CONSISTENT, f, k, &r);
+        if (rc == LRB_OK && first_ok < 0) {
+            first_ok = e;
+        }
+        fatal += rc != LRB_OK && !lrb_status_is_recoverable(rc);
+    }
+    repro_check(&l, first_ok >= 0 && fatal == 0,
+                "extreme_params_first_step: halving reaches a success (first at 2^-%d) and %d cuts fail "
+                "non-recoverably", first_ok, fatal);
     lrb_params_free(p);
     return l.failures;
 }

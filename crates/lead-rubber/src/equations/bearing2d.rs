@@ -139,6 +139,10 @@ impl<'h> LocalSystem<NX, 5, 2, 2> for Equations2d<'h> {
         super::shortened_past_thickness("eps0", x[idx::E0])
     }
 
+    fn demands_outside_range(&self, d: &Drive) -> bool {
+        super::shortening_past_thickness(self.params, d[1])
+    }
+
     fn at_range_edge(&self, x: &Unknowns) -> Option<StepError> {
         super::tilt_at_edge("theta", x[idx::THETA].abs())
     }

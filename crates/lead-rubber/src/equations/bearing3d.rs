@@ -443,6 +443,10 @@ impl<'h> LocalSystem<NX, 8, 4, 3> for Equations3d<'h> {
         super::shortened_past_thickness("eps0", x[idx::E0])
     }
 
+    fn demands_outside_range(&self, d: &Drive) -> bool {
+        super::shortening_past_thickness(self.0, d[2])
+    }
+
     fn at_range_edge(&self, x: &Unknowns) -> Option<StepError> {
         super::tilt_at_edge("|phi|", v2(x, idx::PHI).norm())
     }

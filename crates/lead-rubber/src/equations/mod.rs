@@ -157,6 +157,13 @@ pub(crate) fn shortened_past_thickness(field: &'static str, eps0: f64) -> Option
     })
 }
 
+/// Whether a shortening `w` exceeds the rubber's thickness `Tr`: only then can a root
+/// with the rubber shortened past its thickness be the step's answer rather than an
+/// artefact of a long step (`docs/reliability.md` §2).
+pub(crate) fn shortening_past_thickness(p: &BearingParams, w: f64) -> bool {
+    w > p.derived().rubber_thickness
+}
+
 /// The rubber's axial shortening `v_p` at centroidal strain `ε0` and axial force `P`
 /// (`docs/theory.md` §4), with its total partials through `P(ε0, φ)`: the thesis's
 /// `c_p·P` in compression past the springs' cavitation capacity `Ab·σc` and the springs'

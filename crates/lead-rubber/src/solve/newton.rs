@@ -128,6 +128,13 @@ pub trait LocalSystem<const NX: usize, const NM: usize, const NL: usize, const N
     fn outside_range(&self, _x: &SVector<f64, NX>) -> Option<StepError> {
         None
     }
+    /// Whether the deformation `d` itself asks for what a root outside the range gives
+    /// (the shortening past the rubber's thickness): then such a root is the step's
+    /// answer (not recoverable); otherwise it is an artefact of the step's size, and the
+    /// failure is the recoverable `NoConvergence` (a host cuts the step).
+    fn demands_outside_range(&self, _d: &SVector<f64, ND>) -> bool {
+        true
+    }
     /// Whether the lead rows depend on the mechanical unknowns (an axial-load-dependent
     /// core, `docs/theory.md` §14): then the Jacobian is factorised by the Schur
     /// complement of the mechanical block ([`SchurLu`]), and
@@ -516,7 +523,8 @@ fn finish<
 
 /// Whether the best iterate `stuck = (X, ‖D·R‖)` of the failed attempts at `d` lies at
 /// the residual's round-off floor: `‖D·R‖ ≤ max(tolerance, ROUND_OFF_SLACK·floor)`
-/// ([`round_off_floor`], `docs/theory.md` §5). Its linearization is left in `bufs[0]`.
+/// ([`round_off_floor`], `docs/theory.md` §5), and inside the range
+/// ([`LocalSystem::outside_range`]). Its linearization is left in `bufs[0]`.
 /// Both attempts stagnating there means no iterate of this evaluation can do better
 /// (the floor lies above the tolerance where the residual's terms are far larger than
 /// the row scales: a shear force of 1e5 force scales at a deformation past the
@@ -540,6 +548,7 @@ fn at_round_off_floor<
 ) -> bool {
     let (x, r) = *stuck;
     r.is_finite()
+        && sys.outside_range(&x).is_none()
         && sys.linearize_into(&x, d, hist, &mut bufs[0]).is_ok()
         && r <= floor_limit(&bufs[0], &x, d, &sys.row_scales(), opts)
 }
@@ -811,6 +820,7 @@ fn solve_with<
     // Every attempt failed, one at a root outside the range, or with its best iterate
     // at the range's edge: the equilibrium lies past it (the rubber shortened past its
     // thickness, the column rolling over), which is not recoverable.
+    let outside = outside.filter(|_| sys.demands_outside_range(d));
     if let Some(e) = outside.or_else(|| sys.at_range_edge(&closest.0)) {
         return Err(e);
     }
