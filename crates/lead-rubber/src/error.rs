@@ -216,10 +216,32 @@ pub(crate) fn config_error<T>(
 /// The index and value of the first NaN or infinite entry of `values`, if any: every
 /// finiteness check of inputs, records and outputs goes through it.
 pub fn first_non_finite(values: &[f64]) -> Option<(usize, f64)> {
+    if all_finite(values) {
+        return None;
+    }
     values
         .iter()
         .position(|v| !v.is_finite())
         .map(|i| (i, values[i]))
+}
+
+/// Whether every entry is finite, without a branch per entry (the hot path of the
+/// element's output checks, 156 entries per 3-D trial): `x·0` is `±0` for a finite `x`
+/// and NaN for an infinite or NaN one, and a NaN survives every sum; four lanes so the
+/// loop vectorises.
+fn all_finite(values: &[f64]) -> bool {
+    let chunks = values.chunks_exact(4);
+    let rest = chunks.remainder();
+    let mut lanes = [0.0f64; 4];
+    for c in chunks {
+        for (lane, x) in lanes.iter_mut().zip(c) {
+            *lane += x * 0.0;
+        }
+    }
+    let sum = rest
+        .iter()
+        .fold(lanes.iter().sum::<f64>(), |s, x| s + x * 0.0);
+    sum == 0.0
 }
 
 /// `Err(ElementError::NonFinite)` for the first NaN or infinite entry of `values`.
@@ -369,4 +391,33 @@ pub enum ElementError {
     /// A state determination failed.
     #[error(transparent)]
     Step(#[from] StepError),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_non_finite;
+
+    /// Every position of every length up to 9 (the four lanes and the remainder), every
+    /// kind of non-finite value, and finite extremes that must not count (±0, subnormal,
+    /// ±MAX, whose products with 0 are ±0).
+    #[test]
+    fn first_non_finite_finds_the_first_nan_or_infinity_at_any_position() {
+        let finite = [0.0, -0.0, 5e-324, f64::MAX, -f64::MAX, 1.5];
+        for n in 0..10 {
+            let base: Vec<f64> = (0..n).map(|i| finite[i % finite.len()]).collect();
+            assert_eq!(first_non_finite(&base), None, "length {n}");
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for i in 0..n {
+                    let mut v = base.clone();
+                    v[i] = bad;
+                    if i + 1 < n {
+                        v[n - 1] = f64::NAN;
+                    }
+                    let (at, value) = first_non_finite(&v).expect("a non-finite entry");
+                    assert_eq!(at, i, "length {n}, {bad} at {i}");
+                    assert_eq!(value.to_bits(), bad.to_bits());
+                }
+            }
+        }
+    }
 }
