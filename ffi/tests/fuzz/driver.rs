@@ -698,30 +698,13 @@ fn basic_step(
     size: (f64, f64, f64),
     log: &mut Vec<Call>,
 ) -> Option<Vec<f64>> {
-    let n = s0.len();
     let before = bits(s0);
-    let (mut s1, mut f, mut k) = (vec![SENTINEL; n], [SENTINEL; 3], [SENTINEL; 6]);
-    let mut r = new_report();
     let kind = [
         LRB_TANGENT_NONE,
         LRB_TANGENT_ELASTIC,
         LRB_TANGENT_CONSISTENT,
     ][c.below(3) as usize];
-    // SAFETY: buffers of the documented lengths; `p` a live handle.
-    let rc = unsafe {
-        lrb_integrate(
-            p.0,
-            s0.as_ptr(),
-            s1.as_mut_ptr(),
-            n,
-            d.as_ptr(),
-            0.0,
-            kind,
-            f.as_mut_ptr(),
-            k.as_mut_ptr(),
-            &mut r,
-        )
-    };
+    let Raw { rc, s1, f, k, r } = raw_integrate(p, s0, d, kind, SENTINEL);
     c.status("lrb_integrate", rc);
     log.push(Call {
         s0: s0.to_vec(),
@@ -819,23 +802,7 @@ fn resolve(
     memory: bool,
 ) {
     let n = s1.len();
-    let (mut s2, mut f, mut k) = (vec![0.0; n], [0.0; 3], [0.0; 6]);
-    let mut r = new_report();
-    // SAFETY: buffers of the documented lengths; `p` a live handle.
-    let rc = unsafe {
-        lrb_integrate(
-            p.0,
-            s1.as_ptr(),
-            s2.as_mut_ptr(),
-            n,
-            d.as_ptr(),
-            0.0,
-            LRB_TANGENT_CONSISTENT,
-            f.as_mut_ptr(),
-            k.as_mut_ptr(),
-            &mut r,
-        )
-    };
+    let Raw { rc, s1: s2, f, .. } = raw_integrate(p, s1, d, LRB_TANGENT_CONSISTENT, 0.0);
     c.status("lrb_integrate (re-solve)", rc);
     c.t.resolves += 1;
     // The Rust parameters (the same values through TOML) give the deviation's scale;
@@ -922,8 +889,25 @@ fn outcome_bits(rc: i32, kind: i32, s1: &[f64], f: &[f64], k: &[f64]) -> Vec<u64
 
 /// The basic kernel on `(s0, d)` with tangent `kind`: status and output bits.
 fn kernel_call(c: &mut Case, p: &Params, s0: &[f64], d: [f64; 2], kind: i32) -> (i32, Vec<u64>) {
+    let out = raw_integrate(p, s0, d, kind, 0.0);
+    c.status("lrb_integrate (replay)", out.rc);
+    (out.rc, outcome_bits(out.rc, kind, &out.s1, &out.f, &out.k))
+}
+
+/// The outputs of one basic kernel call: status, trial record, forces, tangent, report.
+struct Raw {
+    rc: i32,
+    s1: Vec<f64>,
+    f: [f64; 3],
+    k: [f64; 6],
+    r: lrb_step_report,
+}
+
+/// `lrb_integrate(p, s0, d)` with tangent `kind` (no time increment), every output
+/// buffer filled with `fill` before the call (a sentinel shows what it wrote).
+fn raw_integrate(p: &Params, s0: &[f64], d: [f64; 2], kind: i32, fill: f64) -> Raw {
     let n = s0.len();
-    let (mut s1, mut f, mut k) = (vec![0.0; n], [0.0; 3], [0.0; 6]);
+    let (mut s1, mut f, mut k) = (vec![fill; n], [fill; 3], [fill; 6]);
     let mut r = new_report();
     // SAFETY: buffers of the documented lengths; `p` a live handle.
     let rc = unsafe {
@@ -940,8 +924,7 @@ fn kernel_call(c: &mut Case, p: &Params, s0: &[f64], d: [f64; 2], kind: i32) -> 
             &mut r,
         )
     };
-    c.status("lrb_integrate (replay)", rc);
-    (rc, outcome_bits(rc, kind, &s1, &f, &k))
+    Raw { rc, s1, f, k, r }
 }
 
 /// `s0` with one entry altered as a fuzzer would (a memory entry zeroed or scaled, or
