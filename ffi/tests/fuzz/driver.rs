@@ -704,7 +704,7 @@ fn basic_step(
         LRB_TANGENT_ELASTIC,
         LRB_TANGENT_CONSISTENT,
     ][c.below(3) as usize];
-    let Raw { rc, s1, f, k, r } = raw_integrate(p, s0, d, kind, SENTINEL);
+    let Raw { rc, s1, f, k, r } = raw_integrate(p, s0, (d, 0.0), kind, SENTINEL);
     c.status("lrb_integrate", rc);
     log.push(Call {
         s0: s0.to_vec(),
@@ -802,7 +802,7 @@ fn resolve(
     memory: bool,
 ) {
     let n = s1.len();
-    let Raw { rc, s1: s2, f, .. } = raw_integrate(p, s1, d, LRB_TANGENT_CONSISTENT, 0.0);
+    let Raw { rc, s1: s2, f, .. } = raw_integrate(p, s1, (d, 0.0), LRB_TANGENT_CONSISTENT, 0.0);
     c.status("lrb_integrate (re-solve)", rc);
     c.t.resolves += 1;
     // The Rust parameters (the same values through TOML) give the deviation's scale;
@@ -889,7 +889,7 @@ fn outcome_bits(rc: i32, kind: i32, s1: &[f64], f: &[f64], k: &[f64]) -> Vec<u64
 
 /// The basic kernel on `(s0, d)` with tangent `kind`: status and output bits.
 fn kernel_call(c: &mut Case, p: &Params, s0: &[f64], d: [f64; 2], kind: i32) -> (i32, Vec<u64>) {
-    let out = raw_integrate(p, s0, d, kind, 0.0);
+    let out = raw_integrate(p, s0, (d, 0.0), kind, 0.0);
     c.status("lrb_integrate (replay)", out.rc);
     (out.rc, outcome_bits(out.rc, kind, &out.s1, &out.f, &out.k))
 }
@@ -903,9 +903,9 @@ struct Raw {
     r: lrb_step_report,
 }
 
-/// `lrb_integrate(p, s0, d)` with tangent `kind` (no time increment), every output
-/// buffer filled with `fill` before the call (a sentinel shows what it wrote).
-fn raw_integrate(p: &Params, s0: &[f64], d: [f64; 2], kind: i32, fill: f64) -> Raw {
+/// `lrb_integrate(p, s0, d)` over the time increment `dt` with tangent `kind`, every
+/// output buffer filled with `fill` before the call (a sentinel shows what it wrote).
+fn raw_integrate(p: &Params, s0: &[f64], (d, dt): ([f64; 2], f64), kind: i32, fill: f64) -> Raw {
     let n = s0.len();
     let (mut s1, mut f, mut k) = (vec![fill; n], [fill; 3], [fill; 6]);
     let mut r = new_report();
@@ -917,7 +917,7 @@ fn raw_integrate(p: &Params, s0: &[f64], d: [f64; 2], kind: i32, fill: f64) -> R
             s1.as_mut_ptr(),
             n,
             d.as_ptr(),
-            0.0,
+            dt,
             kind,
             f.as_mut_ptr(),
             k.as_mut_ptr(),
@@ -1529,24 +1529,8 @@ fn units_walk(c: &mut Case, text: &str, v: &[f64], steps: usize) {
         }
         let mut results = vec![];
         for ((q, (lf, ff)), s0) in sets.iter().zip(&states) {
-            let (mut s1, mut f, mut k) = (vec![0.0; n], [0.0; 3], [0.0; 6]);
             let di = [d[0] * lf, d[1] * lf];
-            let mut r = new_report();
-            // SAFETY: buffers of the documented lengths; `q` a live handle.
-            let rc = unsafe {
-                lrb_integrate(
-                    q.0,
-                    s0.as_ptr(),
-                    s1.as_mut_ptr(),
-                    n,
-                    di.as_ptr(),
-                    dt,
-                    LRB_TANGENT_CONSISTENT,
-                    f.as_mut_ptr(),
-                    k.as_mut_ptr(),
-                    &mut r,
-                )
-            };
+            let Raw { rc, s1, f, .. } = raw_integrate(q, s0, (di, dt), LRB_TANGENT_CONSISTENT, 0.0);
             c.status("lrb_integrate (units)", rc);
             // Forces back in kN and kN·mm.
             let back = [f[0] / ff, f[1] / ff, f[2] / (ff * lf)];
