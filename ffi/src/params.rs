@@ -193,6 +193,7 @@ pub(crate) fn from_values(v: &[f64]) -> Result<BearingParams, Error> {
             shape_factor,
             bulk_modulus: optional(v[7]),
             shear_softening: v[8],
+            large_strain: None,
             cavitation_stress: optional(v[9]),
             tension_post_yield_ratio: v[10],
             ..defaults

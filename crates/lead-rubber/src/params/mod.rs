@@ -22,12 +22,13 @@ use crate::physics::geometry::Geometry;
 use crate::physics::heating::{Conduction, Heating};
 use crate::physics::lead_core::{AxialStrength, LeadCore};
 use crate::physics::section::Section;
-use crate::physics::shear_spring::ShearSpring;
+use crate::physics::shear_spring::{ShearLaw, ShearSpring};
 use crate::physics::tension::TensionLaw;
 
 pub use spec::{
-    AxialLoadSpec, BearingSpec, GeometrySpec, HeatingSpec, LeadSpec, LimitsSpec, RubberSpec,
-    SectionSpec, ShapeFactor, TensionEnvelope, thesis_elastomeric_spec, thesis_lrb_spec,
+    AxialLoadSpec, BearingSpec, GeometrySpec, HeatingSpec, LargeStrainSpec, LeadSpec, LimitsSpec,
+    RubberSpec, SectionSpec, ShapeFactor, TensionEnvelope, thesis_elastomeric_spec,
+    thesis_lrb_spec,
 };
 pub use units::{
     COUNT_FIELDS, Dimension, FIELD_DIMENSIONS, SI_FIELDS, UNIT_SYSTEMS, UnitSystem, field_dimension,
@@ -174,7 +175,12 @@ impl BearingParams {
         let ks0 = r.shear_modulus * ab / tr;
         let shear = ShearSpring {
             k0: ks0,
-            softening: r.shear_softening,
+            law: match &r.large_strain {
+                Some(ls) => ShearLaw::LargeStrain(ls.law()),
+                None => ShearLaw::Thesis {
+                    softening: r.shear_softening,
+                },
+            },
             rubber_thickness: tr,
         };
         let lead = spec.lead.as_ref().map(|l| LeadCore {

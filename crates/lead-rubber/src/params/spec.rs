@@ -4,6 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::physics::shear_spring::LargeStrain;
+
 /// Geometry as written in a parameter file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -81,9 +83,14 @@ pub struct RubberSpec {
     /// Bulk modulus `K` (kN/mm²); absent = incompressible rubber.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bulk_modulus: Option<f64>,
-    /// Softening coefficient `c` of `G(u) = G0·[1 − c·tanh(|u|/Tr)]` (thesis: 0.25).
+    /// Softening coefficient `c` of the thesis law `G(u) = G0·[1 − c·tanh(|u|/Tr)]`
+    /// (thesis: 0.25); not used when `large_strain` is given.
     #[serde(default = "default_softening")]
     pub shear_softening: f64,
+    /// The large-strain law `G = G0·g(|u|/Tr)` instead of the thesis's softening, with
+    /// `G0` the nominal modulus at 100 % (`docs/theory.md` §3.1); absent = the thesis law.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub large_strain: Option<LargeStrainSpec>,
     /// Cavitation stress `σy` of the vertical springs (kN/mm²); absent = `3·G0` (Gent).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cavitation_stress: Option<f64>,
@@ -110,6 +117,64 @@ pub struct RubberSpec {
 
 fn default_softening() -> f64 {
     0.25
+}
+
+/// The large-strain rubber law `g(γ) = 1 + a·(e^{−γ/γa} − e^{−1/γa}) + b·(γ^m − 1)`
+/// (`docs/theory.md` §3.1); every field defaults to the fit of Kikuchi et al. (2010).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LargeStrainSpec {
+    /// Softening amplitude `a ≥ 0` (default 0.822).
+    #[serde(default = "default_ls_softening")]
+    pub softening: f64,
+    /// Softening strain `γa > 0` (default 0.472).
+    #[serde(default = "default_ls_softening_strain")]
+    pub softening_strain: f64,
+    /// Stiffening coefficient `b ≥ 0` (default 8.36e-4).
+    #[serde(default = "default_ls_stiffening")]
+    pub stiffening: f64,
+    /// Stiffening exponent `m` in `[2, 8]` (default 4).
+    #[serde(default = "default_ls_exponent")]
+    pub exponent: f64,
+}
+
+impl Default for LargeStrainSpec {
+    fn default() -> Self {
+        LargeStrainSpec {
+            softening: default_ls_softening(),
+            softening_strain: default_ls_softening_strain(),
+            stiffening: default_ls_stiffening(),
+            exponent: default_ls_exponent(),
+        }
+    }
+}
+
+impl LargeStrainSpec {
+    /// The law these fields describe.
+    pub fn law(&self) -> LargeStrain {
+        LargeStrain {
+            softening: self.softening,
+            softening_strain: self.softening_strain,
+            stiffening: self.stiffening,
+            exponent: self.exponent,
+        }
+    }
+}
+
+fn default_ls_softening() -> f64 {
+    LargeStrain::KIKUCHI_2010.softening
+}
+
+fn default_ls_softening_strain() -> f64 {
+    LargeStrain::KIKUCHI_2010.softening_strain
+}
+
+fn default_ls_stiffening() -> f64 {
+    LargeStrain::KIKUCHI_2010.stiffening
+}
+
+fn default_ls_exponent() -> f64 {
+    LargeStrain::KIKUCHI_2010.exponent
 }
 
 fn default_damage_rate() -> f64 {
@@ -375,6 +440,7 @@ pub fn thesis_elastomeric_spec() -> BearingSpec {
             shape_factor: ShapeFactor::HoleFree,
             bulk_modulus: None,
             shear_softening: 0.25,
+            large_strain: None,
             cavitation_stress: None,
             tension_post_yield_ratio: 0.0,
             tension_envelope: TensionEnvelope::Plateau,

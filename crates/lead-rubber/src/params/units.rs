@@ -111,6 +111,10 @@ pub const FIELD_DIMENSIONS: &[(&str, Dimension)] = &[
     ("rubber.shape_factor", Dimension::NONE),
     ("rubber.bulk_modulus", Dimension::STRESS),
     ("rubber.shear_softening", Dimension::NONE),
+    ("rubber.large_strain.softening", Dimension::NONE),
+    ("rubber.large_strain.softening_strain", Dimension::NONE),
+    ("rubber.large_strain.stiffening", Dimension::NONE),
+    ("rubber.large_strain.exponent", Dimension::NONE),
     ("rubber.cavitation_stress", Dimension::STRESS),
     ("rubber.tension_post_yield_ratio", Dimension::NONE),
     ("rubber.cavitation_hardening", Dimension::PER_LENGTH),
@@ -224,6 +228,15 @@ fn numeric_fields_mut(spec: &mut BearingSpec) -> Vec<(&'static str, &mut f64)> {
         out.push(("rubber.bulk_modulus", k));
     }
     out.push(("rubber.shear_softening", &mut r.shear_softening));
+    if let Some(ls) = &mut r.large_strain {
+        out.push(("rubber.large_strain.softening", &mut ls.softening));
+        out.push((
+            "rubber.large_strain.softening_strain",
+            &mut ls.softening_strain,
+        ));
+        out.push(("rubber.large_strain.stiffening", &mut ls.stiffening));
+        out.push(("rubber.large_strain.exponent", &mut ls.exponent));
+    }
     if let Some(s) = &mut r.cavitation_stress {
         out.push(("rubber.cavitation_stress", s));
     }
@@ -335,6 +348,7 @@ mod tests {
         s.rubber.shape_factor = ShapeFactor::Value(12.0);
         s.rubber.bulk_modulus = Some(2.0);
         s.rubber.cavitation_stress = Some(3.5e-3);
+        s.rubber.large_strain = Some(Default::default());
         s.rubber.cavitation_hardening = Some(0.02);
         s.limits.displacement_capacity = Some(150.0);
         s.lead.as_mut().unwrap().heating = Some(Default::default());

@@ -5,7 +5,7 @@
 //! derived quantity finite and positive ([`derived_violations`]).
 
 use super::Derived;
-use super::spec::{BearingSpec, HeatingSpec, LeadSpec, LimitsSpec, ShapeFactor};
+use super::spec::{BearingSpec, HeatingSpec, LargeStrainSpec, LeadSpec, LimitsSpec, ShapeFactor};
 use super::units::{UNIT_LABEL_RULE, UnitSystem};
 use crate::error::{ParamViolation, num};
 
@@ -404,6 +404,9 @@ fn rubber(c: &mut Checker, spec: &BearingSpec) {
         (0.0..1.0).contains(&r.shear_softening),
         "must satisfy 0 <= c < 1",
     );
+    if let Some(ls) = &r.large_strain {
+        large_strain(c, ls);
+    }
     if let Some(s) = r.cavitation_stress {
         c.num(
             "rubber.cavitation_stress",
@@ -438,6 +441,49 @@ fn rubber(c: &mut Checker, spec: &BearingSpec) {
         r.tension_damage_rate > 0.0,
         "must be > 0",
     );
+}
+
+/// The large-strain law's coefficients (`docs/theory.md` §3.1): each in its range, and
+/// `g` positive at every strain.
+fn large_strain(c: &mut Checker, ls: &LargeStrainSpec) {
+    let a = c.num(
+        "rubber.large_strain.softening",
+        ls.softening,
+        (0.0..=10.0).contains(&ls.softening),
+        "must satisfy 0 <= a <= 10",
+    );
+    let ga = c.num(
+        "rubber.large_strain.softening_strain",
+        ls.softening_strain,
+        (0.01..=10.0).contains(&ls.softening_strain),
+        "must satisfy 0.01 <= gamma_a <= 10",
+    );
+    let b = c.num(
+        "rubber.large_strain.stiffening",
+        ls.stiffening,
+        (0.0..=1.0).contains(&ls.stiffening),
+        "must satisfy 0 <= b <= 1",
+    );
+    c.num(
+        "rubber.large_strain.exponent",
+        ls.exponent,
+        (2.0..=8.0).contains(&ls.exponent),
+        "must satisfy 2 <= m <= 8",
+    );
+    if a && ga && b {
+        let low = ls.law().lower_bound();
+        if low <= 0.05 {
+            c.fail(
+                "rubber.large_strain.softening",
+                ls.softening,
+                format!(
+                    "with softening_strain and stiffening gives a modulus that may fall to \
+                     {} G0 or less (the bound 1 - a e^(-1/gamma_a) - b must be > 0.05)",
+                    num(low)
+                ),
+            );
+        }
+    }
 }
 
 fn section(c: &mut Checker, spec: &BearingSpec) {
