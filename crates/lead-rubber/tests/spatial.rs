@@ -44,62 +44,96 @@ fn history() -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The worst scaled difference between the planar bearing along `history` and the
+/// spatial one along azimuth `psi`: forces, lead state, and the tangent's radial block
+/// (the planar tangent) and cross terms (zero).
+fn planar_difference_along(p: &BearingParams, history: &[(f64, f64)], psi: f64) -> f64 {
+    let e = Vector2::new(f64::cos(psi), f64::sin(psi));
+    let t = Vector2::new(-e[1], e[0]);
+    let (mut s2, mut s3) = (virgin2(p), virgin3(p));
+    let mut worst = 0.0f64;
+    for &(u, w) in history {
+        let a = integrate(p, &s2, &Input2d::new(u, w), TangentKind::Consistent).unwrap();
+        let b = integrate(
+            p,
+            &s3,
+            &Input3d::new([u * e[0], u * e[1]], w),
+            TangentKind::Consistent,
+        )
+        .unwrap();
+        let fs = p.force_scale();
+        let f3 = Vector2::from(b.forces.shear);
+        worst = worst.max((f3 - e * a.forces.shear).norm() / fs);
+        worst = worst.max((b.forces.axial - a.forces.axial).abs() / fs);
+        let z3 = Vector2::from(b.state.z());
+        worst = worst.max((z3 - e * a.state.z()).norm() / p.length_scale());
+        // Tangent: the radial block is the planar tangent, the cross terms vanish.
+        let (k2, k3) = (a.tangent.unwrap().k, b.tangent.unwrap().k);
+        let ks = Matrix2::new(k3[(0, 0)], k3[(0, 1)], k3[(1, 0)], k3[(1, 1)]);
+        let kp = Vector2::new(k3[(2, 0)], k3[(2, 1)]);
+        let kf = Vector2::new(k3[(0, 2)], k3[(1, 2)]);
+        let scale = k2[(1, 1)].abs();
+        let errs = [
+            e.dot(&(ks * e)) - k2[(0, 0)],
+            e.dot(&kf) - k2[(0, 1)],
+            e.dot(&kp) - k2[(1, 0)],
+            k3[(2, 2)] - k2[(1, 1)],
+            t.dot(&(ks * e)),
+            e.dot(&(ks * t)),
+            t.dot(&kp),
+            t.dot(&kf),
+        ];
+        for err in errs {
+            worst = worst.max(err.abs() / scale);
+        }
+        assert_eq!(
+            a.report.past_critical,
+            b.report.past_critical || a.state.u() == 0.0
+        );
+        (s2, s3) = (a.state, b.state);
+    }
+    worst
+}
+
+const AZIMUTHS: [f64; 6] = [0.0, 0.4, PI / 4.0, 2.0, PI, -2.6];
+
 #[test]
 fn spatial_bearing_reduces_to_planar_along_any_azimuth() {
     for name in ["thesis-lrb", "thesis-elastomeric"] {
         let p = preset(name);
-        for &psi in &[0.0, 0.4, PI / 4.0, 2.0, PI, -2.6] {
-            let e = Vector2::new(f64::cos(psi), f64::sin(psi));
-            let t = Vector2::new(-e[1], e[0]);
-            let (mut s2, mut s3) = (virgin2(&p), virgin3(&p));
-            let mut worst = 0.0f64;
-            for &(u, w) in &history() {
-                let a = integrate(&p, &s2, &Input2d::new(u, w), TangentKind::Consistent).unwrap();
-                let b = integrate(
-                    &p,
-                    &s3,
-                    &Input3d::new([u * e[0], u * e[1]], w),
-                    TangentKind::Consistent,
-                )
-                .unwrap();
-                let fs = p.force_scale();
-                let f3 = Vector2::from(b.forces.shear);
-                worst = worst.max((f3 - e * a.forces.shear).norm() / fs);
-                worst = worst.max((b.forces.axial - a.forces.axial).abs() / fs);
-                let z3 = Vector2::from(b.state.z());
-                worst = worst.max((z3 - e * a.state.z()).norm() / p.length_scale());
-                // Tangent: the radial block is the planar tangent, the cross terms vanish.
-                let (k2, k3) = (a.tangent.unwrap().k, b.tangent.unwrap().k);
-                let ks = Matrix2::new(k3[(0, 0)], k3[(0, 1)], k3[(1, 0)], k3[(1, 1)]);
-                let kp = Vector2::new(k3[(2, 0)], k3[(2, 1)]);
-                let kf = Vector2::new(k3[(0, 2)], k3[(1, 2)]);
-                let scale = k2[(1, 1)].abs();
-                let errs = [
-                    e.dot(&(ks * e)) - k2[(0, 0)],
-                    e.dot(&kf) - k2[(0, 1)],
-                    e.dot(&kp) - k2[(1, 0)],
-                    k3[(2, 2)] - k2[(1, 1)],
-                    t.dot(&(ks * e)),
-                    e.dot(&(ks * t)),
-                    t.dot(&kp),
-                    t.dot(&kf),
-                ];
-                for err in errs {
-                    worst = worst.max(err.abs() / scale);
-                }
-                assert_eq!(
-                    a.report.past_critical,
-                    b.report.past_critical || a.state.u() == 0.0
-                );
-                (s2, s3) = (a.state, b.state);
-            }
+        for psi in AZIMUTHS {
+            let worst = planar_difference_along(&p, &history(), psi);
             println!("{name} azimuth {psi:.3}: worst scaled difference {worst:.2e}");
             assert!(worst < 1e-11, "{name} azimuth {psi}: {worst}");
         }
     }
 }
 
-/// An arbitrary bidirectional orbit (a figure of eight growing in amplitude).
+/// The large-strain rubber law (`docs/theory.md` §3.1) is a function of the resultant
+/// strain: the full-scale bearing cycled to 200 % and 420 % under compression is the
+/// planar one along every azimuth.
+#[test]
+fn spatial_bearing_with_the_large_strain_law_reduces_to_planar_along_any_azimuth() {
+    let p =
+        BearingParams::from_toml_str(include_str!("../../../docs/examples/full-scale-lrb.toml"))
+            .unwrap()
+            .with_spec(|s| s.rubber.large_strain = Some(Default::default()))
+            .unwrap();
+    let tr = p.derived().rubber_thickness;
+    let history: Vec<(f64, f64)> = (1..=400)
+        .map(|i| {
+            let t = i as f64 / 400.0;
+            let amp = if t < 0.5 { 2.0 * tr } else { 4.2 * tr };
+            (amp * (4.0 * PI * t).sin(), 2.0)
+        })
+        .collect();
+    for psi in AZIMUTHS {
+        let worst = planar_difference_along(&p, &history, psi);
+        println!("large-strain azimuth {psi:.3}: worst scaled difference {worst:.2e}");
+        assert!(worst < 1e-11, "azimuth {psi}: {worst}");
+    }
+}
+
 fn orbit() -> Vec<[f64; 2]> {
     (1..=300)
         .map(|i| {

@@ -154,7 +154,11 @@ mod tests {
             .unwrap();
         assert!((1.5..=2.5).contains(&softest), "softest at {softest}");
         let (g35, dg35) = law.factor(3.5);
-        assert!(g35 + 3.5 * dg35 > 1.3, "tangent at 350 %: {}", g35 + 3.5 * dg35);
+        assert!(
+            g35 + 3.5 * dg35 > 1.3,
+            "tangent at 350 %: {}",
+            g35 + 3.5 * dg35
+        );
         assert!(law.lower_bound() > 0.0);
     }
 }

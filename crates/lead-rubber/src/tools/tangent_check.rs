@@ -222,6 +222,9 @@ pub struct Coverage {
     pub damaged: usize,
     /// Tension beyond the springs' cavitation capacity `Ab·σc`.
     pub deep_tension: usize,
+    /// Rubber shear strain `|u|/Tr` of the trial at 300 % or more (the large-strain
+    /// range of `docs/theory.md` §3.1).
+    pub large_strain: usize,
 }
 
 /// Samples drawn but not compared, by reason. A sample whose driven path or check fails
@@ -320,6 +323,7 @@ impl<S, I, C> RandomCheck<S, I, C> {
         regime: Regime,
         reloading: bool,
         side: f64,
+        strain: f64,
         axial: f64,
         past_critical: bool,
         case: (S, I, C),
@@ -353,6 +357,9 @@ impl<S, I, C> RandomCheck<S, I, C> {
         }
         if axial < -self.capacity {
             c.deep_tension += 1;
+        }
+        if strain >= 3.0 {
+            c.large_strain += 1;
         }
         if worst > self.worst || self.worst_case.is_none() {
             self.worst = worst.max(self.worst);
@@ -516,6 +523,7 @@ pub fn check_random_states_2d(
             check.regime,
             reversed || s0.z() * du < 0.0,
             input.u,
+            input.u.abs() / d.rubber_thickness,
             step.forces.axial,
             step.report.past_critical,
             (s0, input, check),
@@ -671,6 +679,7 @@ pub fn check_random_states_3d(
             check.regime,
             reversed || z[0] * du[0] + z[1] * du[1] < 0.0,
             input.u[0],
+            input.u[0].hypot(input.u[1]) / d.rubber_thickness,
             step.forces.axial,
             step.report.past_critical,
             (s, input, check),
