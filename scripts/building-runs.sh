@@ -4,6 +4,7 @@
 # and 4 times the recorded intensity (docs/validation.md §"Building runs").
 #
 #   scripts/building-runs.sh [OUT.csv] [LRB_BINARY] [JOBS]
+#   MODEL=docs/examples/building-3d-large-strain.toml SCALES="1 2" scripts/building-runs.sh OUT.csv
 #
 # Writes one CSV row per run: record, scale, how it ended (completed / failed: message),
 # the analysed duration, the peak bearing rubber shear strain |u|/Tr, the most negative
@@ -17,6 +18,8 @@ cd "$(dirname "$0")/.."
 out=${1:-docs/data/building-runs.csv}
 lrb=${2:-target/release/lrb}
 jobs=${3:-2}
+model=${MODEL:-docs/examples/building-3d.toml}
+scales=${SCALES:-1 2 3 4}
 if [ ! -x "$lrb" ]; then
   cargo build --release -p lrb-cli
 fi
@@ -28,7 +31,7 @@ trap 'rm -rf "$work"' EXIT
 one_run() { # record scale
   local rec=$1 scale=$2 dir="$work/$1-x$2"
   local status=completed
-  if ! "$lrb" building --model docs/examples/building-3d.toml --record "$rec" --scale "$scale" \
+  if ! "$lrb" building --model "$model" --record "$rec" --scale "$scale" \
       --out "$dir" --no-plots >"$dir.log" 2>&1; then
     status="failed: $(tail -1 "$dir.log" | tr ',' ';')"
   elif head -1 "$dir/summary.txt" | grep -q '^stopped at t = '; then
@@ -52,12 +55,12 @@ one_run() { # record scale
   echo "$rec,$scale,$status,$analysed,$gamma,$pmin,$eps,$limits,$mean,$max,$sd"
 }
 export -f one_run peak
-export lrb work
+export lrb work model
 
 records=$(ls tests/data/ground-motions/FF*a_*.csv | sed 's|.*/\(FF[0-9]*\)a_.*|\1|' | sort -u)
 {
   echo "record,scale,end,analysed_s,peak_shear_strain,min_axial_kN,peak_tensile_strain,limit_states,iterations_mean,iterations_max,us_per_state_determination"
-  for scale in 1 2 3 4; do
+  for scale in $scales; do
     for rec in $records; do
       echo "$rec $scale"
     done

@@ -114,3 +114,52 @@ fn large_strain_law_reaches_the_force_nominal_at_100_percent_and_stiffening_at_4
     }
     assert!(secant(&large, 4.0) > 1.3 * secant(&base, 4.0));
 }
+
+/// Bad coefficients are refused naming the field and its limit; a combination that could
+/// take the modulus to zero is refused too.
+#[test]
+fn bad_large_strain_coefficients_are_refused_naming_the_field() {
+    let base = include_str!("../../../docs/examples/full-scale-lrb.toml")
+        .replace("shear_softening = 0.25\n", "");
+    let with = |table: &str| {
+        let text = base.replace(
+            "\n[section]",
+            &format!("\n[rubber.large_strain]\n{table}\n[section]"),
+        );
+        BearingParams::from_toml_str(&text)
+    };
+    assert!(with("").is_ok());
+    for (table, field, limit) in [
+        (
+            "softening = -0.1",
+            "rubber.large_strain.softening",
+            "0 <= a <= 10",
+        ),
+        (
+            "softening_strain = 0.0",
+            "rubber.large_strain.softening_strain",
+            "0.01 <= gamma_a",
+        ),
+        (
+            "stiffening = 2.0",
+            "rubber.large_strain.stiffening",
+            "0 <= b <= 1",
+        ),
+        (
+            "exponent = 1.0",
+            "rubber.large_strain.exponent",
+            "2 <= m <= 8",
+        ),
+        ("exponent = nan", "rubber.large_strain.exponent", ""),
+        (
+            "softening = 9.0\nsoftening_strain = 5.0",
+            "rubber.large_strain.softening",
+            "> 0.05",
+        ),
+    ] {
+        let msg = with(table).unwrap_err().to_string();
+        assert!(msg.contains(field) && msg.contains(limit), "{table}: {msg}");
+    }
+    let msg = with("stiffnes = 0.1").unwrap_err().to_string();
+    assert!(msg.contains("stiffnes"), "{msg}");
+}
