@@ -135,7 +135,8 @@ fn item_files(item: &str, dir: Option<&Path>) -> Result<Vec<PathBuf>, CampaignEr
         return Ok(files);
     }
     if item.contains(['*', '?']) {
-        let d = dir.map_or_else(ground_motion::default_directory, Path::to_path_buf);
+        let d = ground_motion::records_directory(dir)
+            .map_err(|e| CampaignError::Input(e.to_string()))?;
         let files: Vec<PathBuf> = csv_files(&d)?
             .into_iter()
             .filter(|p| {

@@ -52,8 +52,9 @@ pub struct BuildingArgs {
     /// Time step (s); default the model file's, else the record's.
     #[arg(long, allow_negative_numbers = true, value_name = "SECONDS")]
     pub dt: Option<f64>,
-    /// Directory that record names resolve against (default: $LRB_GROUND_MOTIONS, else
-    /// the repository's tests/data/ground-motions).
+    /// Directory record names resolve against. Default: $LRB_GROUND_MOTIONS if set,
+    /// else <exe>/../share/lead-rubber/ground-motions (an installed PREFIX/bin/lrb), else
+    /// tests/data/ground-motions of the checkout lrb was built from, if it still exists.
     #[arg(long, value_name = "DIR")]
     pub records_dir: Option<PathBuf>,
     /// Global linear solver.

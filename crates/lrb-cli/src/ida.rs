@@ -112,8 +112,9 @@ pub struct IdaRunArgs {
     /// directories or record files; comma-separated or repeated.
     #[arg(long, value_name = "SET", value_delimiter = ',', num_args = 1..)]
     pub records: Vec<String>,
-    /// Directory record names and patterns resolve against (default: $LRB_GROUND_MOTIONS,
-    /// else the repository's tests/data/ground-motions).
+    /// Directory record names and patterns resolve against. Default: $LRB_GROUND_MOTIONS if set,
+    /// else <exe>/../share/lead-rubber/ground-motions (an installed PREFIX/bin/lrb), else
+    /// tests/data/ground-motions of the checkout lrb was built from, if it still exists.
     #[arg(long, value_name = "DIR")]
     pub records_dir: Option<PathBuf>,
     /// Output directory: database (unless --db), summary, CSV tables, figures.

@@ -4,10 +4,14 @@
 //!
 //! Records are named as in the set (`FF01a_NORTHR_MUL009`, or a unique prefix such as
 //! `FF01a`), or by record (`FF01`: both components, `a` then `b`), or by a path to a
-//! `.csv` file. Names resolve against [`default_directory`]: the `LRB_GROUND_MOTIONS`
-//! environment variable if set, else the copy shipped in the repository
-//! (`tests/data/ground-motions/`), so tests and CI need nothing outside the repo.
+//! `.csv` file. Names resolve against one directory, the first of (see
+//! [`records_directory`]): the caller's (`--records-dir DIR`), `$LRB_GROUND_MOTIONS` if
+//! set, `<exe>/../share/lead-rubber/ground-motions` (an installed `PREFIX/bin/lrb`), and
+//! the checkout the binary was built from (`tests/data/ground-motions/`) if it still
+//! exists; so tests and CI need nothing outside the repository, and an installed or moved
+//! binary does not depend on its checkout.
 
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 
 use crate::error::SolverError;
@@ -174,17 +178,60 @@ fn number_after(text: &str, key: &str) -> Option<f64> {
     rest[..end].parse().ok()
 }
 
-/// The directory record names resolve against: `$LRB_GROUND_MOTIONS`, else the copy in
-/// the repository (`tests/data/ground-motions/`).
-pub fn default_directory() -> PathBuf {
-    match std::env::var_os(RECORDS_ENV) {
-        Some(d) if !d.is_empty() => PathBuf::from(d),
-        _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/ground-motions"),
+/// Where `PREFIX/bin/lrb` finds its records: `PREFIX/share/` + this.
+pub const INSTALLED_RECORDS: &str = "lead-rubber/ground-motions";
+
+/// The directories record names may resolve against when the caller names none, in
+/// order, each with where it comes from: `$LRB_GROUND_MOTIONS` alone when `env` is set
+/// (non-empty), else `<exe>/../share/lead-rubber/ground-motions` (from `exe`, the
+/// running binary) and the build-time checkout's `tests/data/ground-motions`.
+pub fn directory_candidates(env: Option<&OsStr>, exe: Option<&Path>) -> Vec<(PathBuf, String)> {
+    if let Some(d) = env.filter(|d| !d.is_empty()) {
+        return vec![(PathBuf::from(d), format!("${RECORDS_ENV}"))];
+    }
+    let mut dirs = Vec::new();
+    if let Some(prefix) = exe.and_then(Path::parent).and_then(Path::parent) {
+        dirs.push((
+            prefix.join("share").join(INSTALLED_RECORDS),
+            "next to the executable".to_string(),
+        ));
+    }
+    let checkout = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/ground-motions");
+    dirs.push((checkout, "the checkout lrb was built from".to_string()));
+    dirs
+}
+
+/// The first of `candidates` that is a directory, else an error listing every place
+/// looked in and how to name one.
+pub fn first_directory(candidates: &[(PathBuf, String)]) -> Result<PathBuf, SolverError> {
+    if let Some((d, _)) = candidates.iter().find(|(d, _)| d.is_dir()) {
+        return Ok(d.clone());
+    }
+    let looked: Vec<String> = candidates
+        .iter()
+        .map(|(d, why)| format!("`{}` ({why})", d.display()))
+        .collect();
+    Err(SolverError::Record(format!(
+        "no ground-motion record directory: looked in {}; pass --records-dir DIR, set \
+         {RECORDS_ENV}=DIR, or copy tests/data/ground-motions to PREFIX/share/{INSTALLED_RECORDS}",
+        looked.join(", ")
+    )))
+}
+
+/// The directory record names resolve against: `dir` if given, else the first of
+/// [`directory_candidates`] for this process's environment and executable.
+pub fn records_directory(dir: Option<&Path>) -> Result<PathBuf, SolverError> {
+    match dir {
+        Some(d) => Ok(d.to_path_buf()),
+        None => first_directory(&directory_candidates(
+            std::env::var_os(RECORDS_ENV).as_deref(),
+            std::env::current_exe().ok().as_deref(),
+        )),
     }
 }
 
 /// Resolves a record name (see the module docs) to its component files, in order
-/// (`a` first). `dir = None` uses [`default_directory`].
+/// (`a` first), in `dir` or, if `None`, the [`records_directory`].
 pub fn resolve(name: &str, dir: Option<&Path>) -> Result<Vec<PathBuf>, SolverError> {
     let as_path = Path::new(name);
     if name.ends_with(".csv") || as_path.components().count() > 1 {
@@ -196,10 +243,10 @@ pub fn resolve(name: &str, dir: Option<&Path>) -> Result<Vec<PathBuf>, SolverErr
             )))
         };
     }
-    let dir = dir.map_or_else(default_directory, Path::to_path_buf);
+    let dir = records_directory(dir)?;
     let entries = std::fs::read_dir(&dir).map_err(|e| {
         SolverError::Record(format!(
-            "cannot list the record directory `{}` ({e}); set {RECORDS_ENV} or pass a directory",
+            "cannot list the record directory `{}` ({e}); pass --records-dir DIR or set {RECORDS_ENV}",
             dir.display()
         ))
     })?;
@@ -283,5 +330,72 @@ mod tests {
         assert!(GroundMotion::parse("x", "time_s,accel_g\n0,1\n").is_err());
         assert!(GroundMotion::parse("x", "time_s,accel_g\n0,1\n0.01,nan\n").is_err());
         assert!(GroundMotion::parse("x", "time_s,accel_g\n0,1\n0.01,1\n0.5,1\n").is_err());
+    }
+
+    /// A fresh scratch directory `name` under the system temp directory.
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("lrb-gm-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn installed_binary_finds_share_records_before_the_checkout() {
+        let prefix = scratch("installed");
+        let share = prefix.join("share").join(INSTALLED_RECORDS);
+        std::fs::create_dir_all(&share).unwrap();
+        std::fs::write(share.join("ZZ01a_TEST.csv"), TEXT).unwrap();
+        let exe = prefix.join("bin/lrb");
+        let dirs = directory_candidates(None, Some(&exe));
+        assert_eq!(dirs.len(), 2, "{dirs:?}");
+        assert_eq!(first_directory(&dirs).unwrap(), share);
+        let found = resolve("ZZ01", Some(&first_directory(&dirs).unwrap())).unwrap();
+        assert_eq!(found, vec![share.join("ZZ01a_TEST.csv")]);
+        std::fs::remove_dir_all(&prefix).unwrap();
+    }
+
+    #[test]
+    fn a_binary_without_share_records_falls_back_to_the_existing_checkout() {
+        let prefix = scratch("bare");
+        let dirs = directory_candidates(None, Some(&prefix.join("bin/lrb")));
+        let checkout =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/ground-motions");
+        assert_eq!(first_directory(&dirs).unwrap(), checkout);
+        std::fs::remove_dir_all(&prefix).unwrap();
+    }
+
+    #[test]
+    fn env_variable_is_the_only_place_when_set() {
+        let missing = scratch("env").join("nowhere");
+        let dirs = directory_candidates(Some(missing.as_os_str()), Some(Path::new("/x/bin/lrb")));
+        assert_eq!(dirs, vec![(missing.clone(), format!("${RECORDS_ENV}"))]);
+        let e = first_directory(&dirs).unwrap_err().to_string();
+        assert!(
+            e.contains(&missing.display().to_string()) && e.contains(RECORDS_ENV),
+            "{e}"
+        );
+        // An empty variable counts as unset.
+        assert_eq!(directory_candidates(Some(OsStr::new("")), None).len(), 1);
+    }
+
+    #[test]
+    fn no_directory_anywhere_lists_every_place_looked_in() {
+        let prefix = scratch("moved");
+        let mut dirs = directory_candidates(None, Some(&prefix.join("bin/lrb")));
+        // The checkout moved away: its path no longer exists.
+        dirs.last_mut().unwrap().0 = prefix.join("old-checkout/tests/data/ground-motions");
+        let e = first_directory(&dirs).unwrap_err().to_string();
+        for (d, why) in &dirs {
+            assert!(
+                e.contains(&d.display().to_string()) && e.contains(why.as_str()),
+                "{e}"
+            );
+        }
+        assert!(
+            e.contains("--records-dir") && e.contains(RECORDS_ENV),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&prefix).unwrap();
     }
 }
