@@ -1,6 +1,7 @@
 //! `ffi/install.sh` into a scratch prefix (with the libraries of this `cargo test` run),
-//! then the C example built the way a user of the installed library would: with
-//! pkg-config (if present) and the shared library.
+//! then the C example built the way a user of the installed library would: with the
+//! pkg-config line of `docs/ffi.md` and nothing else (the run path comes from `lrb.pc`),
+//! and run with an empty environment (no `LD_LIBRARY_PATH`).
 
 use std::path::Path;
 use std::process::Command;
@@ -66,19 +67,42 @@ fn install_script_gives_header_libraries_and_pkg_config() {
     let pc = std::fs::read_to_string(lib.join("pkgconfig/lrb.pc")).unwrap();
     assert!(pc.contains(&format!("Version: {v}")), "{pc}");
 
-    // Build the example against the installed library, dynamically.
+    for f in [format!("lib/liblrb.so.{v}"), "lib/liblrb.a".to_string()] {
+        let sections = sh(Command::new("readelf").arg("-SW").arg(prefix.join(&f)));
+        assert!(
+            !sections.contains(".debug_"),
+            "{f} is installed with debug sections:\n{sections}"
+        );
+    }
+
+    // Build the example against the installed library, dynamically, with exactly the
+    // flags `pkg-config --cflags --libs lrb` gives (docs/ffi.md §Installing).
     let flags: Vec<String> = if has_pkg_config() {
         let out = sh(Command::new("pkg-config")
             .args(["--cflags", "--libs", "lrb"])
             .env("PKG_CONFIG_PATH", lib.join("pkgconfig")));
         out.split_whitespace().map(str::to_string).collect()
     } else {
-        vec![
-            format!("-I{}", prefix.join("include").display()),
-            format!("-L{}", lib.display()),
-            "-llrb".to_string(),
-        ]
+        // The same flags read from lrb.pc by hand.
+        let field = |k: &str| {
+            pc.lines()
+                .find_map(|l| l.strip_prefix(k))
+                .unwrap_or_else(|| panic!("no {k} in lrb.pc:\n{pc}"))
+                .replace("${libdir}", &lib.display().to_string())
+                .replace(
+                    "${includedir}",
+                    &prefix.join("include").display().to_string(),
+                )
+        };
+        format!("{} {}", field("Cflags:"), field("Libs:"))
+            .split_whitespace()
+            .map(str::to_string)
+            .collect()
     };
+    assert!(
+        flags.contains(&format!("-Wl,-rpath,{}", lib.display())),
+        "lrb.pc gives no run path: {flags:?}"
+    );
     let exe = dir.join("sdof");
     sh(Command::new(c_compiler())
         .args([
@@ -92,10 +116,10 @@ fn install_script_gives_header_libraries_and_pkg_config() {
         .arg(root.join("ffi/examples/sdof.c"))
         .args(&flags)
         .arg("-lm")
-        .arg(format!("-Wl,-rpath,{}", lib.display()))
         .arg("-o")
         .arg(&exe));
     let out = sh(Command::new(&exe)
+        .env_clear()
         .arg(root.join("ffi/examples/data/FF02a_NORTHR_LOS000.csv"))
         .arg(root.join("ffi/examples/data/lrb-700.toml"))
         .args(["2000", "1", "300"]));

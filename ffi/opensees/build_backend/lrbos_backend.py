@@ -137,6 +137,16 @@ def _liblrb(root: Path) -> Path:
     return lib
 
 
+def _strip_debug(lib: Path) -> None:
+    """Drops the debug sections of the wheel's copy of liblrb (``strip --strip-debug``,
+    11 MB -> 2 MB; the workspace build keeps them for profiling); a no-op without strip."""
+    strip = shutil.which(os.environ.get("STRIP", "strip"))
+    if strip is None:
+        _log("strip not found: liblrb goes into the wheel with its debug info")
+        return
+    subprocess.run([strip, "--strip-debug", str(lib)], check=True)
+
+
 def _soname(lib: Path) -> str:
     out = subprocess.run(["readelf", "-d", str(lib)], capture_output=True, text=True)
     m = re.search(r"\(SONAME\)\s+Library soname: \[([^\]]+)\]", out.stdout)
@@ -252,9 +262,13 @@ def _files(root: Path, build: Path) -> dict[str, bytes]:
     libdir = build / "lib"
     libdir.mkdir()
     shutil.copy2(lib, libdir / soname)
+    _strip_debug(libdir / soname)
     files: dict[str, bytes] = {}
     shims = {}
-    for layout in sorted(layouts().LAYOUTS):
+    todo = sorted(layouts().LAYOUTS)
+    for k, layout in enumerate(todo, 1):
+        _log(f"compiling the C++ shim for OpenSees layout {layout} ({k} of {len(todo)}, "
+             f"then the Tcl package)")
         shim = build / shim_name(layout)
         compile_shim(root, libdir, soname, shim, layout=layout)
         files[f"{NAME}/{shim.name}"] = shim.read_bytes()
@@ -307,6 +321,8 @@ def prepare_metadata_for_build_wheel(metadata_directory, config_settings=None):
 
 def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
     root = _repo_root()
+    _log("building the wheel: liblrb (Rust, reused if fresh), the C++ shims, the Tcl "
+         "package (about 25 s; pip shows these lines with -v)")
     with tempfile.TemporaryDirectory() as tmp:
         files = _files(root, Path(tmp))
     return _write_wheel(wheel_directory, files)
@@ -331,6 +347,7 @@ def build_tcl(out_dir: str) -> Path:
     lib = _liblrb(root)
     soname = _soname(lib)
     shutil.copy2(lib, out / soname)
+    _strip_debug(out / soname)
     compile_tcl_library(root, out, soname, out / TCL_LIBRARY)
     return out / TCL_LIBRARY
 
