@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # All tests: the Rust workspace (core, CLI, solver, C ABI with its C/C++/dlopen tests),
 # then the element inside OpenSees (the newest and the oldest supported openseespy, in
-# virtualenvs it installs).
+# virtualenvs it installs), then the ```sh command blocks of README.md, docs/ffi.md,
+# docs/opensees.md and docs/ida.md as written (scratch home, fresh virtualenv).
 # This is the README's test command; .ci/run calls it after fmt and clippy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,4 +10,6 @@ echo "== cargo test --workspace --release"
 cargo test --workspace --release
 echo "== OpenSees (ffi/opensees/ci.sh)"
 bash ffi/opensees/ci.sh
+echo "== doc command blocks (tests/docs/run_doc_blocks.py)"
+"${PYTHON:-python3}" tests/docs/run_doc_blocks.py
 echo "== all tests passed"
