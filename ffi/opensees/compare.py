@@ -297,6 +297,27 @@ class BoucWen2d(Model):
                     beta, gamma, "-P", 201, "-Mz", 202)
 
 
+def kikuchi_aiken_mapping(s: Specimen) -> dict:
+    """KikuchiAikenLRB's (type 1) parameters from our bearing, SI (m, N/m^2): rubber area
+    ar = Ab, hr = Tr, gr = G0; lead area ap = pi Di^2/4, lead stress tp = Qd/ap; the lead's
+    post-yield shear modulus alph from our lead's post-yield stiffness, alph ap/hr =
+    alpha k; beta = initial/post-yield stiffness = (ke + k)/(ke + alpha k). So Qd, the
+    post-yield stiffness ke + alpha k and the initial stiffness ke + k are ours at 100 %
+    strain (docs/opensees.md, docs/validation.md)."""
+    ap_mm2 = math.pi * s.Di ** 2 / 4.0
+    return dict(ar=s.Ab * 1e-6, hr=s.Tr / 1000.0, gr=s.G * 1e9, ap=ap_mm2 * 1e-6,
+                tp=s.Qd / ap_mm2 * 1e9, alph=s.alpha * s.k_lead * s.Tr / ap_mm2 * 1e9,
+                beta=(s.ks + s.k_lead) / (s.ks + s.alpha * s.k_lead))
+
+
+def kikuchi_aiken_lrb(tag: int, s: Specimen, *options):
+    """uniaxialMaterial KikuchiAikenLRB `tag` (type 1, SI) of `kikuchi_aiken_mapping(s)`,
+    with `options` (e.g. "-coMSS", rs, rf) appended."""
+    k = kikuchi_aiken_mapping(s)
+    ops.uniaxialMaterial("KikuchiAikenLRB", tag, 1, k["ar"], k["hr"], k["gr"], k["ap"],
+                         k["tp"], k["alph"], k["beta"], *options)
+
+
 class Kikuchi(Model):
     """KikuchiBearing (MSS + MNS), in N, m. MSS: 8 springs with KikuchiAikenLRB (LRB:
     rubber area and thickness, G, lead area, lead yield stress tau = Qd/A_lead, lead shear
@@ -312,19 +333,11 @@ class Kikuchi(Model):
 
     def build(self):
         s = self.s
-        mm2 = 1e-6
-        ar = s.Ab * mm2
-        ap = math.pi * s.Di ** 2 / 4.0 * mm2 if s.lead else 0.0
         hr = s.Tr / 1000.0
-        gr = s.G * 1e9  # kN/mm^2 -> N/m^2
         rs = 1.0 / sum(math.sin(math.pi * i / self.n_mss) ** 2 for i in range(self.n_mss))
         rf = 1.0 / sum(math.sin(math.pi * i / self.n_mss) for i in range(self.n_mss))
         if s.lead and not self.elastic_mss:
-            tau = s.Qd / (math.pi * s.Di ** 2 / 4.0) * 1e9
-            g_lead = s.alpha * s.k_lead * s.Tr / (math.pi * s.Di ** 2 / 4.0) * 1e9
-            beta = (s.ks + s.k_lead) / (s.ks + s.alpha * s.k_lead)
-            ops.uniaxialMaterial("KikuchiAikenLRB", 301, 1, ar, hr, gr, ap, tau, g_lead,
-                                 beta, "-coMSS", rs, rf)
+            kikuchi_aiken_lrb(301, s, "-coMSS", rs, rf)
         else:
             ops.uniaxialMaterial("Elastic", 301, rs * s.ks * 1e6)  # kN/mm -> N/m
         ops.uniaxialMaterial("AxialSp", 302, s.Ec * 1e9, s.sigma_cav * 1e9, -1.0e12)
@@ -760,32 +773,44 @@ _DASHES = ["", "6,3", "", "2,2", "8,2,2,2"]
 _PW, _PH, _ML, _MT, _MB = 420, 300, 62, 40, 48  # panel size, left/top/bottom margins
 
 
-def svg_plot(panels, path: Path, title: str):
-    """A row of P-w panels as SVG (no plotting library needed): panels = [(subtitle,
-    [(name, [(w, P)])])]."""
-    width = _ML + len(panels) * (_PW + 30)
-    height = _MT + _PH + _MB + 22 * max(len(c) for _, c in panels)
+def svg_plot(panels, path: Path, title: str, ylabel="axial force P, tension + (kN)",
+             xlabel="uplift w from the resting position (mm)", origin=True, columns=None):
+    """Panels as SVG (no plotting library needed): panels = [(subtitle, [(name, [(x, y)])
+    or (name, points, colour, dash)])], in rows of `columns` (default: one row); `ylabel`
+    one label or one per row; `origin`: every curve starts at (0, 0)."""
+    columns = columns or len(panels)
+    rows = [panels[i:i + columns] for i in range(0, len(panels), columns)]
+    ylabels = [ylabel] * len(rows) if isinstance(ylabel, str) else list(ylabel)
+    row_h = _MT + _PH + _MB + 22 * max(len(c) for _, c in panels)
+    width = _ML + columns * (_PW + 30)
+    height = row_h * len(rows)
     el = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
           f'font-family="sans-serif" font-size="12">',
           f'<rect width="{width}" height="{height}" fill="white"/>',
-          f'<text x="{width / 2}" y="18" text-anchor="middle" font-size="14">{title}</text>',
-          f'<text transform="translate(14,{_MT + _PH / 2}) rotate(-90)" '
-          'text-anchor="middle">axial force P, tension + (kN)</text>']
-    for i, (sub, curves) in enumerate(panels):
-        el.extend(_svg_panel(_ML + i * (_PW + 30), sub, curves))
+          f'<text x="{width / 2}" y="18" text-anchor="middle" font-size="14">{title}</text>']
+    for r, row in enumerate(rows):
+        y0 = r * row_h
+        el.append(f'<text transform="translate(14,{y0 + _MT + _PH / 2}) rotate(-90)" '
+                  f'text-anchor="middle">{ylabels[r]}</text>')
+        for i, (sub, curves) in enumerate(row):
+            el.extend(_svg_panel(_ML + i * (_PW + 30), sub, curves, y0, xlabel, origin))
     el.append("</svg>")
     path.write_text("\n".join(el) + "\n")
 
 
-def _svg_panel(x0, sub, curves):
-    """One panel at x0: frame, ticks, zero line, the curves (from the origin) and their
-    legend below."""
-    pts = [q for _, c in curves for q in c]
+def _svg_panel(x0, sub, curves, y0=0, xlabel="", origin=True):
+    """One panel at (x0, y0): frame, ticks, zero line, the curves (from the origin if
+    `origin`) and their legend below."""
+    curves = [c if len(c) == 4 else (c[0], c[1], _COLOURS[j], _DASHES[j])
+              for j, c in enumerate(curves)]
+    start = [(0.0, 0.0)] if origin else []
+    pts = [q for c in curves for q in start + list(c[1])]
     wmin, wmax = min(q[0] for q in pts), max(q[0] for q in pts)
     pmin, pmax = min(q[1] for q in pts), max(q[1] for q in pts)
     pad = 0.05 * (pmax - pmin)
     pmin, pmax = pmin - pad, pmax + pad
-    bottom = _MT + _PH
+    top = y0 + _MT
+    bottom = top + _PH
 
     def X(w):
         return x0 + (w - wmin) / (wmax - wmin) * _PW
@@ -793,10 +818,9 @@ def _svg_panel(x0, sub, curves):
     def Y(p):
         return bottom - (p - pmin) / (pmax - pmin) * _PH
 
-    el = [f'<rect x="{x0}" y="{_MT}" width="{_PW}" height="{_PH}" fill="none" stroke="black"/>',
-          f'<text x="{x0 + _PW / 2}" y="{_MT - 6}" text-anchor="middle">{sub}</text>',
-          f'<text x="{x0 + _PW / 2}" y="{bottom + 34}" text-anchor="middle">'
-          'uplift w from the resting position (mm)</text>']
+    el = [f'<rect x="{x0}" y="{top}" width="{_PW}" height="{_PH}" fill="none" stroke="black"/>',
+          f'<text x="{x0 + _PW / 2}" y="{top - 6}" text-anchor="middle">{sub}</text>',
+          f'<text x="{x0 + _PW / 2}" y="{bottom + 34}" text-anchor="middle">{xlabel}</text>']
     for t in _ticks(wmin, wmax):
         el.append(f'<line x1="{X(t):.1f}" y1="{bottom}" x2="{X(t):.1f}" y2="{bottom + 4}" '
                   f'stroke="black"/><text x="{X(t):.1f}" y="{bottom + 16}" '
@@ -808,14 +832,14 @@ def _svg_panel(x0, sub, curves):
     if pmin < 0 < pmax:
         el.append(f'<line x1="{x0}" y1="{Y(0):.1f}" x2="{x0 + _PW}" y2="{Y(0):.1f}" '
                   'stroke="#bbb"/>')
-    for j, (name, c) in enumerate(curves):
-        d = " ".join(f"{X(w):.1f},{Y(p):.1f}" for w, p in [(0.0, 0.0)] + c)
-        dash = f' stroke-dasharray="{_DASHES[j]}"' if _DASHES[j] else ""
-        el.append(f'<polyline points="{d}" fill="none" stroke="{_COLOURS[j]}" '
+    for j, (name, c, colour, dash) in enumerate(curves):
+        d = " ".join(f"{X(w):.1f},{Y(p):.1f}" for w, p in start + list(c))
+        dash = f' stroke-dasharray="{dash}"' if dash else ""
+        el.append(f'<polyline points="{d}" fill="none" stroke="{colour}" '
                   f'stroke-width="1.6"{dash}/>')
         ly = bottom + _MB + 22 * j
         el.append(f'<line x1="{x0}" y1="{ly}" x2="{x0 + 30}" y2="{ly}" '
-                  f'stroke="{_COLOURS[j]}" stroke-width="1.6"{dash}/>'
+                  f'stroke="{colour}" stroke-width="1.6"{dash}/>'
                   f'<text x="{x0 + 36}" y="{ly + 4}">{name}</text>')
     return el
 
@@ -933,12 +957,11 @@ def markdown(specs, cps, past, costs, repeats):
             f"gamma = {gamma:g}; -P Elastic {s.Kv:.1f} kN/mm; -Mz Elastic {s.k_theta:.4g} "
             "kN mm/rad |")
         if s.lead:
+            k = kikuchi_aiken_mapping(s)
             kik = (f"MSS 8 x KikuchiAikenLRB (type 1, ar = {s.Ab:.0f} mm^2, hr = {s.Tr:g} mm, "
-                   f"gr = {s.G * 1e3:g} MPa, ap = {math.pi * s.Di ** 2 / 4:.1f} mm^2, "
-                   f"tp = {s.Qd / (math.pi * s.Di ** 2 / 4) * 1e3:.2f} MPa, alph = "
-                   f"{s.alpha * s.k_lead * s.Tr / (math.pi * s.Di ** 2 / 4) * 1e3:.3f} MPa, "
-                   f"beta = {(s.ks + s.k_lead) / (s.ks + s.alpha * s.k_lead):.3f}, -coMSS "
-                   "0.25 0.1989)")
+                   f"gr = {s.G * 1e3:g} MPa, ap = {k['ap'] * 1e6:.1f} mm^2, "
+                   f"tp = {k['tp'] * 1e-6:.2f} MPa, alph = {k['alph'] * 1e-6:.3f} MPa, "
+                   f"beta = {k['beta']:.3f}, -coMSS 0.25 0.1989)")
         else:
             kik = f"MSS 8 x Elastic {0.25 * s.ks:.4f} kN/mm"
         add(f"| KikuchiBearing (SI) | round, D = {s.Do:g} mm, totalRubber {s.Tr:g} mm, "
