@@ -71,8 +71,9 @@ def lead_from_kikuchi(params: dict, sigma_l: float, alph=KIKUCHI_ALPH, beta=KIKU
     k = beta * (ke + kd_lead) - ke
     alpha = kd_lead / k
     out = json.loads(json.dumps(params))
-    out["lead"] = dict(stiffness=k, alpha=alpha, yield_displacement=sigma_l * a_l / ((1 - alpha) * k),
-                       exponent=2.0, beta=0.1, gamma=0.9)
+    uy = sigma_l * a_l / ((1 - alpha) * k)
+    out["lead"] = dict(stiffness=k, alpha=alpha, yield_displacement=uy, exponent=2.0,
+                       beta=0.1, gamma=0.9)
     return out
 
 
@@ -147,8 +148,8 @@ def models(label: str, params: dict):
 # ------------------------------------------------------------------ protocol --
 
 def run(m: compare.Model, p_axial: float, tr: float, strains=STRAINS):
-    """{strain (of `strains`): dict(Keff kN/mm, EDC kN mm, F+ and F- at +-A kN, Fmax |F| kN, w mm)} of the
-    reported cycle of each amplitude done, and a note (where it stopped, or "")."""
+    """{strain (of `strains`): dict(Keff kN/mm, EDC kN mm, F+ and F- at +-A kN, Fmax |F| kN,
+    w mm)} of the reported cycle of each amplitude done, and a note (where it stopped, or "")."""
     if not compare.setup(m, p_axial):
         return {}, "the axial load did not converge"
     out = {}
