@@ -37,6 +37,52 @@ pub struct Fit {
     pub se_ln_median: Option<f64>,
     /// Standard error of β.
     pub se_beta: Option<f64>,
+    /// Observations that saw a collapse (exact or interval-censored).
+    pub collapses: usize,
+}
+
+/// A fit whose standard error of `ln θ` exceeds this is poorly determined: one standard
+/// error then moves the median by more than 25 %, and the ±2 SE band spans more than a
+/// factor of 2.7 (`docs/ida.md`).
+pub const MAX_SE_LN_MEDIAN: f64 = 0.25;
+
+/// A fit whose standard error of β exceeds this fraction of β is poorly determined: the
+/// dispersion is not known to within a factor of about 2.
+pub const MAX_RELATIVE_SE_BETA: f64 = 0.5;
+
+/// A fit on fewer collapses than this is poorly determined whatever its standard errors
+/// say: the observed-information errors are asymptotic (many observations), and a
+/// two-parameter fit to a handful of brackets can look tight by accident.
+pub const MIN_COLLAPSES: usize = 5;
+
+impl Fit {
+    /// Why the fit is poorly determined ([`MAX_SE_LN_MEDIAN`], [`MAX_RELATIVE_SE_BETA`],
+    /// [`MIN_COLLAPSES`]), or `None` when it is not.
+    pub fn poorly_determined(&self) -> Option<String> {
+        let mut why = Vec::new();
+        if self.collapses < MIN_COLLAPSES {
+            why.push(format!(
+                "{} collapsed records (fewer than {MIN_COLLAPSES})",
+                self.collapses
+            ));
+        }
+        match self.se_ln_median {
+            Some(se) if se <= MAX_SE_LN_MEDIAN => {}
+            Some(se) => why.push(format!(
+                "standard error of ln median {se:.3} > {MAX_SE_LN_MEDIAN}"
+            )),
+            None => why.push("no standard error of ln median".into()),
+        }
+        match self.se_beta {
+            Some(se) if se <= MAX_RELATIVE_SE_BETA * self.beta => {}
+            Some(se) => why.push(format!(
+                "standard error of beta {se:.3} > {MAX_RELATIVE_SE_BETA} beta = {:.3}",
+                MAX_RELATIVE_SE_BETA * self.beta
+            )),
+            None => why.push("no standard error of beta".into()),
+        }
+        (!why.is_empty()).then(|| why.join(", "))
+    }
 }
 
 /// Standard normal CDF.
@@ -223,12 +269,41 @@ pub fn fit_lognormal(obs: &[Observation]) -> Result<Fit, String> {
         log_likelihood: -f(x),
         se_ln_median,
         se_beta,
+        collapses: obs
+            .iter()
+            .filter(|o| !matches!(o, Observation::RightCensored(_)))
+            .count(),
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn fit(se_ln_median: Option<f64>, se_beta: Option<f64>, collapses: usize) -> Fit {
+        Fit {
+            median: 0.5,
+            beta: 0.4,
+            log_likelihood: 0.0,
+            se_ln_median,
+            se_beta,
+            collapses,
+        }
+    }
+
+    /// Each threshold alone flags a fit; a fit inside all of them is not flagged.
+    #[test]
+    fn poorly_determined_flags_each_threshold() {
+        assert_eq!(fit(Some(0.1), Some(0.1), 20).poorly_determined(), None);
+        let flagged = |f: Fit, what: &str| {
+            let why = f.poorly_determined().expect("flagged");
+            assert!(why.contains(what), "{why}");
+        };
+        flagged(fit(Some(0.1), Some(0.1), 4), "4 collapsed records");
+        flagged(fit(Some(0.3), Some(0.1), 20), "ln median 0.300");
+        flagged(fit(Some(0.1), Some(0.21), 20), "beta 0.210");
+        flagged(fit(Some(0.1), None, 20), "no standard error of beta");
+    }
 
     #[test]
     fn normal_cdf_matches_tabulated_values() {

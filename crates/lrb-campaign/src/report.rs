@@ -261,6 +261,12 @@ fn field(s: &str) -> String {
     }
 }
 
+/// The `# units: …` first line of every table (the building model's kN, mm, s).
+fn units_line() -> String {
+    use lrb_solver::output::{MODEL_FORCE, MODEL_LENGTH, units_line};
+    format!("{}\n", units_line(MODEL_FORCE, MODEL_LENGTH))
+}
+
 fn num(x: f64) -> String {
     if x.is_finite() {
         format!("{x}")
@@ -277,7 +283,8 @@ pub fn runs_csv(rows: &[RunRow]) -> String {
         .collect();
     ids.sort_unstable();
     ids.dedup();
-    let mut s = String::from(
+    let mut s = units_line();
+    s.push_str(
         "record,components,seq,im,scale,status,ended_by,end_time_s,\
          peak_isolator_displacement_mm,peak_base_displacement_mm,peak_storey_drift_ratio,\
          peak_base_shear_kN,peak_roof_acceleration_g,min_axial_force_kN,max_axial_force_kN,\
@@ -328,7 +335,8 @@ pub fn runs_csv(rows: &[RunRow]) -> String {
 
 /// Per record: its outcome and what entered the fit.
 pub fn collapse_csv(outcomes: &[RecordOutcome]) -> String {
-    let mut s = String::from(
+    let mut s = units_line();
+    s.push_str(
         "record,runs,first_failure_im,first_failure_status,ended_by,survived_to_im,fit_entry,lower,upper\n",
     );
     for o in outcomes {
@@ -355,7 +363,8 @@ pub fn collapse_csv(outcomes: &[RecordOutcome]) -> String {
 
 /// Per level: counts and the EDP fractiles.
 pub fn stats_csv(stats: &[LevelStats]) -> String {
-    let mut s = String::from("level,survived,collapsed,no_convergence,truncated");
+    let mut s = units_line();
+    s.push_str("level,survived,collapsed,no_convergence,truncated");
     for (name, _) in EDPS {
         let _ = write!(s, ",{name}_median,{name}_p16,{name}_p84");
     }
@@ -378,9 +387,33 @@ pub fn stats_csv(stats: &[LevelStats]) -> String {
     s
 }
 
-/// The fitted fragility on a grid of 101 intensities from 0 to `top`.
-pub fn fragility_csv(fit: &Fit, top: f64) -> String {
-    let mut s = String::from("im,p_collapse\n");
+/// The fitted fragility on a grid of 101 intensities from 0 to `top`, after comment
+/// lines with the fit (and why it is poorly determined, [`Fit::poorly_determined`]);
+/// without a fit, the header alone after a `# not fitted: <reason>` line.
+pub fn fragility_csv(fit: &Result<Fit, String>, top: f64) -> String {
+    let mut s = units_line();
+    let fit = match fit {
+        Ok(f) => f,
+        Err(why) => {
+            let _ = writeln!(s, "# not fitted: {}", why.replace('\n', " "));
+            s.push_str("im,p_collapse\n");
+            return s;
+        }
+    };
+    let se = |x: Option<f64>| x.map_or(String::new(), num);
+    let _ = writeln!(
+        s,
+        "# lognormal (maximum likelihood): median={} beta={} se_ln_median={} se_beta={} collapses={}",
+        num(fit.median),
+        num(fit.beta),
+        se(fit.se_ln_median),
+        se(fit.se_beta),
+        fit.collapses
+    );
+    if let Some(why) = fit.poorly_determined() {
+        let _ = writeln!(s, "# warning: poorly determined: {why}");
+    }
+    s.push_str("im,p_collapse\n");
     for i in 0..=100 {
         let x = top * f64::from(i) / 100.0;
         let p = if x > 0.0 {

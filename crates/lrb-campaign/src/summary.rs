@@ -103,6 +103,13 @@ fn fragility_text(s: &mut String, rows: &[RunRow], policy: Policy) {
                 se(f.se_beta),
                 f.log_likelihood
             );
+            if let Some(why) = f.poorly_determined() {
+                let _ = writeln!(
+                    s,
+                    "warning: the fragility is poorly determined ({why}); more records or \
+                     finer levels are needed before its median and beta are used"
+                );
+            }
         }
         Err(e) => {
             let _ = writeln!(s, "fragility: not fitted: {e}");

@@ -14,7 +14,7 @@ use lrb_solver::{Control, Model, RunEnd, RunOptions, SolverChoice, output};
 use plotters::chart::SeriesLabelPosition;
 
 use crate::bench::median;
-use crate::plot::{COLORS, Panel, Series, render_svg};
+use crate::plot::{COLORS, Panel, PanelOptions, Series, render_svg};
 use crate::{CliResult, Progress, print_stdout};
 
 /// Global linear solver (overrides the model file's `analysis.solver`).
@@ -298,6 +298,7 @@ fn panel(title: String, x: &str, y: &str, series: Vec<Series>) -> Panel {
         series,
         markers: Vec::new(),
         legend: SeriesLabelPosition::UpperLeft,
+        options: PanelOptions::default(),
     }
 }
 

@@ -50,7 +50,7 @@ pub struct History {
 
 /// Splits a CSV line into trimmed cells (surrounding double quotes removed; no quoted
 /// commas, which a numeric history never needs).
-fn cells(line: &str) -> Vec<&str> {
+pub(crate) fn cells(line: &str) -> Vec<&str> {
     line.split(',')
         .map(|c| {
             let c = c.trim();

@@ -508,10 +508,12 @@ fn tables(meta: &Meta, rows: &[RunRow], policy: Policy) -> Vec<(String, String)>
         ("collapse.csv".to_string(), collapse_csv(&outcomes)),
         ("stats.csv".to_string(), stats_csv(&stats)),
     ];
-    if let Ok(fit) = fragility(&outcomes) {
-        let top = rows.iter().map(|r| r.im).fold(2.0 * fit.median, f64::max);
-        files.push(("fragility.csv".to_string(), fragility_csv(&fit, top)));
-    }
+    let fit = fragility(&outcomes);
+    let top = rows
+        .iter()
+        .map(|r| r.im)
+        .fold(fit.as_ref().map_or(0.0, |f| 2.0 * f.median), f64::max);
+    files.push(("fragility.csv".to_string(), fragility_csv(&fit, top)));
     files
 }
 

@@ -1,6 +1,8 @@
 //! The figures of `lrb ida`: IDA curves (intensity vs peak isolator displacement and vs
 //! peak storey drift, one line per record, collapses and numerical failures marked) and
 //! the collapse fragility (fitted lognormal and the records' collapse intensities).
+//! Each curve carries its record's name: in the legend for up to [`LEGEND_RECORDS`]
+//! records, else at the curve's end.
 
 use lrb_campaign::fragility::normal_cdf;
 use lrb_campaign::report::{Policy, fragility, record_outcomes};
@@ -8,7 +10,11 @@ use lrb_campaign::store::{Meta, RunRow, Status};
 use plotters::chart::SeriesLabelPosition;
 
 use crate::CliResult;
-use crate::plot::{COLORS, Marker, Markers, Panel, Series, render_svg};
+use crate::plot::{COLORS, Marker, Markers, Panel, PanelOptions, Series, render_svg};
+
+/// Up to this many records the IDA curves are named in a legend; beyond it (a P695 set
+/// has 44) each name is written at its curve's end instead.
+pub const LEGEND_RECORDS: usize = 12;
 
 /// One record's runs, sorted by level.
 fn records(rows: &[RunRow]) -> Vec<Vec<&RunRow>> {
@@ -31,7 +37,8 @@ fn ida_panel(meta: &Meta, rows: &[RunRow], x_label: &str, edp: &dyn Fn(&RunRow) 
     let mut collapsed = Vec::new();
     let mut failed = Vec::new();
     let mut truncated = Vec::new();
-    for (i, runs) in records(rows).iter().enumerate() {
+    let records = records(rows);
+    for (i, runs) in records.iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
         // The curve: survived runs up to the first non-surviving one, which ends it.
         let mut points = Vec::new();
@@ -46,13 +53,13 @@ fn ida_panel(meta: &Meta, rows: &[RunRow], x_label: &str, edp: &dyn Fn(&RunRow) 
             break;
         }
         series.push(Series {
-            label: String::new(),
+            label: runs[0].record.clone(),
             color,
             points,
         });
     }
     Panel {
-        title: format!("IDA curves ({} records)", records(rows).len()),
+        title: format!("IDA curves ({} records)", records.len()),
         x_label: x_label.into(),
         y_label: meta.im.label(),
         series,
@@ -74,11 +81,16 @@ fn ida_panel(meta: &Meta, rows: &[RunRow], x_label: &str, edp: &dyn Fn(&RunRow) 
             },
         ],
         legend: SeriesLabelPosition::LowerRight,
+        options: PanelOptions {
+            end_labels: records.len() > LEGEND_RECORDS,
+            ..PanelOptions::default()
+        },
     }
 }
 
 /// The fragility panel: fitted CDF and the fraction of records collapsed at or below
-/// each record's collapse level.
+/// each record's collapse level, on axes from 0 (x: to the highest level run, or twice
+/// the fitted median; y: the probability, 0 to 1).
 fn fragility_panel(meta: &Meta, rows: &[RunRow], policy: Policy) -> Panel {
     let outcomes = record_outcomes(rows, policy);
     let mut levels: Vec<f64> = outcomes
@@ -97,14 +109,20 @@ fn fragility_panel(meta: &Meta, rows: &[RunRow], policy: Policy) -> Panel {
         .filter(|&(i, x)| levels.get(i + 1) != Some(x))
         .map(|(i, &x)| (x, (i + 1) as f64 / n, COLORS[3]))
         .collect();
-    let top = rows.iter().map(|r| r.im).fold(0.0, f64::max);
+    let mut top = rows.iter().map(|r| r.im).fold(0.0, f64::max);
     let mut series = Vec::new();
     let mut title = "collapse fragility: not fitted".to_string();
     if let Ok(fit) = fragility(&outcomes) {
-        let top = top.max(2.0 * fit.median);
+        top = top.max(2.0 * fit.median);
         title = format!(
-            "collapse fragility: median {:.3}, beta {:.3}",
-            fit.median, fit.beta
+            "collapse fragility: median {:.3}, beta {:.3}{}",
+            fit.median,
+            fit.beta,
+            if fit.poorly_determined().is_some() {
+                " (poorly determined)"
+            } else {
+                ""
+            }
         );
         series.push(Series {
             label: "lognormal (maximum likelihood)".into(),
@@ -128,6 +146,11 @@ fn fragility_panel(meta: &Meta, rows: &[RunRow], policy: Policy) -> Panel {
             points: empirical,
         }],
         legend: SeriesLabelPosition::LowerRight,
+        options: PanelOptions {
+            x_range: Some((0.0, if top > 0.0 { 1.05 * top } else { 1.0 })),
+            y_range: Some((0.0, 1.0)),
+            end_labels: false,
+        },
     }
 }
 

@@ -19,6 +19,7 @@
 pub mod bench;
 pub mod building;
 pub mod check_tangent;
+pub mod csv_plot;
 pub mod history;
 pub mod ida;
 pub mod ida_plot;
@@ -92,6 +93,8 @@ pub enum Command {
     /// an SQLite database (re-running resumes it), then a summary, CSV tables, IDA curves
     /// and the collapse fragility. `lrb ida report | export | merge` work on databases.
     Ida(Box<ida::IdaArgs>),
+    /// Plot one column of a CSV file against another as SVG (default F vs u: hysteresis).
+    Plot(csv_plot::PlotArgs),
 }
 
 /// Progress messages on stderr, unless `--quiet`.
@@ -139,6 +142,7 @@ pub fn execute(cli: &Cli) -> CliResult<()> {
         Command::Bench(a) => bench::run(a, progress),
         Command::Building(a) => building::run(a, progress),
         Command::Ida(a) => ida::run(a, progress),
+        Command::Plot(a) => csv_plot::run(a, progress),
     }
 }
 

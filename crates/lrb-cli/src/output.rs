@@ -1,9 +1,11 @@
 //! The per-step CSV row shared by `lrb run` and the curve files of `lrb thesis`.
 //! Numbers are written in their shortest round-trip form (lossless), switching to
-//! exponent notation for very small or very large magnitudes.
+//! exponent notation for very small or very large magnitudes. Every file opens with a
+//! `# units: …` line (the parameter file's declared units, `docs/outputs.md`).
 
-use lead_rubber::Step2d;
 use lead_rubber::drivers::Record;
+use lead_rubber::params::{UNIT_SYSTEMS, UnitSystem};
+use lead_rubber::{BearingParams, Step2d};
 
 /// Columns every output row has, in order (the `lrb run` contract).
 pub const REQUIRED_COLUMNS: [&str; 14] = [
@@ -34,6 +36,13 @@ pub const EXTRA_COLUMNS: [&str; 6] = [
     "outer_iterations",
     "residual",
 ];
+
+/// The `# units: …` line (no newline) of the outputs of `params`: its declared `units`
+/// (validated when the parameters were read; kN-mm-s by default).
+pub fn units_line(params: &BearingParams) -> String {
+    let u = UnitSystem::parse(&params.spec().units).unwrap_or(UNIT_SYSTEMS[0]);
+    lrb_solver::output::units_line(u.force, u.length)
+}
 
 /// The header line (no newline).
 pub fn header() -> String {
@@ -86,9 +95,11 @@ pub fn row(step: &Step2d, iterations: u32, outer: u32) -> String {
     out.join(",")
 }
 
-/// A whole driver record as CSV text (header and rows).
-pub fn records_csv(records: &[Record]) -> String {
-    let mut s = header();
+/// A whole driver record of `params` as CSV text (units line, header and rows).
+pub fn records_csv(params: &BearingParams, records: &[Record]) -> String {
+    let mut s = units_line(params);
+    s.push('\n');
+    s.push_str(&header());
     s.push('\n');
     for r in records {
         s.push_str(&row(&r.step, r.local_iterations, r.axial_iterations));

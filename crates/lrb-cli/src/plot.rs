@@ -1,10 +1,29 @@
 //! Small figure description rendered with plotters' SVG backend: panels of labelled line
 //! series and marker sets, each with a legend. Kept generic so each thesis figure is a
 //! few lines of data, not of drawing code.
+//!
+//! Sub-pixel output: plotters rounds every coordinate to a whole backend pixel, which
+//! draws a near-flat curve as a staircase. The figure is therefore drawn on a backend
+//! [`SCALE`] times larger (every size below is multiplied by it) and shown at its nominal
+//! size through the SVG `viewBox`, so coordinates resolve 1/[`SCALE`] of a pixel — two
+//! decimals — at about the file size of whole pixels.
 
 use plotters::prelude::*;
 
 use crate::CliResult;
+
+/// Backend pixels per displayed pixel (see the module docs).
+pub const SCALE: u32 = 100;
+
+/// `n` displayed pixels in backend pixels.
+const fn px(n: u32) -> u32 {
+    n * SCALE
+}
+
+/// `n` displayed pixels as a signed backend offset.
+const fn off(n: i32) -> i32 {
+    n * SCALE as i32
+}
 
 /// Line colours, one per series in order (distinct on white, colour-blind tolerable).
 pub const COLORS: [RGBColor; 6] = [
@@ -38,8 +57,8 @@ pub enum Marker {
     Triangle,
 }
 
-/// A labelled set of markers; each point has its own colour (e.g. that of its curve),
-/// the legend entry is drawn in black.
+/// A labelled set of markers; each point has its own colour (e.g. that of its curve).
+/// The legend entry takes the points' colour when they all share one, else black.
 #[derive(Debug, Clone)]
 pub struct Markers {
     /// Legend label.
@@ -65,6 +84,20 @@ pub struct Panel {
     pub markers: Vec<Markers>,
     /// Where the legend goes.
     pub legend: SeriesLabelPosition,
+    /// Axis ranges and how series are labelled.
+    pub options: PanelOptions,
+}
+
+/// Optional settings of a [`Panel`] (the default: ranges from the data, a legend).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PanelOptions {
+    /// Fixed x range instead of the padded data bounds.
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed y range instead of the padded data bounds.
+    pub y_range: Option<(f64, f64)>,
+    /// Label each series with its name at its last point instead of in the legend (many
+    /// series, e.g. one per record).
+    pub end_labels: bool,
 }
 
 impl Panel {
@@ -97,8 +130,8 @@ impl Panel {
                 (a - d, b + d)
             }
         };
-        let (x0, x1) = pad(x0, x1);
-        let (y0, y1) = pad(y0, y1);
+        let (x0, x1) = self.options.x_range.unwrap_or_else(|| pad(x0, x1));
+        let (y0, y1) = self.options.y_range.unwrap_or_else(|| pad(y0, y1));
         (x0, x1, y0, y1)
     }
 }
@@ -107,8 +140,8 @@ fn perr(e: impl std::fmt::Display) -> String {
     format!("cannot draw the figure: {e}")
 }
 
-/// Renders panels laid out in `(rows, cols)` to an SVG document of `size` pixels, under
-/// an optional overall caption.
+/// Renders panels laid out in `(rows, cols)` to an SVG document of `size` (displayed)
+/// pixels, under an optional overall caption.
 pub fn render_svg(
     caption: Option<&str>,
     panels: &[Panel],
@@ -117,10 +150,10 @@ pub fn render_svg(
 ) -> CliResult<String> {
     let mut buf = String::new();
     {
-        let root = SVGBackend::with_string(&mut buf, size).into_drawing_area();
+        let root = SVGBackend::with_string(&mut buf, (px(size.0), px(size.1))).into_drawing_area();
         root.fill(&WHITE).map_err(perr)?;
         let body = match caption {
-            Some(c) => root.titled(c, ("sans-serif", 22)).map_err(perr)?,
+            Some(c) => root.titled(c, ("sans-serif", px(22))).map_err(perr)?,
             None => root.clone(),
         };
         for (panel, area) in panels.iter().zip(body.split_evenly(layout).iter()) {
@@ -128,7 +161,16 @@ pub fn render_svg(
         }
         root.present().map_err(perr)?;
     }
-    Ok(buf)
+    // Displayed size: the nominal pixels (the viewBox keeps the backend's).
+    let backend = format!("width=\"{}\" height=\"{}\"", px(size.0), px(size.1));
+    let shown = format!("width=\"{}\" height=\"{}\"", size.0, size.1);
+    Ok(buf.replacen(&backend, &shown, 1))
+}
+
+/// The one colour every point has, if they share one.
+fn common_color(points: &[(f64, f64, RGBColor)]) -> Option<RGBColor> {
+    let first = points.first()?.2;
+    points.iter().all(|p| p.2 == first).then_some(first)
 }
 
 fn draw_panel(
@@ -136,67 +178,108 @@ fn draw_panel(
     area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
 ) -> CliResult<()> {
     let (x0, x1, y0, y1) = panel.bounds();
+    let font = |n: u32| ("sans-serif", px(n));
     let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
+        .caption(&panel.title, font(18))
+        .margin(px(12))
+        .x_label_area_size(px(45))
+        .y_label_area_size(px(60))
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(perr)?;
     chart
         .configure_mesh()
         .x_desc(panel.x_label.as_str())
         .y_desc(panel.y_label.as_str())
-        .label_style(("sans-serif", 14))
-        .light_line_style(RGBColor(235, 235, 235))
+        .label_style(font(14))
+        .axis_desc_style(font(14))
+        .set_all_tick_mark_size(px(5))
+        .axis_style(BLACK.stroke_width(px(1)))
+        .bold_line_style(RGBColor(215, 215, 215).stroke_width(px(1)))
+        .light_line_style(RGBColor(235, 235, 235).stroke_width(px(1)))
         .draw()
         .map_err(perr)?;
+    let mut legend = false;
     for s in &panel.series {
         let c = s.color;
         let drawn = chart
-            .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                s.points.iter().copied(),
+                c.stroke_width(px(2)),
+            ))
             .map_err(perr)?;
-        // An unlabelled series (one of many, e.g. a curve per record) has no legend entry.
-        if !s.label.is_empty() {
+        // An unlabelled series (one of many) has no legend entry; with end labels the
+        // name goes at the curve's last point.
+        if s.label.is_empty() {
+            continue;
+        }
+        if panel.options.end_labels {
+            if let Some(&end) = s
+                .points
+                .iter()
+                .rev()
+                .find(|(x, y)| x.is_finite() && y.is_finite())
+            {
+                let style = font(11).into_text_style(area).color(&c);
+                chart
+                    .draw_series(std::iter::once(
+                        EmptyElement::at(end)
+                            + Text::new(s.label.clone(), (off(4), off(-6)), style),
+                    ))
+                    .map_err(perr)?;
+            }
+        } else {
+            legend = true;
             drawn.label(s.label.as_str()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                PathElement::new(vec![(x, y), (x + off(20), y)], c.stroke_width(px(2)))
             });
         }
     }
     for m in panel.markers.iter().filter(|m| !m.points.is_empty()) {
+        legend = true;
         let label = m.label.as_str();
         let pts = m.points.iter();
+        let k = common_color(&m.points).unwrap_or(BLACK);
         match m.marker {
             Marker::Circle => {
                 chart
-                    .draw_series(pts.map(|&(x, y, c)| Circle::new((x, y), 5, c.filled())))
+                    .draw_series(pts.map(|&(x, y, c)| Circle::new((x, y), px(5), c.filled())))
                     .map_err(perr)?
                     .label(label)
-                    .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));
+                    .legend(move |(x, y)| Circle::new((x + off(10), y), px(5), k.filled()));
             }
             Marker::Cross => {
                 chart
-                    .draw_series(pts.map(|&(x, y, c)| Cross::new((x, y), 6, c.stroke_width(2))))
+                    .draw_series(
+                        pts.map(|&(x, y, c)| Cross::new((x, y), px(6), c.stroke_width(px(2)))),
+                    )
                     .map_err(perr)?
                     .label(label)
-                    .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
+                    .legend(move |(x, y)| {
+                        Cross::new((x + off(10), y), px(6), k.stroke_width(px(2)))
+                    });
             }
             Marker::Triangle => {
                 chart
-                    .draw_series(pts.map(|&(x, y, c)| TriangleMarker::new((x, y), 6, c.filled())))
+                    .draw_series(
+                        pts.map(|&(x, y, c)| TriangleMarker::new((x, y), px(6), c.filled())),
+                    )
                     .map_err(perr)?
                     .label(label)
-                    .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, BLACK.filled()));
+                    .legend(move |(x, y)| TriangleMarker::new((x + off(10), y), px(6), k.filled()));
             }
         }
     }
-    chart
-        .configure_series_labels()
-        .position(panel.legend.clone())
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()
-        .map_err(perr)?;
+    if legend {
+        chart
+            .configure_series_labels()
+            .position(panel.legend.clone())
+            .margin(px(10))
+            .legend_area_size(px(30))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.stroke_width(px(1)))
+            .label_font(font(14))
+            .draw()
+            .map_err(perr)?;
+    }
     Ok(())
 }

@@ -63,6 +63,7 @@ fn drive(
     label: &str,
     progress: Progress,
 ) -> Result<(), Stop> {
+    writeln!(out, "{}", output::units_line(&params))?;
     writeln!(out, "{},{}", output::header(), THERMAL_COLUMNS.join(","))?;
     let heating = params.heating().map(|h| h.initial_temperature);
     let mut el = BasicElement2d::new(params).map_err(|e| Stop::Step(0, e.to_string()))?;

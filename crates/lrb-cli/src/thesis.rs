@@ -17,7 +17,7 @@ use lead_rubber::drivers::{
 use plotters::chart::SeriesLabelPosition;
 
 use crate::output::{num, records_csv};
-use crate::plot::{COLORS, Marker, Markers, Panel, Series, render_svg};
+use crate::plot::{COLORS, Marker, Markers, Panel, PanelOptions, Series, render_svg};
 use crate::reference::{Specimen, lookup};
 use crate::{CliResult, Progress, print_stdout};
 
@@ -97,7 +97,7 @@ pub fn run(args: &ThesisArgs, progress: Progress) -> CliResult<()> {
             write_file(
                 dir,
                 &format!("monotonic_{}_{}.csv", specimen.key(), load_tag(p)),
-                &records_csv(&records),
+                &records_csv(&params, &records),
                 &mut written,
             )?;
             progress.say(format!(
@@ -127,7 +127,7 @@ pub fn run(args: &ThesisArgs, progress: Progress) -> CliResult<()> {
         write_file(
             dir,
             &format!("cyclic_lrb_{}.csv", load_tag(p)),
-            &records_csv(&records),
+            &records_csv(&lrb, &records),
             &mut written,
         )?;
         progress.say(format!(
@@ -177,7 +177,8 @@ pub fn run(args: &ThesisArgs, progress: Progress) -> CliResult<()> {
 /// `critical_points.csv`: one row per specimen and load, empty cells where there is no
 /// critical point.
 pub fn critical_points_csv(sweeps: &[(Specimen, Vec<Sweep>)]) -> String {
-    let mut s = format!("{CRITICAL_POINTS_HEADER}\n");
+    let units = lrb_solver::output::units_line("kN", "mm");
+    let mut s = format!("{units}\n{CRITICAL_POINTS_HEADER}\n");
     for (specimen, runs) in sweeps {
         for r in runs {
             let (f, u) = r.critical.map_or((String::new(), String::new()), |c| {
@@ -307,6 +308,7 @@ pub fn force_figure(specimen: Specimen, runs: &[Sweep]) -> CliResult<String> {
             },
         ],
         legend: SeriesLabelPosition::LowerLeft,
+        options: PanelOptions::default(),
     };
     render_svg(None, &[panel], (1, 1), (900, 620))
 }
@@ -329,6 +331,7 @@ pub fn shortening_figure(specimen: Specimen, runs: &[Sweep]) -> CliResult<String
         series,
         markers: Vec::new(),
         legend: SeriesLabelPosition::UpperLeft,
+        options: PanelOptions::default(),
     };
     render_svg(None, &[panel], (1, 1), (900, 620))
 }
@@ -349,6 +352,7 @@ pub fn cyclic_figure(runs: &[(f64, f64, Vec<Record>)]) -> CliResult<String> {
             }],
             markers: Vec::new(),
             legend: SeriesLabelPosition::UpperLeft,
+            options: PanelOptions::default(),
         })
         .collect();
     render_svg(

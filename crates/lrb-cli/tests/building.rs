@@ -27,7 +27,7 @@ fn temp(name: &str) -> PathBuf {
 
 fn csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|c| c.parse::<f64>().unwrap()).collect())
@@ -120,7 +120,9 @@ fn building_3d_writes_histories_peaks_convergence_and_figures() {
     let svg = std::fs::read_to_string(out.join("hysteresis.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("base shear vs base displacement"));
     let peaks = std::fs::read_to_string(out.join("peaks.csv")).unwrap();
-    assert!(peaks.starts_with("quantity,value,unit,time_s,where\n"));
+    assert!(peaks.starts_with(
+        "# units: force=kN length=mm time=s\nquantity,value,unit,time_s,where\n"
+    ));
     assert!(peaks.contains("bearing axial force P min (negative = uplift)"));
     let _ = std::fs::remove_dir_all(&out);
 }

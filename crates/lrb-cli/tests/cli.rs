@@ -101,7 +101,7 @@ struct Csv {
 
 impl Csv {
     fn parse(s: &str) -> Csv {
-        let mut lines = s.lines();
+        let mut lines = s.lines().filter(|l| !l.starts_with('#'));
         let header = lines
             .next()
             .expect("header")
@@ -163,6 +163,7 @@ fn thesis_reproduces_the_reference_table_and_writes_every_file() {
     // Critical points against the thesis model column.
     let cp = std::fs::read_to_string(dir.join("critical_points.csv")).unwrap();
     let mut lines = cp.lines();
+    assert_eq!(lines.next(), Some("# units: force=kN length=mm time=s"));
     assert_eq!(lines.next(), Some("model,P_kN,Fcr_kN,ucr_mm"));
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 10, "{cp}");

@@ -68,7 +68,7 @@ fn run_file(tmp: &TempDir, file: &Path, p: f64) -> (String, String) {
         "--history",
         h.to_str().unwrap(),
     ]);
-    let mut lines = csv.lines();
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let (iu, i_f, ik) = (col("u"), col("F"), col("dF_du_P"));
@@ -93,7 +93,7 @@ fn thesis_parameter_files_give_the_presets_critical_points_to_the_printed_digits
     let out = tmp.0.join("thesis");
     lrb(&["thesis", "-q", "--out", out.to_str().unwrap()]);
     let table = std::fs::read_to_string(out.join("critical_points.csv")).unwrap();
-    let mut lines = table.lines();
+    let mut lines = table.lines().filter(|l| !l.starts_with('#'));
     assert_eq!(lines.next(), Some(CRITICAL_POINTS_HEADER));
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let mut critical = 0;

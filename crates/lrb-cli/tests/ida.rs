@@ -75,13 +75,15 @@ fn ida_runs_a_small_campaign_and_writes_every_output() {
         "runs.csv",
         "collapse.csv",
         "stats.csv",
+        "fragility.csv",
         "ida-curves.svg",
         "fragility.svg",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
     let runs = std::fs::read_to_string(out.join("runs.csv")).unwrap();
-    assert_eq!(runs.lines().count(), 7, "{runs}");
+    // The units line, the header and six runs.
+    assert_eq!(runs.lines().count(), 8, "{runs}");
     assert!(runs.contains(",collapsed,isolator_displacement,"), "{runs}");
     let db = out.join("ida.sqlite");
     let e = lrb(&["ida", "export", "--db", s(&db)]);
@@ -225,8 +227,9 @@ fn a_bearing_limit_state_in_the_collapse_table_ends_the_run_as_collapse() {
     let o = lrb(&a);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
-    let header: Vec<&str> = runs.lines().next().unwrap().split(',').collect();
-    let row: Vec<&str> = runs.lines().nth(1).unwrap().split(',').collect();
+    let mut lines = runs.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| row[header.iter().position(|h| *h == name).unwrap()];
     assert_eq!(col("status"), "collapsed", "{runs}");
     assert_eq!(col("ended_by"), "shear_rupture", "{runs}");

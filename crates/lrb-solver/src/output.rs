@@ -22,6 +22,21 @@ pub fn num(x: f64) -> String {
     }
 }
 
+/// The first line of every CSV file the tools write: the unit system of its numbers
+/// (`docs/outputs.md`). Readers skip lines starting with `#`.
+pub fn units_line(force: &str, length: &str) -> String {
+    format!("# units: force={force} length={length} time=s")
+}
+
+/// The units of a building model and of everything derived from it (kN, mm, s).
+pub const MODEL_FORCE: &str = "kN";
+/// The length unit of a building model.
+pub const MODEL_LENGTH: &str = "mm";
+
+/// The peak entry counting bearing-steps past the critical point (a count over the run,
+/// timed at 0).
+const PAST_CRITICAL_STEPS: &str = "bearing steps past the critical point";
+
 /// One peak value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Peak {
@@ -196,7 +211,7 @@ impl Results {
             label(x.min_p.0),
         );
         peaks.push(
-            "bearing steps past the critical point".into(),
+            PAST_CRITICAL_STEPS.into(),
             (0, x.past_critical as f64),
             "-",
             String::new(),
@@ -317,8 +332,14 @@ impl Results {
     }
 }
 
+/// Writes `text` to `dir/name`; a CSV file is opened by the model's [`units_line`].
 fn write(dir: &Path, name: &str, text: &str, written: &mut Vec<String>) -> Result<(), SolverError> {
     let path = dir.join(name);
+    let text = if name.ends_with(".csv") {
+        format!("{}\n{text}", units_line(MODEL_FORCE, MODEL_LENGTH))
+    } else {
+        text.to_string()
+    };
     std::fs::write(&path, text)
         .map_err(|e| SolverError::Io(format!("cannot write `{}`: {e}", path.display())))?;
     written.push(name.to_string());
@@ -492,6 +513,16 @@ pub fn gravity_csv(r: &Results) -> String {
 pub fn peaks_csv(r: &Results) -> String {
     let mut s = String::from("quantity,value,unit,time_s,where\n");
     for p in r.peaks() {
+        // A count over the whole run has no time: printed as a count, or `none`.
+        if p.quantity == PAST_CRITICAL_STEPS {
+            let count = if p.value == 0.0 {
+                "none".to_string()
+            } else {
+                num(p.value)
+            };
+            let _ = writeln!(s, "  {:<45} {count:>12}", p.quantity);
+            continue;
+        }
         let _ = writeln!(
             s,
             "{},{},{},{},{}",
@@ -560,10 +591,22 @@ pub fn summary_text(r: &Results) -> String {
             periods.join(", ")
         }
     );
+    // A coefficient that is exactly zero (no mass- or no stiffness-proportional damping)
+    // is printed as `0`, not `0.0000e0`.
+    let coefficient = |x: f64| {
+        if x == 0.0 {
+            "0".to_string()
+        } else {
+            format!("{x:.4e}")
+        }
+    };
     let _ = writeln!(
         s,
-        "isolation: T_d = 2*pi*sqrt(M/sum Kd) = {:.2} s, sum Qd / W = {:.3}; damping a0 = {:.4e} 1/s, a1 = {:.4e} s",
-        i.isolation.0, i.isolation.1, i.damping.0, i.damping.1
+        "isolation: T_d = 2*pi*sqrt(M/sum Kd) = {:.2} s, sum Qd / W = {:.3}; damping a0 = {} 1/s, a1 = {} s",
+        i.isolation.0,
+        i.isolation.1,
+        coefficient(i.damping.0),
+        coefficient(i.damping.1)
     );
     let _ = writeln!(
         s,
@@ -590,6 +633,16 @@ pub fn summary_text(r: &Results) -> String {
     );
     let _ = writeln!(s, "peaks:");
     for p in r.peaks() {
+        // A count over the whole run has no time: printed as a count, or `none`.
+        if p.quantity == PAST_CRITICAL_STEPS {
+            let count = if p.value == 0.0 {
+                "none".to_string()
+            } else {
+                num(p.value)
+            };
+            let _ = writeln!(s, "  {:<45} {count:>12}", p.quantity);
+            continue;
+        }
         let _ = writeln!(
             s,
             "  {:<45} {:>12} {:<3} at t = {:>7.3} s {}",

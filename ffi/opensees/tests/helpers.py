@@ -49,7 +49,7 @@ def lrb_run(tmp_path: Path, preset: str, u: list[float], axial: list[float],
     subprocess.run(args, check=True, capture_output=True, text=True)
     with out.open() as f:
         return [{k: float(v) if v != "" else math.nan for k, v in row.items()}
-                for row in csv.DictReader(f)]
+                for row in csv.DictReader(line for line in f if not line.startswith("#"))]
 
 
 def height(preset: str) -> float:

@@ -115,7 +115,7 @@ def lrb_run_history(tmp_path: Path, params: Path, tag: str,
                     "--out", str(out)], check=True, capture_output=True, text=True)
     with out.open() as f:
         ref = [{k: float(v) if v != "" else math.nan for k, v in row.items()}
-               for row in csv.DictReader(f)]
+               for row in csv.DictReader(line for line in f if not line.startswith("#"))]
     assert len(ref) == len(rows)
     return ref
 
