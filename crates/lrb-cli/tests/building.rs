@@ -63,6 +63,19 @@ fn building_3d_writes_histories_peaks_convergence_and_figures() {
         stdout.contains("convergence:") && stdout.contains("peaks:"),
         "{stdout}"
     );
+    // The sample's damping is stiffness-proportional only: a0 is printed `0`; the count of
+    // bearing-steps past the critical point is a count (or `none`), without a time.
+    assert!(stdout.contains("damping a0 = 0 1/s, a1 = "), "{stdout}");
+    assert!(!stdout.contains("0.0000e0"), "{stdout}");
+    let past = stdout
+        .lines()
+        .find(|l| l.contains("bearing steps past the critical point"))
+        .expect("the past-critical line");
+    let count = past.split_whitespace().last().unwrap();
+    assert!(
+        count == "none" || count.parse::<u64>().is_ok_and(|n| n > 0),
+        "{past}"
+    );
     for f in [
         "history.csv",
         "displacements.csv",
@@ -120,9 +133,9 @@ fn building_3d_writes_histories_peaks_convergence_and_figures() {
     let svg = std::fs::read_to_string(out.join("hysteresis.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("base shear vs base displacement"));
     let peaks = std::fs::read_to_string(out.join("peaks.csv")).unwrap();
-    assert!(peaks.starts_with(
-        "# units: force=kN length=mm time=s\nquantity,value,unit,time_s,where\n"
-    ));
+    assert!(
+        peaks.starts_with("# units: force=kN length=mm time=s\nquantity,value,unit,time_s,where\n")
+    );
     assert!(peaks.contains("bearing axial force P min (negative = uplift)"));
     let _ = std::fs::remove_dir_all(&out);
 }
