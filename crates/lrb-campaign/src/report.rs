@@ -427,11 +427,12 @@ pub fn fragility_csv(fit: &Result<Fit, String>, top: f64) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::edp::Peaks;
 
-    fn row(record: &str, im: f64, status: Status) -> RunRow {
+    /// A run of `record` at `im` with `status` (the other fields minimal).
+    pub(crate) fn row(record: &str, im: f64, status: Status) -> RunRow {
         RunRow {
             record: record.into(),
             components: "x".into(),
@@ -453,6 +454,44 @@ mod tests {
             program_version: String::new(),
             limits: Vec::new(),
         }
+    }
+
+    /// `fragility.csv` is written with and without a fit: a fit on three collapses carries
+    /// the poorly-determined warning before its header, no fit the reason and no rows.
+    #[test]
+    fn fragility_csv_states_the_fit_its_warning_or_why_there_is_none() {
+        let rows = [
+            row("A", 0.2, Status::Survived),
+            row("A", 0.3, Status::Collapsed),
+            row("B", 0.3, Status::Survived),
+            row("B", 0.4, Status::Collapsed),
+            row("C", 0.4, Status::Survived),
+            row("C", 0.6, Status::Collapsed),
+            row("D", 0.5, Status::Survived),
+        ];
+        let fit = fragility(&record_outcomes(&rows, Policy::default()));
+        assert_eq!(fit.as_ref().map(|f| f.collapses), Ok(3));
+        let csv = fragility_csv(&fit, 1.0);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert!(lines[0].starts_with("# units: "), "{csv}");
+        assert!(
+            lines[1].starts_with("# lognormal (maximum likelihood): median="),
+            "{csv}"
+        );
+        assert!(
+            lines[2].starts_with("# warning: poorly determined: 3 collapsed records"),
+            "{csv}"
+        );
+        assert_eq!((lines[3], lines.len()), ("im,p_collapse", 4 + 101), "{csv}");
+
+        let none = [row("A", 0.2, Status::Survived)];
+        let csv = fragility_csv(&fragility(&record_outcomes(&none, Policy::default())), 1.0);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert!(
+            lines[1].starts_with("# not fitted: no record collapsed"),
+            "{csv}"
+        );
+        assert_eq!(&lines[2..], ["im,p_collapse"], "{csv}");
     }
 
     /// A record truncated at 0.3 after surviving 0.2 counts as collapsed in (0.2, 0.3] by

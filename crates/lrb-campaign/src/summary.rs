@@ -226,3 +226,43 @@ pub fn summary_text(meta: &Meta, rows: &[RunRow], policy: Policy) -> String {
     failures_text(&mut s, rows, Status::Truncated);
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::tests::row;
+
+    /// The summary warns when the fit rests on too few collapses, and not otherwise.
+    #[test]
+    fn summary_warns_of_a_poorly_determined_fragility() {
+        let mut rows = vec![
+            row("A", 0.2, Status::Survived),
+            row("A", 0.3, Status::Collapsed),
+            row("B", 0.3, Status::Survived),
+            row("B", 0.4, Status::Collapsed),
+            row("C", 0.4, Status::Survived),
+            row("C", 0.6, Status::Collapsed),
+        ];
+        let text = |rows: &[RunRow]| {
+            let mut s = String::new();
+            fragility_text(&mut s, rows, Policy::default());
+            s
+        };
+        let few = text(&rows);
+        assert!(
+            few.contains("warning: the fragility is poorly determined (3 collapsed records"),
+            "{few}"
+        );
+        // 40 records with collapse brackets spread over 0.2..0.6: well determined.
+        rows.clear();
+        for i in 0..40 {
+            let id = format!("R{i}");
+            let b = 0.2 + 0.01 * f64::from(i);
+            rows.push(row(&id, b - 0.01, Status::Survived));
+            rows.push(row(&id, b, Status::Collapsed));
+        }
+        let many = text(&rows);
+        assert!(many.contains("fragility (lognormal"), "{many}");
+        assert!(!many.contains("warning"), "{many}");
+    }
+}
