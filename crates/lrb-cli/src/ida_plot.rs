@@ -32,7 +32,12 @@ fn records(rows: &[RunRow]) -> Vec<Vec<&RunRow>> {
 }
 
 /// One IDA panel: `edp(run)` on x, the level on y.
-fn ida_panel(meta: &Meta, rows: &[RunRow], x_label: &str, edp: &dyn Fn(&RunRow) -> f64) -> Panel {
+fn ida_panel(
+    im_label: &str,
+    rows: &[RunRow],
+    x_label: &str,
+    edp: &dyn Fn(&RunRow) -> f64,
+) -> Panel {
     let mut series = Vec::new();
     let mut collapsed = Vec::new();
     let mut failed = Vec::new();
@@ -61,7 +66,7 @@ fn ida_panel(meta: &Meta, rows: &[RunRow], x_label: &str, edp: &dyn Fn(&RunRow) 
     Panel {
         title: format!("IDA curves ({} records)", records.len()),
         x_label: x_label.into(),
-        y_label: meta.im.label(),
+        y_label: im_label.into(),
         series,
         markers: vec![
             Markers {
@@ -91,7 +96,7 @@ fn ida_panel(meta: &Meta, rows: &[RunRow], x_label: &str, edp: &dyn Fn(&RunRow) 
 /// The fragility panel: fitted CDF and the fraction of records collapsed at or below
 /// each record's collapse level, on axes from 0 (x: to the highest level run, or twice
 /// the fitted median; y: the probability, 0 to 1).
-fn fragility_panel(meta: &Meta, rows: &[RunRow], policy: Policy) -> Panel {
+fn fragility_panel(im_label: &str, rows: &[RunRow], policy: Policy) -> Panel {
     let outcomes = record_outcomes(rows, policy);
     let mut levels: Vec<f64> = outcomes
         .iter()
@@ -137,7 +142,7 @@ fn fragility_panel(meta: &Meta, rows: &[RunRow], policy: Policy) -> Panel {
     }
     Panel {
         title,
-        x_label: meta.im.label(),
+        x_label: im_label.into(),
         y_label: "P(collapse)".into(),
         series,
         markers: vec![Markers {
@@ -156,12 +161,13 @@ fn fragility_panel(meta: &Meta, rows: &[RunRow], policy: Policy) -> Panel {
 
 /// `(file name, SVG)` of the figures.
 pub fn figures(meta: &Meta, rows: &[RunRow], policy: Policy) -> CliResult<Vec<(String, String)>> {
-    let title = format!("{}: {}", meta.model_name, meta.im.label());
+    let im = meta.im.label();
+    let title = format!("{}: {im}", meta.model_name);
     let curves = [
-        ida_panel(meta, rows, "peak isolator displacement [mm]", &|r| {
+        ida_panel(&im, rows, "peak isolator displacement [mm]", &|r| {
             r.peaks.isolator_displacement
         }),
-        ida_panel(meta, rows, "peak storey drift ratio [-]", &|r| {
+        ida_panel(&im, rows, "peak storey drift ratio [-]", &|r| {
             r.peaks.storey_drift
         }),
     ];
@@ -174,10 +180,81 @@ pub fn figures(meta: &Meta, rows: &[RunRow], policy: Policy) -> CliResult<Vec<(S
             "fragility.svg".into(),
             render_svg(
                 Some(&title),
-                &[fragility_panel(meta, rows, policy)],
+                &[fragility_panel(&im, rows, policy)],
                 (1, 1),
                 (900, 620),
             )?,
         ),
     ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lrb_campaign::edp::Peaks;
+
+    fn run(record: &str, im: f64, status: Status) -> RunRow {
+        RunRow {
+            record: record.into(),
+            components: record.into(),
+            seq: 0,
+            im,
+            scale: im,
+            status,
+            ended_by: None,
+            end_time: 1.0,
+            message: None,
+            peaks: Peaks::default(),
+            steps: 1,
+            iterations: 1,
+            cut_steps: 0,
+            state_determinations: 1,
+            state_determination_time: 0.0,
+            wall_time: 0.0,
+            model_sha256: String::new(),
+            program_version: String::new(),
+            limits: Vec::new(),
+        }
+    }
+
+    /// `n` records, each surviving 0.2 and collapsing at 0.3 + 0.01 i.
+    fn campaign(n: usize) -> Vec<RunRow> {
+        (0..n)
+            .flat_map(|i| {
+                let id = format!("FF{:02}", i + 1);
+                [
+                    run(&id, 0.2, Status::Survived),
+                    run(&id, 0.3 + 0.01 * i as f64, Status::Collapsed),
+                ]
+            })
+            .collect()
+    }
+
+    /// Each IDA curve is named by its record: in the legend for a few records, at the
+    /// curve's end beyond [`LEGEND_RECORDS`].
+    #[test]
+    fn ida_curves_are_named_by_record() {
+        let few = ida_panel("IM", &campaign(3), "x", &|r| r.im);
+        let names: Vec<&str> = few.series.iter().map(|s| s.label.as_str()).collect();
+        assert_eq!(names, ["FF01", "FF02", "FF03"]);
+        assert!(!few.options.end_labels);
+        let many = ida_panel("IM", &campaign(LEGEND_RECORDS + 1), "x", &|r| r.im);
+        assert!(many.options.end_labels);
+        assert!(many.series.iter().all(|s| !s.label.is_empty()));
+    }
+
+    /// The fragility axes start at 0 and hold probabilities 0..1, fitted or not; the
+    /// empirical points share one colour (so the legend marker takes it).
+    #[test]
+    fn fragility_axes_are_clamped_to_probabilities_from_zero() {
+        for rows in [campaign(8), vec![run("FF01", 0.2, Status::Survived)]] {
+            let p = fragility_panel("IM", &rows, Policy::default());
+            let (x0, x1) = p.options.x_range.expect("x range");
+            assert_eq!((x0, p.options.y_range), (0.0, Some((0.0, 1.0))));
+            let top = rows.iter().map(|r| r.im).fold(0.0, f64::max);
+            assert!(x1 >= top, "{x1} < {top}");
+            let colors: Vec<_> = p.markers[0].points.iter().map(|m| m.2).collect();
+            assert!(colors.iter().all(|&c| c == COLORS[3]));
+        }
+    }
 }

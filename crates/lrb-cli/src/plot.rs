@@ -283,3 +283,103 @@ fn draw_panel(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn panel(series: Vec<Series>, markers: Vec<Markers>) -> Panel {
+        Panel {
+            title: "t".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            series,
+            markers,
+            legend: SeriesLabelPosition::UpperLeft,
+            options: PanelOptions::default(),
+        }
+    }
+
+    /// The `points` of every polyline drawn in `color`.
+    fn polylines(svg: &str, color: RGBColor) -> Vec<Vec<(i64, i64)>> {
+        let stroke = format!("stroke=\"#{:02X}{:02X}{:02X}\"", color.0, color.1, color.2);
+        svg.lines()
+            .filter(|l| l.starts_with("<polyline") && l.contains(&stroke))
+            .map(|l| {
+                let pts = l
+                    .split("points=\"")
+                    .nth(1)
+                    .unwrap()
+                    .split('"')
+                    .next()
+                    .unwrap();
+                pts.split_whitespace()
+                    .map(|p| {
+                        let (x, y) = p.split_once(',').unwrap();
+                        (x.parse().unwrap(), y.parse().unwrap())
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// A line rising by a tenth of a displayed pixel per point is drawn with distinct
+    /// sub-pixel coordinates, not as a staircase of whole pixels; the document shows at
+    /// its nominal size.
+    #[test]
+    fn near_flat_curves_keep_sub_pixel_coordinates() {
+        let points: Vec<(f64, f64)> = (0..=20).map(|i| (f64::from(i), f64::from(i))).collect();
+        let series = Series {
+            label: String::new(),
+            color: COLORS[1],
+            points,
+        };
+        let mut p = panel(vec![series], Vec::new());
+        // y spans 0..20 on an axis to 4000: about 0.1 displayed pixel per step.
+        p.options.y_range = Some((0.0, 4000.0));
+        let svg = render_svg(None, &[p], (1, 1), (400, 900)).unwrap();
+        assert!(
+            svg.starts_with("<svg width=\"400\" height=\"900\" viewBox=\"0 0 40000 90000\""),
+            "{}",
+            &svg[..120]
+        );
+        let lines = polylines(&svg, COLORS[1]);
+        assert_eq!(lines.len(), 1);
+        let ys: Vec<i64> = lines[0].iter().map(|p| p.1).collect();
+        assert!(
+            ys.windows(2).all(|w| w[1] < w[0]),
+            "every step moves: {ys:?}"
+        );
+        let whole = ys.iter().filter(|y| *y % i64::from(SCALE) == 0).count();
+        assert!(whole < ys.len() / 2, "snapped to whole pixels: {ys:?}");
+    }
+
+    /// A marker set whose points share a colour has its legend entry in that colour; a
+    /// mixed set's entry is black.
+    #[test]
+    fn legend_markers_take_the_points_colour() {
+        let red = COLORS[3];
+        let markers = |colors: [RGBColor; 2]| Markers {
+            label: "m".into(),
+            marker: Marker::Circle,
+            points: vec![(0.0, 0.0, colors[0]), (1.0, 1.0, colors[1])],
+        };
+        let fill = |c: RGBColor| format!("fill=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2);
+        let circles = |svg: &str, c: RGBColor| {
+            svg.lines()
+                .filter(|l| l.starts_with("<circle") && l.contains(&fill(c)))
+                .count()
+        };
+        let one = render_svg(
+            None,
+            &[panel(vec![], vec![markers([red, red])])],
+            (1, 1),
+            (300, 300),
+        );
+        let one = one.unwrap();
+        assert_eq!((circles(&one, red), circles(&one, BLACK)), (3, 0));
+        let mixed = panel(vec![], vec![markers([red, COLORS[1]])]);
+        let mixed = render_svg(None, &[mixed], (1, 1), (300, 300)).unwrap();
+        assert_eq!((circles(&mixed, red), circles(&mixed, BLACK)), (1, 1));
+    }
+}

@@ -35,7 +35,9 @@ pub struct RunArgs {
 }
 
 /// Columns `lrb run` appends to the shared row: the row's time `t` (s, 0 without a `t`
-/// column) and the lead core's temperature `T_L` (°C; empty without heating).
+/// column) and the lead core's absolute temperature `T_L` (°C: initial temperature plus
+/// the rise, where the C ABI reports the rise alone, `docs/outputs.md`; empty without
+/// heating).
 const THERMAL_COLUMNS: [&str; 2] = ["t", "T_L"];
 
 /// Histories at least this long report progress on stderr.

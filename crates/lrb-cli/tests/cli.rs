@@ -541,3 +541,63 @@ fn check_tangent_of_the_spatial_bearing() {
         .unwrap_or_else(|| panic!("no worst error in {s}"));
     assert!((0.0..=1e-6).contains(&worst), "{worst}");
 }
+
+/// `lrb plot` draws `F` against `u` of an `lrb run` output, its axes labelled with the
+/// units of the file's `# units:` line; a missing column is one error line.
+#[test]
+fn plot_draws_the_hysteresis_of_a_run_with_the_files_units() {
+    let tmp = TempDir::new("plot");
+    let h = tmp.file("h.csv", "u,P\n0,178\n20,178\n40,178\n20,178\n0,178\n");
+    let res = tmp.path("out.csv");
+    let run = lrb(&[
+        "run",
+        "--preset",
+        "thesis-lrb",
+        "--history",
+        &h,
+        "--out",
+        &res,
+    ]);
+    assert_success(&run, "run");
+    let svg = tmp.path("out.svg");
+    assert_success(&lrb(&["plot", &res, "--out", &svg]), "plot");
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        svg.starts_with("<svg width=\"900\" height=\"650\""),
+        "{}",
+        &svg[..80]
+    );
+    assert!(svg.contains("u [mm]") && svg.contains("F [kN]"), "{svg}");
+    let bad = lrb(&["plot", &res, "--y", "nope"]);
+    let err = assert_clean_error(&bad, "missing column");
+    assert!(err.contains("no column `nope`"), "{err}");
+}
+
+/// `lrb run`'s units line is the parameter file's declared units (here the preset
+/// converted to N-m-s), and `lrb plot` labels the axes with them.
+#[test]
+fn run_output_states_the_parameter_files_units() {
+    use lead_rubber::BearingParams;
+    use lead_rubber::params::UnitSystem;
+    let tmp = TempDir::new("units");
+    let kn_mm = BearingParams::preset("thesis-lrb").unwrap();
+    let si = kn_mm
+        .spec()
+        .to_units(&UnitSystem::parse("N-m-s").unwrap())
+        .unwrap();
+    let params = tmp.file("si.toml", &BearingParams::new(si).unwrap().to_toml_string());
+    let h = tmp.file("h.csv", "u,P\n0,178000\n0.02,178000\n");
+    let res = tmp.path("out.csv");
+    let run = lrb(&["run", "--params", &params, "--history", &h, "--out", &res]);
+    assert_success(&run, "run");
+    let csv = std::fs::read_to_string(&res).unwrap();
+    assert_eq!(
+        csv.lines().next(),
+        Some("# units: force=N length=m time=s"),
+        "{csv}"
+    );
+    let svg = tmp.path("out.svg");
+    assert_success(&lrb(&["plot", &res, "--out", &svg]), "plot");
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg.contains("u [m]") && svg.contains("F [N]"), "{svg}");
+}
