@@ -62,7 +62,7 @@ impl Fit {
         let mut why = Vec::new();
         if self.collapses < MIN_COLLAPSES {
             why.push(format!(
-                "{} collapsed records (fewer than {MIN_COLLAPSES})",
+                "collapsed records: {} (fewer than {MIN_COLLAPSES})",
                 self.collapses
             ));
         }
@@ -299,7 +299,7 @@ mod tests {
             let why = f.poorly_determined().expect("flagged");
             assert!(why.contains(what), "{why}");
         };
-        flagged(fit(Some(0.1), Some(0.1), 4), "4 collapsed records");
+        flagged(fit(Some(0.1), Some(0.1), 4), "collapsed records: 4");
         flagged(fit(Some(0.3), Some(0.1), 20), "ln median 0.300");
         flagged(fit(Some(0.1), Some(0.21), 20), "beta 0.210");
         flagged(fit(Some(0.1), None, 20), "no standard error of beta");

@@ -479,7 +479,7 @@ pub(crate) mod tests {
             "{csv}"
         );
         assert!(
-            lines[2].starts_with("# warning: poorly determined: 3 collapsed records"),
+            lines[2].starts_with("# warning: poorly determined: collapsed records: 3"),
             "{csv}"
         );
         assert_eq!((lines[3], lines.len()), ("im,p_collapse", 4 + 101), "{csv}");

@@ -250,7 +250,7 @@ mod tests {
         };
         let few = text(&rows);
         assert!(
-            few.contains("warning: the fragility is poorly determined (3 collapsed records"),
+            few.contains("warning: the fragility is poorly determined (collapsed records: 3"),
             "{few}"
         );
         // 40 records with collapse brackets spread over 0.2..0.6: well determined.

@@ -12,9 +12,10 @@ use plotters::chart::SeriesLabelPosition;
 use crate::CliResult;
 use crate::plot::{COLORS, Marker, Markers, Panel, PanelOptions, Series, render_svg};
 
-/// Up to this many records the IDA curves are named in a legend; beyond it (a P695 set
-/// has 44) each name is written at its curve's end instead.
-pub const LEGEND_RECORDS: usize = 12;
+/// Up to this many records the IDA curves are named in a legend: one colour each (the
+/// colours then repeat, and a legend would name two curves alike); beyond it each name
+/// is written at its curve's end instead.
+pub const LEGEND_RECORDS: usize = COLORS.len();
 
 /// One record's runs, sorted by level.
 fn records(rows: &[RunRow]) -> Vec<Vec<&RunRow>> {
@@ -116,7 +117,7 @@ fn fragility_panel(im_label: &str, rows: &[RunRow], policy: Policy) -> Panel {
         .collect();
     let mut top = rows.iter().map(|r| r.im).fold(0.0, f64::max);
     let mut series = Vec::new();
-    let mut title = "collapse fragility: not fitted".to_string();
+    let mut title = "collapse fragility: not fitted (fragility.csv says why)".to_string();
     if let Ok(fit) = fragility(&outcomes) {
         top = top.max(2.0 * fit.median);
         title = format!(

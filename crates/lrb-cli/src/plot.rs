@@ -9,6 +9,7 @@
 //! decimals — at about the file size of whole pixels.
 
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::CliResult;
 
@@ -153,7 +154,7 @@ pub fn render_svg(
         let root = SVGBackend::with_string(&mut buf, (px(size.0), px(size.1))).into_drawing_area();
         root.fill(&WHITE).map_err(perr)?;
         let body = match caption {
-            Some(c) => root.titled(c, ("sans-serif", px(22))).map_err(perr)?,
+            Some(c) => titled(&root, c, 22)?,
             None => root.clone(),
         };
         for (panel, area) in panels.iter().zip(body.split_evenly(layout).iter()) {
@@ -164,7 +165,46 @@ pub fn render_svg(
     // Displayed size: the nominal pixels (the viewBox keeps the backend's).
     let backend = format!("width=\"{}\" height=\"{}\"", px(size.0), px(size.1));
     let shown = format!("width=\"{}\" height=\"{}\"", size.0, size.1);
-    Ok(buf.replacen(&backend, &shown, 1))
+    Ok(outline_rects(&buf.replacen(&backend, &shown, 1)))
+}
+
+/// plotters writes a rectangle's outline (the legend's frame) without a stroke width,
+/// i.e. one backend pixel: give it one displayed pixel.
+fn outline_rects(svg: &str) -> String {
+    let width = format!(" stroke-width=\"{SCALE}\"/>");
+    let mut out = String::with_capacity(svg.len() + 64);
+    for line in svg.split_inclusive('\n') {
+        let outlined = line.starts_with("<rect")
+            && !line.contains("stroke=\"none\"")
+            && !line.contains("stroke-width");
+        match line.trim_end().strip_suffix("/>") {
+            Some(head) if outlined => {
+                out.push_str(head);
+                out.push_str(&width);
+                out.push_str(&line[line.trim_end().len()..]);
+            }
+            _ => out.push_str(line),
+        }
+    }
+    out
+}
+
+/// `area` below a caption of `size` (displayed pixels) centred at its top, with 5 pixels
+/// above and below it (plotters' own `titled` pads by 5 backend pixels, which the scaled
+/// backend would shrink to nothing).
+fn titled<'a>(
+    area: &DrawingArea<SVGBackend<'a>, plotters::coord::Shift>,
+    text: &str,
+    size: u32,
+) -> CliResult<DrawingArea<SVGBackend<'a>, plotters::coord::Shift>> {
+    let style = ("sans-serif", px(size))
+        .into_text_style(area)
+        .pos(Pos::new(HPos::Center, VPos::Top));
+    let (_, h) = area.estimate_text_size(text, &style).map_err(perr)?;
+    let (w, _) = area.dim_in_pixel();
+    area.draw_text(text, &style, ((w / 2) as i32, off(5)))
+        .map_err(perr)?;
+    Ok(area.split_vertically(h + px(10)).1)
 }
 
 /// The one colour every point has, if they share one.
@@ -179,8 +219,8 @@ fn draw_panel(
 ) -> CliResult<()> {
     let (x0, x1, y0, y1) = panel.bounds();
     let font = |n: u32| ("sans-serif", px(n));
-    let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, font(18))
+    let area = titled(area, &panel.title, 18)?;
+    let mut chart = ChartBuilder::on(&area)
         .margin(px(12))
         .x_label_area_size(px(45))
         .y_label_area_size(px(60))
@@ -219,11 +259,21 @@ fn draw_panel(
                 .rev()
                 .find(|(x, y)| x.is_finite() && y.is_finite())
             {
-                let style = font(11).into_text_style(area).color(&c);
+                // Right of the end point, or left of it in the right fifth of the
+                // panel (where the name would run off the chart).
+                let left = end.0 > x0 + 0.8 * (x1 - x0);
+                let (h, dx) = if left {
+                    (HPos::Right, off(-4))
+                } else {
+                    (HPos::Left, off(4))
+                };
+                let style = font(11)
+                    .into_text_style(&area)
+                    .color(&c)
+                    .pos(Pos::new(h, VPos::Bottom));
                 chart
                     .draw_series(std::iter::once(
-                        EmptyElement::at(end)
-                            + Text::new(s.label.clone(), (off(4), off(-6)), style),
+                        EmptyElement::at(end) + Text::new(s.label.clone(), (dx, off(-2)), style),
                     ))
                     .map_err(perr)?;
             }
@@ -381,5 +431,14 @@ mod tests {
         let mixed = panel(vec![], vec![markers([red, COLORS[1]])]);
         let mixed = render_svg(None, &[mixed], (1, 1), (300, 300)).unwrap();
         assert_eq!((circles(&mixed, red), circles(&mixed, BLACK)), (1, 1));
+        // The legend's frame is one displayed pixel wide.
+        let frame = mixed
+            .lines()
+            .find(|l| l.starts_with("<rect") && l.contains("fill=\"none\""))
+            .expect("a legend frame");
+        assert!(
+            frame.ends_with(&format!(" stroke-width=\"{SCALE}\"/>")),
+            "{frame}"
+        );
     }
 }
