@@ -10,7 +10,8 @@
 # the analysed duration, the peak bearing rubber shear strain |u|/Tr, the most negative
 # bearing axial force (uplift), the peak spring tensile strain, the bearing limit states
 # reached (first time and bearing count), the global Newton iterations per step (mean,
-# max) and the cost per bearing state determination. Default output
+# max), the cost per bearing state determination, the peak resultant base (isolator)
+# displacement and the peak base shear coefficients in X and Y. Default output
 # docs/data/building-runs.csv, default binary target/release/lrb (built if missing),
 # default 2 parallel runs.
 set -euo pipefail
@@ -40,10 +41,10 @@ one_run() { # record scale
   fi
   local s="$dir/summary.txt"
   if [ ! -f "$s" ]; then
-    echo "$rec,$scale,$status,,,,,,,,"
+    echo "$rec,$scale,$status,,,,,,,,,,,"
     return
   fi
-  local analysed gamma pmin eps limits mean max sd
+  local analysed gamma pmin eps limits mean max sd disp vx vy
   analysed=$(sed -n 's/^record: .*, \([0-9.]*\) s analysed)$/\1/p' "$s")
   gamma=$(peak 'rubber shear strain' "$s")
   pmin=$(peak 'P min [(]negative = uplift[)]' "$s")
@@ -52,14 +53,17 @@ one_run() { # record scale
   mean=$(sed -n 's/.*iterations per step: mean \([0-9.]*\), max \([0-9]*\);.*/\1/p' "$s")
   max=$(sed -n 's/.*iterations per step: mean \([0-9.]*\), max \([0-9]*\);.*/\2/p' "$s")
   sd=$(sed -n 's/.* = \([0-9.]*\) us each;.*/\1/p' "$s")
-  echo "$rec,$scale,$status,$analysed,$gamma,$pmin,$eps,$limits,$mean,$max,$sd"
+  disp=$(peak 'base displacement resultant' "$s")
+  vx=$(peak 'base shear coefficient X' "$s" | tr -d -)
+  vy=$(peak 'base shear coefficient Y' "$s" | tr -d -)
+  echo "$rec,$scale,$status,$analysed,$gamma,$pmin,$eps,$limits,$mean,$max,$sd,$disp,$vx,$vy"
 }
 export -f one_run peak
 export lrb work model
 
 records=$(ls tests/data/ground-motions/FF*a_*.csv | sed 's|.*/\(FF[0-9]*\)a_.*|\1|' | sort -u)
 {
-  echo "record,scale,end,analysed_s,peak_shear_strain,min_axial_kN,peak_tensile_strain,limit_states,iterations_mean,iterations_max,us_per_state_determination"
+  echo "record,scale,end,analysed_s,peak_shear_strain,min_axial_kN,peak_tensile_strain,limit_states,iterations_mean,iterations_max,us_per_state_determination,peak_base_displacement_mm,peak_base_shear_x_W,peak_base_shear_y_W"
   for scale in $scales; do
     for rec in $records; do
       echo "$rec $scale"
