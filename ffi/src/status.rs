@@ -352,6 +352,14 @@ pub(crate) fn element_error(arg: &str, e: &lead_rubber::ElementError) -> Error {
         ElementError::ResponseUnavailable { .. } => {
             Error::new(LRB_ERR_INVALID_ARGUMENT, format!("argument `id`: {e}"))
         }
+        ElementError::AxialLoad { recoverable, .. } => {
+            let code = if *recoverable {
+                LRB_ERR_NO_CONVERGENCE
+            } else {
+                LRB_ERR_INVALID_ARGUMENT
+            };
+            Error::new(code, format!("argument `axial_force`: {e}"))
+        }
     }
 }
 

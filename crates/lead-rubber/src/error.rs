@@ -335,7 +335,11 @@ impl ElementError {
     /// True when a smaller load or time step may succeed: a recoverable failure of the
     /// state determination ([`StepError::is_recoverable`]).
     pub fn is_recoverable(&self) -> bool {
-        matches!(self, ElementError::Step(e) if e.is_recoverable())
+        match self {
+            ElementError::Step(e) => e.is_recoverable(),
+            ElementError::AxialLoad { recoverable, .. } => *recoverable,
+            _ => false,
+        }
     }
 }
 
@@ -388,6 +392,18 @@ pub enum ElementError {
     /// deformation is not that of its nodal displacements).
     #[error("invalid committed record: {0}")]
     Record(String),
+    /// An axial-load-controlled trial found no trial carrying the target axial force
+    /// (`Element::set_trial_axial_load`): the reason is named; `recoverable` when its
+    /// Newton iteration ran out of iterations (cutting the step may help).
+    #[error("no trial carries the axial force P = {}: {reason}", num(*.target))]
+    AxialLoad {
+        /// The target axial force (compression positive).
+        target: f64,
+        /// Why not.
+        reason: String,
+        /// Whether cutting the step may help.
+        recoverable: bool,
+    },
     /// A state determination failed.
     #[error(transparent)]
     Step(#[from] StepError),

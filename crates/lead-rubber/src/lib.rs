@@ -51,9 +51,10 @@ pub mod solve;
 pub mod tools;
 
 pub use element::{
-    BasicElement2d, BasicElement3d, BearingElement, Element, Element2d, Element2dConfig, Element3d,
-    Element3dConfig, ElementOutcome, ElementStep, Kinematics, Kinematics2d, Kinematics3d, Response,
-    integrate_element, integrate_element_in_place, integrate_element_into,
+    AxialTrial, BasicElement2d, BasicElement3d, BearingElement, Element, Element2d,
+    Element2dConfig, Element3d, Element3dConfig, ElementOutcome, ElementStep, Kinematics,
+    Kinematics2d, Kinematics3d, Response, integrate_element, integrate_element_in_place,
+    integrate_element_into,
 };
 pub use error::{ElementError, ParamError, StepError};
 pub use kernel::{

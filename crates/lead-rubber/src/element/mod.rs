@@ -14,6 +14,7 @@
 //! The pipeline from nodal displacements to forces and tangent — kinematics, kernel,
 //! kinematics — is [`integrate_element`], used by [`Element`] and by the C kernel alike.
 
+mod axial;
 pub mod basic;
 pub mod frame2d;
 pub mod frame3d;
@@ -29,6 +30,7 @@ use crate::kernel::{self, Geometry, Outcome, Scratch, State, Step, StepReport, T
 use crate::params::BearingParams;
 use crate::solve::NewtonOptions;
 
+pub use axial::{AXIAL_LOAD_MAX_ITERATIONS, AXIAL_LOAD_TOLERANCE, AxialTrial};
 pub use basic::{Basic, BasicElement2d, BasicElement3d};
 pub use frame2d::{Element2d, Element2dConfig, Kinematics2d, Matrix6, Vector6};
 pub use frame3d::{Element3d, Element3dConfig, Kinematics3d, Matrix12, Vector12};
@@ -821,6 +823,25 @@ pub trait BearingElement: Debug + Send {
     fn restart(&mut self, record: &[f64]) -> Result<(), ElementError>;
     /// A named response of the current trial into `out` (cleared first).
     fn response(&self, r: Response, out: &mut Vec<f64>) -> Result<(), ElementError>;
+    /// The axial-load-controlled trial ([`Element::set_trial_axial_load`]): entry `dof`
+    /// of `input` is found so that the axial force is `axial_force`. Stand-ins without
+    /// an axial force refuse it.
+    fn set_trial_axial_load(
+        &mut self,
+        input: &[f64],
+        dof: usize,
+        axial_force: f64,
+    ) -> Result<AxialTrial, ElementError> {
+        let _ = (input, dof);
+        Err(ElementError::AxialLoad {
+            target: axial_force,
+            reason: format!(
+                "a {} element has no axial-load-controlled trial",
+                self.kind()
+            ),
+            recoverable: false,
+        })
+    }
     /// The bearing parameters (`None` for stand-ins without them).
     fn params(&self) -> Option<&Arc<BearingParams>>;
 }
@@ -951,6 +972,18 @@ impl<K: Kinematics> BearingElement for Element<K> {
     }
     fn response(&self, r: Response, out: &mut Vec<f64>) -> Result<(), ElementError> {
         response::write(self, r, out)
+    }
+    fn set_trial_axial_load(
+        &mut self,
+        input: &[f64],
+        dof: usize,
+        axial_force: f64,
+    ) -> Result<AxialTrial, ElementError> {
+        if let Err(e) = check_len("input", input.len(), K::Input::LEN, K::KIND) {
+            self.status = Some(e.clone());
+            return Err(e);
+        }
+        Element::set_trial_axial_load(self, &K::Input::from_values(input), dof, axial_force)
     }
     fn params(&self) -> Option<&Arc<BearingParams>> {
         Some(&self.params)

@@ -240,6 +240,10 @@ impl Geometry for Bearing2d {
     fn axial_force(f: &Forces2d) -> f64 {
         f.axial
     }
+
+    fn axial_row(t: &Tangent2d) -> [f64; 2] {
+        [t.k[(1, 0)], t.k[(1, 1)]]
+    }
 }
 
 /// The 2-D parts of a state determination ([`solve_geometry`]).

@@ -277,6 +277,10 @@ impl Geometry for Bearing3d {
     fn axial_force(f: &Forces3d) -> f64 {
         f.axial
     }
+
+    fn axial_row(t: &Tangent3d) -> [f64; 3] {
+        [t.k[(2, 0)], t.k[(2, 1)], t.k[(2, 2)]]
+    }
 }
 
 /// The 3-D parts of a state determination ([`solve_geometry`]).

@@ -118,6 +118,9 @@ pub trait Geometry: Copy + Debug + PartialEq + Send + Sync + 'static {
     fn lateral_stiffness(t: &Self::Tangent) -> Self::Lateral;
     /// The axial force `P` of basic forces (compression positive).
     fn axial_force(f: &Self::Forces) -> f64;
+    /// The axial row of the tangent, `dP/dd` for each deformation (the slope an
+    /// axial-load-controlled trial iterates with).
+    fn axial_row(t: &Self::Tangent) -> Self::Deformation;
 }
 
 /// Named quantities among the local unknowns (scalars in 2-D; `(y, z)` pairs in 3-D for
