@@ -1019,6 +1019,42 @@ lrb_status lrb_element_set_trial(struct lrb_element *e,
                                  double dt,
                                  struct lrb_step_report *report);
 
+// The axial-load-controlled trial (`docs/ffi.md`, "Axial-load-controlled trial"): solves
+// the trial whose input is `input` (`len` = `lrb_element_input_len` entries, as for
+// `lrb_element_set_trial`) except for entry `dof`, which the element finds so that the
+// bearing's axial force is `axial_force` (kN, compression positive); `input[dof]` is
+// not read. For a basic element `dof` is the shortening `w` (1 in 2-D); for a two-node
+// element the vertical displacement of node J (e.g. 4 = `uy_J` of a 2-D element along
+// global y, 8 = `uz_J` of a 3-D element along global z). A Newton iteration on that
+// entry inside the library, with the element's own consistent tangent `dP/d input[dof]`
+// and a first guess linearised from the current trial (so a host holding `P` step
+// after step needs one or two trials), converged when `|P - axial_force| <= 1e-12
+// (|axial_force| + G0 Ab)`. On success the element is in that trial exactly as
+// `lrb_element_set_trial` of the solved input would leave it (forces, tangent, record;
+// commit it as usual); `*solved`, if `solved` is not NULL, receives the solved entry and
+// `report` (NULL or in/out as for `lrb_element_set_trial`) the last trial's report.
+// On failure the previous trial and the committed state are kept, the code is the sticky
+// status and `lrb_element_commit` is refused, as for a failed `lrb_element_set_trial`:
+// a trial's own code (`LRB_ERR_NO_CONVERGENCE` recoverable, `LRB_ERR_OUT_OF_RANGE`, ...),
+// `LRB_ERR_NO_CONVERGENCE` (recoverable) when the iteration on `w` runs out of its 50
+// trials, or `LRB_ERR_INVALID_ARGUMENT` naming the reason when no entry gives the force:
+// `dof` is not an input index or does not change `P`, or `axial_force` is more tension
+// than the cavitation plateau carries (there `P` does not depend on `w`,
+// `docs/theory.md` section 6). `report.dt_scale` comes back below 1 on every failure of
+// the iteration, as for a failed state determination. Nothing written is ever NaN.
+//
+// # Safety
+// `e` a live element used by this thread only; `input` readable for `len` doubles;
+// `report` NULL or readable and writable; `solved` NULL or writable.
+lrb_status lrb_element_set_trial_axial_load(struct lrb_element *e,
+                                            const double *input,
+                                            size_t len,
+                                            size_t dof,
+                                            double axial_force,
+                                            double dt,
+                                            struct lrb_step_report *report,
+                                            double *solved);
+
 // The resisting force of the current trial (after the last successful `set_trial`, or
 // the committed one after a commit or revert): basic `(F, P, M)` (kN, kN, kN mm), `len`
 // 3; 2-D and 3-D global nodal forces, `len` 6 or 12.

@@ -386,6 +386,133 @@ unsafe fn set_trial(
     }
 }
 
+/// The axial-load-controlled trial (`docs/ffi.md`, "Axial-load-controlled trial"): solves
+/// the trial whose input is `input` (`len` = `lrb_element_input_len` entries, as for
+/// `lrb_element_set_trial`) except for entry `dof`, which the element finds so that the
+/// bearing's axial force is `axial_force` (kN, compression positive); `input[dof]` is
+/// not read. For a basic element `dof` is the shortening `w` (1 in 2-D); for a two-node
+/// element the vertical displacement of node J (e.g. 4 = `uy_J` of a 2-D element along
+/// global y, 8 = `uz_J` of a 3-D element along global z). A Newton iteration on that
+/// entry inside the library, with the element's own consistent tangent `dP/d input[dof]`
+/// and a first guess linearised from the current trial (so a host holding `P` step
+/// after step needs one or two trials), converged when `|P - axial_force| <= 1e-12
+/// (|axial_force| + G0 Ab)`. On success the element is in that trial exactly as
+/// `lrb_element_set_trial` of the solved input would leave it (forces, tangent, record;
+/// commit it as usual); `*solved`, if `solved` is not NULL, receives the solved entry and
+/// `report` (NULL or in/out as for `lrb_element_set_trial`) the last trial's report.
+/// On failure the previous trial and the committed state are kept, the code is the sticky
+/// status and `lrb_element_commit` is refused, as for a failed `lrb_element_set_trial`:
+/// a trial's own code (`LRB_ERR_NO_CONVERGENCE` recoverable, `LRB_ERR_OUT_OF_RANGE`, ...),
+/// `LRB_ERR_NO_CONVERGENCE` (recoverable) when the iteration on `w` runs out of its 50
+/// trials, or `LRB_ERR_INVALID_ARGUMENT` naming the reason when no entry gives the force:
+/// `dof` is not an input index or does not change `P`, or `axial_force` is more tension
+/// than the cavitation plateau carries (there `P` does not depend on `w`,
+/// `docs/theory.md` section 6). `report.dt_scale` comes back below 1 on every failure of
+/// the iteration, as for a failed state determination. Nothing written is ever NaN.
+///
+/// # Safety
+/// `e` a live element used by this thread only; `input` readable for `len` doubles;
+/// `report` NULL or readable and writable; `solved` NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_element_set_trial_axial_load(
+    e: *mut lrb_element,
+    input: *const f64,
+    len: usize,
+    dof: usize,
+    axial_force: f64,
+    dt: f64,
+    report: *mut lrb_step_report,
+    solved: *mut f64,
+) -> lrb_status {
+    with_element("lrb_element_set_trial_axial_load", e, false, |el| {
+        // SAFETY: caller contract of this function, forwarded.
+        let result =
+            unsafe { set_trial_axial_load(el, (input, len), dof, axial_force, dt, report, solved) };
+        el.rejected = result.as_ref().map_or_else(|e| e.code, |_| LRB_OK);
+        result
+    })
+}
+
+/// The body of [`lrb_element_set_trial_axial_load`].
+///
+/// # Safety
+/// As [`lrb_element_set_trial_axial_load`].
+unsafe fn set_trial_axial_load(
+    el: &mut lrb_element,
+    (input, len): (*const f64, usize),
+    dof: usize,
+    axial_force: f64,
+    dt: f64,
+    report: *mut lrb_step_report,
+    solved: *mut f64,
+) -> Result<(), Error> {
+    let report = if report.is_null() {
+        None
+    } else {
+        // SAFETY: caller contract of this function.
+        Some(unsafe { report_arg(report, "report") }?)
+    };
+    let solved = if solved.is_null() {
+        None
+    } else {
+        // SAFETY: caller contract of this function.
+        Some(unsafe { Out::new(solved, "solved") }?)
+    };
+    check_dt(dt)?;
+    el.check_len("input", len, el.inner.input_len())?;
+    if dof >= len {
+        return Err(Error::invalid(
+            "dof",
+            format!("= {dof} is not an index of the {len} input entries"),
+        ));
+    }
+    el.inner.set_time_increment(dt);
+    // SAFETY: caller contract of this function (`input` readable for `len` doubles).
+    let outcome = unsafe {
+        ptr::with_slice(input, len, "input", |v| {
+            el.inner.set_trial_axial_load(v, dof, axial_force)
+        })
+    }?;
+    match outcome {
+        Ok(t) => {
+            if let Some((out, dt_in)) = report {
+                out.write(report_ok(el.inner.report(), dt_in));
+            }
+            if let Some(out) = solved {
+                out.write(t.value);
+            }
+            Ok(())
+        }
+        Err(err) => {
+            if let Some((out, dt_in)) = report {
+                match &err {
+                    ElementError::Step(s) => out.write(report_err(s, dt_in)),
+                    ElementError::AxialLoad { recoverable, .. } => {
+                        let cut = if *recoverable { 0.25 } else { 0.5 };
+                        out.write(lrb_step_report {
+                            dt_scale: dt_in.min(cut),
+                            residual: 0.0,
+                            local_iterations: 0,
+                            substeps: 0,
+                            flags: 0,
+                            limits: 0,
+                        });
+                    }
+                    _ => {}
+                }
+            }
+            if let ElementError::Step(lead_rubber::StepError::NonFinite {
+                field: "axial_force",
+                value,
+            }) = err
+            {
+                return Err(Error::non_finite("axial_force", value));
+            }
+            Err(trial_error(&err, el.inner.input_names()))
+        }
+    }
+}
+
 /// A failed trial; a non-finite input is named by index and name.
 #[cold]
 fn trial_error(e: &ElementError, names: &[&str]) -> Error {

@@ -1485,3 +1485,91 @@ int ctest_panic(char *buf, size_t len) {
     lrb_params_free(p);
     return l.failures;
 }
+
+/* ------------------------------------------------------ axial-load trial -- */
+
+/* The axial-load-controlled trial of the basic and the 2-D element: P matches the target,
+   the trial is that of lrb_element_set_trial at the solved entry bit for bit (forces,
+   tangent), and every failure is typed, sticky and leaves the trial as it was. `w_out`
+   receives the solved w at (u = 40 mm, P = 178 kN), compared with the Rust API. */
+int ctest_axial_load(char *buf, size_t len, double *w_out) {
+    log_t l = {0};
+    lrb_params *p = thesis();
+    lrb_element *e = NULL, *ref = NULL, *e2 = NULL;
+    lrb_bearing_info info;
+    lrb_geometry2d g;
+    lrb_step_report rep;
+    double in[2] = {40.0, 12345.0}, f[3], k[6], fr[3], kr[6], f_before[3], w = -1.0, pa;
+    double ug[6] = {0.0, 0.0, 0.0, 40.0, 0.0, 0.0}, f2[6], scale;
+    size_t written;
+    l.buf = buf;
+    l.len = len;
+    expect(&l, lrb_params_info(p, &info), LRB_OK, NULL, "info");
+    /* the tolerance of lrb_element_set_trial_axial_load: 1e-12 (|P| + max(G0 Ab, Qd)) */
+    scale = info.shear_stiffness * info.rubber_thickness;
+    if (info.characteristic_strength > scale) {
+        scale = info.characteristic_strength;
+    }
+    expect(&l, lrb_element_new(p, &e), LRB_OK, NULL, "new");
+    expect(&l, lrb_element_new(p, &ref), LRB_OK, NULL, "new (reference)");
+    rep.dt_scale = 1.0;
+    expect(&l, lrb_element_set_trial_axial_load(e, in, 2, 1, 178.0, 0.0, &rep, &w), LRB_OK, NULL,
+           "axial-load trial at u = 40, P = 178 (input[1] not read)");
+    *w_out = w;
+    expect(&l, lrb_element_response(e, lrb_response_id("P"), &pa, 1, &written), LRB_OK, NULL,
+           "response P");
+    check(&l, fabs(pa - 178.0) <= 1e-12 * (178.0 + scale), "P matches 178 kN within 1e-12 scale");
+    check(&l, rep.dt_scale == 1.0 && rep.local_iterations > 0, "report of the last trial");
+    in[1] = w;
+    expect(&l, lrb_element_set_trial(ref, in, 2, 0.0, NULL), LRB_OK, NULL, "set_trial at solved w");
+    lrb_element_resisting_force(e, f, 3);
+    lrb_element_tangent(e, k, 6);
+    lrb_element_resisting_force(ref, fr, 3);
+    lrb_element_tangent(ref, kr, 6);
+    check(&l, same(f, fr, 3) && same(k, kr, 6),
+          "forces and tangent are those of set_trial at the solved w, bit for bit");
+    check(&l, k[4] > 0.0, "the returned tangent has dP/dw > 0");
+    expect(&l, lrb_element_commit(e), LRB_OK, NULL, "commit the axial-load trial");
+
+    /* failures: typed, sticky, the trial kept */
+    memcpy(f_before, f, sizeof f);
+    rep.dt_scale = 1.0;
+    expect(&l, lrb_element_set_trial_axial_load(e, in, 2, 1, -1.0e4, 0.0, &rep, &w),
+           LRB_ERR_INVALID_ARGUMENT, "cavitation plateau", "more tension than the plateau");
+    check(&l, w == in[1], "solved not written on failure");
+    check(&l, rep.dt_scale < 1.0, "dt_scale below 1 after the failure");
+    check(&l, lrb_element_status(e) == LRB_ERR_INVALID_ARGUMENT, "the failure is sticky");
+    expect(&l, lrb_element_commit(e), LRB_ERR_TRIAL_FAILED, NULL, "commit refused after it");
+    lrb_element_resisting_force(e, f, 3);
+    check(&l, same(f, f_before, 3), "the trial is left as before");
+    expect(&l, lrb_element_set_trial_axial_load(e, in, 2, 1, NAN, 0.0, NULL, NULL),
+           LRB_ERR_NON_FINITE, "axial_force", "NaN axial force");
+    expect(&l, lrb_element_set_trial_axial_load(e, in, 2, 2, 178.0, 0.0, NULL, NULL),
+           LRB_ERR_INVALID_ARGUMENT, "dof", "dof past the input");
+    expect(&l, lrb_element_set_trial_axial_load(e, in, 3, 1, 178.0, 0.0, NULL, NULL),
+           LRB_ERR_BAD_LENGTH, "input", "wrong input length");
+    expect(&l, lrb_element_set_trial_axial_load(e, in, 2, 1, 178.0, -1.0, NULL, NULL),
+           LRB_ERR_INVALID_ARGUMENT, "dt", "negative dt");
+    expect(&l, lrb_element_set_trial_axial_load(e, in, 2, 1, 178.0, 0.0, NULL, NULL), LRB_OK,
+           NULL, "a successful axial-load trial clears the status");
+    check(&l, lrb_element_status(e) == LRB_OK, "status OK again");
+
+    /* the two-node 2-D element: node J's uy (entry 4) */
+    g = vertical(info.height);
+    expect(&l, lrb_element_new_2d(p, &g, &e2), LRB_OK, NULL, "2-D element");
+    expect(&l, lrb_element_set_trial_axial_load(e2, ug, 6, 4, 178.0, 0.0, NULL, &w), LRB_OK,
+           NULL, "2-D axial-load trial on uy_J");
+    expect(&l, lrb_element_response(e2, lrb_response_id("P"), &pa, 1, &written), LRB_OK, NULL,
+           "2-D response P");
+    check(&l, fabs(pa - 178.0) <= 1e-12 * (178.0 + scale) && w < 0.0,
+          "2-D: P = 178 kN with node J moved down");
+    lrb_element_resisting_force(e2, f2, 6);
+    check(&l, fabs(f2[4] + 178.0) <= 1e-9 * 178.0, "2-D: the vertical force at node J is -P");
+
+    lrb_element_free(e2);
+    lrb_element_free(ref);
+    lrb_element_free(e);
+    lrb_params_free(p);
+    say(&l, "%d of %d checks failed\n", l.failures, l.checks);
+    return l.failures;
+}

@@ -205,6 +205,9 @@ unsafe extern "C" {
     pub fn ctest_3d_bad_inputs(log: *mut c_char, log_len: usize) -> i32;
     /// A deliberate panic, caught and reported (C). Returns the number of failed checks.
     pub fn ctest_panic(log: *mut c_char, log_len: usize) -> i32;
+    /// The axial-load-controlled trial from C; `w_out` receives the solved `w` at
+    /// `(u = 40, P = 178)`.
+    pub fn ctest_axial_load(log: *mut c_char, log_len: usize, w_out: *mut f64) -> i32;
     /// TOML, JSON and flat parameters give the same element as the preset (C). Returns
     /// the number of failed checks.
     pub fn ctest_params(

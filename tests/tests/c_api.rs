@@ -361,3 +361,19 @@ fn every_bad_3d_input_is_rejected_with_its_code_and_a_message_naming_the_argumen
     assert_eq!(failures, 0, "{log}");
     assert!(log.contains("checks failed"), "{log}");
 }
+
+/// The axial-load-controlled trial from C: its checks pass, and the solved `w` is the
+/// Rust API's bit for bit.
+#[test]
+fn axial_load_trial_from_c_holds_p_and_matches_rust_bit_for_bit() {
+    let mut log = vec![0 as c_char; LOG_LEN];
+    let mut w = f64::NAN;
+    // SAFETY: the C function writes at most `LOG_LEN` bytes into `log` and one double.
+    let failures = unsafe { ctest_axial_load(log.as_mut_ptr(), log.len(), &mut w) };
+    let log = log_text(&log);
+    println!("{log}");
+    assert_eq!(failures, 0, "{log}");
+    let mut el = lead_rubber::BasicElement2d::new(thesis_lrb()).unwrap();
+    let t = BearingElement::set_trial_axial_load(&mut el, &[40.0, 0.0], 1, 178.0).unwrap();
+    assert_eq!(w.to_bits(), t.value.to_bits(), "C {w} vs Rust {}", t.value);
+}
