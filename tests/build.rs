@@ -32,6 +32,21 @@ fn main() {
         true,
         "lrb_capi_test_cpp",
     );
+    // The C++ header include/lrb.hpp, as C++17 and as C++20 (std::span overloads).
+    println!("cargo:rerun-if-changed=../include/lrb.hpp");
+    println!("cargo:rerun-if-changed=cpp/hpp_test.cpp");
+    strict(
+        &["cpp/hpp_test.cpp".into()],
+        "c++17",
+        true,
+        "lrb_hpp_test_17",
+    );
+    strict(
+        &["cpp/hpp_test20.cpp".into()],
+        "c++20",
+        true,
+        "lrb_hpp_test_20",
+    );
     // The reliability reproducers (`docs/reliability.md`), one C file per group.
     println!("cargo:rerun-if-changed=c/repro/repro.h");
     let repro: Vec<String> = [

@@ -245,6 +245,24 @@ unsafe extern "C" {
     /// C++17: error handling through exceptions built on the status codes; returns the
     /// number of failed checks.
     pub fn cpptest_errors(log: *mut c_char, log_len: usize) -> i32;
+    /// `include/lrb.hpp` (C++17 build): parameters, element and kernel wrappers against
+    /// the C calls. Each returns the number of failed checks, logged into `log`.
+    pub fn hpptest17_params(log: *mut c_char, log_len: usize) -> i32;
+    /// See [`hpptest17_params`].
+    pub fn hpptest17_element(log: *mut c_char, log_len: usize) -> i32;
+    /// See [`hpptest17_params`].
+    pub fn hpptest17_kernels(log: *mut c_char, log_len: usize) -> i32;
+    /// The thesis protocol through `lrb::Element` (C++17): 3 forces per step; 0 or the
+    /// status thrown.
+    pub fn hpptest17_protocol(u: *const f64, w: *const f64, n: usize, force: *mut f64) -> i32;
+    /// The C++20 build of [`hpptest17_params`] (std::span overloads).
+    pub fn hpptest20_params(log: *mut c_char, log_len: usize) -> i32;
+    /// The C++20 build of [`hpptest17_element`].
+    pub fn hpptest20_element(log: *mut c_char, log_len: usize) -> i32;
+    /// The C++20 build of [`hpptest17_kernels`].
+    pub fn hpptest20_kernels(log: *mut c_char, log_len: usize) -> i32;
+    /// The C++20 build of [`hpptest17_protocol`].
+    pub fn hpptest20_protocol(u: *const f64, w: *const f64, n: usize, force: *mut f64) -> i32;
 }
 
 /// The thesis-lrb parameters.
