@@ -2,7 +2,7 @@
 # Installs the C library of the lead-rubber bearing element under a prefix, the way a
 # C/C++ user expects it (Linux, ELF shared libraries):
 #
-#   PREFIX/include/lrb.h
+#   PREFIX/include/lrb.h, lrb.hpp (the header-only C++17 interface over it)
 #   PREFIX/lib/liblrb.a
 #   PREFIX/lib/liblrb.so.X.Y.Z, liblrb.so.X.Y -> liblrb.so.X.Y.Z (the SONAME),
 #              liblrb.so -> liblrb.so.X.Y (for -llrb)
@@ -46,7 +46,7 @@ if [ -z "$libsrc" ]; then
     libsrc=${CARGO_TARGET_DIR:-$root/target}/release
 fi
 header=$root/include/lrb.h
-for f in "$header" "$libsrc/liblrb.so" "$libsrc/liblrb.a"; do
+for f in "$header" "$root/include/lrb.hpp" "$libsrc/liblrb.so" "$libsrc/liblrb.a"; do
     [ -f "$f" ] || { echo "install.sh: missing $f (build with cargo build --release -p lead-rubber-ffi)" >&2; exit 1; }
 done
 
@@ -60,6 +60,8 @@ version=$major.$minor.$patch
 mkdir -p "$prefix/include" "$prefix/lib/pkgconfig"
 cp "$header" "$prefix/include/lrb.h"
 chmod 644 "$prefix/include/lrb.h"
+cp "$root/include/lrb.hpp" "$prefix/include/lrb.hpp"
+chmod 644 "$prefix/include/lrb.hpp"
 cp "$libsrc/liblrb.a" "$prefix/lib/liblrb.a"
 chmod 644 "$prefix/lib/liblrb.a"
 rm -f "$prefix/lib/liblrb.so.$version"

@@ -395,7 +395,7 @@ unsafe fn set_trial(
 /// global y, 8 = `uz_J` of a 3-D element along global z). A Newton iteration on that
 /// entry inside the library, with the element's own consistent tangent `dP/d input[dof]`
 /// and a first guess linearised from the current trial (so a host holding `P` step
-/// after step needs one or two trials), converged when `|P - axial_force| <= 1e-12
+/// after step needs few trials, typically 3), converged when `|P - axial_force| <= 1e-12
 /// (|axial_force| + G0 Ab)`. On success the element is in that trial exactly as
 /// `lrb_element_set_trial` of the solved input would leave it (forces, tangent, record;
 /// commit it as usual); `*solved`, if `solved` is not NULL, receives the solved entry and

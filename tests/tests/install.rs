@@ -44,6 +44,7 @@ fn install_script_gives_header_libraries_and_pkg_config() {
     let lib = prefix.join("lib");
     for f in [
         "include/lrb.h".to_string(),
+        "include/lrb.hpp".to_string(),
         "lib/liblrb.a".to_string(),
         format!("lib/liblrb.so.{v}"),
         "lib/pkgconfig/lrb.pc".to_string(),

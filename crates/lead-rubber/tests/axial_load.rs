@@ -86,17 +86,15 @@ fn finite_difference_of_w_of_p_matches_the_inverse_axial_stiffness() {
 fn holding_p_along_a_path_from_the_committed_state_converges_in_few_trials() {
     let p = preset("thesis-lrb");
     let mut el = BasicElement2d::new(p.clone()).unwrap();
-    let mut total = 0;
     for k in 0..=40 {
         let u = 2.5 * k as f64;
         let t = el
             .set_trial_axial_load(&Vector2::new(u, f64::MAX), 1, 178.0)
             .unwrap();
-        total += t.iterations;
+        assert!(t.iterations <= 4, "u {u}: {} trials", t.iterations);
         el.commit().unwrap();
         assert!((el.trial().forces.axial - 178.0).abs() <= tol(&p, 178.0));
     }
-    assert!(total <= 41 * 4, "{total} trials for 41 points");
 }
 
 #[test]

@@ -38,7 +38,8 @@ impl<K: Kinematics> Element<K> {
     /// Solves the trial whose input is `input` except for entry `dof`, which is found so
     /// that the axial force is `target` (compression positive); `input[dof]` is not read.
     /// The first guess is the linear predictor from the current trial (its tangent), so
-    /// a host that holds `P` step after step converges in one or two trials. On success the element is in that trial
+    /// a host that holds `P` step after step needs few trials (3 per 2.5 mm step of the
+    /// thesis bearing at 178 kN). On success the element is in that trial
     /// (forces, tangent, record) exactly as [`Element::set_trial_input`] of the returned
     /// input would leave it. On error the previous trial and the committed state are kept
     /// and the error is the sticky [`Element::status`], as for a failed `set_trial_input`:
