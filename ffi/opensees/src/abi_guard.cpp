@@ -531,6 +531,66 @@ void discover_stream_slot(Report &r) {
     }
 }
 
+/* The Channel methods sendSelf/recvSelf call (Channel::sendID and recvID, pure in
+   Channel): their slots are discovered in the vtables of the concrete channels the host has -- the database channel FileDatastore (database 'File', save,
+   restore) and the socket and MPI channels of the parallel interpreters -- and must be
+   found exactly once in each and agree (g_channel_slots; -1 = unknown, sendSelf and
+   recvSelf then refuse). The typeinfo of each class is kept: sendSelf and recvSelf call
+   only through a channel of one of these classes. */
+void discover_channel_slots(Report &r) {
+    static const char *const classes[kChannelClasses] = {"13FileDatastore", "10TCP_Socket",
+                                                         "10UDP_Socket", "11MPI_Channel"};
+    static const char *const methods[kChannelMethods] = {"6sendIDEiiRK2IDP14ChannelAddress",
+                                                         "6recvIDEiiR2IDP14ChannelAddress"};
+    for (int m = 0; m < kChannelMethods; m++) {
+        g_channel_slots[m] = -1;
+    }
+    for (int c = 0; c < kChannelClasses; c++) {
+        g_channel_typeinfo[c] = NULL;
+    }
+    int agreed[kChannelMethods];
+    bool all = true;
+    for (int m = 0; m < kChannelMethods; m++) {
+        agreed[m] = -1;
+        for (int c = 0; c < kChannelClasses; c++) {
+            const std::string table = std::string("_ZTV") + classes[c];
+            const std::string fn = std::string("_ZN") + classes[c] + methods[m];
+            void *const *vt = static_cast<void *const *>(host_sym(table.c_str()));
+            void *impl = host_sym(fn.c_str());
+            size_t words = symbol_size(table.c_str()) / sizeof(void *);
+            int found = 0, slot = -1;
+            for (size_t i = 2; vt != NULL && impl != NULL && i < words; i++) {
+                if (vt[i] == impl) {
+                    slot = (int)i - 2;
+                    found++;
+                }
+            }
+            r.expect(found == 1, format("%s: %s found once, slot %d", table.c_str(),
+                                        fn.c_str(), slot));
+            if (found != 1 || (agreed[m] >= 0 && slot != agreed[m])) {
+                all = false;
+            }
+            if (found == 1 && agreed[m] < 0) {
+                agreed[m] = slot;
+            }
+            r.expect(found == 1 && slot == agreed[m],
+                     format("%s: slot %d agrees with the other channels (%d)", fn.c_str(), slot,
+                            agreed[m]));
+        }
+    }
+    for (int c = 0; c < kChannelClasses; c++) {
+        const std::string ti = std::string("_ZTI") + classes[c];
+        g_channel_typeinfo[c] = host_sym(ti.c_str());
+        r.expect(g_channel_typeinfo[c] != NULL, "typeinfo " + ti + " found");
+        all = all && g_channel_typeinfo[c] != NULL;
+    }
+    if (all) {
+        for (int m = 0; m < kChannelMethods; m++) {
+            g_channel_slots[m] = agreed[m];
+        }
+    }
+}
+
 /* The interpreter's domain is a plain Domain (its methods are called by symbol). */
 void check_domain(Report &r) {
     Domain *d = ops_getdomain_();
@@ -609,6 +669,7 @@ int run_abi_guard(bool verbose, int shift, std::string *report) {
     bool vtables_ok = check_vtables(r, tables, ours, shift);
     check_data_layout(r, vtables_ok);
     discover_stream_slot(r);
+    discover_channel_slots(r);
     check_domain(r);
     check_domain_time(r);
 

@@ -14,6 +14,8 @@
 namespace lrbos {
 
 int g_stream_cstr_slot = -1;
+int g_channel_slots[kChannelMethods] = {-1, -1};
+const void *g_channel_typeinfo[kChannelClasses] = {NULL, NULL, NULL, NULL};
 
 /* ------------------------------------------------------------- strings -- */
 
@@ -96,6 +98,45 @@ void stream_puts(OPS_Stream &s, const char *text) {
     typedef OPS_Stream &(*put_fn)(OPS_Stream *, const char *);
     void *const *vptr = *reinterpret_cast<void *const *const *>(&s);
     reinterpret_cast<put_fn>(vptr[g_stream_cstr_slot])(&s, text);
+}
+
+namespace {
+
+/* The channel's slot for `method`, or -1 with the reason. */
+int channel_slot(Channel &c, int method, std::string *why) {
+    const int slot = g_channel_slots[method];
+    if (slot < 0) {
+        *why = "the ABI guard found no Channel slots";
+        return -1;
+    }
+    const void *ti = typeinfo_of(&c);
+    for (int k = 0; k < kChannelClasses; k++) {
+        if (ti != NULL && ti == g_channel_typeinfo[k]) {
+            return slot;
+        }
+    }
+    *why = "the channel is not of a class whose slots the ABI guard checked (FileDatastore, "
+           "TCP_Socket, UDP_Socket, MPI_Channel)";
+    return -1;
+}
+
+template <typename Fn> Fn channel_fn(Channel &c, int slot) {
+    void *const *vptr = *reinterpret_cast<void *const *const *>(&c);
+    return reinterpret_cast<Fn>(vptr[slot]);
+}
+
+} // namespace
+
+int channel_send_id(Channel &c, int dbTag, int commitTag, const ID &v, std::string *why) {
+    typedef int (*fn)(Channel *, int, int, const ID &, void *);
+    const int slot = channel_slot(c, kSendID, why);
+    return slot < 0 ? -1 : channel_fn<fn>(c, slot)(&c, dbTag, commitTag, v, NULL);
+}
+
+int channel_recv_id(Channel &c, int dbTag, int commitTag, ID &v, std::string *why) {
+    typedef int (*fn)(Channel *, int, int, ID &, void *);
+    const int slot = channel_slot(c, kRecvID, why);
+    return slot < 0 ? -1 : channel_fn<fn>(c, slot)(&c, dbTag, commitTag, v, NULL);
 }
 
 } // namespace lrbos

@@ -198,7 +198,8 @@ LeadRubberElement::LeadRubberElement(int tag, int ndm, int nodeI, int nodeJ, lrb
     : Element(tag, kClassTag), lrb_(lrb), ndm_(ndm), ndf_(ndm == 2 ? 3 : 6),
       ndof_(2 * (ndm == 2 ? 3 : 6)), mass_(mass), doRayleigh_(doRayleigh), connected_(2),
       K_(NULL), K0_(NULL), M_(NULL), C0_(NULL), R_(NULL), RI_(NULL), load_(NULL),
-      bearing_(bearing), committedTime_(0.0) {
+      bearing_(bearing), committedTime_(0.0), held_(false), heldValid_(false),
+      heldR_(ndof_), heldK_(ndof_ * ndof_), heldU_(ndof_) {
     theNodes_[0] = theNodes_[1] = NULL;
     connected_.data[0] = nodeI;
     connected_.data[1] = nodeJ;
@@ -278,6 +279,7 @@ double LeadRubberElement::domainTime() const {
    adiabatic step, and the next commit makes the current time the new reference
    (docs/opensees.md, "Time and lead-core heating"). */
 int LeadRubberElement::update() {
+    held_ = false;
     if (theNodes_[0] == NULL || theNodes_[1] == NULL) {
         return -1;
     }
@@ -294,6 +296,16 @@ int LeadRubberElement::update() {
     double dt = domainTime() - committedTime_;
     if (!(dt >= 0.0) || !std::isfinite(dt)) {
         dt = 0.0;
+    }
+    if (heldValid_ && dt == 0.0 && memcmp(ug, heldU_.data(), ndof_ * sizeof(double)) == 0) {
+        /* A trial at the restored state itself (the host updates its domain after a
+           restore): the restored state, with the force and tangent sent with it, as an
+           uninterrupted run has them there. */
+        if (lrb_element_revert_to_last_commit(lrb_) != LRB_OK) {
+            return -1;
+        }
+        holdRestored();
+        return 0;
     }
     g_state_determinations++;
     lrb_status rc;
@@ -319,12 +331,17 @@ int LeadRubberElement::commitState() {
     /* The reference of the next step's dt (Domain::commit commits its elements at the
        step's time, before it records that time as its own committed time). */
     committedTime_ = domainTime();
+    held_ = heldValid_ = false;
     /* The host's part: keeps the committed stiffness for Rayleigh beta_Kc. */
     return this->Element::commitState();
 }
 
 int LeadRubberElement::revertToLastCommit() {
-    return lrb_element_revert_to_last_commit(lrb_) == LRB_OK ? 0 : -1;
+    if (lrb_element_revert_to_last_commit(lrb_) != LRB_OK) {
+        return -1;
+    }
+    holdRestored(); /* back to a restored state: its force and tangent again */
+    return 0;
 }
 
 int LeadRubberElement::revertToStart() {
@@ -333,12 +350,16 @@ int LeadRubberElement::revertToStart() {
     }
     /* Domain::revertToStart (ops.reset) reverts its elements, then sets its time to 0. */
     committedTime_ = 0.0;
+    held_ = heldValid_ = false;
     return this->Element::revertToStart();
 }
 
 /* --------------------------------------- stiffness, mass, damping, forces -- */
 
 const Matrix &LeadRubberElement::getTangentStiff() {
+    if (held_) {
+        return *K_;
+    }
     ScopeTimer timer;
     lrb_element_tangent(lrb_, K_->data, (size_t)(ndof_ * ndof_));
     return *K_;
@@ -357,6 +378,9 @@ const Matrix &LeadRubberElement::getDamp() {
 }
 
 const Vector &LeadRubberElement::getResistingForce() {
+    if (held_) {
+        return *R_;
+    }
     ScopeTimer timer;
     lrb_element_resisting_force(lrb_, R_->theData, (size_t)ndof_);
     return *R_;
@@ -489,14 +513,160 @@ std::string LeadRubberElement::printText() {
 
 int LeadRubberElement::displaySelf(Renderer &, int, float, const char **, int) { return 0; }
 
-int LeadRubberElement::sendSelf(int, Channel &) {
-    fail("sendSelf: not supported (no parallel or database use)");
-    return -1;
+/* What sendSelf sends, under the element's database tag and the commit tag: one ID, a
+   header (kSendVersion, ndm, node I, node J, record length, doRayleigh, whether the
+   current trial is the committed state) and then the doubles, each as its two 32-bit
+   halves (bit for bit): the bearing's flat parameter values (lrb_params_to_values order),
+   the geometry and mass (shearDist, rotStiffness, torStiffness, mass), the domain time of
+   the last commit, the committed record (lrb_element_committed_state), and the current
+   resisting force and tangent. The last two matter because a restart re-solves forces and
+   tangent at the committed deformation with a zero increment: the trials that follow are
+   those of an uninterrupted run, but the tangent at the committed state itself is the
+   neutral branch's (the lead core elastic), not that of the step that led there, and the
+   host's first Newton iteration would start from it. So recvSelf holds the sent force
+   and tangent until the next update() (and again after a revertToLastCommit to the
+   restored state), when the trial was the committed state at the save. An ID rather than a Vector because the FileDatastore
+   of the openseespy wheels faults reading back any Vector of more than 24 entries (its
+   vectorised copy loads from a buffer 4 bytes off alignment, docs/opensees.md). recvSelf
+   accepts only what this very element sent: the same kind, nodes, record length,
+   parameters, geometry and mass (bit for bit), then imports the record
+   (lrb_element_set_committed_state, validated) -- docs/opensees.md, "Database, save and
+   restore". */
+namespace {
+const int kSendVersion = 1;
+const int kSendHeader = 7;
+const int kSendScalars = LRB_PARAM_VALUES_LEN + 5;
+
+void put_double(int *to, double x) { memcpy(to, &x, sizeof x); }
+double get_double(const int *from) {
+    double x;
+    memcpy(&x, from, sizeof x);
+    return x;
+}
+} // namespace
+
+/* The message sendSelf sends (the ID's entries; see above), or false with the reason. */
+bool LeadRubberElement::sendMessage(std::vector<int> *out, std::string *why) const {
+    if (!bearing_.known) {
+        *why = "the element's parameters are unknown";
+        return false;
+    }
+    const size_t n = lrb_element_state_len(lrb_), nk = (size_t)(ndof_ * ndof_);
+    std::vector<double> v(kSendScalars + n + ndof_ + nk), trial(n);
+    memcpy(v.data(), bearing_.values, sizeof bearing_.values);
+    v[LRB_PARAM_VALUES_LEN + 0] = bearing_.shear_dist;
+    v[LRB_PARAM_VALUES_LEN + 1] = bearing_.rot_stiffness;
+    v[LRB_PARAM_VALUES_LEN + 2] = bearing_.tor_stiffness;
+    v[LRB_PARAM_VALUES_LEN + 3] = mass_;
+    v[LRB_PARAM_VALUES_LEN + 4] = committedTime_;
+    double *const record = v.data() + kSendScalars;
+    size_t written = 0;
+    if (lrb_element_committed_state(lrb_, record, n) != LRB_OK ||
+        lrb_element_response(lrb_, LRB_RESPONSE_STATE, trial.data(), n, &written) != LRB_OK ||
+        lrb_element_resisting_force(lrb_, record + n, (size_t)ndof_) != LRB_OK ||
+        lrb_element_tangent(lrb_, record + n + ndof_, nk) != LRB_OK) {
+        *why = lrb_message();
+        return false;
+    }
+    const bool current = written == n && memcmp(trial.data(), record, n * sizeof(double)) == 0;
+    const int head[kSendHeader] = {kSendVersion,       ndm_,   connected_.data[0],
+                                   connected_.data[1], (int)n, doRayleigh_ ? 1 : 0,
+                                   current ? 1 : 0};
+    out->assign(head, head + kSendHeader);
+    out->resize(kSendHeader + 2 * v.size());
+    for (size_t i = 0; i < v.size(); i++) {
+        put_double(out->data() + kSendHeader + 2 * i, v[i]);
+    }
+    return true;
 }
 
-int LeadRubberElement::recvSelf(int, Channel &, FEM_ObjectBroker &) {
-    fail("recvSelf: not supported (no parallel or database use)");
-    return -1;
+int LeadRubberElement::sendSelf(int commitTag, Channel &channel) {
+    std::vector<int> msg;
+    std::string why;
+    if (!sendMessage(&msg, &why)) {
+        fail("sendSelf: " + why);
+        return -1;
+    }
+    ID id((int)msg.size());
+    memcpy(id.data, msg.data(), msg.size() * sizeof(int));
+    if (channel_send_id(channel, this->getDbTag(), commitTag, id, &why) < 0) {
+        fail("sendSelf: the channel failed to send" + (why.empty() ? "" : ": " + why));
+        return -1;
+    }
+    return 0;
+}
+
+int LeadRubberElement::recvSelf(int commitTag, Channel &channel, FEM_ObjectBroker &) {
+    std::vector<int> own;
+    std::string why;
+    if (!sendMessage(&own, &why)) {
+        fail("recvSelf: " + why);
+        return -1;
+    }
+    /* what this element sends has the length of what it can receive */
+    ID id((int)own.size());
+    if (channel_recv_id(channel, this->getDbTag(), commitTag, id, &why) < 0) {
+        fail(format("recvSelf: the channel has no record of %zu entries for this element "
+                    "(database tag %d, commit tag %d)%s",
+                    own.size(), this->getDbTag(), commitTag,
+                    why.empty() ? "" : (": " + why).c_str()));
+        return -1;
+    }
+    const int *got = id.data;
+    if (memcmp(got, own.data(), (kSendHeader - 1) * sizeof(int)) != 0) {
+        fail(format("recvSelf: received (version %d, ndm %d, nodes %d %d, record length %d, "
+                    "doRayleigh %d), this element is (%d, %d, %d %d, %d, %d)",
+                    got[0], got[1], got[2], got[3], got[4], got[5], own[0], own[1], own[2],
+                    own[3], own[4], own[5]));
+        return -1;
+    }
+    /* the parameters, geometry and mass must be this element's, bit for bit (the domain
+       time of the commit, value kSendScalars - 1, is the received one) */
+    for (int i = 0; i < kSendScalars - 1; i++) {
+        const int k = kSendHeader + 2 * i;
+        if (memcmp(got + k, own.data() + k, 2 * sizeof(int)) != 0) {
+            fail(format("recvSelf: received value %d (%s) = %.17g, this element has %.17g", i,
+                        i < LRB_PARAM_VALUES_LEN ? "a flat parameter value" : "geometry or mass",
+                        get_double(got + k), get_double(own.data() + k)));
+            return -1;
+        }
+    }
+    const size_t n = (size_t)own[4];
+    std::vector<double> record(n);
+    for (size_t i = 0; i < n; i++) {
+        record[i] = get_double(got + kSendHeader + 2 * (kSendScalars + i));
+    }
+    if (lrb_element_set_committed_state(lrb_, record.data(), n) != LRB_OK) {
+        fail(format("recvSelf: %s", lrb_message().c_str()));
+        return -1;
+    }
+    committedTime_ = get_double(got + kSendHeader + 2 * (kSendScalars - 1));
+    lrb_element_tangent(lrb_, K_->data, (size_t)(ndof_ * ndof_));
+    lrb_element_resisting_force(lrb_, R_->theData, (size_t)ndof_);
+    heldValid_ = got[kSendHeader - 1] == 1;
+    if (heldValid_) {
+        /* the committed nodal displacements: the record's last entries */
+        memcpy(heldU_.data(), record.data() + n - ndof_, ndof_ * sizeof(double));
+        const int *at = got + kSendHeader + 2 * (kSendScalars + n);
+        for (int i = 0; i < ndof_; i++) {
+            heldR_[i] = get_double(at + 2 * i);
+        }
+        for (int i = 0; i < ndof_ * ndof_; i++) {
+            heldK_[i] = get_double(at + 2 * (ndof_ + i));
+        }
+    }
+    holdRestored();
+    return 0;
+}
+
+/* The force and tangent sent with the restored state, into R_ and K_, held until the
+   next update (see sendMessage); nothing without them. */
+void LeadRubberElement::holdRestored() {
+    held_ = heldValid_;
+    if (held_) {
+        memcpy(R_->theData, heldR_.data(), heldR_.size() * sizeof(double));
+        memcpy(K_->data, heldK_.data(), heldK_.size() * sizeof(double));
+    }
 }
 
 #ifdef LRBOS_TEST_EXTRA_VIRTUAL

@@ -183,6 +183,7 @@ class MovableObject {
     virtual int setVariable(const char *variable, Information &info);    /* 8 */
     virtual int getVariable(const char *variable, Information &info);    /* 9 */
     int getClassTag() const;                                             /* exported */
+    int getDbTag() const;                                                /* exported */
     int classTag;
     int dbTag;
 };

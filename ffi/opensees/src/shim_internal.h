@@ -103,6 +103,14 @@ extern bool g_guard_passed;
 /* Slot of OPS_Stream::operator<<(const char *) in the host's OPS_Stream vtable
    (discovered by the guard; -1 = unknown, Print then writes nothing). common.cpp. */
 extern int g_stream_cstr_slot;
+/* Slots of the Channel methods sendSelf/recvSelf call, sendID and recvID (discovered by
+   the guard in the vtables of the concrete channels; -1 = unknown), and the typeinfo of
+   those channel classes (a channel of any other class is refused). common.cpp. */
+const int kChannelMethods = 2;
+const int kChannelClasses = 4;
+enum ChannelMethod { kSendID = 0, kRecvID = 1 };
+extern int g_channel_slots[kChannelMethods];
+extern const void *g_channel_typeinfo[kChannelClasses];
 /* Print a warning on stderr when a state determination fails. element.cpp. */
 extern int g_warnings;
 /* Number of element state determinations (update() calls) since the last reset. */
@@ -136,6 +144,11 @@ const void *typeinfo_of(const void *object);
    that the stream's own override (StandardStream, DataFileStream, ...) runs; nothing
    before the guard has found the slot. */
 void stream_puts(OPS_Stream &s, const char *text);
+/* Channel::sendID / recvID through the discovered slots of the channel's own vtable: 0 or
+   the channel's negative result; -1 (and `why`) when the guard found no slots or the
+   channel is not of a class whose slots it checked. */
+int channel_send_id(Channel &c, int dbTag, int commitTag, const ID &v, std::string *why);
+int channel_recv_id(Channel &c, int dbTag, int commitTag, ID &v, std::string *why);
 
 /* ----------------------------------------------------------- element.cpp -- */
 
@@ -206,6 +219,8 @@ class LeadRubberElement : public Element {
     std::string printJson();
     /* The domain's current (pseudo-)time, 0 without a domain. */
     double domainTime() const;
+    /* The ID sendSelf sends (element.cpp), or false with the reason. */
+    bool sendMessage(std::vector<int> *out, std::string *why) const;
 
 
     lrb_element *lrb_; /* first member: 8-aligned, right after the host's 104 bytes */
@@ -222,6 +237,13 @@ class LeadRubberElement : public Element {
     /* The domain time of the last commit (of setDomain, 0 after revertToStart): the
        reference of the step's time increment dt that update() passes to liblrb. */
     double committedTime_;
+    /* After recvSelf: the force and tangent sent with the restored state (heldR_, heldK_,
+       valid while heldValid_: until the next commit), shown instead of the handle's
+       re-solved ones while held_ (until the next update that moves the element away
+       from the restored nodal displacements heldU_). element.cpp, sendMessage. */
+    bool held_, heldValid_;
+    std::vector<double> heldR_, heldK_, heldU_;
+    void holdRestored();
 };
 
 /* Every element made by this library, alive (the destructor removes it). */
