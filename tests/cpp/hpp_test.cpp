@@ -380,6 +380,11 @@ void element_checks(Log &l) {
     l.check(!e2 && m.get() != held && m.input_len() == 6, "Element move assignment");
     lrb::Element gone = std::move(m);
     l.check(!m && gone, "moved again");
+    lrb_element *const mine = gone.get();
+    lrb_element *const released = gone.release();
+    l.check(!gone && released == mine && lrb_element_input_len(released) == 6,
+            "Element::release gives up ownership of a live handle");
+    lrb_element_free(released);
     lrb_element_free(c3);
     lrb_element_free(c2);
     lrb_element_free(c);
