@@ -2,7 +2,7 @@
 # Installs the C library of the lead-rubber bearing element under a prefix, the way a
 # C/C++ user expects it (Linux, ELF shared libraries):
 #
-#   PREFIX/include/lrb.h
+#   PREFIX/include/lrb.h, lrb.hpp (the header-only C++17 interface over it)
 #   PREFIX/lib/liblrb.a
 #   PREFIX/lib/liblrb.so.X.Y.Z, liblrb.so.X.Y -> liblrb.so.X.Y.Z (the SONAME),
 #              liblrb.so -> liblrb.so.X.Y (for -llrb)
@@ -53,7 +53,7 @@ if [ -z "$libsrc" ]; then
     libsrc=${CARGO_TARGET_DIR:-$root/target}/release
 fi
 header=$root/include/lrb.h
-for f in "$header" "$libsrc/liblrb.so" "$libsrc/liblrb.a"; do
+for f in "$header" "$root/include/lrb.hpp" "$libsrc/liblrb.so" "$libsrc/liblrb.a"; do
     [ -f "$f" ] || { echo "install.sh: missing $f (build with cargo build --release -p lead-rubber-ffi)" >&2; exit 1; }
 done
 
@@ -69,6 +69,8 @@ cp "$header" "$prefix/include/lrb.h"
 chmod 644 "$prefix/include/lrb.h"
 strip_cmd=${STRIP:-strip}
 command -v "$strip_cmd" >/dev/null 2>&1 || { echo "install.sh: $strip_cmd not found (binutils); set STRIP" >&2; exit 1; }
+cp "$root/include/lrb.hpp" "$prefix/include/lrb.hpp"
+chmod 644 "$prefix/include/lrb.hpp"
 cp "$libsrc/liblrb.a" "$prefix/lib/liblrb.a"
 "$strip_cmd" --strip-debug "$prefix/lib/liblrb.a"
 chmod 644 "$prefix/lib/liblrb.a"
