@@ -232,3 +232,40 @@ mod tests {
         );
     }
 }
+
+/// Where [`drive`] stopped early.
+#[derive(Debug)]
+pub enum DriveStop<E> {
+    /// Row `i` (0-based) did not converge or commit: the element's message.
+    Step(usize, String),
+    /// The per-row callback failed.
+    Sink(E),
+}
+
+/// The history loop of `lrb run` (and of every tool that replays a history): drives `el`
+/// row by row, rows prescribing `P` held by the outer Newton on `w`
+/// ([`lead_rubber::drivers::trial_at_axial_load`]), commits after each row, then calls
+/// `on_row(i, el, local_iterations, outer_iterations)`.
+pub fn drive<E>(
+    el: &mut lead_rubber::BasicElement2d,
+    hist: &History,
+    mut on_row: impl FnMut(usize, &lead_rubber::BasicElement2d, u32, u32) -> Result<(), E>,
+) -> Result<(), DriveStop<E>> {
+    let ctl = lead_rubber::drivers::AxialControl::default();
+    for (i, row) in hist.rows.iter().enumerate() {
+        el.set_time_increment(row.dt);
+        let solved = match hist.control {
+            AxialControl::Shortening => el
+                .set_trial_basic(&lead_rubber::Input2d::new(row.u, row.axial).with_dt(row.dt))
+                .map(|s| (s.report.iterations, 0)),
+            AxialControl::Force => {
+                lead_rubber::drivers::trial_at_axial_load(el, row.u, row.axial, &ctl)
+                    .map(|(outer, local)| (local, outer))
+            }
+        };
+        let (local, outer) = solved.map_err(|e| DriveStop::Step(i, e.to_string()))?;
+        el.commit().map_err(|e| DriveStop::Step(i, e.to_string()))?;
+        on_row(i, el, local, outer).map_err(DriveStop::Sink)?;
+    }
+    Ok(())
+}

@@ -8,8 +8,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use clap::Args;
-use lead_rubber::drivers::{AxialControl as OuterControl, trial_at_axial_load};
-use lead_rubber::{BasicElement2d, BearingParams, Input2d};
+use lead_rubber::{BasicElement2d, BearingParams};
 
 use crate::history::{self, AxialControl, History};
 use crate::params_source::ParamsSource;
@@ -76,23 +75,13 @@ fn drive(
         lead_rubber::error::num(d.critical_load)
     ));
     let mut el = BasicElement2d::new(params).map_err(|e| Stop::Step(0, e.to_string()))?;
-    let ctl = OuterControl::default();
     let n = hist.rows.len();
     let long = n >= PROGRESS_ROWS;
     if long {
         progress.say(format!("run {label}: {n} history rows"));
     }
-    for (i, row) in hist.rows.iter().enumerate() {
-        el.set_time_increment(row.dt);
-        let solved = match hist.control {
-            AxialControl::Shortening => el
-                .set_trial_basic(&Input2d::new(row.u, row.axial).with_dt(row.dt))
-                .map(|s| (s.report.iterations, 0)),
-            AxialControl::Force => trial_at_axial_load(&mut el, row.u, row.axial, &ctl)
-                .map(|(outer, local)| (local, outer)),
-        };
-        let (local, outer) = solved.map_err(|e| Stop::Step(i, e.to_string()))?;
-        el.commit().map_err(|e| Stop::Step(i, e.to_string()))?;
+    history::drive(&mut el, hist, |i, el, local, outer| {
+        let row = &hist.rows[i];
         let s = &el.trial().state;
         let temperature = heating.map_or(f64::NAN, |t0| t0 + s.lead_temperature_rise());
         writeln!(
@@ -105,7 +94,12 @@ fn drive(
         if long && (i + 1) % (n / 10).max(1) == 0 {
             progress.say(format!("run {label}: {}/{n} rows", i + 1));
         }
-    }
+        Ok::<(), io::Error>(())
+    })
+    .map_err(|e| match e {
+        history::DriveStop::Step(i, msg) => Stop::Step(i, msg),
+        history::DriveStop::Sink(e) => Stop::Io(e),
+    })?;
     Ok(())
 }
 
