@@ -14,10 +14,15 @@ use lead_rubber::{
 /// differ between unit systems); the requirement is 1e-10.
 const TOL: f64 = 1e-10;
 
-fn params(units: &UnitSystem) -> BearingParams {
+/// The thesis LRB with springs with memory; with `large`, also the large-strain rubber law
+/// (`docs/theory.md` §3.1: its coefficients are ratios, so no field converts).
+fn params(units: &UnitSystem, large: bool) -> BearingParams {
     let mut s = thesis_lrb_spec();
     s.rubber.tension_envelope = TensionEnvelope::Kumar;
     s.rubber.tension_damage = 0.5;
+    if large {
+        s.rubber.large_strain = Some(Default::default());
+    }
     BearingParams::new(s.to_units(units).unwrap()).unwrap()
 }
 
@@ -51,8 +56,8 @@ fn worst(pairs: &[(f64, f64, f64)], f: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn run2d(units: &UnitSystem) -> Vec<Step2d> {
-    let p = params(units);
+fn run2d(units: &UnitSystem, large: bool) -> Vec<Step2d> {
+    let p = params(units, large);
     let l = UNIT_SYSTEMS[0].factor_to(units, Dimension::LENGTH);
     let mut state = initial_step::<Bearing2d>(&p).unwrap().state;
     let mut out = Vec::new();
@@ -65,8 +70,8 @@ fn run2d(units: &UnitSystem) -> Vec<Step2d> {
     out
 }
 
-fn run3d(units: &UnitSystem) -> Vec<Step3d> {
-    let p = params(units);
+fn run3d(units: &UnitSystem, large: bool) -> Vec<Step3d> {
+    let p = params(units, large);
     let l = UNIT_SYSTEMS[0].factor_to(units, Dimension::LENGTH);
     let mut state = initial_step::<Bearing3d>(&p).unwrap().state;
     let mut out = Vec::new();
@@ -123,7 +128,13 @@ impl Pairs {
 
 #[test]
 fn a_converted_2d_bearing_gives_the_converted_forces_and_tangent() {
-    let reference = run2d(&UNIT_SYSTEMS[0]);
+    for large in [false, true] {
+        converted_2d(large);
+    }
+}
+
+fn converted_2d(large: bool) {
+    let reference = run2d(&UNIT_SYSTEMS[0], large);
     let cavitated = reference.iter().filter(|s| s.forces.axial < -50.0).count();
     assert!(
         cavitated > 10,
@@ -131,7 +142,7 @@ fn a_converted_2d_bearing_gives_the_converted_forces_and_tangent() {
     );
     for to in &UNIT_SYSTEMS[1..] {
         let mut pairs = Pairs::default();
-        for (a, b) in reference.iter().zip(&run2d(to)) {
+        for (a, b) in reference.iter().zip(&run2d(to, large)) {
             let (fa, fb) = (&a.forces, &b.forces);
             let fs = fa.shear.abs().max(fa.axial.abs());
             pairs.f.push((fa.shear, fb.shear, fs));
@@ -155,10 +166,16 @@ fn a_converted_2d_bearing_gives_the_converted_forces_and_tangent() {
 
 #[test]
 fn a_converted_3d_bearing_gives_the_converted_forces_and_tangent() {
-    let reference = run3d(&UNIT_SYSTEMS[0]);
+    for large in [false, true] {
+        converted_3d(large);
+    }
+}
+
+fn converted_3d(large: bool) {
+    let reference = run3d(&UNIT_SYSTEMS[0], large);
     for to in &UNIT_SYSTEMS[1..] {
         let mut pairs = Pairs::default();
-        for (a, b) in reference.iter().zip(&run3d(to)) {
+        for (a, b) in reference.iter().zip(&run3d(to, large)) {
             let (fa, fb) = (&a.forces, &b.forces);
             let fs = fa.shear[0].abs().max(fa.shear[1].abs()).max(fa.axial.abs());
             let ms = fa.moment[0].abs().max(fa.moment[1].abs()).max(1.0);
