@@ -181,6 +181,7 @@ pub(crate) fn from_values(v: &[f64]) -> Result<BearingParams, Error> {
     let spec = BearingSpec {
         name: None,
         units: "kN-mm-s".to_string(),
+        strict: false,
         geometry: GeometrySpec {
             outer_diameter: v[0],
             inner_diameter: v[1],

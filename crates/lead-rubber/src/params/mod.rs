@@ -9,6 +9,7 @@
 //! written in (it converts the dimensional defaults); [`BearingSpec::to_units`] converts a
 //! spec into another declared set, field by field ([`units::FIELD_DIMENSIONS`]).
 
+pub mod plausibility;
 pub mod spec;
 pub mod units;
 mod validate;
@@ -25,6 +26,7 @@ use crate::physics::section::Section;
 use crate::physics::shear_spring::ShearSpring;
 use crate::physics::tension::TensionLaw;
 
+pub use plausibility::{RANGES as PLAUSIBLE_RANGES, Range as PlausibleRange, Warning};
 pub use spec::{
     AxialLoadSpec, BearingSpec, GeometrySpec, HeatingSpec, LeadSpec, LimitsSpec, RubberSpec,
     SectionSpec, ShapeFactor, TensionEnvelope, thesis_elastomeric_spec, thesis_lrb_spec,
@@ -106,11 +108,20 @@ impl TryFrom<BearingSpec> for BearingParams {
 
 impl BearingParams {
     /// Validates `spec` (every violated limit is reported, each naming its field) and
-    /// computes the derived quantities.
+    /// computes the derived quantities. With `strict = true`, the plausibility warnings
+    /// ([`BearingParams::warnings`]) are violations too.
     pub fn new(spec: BearingSpec) -> Result<Self, ParamError> {
         let violations = validate::violations(&spec);
         if !violations.is_empty() {
             return Err(ParamError::Invalid(violations));
+        }
+        if spec.strict {
+            let warnings = plausibility::check(&spec);
+            if !warnings.is_empty() {
+                return Err(ParamError::Invalid(
+                    warnings.iter().map(Warning::to_violation).collect(),
+                ));
+            }
         }
         let params = Self::build(spec);
         let violations =
@@ -285,6 +296,14 @@ impl BearingParams {
             }
         };
         Self::new(spec)
+    }
+
+    /// The values outside their plausible physical range, each a likely unit slip
+    /// ([`plausibility::check`], `docs/reliability.md` §1): empty for every preset and
+    /// shipped example. Callers show them (the CLI on stderr, the C ABI through
+    /// `lrb_params_warning`).
+    pub fn warnings(&self) -> Vec<Warning> {
+        plausibility::check(&self.spec)
     }
 
     /// The parameters as written (after defaults).

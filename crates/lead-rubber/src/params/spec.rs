@@ -336,6 +336,10 @@ pub struct BearingSpec {
     /// conversion of the dimensional defaults (the model equations are unit-consistent).
     #[serde(default = "default_units")]
     pub units: String,
+    /// Strict mode: a value outside its plausible physical range (a likely unit slip,
+    /// [`super::plausibility`]) is an error instead of a warning. Default `false`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub strict: bool,
     /// Geometry.
     pub geometry: GeometrySpec,
     /// Rubber.
@@ -363,6 +367,7 @@ pub fn thesis_elastomeric_spec() -> BearingSpec {
     BearingSpec {
         name: Some("thesis-elastomeric".into()),
         units: default_units(),
+        strict: false,
         geometry: GeometrySpec {
             outer_diameter: 152.0,
             inner_diameter: 30.0,
