@@ -9,6 +9,7 @@
 //! written in (it converts the dimensional defaults); [`BearingSpec::to_units`] converts a
 //! spec into another declared set, field by field ([`units::FIELD_DIMENSIONS`]).
 
+mod parse_error;
 pub mod plausibility;
 pub mod spec;
 pub mod units;
@@ -239,16 +240,29 @@ impl BearingParams {
         }
     }
 
-    /// Parses and validates TOML text.
+    /// Parses and validates TOML text. A parse error keeps the parser's excerpt on its
+    /// lines and names the field by its dotted path (`rubber.shear_modulu: ...`).
     pub fn from_toml_str(text: &str) -> Result<Self, ParamError> {
-        let spec: BearingSpec = toml::from_str(text).map_err(|e| ParamError::Parse {
-            format: "TOML",
-            message: crate::error::excerpt(&e.to_string()),
+        let spec: BearingSpec = toml::from_str(text).map_err(|e| {
+            let path = toml::from_str::<toml::Table>(text)
+                .ok()
+                .and_then(|t| serde_json::to_value(t).ok())
+                .and_then(|v| parse_error::culprit::<BearingSpec>(&v));
+            let message = parse_error::multiline(&parse_error::plain(&e.to_string()));
+            ParamError::Parse {
+                format: "TOML",
+                message: match path {
+                    Some(p) => format!("{p}: {message}"),
+                    None => message,
+                },
+            }
         })?;
         Self::new(spec)
     }
 
-    /// Parses and validates JSON text.
+    /// Parses and validates JSON text. A syntax error gives its line and column; a
+    /// schema error (unknown field, wrong type) names the field by its dotted path
+    /// instead: JSON a tool generated from a dictionary has no lines to point at.
     pub fn from_json_str(text: &str) -> Result<Self, ParamError> {
         if !text.trim_start().starts_with('{') {
             return Err(ParamError::Parse {
@@ -258,9 +272,12 @@ impl BearingParams {
                     .into(),
             });
         }
-        let spec: BearingSpec = serde_json::from_str(text).map_err(|e| ParamError::Parse {
-            format: "JSON",
-            message: crate::error::excerpt(&e.to_string()),
+        let spec: BearingSpec = serde_json::from_str(text).map_err(|e| {
+            let message = plain_json(text, &e);
+            ParamError::Parse {
+                format: "JSON",
+                message: crate::error::excerpt(&message),
+            }
         })?;
         Self::new(spec)
     }
@@ -361,6 +378,19 @@ impl BearingParams {
     /// Length scale of the residual: the total rubber thickness `Tr`.
     pub fn length_scale(&self) -> f64 {
         self.derived.rubber_thickness
+    }
+}
+
+/// A JSON error in words: a syntax error with its position, a schema error (the data
+/// parsed, a field is unknown or mistyped) by the field's path instead.
+fn plain_json(text: &str, e: &serde_json::Error) -> String {
+    let value = match e.classify() {
+        serde_json::error::Category::Data => serde_json::from_str::<serde_json::Value>(text).ok(),
+        _ => None,
+    };
+    match value {
+        Some(v) => parse_error::schema_message::<BearingSpec>(&v, &e.to_string()),
+        None => parse_error::plain(&e.to_string()),
     }
 }
 
