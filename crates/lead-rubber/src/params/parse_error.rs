@@ -80,10 +80,7 @@ pub(crate) fn culprit<T: DeserializeOwned>(root: &Value) -> Option<String> {
     let error = |v: &Value| T::deserialize(v).err().map(|e| e.to_string());
     let original = error(root)?;
     let mut path: Vec<String> = Vec::new();
-    'descend: loop {
-        let Some(Value::Object(here)) = at(root, &path) else {
-            break;
-        };
+    'descend: while let Some(Value::Object(here)) = at(root, &path) {
         for key in here.keys() {
             let mut trial = root.clone();
             if let Some(Value::Object(m)) = at_mut(&mut trial, &path) {
