@@ -61,7 +61,7 @@ pub fn median(v: &mut [f64]) -> f64 {
 
 /// Runs `lrb bench`.
 pub fn run(args: &BenchArgs, progress: Progress) -> CliResult<()> {
-    let (params, label) = args.params.load()?;
+    let (params, label) = args.params.load(progress)?;
     // Starts at u = 0, where the first trial applies P.
     let path = cyclic_path(&BENCH_AMPLITUDES, 2, 1.0);
     one_repeat(&params, &path)?; // warm-up

@@ -140,6 +140,7 @@ fn left_the_range(e: &lrb_solver::SolverError, dir: &Path) -> Option<String> {
 
 /// Runs `lrb building`.
 pub fn run(args: &BuildingArgs, progress: Progress) -> CliResult<()> {
+    crate::params_source::check_model_params(&args.model, progress)?;
     let mut model = Model::from_file(&args.model).map_err(solver_err)?;
     let mut motions =
         ground_motion::load(&args.record, args.records_dir.as_deref()).map_err(solver_err)?;

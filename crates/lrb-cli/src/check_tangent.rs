@@ -91,8 +91,8 @@ fn dropped_line(d: &Dropped) -> String {
 }
 
 /// Runs `lrb check-tangent`.
-pub fn run(args: &CheckTangentArgs, _progress: Progress) -> CliResult<()> {
-    let (params, label) = args.params.load()?;
+pub fn run(args: &CheckTangentArgs, progress: Progress) -> CliResult<()> {
+    let (params, label) = args.params.load(progress)?;
     let samples = usize::try_from(args.samples).map_err(|_| "--samples is too large")?;
     let mut out = String::new();
     let (worst, checked, skipped, failures) = if args.spatial {

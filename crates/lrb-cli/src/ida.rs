@@ -80,7 +80,7 @@ impl From<PolicyArgs> for Policy {
 
 /// Arguments of `lrb ida`.
 #[derive(Debug, Args)]
-#[command(args_conflicts_with_subcommands = true)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct IdaArgs {
     /// Work on campaign databases instead of running one.
     #[command(subcommand)]
@@ -105,19 +105,22 @@ pub enum IdaCommand {
 /// Arguments of a campaign run.
 #[derive(Debug, Args)]
 pub struct IdaRunArgs {
-    /// Model file (the `lrb building` TOML; its [collapse] table gives the criteria).
-    #[arg(long, value_name = "FILE.toml")]
+    /// Model file (the `lrb building` TOML, in kN, mm, s; its [collapse] table gives the
+    /// criteria). Required to run a campaign.
+    #[arg(long, value_name = "FILE.toml", required = true)]
     pub model: Option<PathBuf>,
     /// Record set: names (`FF01`: a pair for a 3-D model), patterns (`FF1?`, `*`),
-    /// directories or record files; comma-separated or repeated.
-    #[arg(long, value_name = "SET", value_delimiter = ',', num_args = 1..)]
+    /// directories or record files; comma-separated or repeated. Required to run a
+    /// campaign.
+    #[arg(long, value_name = "SET", value_delimiter = ',', num_args = 1.., required = true)]
     pub records: Vec<String>,
     /// Directory record names and patterns resolve against (default: $LRB_GROUND_MOTIONS,
     /// else the repository's tests/data/ground-motions).
     #[arg(long, value_name = "DIR")]
     pub records_dir: Option<PathBuf>,
-    /// Output directory: database (unless --db), summary, CSV tables, figures.
-    #[arg(long, value_name = "DIR")]
+    /// Output directory: database (unless --db), summary, CSV tables, figures. Required
+    /// to run a campaign.
+    #[arg(long, value_name = "DIR", required = true)]
     pub out: Option<PathBuf>,
     /// Database (default OUT/ida.sqlite, or OUT/ida-shard-K-of-N.sqlite with --shard).
     #[arg(long, value_name = "FILE")]
@@ -134,7 +137,8 @@ pub struct IdaRunArgs {
         conflicts_with = "design_displacement"
     )]
     pub period: Option<f64>,
-    /// Use the effective isolated period at this design displacement (mm) for Sa(T).
+    /// Use the effective isolated period at this design displacement (mm: the model
+    /// file's length unit) for Sa(T).
     #[arg(long, allow_negative_numbers = true, value_name = "MM")]
     pub design_displacement: Option<f64>,
     /// Fixed intensity levels (comma-separated, increasing); without it, hunt-and-fill.
@@ -307,6 +311,7 @@ fn default_db(out: &Path, shard: Option<Shard>) -> PathBuf {
 fn run_campaign(a: &IdaRunArgs, progress: Progress) -> CliResult<()> {
     let setup = setup(a)?;
     let out = required(&a.out, "--out")?;
+    crate::params_source::check_model_params(&setup.model, progress)?;
     let campaign = Campaign::prepare(&setup).map_err(|e| e.to_string())?;
     describe(&campaign, progress);
     campaign.preflight().map_err(|e| e.to_string())?;

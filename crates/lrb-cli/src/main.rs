@@ -5,14 +5,14 @@ use std::io::Write as _;
 use std::process::ExitCode;
 
 use clap::Parser;
-use lrb_cli::{Cli, execute, one_line};
+use lrb_cli::{Cli, error_text, execute};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match execute(&cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            let _ = writeln!(std::io::stderr(), "error: {}", one_line(&e));
+            let _ = writeln!(std::io::stderr(), "{}", error_text(&e));
             ExitCode::FAILURE
         }
     }

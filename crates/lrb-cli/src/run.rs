@@ -21,9 +21,11 @@ pub struct RunArgs {
     /// Bearing parameters.
     #[command(flatten)]
     pub params: ParamsSource,
-    /// History CSV: a header row, then rows with `u` (mm) and `w` (shortening, mm) or
-    /// `P` (axial compression, kN), optionally `t` (s: the steps' time, for a heated
-    /// lead core's conduction); other columns are ignored, `#` lines skipped.
+    /// History CSV: a header row, then rows with `u` and `w` (shortening) in the
+    /// parameter file's length unit, or `P` (axial compression) in its force unit (mm
+    /// and kN for the presets and `units = "kN-mm-s"`), optionally `t` (s: the steps'
+    /// time, for a heated lead core's conduction); other columns are ignored, `#` lines
+    /// skipped.
     #[arg(long, value_name = "FILE.csv")]
     pub history: PathBuf,
     /// Output CSV (default: standard output).
@@ -101,7 +103,7 @@ fn drive(
 
 /// Runs `lrb run`.
 pub fn run(args: &RunArgs, progress: Progress) -> CliResult<()> {
-    let (params, label) = args.params.load()?;
+    let (params, label) = args.params.load(progress)?;
     let hist = history::read(&args.history, args.axial)?;
     let target = args.out.as_ref().map_or_else(
         || "standard output".to_string(),
@@ -130,12 +132,13 @@ pub fn run(args: &RunArgs, progress: Progress) -> CliResult<()> {
                 AxialControl::Shortening => "w",
             };
             Err(format!(
-                "history row {} ({} line {}, u = {}, {axial} = {}): {msg} ({i} rows written to {target})",
+                "history row {} ({} line {}, u = {}, {axial} = {}): {msg} ({i} {} written to {target})",
                 i + 1,
                 args.history.display(),
                 row.line,
                 row.u,
                 row.axial,
+                if i == 1 { "row" } else { "rows" },
             ))
         }
     }

@@ -82,15 +82,19 @@ fn assert_success(out: &Output, what: &str) {
     );
 }
 
-/// Exit code 1, exactly one stderr line starting with `error:`, no panic; returns it.
+/// Exit code 1, exactly one stderr line starting with `error:` (further lines, a
+/// parser's excerpt, indented under it), no panic; returns the message on one line.
 fn assert_clean_error(out: &Output, what: &str) -> String {
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{what}: stderr: {err}");
     assert!(!err.contains("panicked"), "{what}: {err}");
     let lines: Vec<&str> = err.lines().collect();
-    assert_eq!(lines.len(), 1, "{what}: stderr must be one line: {err:?}");
     assert!(lines[0].starts_with("error: "), "{what}: {err}");
-    lines[0].to_string()
+    assert!(
+        lines[1..].iter().all(|l| l.starts_with("  ")),
+        "{what}: one error, continuation lines indented: {err:?}"
+    );
+    lrb_cli::one_line(&err)
 }
 
 /// A parsed CSV: header and numeric rows (empty cells as NaN).

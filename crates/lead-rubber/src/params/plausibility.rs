@@ -275,7 +275,7 @@ impl Warning {
     pub fn to_violation(&self) -> ParamViolation {
         let r = &self.range;
         let mut limit = format!(
-            "must be within the plausible {}–{}{} of the {} (strict = true)",
+            "must be within the plausible {}–{}{} of the {} (strict mode)",
             num(r.min),
             num(r.max),
             with_space(r.unit),
