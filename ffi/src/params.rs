@@ -32,6 +32,9 @@ pub struct lrb_params {
     /// cannot carry what it normalises (`-0.0` read as 0, entries 13 to 17 without a lead
     /// core).
     pub(crate) values: Option<[f64; LRB_PARAM_VALUES_LEN]>,
+    /// Its plausibility warnings as NUL-terminated text (`lrb_params_warning`), built on
+    /// first use and owned here.
+    pub(crate) warnings: OnceLock<Box<[CString]>>,
 }
 
 impl lrb_params {
@@ -40,7 +43,20 @@ impl lrb_params {
             params: Arc::new(params),
             tables: [const { OnceLock::new() }; RECORDS],
             values: None,
+            warnings: OnceLock::new(),
         }
+    }
+
+    /// Its plausibility warnings, one NUL-terminated line each (a NUL inside a field's
+    /// text cannot occur: the texts are built from numbers and schema names).
+    fn warning_texts(&self) -> &[CString] {
+        self.warnings.get_or_init(|| {
+            self.params
+                .warnings()
+                .iter()
+                .filter_map(|w| CString::new(w.to_string()).ok())
+                .collect()
+        })
     }
 
     /// Its flat array: the one it was made from, else that of its parameter set.
@@ -569,6 +585,67 @@ pub unsafe extern "C" fn lrb_params_info(
     })
 }
 
+/// Writes to `*count` the number of plausibility warnings of `p`: values outside the
+/// range real bearings and test specimens span once converted to SI, each a likely unit
+/// slip (a modulus written in MPa where the units want kN/mm^2, a kN-mm file declared
+/// `units = "N-m-s"`; docs/reliability.md §1). 0 for every preset and shipped example.
+/// A parameter text with `strict = true` is refused instead (`LRB_ERR_INVALID_PARAMS`).
+/// Errors: `LRB_ERR_NULL_ARGUMENT`; `*count` is written only on success.
+///
+/// # Safety
+/// `p` must be a live parameter handle; `count` valid for one write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_params_warning_count(
+    p: *const lrb_params,
+    count: *mut usize,
+) -> lrb_status {
+    guard("lrb_params_warning_count", || {
+        // SAFETY: caller contract of this function.
+        let p = unsafe { ptr::handle(p, "p") }?;
+        // SAFETY: caller contract of this function.
+        let out = unsafe { Out::new(count, "count") }?;
+        out.write(p.warning_texts().len());
+        Ok(())
+    })
+}
+
+/// Writes to `*text` plausibility warning `index` (0 to `lrb_params_warning_count - 1`)
+/// of `p`: one line naming the field (dotted schema path), its value as written and in
+/// SI, the plausible range and, when a power of ten brings it into range, the likely slip
+/// (e.g. `rubber.shear_modulus = 0.4 kN/mm² = 400 MPa is outside the plausible 0.2–2 MPa
+/// of the rubber shear modulus G0; did you write MPa? ...`). A NUL-terminated UTF-8
+/// string owned by `p` (valid until `lrb_params_free(p)`; never free it). Errors:
+/// `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_INVALID_ARGUMENT` (index out of range); `*text` is
+/// written only on success.
+///
+/// # Safety
+/// `p` must be a live parameter handle; `text` valid for one write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn lrb_params_warning(
+    p: *const lrb_params,
+    index: usize,
+    text: *mut *const c_char,
+) -> lrb_status {
+    guard("lrb_params_warning", || {
+        // SAFETY: caller contract of this function.
+        let p = unsafe { ptr::handle(p, "p") }?;
+        // SAFETY: caller contract of this function.
+        let out = unsafe { Out::new(text, "text") }?;
+        let texts = p.warning_texts();
+        let line = texts.get(index).ok_or_else(|| {
+            Error::invalid(
+                "index",
+                match texts.len() {
+                    1 => format!("= {index} is out of range: the parameters have 1 warning"),
+                    n => format!("= {index} is out of range: the parameters have {n} warnings"),
+                },
+            )
+        })?;
+        out.write(line.as_ptr());
+        Ok(())
+    })
+}
+
 /// Frees a parameter handle. NULL is a no-op. Elements made from it stay valid (they
 /// hold their own reference). Free each handle exactly once.
 ///
@@ -624,6 +701,46 @@ mod tests {
         assert_eq!(p.spec().units, "kN-mm-s");
         // Every flat entry is the array's, not the defaults text's.
         assert_eq!(to_values(&p), v);
+    }
+
+    #[test]
+    fn warnings_are_counted_and_handed_out_only_on_success() {
+        let quiet = lrb_params::new(BearingParams::preset("thesis-lrb").unwrap());
+        let slip = lrb_params::new(
+            BearingParams::preset("thesis-lrb")
+                .unwrap()
+                .with_spec(|s| s.rubber.shear_modulus = 0.4)
+                .unwrap(),
+        );
+        let mut count = usize::MAX;
+        // SAFETY: live handle, valid out pointer.
+        assert_eq!(unsafe { lrb_params_warning_count(&quiet, &mut count) }, 0);
+        assert_eq!(count, 0);
+        // SAFETY: as above.
+        assert_eq!(unsafe { lrb_params_warning_count(&slip, &mut count) }, 0);
+        assert_eq!(count, 1);
+        let mut text: *const c_char = std::ptr::null();
+        // SAFETY: live handle, valid out pointer.
+        assert_eq!(unsafe { lrb_params_warning(&slip, 0, &mut text) }, 0);
+        // SAFETY: a NUL-terminated string owned by `slip`, alive.
+        let line = unsafe { CStr::from_ptr(text) }.to_str().unwrap();
+        assert!(
+            line.starts_with("rubber.shear_modulus = 0.4 kN/mm² = 400 MPa"),
+            "{line}"
+        );
+        assert!(line.contains("did you write MPa?"), "{line}");
+        let before = text;
+        // SAFETY: live handle, valid out pointer.
+        let rc = unsafe { lrb_params_warning(&slip, 1, &mut text) };
+        assert_eq!(rc, crate::status::LRB_ERR_INVALID_ARGUMENT);
+        assert_eq!(text, before, "no output on failure");
+        // SAFETY: NULL handle and NULL output are refused, nothing written.
+        let rc = unsafe { lrb_params_warning_count(std::ptr::null(), &mut count) };
+        assert_eq!(rc, crate::status::LRB_ERR_NULL_ARGUMENT);
+        // SAFETY: as above.
+        let rc = unsafe { lrb_params_warning_count(&slip, std::ptr::null_mut()) };
+        assert_eq!(rc, crate::status::LRB_ERR_NULL_ARGUMENT);
+        assert_eq!(count, 1);
     }
 
     #[test]

@@ -1135,6 +1135,58 @@ static const char *BAD_TOML_ALPHA =
     "shape_factor = \"lead-filled\"\n[lead]\nstiffness = 0.4\nalpha = 1.5\n"
     "yield_displacement = 12.5\n";
 
+/* Plausibility warnings: none for the preset; G0 = 0.4 in a kN-mm-s text (MPa written
+   where kN/mm^2 is wanted) is one warning naming the field and the slip; strict = true
+   refuses it; outputs are written only on success. */
+static const char *SLIP_TOML =
+    "[geometry]\nouter_diameter = 152.0\ninner_diameter = 30.0\nrubber_layer_thickness = 3.0\n"
+    "rubber_layers = 20\nshim_thickness = 3.0\n[rubber]\nshear_modulus = 0.4\n"
+    "shape_factor = \"hole-free\"\n";
+static const char *STRICT_SLIP_TOML =
+    "strict = true\n[geometry]\nouter_diameter = 152.0\ninner_diameter = 30.0\n"
+    "rubber_layer_thickness = 3.0\nrubber_layers = 20\nshim_thickness = 3.0\n[rubber]\n"
+    "shear_modulus = 0.4\nshape_factor = \"hole-free\"\n";
+
+static void warning_checks(log_t *l, const lrb_params *preset) {
+    lrb_params *q = NULL;
+    size_t count = 99;
+    const char *text = NULL, *before;
+    expect(l, lrb_params_warning_count(preset, &count), LRB_OK, NULL, "warning_count of a preset");
+    check(l, count == 0, "a preset has no plausibility warnings");
+    expect(l, lrb_params_warning(preset, 0, &text), LRB_ERR_INVALID_ARGUMENT, "index",
+           "warning 0 of a preset is out of range");
+    check(l, text == NULL, "no warning text written on failure");
+    expect(l, lrb_params_from_toml(SLIP_TOML, strlen(SLIP_TOML), &q), LRB_OK, NULL,
+           "G0 = 0.4 kN/mm^2 is accepted (a warning, not an error)");
+    if (q == NULL) {
+        return;
+    }
+    expect(l, lrb_params_warning_count(q, &count), LRB_OK, NULL, "warning_count of the slip");
+    check(l, count == 1, "G0 = 0.4 kN/mm^2 gives one warning");
+    expect(l, lrb_params_warning(q, 0, &text), LRB_OK, NULL, "warning 0 of the slip");
+    check(l, text != NULL && strstr(text, "rubber.shear_modulus = 0.4 kN/mm") == text,
+          "the warning names the field and the value as written");
+    check(l, text != NULL && strstr(text, "400 MPa") != NULL, "the warning gives the SI value");
+    check(l, text != NULL && strstr(text, "did you write MPa?") != NULL,
+          "the warning names the likely slip");
+    before = text;
+    expect(l, lrb_params_warning(q, 1, &text), LRB_ERR_INVALID_ARGUMENT, "index",
+           "warning 1 of one is out of range");
+    check(l, text == before, "text untouched on failure");
+    expect(l, lrb_params_warning_count(NULL, &count), LRB_ERR_NULL_ARGUMENT, "`p`",
+           "warning_count NULL handle");
+    expect(l, lrb_params_warning_count(q, NULL), LRB_ERR_NULL_ARGUMENT, "`count`",
+           "warning_count NULL out");
+    expect(l, lrb_params_warning(q, 0, NULL), LRB_ERR_NULL_ARGUMENT, "`text`",
+           "warning NULL out");
+    check(l, count == 1, "count untouched on failure");
+    lrb_params_free(q);
+    q = NULL;
+    expect(l, lrb_params_from_toml(STRICT_SLIP_TOML, strlen(STRICT_SLIP_TOML), &q),
+           LRB_ERR_INVALID_PARAMS, "rubber.shear_modulus", "strict = true refuses the slip");
+    check(l, q == NULL, "no handle on failure");
+}
+
 int ctest_bad_inputs(char *buf, size_t len) {
     log_t l = {0};
     lrb_params *p = thesis(), *q = NULL;
@@ -1162,6 +1214,7 @@ int ctest_bad_inputs(char *buf, size_t len) {
              (unsigned)LEN);
 
     /* Parameters. */
+    warning_checks(&l, p);
     expect(&l, lrb_params_preset(NULL, &q), LRB_ERR_NULL_ARGUMENT, "`name`", "preset NULL name");
     expect(&l, lrb_params_preset("thesis-lrb", NULL), LRB_ERR_NULL_ARGUMENT, "`out`",
            "preset NULL out");
