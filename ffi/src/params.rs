@@ -588,7 +588,7 @@ pub unsafe extern "C" fn lrb_params_info(
 /// Writes to `*count` the number of plausibility warnings of `p`: values outside the
 /// range real bearings and test specimens span once converted to SI, each a likely unit
 /// slip (a modulus written in MPa where the units want kN/mm^2, a kN-mm file declared
-/// `units = "N-m-s"`; docs/reliability.md §1). 0 for every preset and shipped example.
+/// `units = "N-m-s"`; docs/reliability.md section 1). 0 for every preset and shipped example.
 /// A parameter text with `strict = true` is refused instead (`LRB_ERR_INVALID_PARAMS`).
 /// Errors: `LRB_ERR_NULL_ARGUMENT`; `*count` is written only on success.
 ///
@@ -612,7 +612,7 @@ pub unsafe extern "C" fn lrb_params_warning_count(
 /// Writes to `*text` plausibility warning `index` (0 to `lrb_params_warning_count - 1`)
 /// of `p`: one line naming the field (dotted schema path), its value as written and in
 /// SI, the plausible range and, when a power of ten brings it into range, the likely slip
-/// (e.g. `rubber.shear_modulus = 0.4 kN/mm² = 400 MPa is outside the plausible 0.2–2 MPa
+/// (e.g. `rubber.shear_modulus = 0.4 kN/mm^2 = 400 MPa is outside the plausible 0.2 to 2 MPa
 /// of the rubber shear modulus G0; did you write MPa? ...`). A NUL-terminated UTF-8
 /// string owned by `p` (valid until `lrb_params_free(p)`; never free it). Errors:
 /// `LRB_ERR_NULL_ARGUMENT`, `LRB_ERR_INVALID_ARGUMENT` (index out of range); `*text` is
@@ -725,7 +725,7 @@ mod tests {
         // SAFETY: a NUL-terminated string owned by `slip`, alive.
         let line = unsafe { CStr::from_ptr(text) }.to_str().unwrap();
         assert!(
-            line.starts_with("rubber.shear_modulus = 0.4 kN/mm² = 400 MPa"),
+            line.starts_with("rubber.shear_modulus = 0.4 kN/mm^2 = 400 MPa"),
             "{line}"
         );
         assert!(line.contains("did you write MPa?"), "{line}");

@@ -193,7 +193,7 @@ fn a_unit_slip_is_a_warning_on_stderr_and_an_error_with_strict() {
     let e = stderr(&o);
     let warning = e.lines().find(|l| l.starts_with("warning: ")).expect(&e);
     assert!(
-        warning.contains("rubber.shear_modulus = 0.4 kN/mm² = 400 MPa"),
+        warning.contains("rubber.shear_modulus = 0.4 kN/mm^2 = 400 MPa"),
         "{warning}"
     );
     assert!(warning.contains("did you write MPa?"), "{warning}");
@@ -235,7 +235,7 @@ fn building_names_its_parameter_files_slips_and_units() {
     );
     let si = scratch("b-si.toml", &format!("units = \"N-mm-s\"\n{params}"));
     for (tag, file, needle) in [
-        ("slip", &slip, "rubber.shear_modulus = 0.4 kN/mm²"),
+        ("slip", &slip, "rubber.shear_modulus = 0.4 kN/mm^2"),
         ("units", &si, "declares units = \"N-mm-s\""),
     ] {
         let m = scratch(

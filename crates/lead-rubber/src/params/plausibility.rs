@@ -146,7 +146,7 @@ pub const RANGES: &[Range] = &[
             3.0,
             40.0,
         ),
-        "k·uy/(π·Di²/4)",
+        "k*uy/(pi*Di^2/4)",
     ),
     derived(
         range(
@@ -162,7 +162,7 @@ pub const RANGES: &[Range] = &[
     range(
         "lead.heating.initial_temperature",
         "initial temperature",
-        "°C",
+        "degC",
         1.0,
         -60.0,
         80.0,
@@ -170,7 +170,7 @@ pub const RANGES: &[Range] = &[
     range(
         "lead.heating.strength_decay",
         "strength decay E2",
-        "1/°C",
+        "1/degC",
         1.0,
         1e-3,
         0.05,
@@ -178,7 +178,7 @@ pub const RANGES: &[Range] = &[
     range(
         "lead.heating.cutoff_temperature",
         "cutoff temperature",
-        "°C",
+        "degC",
         1.0,
         100.0,
         400.0,
@@ -186,7 +186,7 @@ pub const RANGES: &[Range] = &[
     range(
         "lead.heating.melting_temperature",
         "melting point of lead",
-        "°C",
+        "degC",
         1.0,
         250.0,
         400.0,
@@ -194,7 +194,7 @@ pub const RANGES: &[Range] = &[
     range(
         "lead.heating.lead_density",
         "density of lead",
-        "kg/m³",
+        "kg/m^3",
         1.0,
         5e3,
         2e4,
@@ -202,7 +202,7 @@ pub const RANGES: &[Range] = &[
     range(
         "lead.heating.lead_specific_heat",
         "specific heat of lead",
-        "J/(kg·°C)",
+        "J/(kg*degC)",
         1.0,
         50.0,
         500.0,
@@ -210,7 +210,7 @@ pub const RANGES: &[Range] = &[
     range(
         "lead.heating.steel_conductivity",
         "conductivity of steel",
-        "W/(m·°C)",
+        "W/(m*degC)",
         1.0,
         5.0,
         200.0,
@@ -218,7 +218,7 @@ pub const RANGES: &[Range] = &[
     range(
         "lead.heating.steel_diffusivity",
         "diffusivity of steel",
-        "m²/s",
+        "m^2/s",
         1.0,
         2e-6,
         1e-4,
@@ -257,7 +257,7 @@ impl fmt::Display for Warning {
         }
         write!(
             f,
-            " is outside the plausible {}–{}{} of the {}",
+            " is outside the plausible {} to {}{} of the {}",
             num(r.min),
             num(r.max),
             with_space(r.unit),
@@ -275,7 +275,7 @@ impl Warning {
     pub fn to_violation(&self) -> ParamViolation {
         let r = &self.range;
         let mut limit = format!(
-            "must be within the plausible {}–{}{} of the {} (strict mode)",
+            "must be within the plausible {} to {}{} of the {} (strict mode)",
             num(r.min),
             num(r.max),
             with_space(r.unit),
@@ -312,7 +312,7 @@ fn unit_name(u: &UnitSystem, dim: Dimension) -> String {
     match dim {
         Dimension::LENGTH => u.length.to_string(),
         Dimension::FORCE => u.force.to_string(),
-        Dimension::STRESS => format!("{}/{}²", u.force, u.length),
+        Dimension::STRESS => format!("{}/{}^2", u.force, u.length),
         Dimension::STIFFNESS => format!("{}/{}", u.force, u.length),
         _ => String::new(),
     }
@@ -608,9 +608,9 @@ mod tests {
         assert_eq!(fields(&w), ["rubber.shear_modulus"]);
         assert!((w[0].value - 400.0).abs() < 1e-9, "{}", w[0].value);
         let text = w[0].to_string();
-        assert!(text.contains("0.4 kN/mm² = 400 MPa"), "{text}");
+        assert!(text.contains("0.4 kN/mm^2 = 400 MPa"), "{text}");
         assert!(
-            text.contains("did you write MPa? 0.4 MPa = 0.0004 kN/mm²"),
+            text.contains("did you write MPa? 0.4 MPa = 0.0004 kN/mm^2"),
             "{text}"
         );
     }
@@ -672,8 +672,8 @@ mod tests {
         };
         assert_eq!(v.len(), 1);
         assert_eq!(v[0].field, "rubber.shear_modulus");
-        assert_eq!(v[0].value, "0.4 kN/mm²");
-        assert!(v[0].limit.contains("0.2–2 MPa"), "{}", v[0].limit);
+        assert_eq!(v[0].value, "0.4 kN/mm^2");
+        assert!(v[0].limit.contains("0.2 to 2 MPa"), "{}", v[0].limit);
         s.rubber.shear_modulus = 0.4e-3;
         assert!(
             BearingParams::new(s.clone()).is_ok(),
@@ -684,7 +684,7 @@ mod tests {
         let bad = toml.replace("shear_modulus = 1.08e-3", "shear_modulus = 1.08");
         assert_ne!(bad, toml);
         let e = BearingParams::from_toml_str(&bad).unwrap_err().to_string();
-        assert!(e.contains("rubber.shear_modulus = 1.08 kN/mm²"), "{e}");
+        assert!(e.contains("rubber.shear_modulus = 1.08 kN/mm^2"), "{e}");
     }
 
     #[test]
@@ -694,7 +694,7 @@ mod tests {
         lead.stiffness = 400.0; // N/mm written in a kN/mm file: 7 GPa of lead
         lead.heating = Some(crate::params::HeatingSpec {
             lead_density: 11.2,       // g/cm³
-            steel_conductivity: 0.05, // kW/(m·°C)
+            steel_conductivity: 0.05, // kW/(m*degC)
             ..Default::default()
         });
         lead.axial_load = Some(crate::params::AxialLoadSpec {
@@ -712,7 +712,11 @@ mod tests {
             ]
         );
         let text: Vec<String> = w.iter().map(|w| w.to_string()).collect();
-        assert!(text[0].contains("k·uy/(π·Di²/4) = 7073.553"), "{}", text[0]);
+        assert!(
+            text[0].contains("k*uy/(pi*Di^2/4) = 7073.553"),
+            "{}",
+            text[0]
+        );
         assert!(text[0].contains("(a factor of 1e-3)"), "{}", text[0]);
         assert!(
             text[1].contains("did you write N? 89000 N = 89 kN"),
@@ -720,12 +724,12 @@ mod tests {
             text[1]
         );
         assert!(
-            text[2].contains("11200 kg/m³ (a factor of 1e3)"),
+            text[2].contains("11200 kg/m^3 (a factor of 1e3)"),
             "{}",
             text[2]
         );
         assert!(
-            text[3].contains("50 W/(m·°C) (a factor of 1e3)"),
+            text[3].contains("50 W/(m*degC) (a factor of 1e3)"),
             "{}",
             text[3]
         );
