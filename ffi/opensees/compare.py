@@ -49,6 +49,30 @@ import sys
 import time
 from pathlib import Path
 
+
+
+def _parser() -> argparse.ArgumentParser:
+    """The command line: the description is the docstring's first sentence, the rest of
+    it the epilog, so --help tells the whole story (and answers without openseespy)."""
+    doc = __doc__.strip()
+    first, _, rest = doc.partition("\n\n")
+    ap = argparse.ArgumentParser(
+        description=" ".join(first.split()),
+        epilog=rest,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    ap.add_argument("protocol", nargs="?", default="bearing", choices=("bearing", "tension"),
+                    help="bearing: critical points, past them, cost (default); tension: "
+                    "the tension protocol")
+    ap.add_argument("--repeats", type=int, default=5, help="paired runs per element (median)")
+    ap.add_argument("--write", type=Path, help="replace the generated section of this file")
+    ap.add_argument("--figures", type=Path, help="tension: write the P-w figures (SVG) here")
+    return ap
+
+
+if __name__ == "__main__" and ({"-h", "--help"} & set(sys.argv[1:])):
+    _parser().parse_args()  # prints the help and exits before openseespy is imported
+
 # The installed package, not its sources next to this script (they have no shim).
 _HERE = Path(__file__).resolve().parent
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
@@ -1012,14 +1036,7 @@ def markdown(specs, cps, past, costs, repeats):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("protocol", nargs="?", default="bearing", choices=("bearing", "tension"),
-                    help="bearing: critical points, past them, cost (default); tension: "
-                    "the tension protocol")
-    ap.add_argument("--repeats", type=int, default=5, help="paired runs per element (median)")
-    ap.add_argument("--write", type=Path, help="replace the generated section of this file")
-    ap.add_argument("--figures", type=Path, help="tension: write the P-w figures (SVG) here")
-    args = ap.parse_args(argv)
+    args = _parser().parse_args(argv)
     lro.set_warnings(False)
     if args.protocol == "tension":
         return tension_main(args)

@@ -22,7 +22,9 @@ from __future__ import annotations
 
 import ctypes
 import json
+import math
 import os
+import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -65,6 +67,7 @@ __all__ = [
     "AbiGuardError",
     "ModelError",
     "ParameterError",
+    "ParameterWarning",
     "GeometryError",
     "build_info",
     "tcl_library",
@@ -110,6 +113,15 @@ which have no entry, take the schema's defaults)."""
 _lib: Library | None = None
 
 
+class ParameterWarning(UserWarning):
+    """A bearing parameter outside the plausible range of real bearings, once converted to
+    SI: most often a unit slip (a modulus written in MPa where the file's units want
+    kN/mm^2, a kN-mm file declared ``units = "N-m-s"``). The message names the field, its
+    SI value and the likely slip (docs/reliability.md §1). ``strict = true`` in the
+    parameters makes it a :class:`ParameterError`; ``warnings.simplefilter("error",
+    ParameterWarning)`` does the same on the Python side."""
+
+
 def library() -> Library:
     """The loaded shim (loads and checks it on first use; see :func:`load`)."""
     global _lib
@@ -142,7 +154,7 @@ def _params_source(preset, params) -> tuple[int, bytes | None, list[float] | Non
             raise ParameterError(f"preset must be a name, one of {PRESETS}, got {preset!r}")
         return 0, preset.encode(), None
     if isinstance(params, Mapping):
-        return 2, json.dumps(params).encode(), None
+        return 2, _json_text(params), None
     if isinstance(params, (str, os.PathLike)):
         text = str(params)
         path = Path(text)
@@ -157,6 +169,36 @@ def _params_source(preset, params) -> tuple[int, bytes | None, list[float] | Non
         "params must be a mapping (the TOML/JSON schema), a .toml/.json path, TOML text or "
         f"the flat value array, got {type(params).__name__}"
     )
+
+
+def _json_text(params: Mapping) -> bytes:
+    """The mapping as JSON text; a value JSON cannot hold (a set, an object, NaN) is named
+    by its dotted field path, not by a position in text the caller never saw."""
+    def bad(v, path: str) -> str | None:
+        if isinstance(v, Mapping):
+            for k, x in v.items():
+                if not isinstance(k, str):
+                    return f"{path + '.' if path else ''}{k!r} (keys must be strings)"
+                found = bad(x, f"{path}.{k}" if path else k)
+                if found:
+                    return found
+            return None
+        if isinstance(v, (list, tuple)):
+            for i, x in enumerate(v):
+                found = bad(x, f"{path}[{i}]")
+                if found:
+                    return found
+            return None
+        if isinstance(v, bool) or v is None or isinstance(v, (str, int)):
+            return None
+        if isinstance(v, float):
+            return None if math.isfinite(v) else f"{path} = {v!r} (must be finite)"
+        return f"{path} = {v!r} ({type(v).__name__} is not a number, string or table)"
+
+    problem = bad(params, "")
+    if problem:
+        raise ParameterError(f"params: {problem}")
+    return json.dumps(params, allow_nan=False).encode()
 
 
 def _flat_values(params) -> list[float]:
@@ -211,7 +253,9 @@ def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None 
       units. Default: the parameters' own units.
 
     Raises :class:`ModelError`, :class:`ParameterError` or :class:`GeometryError` with the
-    library's message; the element is not added then. Returns ``tag``.
+    library's message; the element is not added then. A parameter outside the plausible
+    range of real bearings (a likely unit slip) is a :class:`ParameterWarning` (Python's
+    ``warnings``), the element added. Returns ``tag``.
     """
     lib = library()
     kind, text, values = _params_source(preset, params)
@@ -254,7 +298,61 @@ def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None 
     s.units = units.encode() if units else None
     lib.add_element(s)
     del keep
+    for line in _plausibility_warnings(kind, text, values):
+        warnings.warn(f"lead_rubber_element {int(tag)}: {line}", ParameterWarning, stacklevel=2)
     return int(tag)
+
+
+_liblrb_handle: ctypes.CDLL | None = None
+
+
+def _liblrb() -> ctypes.CDLL:
+    """The Rust C-ABI library the shim links (installed beside the package)."""
+    global _liblrb_handle
+    if _liblrb_handle is None:
+        lib = ctypes.CDLL(str(Path(__file__).resolve().parent / build_info()["liblrb_soname"]))
+        vp, size_p = ctypes.c_void_p, ctypes.POINTER(ctypes.c_size_t)
+        lib.lrb_params_preset.argtypes = [ctypes.c_char_p, ctypes.POINTER(vp)]
+        lib.lrb_params_from_toml.argtypes = [ctypes.c_char_p, ctypes.c_size_t, ctypes.POINTER(vp)]
+        lib.lrb_params_from_json.argtypes = [ctypes.c_char_p, ctypes.c_size_t, ctypes.POINTER(vp)]
+        lib.lrb_params_from_values.argtypes = [ctypes.POINTER(ctypes.c_double), ctypes.c_size_t,
+                                               ctypes.POINTER(vp)]
+        lib.lrb_params_warning_count.argtypes = [vp, size_p]
+        lib.lrb_params_warning.argtypes = [vp, ctypes.c_size_t, ctypes.POINTER(ctypes.c_char_p)]
+        lib.lrb_params_free.argtypes = [vp]
+        lib.lrb_params_free.restype = None
+        _liblrb_handle = lib
+    return _liblrb_handle
+
+
+def _plausibility_warnings(kind: int, text: bytes | None, values: list[float] | None) -> list[str]:
+    """The library's plausibility warnings of the parameters an element was just built
+    from (``lrb_params_warning``), one line each."""
+    lib = _liblrb()
+    p = ctypes.c_void_p()
+    if kind == 0:
+        rc = lib.lrb_params_preset(text, ctypes.byref(p))
+    elif kind == 1:
+        rc = lib.lrb_params_from_toml(text, len(text), ctypes.byref(p))
+    elif kind == 2:
+        rc = lib.lrb_params_from_json(text, len(text), ctypes.byref(p))
+    else:
+        arr = (ctypes.c_double * len(values))(*values)
+        rc = lib.lrb_params_from_values(arr, len(values), ctypes.byref(p))
+    if rc != 0:
+        return []  # the element was built from them, so this does not happen
+    try:
+        n = ctypes.c_size_t()
+        if lib.lrb_params_warning_count(p, ctypes.byref(n)) != 0:
+            return []
+        out = []
+        for i in range(n.value):
+            line = ctypes.c_char_p()
+            if lib.lrb_params_warning(p, i, ctypes.byref(line)) == 0 and line.value:
+                out.append(line.value.decode(errors="replace"))
+        return out
+    finally:
+        lib.lrb_params_free(p)
 
 
 def tcl_library() -> Path:
