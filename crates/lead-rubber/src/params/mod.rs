@@ -114,7 +114,9 @@ impl BearingParams {
     pub fn new(spec: BearingSpec) -> Result<Self, ParamError> {
         let violations = validate::violations(&spec);
         if !violations.is_empty() {
-            return Err(ParamError::Invalid(violations));
+            return Err(ParamError::Invalid(plausibility::with_slip_hints(
+                violations, &spec,
+            )));
         }
         if spec.strict {
             let warnings = plausibility::check(&spec);

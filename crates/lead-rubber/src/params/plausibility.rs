@@ -440,6 +440,27 @@ impl Checks {
     }
 }
 
+/// `violations` of `spec` with the likely unit slip of each field that has one appended
+/// to its limit: a kN-mm file declared `units = "N-m-s"` is refused for its 1e-3 Pa rubber,
+/// and the message says "did you write mm?" at its lengths too.
+pub(crate) fn with_slip_hints(
+    mut violations: Vec<ParamViolation>,
+    spec: &BearingSpec,
+) -> Vec<ParamViolation> {
+    let warnings = check(spec);
+    for v in &mut violations {
+        let hint = warnings
+            .iter()
+            .find(|w| w.field == v.field)
+            .and_then(|w| w.hint.as_ref());
+        if let Some(h) = hint {
+            v.limit.push_str("; ");
+            v.limit.push_str(h);
+        }
+    }
+    violations
+}
+
 /// The plausibility warnings of `spec` (empty when every checked value is in its range);
 /// a spec whose `units` are not a known system has none (validation refuses it).
 pub fn check(spec: &BearingSpec) -> Vec<Warning> {
@@ -625,7 +646,12 @@ mod tests {
         assert!(ok.warnings().is_empty());
         let declared = |units: &str| format!("units = \"{units}\"\n{text}");
         let spec: BearingSpec = toml::from_str(&declared("N-m-s")).unwrap();
-        assert!(BearingParams::new(spec.clone()).is_err());
+        let refused = BearingParams::new(spec.clone()).unwrap_err().to_string();
+        assert!(
+            refused.contains("rubber.shear_modulus = 0.0004")
+                && refused.contains("did you write GPa? 0.0004 GPa = 400000 N/m^2"),
+            "the domain's refusal carries the slip: {refused}"
+        );
         let w = check(&spec);
         let f = fields(&w);
         for field in [
