@@ -69,13 +69,6 @@ fn drive(
     writeln!(out, "{}", output::units_line(&params))?;
     writeln!(out, "{},{}", output::header(), THERMAL_COLUMNS.join(","))?;
     let heating = params.heating().map(|h| h.initial_temperature);
-    let d = params.derived();
-    progress.say(format!(
-        "run {label}: shear stiffness G0·Ab/Tr = {}, two-spring critical load Pcr = {} (u = 0; \
-         the file's units)",
-        lead_rubber::error::num(d.shear_stiffness),
-        lead_rubber::error::num(d.critical_load)
-    ));
     let mut el = BasicElement2d::new(params).map_err(|e| Stop::Step(0, e.to_string()))?;
     let n = hist.rows.len();
     let long = n >= PROGRESS_ROWS;
