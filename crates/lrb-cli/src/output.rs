@@ -58,9 +58,13 @@ pub fn header() -> String {
 /// solver's CSV format, shared).
 pub use lrb_solver::output::num;
 
-/// One row (no newline) for a committed step: `iterations` local Newton iterations in
-/// total, `outer` axial-load iterations.
-pub fn row(step: &Step2d, iterations: u32, outer: u32) -> String {
+/// Number of columns of a row: [`REQUIRED_COLUMNS`] then [`EXTRA_COLUMNS`].
+pub const ROW_LEN: usize = REQUIRED_COLUMNS.len() + EXTRA_COLUMNS.len();
+
+/// The values of one row for a committed step, in column order (counts as exact
+/// floats; NaN where there is no tangent): what [`row`] writes, for hosts that want
+/// numbers rather than text (the Python package).
+pub fn row_values(step: &Step2d, iterations: u32, outer: u32) -> [f64; ROW_LEN] {
     let s = &step.state;
     let (k, kp) = match &step.tangent {
         Some(t) => (
@@ -69,7 +73,7 @@ pub fn row(step: &Step2d, iterations: u32, outer: u32) -> String {
         ),
         None => ([f64::NAN; 4], f64::NAN),
     };
-    let values = [
+    [
         s.u(),
         s.w(),
         step.forces.shear,
@@ -83,15 +87,40 @@ pub fn row(step: &Step2d, iterations: u32, outer: u32) -> String {
         k[1],
         k[2],
         k[3],
-    ];
-    let mut out: Vec<String> = values.iter().map(|&v| num(v)).collect();
-    out.push(iterations.to_string());
-    out.push(num(step.forces.moment));
-    out.push(num(kp));
-    out.push(u8::from(step.report.past_critical).to_string());
-    out.push(step.report.substeps.to_string());
-    out.push(outer.to_string());
-    out.push(num(step.report.residual));
+        f64::from(iterations),
+        step.forces.moment,
+        kp,
+        f64::from(u8::from(step.report.past_critical)),
+        f64::from(step.report.substeps),
+        f64::from(outer),
+        step.report.residual,
+    ]
+}
+
+/// Columns of [`row_values`] that hold counts (written as integers).
+pub const COUNT_COLUMNS: [&str; 4] = [
+    "iterations",
+    "past_critical",
+    "substeps",
+    "outer_iterations",
+];
+
+/// One row (no newline) for a committed step: `iterations` local Newton iterations in
+/// total, `outer` axial-load iterations.
+pub fn row(step: &Step2d, iterations: u32, outer: u32) -> String {
+    let names = REQUIRED_COLUMNS.iter().chain(EXTRA_COLUMNS.iter());
+    let out: Vec<String> = row_values(step, iterations, outer)
+        .iter()
+        .zip(names)
+        .map(|(&v, name)| {
+            if COUNT_COLUMNS.contains(name) {
+                // Exact: the counts are small integers.
+                format!("{}", v as u64)
+            } else {
+                num(v)
+            }
+        })
+        .collect();
     out.join(",")
 }
 

@@ -37,7 +37,15 @@ pub struct RunArgs {
 /// column) and the lead core's absolute temperature `T_L` (°C: initial temperature plus
 /// the rise, where the C ABI reports the rise alone, `docs/outputs.md`; empty without
 /// heating).
-const THERMAL_COLUMNS: [&str; 2] = ["t", "T_L"];
+pub const THERMAL_COLUMNS: [&str; 2] = ["t", "T_L"];
+
+/// The lead core's absolute temperature `T_L` (°C) at `step`: the initial temperature
+/// plus the record's rise; NaN (an empty cell) without heating.
+pub fn lead_temperature(params: &BearingParams, step: &lead_rubber::Step2d) -> f64 {
+    params.heating().map_or(f64::NAN, |h| {
+        h.initial_temperature + step.state.lead_temperature_rise()
+    })
+}
 
 /// Histories at least this long report progress on stderr.
 const PROGRESS_ROWS: usize = 20_000;
@@ -66,7 +74,6 @@ fn drive(
 ) -> Result<(), Stop> {
     writeln!(out, "{}", output::units_line(&params))?;
     writeln!(out, "{},{}", output::header(), THERMAL_COLUMNS.join(","))?;
-    let heating = params.heating().map(|h| h.initial_temperature);
     let d = params.derived();
     progress.say(format!(
         "run {label}: shear stiffness G0·Ab/Tr = {}, two-spring critical load Pcr = {} (u = 0; \
@@ -82,8 +89,7 @@ fn drive(
     }
     history::drive(&mut el, hist, |i, el, local, outer| {
         let row = &hist.rows[i];
-        let s = &el.trial().state;
-        let temperature = heating.map_or(f64::NAN, |t0| t0 + s.lead_temperature_rise());
+        let temperature = lead_temperature(el.params(), el.trial());
         writeln!(
             out,
             "{},{},{}",
