@@ -21,11 +21,7 @@ from ._native import (
     ParamError,
     Params,
     StepError,
-    check_tangent,
-    initial_record,
     presets,
-    record_names,
-    record_offset,
 )
 
 __all__ = [
@@ -116,6 +112,28 @@ class Element3d(Element2d):
 
     def __new__(cls, params):
         return Element.__new__(cls, load_params(params), 3)
+
+
+def check_tangent(params, samples=200, seed=1, spatial=False):
+    """Compares the consistent tangent with central finite differences at ``samples``
+    random states (as ``lrb check-tangent``; ``spatial``: the 3-D bearing). Returns a
+    dict: ``worst`` relative error, ``checked``, ``skipped_near_kink``, ``dropped``."""
+    return _native.check_tangent(load_params(params), samples, seed, spatial)
+
+
+def initial_record(params, dim=2):
+    """The virgin bearing record of a ``dim``-D bearing (the kernel's first state0)."""
+    return _native.initial_record(load_params(params), dim)
+
+
+def record_names(params, dim=2):
+    """Names of the bearing record entries (``u``, ``w``, ``z``, ..., ``eps_max[k]``)."""
+    return _native.record_names(load_params(params), dim)
+
+
+def record_offset(params, name, dim=2):
+    """Offset of the record entry ``name``; ``InputError`` when there is none."""
+    return _native.record_offset(load_params(params), name, dim)
 
 
 def integrate(params, record, input, dt=0.0):
