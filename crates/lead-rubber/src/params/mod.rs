@@ -31,7 +31,8 @@ pub use spec::{
     thesis_lrb_spec,
 };
 pub use units::{
-    COUNT_FIELDS, Dimension, FIELD_DIMENSIONS, SI_FIELDS, UNIT_SYSTEMS, UnitSystem, field_dimension,
+    COUNT_FIELDS, Dimension, FIELD_DIMENSIONS, SI_FIELDS, UNIT_SYSTEMS, UnitSystem,
+    field_dimension, numeric_fields_mut,
 };
 
 /// Kumar et al.'s `kc` of the post-cavitation envelope, per metre (converted to the

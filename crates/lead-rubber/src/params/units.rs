@@ -207,8 +207,11 @@ impl UnitSystem {
 }
 
 /// Every numeric field of `spec` that is present, by schema path (optional fields only
-/// when set, the shape factor only when given as a value); counts excluded.
-fn numeric_fields_mut(spec: &mut BearingSpec) -> Vec<(&'static str, &mut f64)> {
+/// when set, the shape factor only when given as a value); counts excluded. The heating
+/// constants ([`SI_FIELDS`], in SI whatever the units) come right after the lead's axial
+/// fields. The one walk of the schema: unit conversion and calibration (`lrb calibrate`,
+/// which frees fields by these paths) both use it.
+pub fn numeric_fields_mut(spec: &mut BearingSpec) -> Vec<(&'static str, &mut f64)> {
     let g = &mut spec.geometry;
     let mut out: Vec<(&'static str, &mut f64)> = vec![
         ("geometry.outer_diameter", &mut g.outer_diameter),
@@ -260,6 +263,23 @@ fn numeric_fields_mut(spec: &mut BearingSpec) -> Vec<(&'static str, &mut f64)> {
             out.push(("lead.axial_load.reference_load", &mut a.reference_load));
             out.push(("lead.axial_load.floor", &mut a.floor));
         }
+        if let Some(h) = &mut l.heating {
+            out.push((
+                "lead.heating.initial_temperature",
+                &mut h.initial_temperature,
+            ));
+            out.push(("lead.heating.strength_decay", &mut h.strength_decay));
+            out.push(("lead.heating.cutoff_temperature", &mut h.cutoff_temperature));
+            out.push((
+                "lead.heating.melting_temperature",
+                &mut h.melting_temperature,
+            ));
+            out.push(("lead.heating.molten_strength", &mut h.molten_strength));
+            out.push(("lead.heating.lead_density", &mut h.lead_density));
+            out.push(("lead.heating.lead_specific_heat", &mut h.lead_specific_heat));
+            out.push(("lead.heating.steel_conductivity", &mut h.steel_conductivity));
+            out.push(("lead.heating.steel_diffusivity", &mut h.steel_diffusivity));
+        }
     }
     let l = &mut spec.limits;
     out.push(("limits.rupture_shear_strain", &mut l.rupture_shear_strain));
@@ -284,6 +304,9 @@ impl BearingSpec {
         let mut out = self.clone();
         out.units = to.label();
         for (path, value) in numeric_fields_mut(&mut out) {
+            if SI_FIELDS.contains(&path) {
+                continue;
+            }
             // Every numeric field declares one (tested); a field without is refused by
             // name rather than converted wrongly.
             let Some(dim) = field_dimension(path) else {
@@ -372,12 +395,16 @@ mod tests {
             );
         }
         let mut spec = full_spec();
-        let visited: Vec<&str> = numeric_fields_mut(&mut spec).iter().map(|f| f.0).collect();
+        let (si, visited): (Vec<&str>, Vec<&str>) = numeric_fields_mut(&mut spec)
+            .iter()
+            .map(|f| f.0)
+            .partition(|p| SI_FIELDS.contains(p));
         let table: Vec<&str> = FIELD_DIMENSIONS.iter().map(|f| f.0).collect();
         assert_eq!(
             visited, table,
             "numeric_fields_mut visits the table's fields in order"
         );
+        assert_eq!(si, SI_FIELDS, "and the heating constants in order");
         assert_eq!(
             leaves.len(),
             table.len() + COUNT_FIELDS.len() + SI_FIELDS.len()
