@@ -8,6 +8,7 @@
 //! * `lrb bench` times the state determination on the thesis's cyclic protocol;
 //! * `lrb building` runs a base-isolated building model under a recorded ground motion
 //!   (crate `lrb-solver`);
+//! * `lrb calibrate` fits parameters to measured force histories (crate `lrb-calibrate`);
 //! * `lrb ida` runs an incremental dynamic analysis over a record set (crate
 //!   `lrb-campaign`): SQLite store, shards, collapse fragility.
 //!
@@ -18,6 +19,7 @@
 
 pub mod bench;
 pub mod building;
+pub mod calibrate;
 pub mod check_tangent;
 pub mod csv_plot;
 pub mod history;
@@ -95,6 +97,12 @@ pub enum Command {
     Ida(Box<ida::IdaArgs>),
     /// Plot one column of a CSV file against another as SVG (default F vs u: hysteresis).
     Plot(csv_plot::PlotArgs),
+    /// Fit free parameters of a bearing to its tests (measured force histories).
+    ///
+    /// Bounded Levenberg-Marquardt on the force residual normalised by each test's peak
+    /// force; prints each parameter with its standard error, the correlations, the
+    /// RMS error per test and the parameters the tests cannot determine.
+    Calibrate(calibrate::CalibrateArgs),
 }
 
 /// Progress messages on stderr, unless `--quiet`.
@@ -143,6 +151,7 @@ pub fn execute(cli: &Cli) -> CliResult<()> {
         Command::Building(a) => building::run(a, progress),
         Command::Ida(a) => ida::run(a, progress),
         Command::Plot(a) => csv_plot::run(a, progress),
+        Command::Calibrate(a) => calibrate::run(a, progress),
     }
 }
 
