@@ -149,3 +149,122 @@ fn recovers_four_parameters_of_the_full_scale_lrb_within_two_percent() {
         ],
     );
 }
+
+/// A scratch directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("lrb-calibrate-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Writes the thesis LRB's response to `hist` (G0 scaled by `g`) as a test file
+/// `t,u,P,F`.
+fn write_test(path: &std::path::Path, hist: &History, g: f64) {
+    let p = BearingParams::preset("thesis-lrb")
+        .unwrap()
+        .with_spec(|s| s.rubber.shear_modulus *= g)
+        .unwrap();
+    let f = simulate(&p, hist).unwrap();
+    let mut text = String::from("# synthetic\nt,u,P,F\n");
+    for (r, f) in hist.rows.iter().zip(f) {
+        text.push_str(&format!("{},{},{},{f}\n", r.t, r.u, r.axial));
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+fn lrb(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_lrb"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_command_fits_writes_the_file_the_report_and_the_plots() {
+    let d = scratch("cli");
+    let (fit_csv, held_csv) = (d.join("fit.csv"), d.join("held.csv"));
+    write_test(&fit_csv, &cyclic(&[15.0, 30.0], 89.0), 1.2);
+    write_test(&held_csv, &cyclic(&[40.0], 178.0), 1.2);
+    let out = d.join("fitted.toml");
+    let o = lrb(&[
+        "calibrate",
+        "--preset",
+        "thesis-lrb",
+        "--test",
+        &format!("{}:2", fit_csv.display()),
+        "--holdout",
+        held_csv.to_str().unwrap(),
+        "--free",
+        "rubber.shear_modulus=0.5e-3:2e-3",
+        "--out",
+        out.to_str().unwrap(),
+        "--plot",
+        d.to_str().unwrap(),
+    ]);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr),
+    );
+    assert!(o.status.success(), "{stderr}");
+    assert!(stderr.contains("iteration 1: objective"), "{stderr}");
+    assert!(
+        stdout.contains("rubber.shear_modulus = 1.296e-3 ± "),
+        "{stdout}"
+    );
+    assert!(stdout.contains("(held out): rms"), "{stdout}");
+    let fitted = load_file(&out).unwrap();
+    assert!((fitted.spec().rubber.shear_modulus / 1.296e-3 - 1.0).abs() < 1e-6);
+    assert!(
+        std::fs::read_to_string(&out)
+            .unwrap()
+            .starts_with("# lrb calibrate of thesis-lrb")
+    );
+    assert!(
+        std::fs::read_to_string(d.join("held.svg"))
+            .unwrap()
+            .contains("<svg")
+    );
+    let _ = std::fs::remove_dir_all(d);
+}
+
+#[test]
+fn bad_input_is_one_error_line_naming_the_thing() {
+    let d = scratch("bad");
+    let good = d.join("good.csv");
+    write_test(&good, &cyclic(&[15.0], 89.0), 1.0);
+    let no_f = d.join("no-f.csv");
+    std::fs::write(&no_f, "t,u,P\n0.01,1,89\n").unwrap();
+    let run = |test: &str, free: &str| {
+        let o = lrb(&[
+            "calibrate",
+            "--preset",
+            "thesis-lrb",
+            "--test",
+            test,
+            "--free",
+            free,
+        ]);
+        assert!(!o.status.success());
+        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(e.lines().count(), 1, "{e}");
+        e
+    };
+    let g = good.to_str().unwrap();
+    let e = run(g, "rubber.shear_modulu=1e-3:2e-3");
+    assert!(
+        e.contains("unknown free parameter `rubber.shear_modulu`"),
+        "{e}"
+    );
+    let e = run(g, "lead.yield_displacement=20:30");
+    assert!(
+        e.contains("`lead.yield_displacement`") && e.contains("12.5"),
+        "{e}"
+    );
+    let e = run(no_f.to_str().unwrap(), "lead.stiffness=0.1:1");
+    assert!(e.contains("no `F` column") && e.contains("no-f.csv"), "{e}");
+    let e = run(g, "lead.stiffness");
+    assert!(e.contains("PATH=LOWER:UPPER"), "{e}");
+    let e = run(&format!("{g}:heavy"), "lead.stiffness=0.1:1");
+    assert!(e.contains("weight `heavy`"), "{e}");
+    let _ = std::fs::remove_dir_all(d);
+}
