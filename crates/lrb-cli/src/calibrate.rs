@@ -143,7 +143,8 @@ pub fn simulate(params: &BearingParams, hist: &History) -> Result<Vec<f64>, Stri
 pub fn report(fit: &Fit) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
-    let num = lead_rubber::error::num;
+    let num = crate::output::num;
+    let sci = |x: f64| format!("{x:.6e}");
     let _ = writeln!(
         s,
         "fit: {} ({}), {} iterations, {} element runs, {} infeasible points",
@@ -163,14 +164,14 @@ pub fn report(fit: &Fit) -> String {
     let _ = writeln!(
         s,
         "objective (weighted mean squared error / peak force squared): {} -> {}",
-        num(fit.start_cost),
-        num(fit.cost)
+        sci(fit.start_cost),
+        sci(fit.cost)
     );
     let _ = writeln!(s, "parameters (value ± standard error; start):");
     for p in &fit.params {
         let se = p
             .std_error
-            .map_or_else(|| "undetermined".to_string(), |e| num(e).to_string());
+            .map_or_else(|| "undetermined".to_string(), |e| format!("{e:.3e}"));
         let bound = if p.at_bound { "  AT A BOUND" } else { "" };
         let _ = writeln!(
             s,
@@ -205,9 +206,9 @@ pub fn report(fit: &Fit) -> String {
             (Some(r), _) => {
                 let _ = writeln!(
                     s,
-                    "  {} ({kind}): rms {} ({:.2} % of peak {})",
+                    "  {} ({kind}): rms {:.4} ({:.2} % of peak {})",
                     t.name,
-                    num(r),
+                    r,
                     100.0 * r / t.peak,
                     num(t.peak)
                 );
@@ -298,12 +299,12 @@ pub fn run(args: &CalibrateArgs, progress: Progress) -> CliResult<()> {
         let values: Vec<String> = names
             .iter()
             .zip(&it.values)
-            .map(|(n, v)| format!("{n} = {}", lead_rubber::error::num(*v)))
+            .map(|(n, v)| format!("{n} = {}", crate::output::num(*v)))
             .collect();
         progress.say(format!(
-            "iteration {}: objective {}, {} ({} element runs)",
+            "iteration {}: objective {:.6e}, {} ({} element runs)",
             it.number,
-            lead_rubber::error::num(it.cost),
+            it.cost,
             values.join(", "),
             it.runs
         ));

@@ -122,6 +122,7 @@ fn recovers(truth: &BearingParams, histories: &[History]) {
         );
         assert!(p.std_error.is_some(), "{} determined", p.path);
     }
+    eprintln!("{} iterations, {} element runs", fit.iterations, fit.runs);
     assert!(fit.undetermined.is_empty());
     assert!(fit.cost < fit.start_cost);
 }
@@ -208,7 +209,7 @@ fn the_command_fits_writes_the_file_the_report_and_the_plots() {
     assert!(o.status.success(), "{stderr}");
     assert!(stderr.contains("iteration 1: objective"), "{stderr}");
     assert!(
-        stdout.contains("rubber.shear_modulus = 1.296e-3 ± "),
+        stdout.contains("rubber.shear_modulus = 0.001296"),
         "{stdout}"
     );
     assert!(stdout.contains("(held out): rms"), "{stdout}");
