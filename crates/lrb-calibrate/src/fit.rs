@@ -362,14 +362,8 @@ pub fn fit<S: Simulate>(
         .with_patience(options.patience.max(1))
         .minimize(lsq);
     let x = lsq.x_of(lsq.theta.as_slice());
-    let end = eval.residuals(&x).map_err(|e| {
-        CalibrateError::Start(format!("the search ended on an infeasible point: {e}"))
-    })?;
-    let spec = problem
-        .params_at(&x)
-        .map_err(CalibrateError::Start)?
-        .spec()
-        .clone();
+    let end = eval.residuals(&x).map_err(CalibrateError::Infeasible)?;
+    let fitted_params = problem.params_at(&x).map_err(CalibrateError::Infeasible)?;
 
     // Statistics in the parameters themselves (not θ: the map's slope would scale them).
     let h = options.fd_step;
@@ -398,7 +392,6 @@ pub fn fit<S: Simulate>(
             at_bound: p.bounds.at_bound(x[k], 1e-3),
         })
         .collect();
-    let fitted_params = problem.params_at(&x).map_err(CalibrateError::Start)?;
     let tests = problem
         .tests
         .par_iter()
@@ -439,6 +432,6 @@ pub fn fit<S: Simulate>(
         last_infeasible: eval.last_infeasible.lock().ok().and_then(|l| l.clone()),
         converged: report.termination.was_successful(),
         termination: format!("{:?}", report.termination),
-        spec,
+        spec: fitted_params.spec().clone(),
     })
 }

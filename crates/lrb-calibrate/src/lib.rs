@@ -88,6 +88,10 @@ pub enum CalibrateError {
     /// The starting parameter set is rejected by the element, or a test fails at it.
     #[error("at the starting parameters: {0}")]
     Start(String),
+    /// The search ended on a point the element rejects (only when every step from the
+    /// start was infeasible and the solver still moved).
+    #[error("the search ended on an infeasible point: {0}")]
+    Infeasible(String),
 }
 
 /// One free parameter: its dotted schema path and its bounds.
