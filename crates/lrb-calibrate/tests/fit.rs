@@ -166,3 +166,39 @@ fn a_start_the_element_rejects_is_an_error() {
         "{e}"
     );
 }
+
+/// The same fit on one thread and on four gives the same result to the bit: every
+/// evaluation is independent and collected in order.
+#[test]
+fn the_fit_does_not_depend_on_the_number_of_threads() {
+    let problem = Problem::new(
+        start(),
+        vec![
+            free("rubber.shear_modulus", 0.5e-3, 3e-3),
+            free("lead.stiffness", 0.1, 2.0),
+        ],
+        vec![measured(1.5e-3, 0.7), {
+            let mut t = measured(1.4e-3, 0.8);
+            t.name = "second".into();
+            t.weight = 2.0;
+            t
+        }],
+    )
+    .unwrap();
+    let sim = |p: &BearingParams, j: usize| {
+        Ok(model(p)
+            .into_iter()
+            .map(|f| f + 0.01 * (f * (j as f64 + 3.0)).sin())
+            .collect())
+    };
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| fit(&problem, &sim, FitOptions::default(), &|_| {}).unwrap())
+    };
+    let (one, four) = (on(1), on(4));
+    assert!(one.cost > 0.0 && one.iterations > 1);
+    assert_eq!(one, four);
+}

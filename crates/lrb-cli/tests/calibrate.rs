@@ -269,3 +269,53 @@ fn bad_input_is_one_error_line_naming_the_thing() {
     assert!(e.contains("weight `heavy`"), "{e}");
     let _ = std::fs::remove_dir_all(d);
 }
+
+/// The Kalpakidis et al. (2010) test (`docs/validation.md` §7) with the lead's yield
+/// displacement free from a start 25 % low (σ_L0 12.2 MPa): the fit ends at a whole-
+/// history RMS no larger than the hand sweep's 16.3 MPa gives (`docs/calibration.md`).
+#[test]
+fn the_kalpakidis_fit_matches_or_beats_the_hand_sweep() {
+    let hist =
+        lrb_cli::history::read(&repo("docs/data/kalpakidis-2010/history.csv"), None).unwrap();
+    let text = std::fs::read_to_string(repo("docs/data/kalpakidis-2010/test.csv")).unwrap();
+    let measured: Vec<f64> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .skip(1)
+        .map(|l| l.split(',').nth(2).unwrap().trim().parse().unwrap())
+        .collect();
+    assert_eq!(measured.len(), hist.rows.len());
+    let hand = load_file(&repo("docs/examples/kalpakidis-2010-lrb.toml")).unwrap();
+    let rms = |p: &BearingParams| {
+        let f = simulate(p, &hist).unwrap();
+        let ss: f64 = f.iter().zip(&measured).map(|(a, b)| (a - b).powi(2)).sum();
+        (ss / f.len() as f64).sqrt()
+    };
+    let hand_rms = rms(&hand);
+    let start = hand
+        .with_spec(|s| s.lead.as_mut().unwrap().yield_displacement *= 0.75)
+        .unwrap();
+    let problem = Problem::new(
+        start.spec().clone(),
+        vec![FreeParam {
+            path: "lead.yield_displacement".into(),
+            bounds: Bounds::new(5.0, 13.0),
+        }],
+        vec![TestData {
+            name: "kalpakidis".into(),
+            measured: measured.clone(),
+            weight: 1.0,
+            holdout: false,
+        }],
+    )
+    .unwrap();
+    let sim = |p: &BearingParams, _: usize| simulate(p, &hist);
+    let fit = lrb_calibrate::fit(&problem, &sim, FitOptions::default(), &|_| {}).unwrap();
+    let fitted_rms = fit.tests[0].rms.unwrap();
+    let core = std::f64::consts::PI / 4.0 * 139.7_f64.powi(2);
+    let sigma = 27.0 * fit.params[0].value / core * 1e3;
+    eprintln!("σ_L0 = {sigma} MPa, rms {fitted_rms} kN (hand sweep {hand_rms} kN)");
+    assert!(fit.converged, "{}", fit.termination);
+    assert!(fitted_rms <= hand_rms, "{fitted_rms} > {hand_rms}");
+    assert!((16.0..17.0).contains(&sigma), "{sigma}");
+}
