@@ -147,6 +147,13 @@ impl<'h> LocalSystem<NX, 5, 2, 2> for Equations2d<'h> {
         super::tilt_at_edge("theta", x[idx::THETA].abs())
     }
 
+    /// The section's moment terms in R2 (`super::moment_terms`).
+    fn hidden_terms(&self, x: &Unknowns, extra: &Extra2d) -> Unknowns {
+        let mut h = Unknowns::zeros();
+        h[1] = super::moment_terms(self.params, &extra.section, x[idx::E0]);
+        h
+    }
+
     fn correct_extra(&self, extra: &mut Extra2d, dx: &Unknowns) {
         let s = &mut extra.section;
         let (de, dth) = (dx[idx::E0], dx[idx::THETA]);

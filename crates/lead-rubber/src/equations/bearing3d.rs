@@ -451,6 +451,14 @@ impl<'h> LocalSystem<NX, 8, 4, 3> for Equations3d<'h> {
         super::tilt_at_edge("|phi|", v2(x, idx::PHI).norm())
     }
 
+    /// The section's moment terms in both components of R2 (`super::moment_terms`).
+    fn hidden_terms(&self, x: &Unknowns, extra: &Extra3d) -> Unknowns {
+        let mut h = Unknowns::zeros();
+        let m = super::moment_terms(self.0, &extra.section, x[idx::E0]);
+        (h[2], h[3]) = (m, m);
+        h
+    }
+
     fn correct_extra(&self, extra: &mut Extra3d, dx: &Unknowns) {
         let (dphi, de) = (v2(dx, idx::PHI), dx[idx::E0]);
         let s = &mut extra.section;

@@ -276,6 +276,22 @@ pub(crate) fn axial_regime(p: &BearingParams, axial: f64) -> i8 {
     }
 }
 
+/// The magnitude of the terms of the section's moment `M = −2 Σ A σ y` (each component),
+/// for the round-off estimate (`LocalSystem::hidden_terms`, `docs/theory.md` §5):
+/// `2·ȳ·(|N| + |∂N/∂ε0·ε0|)`, `ȳ = Σ A|y| / Σ A` the strips' mean lever arm. The
+/// partials of `M` cancel over springs symmetric about the axis, so `|J|·|X|` misses the
+/// rounding of these terms: in a bearing pulled far into tension (every spring on the
+/// plateau or its post-yield slope) they are `10⁴` times the moment row's scale and more.
+/// Evaluated on the rare stagnated path only (a sum over the strips).
+pub(crate) fn moment_terms(p: &BearingParams, sec: &SectionResponse, e0: f64) -> f64 {
+    let strips = p.section().fibres(false);
+    let (area, lever) = strips.iter().fold((0.0, 0.0), |(a, l), f| {
+        (a + f.area, l + f.area * f.r.x.abs())
+    });
+    let mean = if area > 0.0 { lever / area } else { 0.0 };
+    2.0 * mean * (sec.n.abs() + (sec.dn_de * e0).abs())
+}
+
 /// The axial force that loads the shear spring through the column's tilt: `P⁺ = max(P, 0)`
 /// with `dP⁺/dP` (`docs/theory.md` §4: in tension the rigid column is not pulled
 /// sideways by `P`; the tension still enters the moment equilibrium).

@@ -240,6 +240,13 @@ impl Geometry for Bearing2d {
     fn axial_force(f: &Forces2d) -> f64 {
         f.axial
     }
+
+    fn section_of(p: &BearingParams, r: &[f64]) -> SectionResponse {
+        let k = Self::FIXED_LEN;
+        let hist = crate::physics::section::SpringHistory::new(&r[k..], r[k - 1]);
+        p.section()
+            .respond_2d(r[2 + idx::E0], r[2 + idx::THETA], &hist)
+    }
 }
 
 /// The 2-D parts of a state determination ([`solve_geometry`]).

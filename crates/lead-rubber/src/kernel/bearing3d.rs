@@ -277,6 +277,16 @@ impl Geometry for Bearing3d {
     fn axial_force(f: &Forces3d) -> f64 {
         f.axial
     }
+
+    fn section_of(p: &BearingParams, r: &[f64]) -> SectionResponse {
+        let k = Self::FIXED_LEN;
+        let hist = crate::physics::section::SpringHistory::new(&r[k..], r[k - 1]);
+        p.section().respond_3d(
+            r[3 + idx::E0],
+            &Vector2::new(r[3 + idx::PHI], r[4 + idx::PHI]),
+            &hist,
+        )
+    }
 }
 
 /// The 3-D parts of a state determination ([`solve_geometry`]).

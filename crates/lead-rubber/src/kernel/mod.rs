@@ -118,6 +118,9 @@ pub trait Geometry: Copy + Debug + PartialEq + Send + Sync + 'static {
     fn lateral_stiffness(t: &Self::Tangent) -> Self::Lateral;
     /// The axial force `P` of basic forces (compression positive).
     fn axial_force(f: &Self::Forces) -> f64;
+    /// The section response at a record's `(ε0, tilt)` with its history block (a record
+    /// of `p`'s length: [`Geometry::state_len`]).
+    fn section_of(p: &BearingParams, record: &[f64]) -> SectionResponse;
 }
 
 /// Named quantities among the local unknowns (scalars in 2-D; `(y, z)` pairs in 3-D for
@@ -396,7 +399,12 @@ pub fn resolve_deviation<G: Geometry, S: AsRef<[f64]>>(
 /// step was solved over, e.g. through the backward-Euler step of the lead core). Entries
 /// near zero are compared in absolute terms, to the larger of 1e-6 of the records'
 /// largest entry and 1e-12 of the bearing's scale (its height `H`, its shear force
-/// `G0 Ab/Tr·H` at `u = H`, and 1 for strains and angles).
+/// `G0 Ab/Tr·H` at `u = H`, the shear force `m/H` of the terms `m` of the section's
+/// moment, and 1 for strains and angles). The `m/H`: the moment equilibrium determines
+/// the shear force only to the rounding of the section's moment, `ε·m/h'` — in a
+/// bearing pulled far into tension, whose springs' forces are `10⁶` force scales, that
+/// is far above `1e-12·G0 Ab/Tr·H`, and two converged solves differ by it
+/// (`docs/reliability.md` §5).
 pub fn state_deviation<G: Geometry>(p: &BearingParams, a: &[f64], b: &[f64]) -> f64 {
     let sens = G::ND + G::NX..G::ND + G::NX + G::NX * G::ND;
     if a.len() != b.len() || a.len() < sens.end {
@@ -410,7 +418,19 @@ pub fn state_deviation<G: Geometry>(p: &BearingParams, a: &[f64], b: &[f64]) -> 
             .collect()
     };
     let d = p.derived();
-    let scale = d.height.max(d.shear_stiffness * d.height).max(1.0);
+    let e0 = G::ND + G::quantity(Quantity::CentroidalStrain).0;
+    let moment = |r: &[f64]| {
+        if r.len() != G::state_len(p) {
+            return 0.0;
+        }
+        crate::equations::moment_terms(p, &G::section_of(p, r), r[e0]) / d.height
+    };
+    let scale = d
+        .height
+        .max(d.shear_stiffness * d.height)
+        .max(moment(a))
+        .max(moment(b))
+        .max(1.0);
     record_deviation(&state(a), &state(b), 1e-12 * scale)
 }
 

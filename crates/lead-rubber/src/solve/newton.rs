@@ -144,6 +144,14 @@ pub trait LocalSystem<const NX: usize, const NM: usize, const NL: usize, const N
     }
     /// Carries the model data to first order through the final correction `dx`.
     fn correct_extra(&self, extra: &mut Self::Extra, dx: &SVector<f64, NX>);
+    /// Per row, the magnitude of the terms the residual sums inside the model data that
+    /// `|J|·|X|` does not show, for the round-off estimate ([`round_off_floor`],
+    /// `docs/theory.md` §5): a sum whose terms cancel (the section's moment of springs
+    /// symmetric about the axis) has a small partial but the rounding of its large terms.
+    /// Zero by default.
+    fn hidden_terms(&self, _x: &SVector<f64, NX>, _extra: &Self::Extra) -> SVector<f64, NX> {
+        SVector::zeros()
+    }
 }
 
 /// A converged local state.
@@ -550,20 +558,28 @@ fn at_round_off_floor<
     r.is_finite()
         && sys.outside_range(&x).is_none()
         && sys.linearize_into(&x, d, hist, &mut bufs[0]).is_ok()
-        && r <= floor_limit(&bufs[0], &x, d, &sys.row_scales(), opts)
+        && r <= floor_limit(sys, &bufs[0], &x, d, opts)
 }
 
 /// The acceptance limit of a stagnated iterate at `x`: the tolerance or
 /// [`ROUND_OFF_SLACK`] times the round-off estimate there, whichever is larger.
-fn floor_limit<const NX: usize, const ND: usize, E>(
-    lin: &Linearization<NX, ND, E>,
+#[inline(never)]
+fn floor_limit<
+    S: LocalSystem<NX, NM, NL, ND>,
+    const NX: usize,
+    const NM: usize,
+    const NL: usize,
+    const ND: usize,
+>(
+    sys: &S,
+    lin: &Linearization<NX, ND, S::Extra>,
     x: &SVector<f64, NX>,
     d: &SVector<f64, ND>,
-    scales: &SVector<f64, NX>,
     opts: &NewtonOptions,
 ) -> f64 {
-    opts.tolerance
-        .max(ROUND_OFF_SLACK * round_off_floor(lin, x, d, scales))
+    let hidden = sys.hidden_terms(x, &lin.extra);
+    let e = round_off_floor(lin, x, d, &hidden, &sys.row_scales());
+    opts.tolerance.max(ROUND_OFF_SLACK * e)
 }
 
 /// An intermediate sub-step's stagnated iterate as the start of the next sub-step (only a
@@ -621,14 +637,13 @@ fn finish_stagnated<
     } else {
         f64::INFINITY
     };
-    let scales = sys.row_scales();
     let (x, lin, r, sensitivities) = if r2 < r1 {
         let lu2 = Factor::<NX, NM, NL>::new(COUPLED, &lin2.jacobian, inv)?;
         (x2, &*lin2, r2, lu2.solve(&(-lin2.drive_jacobian))?)
     } else {
         (x1, &*lin1, r1, lu1.solve(&(-lin1.drive_jacobian))?)
     };
-    (r <= floor_limit(lin, &x, d, &scales, opts)).then_some(LocalSolution {
+    (r <= floor_limit(sys, lin, &x, d, opts)).then_some(LocalSolution {
         x,
         sensitivities,
         extra: lin.extra,
@@ -639,14 +654,16 @@ fn finish_stagnated<
 }
 
 /// An estimate of the scaled residual's round-off at `x`: machine epsilon times the
-/// scaled magnitude of the residual's terms, `‖D·(|J|·|X| + |∂R/∂d|·|d|)‖₂`.
+/// scaled magnitude of the residual's terms, `‖D·(|J|·|X| + |∂R/∂d|·|d| + h)‖₂`, with
+/// `h` the terms summed inside the model data ([`LocalSystem::hidden_terms`]).
 fn round_off_floor<const NX: usize, const ND: usize, E>(
     lin: &Linearization<NX, ND, E>,
     x: &SVector<f64, NX>,
     d: &SVector<f64, ND>,
+    hidden: &SVector<f64, NX>,
     scales: &SVector<f64, NX>,
 ) -> f64 {
-    let terms = lin.jacobian.abs() * x.abs() + lin.drive_jacobian.abs() * d.abs();
+    let terms = lin.jacobian.abs() * x.abs() + lin.drive_jacobian.abs() * d.abs() + hidden;
     f64::EPSILON * terms.component_div(scales).norm()
 }
 
