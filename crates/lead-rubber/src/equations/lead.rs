@@ -39,6 +39,11 @@ pub(crate) trait LeadSpace: Copy + Sub<Output = Self> + Mul<f64, Output = Self> 
     fn residual_norm(g: &Self::Residual) -> f64;
     /// The Newton correction `(∂R/∂z)⁻¹·R`, `None` where `∂R/∂z` is singular.
     fn newton_step(g: &Self::Residual) -> Option<Self>;
+    /// The residual's value as a scalar, where the space has one component (2-D);
+    /// `None` in 3-D (no bracketing of a vector equation).
+    fn scalar(g: &Self::Residual) -> Option<f64>;
+    /// `z + t·e` along the space's first axis (2-D only).
+    fn shifted(self, t: f64) -> Self;
 }
 
 impl LeadSpace for f64 {
@@ -87,6 +92,14 @@ impl LeadSpace for f64 {
 
     fn newton_step(g: &LeadResidual) -> Option<f64> {
         (g.dr_dz != 0.0).then(|| g.r / g.dr_dz)
+    }
+
+    fn scalar(g: &LeadResidual) -> Option<f64> {
+        Some(g.r)
+    }
+
+    fn shifted(self, t: f64) -> f64 {
+        self + t
     }
 }
 
@@ -161,6 +174,14 @@ impl LeadSpace for Vector2<f64> {
 
     fn newton_step(g: &BiaxialResidual) -> Option<Vector2<f64>> {
         g.dr_dz.try_inverse().map(|inv| inv * g.r)
+    }
+
+    fn scalar(_: &BiaxialResidual) -> Option<f64> {
+        None
+    }
+
+    fn shifted(self, t: f64) -> Vector2<f64> {
+        self + Vector2::new(t, 0.0)
     }
 }
 
@@ -238,14 +259,113 @@ pub(crate) fn solve_step<L: LeadSpace>(
     for _ in 0..HEATED_ITERATIONS {
         let g = scaled_residual(lead, heating, pi, z, u, hist).0;
         if L::residual_norm(&g) <= tol {
-            break;
+            return Ok(z);
         }
         match L::newton_step(&g) {
-            Some(dz) => z = z - dz,
-            None => break,
+            Some(dz) if (z - dz).magnitude().is_finite() => z = z - dz,
+            _ => break,
         }
     }
-    Ok(z)
+    let start = solve_step_start(lead, heating, pi, u, hist, z);
+    Ok(bracketed(lead, heating, pi, u, hist, start, tol).unwrap_or(z))
+}
+
+/// Where the bracket search of [`bracketed`] starts: the last Newton iterate if finite,
+/// else the plain step at the committed strength.
+fn solve_step_start<L: LeadSpace>(
+    lead: &LeadCore,
+    heating: Option<&Heating>,
+    pi: f64,
+    u: L,
+    hist: &History<'_, L>,
+    z: L,
+) -> L {
+    if z.magnitude().is_finite() {
+        return z;
+    }
+    let committed = heating.map_or(1.0, |h| h.strength_factor(hist.thermal.rise0).0);
+    let core = LeadCore {
+        yield_displacement: lead.yield_displacement * committed * pi,
+        ..*lead
+    };
+    L::plain_step(&core, hist.z0, u - hist.u0).unwrap_or(hist.z0)
+}
+
+/// Steps of [`bracketed`] in its bracket (bisection alone halves a bracket of `1e16·uy`
+/// to round-off in about 110).
+const BRACKET_ITERATIONS: usize = 200;
+
+/// The heated step of a uniaxial core (2-D) where Newton from the plain step did not
+/// converge: `R7(z)` with the heat of the step in the strength can have a local extremum
+/// of the same sign as the residual between the plain step and the root (a strength
+/// that falls steeply with the step's heat, in a core small for its stiffness), a trap
+/// for Newton and for the bearing's own Newton on its merit (the step then converged or
+/// not by the rounding of its unit system). `R7` is continuous in `z`: a sign change is
+/// searched outward from `start` on both sides (the nearest root first), then
+/// safeguarded Newton (bisection when a step leaves the bracket) to `tol` or to the
+/// bracket's round-off. `None` in 3-D or if no sign change is found (the bearing's
+/// Newton then has the last iterate and reports the failure).
+#[cold]
+#[inline(never)]
+fn bracketed<L: LeadSpace>(
+    lead: &LeadCore,
+    heating: Option<&Heating>,
+    pi: f64,
+    u: L,
+    hist: &History<'_, L>,
+    start: L,
+    tol: f64,
+) -> Option<L> {
+    let eval = |z: L| scaled_residual(lead, heating, pi, z, u, hist).0;
+    let r0 = L::scalar(&eval(start))?;
+    if !r0.is_finite() {
+        return None;
+    }
+    // Outward in steps growing by 1.5 from uy/64 (to 1e16·uy): the first point of the
+    // other sign and the one before it on that side bracket the nearest root.
+    let mut bracket = None;
+    let mut step = lead.yield_displacement / 64.0;
+    let mut before = [0.0; 2];
+    'search: for _ in 0..100 {
+        for (side, dir) in [-1.0, 1.0].into_iter().enumerate() {
+            let t = dir * step;
+            let rt = L::scalar(&eval(start.shifted(t)))?;
+            if rt.is_finite() && (rt > 0.0) != (r0 > 0.0) {
+                bracket = Some((before[side], t));
+                break 'search;
+            }
+            before[side] = t;
+        }
+        step *= 1.5;
+    }
+    // Safeguarded Newton in the bracket `(a, b)`, `a` on the side of `r0`'s sign.
+    let (mut a, mut b) = bracket?;
+    let mut t = 0.5 * (a + b);
+    let mut best = (f64::INFINITY, t);
+    for _ in 0..BRACKET_ITERATIONS {
+        let g = eval(start.shifted(t));
+        let r = L::scalar(&g)?;
+        if r.abs() < best.0 {
+            best = (r.abs(), t);
+        }
+        if r.abs() <= tol {
+            break;
+        }
+        if (r > 0.0) == (r0 > 0.0) {
+            a = t;
+        } else {
+            b = t;
+        }
+        let mid = 0.5 * (a + b);
+        if mid == a || mid == b {
+            break;
+        }
+        t = match L::newton_step(&g).map(|dz| t - dz.planar().x) {
+            Some(n) if (n - a) * (n - b) < 0.0 => n,
+            _ => mid,
+        };
+    }
+    Some(start.shifted(best.1))
 }
 
 #[cfg(test)]
