@@ -74,7 +74,11 @@ pub enum Finding {
 
 /// Relative agreement of the forces of one bearing in three unit systems
 /// ([`Finding::UnitsDiffer`]), relative to the larger of the force and the bearing's
-/// force scale `G0·Ab/Tr·H`.
+/// force scale `G0·Ab/Tr·H`: ten times the local solve's tolerance (1e-10 on the scaled
+/// residual), for steps whose records were all converged to it. A step (or a committed
+/// record it starts from) accepted at the residual's round-off floor, with a scaled
+/// residual `r` above that tolerance, is only as accurate as `r`: the tolerance is then
+/// `UNITS_TOLERANCE·r/1e-10` (`docs/reliability.md` §5).
 pub const UNITS_TOLERANCE: f64 = 1e-9;
 
 /// Counters of a run.
@@ -107,6 +111,12 @@ pub struct Tally {
     pub unit_max_deviation: f64,
     /// See `unit_steps`.
     pub unit_edge_skipped: u64,
+    /// Steps compared with the tolerance widened by a round-off-floor acceptance
+    /// ([`UNITS_TOLERANCE`]), and the largest force difference relative to each step's
+    /// widening (the difference to hold below `UNITS_TOLERANCE`).
+    pub unit_floor_steps: u64,
+    /// See `unit_floor_steps`.
+    pub unit_max_relative: f64,
     /// Basic-kernel successes accepted at the residual's round-off floor (a reported
     /// residual above the tolerance, `docs/theory.md` §5: then the returned state's own)
     /// and the largest such residual.
@@ -154,12 +164,15 @@ impl Tally {
         );
         s += &format!(
             "replayed calls {}, imports checked {}; unit-system steps {} (largest force \
-             difference {:.3e}, tolerance {:.0e}; {} at the range edge not compared)\n",
+             difference {:.3e}, tolerance {:.0e}; {} after a round-off-floor acceptance, \
+             largest difference per widening {:.3e}; {} at the range edge not compared)\n",
             self.replays,
             self.imports,
             self.unit_steps,
             self.unit_max_deviation,
             UNITS_TOLERANCE,
+            self.unit_floor_steps,
+            self.unit_max_relative,
             self.unit_edge_skipped
         );
         s += &format!(
@@ -1509,6 +1522,10 @@ fn units_walk(c: &mut Case, text: &str, v: &[f64], steps: usize) {
             s0
         })
         .collect();
+    // How far above the solve's tolerance the residuals of the committed records' steps
+    // were (1: all converged to it).
+    let solve_tolerance = NewtonOptions::default().tolerance;
+    let mut committed_floor = 1.0f64;
     for _ in 0..steps {
         let (u0, w0) = (states[0][0], states[0][1]);
         let d = [
@@ -1530,16 +1547,24 @@ fn units_walk(c: &mut Case, text: &str, v: &[f64], steps: usize) {
         let mut results = vec![];
         for ((q, (lf, ff)), s0) in sets.iter().zip(&states) {
             let di = [d[0] * lf, d[1] * lf];
-            let Raw { rc, s1, f, .. } = raw_integrate(q, s0, (di, dt), LRB_TANGENT_CONSISTENT, 0.0);
+            let Raw { rc, s1, f, r, .. } =
+                raw_integrate(q, s0, (di, dt), LRB_TANGENT_CONSISTENT, 0.0);
             c.status("lrb_integrate (units)", rc);
             // Forces back in kN and kN·mm.
             let back = [f[0] / ff, f[1] / ff, f[2] / (ff * lf)];
-            results.push((rc, back, s1));
+            results.push((rc, back, s1, r.residual));
         }
         c.t.unit_steps += 1;
-        let (rc0, f0, _) = results[0].clone();
+        let floor = results
+            .iter()
+            .filter(|r| r.0 == LRB_OK)
+            .fold(committed_floor, |m, r| m.max(r.3 / solve_tolerance));
+        if floor > 1.0 {
+            c.t.unit_floor_steps += 1;
+        }
+        let (rc0, f0, _, _) = results[0].clone();
         let mut worst = 0.0f64;
-        for (rc, f, _) in &results[1..] {
+        for (rc, f, _, _) in &results[1..] {
             if *rc != rc0 {
                 worst = f64::INFINITY;
             } else if rc0 == LRB_OK {
@@ -1551,8 +1576,15 @@ fn units_walk(c: &mut Case, text: &str, v: &[f64], steps: usize) {
         }
         if worst.is_finite() {
             c.t.unit_max_deviation = c.t.unit_max_deviation.max(worst);
+            c.t.unit_max_relative = c.t.unit_max_relative.max(worst / floor);
         }
-        if worst.is_nan() || worst > UNITS_TOLERANCE {
+        if worst.is_nan() || worst > UNITS_TOLERANCE * floor {
+            if std::env::var_os("LRB_FUZZ_DUMP").is_some() {
+                eprintln!("DUMPU text={text:?}\nDUMPU d={d:?}\nDUMPU dt={dt:?}");
+                for (s0, r) in states.iter().zip(&results) {
+                    eprintln!("DUMPU s0={s0:?}\nDUMPU f={:?}", r.1);
+                }
+            }
             let statuses: Vec<String> = results.iter().map(|r| name(r.0)).collect();
             c.find(
                 Finding::UnitsDiffer,
@@ -1561,9 +1593,10 @@ fn units_walk(c: &mut Case, text: &str, v: &[f64], steps: usize) {
             return;
         }
         if rc0 == LRB_OK && c.chance(0.7) {
-            for (s0, (_, _, s1)) in states.iter_mut().zip(results) {
+            for (s0, (_, _, s1, _)) in states.iter_mut().zip(results) {
                 *s0 = s1;
             }
+            committed_floor = floor;
         }
     }
 }
