@@ -266,29 +266,8 @@ pub(crate) fn solve_step<L: LeadSpace>(
             _ => break,
         }
     }
-    let start = solve_step_start(lead, heating, pi, u, hist, z);
-    Ok(bracketed(lead, heating, pi, u, hist, start, tol).unwrap_or(z))
-}
-
-/// Where the bracket search of [`bracketed`] starts: the last Newton iterate if finite,
-/// else the plain step at the committed strength.
-fn solve_step_start<L: LeadSpace>(
-    lead: &LeadCore,
-    heating: Option<&Heating>,
-    pi: f64,
-    u: L,
-    hist: &History<'_, L>,
-    z: L,
-) -> L {
-    if z.magnitude().is_finite() {
-        return z;
-    }
-    let committed = heating.map_or(1.0, |h| h.strength_factor(hist.thermal.rise0).0);
-    let core = LeadCore {
-        yield_displacement: lead.yield_displacement * committed * pi,
-        ..*lead
-    };
-    L::plain_step(&core, hist.z0, u - hist.u0).unwrap_or(hist.z0)
+    // `z` is finite: the plain step's, or a finite Newton iterate.
+    Ok(bracketed(lead, heating, pi, u, hist, z, tol).unwrap_or(z))
 }
 
 /// Steps of [`bracketed`] in its bracket (bisection alone halves a bracket of `1e16·uy`

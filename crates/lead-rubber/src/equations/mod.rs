@@ -283,6 +283,7 @@ pub(crate) fn axial_regime(p: &BearingParams, axial: f64) -> i8 {
 /// rounding of these terms: in a bearing pulled far into tension (every spring on the
 /// plateau or its post-yield slope) they are `10⁴` times the moment row's scale and more.
 /// Evaluated on the rare stagnated path only (a sum over the strips).
+#[inline(never)]
 pub(crate) fn moment_terms(p: &BearingParams, sec: &SectionResponse, e0: f64) -> f64 {
     let strips = p.section().fibres(false);
     let (area, lever) = strips.iter().fold((0.0, 0.0), |(a, l), f| {

@@ -241,6 +241,7 @@ impl Geometry for Bearing2d {
         f.axial
     }
 
+    #[inline(never)]
     fn section_of(p: &BearingParams, r: &[f64]) -> SectionResponse {
         let k = Self::FIXED_LEN;
         let hist = crate::physics::section::SpringHistory::new(&r[k..], r[k - 1]);

@@ -278,6 +278,7 @@ impl Geometry for Bearing3d {
         f.axial
     }
 
+    #[inline(never)]
     fn section_of(p: &BearingParams, r: &[f64]) -> SectionResponse {
         let k = Self::FIXED_LEN;
         let hist = crate::physics::section::SpringHistory::new(&r[k..], r[k - 1]);

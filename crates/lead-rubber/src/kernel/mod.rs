@@ -405,6 +405,7 @@ pub fn resolve_deviation<G: Geometry, S: AsRef<[f64]>>(
 /// bearing pulled far into tension, whose springs' forces are `10⁶` force scales, that
 /// is far above `1e-12·G0 Ab/Tr·H`, and two converged solves differ by it
 /// (`docs/reliability.md` §5).
+#[inline(never)]
 pub fn state_deviation<G: Geometry>(p: &BearingParams, a: &[f64], b: &[f64]) -> f64 {
     let sens = G::ND + G::NX..G::ND + G::NX + G::NX * G::ND;
     if a.len() != b.len() || a.len() < sens.end {
