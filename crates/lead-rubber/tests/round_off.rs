@@ -9,8 +9,8 @@ mod round_off_data;
 use lead_rubber::kernel::FIXED_POINT_TOLERANCE;
 use lead_rubber::params::{Dimension, UnitSystem};
 use lead_rubber::{
-    Bearing2d, Bearing3d, BearingParams, Input2d, Input3d, State, TangentKind, initial_step,
-    integrate, resolve_deviation,
+    Bearing2d, Bearing3d, BearingParams, Input2d, Input3d, State, StepError, TangentKind,
+    initial_step, integrate, resolve_deviation,
 };
 use round_off_data::*;
 
@@ -101,6 +101,26 @@ fn a_steeply_softening_heated_step_converges_alike_in_three_unit_systems() {
         for (a, b) in f.iter().zip(&forces[0]) {
             let rel = (a - b).abs() / b.abs().max(scale);
             assert!(rel <= 1e-9, "forces {f:?} vs {:?}: {rel:e}", forces[0]);
+        }
+    }
+}
+
+#[test]
+fn a_step_past_the_roll_over_is_out_of_range_in_every_unit_system() {
+    let base = params(ROLLOVER_TEXT);
+    let from = UnitSystem::parse("kN-mm-s").unwrap();
+    for (label, record) in ["kN-mm-s", "N-m-s", "kip-in-s"]
+        .iter()
+        .zip(&ROLLOVER_RECORDS)
+    {
+        let to = UnitSystem::parse(label).unwrap();
+        let p = BearingParams::new(base.spec().to_units(&to).unwrap()).unwrap();
+        let lf = from.factor_to(&to, Dimension::LENGTH);
+        let s0 = State::<Bearing2d>::from_flat(record).unwrap();
+        let input = Input2d::new(ROLLOVER_D[0] * lf, ROLLOVER_D[1] * lf).with_dt(ROLLOVER_DT);
+        match integrate(&p, &s0, &input, TangentKind::Consistent) {
+            Err(StepError::OutOfRange { field, .. }) => assert_eq!(field, "theta", "{label}"),
+            other => panic!("{label}: {:?}", other.map(|s| s.forces)),
         }
     }
 }
