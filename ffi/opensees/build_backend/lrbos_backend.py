@@ -41,7 +41,7 @@ from pathlib import Path
 
 NAME = "lead_rubber_opensees"
 DIST = "lead-rubber-opensees"
-VERSION = "0.1.0"
+VERSION = "0.3.0"
 TAG = "py3-none-linux_x86_64"
 
 HERE = Path(__file__).resolve().parent

@@ -20,13 +20,15 @@ recorders: :data:`RESPONSES`. See docs/opensees.md.
 
 from __future__ import annotations
 
-import ctypes
-import json
-import math
-import os
-import warnings
-from collections.abc import Mapping, Sequence
-from pathlib import Path
+import ctypes as _ctypes
+import json as _json
+import math as _math
+import os as _os
+import warnings as _warnings
+from collections.abc import Mapping as _Mapping, Sequence as _Sequence
+from pathlib import Path as _Path
+
+del annotations  # the __future__ feature is on; keep the name out of the namespace
 
 from ._loader import (
     SUPPORTED_RELEASES,
@@ -73,7 +75,7 @@ __all__ = [
     "tcl_library",
 ]
 
-__version__ = "0.1.0"
+__version__ = "0.3.0"
 
 PRESETS = ("thesis-lrb", "thesis-elastomeric")
 """Built-in parameter sets (the thesis specimens, 152 mm, kN-mm)."""
@@ -153,17 +155,17 @@ def _params_source(preset, params) -> tuple[int, bytes | None, list[float] | Non
         if not isinstance(preset, str):
             raise ParameterError(f"preset must be a name, one of {PRESETS}, got {preset!r}")
         return 0, preset.encode(), None
-    if isinstance(params, Mapping):
+    if isinstance(params, _Mapping):
         return 2, _json_text(params), None
-    if isinstance(params, (str, os.PathLike)):
+    if isinstance(params, (str, _os.PathLike)):
         text = str(params)
-        path = Path(text)
+        path = _Path(text)
         if "\n" not in text and path.suffix.lower() in (".toml", ".json"):
             if not path.is_file():
                 raise ParameterError(f"parameter file {path} does not exist")
             return (2 if path.suffix.lower() == ".json" else 1), path.read_bytes(), None
         return 1, text.encode(), None  # TOML text
-    if isinstance(params, Sequence) or hasattr(params, "__len__"):
+    if isinstance(params, _Sequence) or hasattr(params, "__len__"):
         return 3, None, _flat_values(params)
     raise ParameterError(
         "params must be a mapping (the TOML/JSON schema), a .toml/.json path, TOML text or "
@@ -171,11 +173,11 @@ def _params_source(preset, params) -> tuple[int, bytes | None, list[float] | Non
     )
 
 
-def _json_text(params: Mapping) -> bytes:
+def _json_text(params: _Mapping) -> bytes:
     """The mapping as JSON text; a value JSON cannot hold (a set, an object, NaN) is named
     by its dotted field path, not by a position in text the caller never saw."""
     def bad(v, path: str) -> str | None:
-        if isinstance(v, Mapping):
+        if isinstance(v, _Mapping):
             for k, x in v.items():
                 if not isinstance(k, str):
                     return f"{path + '.' if path else ''}{k!r} (keys must be strings)"
@@ -192,13 +194,13 @@ def _json_text(params: Mapping) -> bytes:
         if isinstance(v, bool) or v is None or isinstance(v, (str, int)):
             return None
         if isinstance(v, float):
-            return None if math.isfinite(v) else f"{path} = {v!r} (must be finite)"
+            return None if _math.isfinite(v) else f"{path} = {v!r} (must be finite)"
         return f"{path} = {v!r} ({type(v).__name__} is not a number, string or table)"
 
     problem = bad(params, "")
     if problem:
         raise ParameterError(f"params: {problem}")
-    return json.dumps(params, allow_nan=False).encode()
+    return _json.dumps(params, allow_nan=False).encode()
 
 
 def _flat_values(params) -> list[float]:
@@ -217,7 +219,7 @@ def _flat_values(params) -> list[float]:
 
 
 def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None = None,
-                        params=None, orient: Sequence[float] | None = None,
+                        params=None, orient: _Sequence[float] | None = None,
                         shear_dist: float = 0.5, mass: float = 0.0, do_rayleigh: bool = False,
                         rot_stiffness: float | None = None,
                         tor_stiffness: float | None = None, units: str | None = None) -> int:
@@ -267,20 +269,20 @@ def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None 
     s.text_len = len(text) if text is not None else 0
     keep = None
     if values is not None:
-        keep = (ctypes.c_double * len(values))(*values)
-        s.values = ctypes.cast(keep, ctypes.POINTER(ctypes.c_double))
+        keep = (_ctypes.c_double * len(values))(*values)
+        s.values = _ctypes.cast(keep, _ctypes.POINTER(_ctypes.c_double))
         s.n_values = len(values)
     if orient is not None:
         o = list(orient)
         if len(o) == 2:
             x = _vector("orient", o, 2) + [0.0]
-            s.has_orient_x, s.orient_x = 1, (ctypes.c_double * 3)(*x)
+            s.has_orient_x, s.orient_x = 1, (_ctypes.c_double * 3)(*x)
         elif len(o) == 3:
-            s.has_orient_y, s.orient_y = 1, (ctypes.c_double * 3)(*_vector("orient", o, 3))
+            s.has_orient_y, s.orient_y = 1, (_ctypes.c_double * 3)(*_vector("orient", o, 3))
         elif len(o) == 6:
             v = _vector("orient", o, 6)
-            s.has_orient_x, s.orient_x = 1, (ctypes.c_double * 3)(*v[:3])
-            s.has_orient_y, s.orient_y = 1, (ctypes.c_double * 3)(*v[3:])
+            s.has_orient_x, s.orient_x = 1, (_ctypes.c_double * 3)(*v[:3])
+            s.has_orient_y, s.orient_y = 1, (_ctypes.c_double * 3)(*v[3:])
         else:
             raise GeometryError(f"orient must have 2, 3 or 6 components, got {len(o)}")
     s.shear_dist = float(shear_dist)
@@ -299,26 +301,26 @@ def lead_rubber_element(tag: int, iNode: int, jNode: int, *, preset: str | None 
     lib.add_element(s)
     del keep
     for line in _plausibility_warnings(kind, text, values):
-        warnings.warn(f"lead_rubber_element {int(tag)}: {line}", ParameterWarning, stacklevel=2)
+        _warnings.warn(f"lead_rubber_element {int(tag)}: {line}", ParameterWarning, stacklevel=2)
     return int(tag)
 
 
-_liblrb_handle: ctypes.CDLL | None = None
+_liblrb_handle: _ctypes.CDLL | None = None
 
 
-def _liblrb() -> ctypes.CDLL:
+def _liblrb() -> _ctypes.CDLL:
     """The Rust C-ABI library the shim links (installed beside the package)."""
     global _liblrb_handle
     if _liblrb_handle is None:
-        lib = ctypes.CDLL(str(Path(__file__).resolve().parent / build_info()["liblrb_soname"]))
-        vp, size_p = ctypes.c_void_p, ctypes.POINTER(ctypes.c_size_t)
-        lib.lrb_params_preset.argtypes = [ctypes.c_char_p, ctypes.POINTER(vp)]
-        lib.lrb_params_from_toml.argtypes = [ctypes.c_char_p, ctypes.c_size_t, ctypes.POINTER(vp)]
-        lib.lrb_params_from_json.argtypes = [ctypes.c_char_p, ctypes.c_size_t, ctypes.POINTER(vp)]
-        lib.lrb_params_from_values.argtypes = [ctypes.POINTER(ctypes.c_double), ctypes.c_size_t,
-                                               ctypes.POINTER(vp)]
+        lib = _ctypes.CDLL(str(_Path(__file__).resolve().parent / build_info()["liblrb_soname"]))
+        vp, size_p = _ctypes.c_void_p, _ctypes.POINTER(_ctypes.c_size_t)
+        lib.lrb_params_preset.argtypes = [_ctypes.c_char_p, _ctypes.POINTER(vp)]
+        lib.lrb_params_from_toml.argtypes = [_ctypes.c_char_p, _ctypes.c_size_t, _ctypes.POINTER(vp)]
+        lib.lrb_params_from_json.argtypes = [_ctypes.c_char_p, _ctypes.c_size_t, _ctypes.POINTER(vp)]
+        lib.lrb_params_from_values.argtypes = [_ctypes.POINTER(_ctypes.c_double), _ctypes.c_size_t,
+                                               _ctypes.POINTER(vp)]
         lib.lrb_params_warning_count.argtypes = [vp, size_p]
-        lib.lrb_params_warning.argtypes = [vp, ctypes.c_size_t, ctypes.POINTER(ctypes.c_char_p)]
+        lib.lrb_params_warning.argtypes = [vp, _ctypes.c_size_t, _ctypes.POINTER(_ctypes.c_char_p)]
         lib.lrb_params_free.argtypes = [vp]
         lib.lrb_params_free.restype = None
         _liblrb_handle = lib
@@ -329,42 +331,42 @@ def _plausibility_warnings(kind: int, text: bytes | None, values: list[float] | 
     """The library's plausibility warnings of the parameters an element was just built
     from (``lrb_params_warning``), one line each."""
     lib = _liblrb()
-    p = ctypes.c_void_p()
+    p = _ctypes.c_void_p()
     if kind == 0:
-        rc = lib.lrb_params_preset(text, ctypes.byref(p))
+        rc = lib.lrb_params_preset(text, _ctypes.byref(p))
     elif kind == 1:
-        rc = lib.lrb_params_from_toml(text, len(text), ctypes.byref(p))
+        rc = lib.lrb_params_from_toml(text, len(text), _ctypes.byref(p))
     elif kind == 2:
-        rc = lib.lrb_params_from_json(text, len(text), ctypes.byref(p))
+        rc = lib.lrb_params_from_json(text, len(text), _ctypes.byref(p))
     else:
-        arr = (ctypes.c_double * len(values))(*values)
-        rc = lib.lrb_params_from_values(arr, len(values), ctypes.byref(p))
+        arr = (_ctypes.c_double * len(values))(*values)
+        rc = lib.lrb_params_from_values(arr, len(values), _ctypes.byref(p))
     if rc != 0:
         return []  # the element was built from them, so this does not happen
     try:
-        n = ctypes.c_size_t()
-        if lib.lrb_params_warning_count(p, ctypes.byref(n)) != 0:
+        n = _ctypes.c_size_t()
+        if lib.lrb_params_warning_count(p, _ctypes.byref(n)) != 0:
             return []
         out = []
         for i in range(n.value):
-            line = ctypes.c_char_p()
-            if lib.lrb_params_warning(p, i, ctypes.byref(line)) == 0 and line.value:
+            line = _ctypes.c_char_p()
+            if lib.lrb_params_warning(p, i, _ctypes.byref(line)) == 0 and line.value:
                 out.append(line.value.decode(errors="replace"))
         return out
     finally:
         lib.lrb_params_free(p)
 
 
-def tcl_library() -> Path:
+def tcl_library() -> _Path:
     """The Tcl OpenSees package built with this installation: ``LeadRubber.so`` (Tcl
     OpenSees finds it on ``LD_LIBRARY_PATH`` for ``element LeadRubber ...``; see
     docs/opensees.md, "Tcl OpenSees")."""
-    return Path(__file__).resolve().parent / build_info()["tcl_library"]
+    return _Path(__file__).resolve().parent / build_info()["tcl_library"]
 
 
 def last_error(tag: int) -> str:
     """The last failure message of element ``tag`` (e.g. why an ``update`` failed)."""
-    buf = ctypes.create_string_buffer(4096)
+    buf = _ctypes.create_string_buffer(4096)
     library().lib.lrbos_element_last_error(int(tag), buf, len(buf))
     return buf.value.decode(errors="replace")
 
