@@ -155,6 +155,11 @@ def _params_source(preset, params) -> tuple[int, bytes | None, list[float] | Non
         if not isinstance(preset, str):
             raise ParameterError(f"preset must be a name, one of {PRESETS}, got {preset!r}")
         return 0, preset.encode(), None
+    to_json = getattr(params, "to_json", None)
+    if callable(to_json) and not isinstance(params, (str, bytes, _Mapping)):
+        # A parameter object, e.g. `lead_rubber.Params` (docs/python.md): the same bearing
+        # in a notebook and in the OpenSees model.
+        return 2, to_json().encode(), None
     if isinstance(params, _Mapping):
         return 2, _json_text(params), None
     if isinstance(params, (str, _os.PathLike)):
@@ -168,7 +173,8 @@ def _params_source(preset, params) -> tuple[int, bytes | None, list[float] | Non
     if isinstance(params, _Sequence) or hasattr(params, "__len__"):
         return 3, None, _flat_values(params)
     raise ParameterError(
-        "params must be a mapping (the TOML/JSON schema), a .toml/.json path, TOML text or "
+        "params must be a parameter object with to_json() (lead_rubber.Params), a mapping "
+        "(the TOML/JSON schema), a .toml/.json path, TOML text or "
         f"the flat value array, got {type(params).__name__}"
     )
 

@@ -10,7 +10,7 @@ import openseespy.opensees as ops
 import pytest
 
 import lead_rubber_opensees as lro
-from helpers import cyclic_path
+from helpers import REPO, cyclic_path
 
 # One model unit in kN and in mm, per system (the library's own factors are tested in the
 # core; these are the definitions: 1 kip = 4.4482216152605 kN, 1 in = 25.4 mm).
@@ -137,6 +137,22 @@ def test_a_parameter_file_in_n_m_s_in_a_kn_mm_model_is_the_kn_mm_bearing(referen
     worst = worst_difference(ours, reference_2d)
     print(f"N-m-s file in a kN-mm-s model: worst relative difference {worst:.1e}")
     assert worst < BOUND
+
+
+def test_a_parameter_object_with_to_json_is_the_bearing_it_describes(reference_2d):
+    """`params=` takes a parameter object (anything with `to_json()`, as `lead_rubber.Params`
+    of the Python package has): the thesis LRB's file as such an object gives the preset's
+    results to the bit."""
+    import json
+    import tomllib
+
+    text = (REPO / "docs" / "examples" / "thesis-lrb.toml").read_text()
+
+    class Params:
+        def to_json(self) -> str:
+            return json.dumps(tomllib.loads(text))
+
+    assert thesis_cyclic("kN-mm-s", params=Params()) == reference_2d
 
 
 def test_print_and_json_report_the_models_units(tmp_path):
