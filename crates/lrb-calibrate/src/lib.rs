@@ -20,10 +20,12 @@
 
 mod bounds;
 mod fit;
+mod modification;
 mod stats;
 
 pub use bounds::Bounds;
 pub use fit::{Fit, FitOptions, FitParam, Iteration, TestFit, fit};
+pub use modification::{Lambda, bound_sets};
 
 use lead_rubber::BearingParams;
 use lead_rubber::params::{BearingSpec, numeric_fields_mut};
@@ -88,6 +90,38 @@ pub enum CalibrateError {
     /// The starting parameter set is rejected by the element, or a test fails at it.
     #[error("at the starting parameters: {0}")]
     Start(String),
+    /// A property-modification factor for a path that is not a numeric field of the set.
+    #[error(
+        "property-modification factor for unknown field `{name}`: not a numeric field of the \
+         parameter set (fields present: {known})"
+    )]
+    UnknownBoundField {
+        /// The path given.
+        name: String,
+        /// The numeric fields the set has, comma-separated.
+        known: String,
+    },
+    /// Property-modification factors that are not `0 < λ_min ≤ 1 ≤ λ_max`.
+    #[error(
+        "property-modification factors of `{name}`: lambda_min = {lower}, lambda_max = {upper} \
+         must be finite with 0 < lambda_min <= 1 <= lambda_max"
+    )]
+    BadLambda {
+        /// The field.
+        name: String,
+        /// `λ_min`.
+        lower: f64,
+        /// `λ_max`.
+        upper: f64,
+    },
+    /// A bound set the element rejects (a factor took a field past its limit).
+    #[error("the {which}-bound parameter set: {message}")]
+    BoundSet {
+        /// `"lower"` or `"upper"`.
+        which: &'static str,
+        /// The element's message (names the field and its limit).
+        message: String,
+    },
     /// The search ended on a point the element rejects (only when every step from the
     /// start was infeasible and the solver still moved).
     #[error("the search ended on an infeasible point: {0}")]

@@ -112,15 +112,27 @@ fn read_test(path: &str, axial: Option<AxialControl>) -> CliResult<TestFile> {
     })
 }
 
-/// Parses `PATH=LOWER:UPPER`.
-fn parse_free(arg: &str) -> CliResult<FreeParam> {
-    let bad = || format!("--free `{arg}`: expected PATH=LOWER:UPPER, e.g. lead.alpha=0.01:0.2");
+/// Parses `PATH=A:B` of option `--{option}`; `form` (e.g. `PATH=LOWER:UPPER`) and
+/// `example` show the form in the message.
+pub fn parse_path_range(
+    option: &str,
+    form: &str,
+    arg: &str,
+    example: &str,
+) -> CliResult<(String, f64, f64)> {
+    let bad = || format!("--{option} `{arg}`: expected {form}, e.g. {example}");
     let (path, range) = arg.split_once('=').ok_or_else(bad)?;
     let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
     let num = |s: &str| s.trim().parse::<f64>().map_err(|_| bad());
+    Ok((path.trim().to_string(), num(lo)?, num(hi)?))
+}
+
+/// Parses `PATH=LOWER:UPPER`.
+fn parse_free(arg: &str) -> CliResult<FreeParam> {
+    let (path, lo, hi) = parse_path_range("free", "PATH=LOWER:UPPER", arg, "lead.alpha=0.01:0.2")?;
     Ok(FreeParam {
-        path: path.trim().to_string(),
-        bounds: Bounds::new(num(lo)?, num(hi)?),
+        path,
+        bounds: Bounds::new(lo, hi),
     })
 }
 

@@ -22,6 +22,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod bounds;
 pub mod building;
 pub mod calibrate;
 pub mod check_tangent;
@@ -127,6 +128,12 @@ pub enum Command {
     /// force; prints each parameter with its standard error, the correlations, the
     /// RMS error per test and the parameters the tests cannot determine.
     Calibrate(calibrate::CalibrateArgs),
+    /// Lower- and upper-bound parameter files from property-modification factors.
+    ///
+    /// Each `--lambda PATH=MIN:MAX` multiplies one numeric field by its factor (ASCE 7
+    /// property-modification bounds, e.g. `rubber.shear_modulus` for Kd and
+    /// `lead.yield_displacement` for Qd); both sets are validated.
+    Bounds(bounds::BoundsArgs),
 }
 
 /// How a command reports: progress messages on stderr unless `--quiet`, warnings always,
@@ -196,6 +203,7 @@ pub fn execute(cli: &Cli) -> CliResult<()> {
         Command::Ida(a) => ida::run(a, progress),
         Command::Plot(a) => csv_plot::run(a, progress),
         Command::Calibrate(a) => calibrate::run(a, progress),
+        Command::Bounds(a) => bounds::run(a, progress),
     }
 }
 

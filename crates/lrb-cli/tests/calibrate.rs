@@ -319,3 +319,47 @@ fn the_kalpakidis_fit_matches_or_beats_the_hand_sweep() {
     assert!(fitted_rms <= hand_rms, "{fitted_rms} > {hand_rms}");
     assert!((16.0..17.0).contains(&sigma), "{sigma}");
 }
+
+/// `lrb bounds` writes the lower- and upper-bound files, each named field scaled by its
+/// factor and the rest as in the nominal file; a bad factor is one error line naming it.
+#[test]
+fn bounds_write_scaled_lower_and_upper_files_and_refuse_bad_factors() {
+    let dir = std::env::temp_dir().join(format!("lrb-bounds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (lo, hi) = (dir.join("lo.toml"), dir.join("hi.toml"));
+    let run = |lambda: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_lrb"))
+            .args(["-q", "bounds", "--preset", "thesis-lrb", "--lambda", lambda])
+            .args(["--lambda", "lead.yield_displacement=0.8:1.35"])
+            .arg("--out-lower")
+            .arg(&lo)
+            .arg("--out-upper")
+            .arg(&hi)
+            .output()
+            .unwrap()
+    };
+    let out = run("rubber.shear_modulus=0.85:1.3");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read = |p: &std::path::Path| {
+        lead_rubber::BearingParams::from_toml_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    let nominal = lead_rubber::BearingParams::preset("thesis-lrb").unwrap();
+    let (l, h) = (read(&lo), read(&hi));
+    let g0 = nominal.spec().rubber.shear_modulus;
+    assert_eq!(l.spec().rubber.shear_modulus, g0 * 0.85);
+    assert_eq!(h.spec().rubber.shear_modulus, g0 * 1.3);
+    let uy = |p: &lead_rubber::BearingParams| p.spec().lead.as_ref().unwrap().yield_displacement;
+    assert_eq!(uy(&h), uy(&nominal) * 1.35);
+    assert_eq!(l.spec().geometry, nominal.spec().geometry);
+    let bad = run("lead.alpha=1.1:1.2");
+    let e = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        !bad.status.success() && e.contains("lead.alpha") && e.contains("lambda_min"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
