@@ -725,12 +725,11 @@ fn solve_with<
     let mut note = |f: Failure<NX>, total: &mut u32, stuck: &mut (SVector<f64, NX>, f64)| {
         *total += f.iterations;
         best = best.min(f.residual);
-        // A root outside the range is not an iterate of the range's edge test below (its
-        // tilt says nothing about where the step's equilibrium in the range lies).
+        if f.residual < closest.1 {
+            closest = (f.best, f.residual);
+        }
         if let Some(e @ StepError::OutOfRange { .. }) = f.error {
             outside = outside.or(Some(e));
-        } else if f.residual < closest.1 {
-            closest = (f.best, f.residual);
         }
         error = error.or(f.error);
         if f.residual < stuck.1 {
