@@ -30,46 +30,37 @@ fn specimens() -> Vec<(&'static str, Arc<BearingParams>)> {
     ]
 }
 
-fn report<S, I, C>(what: &str, r: &RandomCheck<S, I, C>) {
+/// Prints `r` and asserts what both geometries must show: no failed sample, at least
+/// 2 000 checked, the worst relative error below 1e-6, and on the full-scale bearing at
+/// least 200 checked states at 300 % or more.
+fn assert_tangent_check<S, I, C>(name: &str, r: &RandomCheck<S, I, C>) {
     println!(
-        "{what}: checked {}, skipped near a kink {}, dropped {:?}, worst {:.3e}\n  {:?}",
+        "{name}: checked {}, skipped near a kink {}, dropped {:?}, worst {:.3e}\n  {:?}",
         r.checked, r.skipped_near_kink, r.dropped, r.worst, r.coverage
     );
+    assert_eq!(r.dropped.failures(), 0, "{name}: {:?}", r.dropped);
+    assert!(r.checked >= 2000, "{name}: only {} checked", r.checked);
+    assert!(r.worst < 1e-6, "{name}: worst relative error {}", r.worst);
+    if name.starts_with("full-scale") {
+        assert!(
+            r.coverage.large_strain >= 200,
+            "{name}: {} states at >= 300 %",
+            r.coverage.large_strain
+        );
+    }
 }
 
 #[test]
 fn large_strain_law_tangent_matches_finite_differences_in_2d_past_300_percent() {
     for (name, p) in specimens() {
-        let r = check_random_states_2d(&p, 2200, 19).unwrap();
-        report(name, &r);
-        assert_eq!(r.dropped.failures(), 0, "{name}: {:?}", r.dropped);
-        assert!(r.checked >= 2000, "{name}: only {} checked", r.checked);
-        assert!(r.worst < 1e-6, "{name}: worst relative error {}", r.worst);
-        if name.starts_with("full-scale") {
-            assert!(
-                r.coverage.large_strain >= 200,
-                "{name}: {} states at >= 300 %",
-                r.coverage.large_strain
-            );
-        }
+        assert_tangent_check(name, &check_random_states_2d(&p, 2200, 19).unwrap());
     }
 }
 
 #[test]
 fn large_strain_law_tangent_matches_finite_differences_in_3d_past_300_percent() {
     for (name, p) in specimens() {
-        let r = check_random_states_3d(&p, 2200, 23).unwrap();
-        report(name, &r);
-        assert_eq!(r.dropped.failures(), 0, "{name}: {:?}", r.dropped);
-        assert!(r.checked >= 2000, "{name}: only {} checked", r.checked);
-        assert!(r.worst < 1e-6, "{name}: worst relative error {}", r.worst);
-        if name.starts_with("full-scale") {
-            assert!(
-                r.coverage.large_strain >= 200,
-                "{name}: {} states at >= 300 %",
-                r.coverage.large_strain
-            );
-        }
+        assert_tangent_check(name, &check_random_states_3d(&p, 2200, 23).unwrap());
     }
 }
 
