@@ -253,22 +253,7 @@ impl Params {
     fn derived<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = self.inner.derived();
         let out = PyDict::new(py);
-        for (k, v) in [
-            ("rubber_thickness", d.rubber_thickness),
-            ("height", d.height),
-            ("bonded_area", d.bonded_area),
-            ("inertia", d.inertia),
-            ("shape_factor", d.shape_factor),
-            ("annular_factor", d.annular_factor),
-            ("compression_modulus", d.compression_modulus),
-            ("bending_modulus", d.bending_modulus),
-            ("rotational_stiffness", d.rotational_stiffness),
-            ("spring_length", d.spring_length),
-            ("cavitation_stress", d.cavitation_stress),
-            ("axial_flexibility", d.axial_flexibility),
-            ("shear_stiffness", d.shear_stiffness),
-            ("critical_load", d.critical_load),
-        ] {
+        for (k, v) in d.named() {
             out.set_item(k, v)?;
         }
         Ok(out)

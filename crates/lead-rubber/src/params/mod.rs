@@ -81,6 +81,29 @@ pub struct Derived {
     pub critical_load: f64,
 }
 
+impl Derived {
+    /// Every derived quantity with its field name, in the order the parameter check
+    /// reports them (`docs/reliability.md` §1).
+    pub fn named(&self) -> [(&'static str, f64); 14] {
+        [
+            ("height", self.height),
+            ("rubber_thickness", self.rubber_thickness),
+            ("bonded_area", self.bonded_area),
+            ("inertia", self.inertia),
+            ("shape_factor", self.shape_factor),
+            ("annular_factor", self.annular_factor),
+            ("compression_modulus", self.compression_modulus),
+            ("bending_modulus", self.bending_modulus),
+            ("rotational_stiffness", self.rotational_stiffness),
+            ("spring_length", self.spring_length),
+            ("cavitation_stress", self.cavitation_stress),
+            ("axial_flexibility", self.axial_flexibility),
+            ("shear_stiffness", self.shear_stiffness),
+            ("critical_load", self.critical_load),
+        ]
+    }
+}
+
 /// A validated parameter set with its derived quantities and the physics pieces built
 /// from them. Cannot hold invalid values: it is only made by [`BearingParams::new`]
 /// (also through serde's `try_from`).

@@ -274,23 +274,10 @@ fn lead_domain(c: &mut Checker, l: &LeadSpec, ks: f64, tr: f64) {
 /// normal number (`docs/reliability.md` §1); a violation names `derived.<quantity>`.
 pub(crate) fn derived_violations(d: &Derived, cavitation_capacity: f64) -> Vec<ParamViolation> {
     let mut c = Checker { out: Vec::new() };
-    let quantities = [
-        ("height", d.height),
-        ("rubber_thickness", d.rubber_thickness),
-        ("bonded_area", d.bonded_area),
-        ("inertia", d.inertia),
-        ("shape_factor", d.shape_factor),
-        ("annular_factor", d.annular_factor),
-        ("compression_modulus", d.compression_modulus),
-        ("bending_modulus", d.bending_modulus),
-        ("rotational_stiffness", d.rotational_stiffness),
-        ("spring_length", d.spring_length),
-        ("cavitation_stress", d.cavitation_stress),
-        ("axial_flexibility", d.axial_flexibility),
-        ("shear_stiffness", d.shear_stiffness),
-        ("critical_load", d.critical_load),
-        ("cavitation_capacity", cavitation_capacity),
-    ];
+    let quantities = d
+        .named()
+        .into_iter()
+        .chain([("cavitation_capacity", cavitation_capacity)]);
     for (name, v) in quantities {
         if !(v.is_finite() && v >= f64::MIN_POSITIVE) {
             c.fail(
